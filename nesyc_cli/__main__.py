@@ -1,0 +1,3 @@
+from nesyc_cli.cli import main
+
+main()

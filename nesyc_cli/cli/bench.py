@@ -1,0 +1,51 @@
+"""`nesyc bench`: measured speed and task performance."""
+
+from __future__ import annotations
+
+import json
+
+import typer
+
+from nesyc_cli.cli import options
+
+app = typer.Typer(no_args_is_help=True, help="Benchmarks: speed ratios from one run, and task tables.")
+
+ENTRIES = ("scoring",)
+
+
+@app.command("speed")
+def speed(
+    only: list[str] = typer.Option([], "--only", metavar="ENTRY",
+                                   help=f"Run only these entries (repeatable): {', '.join(ENTRIES)}."),
+    examples: int = typer.Option(2000, "--examples", min=1, help="Generated examples for the scoring entry."),
+    rules: int = typer.Option(40, "--rules", min=1, help="Generated rules for the scoring entry."),
+    seed: int = options.SEED,
+    output: str = options.OUTPUT,
+) -> None:
+    """Measure speed in one run and print ratios; JSON lines on stdout, a table on stderr.
+
+    \b
+      nesyc bench speed
+      nesyc bench speed --only scoring --examples 5000 -o speed.jsonl
+    """
+    from nesyc_cli import benchmarks
+    from nesyc_cli.console import info, status
+    from nesyc_cli.errors import UsageError
+    from nesyc_cli.records import check_writable, write_output
+
+    unknown = set(only) - set(ENTRIES)
+    if unknown:
+        raise UsageError(f"unknown bench entry {sorted(unknown)[0]!r}: choose from {', '.join(ENTRIES)}")
+    check_writable(output)
+    chosen = [e for e in ENTRIES if not only or e in only]
+    lines = []
+    for entry in chosen:
+        with status(f"bench {entry}"):
+            if entry == "scoring":
+                result = benchmarks.scoring_speed(examples, rules, seed=seed)
+                info(f"scoring: {result['rules']} rules x {result['examples']} examples: batch "
+                     f"{result['batch_pairs_per_s']:,} pairs/s, one solve per example "
+                     f"{result['exact_pairs_per_s']:,} pairs/s, ratio {result['ratio']}x "
+                     f"(agreement {result['agreement']:.3f})")
+        lines.append(json.dumps({"entry": entry, "seed": seed, **result}))
+    write_output(output, "\n".join(lines) + "\n")

@@ -1,0 +1,64 @@
+"""`nesyc parse`: the semantic parser Φ_sem."""
+
+from __future__ import annotations
+
+import json
+
+import typer
+
+from nesyc_cli.cli import options
+
+
+def parse(
+    experiences: str = typer.Argument(None, metavar="EXPERIENCES",
+                                      help="Experience file (one episode a line), or - for stdin."),
+    output: str = options.OUTPUT,
+    parser: str = typer.Option("template", "--parser", "-p",
+                               help="facts: structured fields; template: invert the env's text templates; "
+                               "llm: ask the model given by --llm."),
+    env: str = typer.Option(None, "--env",
+                            help="Environment whose templates to use (default: each episode's env field); "
+                            "also a templates.yaml path or pddl:DOMAIN:PROBLEM."),
+    source: str = typer.Option("T", "--source", help="Mark examples as T (experience set) or M (working memory)."),
+    instruction: str = typer.Option(None, "--instruction", metavar="TEXT",
+                                    help="Parse this instruction into goal atoms instead (needs --env)."),
+    lenient: bool = typer.Option(False, "--lenient",
+                                 help="Warn about sentences no template matches instead of failing."),
+    llm: str = options.LLM_MODEL,
+    no_cache: bool = options.NO_CACHE,
+) -> None:
+    """Turn experiences into transition examples (JSONL), or an instruction into goal atoms.
+
+    \b
+      nesyc parse experiences/household_complete.jsonl -o examples.jsonl
+      nesyc parse exp.jsonl --parser facts | nesyc score rules.lp -
+      nesyc parse --instruction "Put a clean mug in the coffeemachine 1." --env household
+    """
+    from nesyc_cli.console import info
+    from nesyc_cli.errors import UsageError
+    from nesyc_cli.parsers import parse_episodes, parse_instruction
+    from nesyc_cli.records import check_writable, dumps_jsonl, read_episodes, source_name, write_output
+
+    if source not in ("T", "M"):
+        raise UsageError(f'--source must be T or M, got "{source}"')
+    check_writable(output)
+    if instruction is not None:
+        if env is None:
+            raise UsageError("--instruction needs --env to know the templates")
+        goal = parse_instruction(instruction, env)
+        write_output(output, json.dumps({"instruction": instruction, "env": env, "goal": goal}) + "\n")
+        return
+    if experiences is None:
+        raise UsageError("give an EXPERIENCES file (or - for stdin), or --instruction TEXT")
+    episodes = read_episodes(experiences)
+    client = options.llm_client(llm, no_cache)
+    examples = parse_episodes(episodes, parser, env, source_name(experiences), source, lenient, client,
+                              warn=lambda m: info(f"warning: {m}"))
+    write_output(output, dumps_jsonl(e.to_json() for e in examples))
+    positives = sum(e.label for e in examples)
+    info(f"parsed {len(episodes)} episodes into {len(examples)} examples "
+         f"({positives} admissible, {len(examples) - positives} failed)")
+
+
+def register(app: typer.Typer) -> None:
+    app.command("parse")(parse)

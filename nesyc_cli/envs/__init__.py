@@ -1,0 +1,64 @@
+"""Environment registry. Each environment is a Gymnasium env registered under a versioned id.
+
+Names users type: household, virtualhome, crafting, tabletop, or pddl:DOMAIN.pddl:PROBLEM.pddl.
+Entry points are strings, so nothing heavy (PDDL engine, pybullet) is imported until an env is made.
+"""
+
+from __future__ import annotations
+
+from nesyc_cli.errors import EnvError
+
+SETTINGS = ("static", "low", "high")
+
+ENV_IDS = {
+    "household": "nesyc/Household-v0",
+    "virtualhome": "nesyc/VirtualHome-v0",
+    "crafting": "nesyc/Crafting-v0",
+    "tabletop": "nesyc/Tabletop-v0",
+}
+PDDL_ID = "nesyc/Pddl-v0"
+
+_ENTRY_POINTS = {
+    "nesyc/Household-v0": "nesyc_cli.envs.text:HouseholdEnv",
+    "nesyc/VirtualHome-v0": "nesyc_cli.envs.text:VirtualHomeEnv",
+    "nesyc/Crafting-v0": "nesyc_cli.envs.text:CraftingEnv",
+    "nesyc/Pddl-v0": "nesyc_cli.envs.text:PddlEnv",
+    "nesyc/Tabletop-v0": "nesyc_cli.envs.tabletop:TabletopEnv",
+}
+
+_registered = False
+
+
+def register_all() -> None:
+    global _registered
+    if _registered:
+        return
+    from gymnasium.envs.registration import register, registry
+
+    for env_id, entry_point in _ENTRY_POINTS.items():
+        if env_id not in registry:
+            register(id=env_id, entry_point=entry_point)
+    _registered = True
+
+
+def env_id_and_kwargs(name: str) -> tuple[str, dict]:
+    """Map a user-facing env name to its Gymnasium id and constructor kwargs."""
+    if name.startswith("pddl:"):
+        parts = name.split(":")
+        if len(parts) != 3 or not all(parts[1:]):
+            raise EnvError(f"bad env {name!r}: use pddl:DOMAIN.pddl:PROBLEM.pddl")
+        return PDDL_ID, {"domain_file": parts[1], "problem_file": parts[2]}
+    if name not in ENV_IDS:
+        raise EnvError(f"unknown env {name!r}: choose one of {', '.join(ENV_IDS)} or pddl:DOMAIN:PROBLEM")
+    return ENV_IDS[name], {}
+
+
+def make_env(name: str, setting: str = "static", **kwargs):
+    """Build an environment by its user-facing name, e.g. make_env("household", "high")."""
+    import gymnasium as gym
+
+    if setting not in SETTINGS:
+        raise EnvError(f"unknown setting {setting!r}: choose one of {', '.join(SETTINGS)}")
+    register_all()
+    env_id, extra = env_id_and_kwargs(name)
+    return gym.make(env_id, setting=setting, **extra, **kwargs)

@@ -1,0 +1,265 @@
+"""The template semantic parser: inverts observation, action and instruction templates declared as data.
+
+A template file (YAML, one per environment, `envs/<env>/templates.yaml`) looks like:
+
+    observations:
+      - pattern: "You arrive at {r}."
+        remove: ["robot_at(_)"]          # fluents to drop first; _ matches anything
+        add: ["robot_at({r})"]           # fluents to add
+      - pattern: "On the {r}, you see {items}."
+        lists: [items]                   # "a mug 1, an apple 2 and a knife 1" -> one fact per item
+        remove: ["in(_,{r})"]
+        add: ["in({items},{r})"]
+        static: ["receptacle({r})"]      # static facts (no time)
+    actions:
+      - pattern: "take {o} from {r}"
+        atom: "pick_up({o},{r})"
+    instructions:
+      - pattern: "Put a clean {o} in {r}."
+        goal: ["in({o},{r})", "is_clean({o})"]
+    slots:                               # optional: a regex per slot name (default: lazy .+?)
+      n: "\\d+"
+
+Names in text become constants: articles dropped, lower case, spaces to underscores ("mug 1" -> mug_1).
+A name without a number ("the tomato") resolves to the one known constant tomato_N, if there is one.
+Sentences are split at '.', '!' or '?' followed by a space; each must match one observation pattern
+(the first that matches wins) or the parser reports it.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from functools import cached_property
+from pathlib import Path
+
+import yaml
+
+from nesyc_cli.errors import InputError
+from nesyc_cli.terms import Term, TermSyntaxError, parse_atom
+
+_SLOT = re.compile(r"\{([A-Za-z_][A-Za-z0-9_]*)\}")
+_SENTENCE_END = re.compile(r"(?<=[.!?])\s+")
+_ARTICLE = re.compile(r"^(?:a|an|the|some)\s+", re.I)
+_LIST_SPLIT = re.compile(r"\s*,\s*(?:and\s+)?|\s+and\s+")
+
+
+def to_constant(text: str) -> str:
+    words = re.sub(r"[^a-z0-9]+", " ", _ARTICLE.sub("", text.strip()).lower()).split()
+    name = "_".join(words)
+    return name if not name[:1].isdigit() else f"n{name}"
+
+
+def to_display(constant: str) -> str:
+    return constant.replace("_", " ")
+
+
+@dataclass
+class Template:
+    pattern: str
+    add: list[str] = field(default_factory=list)
+    remove: list[str] = field(default_factory=list)
+    static: list[str] = field(default_factory=list)
+    lists: list[str] = field(default_factory=list)
+    atom: str | None = None
+    goal: list[str] = field(default_factory=list)
+    slot_patterns: dict[str, str] = field(default_factory=dict)
+
+    @cached_property
+    def slots(self) -> list[str]:
+        return _SLOT.findall(self.pattern)
+
+    @cached_property
+    def regex(self) -> re.Pattern:
+        parts, last = [], 0
+        for m in _SLOT.finditer(self.pattern):
+            parts.append(re.escape(self.pattern[last:m.start()]))
+            parts.append(f"(?P<{m.group(1)}>{self.slot_patterns.get(m.group(1), '.+?')})")
+            last = m.end()
+        parts.append(re.escape(self.pattern[last:]))
+        return re.compile("".join(parts).replace(r"\ ", r"\s+"), re.I)
+
+    def match(self, text: str) -> dict[str, list[str]] | None:
+        m = self.regex.fullmatch(text.strip())
+        if m is None:
+            return None
+        values: dict[str, list[str]] = {}
+        for slot, raw in m.groupdict().items():
+            if slot in self.lists:
+                items = [i for i in _LIST_SPLIT.split(raw.strip()) if i]
+                values[slot] = [to_constant(i) for i in items]
+            else:
+                values[slot] = [to_constant(raw)]
+        return values
+
+
+def _fill(patterns: Iterable[str], values: dict[str, list[str]]) -> list[str]:
+    out: list[str] = []
+    for pattern in patterns:
+        combos: list[dict[str, str]] = [{}]
+        for slot in dict.fromkeys(_SLOT.findall(pattern)):
+            combos = [dict(c, **{slot: v}) for c in combos for v in values.get(slot, [])]
+        for combo in combos:
+            out.append(_SLOT.sub(lambda m, c=combo: c[m.group(1)], pattern))
+    return out
+
+
+def _matches(pattern: Term | int, atom: Term | int) -> bool:
+    if isinstance(pattern, Term) and pattern.name == "_" and not pattern.args:
+        return True
+    if isinstance(pattern, int) or isinstance(atom, int):
+        return pattern == atom
+    return (pattern.name == atom.name and len(pattern.args) == len(atom.args)
+            and all(_matches(p, a) for p, a in zip(pattern.args, atom.args, strict=True)))
+
+
+@dataclass
+class ParsedObservation:
+    state: set[str]
+    statics: set[str]
+    unmatched: list[str]
+    failed: bool
+
+
+class TemplateSet:
+    """All templates of one environment."""
+
+    def __init__(self, data: dict, source: str = "<templates>"):
+        self.source = source
+        slots = data.get("slots") or {}
+        self.observations = [self._template(t, slots) for t in data.get("observations") or []]
+        self.actions = [self._template(t, slots) for t in data.get("actions") or []]
+        self.instructions = [self._template(t, slots) for t in data.get("instructions") or []]
+        self.failure = [s.strip() for s in data.get("failure") or ["Nothing happens."]]
+        self.ignore = [re.compile(p, re.I) for p in data.get("ignore") or []]
+
+    def _template(self, raw: dict, slots: dict) -> Template:
+        if not isinstance(raw, dict) or "pattern" not in raw:
+            raise InputError(f"each template needs a 'pattern', got {raw!r}", self.source)
+        known = {"pattern", "add", "remove", "static", "lists", "atom", "goal"}
+        unknown = set(raw) - known
+        if unknown:
+            raise InputError(f"template {raw['pattern']!r}: unknown keys {sorted(unknown)}", self.source)
+        return Template(slot_patterns=slots, **{k: raw[k] for k in known if k in raw})
+
+    @classmethod
+    def load(cls, path: str | Path) -> TemplateSet:
+        path = Path(path)
+        try:
+            data = yaml.safe_load(path.read_text(encoding="utf-8"))
+        except FileNotFoundError:
+            raise InputError("no such template file", str(path)) from None
+        except yaml.YAMLError as exc:
+            mark = getattr(exc, "problem_mark", None)
+            raise InputError(f"bad YAML: {getattr(exc, 'problem', exc)}", str(path),
+                             mark.line + 1 if mark else None) from None
+        return cls(data or {}, str(path))
+
+    # ------------------------------------------------------------ observations
+
+    def sentences(self, text: str) -> list[str]:
+        return [s.strip() for s in _SENTENCE_END.split(text.strip()) if s.strip()]
+
+    def apply(self, text: str, state: set[str], statics: set[str] | None = None) -> ParsedObservation:
+        """Update a copy of `state` by every sentence of an observation."""
+        state, statics = set(state), set(statics or ())
+        unmatched: list[str] = []
+        failed = False
+        for sentence in self.sentences(text):
+            if any(sentence.lower() == f.lower() for f in self.failure):
+                failed = True
+                continue
+            if any(p.fullmatch(sentence) for p in self.ignore):
+                continue
+            for template in self.observations:
+                values = template.match(sentence)
+                if values is None:
+                    continue
+                self._retract(state, _fill(template.remove, values))
+                state.update(_fill(template.add, values))
+                statics.update(_fill(template.static, values))
+                break
+            else:
+                unmatched.append(sentence)
+        return ParsedObservation(state, statics, unmatched, failed)
+
+    @staticmethod
+    def _retract(state: set[str], patterns: list[str]) -> None:
+        for pattern in patterns:
+            if "_" not in pattern:
+                state.discard(pattern)
+                continue
+            lifted = parse_atom(pattern)
+            for atom in [a for a in state if _matches(lifted, parse_atom(a))]:
+                state.discard(atom)
+
+    # ------------------------------------------------------------ actions and instructions
+
+    def parse_action(self, command: str) -> str | None:
+        for template in self.actions:
+            values = template.match(command)
+            if values is not None:
+                return _fill([template.atom], values)[0]
+        return None
+
+    def render_action(self, atom: str) -> str | None:
+        """The command text for an action atom: the first action template whose atom fits."""
+        try:
+            target = parse_atom(atom)
+        except TermSyntaxError:
+            return None
+        for template in self.actions:
+            lifted = parse_atom(_SLOT.sub(lambda m: m.group(1).upper() + "_SLOT", template.atom))
+            binding = _bind(lifted, target)
+            if binding is not None:
+                return _SLOT.sub(lambda m: to_display(binding[m.group(1).upper() + "_SLOT"]), template.pattern)
+        return None
+
+    def parse_instruction(self, text: str, known: Iterable[str] = ()) -> list[str] | None:
+        """Goal atoms of an instruction, resolving bare names against known constants."""
+        text = text.strip()
+        for template in self.instructions:
+            values = template.match(text) or template.match(text.rstrip(".!") + ".")
+            if values is not None:
+                resolved = {k: [resolve_name(v, known) for v in vs] for k, vs in values.items()}
+                return sorted(set(_fill(template.goal, resolved)))
+        return None
+
+
+def _bind(pattern: Term | int, atom: Term | int) -> dict[str, str] | None:
+    if isinstance(pattern, Term) and pattern.is_variable:
+        return {pattern.name: str(atom)}
+    if isinstance(pattern, int) or isinstance(atom, int):
+        return {} if pattern == atom else None
+    if pattern.name != atom.name or len(pattern.args) != len(atom.args):
+        return None
+    out: dict[str, str] = {}
+    for p, a in zip(pattern.args, atom.args, strict=True):
+        sub = _bind(p, a)
+        if sub is None or any(out.get(k, v) != v for k, v in sub.items()):
+            return None
+        out.update(sub)
+    return out
+
+
+def resolve_name(name: str, known: Iterable[str]) -> str:
+    """`tomato` -> `tomato_1` when exactly one known constant is tomato_<number>."""
+    names = set()
+    for atom in known:
+        try:
+            names.update(str(c) for c in _constants_of(parse_atom(atom)))
+        except TermSyntaxError:
+            continue
+    if name in names:
+        return name
+    candidates = sorted(n for n in names if re.fullmatch(re.escape(name) + r"_\d+", n))
+    return candidates[0] if len(candidates) == 1 else name
+
+
+def _constants_of(term: Term) -> list[Term]:
+    out = []
+    for a in term.args:
+        if isinstance(a, Term):
+            out.extend([a] if not a.args else _constants_of(a))
+    return out

@@ -1,0 +1,104 @@
+"""Ground and lifted atoms as plain Python data, parsed without clingo.
+
+`at(mug_1,countertop_1)` becomes `Term("at", (Term("mug_1"), Term("countertop_1")))`.
+Numbers become ints; quoted strings and variables keep their text as the name.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from functools import lru_cache
+
+_TOKEN = re.compile(r'\s*(?:(-?\d+)|("(?:[^"\\]|\\.)*")|([A-Za-z_][A-Za-z0-9_\']*)|(.))')
+
+
+@dataclass(frozen=True, slots=True)
+class Term:
+    name: str
+    args: tuple = ()
+
+    def __str__(self) -> str:
+        if not self.args:
+            return self.name
+        return f"{self.name}({','.join(str(a) for a in self.args)})"
+
+    @property
+    def arity(self) -> int:
+        return len(self.args)
+
+    @property
+    def signature(self) -> tuple[str, int]:
+        return self.name, len(self.args)
+
+    @property
+    def is_variable(self) -> bool:
+        return not self.args and (self.name[:1].isupper() or self.name.startswith("_"))
+
+
+class TermSyntaxError(ValueError):
+    pass
+
+
+@lru_cache(maxsize=200_000)
+def parse_term(text: str) -> Term | int:
+    """Parse one term; raise TermSyntaxError with a short reason."""
+    tokens = [m for m in _TOKEN.finditer(text) if m.group(0).strip()]
+    pos = 0
+
+    def take() -> re.Match:
+        nonlocal pos
+        if pos >= len(tokens):
+            raise TermSyntaxError(f"unexpected end of atom {text!r}")
+        pos += 1
+        return tokens[pos - 1]
+
+    def term() -> Term | int:
+        tok = take()
+        number, string, name, other = tok.groups()
+        if number is not None:
+            return int(number)
+        if string is not None:
+            return Term(string)
+        if name is None:
+            raise TermSyntaxError(f"unexpected {other!r} in atom {text!r}")
+        if pos < len(tokens) and tokens[pos].group(4) == "(":
+            take()
+            args = [term()]
+            while (sep := take().group(4)) == ",":
+                args.append(term())
+            if sep != ")":
+                raise TermSyntaxError(f"expected ',' or ')' in atom {text!r}")
+            return Term(name, tuple(args))
+        return Term(name)
+
+    if not text.strip():
+        raise TermSyntaxError("empty atom")
+    result = term()
+    if pos != len(tokens):
+        raise TermSyntaxError(f"unexpected {tokens[pos].group(0).strip()!r} after atom {text!r}")
+    return result
+
+
+def parse_atom(text: str) -> Term:
+    """Parse a predicate atom (not a bare number or variable)."""
+    result = parse_term(text)
+    if isinstance(result, int) or result.is_variable or result.name.startswith('"'):
+        raise TermSyntaxError(f"{text!r} is not an atom")
+    return result
+
+
+def constants(term: Term | int) -> list[Term | int]:
+    """The constant arguments of an atom, depth first, in order of appearance."""
+    out: list[Term | int] = []
+
+    def walk(t: Term | int, top: bool) -> None:
+        if isinstance(t, int) or not t.args:
+            if not top:
+                out.append(t)
+            return
+        for a in t.args:
+            walk(a, False)
+
+    walk(term, True)
+    return out
