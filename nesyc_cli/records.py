@@ -142,7 +142,8 @@ class _Fields:
         if kind is float and isinstance(value, int) and not isinstance(value, bool):
             value = float(value)
         if not isinstance(value, kind) or (isinstance(value, bool) and kind in (int, float)):
-            names = kind.__name__ if isinstance(kind, type) else " or ".join(k.__name__ for k in kind)
+            kinds = kind if isinstance(kind, tuple) else (kind,)
+            names = " or ".join(_JSON_NAMES.get(k, k.__name__) for k in kinds)
             raise self.fail(f'field "{key}" must be {_article(names)}, got {_json_type(value)}')
         return value
 
@@ -167,6 +168,9 @@ class _Fields:
             parse_atom(text)
         except TermSyntaxError as exc:
             raise self.fail(f'field "{key}": {exc}') from None
+
+
+_JSON_NAMES = {list: "array", dict: "object", str: "string", int: "number", float: "number", bool: "boolean"}
 
 
 def _article(name: str) -> str:

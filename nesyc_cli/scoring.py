@@ -50,7 +50,7 @@ def _weighted_rate(hits: dict[str, float], totals: dict[str, float], lam: float)
     norm = sum(weights[s] for s in present)
     if not present:
         return 0.0
-    if norm == 0:  # λ puts all weight on a set that is empty: fall back to the other one alone
+    if len(present) == 1 or norm == 0:  # one set left: its rate alone, weights renormalised to 1
         return sum(hits[s] / totals[s] for s in present) / len(present)
     return sum(weights[s] * hits[s] / totals[s] for s in present) / norm
 
@@ -104,6 +104,8 @@ def evaluate(program: asp.Program, examples: ExampleSet, exact: bool = False,
             results[e].deletes |= fluents
     for r in results:
         r.blocked_by.sort()
+        if r.adds & r.deletes:  # no successor state exists, as with one solve of the rule text
+            r.admitted, r.adds, r.deletes = False, set(), set()
     return results
 
 

@@ -5,7 +5,6 @@ Heavy libraries (clingo, litellm, pybullet) are imported inside the commands, so
 
 from __future__ import annotations
 
-import click
 import typer
 from typer.core import TyperGroup
 
@@ -13,23 +12,15 @@ from nesyc_cli import __version__
 from nesyc_cli.errors import NesycError
 
 
-class _ReportedError(click.ClickException):
-    def __init__(self, error: NesycError):
-        super().__init__(str(error))
-        self.exit_code = error.exit_code
-
-    def show(self, file=None) -> None:
-        click.echo(f"nesyc: error: {self.message}", err=True)
-
-
 class NesycGroup(TyperGroup):
     """Turns every NesycError raised below into one stderr line and a non-zero exit."""
 
-    def invoke(self, ctx: click.Context):
+    def invoke(self, ctx):
         try:
             return super().invoke(ctx)
         except NesycError as error:
-            raise _ReportedError(error) from None
+            typer.echo(f"nesyc: error: {error}", err=True)
+            raise typer.Exit(error.exit_code) from None
 
 
 app = typer.Typer(
@@ -69,4 +60,14 @@ _register()
 
 
 def main() -> None:
-    app()
+    try:
+        app()
+    except KeyboardInterrupt:
+        typer.echo("nesyc: interrupted", err=True)
+        raise SystemExit(130) from None
+    except BrokenPipeError:  # the reader of a pipe went away (e.g. `| head`): not an error of ours
+        import os
+        import sys
+
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        raise SystemExit(0) from None

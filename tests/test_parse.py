@@ -1,0 +1,91 @@
+import json
+
+import pytest
+
+from nesyc_cli.cli import app
+from nesyc_cli.parsers.template import TemplateSet, to_constant
+from tests.conftest import GOLDEN
+
+TEMPLATES = str(GOLDEN / "templates.yaml")
+
+
+def test_facts_backend_uses_structured_fields(runner):
+    result = runner.invoke(app, ["parse", str(GOLDEN / "experiences.jsonl"), "--parser", "facts"])
+    assert result.exit_code == 0, result.stderr
+    rows = [json.loads(line) for line in result.stdout.splitlines()]
+    assert [(r["id"], r["label"], r["action"]) for r in rows] == [
+        ("household/static/0000#0", 1, "pick_up(mug_1,countertop_1)"),
+        ("household/static/0000#1", 0, "put(mug_1,fridge_1)"),
+        ("paper/0001#0", 1, "open(fridge_1)")]
+    assert rows[0]["next_state"] == ["holding(mug_1)", "robot_at(countertop_1)"]
+    assert "parsed 2 episodes into 3 examples (2 admissible, 1 failed)" in result.stderr
+
+
+def test_template_backend_rebuilds_the_structured_state(runner):
+    facts = runner.invoke(app, ["parse", str(GOLDEN / "experiences.jsonl"), "--parser", "facts"])
+    text = runner.invoke(app, ["parse", str(GOLDEN / "experiences.jsonl"), "--env", TEMPLATES])
+    assert text.exit_code == 0, text.stderr
+    by_text = [json.loads(line) for line in text.stdout.splitlines()]
+    by_facts = [json.loads(line) for line in facts.stdout.splitlines()]
+    for t, f in zip(by_text, by_facts, strict=True):
+        assert (t["action"], t["state"], t["next_state"], t["label"]) == \
+            (f["action"], f["state"], f["next_state"], f["label"])
+        assert t["statics"] == f["statics"]
+
+
+def test_unmatched_sentence_is_reported(runner, tmp_path):
+    episode = {"episode": "x", "initial_observation": "You are at the desk 1. A ghost floats by.",
+               "trajectory": [{"action": "open desk 1", "affordance": True, "next_observation": "You open the desk 1."}]}
+    path = tmp_path / "exp.jsonl"
+    path.write_text(json.dumps(episode) + "\n")
+    result = runner.invoke(app, ["parse", str(path), "--env", TEMPLATES])
+    assert result.exit_code == 1
+    assert result.stderr == (f"nesyc: error: {path}:1: episode x: initial observation: no template matches "
+                             "'A ghost floats by.'; add one to the env's templates.yaml\n")
+    assert result.stdout == ""
+    lenient = runner.invoke(app, ["parse", str(path), "--env", TEMPLATES, "--lenient"])
+    assert lenient.exit_code == 0
+    assert "warning: no template matches 'A ghost floats by.'" in lenient.stderr
+
+
+def test_facts_backend_explains_missing_fields(runner, tmp_path):
+    path = tmp_path / "exp.jsonl"
+    path.write_text(json.dumps({"episode": "x", "trajectory": [{"action": "go", "affordance": True}]}) + "\n")
+    result = runner.invoke(app, ["parse", str(path), "--parser", "facts"])
+    assert result.stderr == (f'nesyc: error: {path}:1: episode x: trajectory step 0 has no "state"; use --parser '
+                             "template, or collect experiences with structured fields\n")
+
+
+def test_instruction_to_goal(runner):
+    result = runner.invoke(app, ["parse", "--instruction", "Put the mug 1 in the fridge 1.", "--env", TEMPLATES])
+    assert result.exit_code == 0, result.stderr
+    assert json.loads(result.stdout)["goal"] == ["at(mug_1,fridge_1)"]
+    bad = runner.invoke(app, ["parse", "--instruction", "Dance.", "--env", TEMPLATES])
+    assert bad.exit_code == 1
+    assert "no instruction template of env" in bad.stderr and "matches 'Dance.'" in bad.stderr
+
+
+def test_bare_names_resolve_to_the_unique_instance():
+    templates = TemplateSet.load(TEMPLATES)
+    known = ["at(tomato_1,fridge_1)", "at(mug_1,c_1)", "at(mug_2,c_1)"]
+    assert templates.parse_instruction("Chill the tomato.", known) == ["is_cool(tomato_1)"]
+    assert templates.parse_instruction("Chill the mug.", known) == ["is_cool(mug)"]
+
+
+def test_actions_render_back_to_commands():
+    templates = TemplateSet.load(TEMPLATES)
+    assert templates.render_action("pick_up(mug_1,countertop_1)") == "take mug 1 from countertop 1"
+    assert templates.parse_action("take mug 1 from countertop 1") == "pick_up(mug_1,countertop_1)"
+    assert templates.render_action("fly(mug_1)") is None
+
+
+@pytest.mark.parametrize("text, constant", [("mug 1", "mug_1"), ("a Coffee Machine 2", "coffee_machine_2"),
+                                            ("the apple", "apple")])
+def test_names_become_constants(text, constant):
+    assert to_constant(text) == constant
+
+
+def test_list_sentences_expand(runner):
+    templates = TemplateSet.load(TEMPLATES)
+    parsed = templates.apply("On the desk 1, you see a pen 1, an apple 2, and a mug 3.", {"at(x_1,desk_1)"})
+    assert parsed.state == {"at(pen_1,desk_1)", "at(apple_2,desk_1)", "at(mug_3,desk_1)"}
