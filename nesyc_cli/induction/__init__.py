@@ -1,0 +1,359 @@
+"""Rule reformulation (paper §3.2, Algorithm 1): batches, a hypothesis generator, the interpreter's HI.
+
+Each round samples a batch of k examples (preferring those the last hypothesis got wrong: the
+interpreter's feedback), adds their lifted bottom clauses to the candidate pool (symbolic generator)
+and/or asks the model for rules (llm generator), picks constraints by HI over all examples, and stops
+when HI stops improving or after itermax rounds. Effects are learned from all positive transitions.
+"""
+
+from __future__ import annotations
+
+import random
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from nesyc_cli import asp, scoring
+from nesyc_cli.errors import UsageError
+from nesyc_cli.induction import effects as effect_learning
+from nesyc_cli.induction.lifting import Schema, Unit, Vocabulary, group_by_schema, schema_of, variable_names
+from nesyc_cli.induction.search import EPSILON, Candidate, Objective, SearchSettings, coverage, select
+from nesyc_cli.records import Example
+
+GENERATORS = ("symbolic", "llm", "hybrid")
+BIASES = ("general", "safe")
+
+
+@dataclass
+class InductionConfig:
+    generator: str = "symbolic"
+    bias: str = "general"
+    alpha: float = 0.5
+    lam: float = 0.5
+    itermax: int = 8
+    batch_size: int = 64
+    seed: int = 0
+    min_support: int = 1
+    effect_precision: float = 0.9
+    max_existentials: int = 1
+
+    def validate(self) -> None:
+        if self.generator not in GENERATORS:
+            raise UsageError(f"unknown generator {self.generator!r}: choose {', '.join(GENERATORS)}")
+        if self.bias not in BIASES:
+            raise UsageError(f"unknown bias {self.bias!r}: choose {', '.join(BIASES)}")
+        if self.itermax < 1 or self.batch_size < 1:
+            raise UsageError("--itermax and --batch-size must be at least 1")
+
+
+@dataclass
+class LearnedRule:
+    text: str
+    kind: str
+    schema: str
+    comment: str
+
+    @property
+    def sort_key(self) -> tuple:
+        return (self.schema, asp.KIND_ORDER[self.kind], self.text)
+
+
+@dataclass
+class InductionResult:
+    rules: list[LearnedRule]
+    rounds: list[dict]
+    summary: dict
+    kept_old: list[str] = field(default_factory=list)
+    dropped_old: list[str] = field(default_factory=list)
+    header: str = ""
+
+
+Proposer = Callable[[Schema, str, list[Example], str], list[str]]
+Progress = Callable[[str], None]
+
+
+class _SchemaState:
+    def __init__(self, schema: Schema, members: list[int], examples: Sequence[Example], max_existentials: int):
+        self.schema = schema
+        self.members = members
+        self.variables = variable_names(schema, [examples[i] for i in members])
+        self.vocabulary = Vocabulary(schema, self.variables, max_existentials)
+        self.units: dict[str, Candidate] = {}
+        self.proposed: dict[str, Candidate] = {}
+        self.seen_units: set[Unit] = set()
+
+
+def induce(examples: Sequence[Example], config: InductionConfig, old: asp.Program | None = None,
+           background: asp.Program | None = None, proposer: Proposer | None = None,
+           progress: Progress | None = None) -> InductionResult:
+    """Learn preconditions and effects for every action schema in the examples."""
+    config.validate()
+    if config.generator != "symbolic" and proposer is None:
+        raise UsageError(f"the {config.generator} generator needs a model: pass --llm MODEL")
+    say = progress or (lambda _m: None)
+    rng = random.Random(config.seed)
+    example_set = scoring.ExampleSet(examples)
+    objective = Objective(examples, config.alpha, config.lam)
+    bk_rules = list(background.rules) if background else []
+    states = {s: _SchemaState(s, idx, examples, config.max_existentials)
+              for s, idx in group_by_schema(examples).items()}
+    old_rules = _old_preconditions(old, states, example_set, bk_rules)
+    settings = SearchSettings(bias=config.bias, min_support=config.min_support)
+    order = _stratified_order(examples, rng)
+    seen: set[int] = set()
+    rounds: list[dict] = []
+    best_hi, best_choice, feedback = -np.inf, None, ""
+    wrong: list[int] = []
+    for round_index in range(config.itermax):
+        batch = _next_batch(order, seen, wrong, config.batch_size, rng)
+        seen.update(batch)
+        _grow_pool(states, batch, examples, example_set, config, bk_rules, proposer, feedback)
+        choice = {s: select(_pool(st, config.generator), objective, _mask(st.members, len(examples)), settings,
+                            start=old_rules.get(s)) for s, st in states.items()}
+        program = _program(states, choice, bk_rules)
+        results = scoring.evaluate(program, example_set)
+        summary = scoring.summarize(examples, results, config.alpha, config.lam)
+        wrong = [i for i, (e, r) in enumerate(zip(examples, results, strict=True)) if bool(e.label) != r.admitted]
+        rounds.append({"round": round_index + 1, "batch": len(batch), "hi": summary["hi"], "tpr": summary["tpr"],
+                       "fpr": summary["fpr"], "rules": sum(len(c) for c in choice.values())})
+        say(f"round {round_index + 1}/{config.itermax}: HI {summary['hi']:.4f} (TPR {summary['tpr']:.3f}, "
+            f"FPR {summary['fpr']:.3f}), {rounds[-1]['rules']} constraints, {len(seen)}/{len(examples)} "
+            "examples seen")
+        improved = summary["hi"] > best_hi + EPSILON
+        if improved:
+            best_hi, best_choice = summary["hi"], choice
+            feedback = scoring.explain(program, examples, results)
+        if (not improved and round_index > 0) or (not wrong and len(seen) == len(examples)):
+            break
+        if len(seen) == len(examples) and not improved:
+            break
+    effect_rules = _learn_effects(states, examples, example_set, config, old)
+    learned = _precondition_rules(states, best_choice, objective, examples, config) + effect_rules
+    learned += _untouched_old_rules(old, states)
+    final = asp.load_rules("\n".join(r.text for r in learned) + "\n", "<learned>")
+    final.rules.extend(bk_rules)
+    results = scoring.evaluate(final, example_set)
+    summary = scoring.summarize(examples, results, config.alpha, config.lam)
+    kept, dropped = _old_changes(old, learned)
+    return InductionResult(sorted(learned, key=lambda r: r.sort_key), rounds, summary, kept, dropped,
+                           _header(config, examples, summary, rounds))
+
+
+# ---------------------------------------------------------------- rounds
+
+
+def _stratified_order(examples: Sequence[Example], rng: random.Random) -> list[int]:
+    """A shuffled order that spreads negatives evenly, so every batch has some of each label."""
+    pos = [i for i, e in enumerate(examples) if e.label]
+    neg = [i for i, e in enumerate(examples) if not e.label]
+    rng.shuffle(pos)
+    rng.shuffle(neg)
+    out, p, n = [], 0, 0
+    while p < len(pos) or n < len(neg):
+        if n < len(neg) and (p >= len(pos) or n / max(len(neg), 1) <= p / max(len(pos), 1)):
+            out.append(neg[n])
+            n += 1
+        else:
+            out.append(pos[p])
+            p += 1
+    return out
+
+
+def _next_batch(order: list[int], seen: set[int], wrong: list[int], size: int, rng: random.Random) -> list[int]:
+    """Misclassified examples first (the interpreter's feedback), then unseen ones in order."""
+    chosen = [i for i in wrong if i not in seen][: size // 2]
+    for i in order:
+        if len(chosen) >= size:
+            break
+        if i not in seen and i not in chosen:
+            chosen.append(i)
+    if not chosen:
+        chosen = rng.sample(order, min(size, len(order)))
+    return chosen
+
+
+def _mask(indices: list[int], n: int) -> np.ndarray:
+    mask = np.zeros(n, dtype=bool)
+    mask[indices] = True
+    return mask
+
+
+def _grow_pool(states: dict[Schema, _SchemaState], batch: list[int], examples: Sequence[Example],
+               example_set: scoring.ExampleSet, config: InductionConfig, bk_rules: list[asp.Rule],
+               proposer: Proposer | None, feedback: str) -> None:
+    texts: list[str] = []
+    owners: list[tuple[_SchemaState, str, tuple[Unit, ...] | None]] = []
+    for schema, state in states.items():
+        members = set(state.members)
+        in_batch = [i for i in batch if i in members]
+        if config.generator in ("symbolic", "hybrid"):
+            for i in in_batch:
+                state.vocabulary.add_example(examples[i])
+            for unit in state.vocabulary.all_units():
+                if unit not in state.seen_units:
+                    state.seen_units.add(unit)
+                    candidate = Candidate((unit,), np.zeros(0, dtype=bool))
+                    texts.append(candidate.text(state.vocabulary.head))
+                    owners.append((state, "unit", (unit,)))
+        if config.generator in ("llm", "hybrid") and proposer is not None and in_batch:
+            for text in proposer(schema, state.vocabulary.head, [examples[i] for i in in_batch], feedback):
+                if text not in state.proposed:
+                    texts.append(text)
+                    owners.append((state, "raw", None))
+    for (state, kind, body), covers, text in zip(owners, _coverage(texts, example_set, bk_rules), texts,
+                                                 strict=True):
+        if kind == "unit":
+            state.units[text] = Candidate(body, covers)
+        else:
+            state.proposed[text] = Candidate((Unit(text, _body_size(text)),), covers, raw=text)
+
+
+def _coverage(texts: list[str], example_set: scoring.ExampleSet, bk_rules: list[asp.Rule]) -> list[np.ndarray]:
+    if not bk_rules:
+        return coverage(texts, example_set.facts, len(example_set))
+    program = asp.load_rules("\n".join(texts), "<candidates>") if texts else asp.Program()
+    outcome = asp.evaluate_batch(bk_rules + program.rules, example_set.facts)
+    out = []
+    for index in range(len(bk_rules), len(bk_rules) + len(program.rules)):
+        covers = np.zeros(len(example_set), dtype=bool)
+        covers[list(outcome.violations.get(index, ()))] = True
+        out.append(covers)
+    return out
+
+
+def _body_size(text: str) -> int:
+    body = text.split(":-", 1)[1] if ":-" in text else ""
+    return max(1, body.count(",") + body.count(";"))
+
+
+def _pool(state: _SchemaState, generator: str) -> list[Candidate]:
+    if generator == "symbolic":
+        return list(state.units.values())
+    if generator == "llm":
+        return list(state.proposed.values())
+    return list(state.units.values()) + list(state.proposed.values())
+
+
+def _program(states, choice, bk_rules) -> asp.Program:
+    texts = [c.text(states[s].vocabulary.head) for s, chosen in choice.items() for c in chosen]
+    program = asp.load_rules("\n".join(texts) + "\n", "<hypothesis>") if texts else asp.Program()
+    program.rules.extend(bk_rules)
+    return program
+
+
+# ---------------------------------------------------------------- continual mode
+
+
+def _old_preconditions(old: asp.Program | None, states, example_set, bk_rules) -> dict[Schema, list[Candidate]]:
+    if old is None:
+        return {}
+    rules = [r for r in old.of_kind(asp.PRECONDITION)]
+    covers = _coverage([r.text for r in rules], example_set, bk_rules)
+    out: dict[Schema, list[Candidate]] = {}
+    by_name = {s.name: s for s in states}
+    for rule, cover in zip(rules, covers, strict=True):
+        schema = by_name.get(rule.action or "")
+        if schema is not None:
+            out.setdefault(schema, []).append(Candidate((Unit(rule.text, _body_size(rule.text)),), cover,
+                                                        raw=rule.text, old=True))
+    return out
+
+
+def _untouched_old_rules(old: asp.Program | None, states) -> list[LearnedRule]:
+    """Rules for actions that no example exercises stay as they were."""
+    if old is None:
+        return []
+    names = {s.name for s in states}
+    return [LearnedRule(r.text, r.kind, f"{r.action}", r.comment or "% kept: no examples of this action")
+            for r in old.rules if r.kind != asp.BACKGROUND and r.action not in names]
+
+
+def _old_changes(old: asp.Program | None, learned: list[LearnedRule]) -> tuple[list[str], list[str]]:
+    if old is None:
+        return [], []
+    new_texts = {_normal(r.text) for r in learned}
+    old_rules = [r for r in old.rules if r.kind != asp.BACKGROUND]
+    return ([r.text for r in old_rules if _normal(r.text) in new_texts],
+            [r.text for r in old_rules if _normal(r.text) not in new_texts])
+
+
+def _normal(text: str) -> str:
+    return " ".join(text.replace(" ", "").split())
+
+
+# ---------------------------------------------------------------- output
+
+
+def _precondition_rules(states, choice, objective: Objective, examples, config) -> list[LearnedRule]:
+    out = []
+    for schema, chosen in (choice or {}).items():
+        members = _mask(states[schema].members, len(examples))
+        for candidate in chosen:
+            out.append(LearnedRule(candidate.text(states[schema].vocabulary.head), asp.PRECONDITION, str(schema),
+                                   _precondition_comment(candidate, members, examples, config)))
+    return out
+
+
+def _precondition_comment(candidate: Candidate, members: np.ndarray, examples, config) -> str:
+    by_source = {s: scoring.Counts() for s in scoring.SOURCES}
+    for i in np.flatnonzero(members):
+        e = examples[i]
+        by_source[e.source].add(e.label, not candidate.covers[i], e.weight)
+    hi, tpr, fpr = scoring.hi_score(by_source, config.alpha, config.lam)
+    pos = sum(c.positives for c in by_source.values())
+    neg = sum(c.negatives for c in by_source.values())
+    blocked = sum(c.tn for c in by_source.values())
+    origin = " kept" if candidate.old else ""
+    return (f"% hi={hi:.2f} tpr={tpr:.2f} fpr={fpr:.2f} pos={_int(pos)} neg={_int(neg)} "
+            f"rejects={_int(blocked)}{origin}")
+
+
+def _int(value: float) -> str:
+    return str(int(value)) if float(value).is_integer() else f"{value:.1f}"
+
+
+def _learn_effects(states, examples, example_set, config, old: asp.Program | None) -> list[LearnedRule]:
+    settings = effect_learning.EffectSettings(min_precision=config.effect_precision)
+    out = []
+    for schema, state in states.items():
+        positives = [(i, examples[i]) for i in state.members if examples[i].label]
+        if not any(e.next_state is not None for _, e in positives):
+            out += _old_effects(old, schema)
+            continue
+        for candidate, stat in effect_learning.learn(state.vocabulary, positives, example_set.facts, settings):
+            out.append(LearnedRule(candidate.text(state.vocabulary.head), candidate.kind, str(schema),
+                                   f"% precision={stat.precision:.2f} support={stat.correct}"))
+    return out
+
+
+def _old_effects(old: asp.Program | None, schema: Schema) -> list[LearnedRule]:
+    if old is None:
+        return []
+    return [LearnedRule(r.text, r.kind, str(schema), r.comment or "% kept: no transitions observed")
+            for r in old.of_kind(asp.ADD, asp.DELETE) if r.action == schema.name]
+
+
+def _header(config: InductionConfig, examples: Sequence[Example], summary: dict, rounds: list[dict]) -> str:
+    pos = sum(e.label for e in examples)
+    sources = {s: sum(e.source == s for e in examples) for s in scoring.SOURCES}
+    return (f"% nesyc induce: generator={config.generator} bias={config.bias} alpha={config.alpha} "
+            f"lambda={config.lam} itermax={config.itermax} batch={config.batch_size} seed={config.seed}\n"
+            f"% examples={len(examples)} (T={sources['T']} M={sources['M']}) positives={pos} "
+            f"negatives={len(examples) - pos}; HI={summary['hi']:.4f} TPR={summary['tpr']:.4f} "
+            f"FPR={summary['fpr']:.4f} rounds={len(rounds)}\n")
+
+
+def render(result: InductionResult) -> str:
+    """The learned rule file: header, then a section per action, each rule under its provenance."""
+    lines = [result.header.rstrip("\n")]
+    current = None
+    for rule in result.rules:
+        if rule.schema != current:
+            current = rule.schema
+            lines += ["", f"% ---- {current}"]
+        lines += [rule.comment, rule.text]
+    return "\n".join(lines) + "\n"
+
+
+__all__ = ["InductionConfig", "InductionResult", "induce", "render", "schema_of"]

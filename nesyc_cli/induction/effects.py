@@ -1,0 +1,170 @@
+"""Effect learning: lifted add and delete lists from positive transitions, conditional where needed.
+
+A change whose fluent mentions only action arguments lifts directly (`holding(O)`). A change that
+mentions another constant is bound through the state: `go_to(L)` deletes `robot_at(Y1)` where
+`holds(robot_at(Y1),T)` held, `Y1 != L`. Candidates are scored by one batch solve; each is kept when
+its predicted changes are right often enough, and otherwise refined by one condition literal.
+Positives with no change at all are left out of the precision estimate: they are most often failed
+actions recorded as successes (label noise), and an action that never changes anything has no
+candidates in the first place.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+from nesyc_cli import asp
+from nesyc_cli.induction.lifting import Vocabulary, _lift, _marks_to, _wrap
+from nesyc_cli.records import Example
+from nesyc_cli.terms import parse_atom
+
+
+@dataclass(frozen=True, order=True)
+class EffectCandidate:
+    kind: str  # asp.ADD or asp.DELETE
+    fluent: str
+    conditions: tuple[str, ...] = ()
+
+    def text(self, head: str) -> str:
+        target = f"holds({self.fluent},T+1)" if self.kind == asp.ADD else f"-holds({self.fluent},T+1)"
+        return f"{target} :- {', '.join((head, *self.conditions))}."
+
+
+@dataclass
+class EffectStats:
+    hits: set = field(default_factory=set)  # (example position, fluent) changes predicted rightly
+    wrong: int = 0
+
+    @property
+    def correct(self) -> int:
+        return len(self.hits)
+
+    @property
+    def precision(self) -> float:
+        return self.correct / (self.correct + self.wrong) if self.correct + self.wrong else 0.0
+
+
+def _binding(example: Example, variables: list[str]) -> dict[str, str]:
+    binding: dict[str, str] = {}
+    for constant, variable in zip((str(a) for a in parse_atom(example.action).args), variables, strict=True):
+        binding.setdefault(constant, variable)
+    return binding
+
+
+def propose(example: Example, vocabulary: Vocabulary) -> set[EffectCandidate]:
+    """Lifted add and delete candidates from one positive transition."""
+    binding = _binding(example, vocabulary.variables)
+    state, after = set(example.state), set(example.next_state or ())
+    facts = [(f, True) for f in example.state] + [(f, False) for f in example.statics]
+    out: set[EffectCandidate] = set()
+    for kind, changed in ((asp.ADD, after - state), (asp.DELETE, state - after)):
+        for fact in sorted(changed):
+            fresh: list[str] = []
+            lifted = _lift(parse_atom(fact), binding, fresh)
+            if not fresh:
+                out.add(EffectCandidate(kind, lifted))
+                continue
+            out.add(EffectCandidate(kind, _ground_rest(lifted, fresh)))
+            if len(fresh) != 1:
+                continue
+            fluent = _marks_to(lifted, "Y")
+            binders = [f"holds({fluent},T)"] if kind == asp.DELETE else _binders(fresh[0], facts, binding)
+            for binder in binders:
+                out.add(EffectCandidate(kind, fluent, (binder,)))
+                for variable in vocabulary.variables:
+                    out.add(EffectCandidate(kind, fluent, (binder, f"Y1 != {variable}")))
+    return out
+
+
+def _ground_rest(lifted: str, fresh: list[str]) -> str:
+    """Keep non-argument constants as they are (e.g. a fixed `agent` or `table`)."""
+    import re
+
+    return re.sub(r"@(\d+)", lambda m: fresh[int(m.group(1)) - 1], lifted)
+
+
+def _binders(constant: str, facts, binding: dict[str, str]) -> list[str]:
+    out = []
+    local = dict(binding, **{constant: "Y1"})
+    for fact, fluent in facts:
+        fresh: list[str] = []
+        lifted = _lift(parse_atom(fact), local, fresh)
+        if not fresh and "Y1" in lifted:
+            out.append(_wrap(lifted, fluent))
+    return sorted(set(out))[:6]
+
+
+def evaluate(candidates: Sequence[EffectCandidate], head: str, facts: str,
+             examples: Sequence[tuple[int, Example]]) -> list[EffectStats]:
+    """Right and wrong predicted changes of each candidate over positive transitions (one batch solve)."""
+    if not candidates:
+        return []
+    program = asp.load_rules("\n".join(c.text(head) for c in candidates), "<effect candidates>")
+    outcome = asp.evaluate_batch(program.rules, facts)
+    stats = [EffectStats() for _ in candidates]
+    for index, (candidate, rule) in enumerate(zip(candidates, program.rules, strict=True)):
+        predictions = (outcome.adds if rule.kind == asp.ADD else outcome.deletes).get(index, {})
+        for position, example in examples:
+            state, after = set(example.state), set(example.next_state)
+            if state == after:
+                continue
+            for fluent in predictions.get(position, ()):
+                if (candidate.kind == asp.ADD) == (fluent in state):
+                    continue  # no change predicted
+                truly = fluent in after if candidate.kind == asp.ADD else fluent not in after
+                if truly:
+                    stats[index].hits.add((position, fluent))
+                else:
+                    stats[index].wrong += 1
+    return stats
+
+
+@dataclass
+class EffectSettings:
+    min_precision: float = 0.9
+    min_support: int = 1
+
+
+def learn(vocabulary: Vocabulary, positives: Sequence[tuple[int, Example]], facts: str,
+          settings: EffectSettings) -> list[tuple[EffectCandidate, EffectStats]]:
+    """The effect rules of one action schema."""
+    with_next = [(i, e) for i, e in positives if e.next_state is not None]
+    candidates: set[EffectCandidate] = set()
+    for _, example in with_next:
+        candidates |= propose(example, vocabulary)
+    ordered = sorted(candidates)
+    stats = evaluate(ordered, vocabulary.head, facts, with_next)
+    refined = _refine([c for c, s in zip(ordered, stats, strict=True)
+                       if s.correct >= 2 and s.precision < settings.min_precision], vocabulary, facts, with_next)
+    pool = list(zip(ordered, stats, strict=True)) + refined
+    return _choose(pool, with_next, settings)
+
+
+def _refine(weak: list[EffectCandidate], vocabulary: Vocabulary, facts: str,
+            examples: Sequence[tuple[int, Example]]) -> list[tuple[EffectCandidate, EffectStats]]:
+    """Conditional effects: the weak candidates with one extra bound literal from the bottom clauses."""
+    conditions = [u.text for u in vocabulary.all_units() if u.size == 1 and not u.existentials
+                  and "=" not in u.text]
+    refined = sorted({EffectCandidate(c.kind, c.fluent, c.conditions + (cond,)) for c in weak for cond in conditions})
+    return list(zip(refined, evaluate(refined, vocabulary.head, facts, examples), strict=True))
+
+
+def _choose(pool, examples, settings: EffectSettings):
+    """Greedy cover of the observed changes by precise candidates: most new changes first, simplest on ties."""
+    good = [(c, s) for c, s in pool if s.correct >= settings.min_support and s.precision >= settings.min_precision]
+    chosen: list[tuple[EffectCandidate, EffectStats]] = []
+    explained: set = set()
+    while True:
+        best, best_key = None, None
+        for candidate, stat in good:
+            new = len(stat.hits - explained)
+            if new < settings.min_support:
+                continue
+            key = (new, -len(candidate.conditions), stat.precision)
+            if best_key is None or key > best_key or (key == best_key and candidate < best[0]):
+                best, best_key = (candidate, stat), key
+        if best is None:
+            return sorted(chosen, key=lambda cs: cs[0])
+        chosen.append(best)
+        explained |= best[1].hits

@@ -1,0 +1,234 @@
+"""The paper's LLM hypothesis generator Φ_hyp: prompt 1 derives background knowledge, prompt 2 proposes
+constraints from a batch of examples, the predicates and the interpreter's feedback.
+
+Every rule the model returns is checked before it is scored: clingo must accept it (syntax, safety,
+nothing executable) and it must fit the predicate signature seen in the examples (known predicates,
+right arity, argument types that the examples allow). Rules that fail go back to the model once more
+as feedback; what is still broken is reported and dropped, never written.
+"""
+
+from __future__ import annotations
+
+import re
+from collections import defaultdict
+from collections.abc import Sequence
+
+import yaml
+
+from nesyc_cli import asp
+from nesyc_cli.console import info
+from nesyc_cli.errors import LLMError
+from nesyc_cli.induction.lifting import Schema
+from nesyc_cli.llm import Client, extract_code
+from nesyc_cli.records import Example
+from nesyc_cli.terms import Term, TermSyntaxError, parse_atom, parse_term
+
+MAX_EXAMPLES_SHOWN = 12
+REPAIR_ATTEMPTS = 1
+
+
+def _load_prompts() -> dict:
+    from nesyc_cli.data import data_path
+
+    return yaml.safe_load(data_path("prompts", "hypothesis.yaml").read_text(encoding="utf-8"))
+
+
+class Signature:
+    """Predicates seen in the examples, their arities, and the constants seen at each argument."""
+
+    def __init__(self, examples: Sequence[Example]):
+        self.fluents: dict[str, int] = {}
+        self.statics: dict[str, int] = {}
+        self.actions: dict[str, int] = {}
+        self.values: dict[tuple[str, int], set[str]] = defaultdict(set)
+        for e in examples:
+            for table, atoms in ((self.fluents, [*e.state, *(e.next_state or ())]), (self.statics, e.statics),
+                                 (self.actions, [e.action])):
+                for atom in atoms:
+                    term = parse_atom(atom)
+                    table[term.name] = term.arity
+                    for i, arg in enumerate(term.args):
+                        self.values[(term.name, i)].add(str(arg))
+
+    def describe(self) -> str:
+        parts = [f"holds({n}/{a}, T)" if a else f"holds({n}, T)" for n, a in sorted(self.fluents.items())]
+        parts += [f"{n}/{a} (static)" for n, a in sorted(self.statics.items())]
+        parts += [f"action({n}/{a}, T)" for n, a in sorted(self.actions.items())]
+        return "\n".join(parts)
+
+    def check(self, rule_text: str) -> tuple[str | None, str]:
+        """(reason the rule does not fit, or None; the rule with paper-style fluents rewritten)."""
+        rewritten = self._lift_time_arguments(rule_text)
+        uses: dict[str, list[tuple[str, int]]] = defaultdict(list)
+        for _negated, atom in _body_atoms(rewritten):
+            if atom.name in ("holds", "action") and atom.arity == 2 and isinstance(atom.args[0], Term):
+                inner, table = atom.args[0], self.fluents if atom.name == "holds" else self.actions
+            else:
+                inner, table = atom, self.statics
+            if inner.name not in table:
+                kind = {id(self.fluents): "fluent", id(self.actions): "action"}.get(id(table), "predicate")
+                return f"unknown {kind} {inner.name}/{inner.arity}", rewritten
+            if table[inner.name] != inner.arity:
+                return (f"{inner.name} takes {table[inner.name]} arguments, not {inner.arity}"), rewritten
+            for i, arg in enumerate(inner.args):
+                if isinstance(arg, Term) and arg.is_variable and arg.name != "_":
+                    uses[arg.name].append((inner.name, i))
+        for variable, places in uses.items():
+            for (p1, i1), (p2, i2) in zip(places, places[1:], strict=False):
+                a, b = self.values.get((p1, i1), set()), self.values.get((p2, i2), set())
+                if a and b and not a & b:
+                    return (f"argument types do not fit: {variable} is argument {i1 + 1} of {p1} and argument "
+                            f"{i2 + 1} of {p2}, which never share a value in the examples"), rewritten
+        return None, rewritten
+
+    def _lift_time_arguments(self, text: str) -> str:
+        """`at(O,L,T)` (the paper's own style) becomes `holds(at(O,L),T)` when at/2 is a known fluent."""
+        def fix(m: re.Match) -> str:
+            name, args = m.group(1), m.group(2)
+            parts = _split_args(args)
+            if name in self.fluents and len(parts) == self.fluents[name] + 1 and parts[-1].strip() == "T":
+                inner = ",".join(p.strip() for p in parts[:-1])
+                return f"holds({name}({inner}),T)" if inner else f"holds({name},T)"
+            return m.group(0)
+
+        return re.sub(r"(?<![\w(])([a-z][A-Za-z0-9_]*)\(((?:[^()]|\([^()]*\))*)\)", fix, text)
+
+
+def _split_args(text: str) -> list[str]:
+    parts, depth, current = [], 0, ""
+    for ch in text:
+        if ch == "," and depth == 0:
+            parts.append(current)
+            current = ""
+            continue
+        depth += ch == "("
+        depth -= ch == ")"
+        current += ch
+    parts.append(current)
+    return parts
+
+
+def _body_atoms(rule_text: str) -> list[tuple[bool, Term]]:
+    body = rule_text.split(":-", 1)[1].rstrip().rstrip(".") if ":-" in rule_text else ""
+    out = []
+    for literal in _split_args(body.replace(";", ",")):
+        literal = literal.strip()
+        negated = literal.startswith("not ")
+        literal = literal[4:].strip() if negated else literal
+        if not literal or re.search(r"[=<>]|#", literal):
+            continue
+        try:
+            term = parse_term(literal)
+        except TermSyntaxError:
+            continue
+        if isinstance(term, Term):
+            out.append((negated, term))
+    return out
+
+
+def split_rules(code: str) -> list[str]:
+    """Statements of a code block, one rule each (comments dropped)."""
+    code = re.sub(r"%[^\n]*", "", code)
+    return [s.strip() + "." for s in re.split(r"\.(?=\s|$)", code) if s.strip()]
+
+
+def format_examples(examples: Sequence[Example], limit: int = MAX_EXAMPLES_SHOWN) -> str:
+    lines = []
+    for e in list(examples)[:limit]:
+        args = {str(a) for a in parse_atom(e.action).args}
+        relevant = [f for f in [*e.state, *e.statics] if args & _constant_texts(f)] or e.state[:8]
+        sign = "E+" if e.label else "E-"
+        lines.append(f"{sign} {e.id}: action {e.action} in {{{', '.join(sorted(relevant))}}}")
+    return "\n".join(lines)
+
+
+def _constant_texts(atom: str) -> set[str]:
+    out: set[str] = set()
+
+    def walk(t):
+        if isinstance(t, Term):
+            if not t.args:
+                out.add(t.name)
+            for a in t.args:
+                walk(a)
+
+    walk(parse_atom(atom))
+    return out
+
+
+class LLMGenerator:
+    """Proposes constraints for one action schema per call; the interpreter decides what stays."""
+
+    def __init__(self, client: Client, examples: Sequence[Example], background: asp.Program | None = None):
+        if client is None:
+            raise LLMError("the llm generator needs a model: pass --llm MODEL")
+        self.client = client
+        self.prompts = _load_prompts()
+        self.signature = Signature(examples)
+        self.background: dict[str, str] = {}
+        self.rejected: list[str] = []
+        self.failures: list[str] = []
+        self.accepted = 0
+        self.bk_rules = background.text if background else ""
+
+    def _ask(self, user: str) -> str:
+        return self.client.complete([{"role": "system", "content": self.prompts["system"]},
+                                     {"role": "user", "content": user}])
+
+    def _background(self, schema: Schema, examples: Sequence[Example]) -> str:
+        if schema.name not in self.background:
+            prompt = self.prompts["background"].format(lfi_concept=self.prompts["lfi_concept"],
+                                                       predicates=self.signature.describe(),
+                                                       examples=format_examples(examples))
+            self.background[schema.name] = (self.bk_rules + "\n" + self._ask(prompt)).strip()
+        return self.background[schema.name]
+
+    def propose(self, schema: Schema, head: str, examples: list[Example], feedback: str) -> list[str]:
+        try:
+            return self._propose(schema, head, examples, feedback)
+        except LLMError as exc:
+            self.failures.append(str(exc))
+            info(f"warning: {exc}; going on without proposals for {schema} this round")
+            return []
+
+    def _propose(self, schema: Schema, head: str, examples: list[Example], feedback: str) -> list[str]:
+        target = head.replace("action(", "", 1).rsplit(",T)", 1)[0]
+        own_feedback = "\n".join(line for line in feedback.splitlines() if f"`{schema.name}`" in line
+                                 or f" {schema.name}(" in line) or "none yet"
+        prompt = self.prompts["hypothesis"].format(
+            lfi_concept=self.prompts["lfi_concept"], predicates=self.signature.describe(), feedback=own_feedback,
+            examples=format_examples(examples), background_knowledge=self._background(schema, examples),
+            target=target)
+        reply = self._ask(prompt)
+        good, bad = self._validate(reply, schema)
+        self.rejected += bad
+        for _ in range(REPAIR_ATTEMPTS):
+            if not bad:
+                break
+            reply = self._ask(self.prompts["repair"].format(errors="\n".join(bad), target=target))
+            more, bad = self._validate(reply, schema)
+            self.rejected += bad
+            good += [r for r in more if r not in good]
+        self.accepted += len(good)
+        return good
+
+    def _validate(self, reply: str, schema: Schema) -> tuple[list[str], list[str]]:
+        code = extract_code(reply)
+        if not code.strip():
+            return [], ["the reply had no rules; answer with constraints in one ```asp code block"]
+        good, bad = [], []
+        for statement in split_rules(code):
+            reason, rule = self.signature.check(statement)
+            if reason is None:
+                reason = asp.check_syntax(rule, "rule")
+                reason = reason.split(": ", 1)[1] if reason and ": " in reason else reason
+            if reason is None:
+                program = asp.load_rules(rule)
+                kinds = {(r.kind, r.action) for r in program.rules}
+                if kinds != {(asp.PRECONDITION, schema.name)}:
+                    reason = f"not a precondition constraint of {schema.name}"
+            if reason is None:
+                good.append(rule)
+            else:
+                bad.append(f"`{statement}`: {reason}")
+        return good, bad

@@ -1,0 +1,202 @@
+"""Precondition search: pick constraint bodies by HI gain, over coverage computed by the batch scorer.
+
+HI is linear in the weighted TP and FP counts, so blocking an example changes HI by a fixed amount:
+a blocked positive costs α·λ_s/|E+_s|, a blocked negative gains (1−α)·λ_s/|E−_s|. The gain of a
+candidate constraint is the sum over the examples it newly blocks, and rules of one action touch only
+that action's examples, so each action schema is searched on its own.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from nesyc_cli import asp
+from nesyc_cli.induction.lifting import Unit
+from nesyc_cli.records import Example
+from nesyc_cli.scoring import SOURCES
+
+EPSILON = 1e-9
+
+
+@dataclass
+class Candidate:
+    body: tuple[Unit, ...]
+    covers: np.ndarray  # bool per example: the constraint fires (blocks the action)
+    raw: str | None = None  # the full rule text, for rules from outside (old rules, a model)
+    old: bool = False
+
+    @property
+    def size(self) -> int:
+        return sum(u.size for u in self.body)
+
+    def text(self, head: str) -> str:
+        return self.raw or f":- {head}, {', '.join(_renumber(self.body))}."
+
+
+def _renumber(units: Sequence[Unit]) -> list[str]:
+    """Give each unit's existential variables their own names (Y1, Y2, ...) within one body."""
+    import re
+
+    out, offset = [], 0
+    for unit in units:
+        used = sorted({int(n) for n in re.findall(r"\bY(\d+)\b", unit.text)})
+        mapping = {n: offset + i + 1 for i, n in enumerate(used)}
+        out.append(re.sub(r"\bY(\d+)\b", lambda m, table=mapping: f"Y{table[int(m.group(1))]}", unit.text))
+        offset += len(used)
+    return out
+
+
+class Objective:
+    """Per-example HI value of being blocked, for examples of the whole set."""
+
+    def __init__(self, examples: Sequence[Example], alpha: float, lam: float):
+        self.labels = np.array([e.label for e in examples], dtype=bool)
+        self.weights = np.array([e.weight for e in examples], dtype=float)
+        sources = np.array([e.source for e in examples])
+        self.value = np.zeros(len(examples))
+        share = {"T": lam, "M": 1.0 - lam}
+        for positive, scale in ((True, -alpha), (False, 1.0 - alpha)):
+            mask = self.labels == positive
+            totals = {s: self.weights[mask & (sources == s)].sum() for s in SOURCES}
+            present = [s for s in SOURCES if totals[s] > 0]
+            norm = sum(share[s] for s in present)
+            for s in present:
+                weight = share[s] / norm if len(present) > 1 and norm > 0 else 1.0 / len(present)
+                selected = mask & (sources == s)
+                self.value[selected] = scale * weight * self.weights[selected] / totals[s]
+
+    def gain(self, newly_blocked: np.ndarray) -> float:
+        return float(self.value[newly_blocked].sum())
+
+
+def coverage(rules_text: list[str], facts: str, n_examples: int) -> list[np.ndarray]:
+    """Which examples each constraint blocks, from one batch solve of all of them."""
+    if not rules_text:
+        return []
+    program = asp.load_rules("\n".join(rules_text), "<candidates>")
+    outcome = asp.evaluate_batch(program.rules, facts)
+    out = []
+    for index in range(len(program.rules)):
+        covers = np.zeros(n_examples, dtype=bool)
+        hits = outcome.violations.get(index)
+        if hits:
+            covers[list(hits)] = True
+        out.append(covers)
+    return out
+
+
+@dataclass
+class SearchSettings:
+    bias: str = "general"
+    min_support: int = 1
+    min_purity: float = 0.7
+    max_units: int = 2
+    max_pair_pool: int = 400
+
+
+def select(units: list[Candidate], objective: Objective, members: np.ndarray, settings: SearchSettings,
+           start: list[Candidate] | None = None) -> list[Candidate]:
+    """Choose constraints for one action schema; `members` masks that schema's examples."""
+    labels = objective.labels
+    if settings.bias == "safe":
+        return [u for u in units if u.body[0].size == 1 and not (u.covers & members & labels).any()]
+    pool = [u for u in units if (u.covers & members & ~labels).any()]
+    if settings.max_units > 1:
+        pool += _conjunctions(pool, members, labels, settings.max_pair_pool)
+    chosen = _greedy(pool, objective, members, settings, list(start or []))
+    return _improve(chosen, pool, objective, members, settings, list(start or []))
+
+
+def _total(chosen: list[Candidate], objective: Objective, members: np.ndarray) -> float:
+    blocked = np.zeros_like(members)
+    for rule in chosen:
+        blocked |= rule.covers & members
+    return objective.gain(blocked)
+
+
+def _improve(chosen, pool, objective, members, settings, start, rounds: int = 3) -> list[Candidate]:
+    """Local search: drop one chosen rule from the pool and re-run the greedy; keep what scores higher."""
+    best, best_value = chosen, _total(chosen, objective, members)
+    for _ in range(rounds):
+        improved = False
+        for rule in list(best):
+            if rule.old:
+                continue
+            same = rule.covers & members
+            rest = [c for c in pool if not np.array_equal(c.covers & members, same)]
+            alternative = _greedy(rest, objective, members, settings, list(start))
+            value = _total(alternative, objective, members)
+            if value > best_value + EPSILON:
+                best, best_value, pool, improved = alternative, value, rest, True
+                break
+        if not improved:
+            break
+    return best
+
+
+def _greedy(pool, objective, members, settings, chosen: list[Candidate]) -> list[Candidate]:
+    labels = objective.labels
+    blocked = np.zeros_like(members)
+    for rule in chosen:
+        blocked |= rule.covers & members
+    while True:
+        best, best_key = None, None
+        for candidate in pool:
+            new = candidate.covers & members & ~blocked
+            new_negatives = int((new & ~labels).sum())
+            if new_negatives < settings.min_support:
+                continue
+            if new_negatives < settings.min_purity * int(new.sum()):
+                continue
+            gain = objective.gain(new)
+            if gain <= EPSILON:
+                continue
+            key = (round(gain, 12), -candidate.size, -int((candidate.covers & members & ~labels).sum()),
+                   _sort_text(candidate))
+            if best_key is None or key > best_key:
+                best, best_key = candidate, key
+        if best is None:
+            break
+        chosen.append(best)
+        blocked |= best.covers & members
+    return _prune(chosen, objective, members)
+
+
+def _sort_text(candidate: Candidate) -> tuple:
+    # prefer, at equal gain, the lexicographically smallest body; negate characters to flip max()
+    return tuple(-ord(c) for c in " ".join(u.text for u in candidate.body))
+
+
+def _conjunctions(pool: list[Candidate], members: np.ndarray, labels: np.ndarray, limit: int) -> list[Candidate]:
+    """Pairs of units whose conjunction blocks fewer positives than either alone."""
+    impure = [u for u in pool if (u.covers & members & labels).any()]
+    impure.sort(key=lambda u: (-int((u.covers & members & ~labels).sum()), u.body))
+    impure = impure[:limit]
+    out = []
+    for i, a in enumerate(impure):
+        for b in impure[i + 1:]:
+            both = a.covers & b.covers
+            if not (both & members & ~labels).any():
+                continue
+            if (both & members & labels).sum() < min((a.covers & members & labels).sum(),
+                                                      (b.covers & members & labels).sum()):
+                out.append(Candidate(a.body + b.body, both))
+    return out
+
+
+def _prune(chosen: list[Candidate], objective: Objective, members: np.ndarray) -> list[Candidate]:
+    """Drop rules whose examples are all blocked by the others anyway."""
+    kept = list(chosen)
+    for rule in reversed(chosen):
+        others = np.zeros_like(members)
+        for other in kept:
+            if other is not rule:
+                others |= other.covers & members
+        gain = objective.gain(rule.covers & members & ~others)
+        # a rule carried over is kept unless the evidence now refutes it; a new one must earn its place
+        if gain < -EPSILON if rule.old else gain <= EPSILON:
+            kept.remove(rule)
+    return kept
