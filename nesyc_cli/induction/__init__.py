@@ -74,14 +74,29 @@ Progress = Callable[[str], None]
 
 
 class _SchemaState:
-    def __init__(self, schema: Schema, members: list[int], examples: Sequence[Example], max_existentials: int):
+    def __init__(self, schema: Schema, members: list[int], examples: Sequence[Example], max_existentials: int,
+                 old: asp.Program | None = None):
         self.schema = schema
         self.members = members
-        self.variables = variable_names(schema, [examples[i] for i in members])
+        self.variables = _old_variables(schema, old) or variable_names(schema, [examples[i] for i in members])
         self.vocabulary = Vocabulary(schema, self.variables, max_existentials)
         self.units: dict[str, Candidate] = {}
         self.proposed: dict[str, Candidate] = {}
         self.seen_units: set[Unit] = set()
+
+
+def _old_variables(schema: Schema, old: asp.Program | None) -> list[str] | None:
+    """The argument names the old rules use for this action, so a refined file diffs cleanly."""
+    import re
+
+    for rule in old.rules if old else []:
+        m = re.search(rf"\baction\({re.escape(schema.name)}\(([^()]*)\)\s*,\s*T\)", rule.text)
+        if rule.action == schema.name and m:
+            names = [n.strip() for n in m.group(1).split(",")]
+            if len(names) == schema.arity and len(set(names)) == len(names) and \
+                    all(re.fullmatch(r"[A-SU-XZ][A-Za-z0-9_]*", n) for n in names):
+                return names
+    return None
 
 
 def induce(examples: Sequence[Example], config: InductionConfig, old: asp.Program | None = None,
@@ -96,7 +111,7 @@ def induce(examples: Sequence[Example], config: InductionConfig, old: asp.Progra
     example_set = scoring.ExampleSet(examples)
     objective = Objective(examples, config.alpha, config.lam)
     bk_rules = list(background.rules) if background else []
-    states = {s: _SchemaState(s, idx, examples, config.max_existentials)
+    states = {s: _SchemaState(s, idx, examples, config.max_existentials, old)
               for s, idx in group_by_schema(examples).items()}
     old_rules = _old_preconditions(old, states, example_set, bk_rules)
     settings = SearchSettings(bias=config.bias, min_support=config.min_support)

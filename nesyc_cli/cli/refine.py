@@ -1,0 +1,56 @@
+"""`nesyc refine`: continual refinement of a rule file from a run log, offline."""
+
+from __future__ import annotations
+
+import typer
+
+from nesyc_cli.cli import options
+
+
+def refine(
+    rules: str = typer.Argument(..., metavar="RULES.lp", help="The rules the run used."),
+    run_log: str = typer.Argument(..., metavar="RUN.jsonl", help="Run log (an experience file), or -."),
+    output: str = options.OUTPUT,
+    experiences: list[str] = typer.Option([], "--experiences", "-e", metavar="EXP.jsonl",
+                                          help="The experience set T to learn over with the run log M "
+                                          "(repeatable)."),
+    parser: str = typer.Option("facts", "--parser", "-p",
+                               help="How to read the logs: facts (structured fields), template or llm."),
+    env: str = typer.Option(None, "--env", help="Templates for --parser template (default: each episode's env)."),
+    alpha: float = options.ALPHA,
+    lam: float = options.LAMBDA,
+    itermax: int = typer.Option(8, "--itermax", min=1, help="Most rounds of generate-and-interpret."),
+    seed: int = options.SEED,
+    llm: str = options.LLM_MODEL,
+    no_cache: bool = options.NO_CACHE,
+) -> None:
+    """Re-learn rules over T ∪ M from a run log, and print what changed (added, removed, changed, with HI).
+
+    \b
+      nesyc refine rules.lp run.jsonl -o rules2.lp
+      nesyc refine rules.lp run.jsonl -e experiences/household_complete.jsonl --lambda 0.3 -o rules2.lp
+      git diff --no-index rules.lp rules2.lp
+    """
+    from nesyc_cli import asp, rulediff
+    from nesyc_cli.console import info
+    from nesyc_cli.induction import InductionConfig, induce, render
+    from nesyc_cli.parsers import parse_episodes
+    from nesyc_cli.records import check_writable, read_episodes, source_name, write_output
+
+    check_writable(output)
+    old = asp.load_rule_file(rules)
+    client = options.llm_client(llm, no_cache)
+    examples = []
+    for path in experiences:
+        examples += parse_episodes(read_episodes(path), parser, env, source_name(path), "T", llm_client=client)
+    examples += parse_episodes(read_episodes(run_log), parser, env, source_name(run_log), "M", llm_client=client)
+    config = InductionConfig(alpha=alpha, lam=lam, itermax=itermax, seed=seed)
+    result = induce(examples, config, old=old, progress=info)
+    text = render(result)
+    write_output(output, text)
+    new = asp.load_rules(text, output or "<stdout>")
+    info(rulediff.render(rulediff.diff(old, new)).rstrip("\n"))
+
+
+def register(app: typer.Typer) -> None:
+    app.command("refine")(refine)

@@ -1,0 +1,132 @@
+import json
+
+from nesyc_cli import asp
+from nesyc_cli.cli import app
+from nesyc_cli.induction import InductionConfig, induce, render
+from nesyc_cli.records import Example, read_examples
+from tests.conftest import GOLDEN
+
+
+def _rules(text):
+    return sorted(r.text for r in asp.load_rules(text).rules)
+
+
+def test_learns_the_golden_preconditions_and_effects(runner, tmp_path):
+    out = tmp_path / "rules.lp"
+    result = runner.invoke(app, ["induce", str(GOLDEN / "examples.jsonl"), "-o", str(out)])
+    assert result.exit_code == 0, result.stderr
+    assert _rules(out.read_text()) == sorted([
+        ":- action(pick_up(O,B),T), holds(holding(Y1),T).",
+        ":- action(pick_up(O,B),T), holds(locked(B),T).",
+        ":- action(pick_up(O,B),T), not holds(at(O,B),T).",
+        "holds(holding(O),T+1) :- action(pick_up(O,B),T).",
+        "-holds(at(O,B),T+1) :- action(pick_up(O,B),T).",
+        "holds(opened(A),T+1) :- action(open(A),T)."])
+    assert "% hi=0.25 tpr=1.00 fpr=0.50 pos=1 neg=3 rejects=1\n:- action(pick_up(O,B),T), holds(locked(B),T)." \
+        in out.read_text()
+    assert "round 1/8: HI 0.5000" in result.stderr
+
+
+def test_output_is_byte_identical_across_runs(runner, tmp_path):
+    a, b = tmp_path / "a.lp", tmp_path / "b.lp"
+    for path in (a, b):
+        assert runner.invoke(app, ["induce", str(GOLDEN / "examples.jsonl"), "-o", str(path), "--seed", "3"]).exit_code == 0
+    assert a.read_bytes() == b.read_bytes()
+    assert "seed=3" in a.read_text().splitlines()[0]
+
+
+def test_safe_bias_keeps_every_constraint_no_positive_violates():
+    examples = read_examples(str(GOLDEN / "examples.jsonl"))
+    general = induce(examples, InductionConfig())
+    safe = induce(examples, InductionConfig(bias="safe"))
+    pre = lambda res: {r.text for r in res.rules if r.kind == "precondition"}  # noqa: E731
+    assert pre(general) < pre(safe)
+    assert ":- action(pick_up(O,B),T), not object(O)." in pre(safe)
+    assert safe.summary["tpr"] == 1.0
+
+
+def _noisy_pickups(n, flip):
+    """pick_up(o,l) succeeds iff at(o,l) and the hand is empty; every flip-th label is wrong."""
+    out = []
+    for i in range(n):
+        o, l = f"obj_{i % 5}", f"loc_{i % 3}"
+        here = i % 4 != 0
+        free = i % 7 != 0
+        state = [f"at({o},{l})" if here else f"at({o},loc_9)"] + ([] if free else ["holding(obj_8)"])
+        label = int(here and free)
+        if flip and i % flip == 0:
+            label = 1 - label
+        out.append(Example(f"e{i}", label, f"pick_up({o},{l})", sorted(state), [f"thing({o})"]))
+    return out
+
+
+def test_one_mislabeled_example_does_not_sink_a_supported_rule():
+    result = induce(_noisy_pickups(120, flip=10), InductionConfig())
+    texts = {r.text for r in result.rules if r.kind == "precondition"}
+    assert texts == {":- action(pick_up(X,B),T), not holds(at(X,B),T).",
+                     ":- action(pick_up(X,B),T), holds(holding(Y1),T)."}
+
+
+def test_continual_mode_drops_refuted_and_keeps_unexercised_rules():
+    old = asp.load_rules(":- action(pick_up(O,L),T), holds(locked(L),T).\n"
+                         ":- action(fly(X),T), not wings(X).\n")
+    memory = [Example("m0", 1, "pick_up(mug_1,drawer_1)", ["at(mug_1,drawer_1)", "locked(drawer_1)"], [],
+                      source="M")]
+    result = induce(memory, InductionConfig(), old=old)
+    assert result.dropped_old == [":- action(pick_up(O,L),T), holds(locked(L),T)."]
+    assert ":- action(fly(X),T), not wings(X)." in [r.text for r in result.rules]
+
+
+def test_refine_prints_a_rule_diff(runner, tmp_path):
+    old = tmp_path / "old.lp"
+    old.write_text(":- action(pick_up(O,L),T), holds(locked(L),T).\n:- action(pick_up(O,L),T), not holds(at(O,L),T).\n")
+    log = tmp_path / "run.jsonl"
+    step = {"action": "take", "affordance": True, "state": ["at(mug_1,drawer_1)", "locked(drawer_1)"],
+            "action_atom": "pick_up(mug_1,drawer_1)", "next_state": ["holding(mug_1)", "locked(drawer_1)"]}
+    fail = {"action": "take", "affordance": False, "state": ["at(mug_1,desk_1)"],
+            "action_atom": "pick_up(mug_1,drawer_1)", "next_state": ["at(mug_1,desk_1)"]}
+    log.write_text(json.dumps({"episode": "run/0", "trajectory": [step, fail]}) + "\n")
+    result = runner.invoke(app, ["refine", str(old), str(log), "-o", str(tmp_path / "new.lp")])
+    assert result.exit_code == 0, result.stderr
+    assert "- :- action(pick_up(O,L),T), holds(locked(L),T)." in result.stderr
+    assert "+ holds(holding(O),T+1) :- action(pick_up(O,L),T)." in result.stderr
+    assert ":- action(pick_up(O,L),T), not holds(at(O,L),T)." in (tmp_path / "new.lp").read_text()
+
+
+def test_llm_generator_validates_and_recovers(runner, tmp_path):
+    out = tmp_path / "rules.lp"
+    result = runner.invoke(app, ["induce", str(GOLDEN / "examples.jsonl"), "-g", "llm", "--llm",
+                                 f"scripted:{GOLDEN / 'llm_replies.jsonl'}", "--itermax", "1", "-o", str(out)])
+    assert result.exit_code == 0, result.stderr
+    assert "rejected `:- action(pick_up(O,L),T), holds(flying(O),T).`: unknown fluent flying/1" in result.stderr
+    assert "unsafe variable Q" in result.stderr
+    assert "argument types do not fit: O is argument 1 of pick_up and argument 2 of at" in result.stderr
+    learned = out.read_text()
+    assert ":- action(pick_up(O,L),T), not holds(at(O,L),T)." in learned  # paper-style at(O,L,T) rewritten
+    assert ":- action(open(R),T), not openable(R)." not in learned  # refuted by the M positive
+    asp.load_rules(learned)
+
+
+def test_llm_generator_that_never_helps_writes_nothing(runner, tmp_path):
+    out = tmp_path / "rules.lp"
+    out.write_text("% old\n")
+    result = runner.invoke(app, ["induce", str(GOLDEN / "examples.jsonl"), "-g", "llm", "--llm",
+                                 f"scripted:{GOLDEN / 'llm_broken.jsonl'}", "--itermax", "1", "-o", str(out)])
+    assert result.exit_code == 1
+    assert result.stderr.splitlines()[-1].startswith("nesyc: error: the model gave no usable rules, so nothing "
+                                                     "was written (model scripted:")
+    assert "timed out" in result.stderr
+    assert out.read_text() == "% old\n"
+
+
+def test_hybrid_pools_both(runner, tmp_path):
+    result = runner.invoke(app, ["induce", str(GOLDEN / "examples.jsonl"), "-g", "hybrid", "--llm",
+                                 f"scripted:{GOLDEN / 'llm_replies.jsonl'}", "--itermax", "1"])
+    assert result.exit_code == 0, result.stderr
+    assert "holds(locked(" in result.stdout
+
+
+def test_render_sections_are_sorted():
+    result = induce(read_examples(str(GOLDEN / "examples.jsonl")), InductionConfig())
+    text = render(result)
+    assert text.index("% ---- open/1") < text.index("% ---- pick_up/2")
