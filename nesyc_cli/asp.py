@@ -7,6 +7,7 @@ its boundary. Rules from outside are untrusted: anything clingo would execute or
 from __future__ import annotations
 
 import re
+from functools import lru_cache
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -342,27 +343,37 @@ class _AddExampleArgument(cast.Transformer):
         return fn.update(arguments=[self.variable, *fn.arguments])
 
 
+_INDEX = "__NESYC_INDEX__"
+
+
+@lru_cache(maxsize=100_000)
+def _batch_statements(text: str, origin: str, kind: str, fluent: str | None) -> tuple[str, ...]:
+    """One rule rewritten for batch evaluation, with a placeholder for its index (cached by text)."""
+    pos = cast.Position("<batch>", 1, 1)
+    transformer = _AddExampleArgument(cast.Variable(cast.Location(pos, pos), EXAMPLE_VAR))
+    out: list[str] = []
+    for statement in _parse_statements(text, origin):
+        if statement.ast_type != cast.ASTType.Rule:
+            continue
+        body = "; ".join([f"__ex({EXAMPLE_VAR})"] + [str(transformer(b)) for b in statement.body])
+        if kind == PRECONDITION:
+            out.append(f"__viol({EXAMPLE_VAR},{_INDEX}) :- {body}.")
+        elif kind in (ADD, DELETE):
+            out.append(f"__{kind}({EXAMPLE_VAR},{_INDEX},{fluent}) :- {body}.")
+        else:
+            head = statement.head
+            if head.ast_type == cast.ASTType.Literal and head.atom.ast_type == cast.ASTType.BooleanConstant:
+                out.append(f"__bgviol({EXAMPLE_VAR},{_INDEX}) :- {body}.")
+            else:
+                out.append(f"{transformer(head)} :- {body}.")
+    return tuple(out)
+
+
 def _batch_text(rules: Sequence[Rule]) -> str:
     """Rewrite rules so that violations and effects are reported per example and per rule index."""
-    out: list[str] = []
-    pos = cast.Position("<batch>", 1, 1)
-    variable = cast.Variable(cast.Location(pos, pos), EXAMPLE_VAR)
-    transformer = _AddExampleArgument(variable)
-    for index, rule in enumerate(rules):
-        for statement in _parse_statements(rule.text, rule.origin):
-            if statement.ast_type != cast.ASTType.Rule:
-                continue
-            body = "; ".join([f"__ex({EXAMPLE_VAR})"] + [str(transformer(b)) for b in statement.body])
-            if rule.kind == PRECONDITION:
-                out.append(f"__viol({EXAMPLE_VAR},{index}) :- {body}.")
-            elif rule.kind in (ADD, DELETE):
-                out.append(f"__{rule.kind}({EXAMPLE_VAR},{index},{rule.fluent}) :- {body}.")
-            else:
-                head = statement.head
-                if head.ast_type == cast.ASTType.Literal and head.atom.ast_type == cast.ASTType.BooleanConstant:
-                    out.append(f"__bgviol({EXAMPLE_VAR},{index}) :- {body}.")
-                else:
-                    out.append(f"{transformer(head)} :- {body}.")
+    out = [statement.replace(_INDEX, str(index))
+           for index, rule in enumerate(rules)
+           for statement in _batch_statements(rule.text, rule.origin, rule.kind, rule.fluent)]
     out.append("#show __viol/2. #show __bgviol/2. #show __add/3. #show __delete/3.")
     return "\n".join(out)
 
@@ -458,6 +469,7 @@ class RuleShape:
     actions: tuple[tuple[str, int], ...] = ()
     fluents: tuple[tuple[str, int], ...] = ()
     necessary: tuple[str, tuple[str, ...], str, str, tuple[str, ...]] | None = None
+    head_fluents: tuple[tuple[str, int], ...] = ()
 
 
 def _time_ref(term: cast.AST) -> tuple[str | None, int] | None:
@@ -538,7 +550,8 @@ def _necessary(body: Sequence[cast.AST]) -> tuple | None:
 
 def rule_shape(rule: Rule) -> RuleShape:
     """Time references, action signatures, fluent signatures and a necessary precondition of one rule."""
-    statements = [s for s in _parse_statements(rule.text, rule.origin) if s.ast_type != cast.ASTType.Comment]
+    statements = [s for s in _parse_statements(rule.text, rule.origin)
+                  if s.ast_type not in (cast.ASTType.Comment, cast.ASTType.Program)]
     if len(statements) != 1:
         raise RuleError("expected one statement", rule.origin, rule.line)
     statement = statements[0]
@@ -556,7 +569,8 @@ def rule_shape(rule: Rule) -> RuleShape:
     actions = tuple(sorted({s for s, _ in head.actions + body.actions if s}))
     return RuleShape("rule", tuple(head.refs + body.refs), tuple(head.refs),
                      tuple(r for _, r in body.actions), actions,
-                     tuple(sorted(head.fluents | body.fluents)), _necessary(statement.body))
+                     tuple(sorted(head.fluents | body.fluents)), _necessary(statement.body),
+                     tuple(sorted(head.fluents)))
 
 
 class _Substitute(cast.Transformer):

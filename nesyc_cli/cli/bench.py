@@ -49,3 +49,37 @@ def speed(
                      f"(agreement {result['agreement']:.3f})")
         lines.append(json.dumps({"entry": entry, "seed": seed, **result}))
     write_output(output, "\n".join(lines) + "\n")
+
+
+@app.command("tasks")
+def tasks(
+    envs: str = typer.Option("household,virtualhome,crafting", "--envs", help="Comma-separated environments."),
+    settings: str = typer.Option("static,low,high", "--settings", help="Comma-separated settings."),
+    methods: str = typer.Option("nesyc,clmasp,norefine", "--methods", help="Comma-separated methods."),
+    episodes: int = typer.Option(5, "--episodes", "-n", min=1, help="Episodes per seed and cell."),
+    seeds: int = typer.Option(3, "--seeds", min=1, help="Seeds per cell; std is over seeds."),
+    seed: int = options.SEED,
+    out: str = typer.Option("bench-tasks", "--out", metavar="DIR",
+                            help="Folder for table1.json, table1.md and table1.png."),
+) -> None:
+    """Lay out the paper's Table 1 (SR/GC/Step ± std over seeds) and save JSON, markdown and a PNG chart.
+
+    \b
+      nesyc bench tasks --episodes 5 --seeds 3
+      nesyc bench tasks --envs household --settings high --methods nesyc,clmasp --out results/
+    """
+    from pathlib import Path
+
+    from nesyc_cli import tables
+    from nesyc_cli.console import info
+    from nesyc_cli.records import dumps_jsonl, write_output
+
+    rows = tables.run_table(_split(envs), _split(settings), _split(methods), episodes, seeds, seed, say=info)
+    for path in tables.save(rows, Path(out)):
+        info(f"wrote {path}")
+    info(tables.markdown(rows))
+    write_output(None, dumps_jsonl(rows))
+
+
+def _split(text: str) -> list[str]:
+    return [t.strip() for t in text.split(",") if t.strip()]

@@ -1,0 +1,319 @@
+"""Rule application (paper §3.3, Algorithm 2): the continual agent.
+
+Each step: Φ_sem rebuilds the state from the observations and the goal from the instruction, Ψ_plan
+plans with the current rules, Φ_exe executes the first action, Φ_err reads the affordance c_t and
+stores the transition in working memory M. On c_t = 0 the agent re-enters rule reformulation over
+T ∪ M (λ weighting) and replans; on c_t = 1 with a state it did not predict, it replans.
+
+The agent sees observations and success only. `info["facts"]` and the goal in `info` are read after the
+episode, to score it.
+"""
+
+from __future__ import annotations
+
+import re
+import statistics
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+from nesyc_cli import asp, planner
+from nesyc_cli.errors import EnvError, UsageError
+from nesyc_cli.induction import InductionConfig, induce, render
+from nesyc_cli.parsers import load_templates, parse_episodes
+from nesyc_cli.parsers.template import TemplateSet
+from nesyc_cli.records import Episode, Example, Step
+
+METHODS = ("nesyc", "clmasp", "norefine")
+_NEW_TASK = re.compile(r"\s*Your (?:new )?task is to:?\s*(.+?[.!?])(?=\s|$)", re.I)
+
+
+@dataclass
+class AgentConfig:
+    method: str = "nesyc"
+    alpha: float = 0.5
+    lam: float = 0.3
+    max_steps: int = 40
+    max_horizon: int = 25
+    plan_timeout: float = 20.0
+    itermax: int = 4
+    max_refinements: int = 8
+
+    def validate(self) -> None:
+        if self.method not in METHODS:
+            raise UsageError(f"unknown method {self.method!r}: choose {', '.join(METHODS)}")
+
+
+@dataclass
+class EpisodeResult:
+    episode: str
+    seed: int
+    success: bool
+    goal_conditions: float
+    step_score: float
+    steps: int
+    failed_actions: int
+    refinements: int
+    replans: int
+    rules_before: int
+    rules_after: int
+    seconds: float
+    note: str = ""
+    log: Episode | None = None
+    seed_group: int = 0
+
+    def to_json(self) -> dict:
+        return {"episode": self.episode, "seed": self.seed, "sr": int(self.success), "gc": round(self.goal_conditions, 4),
+                "step": round(self.step_score, 4), "steps": self.steps, "failed_actions": self.failed_actions,
+                "refinements": self.refinements, "replans": self.replans, "rules_before": self.rules_before,
+                "rules_after": self.rules_after, "seconds": round(self.seconds, 3), "note": self.note}
+
+
+Say = Callable[[str], None]
+
+
+def _split_task(text: str) -> tuple[str, str | None]:
+    """Take an announced task ("Your new task is to: ...") out of an observation."""
+    match = _NEW_TASK.search(text)
+    if not match:
+        return text, None
+    return (text[:match.start()] + text[match.end():]).strip(), match.group(1).strip()
+
+
+def _rule_count(program: asp.Program) -> int:
+    return len(program.of_kind(asp.PRECONDITION, asp.ADD, asp.DELETE))
+
+
+def _predict(program: asp.Program, state: set[str], statics: set[str], action: str) -> set[str]:
+    from nesyc_cli.scoring import ExampleSet, evaluate, predicted_next_state
+
+    example = Example("predict", 1, action, sorted(state), sorted(statics))
+    result = evaluate(program, ExampleSet([example]))[0]
+    return predicted_next_state(example, result)
+
+
+class Agent:
+    """One NeSyC agent: rules, the experience set T, and working memory M across episodes."""
+
+    def __init__(self, env_name: str, rules: asp.Program, experiences: Sequence[Example], config: AgentConfig,
+                 seed: int = 0, say: Say | None = None, llm_client=None):
+        config.validate()
+        self.env_name = env_name
+        self.rules = rules
+        self.experience = list(experiences)
+        self.config = config
+        self.seed = seed
+        self.say = say or (lambda _m: None)
+        self.templates: TemplateSet = load_templates(env_name)
+        self.read_state = self._template_state
+        if llm_client is not None:
+            from nesyc_cli.parsers.llm_parser import LLMParser
+
+            self.read_state = LLMParser(llm_client, self.templates).read_state
+
+    def _template_state(self, text: str, state: set[str], statics: set[str]) -> tuple[set[str], set[str]]:
+        parsed = self.templates.apply(text, state, statics)
+        return parsed.state, parsed.statics
+
+    def refine(self, memory: list[Example]) -> None:
+        examples = [_as_source(e, "T") for e in self.experience] + [_as_source(e, "M") for e in memory]
+        induction = InductionConfig(alpha=self.config.alpha, lam=self.config.lam, itermax=self.config.itermax,
+                                    seed=self.seed)
+        result = induce(examples, induction, old=self.rules)
+        self.rules = asp.load_rules(render(result), "<refined>")
+
+    def run_episode(self, env, seed: int, episode_id: str) -> EpisodeResult:
+        started = time.perf_counter()
+        observation, info = env.reset(seed=seed)
+        reference = list(info.get("reference_plan_atoms") or [])
+        observation, announced = _split_task(observation)
+        instruction = announced or info.get("instruction", "")
+        state, statics = self.read_state(observation, set(), set())
+        goal = self._goal(instruction, state | statics)
+        rules_before = _rule_count(self.rules)
+        memory: list[Example] = []
+        steps: list[Step] = []
+        executed: list[str] = []
+        plan: list[str] = []
+        failed = refinements = replans = 0
+        note = ""
+        terminated = truncated = False
+        for _ in range(self.config.max_steps):
+            if goal and set(goal) <= state:
+                break
+            if not plan:
+                result = planner.plan(self.rules, state, statics, goal, self.config.max_horizon,
+                                      self.config.plan_timeout)
+                replans += 1
+                if not result.found:
+                    note = result.reason
+                    self.say(f"  no plan: {result.reason}")
+                    break
+                plan = list(result.actions)
+            action = plan.pop(0)
+            command = self.templates.render_action(action) or action
+            expected = _predict(self.rules, state, statics, action)
+            next_observation, _reward, terminated, truncated, info = env.step(command)
+            success = bool(info.get("success", True))
+            text, announced = _split_task(next_observation)
+            next_state, statics = self.read_state(text, state, statics)
+            memory.append(Example(f"{episode_id}#{len(steps)}", int(success), action, sorted(state),
+                                  sorted(statics), sorted(next_state), source="M"))
+            steps.append(Step(observation, command, success, next_observation, sorted(state), action,
+                              sorted(next_state), sorted(statics)))
+            executed.append(action)
+            self.say(f"  {len(steps):>2}. {command} -> {'ok' if success else 'FAILED'}")
+            observation = next_observation
+            if announced:
+                instruction, goal, plan = announced, self._goal(announced, next_state | statics), []
+                self.say(f"  new task: {announced}")
+            if not success:
+                failed += 1
+                plan = []
+                if self.config.method == "nesyc" and refinements < self.config.max_refinements:
+                    self.refine(memory)
+                    refinements += 1
+                    self.say(f"  refined rules ({_rule_count(self.rules)} rules)")
+            elif next_state != expected:
+                plan = []
+            state = next_state
+            if terminated or truncated:
+                break
+        if self.config.method == "nesyc":
+            self.experience += memory  # T <- T ∪ M once the episode is over
+        met, total = _goal_conditions(info.get("goal", goal), info.get("facts", sorted(state)))
+        return EpisodeResult(
+            episode=episode_id, seed=seed, success=total > 0 and met == total,
+            goal_conditions=met / total if total else 0.0, step_score=_step_score(executed, reference),
+            steps=len(steps), failed_actions=failed, refinements=refinements, replans=replans,
+            rules_before=rules_before, rules_after=_rule_count(self.rules), seconds=time.perf_counter() - started,
+            note=note, log=Episode(episode=episode_id, instruction=instruction,
+                                   initial_observation=steps[0].observation if steps else observation,
+                                   trajectory=steps, env=self.env_name, goal=sorted(goal),
+                                   extra={"method": self.config.method, "seed": seed}))
+
+    def _goal(self, instruction: str, known: set[str]) -> list[str]:
+        goal = self.templates.parse_instruction(instruction, known)
+        if goal is None:
+            raise EnvError(f"no instruction template of env {self.env_name} matches {instruction!r}")
+        return goal
+
+
+def _as_source(example: Example, source: str) -> Example:
+    return Example(example.id, example.label, example.action, example.state, example.statics, example.next_state,
+                   source, example.weight)
+
+
+def _goal_conditions(goal: Sequence[str], facts: Sequence[str]) -> tuple[int, int]:
+    try:
+        from nesyc_cli.envs.metrics import goal_conditions
+
+        return goal_conditions(goal, facts)
+    except ImportError:
+        return sum(g in set(facts) for g in goal), len(goal)
+
+
+def _step_score(executed: Sequence[str], reference: Sequence[str]) -> float:
+    """Share of the reference plan that the executed actions match from the start (paper's Step)."""
+    if not reference:
+        return 0.0
+    matched = 0
+    for ours, theirs in zip(executed, reference, strict=False):
+        if ours != theirs:
+            break
+        matched += 1
+    return matched / len(reference)
+
+
+# ---------------------------------------------------------------- starting rules
+
+
+def seed_examples(env_name: str, path: str | None = None) -> list[Example]:
+    """The experience set T: the env's shipped complete seed set, or a given experience file."""
+    from nesyc_cli.data import data_path
+    from nesyc_cli.records import read_episodes, source_name
+
+    if path is None:
+        candidate = data_path("experiences", f"{env_name}_complete.jsonl")
+        if not candidate.is_file():
+            raise UsageError(f"no seed experience set for env {env_name!r}; pass --experiences FILE")
+        path = str(candidate)
+    return parse_episodes(read_episodes(path), "facts", None, source_name(path))
+
+
+def starting_rules(env_name: str, method: str, examples: Sequence[Example], rules_path: str | None,
+                   seed: int, config: AgentConfig) -> asp.Program:
+    if rules_path:
+        return asp.load_rule_file(rules_path)
+    if method == "clmasp":
+        from nesyc_cli.envs.ground_truth import expert_rules
+
+        return asp.load_rules(expert_rules(env_name, "static", seed), f"<expert rules of {env_name}>")
+    result = induce(examples, InductionConfig(alpha=config.alpha, lam=config.lam, seed=seed))
+    return asp.load_rules(render(result), "<induced>")
+
+
+@dataclass
+class RunReport:
+    env: str
+    setting: str
+    method: str
+    seeds: list[int]
+    episodes: list[EpisodeResult] = field(default_factory=list)
+    final_rules: asp.Program | None = None
+
+    def summary(self) -> dict:
+        groups: dict[int, list[EpisodeResult]] = {}
+        for r in self.episodes:
+            groups.setdefault(r.seed_group, []).append(r)
+        metrics = {}
+        for key, get in (("sr", lambda r: 100.0 * r.success), ("gc", lambda r: 100.0 * r.goal_conditions),
+                         ("step", lambda r: 100.0 * r.step_score)):
+            if len(groups) > 1:
+                values = [statistics.mean(get(r) for r in g) for g in groups.values()]
+                over = "seeds"
+            else:
+                values = [get(r) for r in self.episodes]
+                over = "episodes"
+            metrics[key] = {"mean": round(statistics.mean(values), 2) if values else 0.0,
+                            "std": round(statistics.pstdev(values), 2) if len(values) > 1 else 0.0}
+        first = self.episodes[0] if self.episodes else None
+        return {"env": self.env, "setting": self.setting, "method": self.method, "seeds": self.seeds,
+                "episodes": len(self.episodes), "std_over": over if self.episodes else "episodes", **metrics,
+                "refinements": sum(r.refinements for r in self.episodes),
+                "failed_actions": sum(r.failed_actions for r in self.episodes),
+                "rules_before": first.rules_before if first else 0,
+                "rules_after": self.episodes[-1].rules_after if first else 0}
+
+
+def run(env_name: str, setting: str, episodes: int, seed: int, method: str = "nesyc", seeds: int = 1,
+        experiences: str | None = None, rules: str | None = None, config: AgentConfig | None = None,
+        say: Say | None = None, env_kwargs: dict | None = None, llm_client=None) -> RunReport:
+    """Run one method for `episodes` episodes under each of `seeds` consecutive seeds."""
+    from nesyc_cli.envs import make_env
+
+    config = config or AgentConfig(method=method)
+    config.method = method
+    config.validate()
+    say = say or (lambda _m: None)
+    report = RunReport(env_name, setting, method, list(range(seed, seed + seeds)))
+    examples = [] if method == "clmasp" else seed_examples(env_name, experiences)
+    for group, run_seed in enumerate(report.seeds):
+        program = starting_rules(env_name, method, examples, rules, run_seed, config)
+        agent = Agent(env_name, program, examples, config, seed=run_seed, say=say, llm_client=llm_client)
+        env = make_env(env_name, setting, **(env_kwargs or {}))
+        try:
+            for index in range(episodes):
+                episode_seed = run_seed * 1000 + index
+                episode_id = f"{env_name}/{setting}/{method}/s{run_seed}/{index:04d}"
+                say(f"{episode_id}: {method} with {_rule_count(agent.rules)} rules")
+                result = agent.run_episode(env, episode_seed, episode_id)
+                result.seed_group = group
+                report.episodes.append(result)
+                say(f"  {'SUCCESS' if result.success else 'fail'}: GC {result.goal_conditions:.2f}, "
+                    f"{result.steps} steps, {result.failed_actions} failed, {result.refinements} refinements"
+                    + (f" ({result.note})" if result.note else ""))
+        finally:
+            env.close()
+        report.final_rules = agent.rules
+    return report

@@ -1,0 +1,84 @@
+"""The paper's Table 1 laid out for our environments: methods × settings, SR/GC/Step ± std over seeds."""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+METRICS = (("sr", "SR"), ("gc", "GC"), ("step", "Step"))
+
+
+def run_table(envs: Sequence[str], settings: Sequence[str], methods: Sequence[str], episodes: int, seeds: int,
+              seed: int = 0, say: Callable[[str], None] | None = None) -> list[dict]:
+    from nesyc_cli import agent
+
+    say = say or (lambda _m: None)
+    rows = []
+    for env in envs:
+        for setting in settings:
+            for method in methods:
+                say(f"== {env} / {setting} / {method}")
+                report = agent.run(env, setting, episodes, seed, method, seeds,
+                                   say=lambda m: say(m) if m.startswith(env) else None)
+                rows.append(report.summary())
+                r = rows[-1]
+                say(f"   SR {r['sr']['mean']:.1f}±{r['sr']['std']:.1f}  GC {r['gc']['mean']:.1f}  "
+                    f"Step {r['step']['mean']:.1f}  refinements {r['refinements']}")
+    return rows
+
+
+def markdown(rows: list[dict]) -> str:
+    out = []
+    for env in dict.fromkeys(r["env"] for r in rows):
+        settings = list(dict.fromkeys(r["setting"] for r in rows if r["env"] == env))
+        out.append(f"### {env}\n")
+        out.append("| Method | " + " | ".join(f"{s} {label}" for s in settings for _, label in METRICS) + " |")
+        out.append("|---|" + "---|" * (len(settings) * len(METRICS)))
+        for method in dict.fromkeys(r["method"] for r in rows if r["env"] == env):
+            cells = []
+            for s in settings:
+                row = next((r for r in rows if (r["env"], r["setting"], r["method"]) == (env, s, method)), None)
+                cells += [f"{row[k]['mean']:.1f} ± {row[k]['std']:.1f}" if row else "-" for k, _ in METRICS]
+            out.append(f"| {method} | " + " | ".join(cells) + " |")
+        out.append("")
+    return "\n".join(out)
+
+
+def chart(rows: list[dict], path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    envs = list(dict.fromkeys(r["env"] for r in rows))
+    fig, axes = plt.subplots(1, len(envs), figsize=(5 * len(envs), 3.6), squeeze=False)
+    for ax, env in zip(axes[0], envs, strict=True):
+        subset = [r for r in rows if r["env"] == env]
+        settings = list(dict.fromkeys(r["setting"] for r in subset))
+        methods = list(dict.fromkeys(r["method"] for r in subset))
+        width = 0.8 / max(len(methods), 1)
+        for i, method in enumerate(methods):
+            values = [next((r["sr"]["mean"] for r in subset if (r["setting"], r["method"]) == (s, method)), 0)
+                      for s in settings]
+            errors = [next((r["sr"]["std"] for r in subset if (r["setting"], r["method"]) == (s, method)), 0)
+                      for s in settings]
+            ax.bar([x + i * width for x in range(len(settings))], values, width, yerr=errors, label=method,
+                   capsize=3)
+        ax.set_xticks([x + width * (len(methods) - 1) / 2 for x in range(len(settings))], settings)
+        ax.set_ylim(0, 100)
+        ax.set_title(env)
+        ax.set_ylabel("SR (%)")
+    axes[0][0].legend(loc="lower left")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def save(rows: list[dict], directory: Path) -> list[Path]:
+    directory.mkdir(parents=True, exist_ok=True)
+    paths = [directory / "table1.json", directory / "table1.md", directory / "table1.png"]
+    paths[0].write_text(json.dumps(rows, indent=1) + "\n")
+    paths[1].write_text(markdown(rows))
+    chart(rows, paths[2])
+    return paths
