@@ -64,7 +64,8 @@ def test_one_mislabeled_example_does_not_sink_a_supported_rule():
     result = induce(_noisy_pickups(120, flip=10), InductionConfig())
     texts = {r.text for r in result.rules if r.kind == "precondition"}
     assert texts == {":- action(pick_up(X,B),T), not holds(at(X,B),T).",
-                     ":- action(pick_up(X,B),T), holds(holding(Y1),T)."}
+                     ":- action(pick_up(X,B),T), holds(holding(Y1),T).",
+                     ":- action(pick_up(X,B),T), not thing(X)."}  # the argument's type
 
 
 def test_continual_mode_drops_refuted_and_keeps_unexercised_rules():

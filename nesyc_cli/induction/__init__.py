@@ -37,6 +37,7 @@ class InductionConfig:
     min_support: int = 1
     effect_precision: float = 0.9
     max_existentials: int = 1
+    typing: bool = True
 
     def validate(self) -> None:
         if self.generator not in GENERATORS:
@@ -116,6 +117,7 @@ def induce(examples: Sequence[Example], config: InductionConfig, old: asp.Progra
     old_rules = _old_preconditions(old, states, example_set, bk_rules)
     settings = SearchSettings(bias=config.bias, min_support=config.min_support)
     order = _stratified_order(examples, rng)
+    extension = _static_extension(examples)
     seen: set[int] = set()
     rounds: list[dict] = []
     best_hi, best_choice, feedback = -np.inf, None, ""
@@ -126,6 +128,9 @@ def induce(examples: Sequence[Example], config: InductionConfig, old: asp.Progra
         _grow_pool(states, batch, examples, example_set, config, bk_rules, proposer, feedback)
         choice = {s: select(_pool(st, config.generator), objective, _mask(st.members, len(examples)), settings,
                             start=old_rules.get(s)) for s, st in states.items()}
+        if config.typing and config.bias == "general":
+            for s, st in states.items():
+                choice[s] = _with_typing(choice[s], st, examples, extension)
         program = _program(states, choice, bk_rules)
         results = scoring.evaluate(program, example_set)
         summary = scoring.summarize(examples, results, config.alpha, config.lam)
@@ -257,6 +262,43 @@ def _program(states, choice, bk_rules) -> asp.Program:
     return program
 
 
+def _static_extension(examples: Sequence[Example]) -> dict[str, int]:
+    """How many constants each unary static holds of: the broader, the more type-like."""
+    members: dict[str, set[str]] = {}
+    for e in examples:
+        for fact in e.statics:
+            name, _, rest = fact.partition("(")
+            if rest and "," not in rest and "(" not in rest:
+                members.setdefault(name, set()).add(rest.rstrip(")"))
+    return {name: len(values) for name, values in members.items()}
+
+
+def _with_typing(chosen: list[Candidate], state: _SchemaState, examples, extension: dict[str, int]) -> list[Candidate]:
+    """Add a type for each argument: the broadest unary static true of it in every admissible example.
+
+    The most general hypothesis leaves arguments untyped where no failure says otherwise, and a planner
+    then tries a grip as an object. A type that every admissible example has blocks none of them."""
+    positives = [examples[i] for i in state.members if examples[i].label]
+    if len(positives) < 2:
+        return chosen
+    out = list(chosen)
+    texts = {c.text(state.vocabulary.head) for c in chosen}
+    for position, variable in enumerate(state.variables):
+        common = None
+        for e in positives:
+            arg = str(e.action.split("(", 1)[1].rstrip(")").split(",")[position]) if "(" in e.action else ""
+            having = {f.partition("(")[0] for f in e.statics if f == f"{f.partition('(')[0]}({arg})"}
+            common = having if common is None else common & having
+        if not common:
+            continue
+        best = max(sorted(common), key=lambda n: extension.get(n, 0))
+        unit_text = f":- {state.vocabulary.head}, not {best}({variable})."
+        candidate = state.units.get(unit_text)
+        if candidate is not None and unit_text not in texts:
+            out.append(Candidate(candidate.body, candidate.covers, typing=True))
+    return out
+
+
 # ---------------------------------------------------------------- continual mode
 
 
@@ -319,7 +361,7 @@ def _precondition_comment(candidate: Candidate, members: np.ndarray, examples, c
     pos = sum(c.positives for c in by_source.values())
     neg = sum(c.negatives for c in by_source.values())
     blocked = sum(c.tn for c in by_source.values())
-    origin = " kept" if candidate.old else ""
+    origin = " kept" if candidate.old else (" type" if candidate.typing else "")
     return (f"% hi={hi:.2f} tpr={tpr:.2f} fpr={fpr:.2f} pos={_int(pos)} neg={_int(neg)} "
             f"rejects={_int(blocked)}{origin}")
 

@@ -11,11 +11,12 @@ candidates in the first place.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 from nesyc_cli import asp
-from nesyc_cli.induction.lifting import Vocabulary, _lift, _marks_to, _wrap
+from nesyc_cli.induction.lifting import Vocabulary, _lift, _marks_to, _mentions, _wrap
 from nesyc_cli.records import Example
 from nesyc_cli.terms import parse_atom
 
@@ -25,6 +26,7 @@ class EffectCandidate:
     kind: str  # asp.ADD or asp.DELETE
     fluent: str
     conditions: tuple[str, ...] = ()
+    constants: int = 0  # non-argument constants kept in the fluent; fewer is more general
 
     def text(self, head: str) -> str:
         target = f"holds({self.fluent},T+1)" if self.kind == asp.ADD else f"-holds({self.fluent},T+1)"
@@ -65,11 +67,12 @@ def propose(example: Example, vocabulary: Vocabulary) -> set[EffectCandidate]:
             if not fresh:
                 out.add(EffectCandidate(kind, lifted))
                 continue
-            out.add(EffectCandidate(kind, _ground_rest(lifted, fresh)))
+            out.add(EffectCandidate(kind, _ground_rest(lifted, fresh), constants=len(fresh)))
             if len(fresh) != 1:
                 continue
             fluent = _marks_to(lifted, "Y")
-            binders = [f"holds({fluent},T)"] if kind == asp.DELETE else _binders(fresh[0], facts, binding)
+            binders = [f"holds({fluent},T)"] if kind == asp.DELETE else \
+                _binders(fresh[0], facts, binding, vocabulary.variables)
             for binder in binders:
                 out.add(EffectCandidate(kind, fluent, (binder,)))
                 for variable in vocabulary.variables:
@@ -84,13 +87,14 @@ def _ground_rest(lifted: str, fresh: list[str]) -> str:
     return re.sub(r"@(\d+)", lambda m: fresh[int(m.group(1)) - 1], lifted)
 
 
-def _binders(constant: str, facts, binding: dict[str, str]) -> list[str]:
+def _binders(constant: str, facts, binding: dict[str, str], variables: list[str]) -> list[str]:
+    """Literals that tie a new constant to the action's arguments, e.g. holds(on(O,Y1),T)."""
     out = []
     local = dict(binding, **{constant: "Y1"})
     for fact, fluent in facts:
         fresh: list[str] = []
         lifted = _lift(parse_atom(fact), local, fresh)
-        if not fresh and "Y1" in lifted:
+        if not fresh and "Y1" in lifted and _mentions(lifted, variables):
             out.append(_wrap(lifted, fluent))
     return sorted(set(out))[:6]
 
@@ -145,8 +149,9 @@ def _refine(weak: list[EffectCandidate], vocabulary: Vocabulary, facts: str,
             examples: Sequence[tuple[int, Example]]) -> list[tuple[EffectCandidate, EffectStats]]:
     """Conditional effects: the weak candidates with one extra bound literal from the bottom clauses."""
     conditions = [u.text for u in vocabulary.all_units() if u.size == 1 and not u.existentials
-                  and "=" not in u.text]
-    refined = sorted({EffectCandidate(c.kind, c.fluent, c.conditions + (cond,)) for c in weak for cond in conditions})
+                  and "!=" not in u.text and not re.fullmatch(r"[A-Z]\w* = [A-Z]\w*", u.text)]
+    refined = sorted({EffectCandidate(c.kind, c.fluent, c.conditions + (cond,), c.constants)
+                      for c in weak for cond in conditions})
     return list(zip(refined, evaluate(refined, vocabulary.head, facts, examples), strict=True))
 
 
@@ -161,10 +166,31 @@ def _choose(pool, examples, settings: EffectSettings):
             new = len(stat.hits - explained)
             if new < settings.min_support:
                 continue
-            key = (new, -len(candidate.conditions), stat.precision)
+            key = (new, -candidate.constants, -len(candidate.conditions), stat.precision)
             if best_key is None or key > best_key or (key == best_key and candidate < best[0]):
                 best, best_key = (candidate, stat), key
         if best is None:
-            return sorted(chosen, key=lambda cs: cs[0])
+            return _guard_toggles(sorted(chosen, key=lambda cs: cs[0]))
         chosen.append(best)
         explained |= best[1].hits
+
+
+def _guard_toggles(chosen):
+    """Where an action both adds and deletes a fluent of one predicate (a toggle), condition the add on the
+    fluent being false and the delete on it being true: each is a no-op otherwise, and together they
+    would contradict each other in a successor state."""
+    def predicate(c: EffectCandidate) -> tuple[str, int]:
+        return parse_atom(c.fluent).signature
+
+    adds = {predicate(c) for c, _ in chosen if c.kind == asp.ADD}
+    dels = {predicate(c) for c, _ in chosen if c.kind == asp.DELETE}
+    out = []
+    for candidate, stat in chosen:
+        if predicate(candidate) in adds & dels:
+            guard = (f"not holds({candidate.fluent},T)" if candidate.kind == asp.ADD
+                     else f"holds({candidate.fluent},T)")
+            if guard not in candidate.conditions:
+                candidate = EffectCandidate(candidate.kind, candidate.fluent, candidate.conditions + (guard,),
+                                            candidate.constants)
+        out.append((candidate, stat))
+    return out

@@ -122,7 +122,7 @@ class Vocabulary:
                 self.units.add(Unit("not " + _wrap(lifted, fluent), 1))
             elif len(fresh) <= self.max_existentials:
                 self.units.add(Unit(_wrap(_marks_to(lifted, "Y"), fluent), 1, len(fresh)))
-                if len(fresh) == 1:
+                if len(fresh) == 1 and _mentions(lifted, self.variables):  # joined to the action's arguments
                     anchors[fresh[0]].append(_wrap(_marks_to(lifted, "Y"), fluent))
         for constant, anchor_texts in anchors.items():
             self._linked_pairs(constant, anchor_texts, facts, binding)
@@ -166,6 +166,11 @@ class Vocabulary:
 
     def all_units(self) -> list[Unit]:
         return sorted(self.units | set(self.category_units()))
+
+
+def _mentions(lifted: str, variables: Iterable[str]) -> bool:
+    names = set(re.findall(r"\b[A-Z][A-Za-z0-9_]*\b", lifted))
+    return bool(names & set(variables))
 
 
 def _marks_to(lifted: str, prefix: str) -> str:

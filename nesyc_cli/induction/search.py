@@ -27,6 +27,7 @@ class Candidate:
     covers: np.ndarray  # bool per example: the constraint fires (blocks the action)
     raw: str | None = None  # the full rule text, for rules from outside (old rules, a model)
     old: bool = False
+    typing: bool = False
 
     @property
     def size(self) -> int:
@@ -147,7 +148,8 @@ def _greedy(pool, objective, members, settings, chosen: list[Candidate]) -> list
         for candidate in pool:
             new = candidate.covers & members & ~blocked
             new_negatives = int((new & ~labels).sum())
-            if new_negatives < settings.min_support:
+            # a conjunction fits more by chance than a single unit, so it needs more evidence
+            if new_negatives < settings.min_support + (len(candidate.body) > 1):
                 continue
             if new_negatives < settings.min_purity * int(new.sum()):
                 continue

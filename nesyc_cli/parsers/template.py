@@ -46,6 +46,8 @@ _LIST_SPLIT = re.compile(r"\s*,\s*(?:and\s+)?|\s+and\s+")
 
 
 def to_constant(text: str) -> str:
+    if re.fullmatch(r"\s*-?\d+\s*", text):
+        return text.strip()  # a number stays a number: rotate(left,90)
     words = re.sub(r"[^a-z0-9]+", " ", _ARTICLE.sub("", text.strip()).lower()).split()
     name = "_".join(words)
     return name if not name[:1].isdigit() else f"n{name}"
@@ -213,7 +215,10 @@ class TemplateSet:
             lifted = parse_atom(_SLOT.sub(lambda m: m.group(1).upper() + "_SLOT", template.atom))
             binding = _bind(lifted, target)
             if binding is not None:
-                return _SLOT.sub(lambda m: to_display(binding[m.group(1).upper() + "_SLOT"]), template.pattern)
+                # a command written as the atom itself keeps constants as they are
+                show = (lambda c: c) if template.pattern.replace(" ", "") == template.atom.replace(" ", "") \
+                    else to_display
+                return _SLOT.sub(lambda m: show(binding[m.group(1).upper() + "_SLOT"]), template.pattern)
         return None
 
     def parse_instruction(self, text: str, known: Iterable[str] = ()) -> list[str] | None:
