@@ -38,6 +38,7 @@ class AgentConfig:
     plan_timeout: float = 20.0
     itermax: int = 4
     max_refinements: int = 8
+    explore_tries: int = 6
 
     def validate(self) -> None:
         if self.method not in METHODS:
@@ -84,12 +85,33 @@ def _rule_count(program: asp.Program) -> int:
     return len(program.of_kind(asp.PRECONDITION, asp.ADD, asp.DELETE))
 
 
-def _predict(program: asp.Program, state: set[str], statics: set[str], action: str) -> set[str]:
+def _predict(program: asp.Program, state: set[str], statics: set[str], action: str) -> tuple[bool, set[str]]:
+    """Whether the rules admit the action here, and the state they predict after it."""
     from nesyc_cli.scoring import ExampleSet, evaluate, predicted_next_state
 
     example = Example("predict", 1, action, sorted(state), sorted(statics))
     result = evaluate(program, ExampleSet([example]))[0]
-    return predicted_next_state(example, result)
+    return result.admitted, predicted_next_state(example, result)
+
+
+def _without(program: asp.Program, actions: set[str]) -> asp.Program:
+    """The program, with the given ground actions forbidden as the first step."""
+    if not actions:
+        return program
+    extra = asp.load_rules("\n".join(f":- action({a},T), T = 0." for a in sorted(actions)), "<tried>")
+    return asp.Program(program.rules + extra.rules)
+
+
+def _touches(action: str, changed: set[str]) -> bool:
+    from nesyc_cli.terms import constants, parse_atom
+
+    names = {str(c) for c in constants(parse_atom(action))}
+    return any(names & {str(c) for c in constants(parse_atom(f))} for f in changed)
+
+
+def _support(rule: asp.Rule) -> int:
+    match = re.search(r"rejects=(\d+)", rule.comment)
+    return int(match.group(1)) if match else 1_000_000
 
 
 class Agent:
@@ -136,15 +158,19 @@ class Agent:
         executed: list[str] = []
         plan: list[str] = []
         failed = refinements = replans = 0
+        tried: set[str] = set()  # failed actions, not retried until a success changes what they touch
         note = ""
         terminated = truncated = False
         for _ in range(self.config.max_steps):
             if goal and set(goal) <= state:
                 break
             if not plan:
-                result = planner.plan(self.rules, state, statics, goal, self.config.max_horizon,
+                tabu = set(tried)
+                result = planner.plan(_without(self.rules, tabu), state, statics, goal, self.config.max_horizon,
                                       self.config.plan_timeout)
                 replans += 1
+                if not result.found and self.config.method == "nesyc":
+                    result = self._explore(state, statics, goal, tabu) or result
                 if not result.found:
                     note = result.reason
                     self.say(f"  no plan: {result.reason}")
@@ -152,7 +178,7 @@ class Agent:
                 plan = list(result.actions)
             action = plan.pop(0)
             command = self.templates.render_action(action) or action
-            expected = _predict(self.rules, state, statics, action)
+            admitted, expected = _predict(self.rules, state, statics, action)
             next_observation, _reward, terminated, truncated, info = env.step(command)
             success = bool(info.get("success", True))
             text, announced = _split_task(next_observation)
@@ -167,15 +193,20 @@ class Agent:
             if announced:
                 instruction, goal, plan = announced, self._goal(announced, next_state | statics), []
                 self.say(f"  new task: {announced}")
+            surprised = not success or not admitted  # the world disagreed with the rules either way
             if not success:
                 failed += 1
                 plan = []
-                if self.config.method == "nesyc" and refinements < self.config.max_refinements:
-                    self.refine(memory)
-                    refinements += 1
-                    self.say(f"  refined rules ({_rule_count(self.rules)} rules)")
-            elif next_state != expected:
+                tried.add(action)
+            if surprised and self.config.method == "nesyc" and refinements < self.config.max_refinements:
+                self.refine(memory)
+                refinements += 1
                 plan = []
+                self.say(f"  refined rules ({_rule_count(self.rules)} rules)")
+            elif success and next_state != expected:
+                plan = []
+            if success:
+                tried = {a for a in tried if not _touches(a, state ^ next_state)}
             state = next_state
             if terminated or truncated:
                 break
@@ -191,6 +222,20 @@ class Agent:
                                    initial_observation=steps[0].observation if steps else observation,
                                    trajectory=steps, env=self.env_name, goal=sorted(goal),
                                    extra={"method": self.config.method, "seed": seed}))
+
+    def _explore(self, state: set[str], statics: set[str], goal: list[str], tabu: set[str]):
+        """No plan under the rules: try without one weakly supported constraint that stands in the way.
+
+        Constraints learned from one or two failures are the likeliest to be too general. If the
+        action they forbid then succeeds, the refinement that follows drops them for good."""
+        suspects = sorted(self.rules.of_kind(asp.PRECONDITION), key=lambda r: (_support(r), r.sort_key))
+        for rule in suspects[: self.config.explore_tries]:
+            relaxed = _without(asp.Program([r for r in self.rules.rules if r is not rule]), tabu)
+            result = planner.plan(relaxed, state, statics, goal, self.config.max_horizon, self.config.plan_timeout)
+            if result.found:
+                self.say(f"  exploring without: {rule.text}")
+                return result
+        return None
 
     def _goal(self, instruction: str, known: set[str]) -> list[str]:
         goal = self.templates.parse_instruction(instruction, known)

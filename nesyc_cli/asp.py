@@ -469,7 +469,7 @@ class RuleShape:
     actions: tuple[tuple[str, int], ...] = ()
     fluents: tuple[tuple[str, int], ...] = ()
     necessary: tuple[str, tuple[str, ...], str, str, tuple[str, ...]] | None = None
-    head_fluents: tuple[tuple[str, int], ...] = ()
+    head_fluents: tuple[tuple[str, int], ...] = ()  # fluents of positive holds/2 atoms in the head
 
 
 def _time_ref(term: cast.AST) -> tuple[str | None, int] | None:
@@ -492,10 +492,11 @@ class _Collect(cast.Transformer):
         self.refs: list[tuple[str | None, int]] = []
         self.actions: list[tuple[tuple[str, int] | None, tuple[str | None, int]]] = []
         self.fluents: set[tuple[str, int]] = set()
+        self.positive: set[tuple[str, int]] = set()
         self.bad: list[str] = []
 
     def visit_SymbolicAtom(self, node: cast.AST) -> cast.AST:
-        fn, _ = _function(node.symbol)
+        fn, negated = _function(node.symbol)
         if fn is None or fn.name not in ("holds", "action") or len(fn.arguments) != 2:
             return node
         ref = _time_ref(fn.arguments[1])
@@ -511,6 +512,8 @@ class _Collect(cast.Transformer):
             signature = (first.symbol.name, len(first.symbol.arguments))
         if fn.name == "holds" and signature:
             self.fluents.add(signature)
+            if not negated:
+                self.positive.add(signature)
         elif fn.name == "action":
             self.actions.append((signature, ref))
         return node
@@ -570,7 +573,7 @@ def rule_shape(rule: Rule) -> RuleShape:
     return RuleShape("rule", tuple(head.refs + body.refs), tuple(head.refs),
                      tuple(r for _, r in body.actions), actions,
                      tuple(sorted(head.fluents | body.fluents)), _necessary(statement.body),
-                     tuple(sorted(head.fluents)))
+                     tuple(sorted(head.positive)))
 
 
 class _Substitute(cast.Transformer):
@@ -591,18 +594,13 @@ def _term_ast(text: str) -> cast.AST:
     return _TERMS[text]
 
 
-def substitute(text: str, mapping: dict[str, str], extra_body: Sequence[str] = (),
-               origin: str = "<rule>") -> str:
-    """A rule with variables replaced by terms (e.g. T -> t-1) and literals appended to its body."""
+def substitute(text: str, mapping: dict[str, str], origin: str = "<rule>") -> str:
+    """Rule text with variables replaced by terms, e.g. T -> t-1 (clingo prints the result)."""
     transformer = _Substitute({k: _term_ast(v) for k, v in mapping.items()})
-    extra = [s.body[0] for lit in extra_body for s in _parse_statements(f":- {lit}.", "<literal>")
-             if s.ast_type == cast.ASTType.Rule]
     out = []
     for statement in _parse_statements(text, origin):
         if statement.ast_type == cast.ASTType.Rule:
-            statement = transformer(statement)
-            statement = statement.update(body=[*statement.body, *extra])
-            out.append(str(statement))
+            out.append(str(transformer(statement)))
         elif statement.ast_type != cast.ASTType.Program and statement.ast_type != cast.ASTType.Comment:
             out.append(str(transformer(statement)))
     return "\n".join(out)

@@ -49,9 +49,9 @@ def _root(version: bool = typer.Option(False, "--version", callback=_version, is
 
 
 def _register() -> None:
-    from nesyc_cli.cli import bench, parse, score
+    from nesyc_cli.cli import bench, collect, export_rules, induce, parse, plan, refine, run, score
 
-    for module in (parse, score):
+    for module in (parse, induce, plan, refine, run, score, collect, export_rules):
         module.register(app)
     app.add_typer(bench.app, name="bench")
 

@@ -62,3 +62,11 @@ def make_env(name: str, setting: str = "static", **kwargs):
     register_all()
     env_id, extra = env_id_and_kwargs(name)
     return gym.make(env_id, setting=setting, **extra, **kwargs)
+
+
+def pddl_templates(name: str):
+    """The generic TemplateSet of a pddl:DOMAIN.pddl:PROBLEM.pddl env (what its observations are written with)."""
+    from nesyc_cli.envs.text import load_pddl_world
+
+    _, kwargs = env_id_and_kwargs(name)
+    return load_pddl_world(kwargs["domain_file"], kwargs["problem_file"]).templates

@@ -1,0 +1,55 @@
+# crafting: grid generator, tasks of appendix Table 7, settings, and hidden precondition shifts.
+domain: domain.pddl
+templates: templates.yaml
+generator: grid
+exogenous: [ev_drift, ev_unequip]
+agent_init: ["handsfree(steve)"]
+max_steps: 40
+grid: {rows: [3, 4], cols: [3, 4], type: static, agent_at: "agentat({l})"}
+items:                   # kind: PDDL type, how many, fluents at start ({o} the item, {l} a random cell)
+  grass: {type: moveable, count: [1, 3], init: ["isgrass({o})", "at({o},{l})"]}
+  log:   {type: moveable, count: [1, 3], init: ["islog({o})", "at({o},{l})"]}
+  new:   {type: moveable, count: [1, 2], init: ["hypothetical({o})"]}
+
+settings:
+  static: {}
+  low: {event_probability: 0.15}
+  high: {event_probability: 0.15, goal_change_probability: 0.6, shift_probability: 1.0}
+
+tasks:
+  move_and_equip:
+    goal: ["agentat({l})", "equipped({o},steve)"]
+    slots:
+      o: {type: moveable, where: ["isgrass({o})"]}
+      l: {type: static, not_holding: ["agentat({l})"]}
+  collect_and_move:
+    goal: ["inventory({o})", "agentat({l})"]
+    slots:
+      o: {type: moveable, where: ["isgrass({o})"]}
+      l: {type: static, not_holding: ["agentat({l})"]}
+  craft_and_equip:
+    goal: ["isplanks({n})", "equipped({n},steve)"]
+    slots:
+      n: {type: moveable, where: ["hypothetical({n})"]}
+  move_and_inventory:
+    goal: ["agentat({l})", "inventory({o})"]
+    slots:
+      o: {type: moveable, where: ["islog({o})"]}
+      l: {type: static, not_holding: ["agentat({l})"]}
+  equip_and_inventory:
+    goal: ["equipped({o},steve)", "inventory({o2})"]
+    slots:
+      o: {type: moveable, where: ["isgrass({o})"]}
+      o2: {type: moveable, where: ["islog({o2})"]}
+  craft_and_inventory:
+    goal: ["isplanks({n})", "inventory({n})"]
+    slots:
+      n: {type: moveable, where: ["hypothetical({n})"]}
+
+shifts:                  # no setup: the shift changes the rules only, and bites when a plan equips first
+  hands_free_to_pick:
+    description: "picking an item up needs free hands: nothing may be equipped"
+    preconditions: {pick: ["handsfree(?a)"]}
+  hands_free_to_craft:
+    description: "crafting planks needs free hands: nothing may be equipped"
+    preconditions: {craftplank: ["handsfree(?a)"]}

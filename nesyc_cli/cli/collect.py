@@ -1,0 +1,55 @@
+"""`nesyc collect`: experience files from the exploring expert."""
+
+from __future__ import annotations
+
+import typer
+
+from nesyc_cli.cli import options
+
+
+def collect(
+    env: str = typer.Option(..., "--env", help="household, virtualhome, crafting or pddl:DOMAIN.pddl:PROBLEM.pddl."),
+    setting: str = typer.Option("static", "--setting", help="static, low or high."),
+    episodes: int = typer.Option(10, "--episodes", min=1, help="How many episodes to write."),
+    seed: int = options.SEED,
+    output: str = options.OUTPUT,
+    noise: float = typer.Option(0.0, "--noise", min=0.0, max=1.0,
+                                help="Share of all affordance labels to flip (a noisy experience set)."),
+    omit_actions: str = typer.Option("", "--omit-actions", metavar="A,B",
+                                     help="Keep only episodes that never use these action types (imperfect set)."),
+    fail_rate: float = typer.Option(0.25, "--fail-rate", min=0.0, max=1.0,
+                                    help="Chance per step that the expert tries an inadmissible action."),
+    max_steps: int = typer.Option(None, "--max-steps", min=1, help="Step limit per episode (default: the env's)."),
+    explore: float = typer.Option(None, "--explore", min=0.0, max=1.0,
+                                  help="Chance per step of a random admissible action off the plan "
+                                  "(default 0.3 for pddl:..., else 0)."),
+) -> None:
+    """Write experience episodes (JSONL, one a line) of an expert that follows the reference plan and
+    sometimes tries an action that fails. The same options always give byte-identical output.
+
+    \b
+      nesyc collect --env household --episodes 10 --seed 0 -o experiences/household_complete.jsonl
+      nesyc collect --env household --noise 0.1 -o noisy.jsonl
+      nesyc collect --env crafting --omit-actions recall,craftplank -o imperfect.jsonl
+      nesyc collect --env pddl:tests/data/blocksworld/domain.pddl:tests/data/blocksworld/problem.pddl
+    """
+    from nesyc_cli.console import info, track
+    from nesyc_cli.envs import SETTINGS
+    from nesyc_cli.envs.collect import collect as run_collect
+    from nesyc_cli.errors import UsageError
+    from nesyc_cli.records import check_writable, dumps_jsonl, write_output
+
+    if setting not in SETTINGS:
+        raise UsageError(f"--setting must be one of {', '.join(SETTINGS)}, got {setting!r}")
+    check_writable(output)
+    omitted = tuple(a.strip() for a in omit_actions.split(",") if a.strip())
+    records = run_collect(env, setting, episodes, seed, noise, omitted, fail_rate, max_steps,
+                          progress=lambda items: track(items, "collecting", total=episodes), explore=explore)
+    write_output(output, dumps_jsonl(e.to_json() for e in records))
+    steps = sum(len(e.trajectory) for e in records)
+    failed = sum(not s.affordance for e in records for s in e.trajectory)
+    info(f"collected {len(records)} episodes, {steps} steps ({failed} labelled failed)")
+
+
+def register(app: typer.Typer) -> None:
+    app.command("collect")(collect)

@@ -1,0 +1,117 @@
+"""`nesyc plan`: the task planner Ψ_plan."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+from nesyc_cli.cli import options
+
+
+def plan(
+    rules: str = typer.Option(..., "--rules", metavar="R.lp", help="Rule program (DESIGN.md conventions)."),
+    state: str = typer.Option(..., "--state", metavar="STATE",
+                              help="Facts file (holds(F,0). are fluents; other atoms are fluents when the rules "
+                              "use them inside holds/2, else statics), or a JSONL example/experience line, "
+                              "or - for stdin."),
+    goal: str = typer.Option(None, "--goal", metavar="GOAL",
+                             help='Goal atoms ("on(a,b), clear(c)") or a file of them; with --env, an '
+                             'instruction. Default: the "goal" of a JSONL state line.'),
+    max_horizon: int = typer.Option(30, "--max-horizon", metavar="H", min=0,
+                                    help="Longest plan searched for, in steps."),
+    timeout: float = typer.Option(None, "--timeout", metavar="S", min=0.0,
+                                  help="Give up after this many seconds (default: no limit)."),
+    text: bool = typer.Option(False, "--text", help="Print one command per line instead of JSONL "
+                              "(rendered with the env's action templates when --env is given)."),
+    env: str = typer.Option(None, "--env", metavar="ENV",
+                            help="Environment name (or a templates.yaml path) whose templates parse an "
+                            "instruction goal and render --text commands."),
+    line: int = typer.Option(None, "--line", metavar="N", min=1,
+                             help="Line of a JSONL state file to plan from (needed when it has several)."),
+    from_end: bool = typer.Option(False, "--from-end", help="For an experience line: plan from the last "
+                                  "step's next_state instead of the first step's state."),
+    output: str = options.OUTPUT,
+) -> None:
+    """Find a shortest plan with the rules, from a state to a goal, by incremental clingo solving.
+
+    Prints one JSON object per action, {"step": 0, "action": "unstack(c,a)"}, or with --text one
+    command per line. Exits 1 with the limit hit when there is no plan.
+
+    \b
+      nesyc plan --rules blocks.lp --state state.lp --goal "on(a,b), on(b,c)"
+      nesyc plan --rules learned.lp --state episode.jsonl --text --env household
+      nesyc parse exp.jsonl | nesyc plan --rules r.lp --state - --line 3 --max-horizon 50
+    """
+    from nesyc_cli import asp, planner
+    from nesyc_cli.console import info
+    from nesyc_cli.errors import PlanningError, UsageError
+    from nesyc_cli.records import check_writable, dumps_jsonl, read_text, source_name, write_output
+
+    check_writable(output)
+    if goal == "-" and state == "-":
+        raise UsageError("--state and --goal cannot both read stdin")
+    program = asp.load_rule_file(rules)
+    fluents = planner.translate(program).fluents
+    task = planner.read_state(read_text(state), source_name(state), fluents, line=line, start=not from_end)
+    templates = _templates(env) if env else None
+    goal_atoms = _goal(goal, task, templates, env)
+    result = planner.plan(program, task.state, task.statics, goal_atoms, max_horizon=max_horizon,
+                          timeout=timeout)
+    if not result.found:
+        raise PlanningError(result.reason)
+    if text:
+        lines = [(templates.render_action(a) if templates else None) or a for a in result.actions]
+        write_output(output, "".join(f"{c}\n" for c in lines))
+    else:
+        write_output(output, dumps_jsonl({"step": i, "action": a} for i, a in enumerate(result.actions)))
+    if not result.actions:
+        info("the goal already holds in this state: empty plan")
+    else:
+        n = len(result.actions)
+        info(f"plan: {n} step{'s' if n != 1 else ''} (shortest), {result.seconds:.3f}s")
+
+
+def _templates(env: str):
+    from nesyc_cli.errors import UsageError
+    from nesyc_cli.parsers.template import TemplateSet
+
+    path = Path(env)
+    if not (path.suffix in (".yaml", ".yml") and path.is_file()):
+        from nesyc_cli.data import data_path
+
+        path = data_path("envs", env, "templates.yaml")
+        if not path.is_file():
+            raise UsageError(f"unknown --env {env}: no templates at {path}")
+    return TemplateSet.load(path)
+
+
+def _goal(goal: str | None, task, templates, env: str | None) -> list[str]:
+    from nesyc_cli import planner
+    from nesyc_cli.errors import InputError, UsageError
+    from nesyc_cli.records import read_text
+
+    if goal is None:
+        if task.goal is not None:
+            return task.goal
+        if templates is not None and task.instruction:
+            goal, source = task.instruction, "<instruction>"
+        else:
+            raise UsageError('give --goal (the state has no "goal" field)')
+    elif goal == "-" or Path(goal).is_file():
+        source, goal = ("<stdin>" if goal == "-" else goal), read_text(goal)
+    else:
+        source = "--goal"
+    if templates is not None:
+        parsed = templates.parse_instruction(goal.strip(), [*task.state, *task.statics])
+        if parsed is not None:
+            return parsed
+        try:
+            return planner.read_goal(goal, source)
+        except InputError:
+            raise InputError(f"no instruction template of --env {env} matches {goal.strip()!r}") from None
+    return planner.read_goal(goal, source)
+
+
+def register(app: typer.Typer) -> None:
+    app.command("plan")(plan)

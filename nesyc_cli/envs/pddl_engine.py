@@ -1,0 +1,430 @@
+"""A grounded STRIPS simulator for PDDL domains parsed by the `pddl` library.
+
+Supported: typing, negative preconditions, equality, and effects with `forall`/`when` over literals.
+Names are mapped to ASP constants (lower case, `-` to `_`), so atoms read like `at(mug_1,countertop_1)`.
+Predicates that no action changes are statics: they carry no time and are checked once, at grounding.
+A state is a frozenset of fluent ids; every ground action is precomputed as id sets.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+from nesyc_cli.errors import EnvError
+from nesyc_cli.parsers.template import to_constant
+from nesyc_cli.terms import TermSyntaxError, parse_atom
+
+ROOT_TYPE = "object"
+
+
+@dataclass(frozen=True)
+class Lit:
+    """A literal over variables (`?x`) and constants; `=` is equality."""
+
+    pred: str
+    args: tuple[str, ...] = ()
+    positive: bool = True
+
+    def ground(self, binding: dict[str, str]) -> str:
+        return atom_text(self.pred, tuple(binding.get(a, a) for a in self.args))
+
+
+@dataclass(frozen=True)
+class Effect:
+    lit: Lit
+    forall: tuple[tuple[str, str], ...] = ()
+    when: tuple[Lit, ...] = ()
+
+
+@dataclass(frozen=True)
+class Schema:
+    name: str
+    params: tuple[tuple[str, str], ...]
+    pre: tuple[Lit, ...]
+    effects: tuple[Effect, ...]
+
+    def with_pre(self, extra: tuple[Lit, ...]) -> Schema:
+        return replace(self, pre=self.pre + tuple(e for e in extra if e not in self.pre))
+
+
+@dataclass
+class Domain:
+    name: str
+    types: dict[str, str]                      # type -> parent type
+    constants: dict[str, str]                  # constant -> type
+    predicates: dict[str, tuple[str, ...]]     # predicate -> argument types
+    schemas: dict[str, Schema]
+    pddl_names: dict[str, str] = field(default_factory=dict)   # ASP name -> PDDL name
+
+    def fluent_predicates(self, schemas: list[str] | None = None) -> set[str]:
+        chosen = self.schemas.values() if schemas is None else [self.schemas[s] for s in schemas]
+        return {e.lit.pred for s in chosen for e in s.effects}
+
+    def ancestors(self, type_name: str) -> list[str]:
+        out, seen = [], set()
+        while type_name and type_name != ROOT_TYPE and type_name not in seen:
+            seen.add(type_name)
+            out.append(type_name)
+            type_name = self.types.get(type_name, ROOT_TYPE)
+        return out
+
+    def restrict(self, names: list[str]) -> Domain:
+        return replace(self, schemas={n: self.schemas[n] for n in names})
+
+    def with_preconditions(self, extra: dict[str, list[Lit]]) -> Domain:
+        unknown = set(extra) - set(self.schemas)
+        if unknown:
+            raise EnvError(f"precondition shift names unknown actions: {', '.join(sorted(unknown))}")
+        schemas = {n: s.with_pre(tuple(extra.get(n, ()))) for n, s in self.schemas.items()}
+        return replace(self, schemas=schemas)
+
+
+@dataclass
+class Problem:
+    name: str
+    objects: dict[str, str]     # object -> type (domain constants excluded)
+    init: set[str]              # ground atoms, statics and fluents
+    goal: list[str]             # positive ground atoms
+    goal_negative: list[str] = field(default_factory=list)
+
+
+def atom_text(pred: str, args: tuple[str, ...]) -> str:
+    return f"{pred}({','.join(args)})" if args else pred
+
+
+def split_atom(atom: str) -> tuple[str, tuple[str, ...]]:
+    try:
+        term = parse_atom(atom)
+    except TermSyntaxError as exc:
+        raise EnvError(f"bad atom {atom!r}: {exc}") from None
+    return term.name, tuple(str(a) for a in term.args)
+
+
+# ---------------------------------------------------------------- reading PDDL through `pddl`
+
+
+class _Names:
+    def __init__(self):
+        self.to_pddl: dict[str, str] = {}
+
+    def __call__(self, name) -> str:
+        raw = str(name)
+        asp = to_constant(raw.replace("-", " ")) or "x"
+        if self.to_pddl.setdefault(asp, raw) != raw:
+            raise EnvError(f"PDDL names {self.to_pddl[asp]!r} and {raw!r} both map to {asp!r}")
+        return asp
+
+
+def _var(v) -> str:
+    return "?" + to_constant(str(v.name).replace("-", " "))
+
+
+def _term(t, names: _Names) -> str:
+    from pddl.logic.terms import Variable
+
+    return _var(t) if isinstance(t, Variable) else names(t.name)
+
+
+def _literals(formula, names: _Names, where: str) -> list[Lit]:
+    from pddl.logic.base import And, Not
+    from pddl.logic.predicates import EqualTo, Predicate
+
+    if formula is None:
+        return []
+    if isinstance(formula, And):
+        return [lit for op in formula.operands for lit in _literals(op, names, where)]
+    positive = True
+    if isinstance(formula, Not):
+        positive, formula = False, formula.argument
+    if isinstance(formula, Predicate):
+        return [Lit(names(formula.name), tuple(_term(t, names) for t in formula.terms), positive)]
+    if isinstance(formula, EqualTo):
+        return [Lit("=", (_term(formula.left, names), _term(formula.right, names)), positive)]
+    raise EnvError(f"{where}: unsupported PDDL construct {formula}; use conjunctions of literals")
+
+
+def _effects(effect, names: _Names, where: str, forall=(), when=()) -> list[Effect]:
+    from pddl.logic.base import And
+    from pddl.logic.effects import Forall, When
+
+    if isinstance(effect, And):
+        return [e for op in effect.operands for e in _effects(op, names, where, forall, when)]
+    if isinstance(effect, Forall):
+        new = tuple(sorted((_var(v), _type_of(v, names)) for v in effect.variables))
+        return _effects(effect.effect, names, where, forall + new, when)
+    if isinstance(effect, When):
+        return _effects(effect.effect, names, where, forall,
+                        when + tuple(_literals(effect.condition, names, where)))
+    return [Effect(lit, forall, when) for lit in _literals(effect, names, where)]
+
+
+def _type_of(thing, names: _Names) -> str:
+    tags = sorted(getattr(thing, "type_tags", ()) or ())
+    if len(tags) > 1:
+        raise EnvError(f"'either' types are not supported ({thing})")
+    return names(tags[0]) if tags else ROOT_TYPE
+
+
+def _read(path: str | Path, what: str):
+    import pddl
+
+    path = Path(path)
+    if not path.is_file():
+        raise EnvError(f"{path}: no such {what} file")
+    parse = pddl.parse_domain if what == "domain" else pddl.parse_problem
+    try:
+        return parse(str(path))
+    except Exception as exc:  # the library raises lark and its own errors alike
+        first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        raise EnvError(f"{path}: cannot parse PDDL {what}: {first}") from None
+
+
+def load_domain(path: str | Path) -> Domain:
+    raw = _read(path, "domain")
+    names = _Names()
+    types = {names(t): (names(p) if p else ROOT_TYPE) for t, p in raw.types.items()}
+    constants = {names(c.name): _type_of(c, names) for c in raw.constants}
+    predicates = {names(p.name): tuple(_type_of(t, names) for t in p.terms) for p in raw.predicates}
+    schemas = {}
+    for action in sorted(raw.actions, key=lambda a: str(a.name)):
+        name = names(action.name)
+        where = f"{path}: action {action.name}"
+        params = tuple((_var(v), _type_of(v, names)) for v in action.parameters)
+        schemas[name] = Schema(name, params, tuple(_literals(action.precondition, names, where)),
+                               tuple(_effects(action.effect, names, where)))
+    return Domain(names(raw.name), types, constants, predicates, schemas, names.to_pddl)
+
+
+def load_problem(path: str | Path, domain: Domain) -> Problem:
+    raw = _read(path, "problem")
+    names = _Names()
+    names.to_pddl.update(domain.pddl_names)
+    name = names(raw.name)
+    objects = {names(o.name): _type_of(o, names) for o in raw.objects}
+    init = set()
+    for fact in raw.init:
+        lits = _literals(fact, names, f"{path}: init")
+        init.update(lit.ground({}) for lit in lits if lit.positive)
+    goal = _literals(raw.goal, names, f"{path}: goal")
+    domain.pddl_names.update(names.to_pddl)
+    return Problem(name, objects, init,
+                   [g.ground({}) for g in goal if g.positive],
+                   [g.ground({}) for g in goal if not g.positive])
+
+
+# ---------------------------------------------------------------- grounding
+
+
+@dataclass(frozen=True)
+class CondEffect:
+    pos: frozenset[int]
+    neg: frozenset[int]
+    add: frozenset[int]
+    delete: frozenset[int]
+
+
+@dataclass(frozen=True)
+class GroundAction:
+    atom: str
+    name: str
+    args: tuple[str, ...]
+    pos: frozenset[int]
+    neg: frozenset[int]
+    add: frozenset[int]
+    delete: frozenset[int]
+    cond: tuple[CondEffect, ...] = ()
+
+
+class Task:
+    """A domain grounded over one problem's objects: ground actions, fluent ids, the initial state."""
+
+    def __init__(self, domain: Domain, problem: Problem, agent_actions: list[str] | None = None,
+                 type_names: dict[str, str] | None = None):
+        self.domain, self.problem = domain, problem
+        self.type_names = type_names or {}
+        self.objects = dict(domain.constants) | problem.objects
+        self.agent_actions = sorted(agent_actions if agent_actions is not None else domain.schemas)
+        self.fluent_preds = domain.fluent_predicates()
+        self.statics = frozenset(self._statics())
+        self.atoms: list[str] = []
+        self.ids: dict[str, int] = {}
+        self._by_type = self._objects_by_type()
+        self.actions: dict[str, GroundAction] = {}
+        for name in self.agent_actions:
+            for ga in self._ground(domain.schemas[name]):
+                self.actions[ga.atom] = ga
+        self.action_list = [self.actions[a] for a in sorted(self.actions)]
+        self._events: dict[str, GroundAction] | None = None
+        fluents = sorted(a for a in problem.init if split_atom(a)[0] in self.fluent_preds)
+        self.init = frozenset(self.fid(a) for a in fluents)
+        self.goal_ids = frozenset(self.fid(g) for g in problem.goal
+                                  if split_atom(g)[0] in self.fluent_preds)
+        self.goal_neg_ids = frozenset(self.fid(g) for g in problem.goal_negative)
+
+    # ---- facts
+
+    def fid(self, atom: str) -> int:
+        i = self.ids.get(atom)
+        if i is None:
+            i = self.ids[atom] = len(self.atoms)
+            self.atoms.append(atom)
+        return i
+
+    def facts(self, state: frozenset[int]) -> list[str]:
+        return sorted(self.atoms[i] for i in state)
+
+    def state_of(self, atoms) -> frozenset[int]:
+        return frozenset(self.fid(a) for a in atoms)
+
+    def _statics(self) -> set[str]:
+        out = {a for a in self.problem.init if split_atom(a)[0] not in self.fluent_preds}
+        for obj, type_name in self.objects.items():
+            out.update(f"{self.type_names.get(t, t)}({obj})" for t in self.domain.ancestors(type_name))
+        return out
+
+    def _objects_by_type(self) -> dict[str, list[str]]:
+        by_type: dict[str, list[str]] = {ROOT_TYPE: sorted(self.objects)}
+        for obj in sorted(self.objects):
+            for t in self.domain.ancestors(self.objects[obj]):
+                by_type.setdefault(t, []).append(obj)
+        return by_type
+
+    def objects_of(self, type_name: str) -> list[str]:
+        return list(self._by_type.get(type_name, []))
+
+    # ---- grounding
+
+    def _holds_static(self, lit: Lit, binding: dict[str, str]) -> bool:
+        if lit.pred == "=":
+            a, b = (binding.get(x, x) for x in lit.args)
+            return (a == b) == lit.positive
+        return (lit.ground(binding) in self.statics) == lit.positive
+
+    def _is_static(self, lit: Lit) -> bool:
+        return lit.pred == "=" or lit.pred not in self.fluent_preds
+
+    def _candidates(self, schema: Schema) -> list[list[str]]:
+        out = []
+        for var, type_name in schema.params:
+            unary = [lit for lit in schema.pre if lit.args == (var,) and self._is_static(lit)]
+            out.append([o for o in self._by_type.get(type_name, [])
+                        if all(self._holds_static(lit, {var: o}) for lit in unary)])
+        return out
+
+    def _ground(self, schema: Schema):
+        static = [lit for lit in schema.pre if self._is_static(lit)]
+        fluent = [lit for lit in schema.pre if not self._is_static(lit)]
+        variables = [v for v, _ in schema.params]
+        for values in itertools.product(*self._candidates(schema)):
+            binding = dict(zip(variables, values, strict=True))
+            if not all(self._holds_static(lit, binding) for lit in static):
+                continue
+            yield self._ground_action(schema, binding, values, fluent)
+
+    def _ground_action(self, schema, binding, values, fluent) -> GroundAction:
+        add, delete, cond = set(), set(), []
+        for eff in schema.effects:
+            for b in self._forall(eff, binding):
+                if not all(self._holds_static(lit, b) for lit in eff.when if self._is_static(lit)):
+                    continue
+                dynamic = [lit for lit in eff.when if not self._is_static(lit)]
+                target = self.fid(eff.lit.ground(b))
+                if not dynamic or (len(dynamic) == 1 and not eff.lit.positive and dynamic[0].positive
+                                   and self.fid(dynamic[0].ground(b)) == target):
+                    # "delete f when f" is an unconditional delete
+                    (add if eff.lit.positive else delete).add(target)
+                    continue
+                pos = frozenset(self.fid(lit.ground(b)) for lit in dynamic if lit.positive)
+                neg = frozenset(self.fid(lit.ground(b)) for lit in dynamic if not lit.positive)
+                one = frozenset([target])
+                cond.append(CondEffect(pos, neg, one if eff.lit.positive else frozenset(),
+                                       frozenset() if eff.lit.positive else one))
+        return GroundAction(
+            atom=atom_text(schema.name, tuple(values)), name=schema.name, args=tuple(values),
+            pos=frozenset(self.fid(lit.ground(binding)) for lit in fluent if lit.positive),
+            neg=frozenset(self.fid(lit.ground(binding)) for lit in fluent if not lit.positive),
+            add=frozenset(add), delete=frozenset(delete), cond=tuple(cond))
+
+    def _forall(self, eff: Effect, binding: dict[str, str]):
+        if not eff.forall:
+            yield binding
+            return
+        pools = [self._by_type.get(t, []) for _, t in eff.forall]
+        for values in itertools.product(*pools):
+            yield binding | dict(zip((v for v, _ in eff.forall), values, strict=True))
+
+    # ---- simulation
+
+    @staticmethod
+    def applicable(ga: GroundAction, state: frozenset[int]) -> bool:
+        return ga.pos <= state and not (ga.neg & state)
+
+    @staticmethod
+    def apply(ga: GroundAction, state: frozenset[int]) -> frozenset[int]:
+        if not ga.cond:
+            return (state - ga.delete) | ga.add
+        add, delete = set(ga.add), set(ga.delete)
+        for ce in ga.cond:
+            if ce.pos <= state and not (ce.neg & state):
+                add |= ce.add
+                delete |= ce.delete
+        return (state - delete) | add
+
+    def applicable_actions(self, state: frozenset[int]) -> list[GroundAction]:
+        return [ga for ga in self.action_list if ga.pos <= state and not (ga.neg & state)]
+
+    @property
+    def events(self) -> dict[str, GroundAction]:
+        """Ground exogenous events (schemas that are not agent actions), grounded on first use."""
+        if self._events is None:
+            self._events = {}
+            for name in sorted(set(self.domain.schemas) - set(self.agent_actions)):
+                for ga in self._ground(self.domain.schemas[name]):
+                    self._events[ga.atom] = ga
+            self._triggers: dict[int, list[GroundAction]] = {}
+            self._untriggered: list[GroundAction] = []
+            for ga in sorted(self._events.values(), key=lambda g: g.atom):
+                if ga.pos:
+                    self._triggers.setdefault(min(ga.pos), []).append(ga)
+                else:
+                    self._untriggered.append(ga)
+        return self._events
+
+    def applicable_events(self, state: frozenset[int]) -> list[GroundAction]:
+        """Exogenous events that can happen in `state`, sorted by atom."""
+        if not self.events:
+            return []
+        candidates = list(self._untriggered)
+        for f in state:
+            candidates.extend(self._triggers.get(f, ()))
+        return sorted((ga for ga in candidates if ga.pos <= state and not (ga.neg & state)),
+                      key=lambda ga: ga.atom)
+
+    def goal_met(self, state: frozenset[int], goal: frozenset[int] | None = None,
+                 goal_neg: frozenset[int] | None = None) -> bool:
+        goal = self.goal_ids if goal is None else goal
+        goal_neg = self.goal_neg_ids if goal_neg is None else goal_neg
+        return goal <= state and not (goal_neg & state)
+
+
+# ---------------------------------------------------------------- writing PDDL (for other tools)
+
+
+def problem_to_pddl(domain: Domain, problem: Problem) -> str:
+    """The problem as PDDL text in the domain's own names, so other planners can read it."""
+    back = domain.pddl_names
+
+    def name(x: str) -> str:
+        return back.get(x, x)
+
+    def atom(a: str) -> str:
+        pred, args = split_atom(a)
+        return "(" + " ".join([name(pred), *map(name, args)]) + ")"
+
+    objects = " ".join(f"{name(o)} - {name(t)}" for o, t in sorted(problem.objects.items()))
+    init = " ".join(atom(a) for a in sorted(problem.init) if split_atom(a)[0] in domain.predicates)
+    goals = [atom(g) for g in problem.goal] + [f"(not {atom(g)})" for g in problem.goal_negative]
+    return (f"(define (problem {name(problem.name)}) (:domain {name(domain.name)})\n"
+            f"  (:objects {objects})\n  (:init {init})\n  (:goal (and {' '.join(goals)})))\n")

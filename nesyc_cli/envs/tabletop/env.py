@@ -1,0 +1,256 @@
+"""TabletopEnv: the Gymnasium face of the PyBullet tabletop. Text in, text out; physics in between."""
+
+from __future__ import annotations
+
+import math
+import string
+
+import gymnasium as gym
+import numpy as np
+
+from nesyc_cli.data import data_path
+from nesyc_cli.envs.tabletop import text
+from nesyc_cli.envs.tabletop.catalog import load_catalog
+from nesyc_cli.envs.tabletop.sim import Outcome, Placement, Sim
+from nesyc_cli.envs.tabletop.tasks import TASKS, free_at, hanoi_goal, make_scenario, reference_plan
+from nesyc_cli.errors import EnvError
+from nesyc_cli.parsers.template import TemplateSet
+from nesyc_cli.terms import TermSyntaxError, parse_atom
+
+SETTINGS = ("static", "low", "high")
+CHARSET = string.ascii_letters + string.digits + " .,:;!?'()_-"
+MAX_TEXT = 8192
+DIRECTIONS = {"left": 1, "counterclockwise": 1, "anticlockwise": 1, "right": -1, "clockwise": -1}
+
+
+class TabletopEnv(gym.Env):
+    """A Franka Panda at a table. Actions are command strings equal to their atoms, e.g. grasp(red_cube_1,focus).
+
+    Options for reset: {"task": one of pick_place, clean_up, stack, hanoi}. Without it the task is drawn
+    from the seed. Settings: static; low (objects are nudged or moved by someone during the episode);
+    high (new kinds of object, a very heavy block, perturbations and a goal change mid-episode).
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 2}
+
+    def __init__(self, setting: str = "static", task: str | None = None, max_steps: int = 40,
+                 render_mode: str | None = None, width: int = 320, height: int = 240):
+        if setting not in SETTINGS:
+            raise EnvError(f"tabletop: unknown setting {setting!r}: choose one of {', '.join(SETTINGS)}")
+        if task is not None and task not in TASKS:
+            raise EnvError(f"tabletop: unknown task {task!r}: choose one of {', '.join(TASKS)}")
+        if render_mode not in (None, "rgb_array"):
+            raise EnvError(f"tabletop: unknown render mode {render_mode!r}: use rgb_array")
+        self.setting, self.task, self.max_steps = setting, task, max_steps
+        self.render_mode, self.width, self.height = render_mode, width, height
+        self.observation_space = gym.spaces.Text(max_length=MAX_TEXT, min_length=0, charset=CHARSET)
+        self.action_space = gym.spaces.Text(max_length=200, min_length=1, charset=CHARSET)
+        self.catalog = load_catalog()
+        self.templates = TemplateSet.load(data_path("envs", "tabletop", "templates.yaml"))
+        self.sim: Sim | None = None
+        self._seed: int | None = None
+
+    # ------------------------------------------------------------ gymnasium API
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        if seed is not None:
+            self._seed = seed
+        if self.sim is None:
+            self.sim = Sim(self.catalog)
+        task = (options or {}).get("task") or self.task or str(self.np_random.choice(TASKS))
+        self.scenario = make_scenario(self.catalog, task, self.setting, self.np_random)
+        self.sim.build(self.scenario.placements)
+        self.names = self.scenario.names
+        self.statics = self.catalog.statics(self.names)
+        self.goal = list(self.scenario.goal)
+        self.instruction = self._instruction(task, self.scenario.slots)
+        self.steps, self.perturbations = 0, []
+        self._schedule()
+        self.facts = self.sim.facts()
+        self.pegs = self._pegs()
+        self.plan = reference_plan(self.catalog, self.facts, self.goal, self.pegs)
+        obs = text.first_observation(self.catalog, self.names, self.facts, self.statics)
+        return f"{obs} Your task is to: {self.instruction}", self._info(True, None)
+
+    def step(self, action):
+        self.steps += 1
+        atom, sentences, ok = self._act(str(action))
+        before, self.facts = self.facts, self.sim.facts()
+        events = self._perturb()
+        if events:
+            sentences += events
+            self.facts = self.sim.facts()
+        sentences += text.changes(before, self.facts)
+        sentences += self._maybe_change_goal()
+        reached = all(g in self.facts for g in self.goal)
+        truncated = not reached and self.steps >= self.max_steps
+        return " ".join(sentences), float(reached), reached, truncated, self._info(ok, atom)
+
+    def render(self):
+        if self.render_mode != "rgb_array" or self.sim is None:
+            return None
+        return self.sim.render(self.width, self.height)
+
+    def close(self):
+        if self.sim is not None:
+            self.sim.close()
+            self.sim = None
+
+    # ------------------------------------------------------------ actions
+
+    def _act(self, command: str) -> tuple[str | None, list[str], bool]:
+        term = _command_atom(command.strip()) or _command_atom(self.templates.parse_action(command.strip()))
+        run = self._skill(term) if term is not None else None
+        if run is None:
+            return None, [text.NOTHING], False
+        result: Outcome = run()
+        args = [str(a) for a in term.args]
+        if term.name == "place" and result.ok:
+            result = self._check_place(*args)
+        return str(term), text.outcome(term.name, args, result.ok, result.reason), result.ok
+
+    def _skill(self, term):
+        """A callable that runs the skill, or None when the command names nothing that exists."""
+        args = [str(a) for a in term.args]
+        movable = [n for n in self.names if self.catalog.spec(n).movable]
+        places = ["table", *self.names]
+        if term.name == "grasp" and len(args) == 2 and args[0] in movable and args[1] in self.catalog.grips:
+            return lambda: self.sim.grasp(args[0], self.catalog.grips[args[1]])
+        if term.name == "move_to" and len(args) == 1 and args[0] in self.names:
+            return lambda: self.sim.move_to(args[0])
+        if term.name == "place" and len(args) == 2 and args[0] in movable and args[1] in places \
+                and args[0] != args[1]:
+            return lambda: self._place(*args)
+        if term.name == "rotate" and len(args) == 2 and args[0] in DIRECTIONS and isinstance(term.args[1], int) \
+                and 0 < term.args[1] <= 360:
+            return lambda: self.sim.rotate(DIRECTIONS[args[0]] * term.args[1])
+        if term.name in ("open_gripper", "back_to_default_pose") and not args:
+            return getattr(self.sim, term.name)
+        return None
+
+    def _place(self, obj: str, target: str) -> Outcome:
+        if self.sim.holding() != obj:
+            return Outcome(False, "not_held")
+        return self.sim.place(obj, target, self._spot(obj, target))
+
+    def _check_place(self, obj: str, target: str) -> Outcome:
+        facts = self.sim.facts()
+        if f"on({obj},{target})" in facts or f"in({obj},{target})" in facts:
+            return Outcome(True)
+        return Outcome(False, "misplaced")
+
+    def _spot(self, obj: str, target: str) -> tuple[float, float]:
+        spec = self.catalog.spec(target) if target != "table" else None
+        if spec is None:
+            here = self.sim.ee()
+            return self._free_spot(obj, (here[0], here[1]))
+        centre = self.sim.position(target)
+        if not spec.receptacle:
+            return float(centre[0]), float(centre[1])
+        quarter = [s / 4 for s in spec.size[:2]]
+        slots = [(centre[0] + dx * quarter[0], centre[1] + dy * quarter[1]) for dx in (-1, 1) for dy in (-1, 1)]
+        others = [self.sim.position(n) for n in self.names if n != obj and self.catalog.spec(n).movable]
+        return max(slots, key=lambda s: min((math.hypot(s[0] - o[0], s[1] - o[1]) for o in others), default=1.0))
+
+    def _free_spot(self, obj: str, near: tuple[float, float], rng=None) -> tuple[float, float]:
+        area = self.catalog.layout["area"]
+        xs, ys = np.linspace(*area["x"], 9), np.linspace(*area["y"], 13)
+        spots = [(float(x), float(y)) for x in xs for y in ys if self._free(obj, x, y)]
+        if not spots:
+            return near
+        if rng is not None:
+            return spots[int(rng.integers(len(spots)))]
+        return min(spots, key=lambda s: (math.hypot(s[0] - near[0], s[1] - near[1]), s))
+
+    def _free(self, obj: str, x: float, y: float) -> bool:
+        others = [Placement(n, *self.sim.position(n)[:2]) for n in self.names]
+        return free_at(self.catalog, obj, x, y, others)
+
+    # ------------------------------------------------------------ dynamics of the settings
+
+    def _schedule(self) -> None:
+        self.events: dict[int, str] = {}
+        self.goal_change_step = None
+        if self.setting == "static":
+            return
+        for step in sorted(self.np_random.choice(np.arange(1, 9), size=2, replace=False)):
+            self.events[int(step)] = "moved" if self.np_random.random() < 0.5 else "nudged"
+        if self.setting == "high":
+            self.goal_change_step = int(self.np_random.integers(2, 5))
+
+    def _perturb(self) -> list[str]:
+        kind = self.events.get(self.steps)
+        if kind is None:
+            return []
+        held = self.sim.holding()
+        candidates = [n for n in self.names if self.catalog.spec(n).movable and n != held
+                      and f"clear({n})" in self.facts and self.catalog.spec(n).kind not in ("box",)]
+        if not candidates:
+            return []
+        name = candidates[int(self.np_random.integers(len(candidates)))]
+        pos = self.sim.position(name)
+        yaw = float(self.np_random.uniform(-0.3, 0.3))
+        if kind == "moved":
+            x, y = self._free_spot(name, (pos[0], pos[1]), rng=self.np_random)
+        else:
+            angle = float(self.np_random.uniform(0, 2 * math.pi))
+            x, y = pos[0] + 0.03 * math.cos(angle), pos[1] + 0.03 * math.sin(angle)
+            if not self._free(name, x, y) or f"on({name},table)" not in self.facts:
+                x, y = pos[0], pos[1]
+        self.sim.displace(name, float(x), float(y), yaw)
+        self.perturbations.append({"kind": kind, "step": self.steps, "detail": {
+            "object": name, "to": [round(float(x), 3), round(float(y), 3)]}})
+        return [text.EVENTS[kind].format(text.say(name))]
+
+    def _maybe_change_goal(self) -> list[str]:
+        if self.goal_change_step != self.steps:
+            return []
+        in_goal = {str(parse_atom(g).args[0]) for g in self.goal}
+        options = [n for n in self.names if self.catalog.spec(n).movable and self.catalog.spec(n).grip
+                   and n not in in_goal and not self.catalog.spec(n).kind == "disc"]
+        receptacles = [n for n in self.names if self.catalog.spec(n).receptacle]
+        if not options or not receptacles:
+            return []
+        obj = options[int(self.np_random.integers(len(options)))]
+        receptacle = receptacles[int(self.np_random.integers(len(receptacles)))]
+        self.goal = [f"in({obj},{receptacle})"]
+        self.instruction = self._instruction("pick_place", {"o": obj, "r": receptacle})
+        self.pegs = None
+        self.plan = reference_plan(self.catalog, self.facts, self.goal)
+        self.perturbations.append({"kind": "goal_change", "step": self.steps, "detail": {"goal": self.goal}})
+        return [f"Your new task is to: {self.instruction}"]
+
+    # ------------------------------------------------------------ text and info
+
+    def _instruction(self, task: str, slots: dict) -> str:
+        shapes = {"pick_place": ["in({o},{r})"], "clean_up": ["in({cups},{r})"],
+                  "stack": ["on({a},{b})", "on({b},{c})"],
+                  "hanoi": hanoi_goal(["{a}", "{b}", "{c}"], "{p}")}
+        fitting = [t for t in self.templates.instructions if sorted(t.goal) == sorted(shapes[task])]
+        template = fitting[int(self.np_random.integers(len(fitting)))]
+        values = {k: (text.listing(v) if isinstance(v, list) else text.say(v)) for k, v in slots.items()}
+        sentence = template.pattern.format(**{k: values.get(k, "") for k in template.slots})
+        return sentence[0].upper() + sentence[1:]
+
+    def _pegs(self) -> tuple | None:
+        if self.scenario.task != "hanoi":
+            return None
+        return "peg_1", self.scenario.slots["p"], self.scenario.slots["aux"]
+
+    def _info(self, ok: bool, atom: str | None) -> dict:
+        return {"facts": sorted(self.facts), "statics": sorted(self.statics), "goal": list(self.goal),
+                "instruction": self.instruction, "success": ok, "action_atom": atom,
+                "reference_plan": list(self.plan), "reference_plan_atoms": list(self.plan),
+                "perturbations": [dict(p) for p in self.perturbations], "seed": self._seed,
+                "task": self.scenario.task}
+
+
+def _command_atom(command: str | None):
+    """The atom a command names: the command itself, or its display form read back by the templates."""
+    if not command:
+        return None
+    try:
+        return parse_atom(command)
+    except TermSyntaxError:
+        return None

@@ -1,0 +1,504 @@
+"""The PyBullet world: a Franka Panda at a table, skills run by inverse kinematics and motor control.
+
+Physics decides every outcome. A grasp closes the fingers with the grip's force at the grip's grab
+region (paper Table 9) and succeeds only if, after closing, both fingers touch the object from the side
+and, after lifting, the object has risen with the hand. Too wide, too heavy, slipping and crushing all
+come out of the simulation; nothing here lists which grip suits which object.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import ctypes
+import functools
+import math
+import os
+import sys
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from nesyc_cli.envs.tabletop.catalog import Catalog, Grip, Spec
+
+
+@contextlib.contextmanager
+def _quiet_stdout():
+    """Keep pybullet's C-level banners ("pybullet build time", "argv[0]=") off stdout, which pipes use."""
+    sys.stdout.flush()
+    saved = os.dup(1)
+    try:
+        with open(os.devnull, "w") as devnull:
+            os.dup2(devnull.fileno(), 1)
+            yield
+            ctypes.CDLL(None).fflush(None)  # C stdio buffers would print the banner at exit
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
+
+
+with _quiet_stdout():
+    import pybullet
+import pybullet_data  # noqa: E402
+
+
+class BulletClient:
+    """pybullet's functions bound to one DIRECT physics client."""
+
+    def __init__(self):
+        with _quiet_stdout():
+            self.id = pybullet.connect(pybullet.DIRECT)
+
+    def __getattr__(self, name):
+        return functools.partial(getattr(pybullet, name), physicsClientId=self.id)
+
+    def disconnect(self) -> None:
+        if self.id >= 0:
+            pybullet.disconnect(physicsClientId=self.id)
+            self.id = -1
+
+    def __del__(self):
+        with contextlib.suppress(Exception):
+            self.disconnect()
+
+TABLE_Z = 0.625
+TIME_STEP = 1.0 / 120.0
+SOLVER_ITERATIONS = 200
+ARM = list(range(7))
+FINGERS = [9, 10]
+EE_LINK = 11
+HOME = [0.0, -0.35, 0.0, -2.3, 0.0, 1.95, math.pi / 4]
+ARM_FORCES = [87.0] * 4 + [12.0] * 3
+FINGER_OPEN = 0.04
+OPEN_FORCE = 20.0
+HOVER = 0.24
+JOINT_SPEED = 1.2  # rad/s, so a held load is carried without jerks
+LIFT = 0.12
+FLOOR = 0.01
+MIN_GAP = 0.003
+OPEN_GAP = 0.07
+PAD = 0.01  # half a finger pad: the fingers never aim beyond the object's edge
+BROKEN_RGBA = [0.35, 0.3, 0.3, 1.0]
+
+
+@dataclass
+class Outcome:
+    ok: bool
+    reason: str = ""
+    detail: dict = field(default_factory=dict)
+
+
+@dataclass
+class Placement:
+    name: str
+    x: float
+    y: float
+    z: float = TABLE_Z  # height of the bottom face
+    yaw: float = 0.0
+
+
+class Sim:
+    """One physics client. `build` lays out a scene; skills return an Outcome; `facts` reads the state."""
+
+    def __init__(self, catalog: Catalog):
+        self.catalog = catalog
+        self.client = BulletClient()
+        self.steps = 0
+        self.bodies: dict[str, int] = {}
+        self.names: dict[int, str] = {}
+
+    def close(self) -> None:
+        self.client.disconnect()
+
+    # ------------------------------------------------------------ scene
+
+    def build(self, placements: list[Placement]) -> None:
+        c = self.client
+        c.resetSimulation()
+        c.setAdditionalSearchPath(pybullet_data.getDataPath())
+        c.setTimeStep(TIME_STEP)
+        c.setGravity(0, 0, -9.81)
+        c.setPhysicsEngineParameter(numSolverIterations=SOLVER_ITERATIONS, deterministicOverlappingPairs=1)
+        self.table = c.loadURDF("table/table.urdf", [0.5, 0, 0], useFixedBase=True)
+        self.robot = c.loadURDF("franka_panda/panda.urdf", [0, 0, TABLE_Z], useFixedBase=True)
+        self.bodies, self.names = {}, {}
+        self.broken: set[str] = set()
+        self.above: str | None = None
+        self.yaw = 0.0
+        self.steps = 0
+        for joint, angle in enumerate(HOME):
+            c.resetJointState(self.robot, joint, angle)
+        for finger in FINGERS:
+            c.resetJointState(self.robot, finger, FINGER_OPEN)
+        gear = c.createConstraint(self.robot, FINGERS[0], self.robot, FINGERS[1], pybullet.JOINT_GEAR,
+                                  [1, 0, 0], [0, 0, 0], [0, 0, 0])
+        c.changeConstraint(gear, gearRatio=-1, erp=0.1, maxForce=50)
+        self._hold_arm(HOME)
+        self._set_fingers(FINGER_OPEN, OPEN_FORCE)
+        for placement in placements:
+            self._add(self.catalog.spec(placement.name), placement)
+        self._settle(40)
+
+    def _add(self, spec: Spec, at: Placement) -> None:
+        c = self.client
+        rgba = [*spec.color, 1.0]
+        orn = c.getQuaternionFromEuler([0, 0, at.yaw])
+        if spec.kind in ("tray", "bin"):
+            body = self._receptacle(spec, rgba, [at.x, at.y, at.z], orn)
+        elif spec.kind == "peg":
+            col = c.createCollisionShape(pybullet.GEOM_CYLINDER, radius=spec.radius, height=spec.height)
+            vis = c.createVisualShapeArray(
+                [pybullet.GEOM_CYLINDER, pybullet.GEOM_CYLINDER], radii=[spec.radius, 0.005],
+                lengths=[spec.height, 0.1], rgbaColors=[rgba, rgba],
+                visualFramePositions=[[0, 0, 0], [0, 0, 0.05]])
+            body = c.createMultiBody(0, col, vis, [at.x, at.y, at.z + spec.height / 2], orn)
+        else:
+            body = self._movable(spec, rgba, [at.x, at.y, at.z + spec.tall / 2], orn)
+        self.bodies[spec.name] = body
+        self.names[body] = spec.name
+
+    def _movable(self, spec: Spec, rgba: list[float], pos: list[float], orn) -> int:
+        c = self.client
+        if spec.shape == "cylinder":
+            col = c.createCollisionShape(pybullet.GEOM_CYLINDER, radius=spec.radius, height=spec.height)
+            vis = c.createVisualShape(pybullet.GEOM_CYLINDER, radius=spec.radius, length=spec.height,
+                                      rgbaColor=rgba)
+        else:
+            half = [s / 2 for s in spec.size]
+            col = c.createCollisionShape(pybullet.GEOM_BOX, halfExtents=half)
+            vis = c.createVisualShape(pybullet.GEOM_BOX, halfExtents=half, rgbaColor=rgba)
+        body = c.createMultiBody(spec.mass, col, vis, pos, orn)
+        c.changeDynamics(body, -1, lateralFriction=spec.friction, spinningFriction=0.001,
+                         rollingFriction=0.0001)
+        return body
+
+    def _receptacle(self, spec: Spec, rgba: list[float], pos: list[float], orn) -> int:
+        sx, sy, wall = spec.size[0] / 2, spec.size[1] / 2, spec.wall
+        t = 0.005
+        halves = [[sx, sy, FLOOR / 2], [t, sy, wall / 2], [t, sy, wall / 2], [sx, t, wall / 2], [sx, t, wall / 2]]
+        frames = [[0, 0, FLOOR / 2], [sx - t, 0, wall / 2], [t - sx, 0, wall / 2], [0, sy - t, wall / 2],
+                  [0, t - sy, wall / 2]]
+        c = self.client
+        col = c.createCollisionShapeArray([pybullet.GEOM_BOX] * 5, halfExtents=halves, collisionFramePositions=frames)
+        vis = c.createVisualShapeArray([pybullet.GEOM_BOX] * 5, halfExtents=halves, visualFramePositions=frames,
+                                       rgbaColors=[rgba] * 5)
+        return c.createMultiBody(0, col, vis, pos, orn)
+
+    # ------------------------------------------------------------ low-level control
+
+    def _step(self, n: int = 1) -> None:
+        for _ in range(n):
+            self.client.stepSimulation()
+        self.steps += n
+
+    def _settle(self, cap: int = 60) -> None:
+        """Step until nothing movable moves, at most `cap` steps."""
+        movable = [b for n, b in self.bodies.items() if self.catalog.spec(n).movable]
+        for _ in range(cap // 5):
+            self._step(5)
+            speeds = [np.linalg.norm(self.client.getBaseVelocity(b)[0]) for b in movable]
+            if max(speeds, default=0.0) < 0.005:
+                return
+
+    def _arm_q(self) -> list[float]:
+        return [s[0] for s in self.client.getJointStates(self.robot, ARM)]
+
+    def _hold_arm(self, q) -> None:
+        for joint, angle, force in zip(ARM, q, ARM_FORCES, strict=True):
+            self.client.setJointMotorControl2(self.robot, joint, pybullet.POSITION_CONTROL, targetPosition=float(angle),
+                                              force=force, positionGain=0.12, maxVelocity=JOINT_SPEED)
+
+    def _drive(self, q, cap: int = 120, tol: float = 2e-3, watch=None) -> bool:
+        """Drive the arm to joint angles `q`; False when it stalls or runs out of steps."""
+        self._hold_arm(q)
+        prev, still = None, 0
+        for _ in range(cap):
+            self._step()
+            if watch is not None:
+                watch()
+            cur = np.array(self._arm_q())
+            if np.max(np.abs(cur - q)) < tol:
+                return True
+            still = still + 1 if prev is not None and np.max(np.abs(cur - prev)) < 2e-5 else 0
+            if still >= 8:
+                return False
+            prev = cur
+        return False
+
+    def _ik(self, pos, yaw: float) -> np.ndarray:
+        c = self.client
+        orn = c.getQuaternionFromEuler([math.pi, 0, yaw])
+        lower = [-2.9, -1.76, -2.9, -3.07, -2.9, -0.017, -2.9, 0, 0]
+        upper = [2.9, 1.76, 2.9, -0.07, 2.9, 3.75, 2.9, 0.04, 0.04]
+        ranges = [u - lo for u, lo in zip(upper, lower, strict=True)]
+        rest = HOME[:6] + [HOME[6] - yaw, FINGER_OPEN, FINGER_OPEN]
+        q = c.calculateInverseKinematics(self.robot, EE_LINK, list(pos), orn, lowerLimits=lower, upperLimits=upper,
+                                         jointRanges=ranges, restPoses=rest, maxNumIterations=100,
+                                         residualThreshold=1e-5)
+        return np.array(q[:7])
+
+    def _go(self, pos, cap: int = 120, tol: float = 2e-3, watch=None) -> bool:
+        return self._drive(self._ik(pos, self.yaw), cap, tol, watch)
+
+    def ee(self) -> np.ndarray:
+        return np.array(self.client.getLinkState(self.robot, EE_LINK, computeForwardKinematics=True)[4])
+
+    def _travel(self, x: float, y: float, z: float | None = None) -> bool:
+        """Rise to the hover height, cross over, and descend to `z` (None: stay at hover)."""
+        hover = TABLE_Z + HOVER
+        here = self.ee()
+        if here[2] < hover - 0.03:
+            self._go([here[0], here[1], hover], tol=1e-2)
+        here = self.ee()
+        dist = math.hypot(x - here[0], y - here[1])
+        legs = max(1, math.ceil(dist / 0.2))
+        for i in range(1, legs + 1):
+            f = i / legs
+            self._go([here[0] + f * (x - here[0]), here[1] + f * (y - here[1]), hover],
+                     tol=2e-3 if i == legs else 2e-2)
+        if z is None:
+            return math.dist(self.ee(), [x, y, hover]) < 0.02
+        self._go([x, y, z])
+        return math.dist(self.ee(), [x, y, z]) < 0.02
+
+    def _set_fingers(self, target: float, force: float, speed: float = 0.3) -> None:
+        for finger in FINGERS:
+            self.client.setJointMotorControl2(self.robot, finger, pybullet.POSITION_CONTROL, targetPosition=target,
+                                              force=force, maxVelocity=speed)
+
+    def gap(self) -> float:
+        return sum(s[0] for s in self.client.getJointStates(self.robot, FINGERS))
+
+    def _finger_forces(self, body: int) -> list[float]:
+        return [sum(p[9] for p in self.client.getContactPoints(self.robot, body, finger)) for finger in FINGERS]
+
+    def _side_contact(self, body: int) -> bool:
+        """Both fingers press on the body from the side (contact normals mostly horizontal)."""
+        for finger in FINGERS:
+            points = self.client.getContactPoints(self.robot, body, finger)
+            if not any(abs(p[7][2]) < 0.5 and p[9] > 0 for p in points):
+                return False
+        return True
+
+    def touches_both(self, body: int) -> bool:
+        return all(self.client.getContactPoints(self.robot, body, f) for f in FINGERS)
+
+    # ------------------------------------------------------------ skills
+
+    def grasp(self, name: str, grip: Grip) -> Outcome:
+        spec, body = self.catalog.spec(name), self.bodies[name]
+        low, high = self.client.getAABB(body)
+        centre, orn = self.client.getBasePositionAndOrientation(body)
+        yaw = self.yaw + self._face_turn(spec, orn)
+        offset = min(grip.offset * spec.width, spec.width / 2 - PAD)
+        gx, gy = centre[0] + offset * math.cos(yaw), centre[1] + offset * math.sin(yaw)
+        gz = max((low[2] + high[2]) / 2, low[2] + 0.008, high[2] - 0.035)
+        self.above = None
+        if not self.holding():
+            self._set_fingers(FINGER_OPEN, OPEN_FORCE)
+        self._travel(gx, gy, gz + 0.1)
+        base, self.yaw = self.yaw, yaw
+        self._go([gx, gy, gz + 0.1], cap=60, tol=5e-3)
+        self._go([gx, gy, gz], cap=90)
+        self.yaw = base
+        peak = [0.0]
+
+        def watch() -> None:
+            peak[0] = max(peak[0], *self._finger_forces(body))
+
+        self._set_fingers(0.0, grip.force)
+        for _ in range(40):
+            self._step()
+            watch()
+        gripped = self.gap() > MIN_GAP and self._side_contact(body)
+        z0 = self.client.getBasePositionAndOrientation(body)[0][2]
+        here = self.ee()
+        self._go([here[0], here[1], here[2] + LIFT], cap=90, tol=5e-3, watch=watch)
+        self._step(10)
+        rose = self.client.getBasePositionAndOrientation(body)[0][2] - z0
+        detail = {"grip": grip.name, "force": grip.force, "gap": round(self.gap(), 4),
+                  "peak_force": round(peak[0], 1), "rose": round(rose, 3)}
+        if spec.break_force is not None and peak[0] > spec.break_force:
+            self.broken.add(name)
+            self.client.changeVisualShape(body, -1, rgbaColor=BROKEN_RGBA)
+            return self._release(Outcome(False, "breaks", detail))
+        if not gripped:
+            wide = self.gap() > spec.width - 0.01 or spec.width > 2 * FINGER_OPEN - 0.002
+            return self._release(Outcome(False, "too_wide" if wide else "closes_on_nothing", detail))
+        if rose < 0.6 * LIFT or not self.touches_both(body):
+            return self._release(Outcome(False, "slips", detail))
+        return Outcome(True, "", detail)
+
+    def _face_turn(self, spec: Spec, orn) -> float:
+        """The small wrist turn that sets the fingers square to a box's faces."""
+        if spec.shape != "box":
+            return 0.0
+        yaw = self.client.getEulerFromQuaternion(orn)[2]
+        return (yaw - self.yaw + math.pi / 4) % (math.pi / 2) - math.pi / 4
+
+    def _release(self, outcome: Outcome) -> Outcome:
+        self._set_fingers(FINGER_OPEN, OPEN_FORCE)
+        self._step(25)
+        self._settle()
+        return outcome
+
+    def open_gripper(self) -> Outcome:
+        self._set_fingers(FINGER_OPEN, OPEN_FORCE)
+        self._step(25)
+        self._settle(90)
+        return Outcome(True)
+
+    def back_to_default_pose(self) -> Outcome:
+        self.yaw, self.above = 0.0, None
+        here = self.ee()
+        if here[2] < TABLE_Z + HOVER - 0.03:
+            self._go([here[0], here[1], TABLE_Z + HOVER], tol=1e-2)
+        self._drive(np.array(HOME), cap=240)
+        self._settle(30)
+        return Outcome(self.at_home())
+
+    def rotate(self, degrees: float) -> Outcome:
+        """Turn the wrist by `degrees` (positive: counter-clockwise seen from above)."""
+        here, start = self.ee(), self.yaw
+        turns = max(1, math.ceil(abs(degrees) / 30))
+        for i in range(1, turns + 1):
+            self.yaw = start + math.radians(degrees) * i / turns
+            self._go(here, cap=90, tol=2e-3 if i == turns else 2e-2)
+        orn = self.client.getLinkState(self.robot, EE_LINK, computeForwardKinematics=True)[5]
+        reached = self.client.getEulerFromQuaternion(orn)[2]
+        error = abs((reached - self.yaw + math.pi) % (2 * math.pi) - math.pi)
+        self._settle(30)
+        if error > math.radians(5):
+            self.yaw = reached
+            return Outcome(False, "joint_limit", {"yaw": round(math.degrees(reached), 1)})
+        return Outcome(True, "", {"yaw": round(math.degrees(self.yaw), 1)})
+
+    def move_to(self, target: str) -> Outcome:
+        x, y = self.position(target)[:2]
+        ok = self._travel(x, y)
+        self._settle(30)
+        self.above = target if ok else None
+        return Outcome(ok, "" if ok else "unreachable")
+
+    def place(self, name: str, target: str, spot: tuple[float, float]) -> Outcome:
+        """Carry the held object over `spot`, lower it onto whatever lies there, and let go."""
+        body = self.bodies[name]
+        low = self.client.getAABB(body)[0]
+        hold = self.ee()[2] - low[2]
+        spec = self.catalog.spec(name)
+        surface = self.surface(spot, spec.footprint * 0.8, exclude=name)
+        self.above = None
+        self._travel(spot[0], spot[1], surface + 0.04 + hold)
+        shift = self.position(name)[:2] - self.ee()[:2]
+        self._go([spot[0] - shift[0], spot[1] - shift[1], surface + 0.012 + hold], cap=60)
+        self._set_fingers(FINGER_OPEN, OPEN_FORCE)
+        self._step(25)
+        here = self.ee()
+        self._go([here[0], here[1], here[2] + 0.1], cap=60, tol=1e-2)
+        self._settle(90)
+        return Outcome(True)
+
+    def surface(self, xy, radius: float, exclude: str) -> float:
+        """Height of the highest top face under a disc of `radius` around `xy`."""
+        z = TABLE_Z
+        for other, body in self.bodies.items():
+            if other == exclude:
+                continue
+            low, high = self.client.getAABB(body)
+            if low[0] - radius < xy[0] < high[0] + radius and low[1] - radius < xy[1] < high[1] + radius:
+                top = low[2] + FLOOR if self.catalog.spec(other).receptacle else high[2]
+                z = max(z, top)
+        return z
+
+    def displace(self, name: str, x: float, y: float, yaw: float) -> None:
+        """An exogenous move: someone picks the object up and sets it down at (x, y)."""
+        body, spec = self.bodies[name], self.catalog.spec(name)
+        orn = self.client.getQuaternionFromEuler([0, 0, yaw])
+        self.client.resetBasePositionAndOrientation(body, [x, y, TABLE_Z + spec.tall / 2 + 0.002], orn)
+        self.client.resetBaseVelocity(body, [0, 0, 0], [0, 0, 0])
+        self._settle(60)
+
+    # ------------------------------------------------------------ state
+
+    def position(self, name: str) -> np.ndarray:
+        return np.array(self.client.getBasePositionAndOrientation(self.bodies[name])[0])
+
+    def top(self, name: str) -> float:
+        return self.client.getAABB(self.bodies[name])[1][2]
+
+    def holding(self) -> str | None:
+        for name, body in self.bodies.items():
+            if self.catalog.spec(name).movable and self.touches_both(body):
+                return name
+        return None
+
+    def at_home(self) -> bool:
+        return float(np.max(np.abs(np.array(self._arm_q()) - HOME))) < 0.05
+
+    def turned(self) -> bool:
+        folded = abs(math.degrees(self.yaw)) % 180
+        return 45 < folded < 135
+
+    def support(self, name: str) -> str | None:
+        """What the object rests on: the body below it that carries the largest share of its weight."""
+        loads: dict[int, float] = {}
+        for point in self.client.getContactPoints(bodyA=self.bodies[name]):
+            other = point[2]
+            if other == self.robot or point[7][2] < 0.5:
+                continue
+            loads[other] = loads.get(other, 0.0) + point[9]
+        if not loads:
+            return None
+        best = max(sorted(loads), key=lambda b: loads[b])
+        return "table" if best == self.table else self.names.get(best)
+
+    def inside(self, name: str, receptacle: str) -> bool:
+        low, high = self.client.getAABB(self.bodies[receptacle])
+        x, y, z = self.position(name)
+        return low[0] < x < high[0] and low[1] < y < high[1] and low[2] < z < high[2] + 0.05
+
+    def facts(self) -> set[str]:
+        specs = {n: self.catalog.spec(n) for n in self.bodies}
+        held = self.holding()
+        facts: set[str] = set()
+        covered: set[str] = set()
+        for name, spec in specs.items():
+            if not spec.movable:
+                continue
+            if name == held:
+                facts.add(f"holding({name})")
+                continue
+            for receptacle in (n for n, s in specs.items() if s.receptacle):
+                if self.inside(name, receptacle):
+                    facts.add(f"in({name},{receptacle})")
+            below = self.support(name)
+            if below is not None and not (below in specs and specs[below].receptacle):
+                facts.add(f"on({name},{below})")
+                covered.add(below)
+        for name, spec in specs.items():
+            if (spec.movable or spec.kind == "peg") and name not in covered:
+                facts.add(f"clear({name})")
+        facts |= {f"broken({n})" for n in self.broken}
+        if held is None and self.gap() > OPEN_GAP:
+            facts.add("gripper_open")
+        if self.above is not None and self.above != held and self._over(self.above):
+            facts.add(f"gripper_above({self.above})")
+        if self.at_home():
+            facts.add("at_home")
+        if self.turned():
+            facts.add("gripper_turned")
+        return facts
+
+    def _over(self, name: str) -> bool:
+        low, high = self.client.getAABB(self.bodies[name])
+        x, y, z = self.ee()
+        return low[0] - 0.01 < x < high[0] + 0.01 and low[1] - 0.01 < y < high[1] + 0.01 and z > high[2]
+
+    # ------------------------------------------------------------ pictures
+
+    def render(self, width: int = 320, height: int = 240) -> np.ndarray:
+        c = self.client
+        view = c.computeViewMatrix(cameraEyePosition=[1.25, 0.0, 1.35], cameraTargetPosition=[0.45, 0.0, 0.62],
+                                   cameraUpVector=[0, 0, 1])
+        proj = c.computeProjectionMatrixFOV(fov=50, aspect=width / height, nearVal=0.05, farVal=4.0)
+        _, _, rgba, _, _ = c.getCameraImage(width, height, view, proj, renderer=pybullet.ER_TINY_RENDERER)
+        return np.asarray(rgba, dtype=np.uint8).reshape(height, width, 4)[:, :, :3].copy()

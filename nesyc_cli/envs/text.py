@@ -1,0 +1,444 @@
+"""Text environments on the PDDL engine: household, virtualhome, crafting, and any user PDDL domain.
+
+Each is a Gymnasium env whose observation and action are strings. The world is data under
+`envs/<name>/` (domain.pddl, env.yaml, templates.yaml); the same templates write the observations
+and parse them, so the facts a parser rebuilds from the text equal `info["facts"]`.
+
+    >>> from nesyc_cli.envs import make_env
+    >>> env = make_env("household", "low", seed=3)
+    >>> obs, info = env.reset()
+    >>> obs, reward, terminated, truncated, info = env.step(info["reference_plan"][0])
+"""
+
+from __future__ import annotations
+
+import string
+from dataclasses import dataclass, field
+from functools import lru_cache
+from pathlib import Path
+
+import gymnasium as gym
+import yaml
+from gymnasium import spaces
+
+from nesyc_cli.data import data_path
+from nesyc_cli.envs import generators as gen
+from nesyc_cli.envs import planner
+from nesyc_cli.envs.pddl_engine import Domain, GroundAction, Problem, Task, load_domain, load_problem
+from nesyc_cli.envs.render import Renderer
+from nesyc_cli.errors import EnvError
+from nesyc_cli.parsers.template import TemplateSet
+
+CHARSET = string.ascii_letters + string.digits + " .,;:!?'\"()[]{}<>-_/=+*&%$#@|~^`\\\n\t"
+MAX_OBSERVATION = 1 << 16
+MAX_COMMAND = 512
+SETTINGS = ("static", "low", "high")
+PLAN_EXPANSIONS = 3000
+
+
+@dataclass
+class World:
+    """Everything fixed about an environment: domain, templates, generator configuration."""
+
+    name: str
+    config: dict
+    domain: Domain
+    templates: TemplateSet
+    renderer: Renderer
+    render: dict
+    agent_actions: list[str]
+    problem: Problem | None = None
+    commands: dict[str, str] = field(default_factory=dict)
+
+    def command(self, atom: str) -> str:
+        text = self.commands.get(atom)
+        if text is None:
+            text = self.commands[atom] = self.templates.render_action(atom) or atom
+        return text
+
+    def types_of(self, constant_type: str) -> set[str]:
+        return set(self.domain.ancestors(constant_type))
+
+
+def _yaml(path: Path) -> dict:
+    try:
+        return yaml.safe_load(path.read_text(encoding="utf-8")) or {}
+    except FileNotFoundError:
+        raise EnvError(f"{path}: missing environment file") from None
+
+
+@lru_cache(maxsize=8)
+def load_world(name: str) -> World:
+    root = data_path("envs", name)
+    config = _yaml(root / "env.yaml")
+    domain = load_domain(root / config.get("domain", "domain.pddl"))
+    raw = _yaml(root / config.get("templates", "templates.yaml"))
+    templates = TemplateSet(raw, str(root / "templates.yaml"))
+    exogenous = set(config.get("exogenous", []))
+    agent = sorted(n for n in domain.schemas if n not in exogenous)
+    render = raw.get("render") or {}
+    return World(name, config, domain, templates, Renderer(templates, render), render, agent)
+
+
+@dataclass
+class Episode:
+    task: Task
+    goal: list[str]
+    instruction: str
+    task_type: str
+    scene: gen.Scene | None = None
+    shift: str | None = None
+    goal_change_step: int | None = None
+
+
+class TextEnv(gym.Env):
+    """A text world on the PDDL engine; subclasses name the world."""
+
+    metadata = {"render_modes": ["ansi"], "render_fps": 4}
+    env_name = ""
+
+    def __init__(self, setting: str = "static", seed: int | None = None, max_steps: int | None = None,
+                 render_mode: str | None = None, replan: bool = True):
+        if setting not in SETTINGS:
+            raise EnvError(f"unknown setting {setting!r}: choose one of {', '.join(SETTINGS)}")
+        self.world = self._load_world()
+        self.setting = setting
+        self.settings = (self.world.config.get("settings") or {}).get(setting) or {}
+        self.max_steps = max_steps or int(self.world.config.get("max_steps", 50))
+        self.render_mode = render_mode
+        self.replan = replan
+        self._init_seed, self._seed_used = seed, False
+        self.observation_space = spaces.Text(MAX_OBSERVATION, min_length=0, charset=CHARSET)
+        self.action_space = spaces.Text(MAX_COMMAND, min_length=0, charset=CHARSET)
+        self._episode: Episode | None = None
+        self._observation = ""
+
+    def _load_world(self) -> World:
+        return load_world(self.env_name)
+
+    # ---------------------------------------------------------------- episodes
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        if seed is None and not self._seed_used:
+            seed = self._init_seed
+        self._seed_used = True
+        super().reset(seed=seed)
+        self._seed = seed
+        self._episode = self._new_episode()
+        self.initial_goal = list(self._episode.goal)
+        task = self._episode.task
+        self._state = task.init
+        self._statics = sorted(task.statics)
+        self._static_set = set(task.statics)
+        self._facts = set(task.facts(self._state))
+        self._steps = 0
+        self._plan = self._make_plan()
+        self._reset_plan = list(self._plan)
+        render = self.world.render
+        body = self.world.renderer.describe_changes(set(), set(), self._facts, self._static_set)
+        sentences = ([render["intro"]] if render.get("intro") else []) + body
+        sentences.append(render.get("task", "Your task is to: {instruction}").format(
+            instruction=self._episode.instruction))
+        self._observation = " ".join(sentences)
+        return self._observation, self._info(True, None)
+
+    def _new_episode(self) -> Episode:
+        for _ in range(50):
+            episode = self._try_episode()
+            if episode is not None:
+                return episode
+        raise EnvError(f"{self.env_name}: could not generate a solvable task")
+
+    def _try_episode(self) -> Episode | None:
+        world, rng = self.world, self.np_random
+        config = world.config
+        scene = gen.GENERATORS[config["generator"]](config, rng)
+        shift = self._choose_shift(scene)
+        domain = world.domain
+        if shift is not None:
+            domain = domain.with_preconditions(gen.shift_preconditions(config["shifts"][shift]))
+        task = self._ground(domain, gen.problem_of(scene, [], f"{self.env_name}_{self._seed}"))
+        known = set(task.facts(task.init)) | task.statics
+        spec = gen.sample_task(config, scene, lambda c: world.types_of(scene.objects[c]), rng, known)
+        if spec is None:
+            return None
+        goal = sorted(spec.goal)
+        steps = self._search(task, task.init, goal)
+        if steps is None:
+            return None
+        episode = Episode(task, goal, self._instruction(spec, scene), spec.task_type, scene)
+        self._perturbations = []
+        if shift is not None and not self._apply_shift(episode, shift, steps):
+            return None
+        if self.setting == "high" and rng.random() < self.settings.get("goal_change_probability", 0.0):
+            episode.goal_change_step = int(rng.integers(2, max(3, len(steps))))
+        return episode
+
+    def _choose_shift(self, scene: gen.Scene) -> str | None:
+        shifts = self.world.config.get("shifts") or {}
+        if self.setting != "high" or not shifts:
+            return None
+        if self.np_random.random() >= self.settings.get("shift_probability", 1.0):
+            return None
+        usable = [name for name in sorted(shifts) if gen.shift_pool(shifts[name], scene)]
+        return gen.choice(self.np_random, usable) if usable else None
+
+    def _ground(self, domain: Domain, problem: Problem) -> Task:
+        return Task(domain, problem, self.world.agent_actions, self.world.config.get("type_statics"))
+
+    def _instruction(self, spec: gen.TaskSpec, scene: gen.Scene) -> str:
+        patterns = self.world.config["tasks"][spec.task_type]["goal"]
+        return gen.instruction_text(self.world.templates, spec, patterns, sorted(scene.objects), self.np_random)
+
+    def _apply_shift(self, episode: Episode, shift: str, steps: list[GroundAction]) -> bool:
+        spec = self.world.config["shifts"][shift]
+        task = episode.task
+        facts = set(task.facts(task.init))
+        prefer = sorted({a for ga in steps for a in ga.args})
+        add, remove, chosen = gen.shift_setup(spec, episode.scene, facts, task.statics, prefer,
+                                              episode.goal, self.np_random)
+        if not chosen and "setup" in spec:
+            return False
+        new_init = task.state_of((facts - remove) | add)
+        if self._search(task, new_init, episode.goal) is None:
+            return False
+        task.init = new_init
+        episode.shift = shift
+        self._perturbations.append({
+            "kind": "precondition_shift", "step": 0,
+            "detail": {"shift": shift, "description": spec.get("description", ""),
+                       "preconditions": spec["preconditions"], "constants": chosen}})
+        return True
+
+    # ---------------------------------------------------------------- stepping
+
+    def step(self, action):
+        if self._episode is None:
+            raise EnvError("call reset() before step()")
+        task, renderer = self._episode.task, self.world.renderer
+        self._steps += 1
+        atom = self.world.templates.parse_action(action if isinstance(action, str) else str(action))
+        ga = task.actions.get(atom) if atom else None
+        success = ga is not None and task.applicable(ga, self._state)
+        before = self._facts
+        if success:
+            self._state = task.apply(ga, self._state)
+            self._facts = set(task.facts(self._state))
+            sentences, parsed = renderer.outcome(ga.name, self._params(ga), before, self._static_set,
+                                                 self._facts)
+        else:
+            sentences, parsed = [self.world.templates.failure[0]], set(before)
+        sentences += self._exogenous(parsed)
+        parsed = self._parsed_after(sentences, before)
+        sentences += renderer.describe_changes(parsed, self._static_set, self._facts, self._static_set)
+        sentences += self._goal_change()
+        self._advance_plan(ga if success else None)
+        self._observation = " ".join(sentences)
+        met = task.goal_met(self._state, task.state_of(self._episode.goal), frozenset())
+        truncated = self._steps >= self.max_steps and not met
+        return self._observation, 1.0 if met else 0.0, met, truncated, self._info(success, atom)
+
+    def _params(self, ga: GroundAction) -> dict[str, str]:
+        schema = self._episode.task.domain.schemas[ga.name]
+        return {v.lstrip("?"): a for (v, _), a in zip(schema.params, ga.args, strict=True)}
+
+    def _parsed_after(self, sentences: list[str], before: set[str]) -> set[str]:
+        return self.world.templates.apply(" ".join(sentences), before, self._static_set).state
+
+    def _exogenous(self, parsed: set[str]) -> list[str]:
+        chance = self.settings.get("event_probability", 0.0)
+        if not chance or self.np_random.random() >= chance:
+            return []
+        task = self._episode.task
+        events = task.applicable_events(self._state)
+        if not events:
+            return []
+        kinds = sorted({ev.name for ev in events})
+        chosen_kind = gen.choice(self.np_random, kinds)
+        event = gen.choice(self.np_random, [ev for ev in events if ev.name == chosen_kind])
+        self._state = task.apply(event, self._state)
+        self._facts = set(task.facts(self._state))
+        self._perturbations.append({"kind": "exogenous", "step": self._steps, "detail": event.atom})
+        sentences, _ = self.world.renderer.outcome(event.name, self._params(event), parsed,
+                                                   self._static_set, self._facts)
+        return sentences
+
+    def _goal_change(self) -> list[str]:
+        episode = self._episode
+        if episode.goal_change_step != self._steps:
+            return []
+        task = episode.task
+        known = self._facts | self._static_set
+        scene = episode.scene
+        spec = gen.sample_task(self.world.config, scene, lambda c: self.world.types_of(scene.objects[c]),
+                               self.np_random, known, avoid=episode.goal)
+        if spec is None or self._search(task, self._state, spec.goal) is None:
+            return []
+        episode.goal, episode.task_type = sorted(spec.goal), spec.task_type
+        episode.instruction = self._instruction(spec, scene)
+        self._plan = []
+        self._perturbations.append({"kind": "goal_change", "step": self._steps,
+                                    "detail": {"instruction": episode.instruction, "goal": episode.goal,
+                                               "task_type": spec.task_type}})
+        text = self.world.render.get("new_task", "Your new task is to: {instruction}")
+        return [text.format(instruction=episode.instruction)]
+
+    # ---------------------------------------------------------------- reference plans
+
+    def _make_plan(self) -> list[GroundAction]:
+        return self._search(self._episode.task, self._state, self._episode.goal) or []
+
+    def _search(self, task: Task, state: frozenset[int], goal: list[str]) -> list[GroundAction] | None:
+        if getattr(self, "_relaxed_task", None) is not task:
+            self._relaxation = planner.Relaxation(task.action_list)
+            self._relaxed_task = task
+        return planner.plan(task, state, task.state_of(goal), relaxation=self._relaxation,
+                            max_expansions=PLAN_EXPANSIONS)
+
+    def _advance_plan(self, done: GroundAction | None) -> None:
+        task = self._episode.task
+        if self._plan and done is self._plan[0]:
+            self._plan = self._plan[1:]
+        goal = task.state_of(self._episode.goal)
+        if task.goal_met(self._state, goal, frozenset()):
+            self._plan = []
+        elif not planner.valid(task, self._state, self._plan, goal, frozenset()):
+            self._plan = self._make_plan() if self.replan else []
+
+    def reference_plan(self) -> list[str]:
+        """The current reference plan as commands (replanned now if it no longer reaches the goal)."""
+        task = self._episode.task
+        goal = task.state_of(self._episode.goal)
+        if not planner.valid(task, self._state, self._plan, goal, frozenset()):
+            self._plan = self._make_plan()
+        return [self.world.command(ga.atom) for ga in self._plan]
+
+    # ---------------------------------------------------------------- info
+
+    def _info(self, success: bool, atom: str | None) -> dict:
+        episode = self._episode
+        goal = episode.goal
+        met = sum(g in self._facts for g in goal)
+        return {
+            "facts": sorted(self._facts), "statics": list(self._statics), "goal": list(goal),
+            "instruction": episode.instruction, "success": bool(success), "action_atom": atom,
+            "reference_plan": [self.world.command(ga.atom) for ga in self._plan],
+            "reference_plan_atoms": [ga.atom for ga in self._plan],
+            "perturbations": [dict(p) for p in self._perturbations], "goal_conditions_met": met,
+            "goal_conditions_total": len(goal), "seed": self._seed, "setting": self.setting,
+            "task_type": episode.task_type, "step": self._steps,
+        }
+
+    def render(self):
+        return self._observation
+
+    # ---------------------------------------------------------------- for tools
+
+    @property
+    def task(self) -> Task:
+        return self._episode.task
+
+    @property
+    def state(self) -> frozenset[int]:
+        return self._state
+
+
+class HouseholdEnv(TextEnv):
+    env_name = "household"
+
+
+class VirtualHomeEnv(TextEnv):
+    env_name = "virtualhome"
+
+
+class CraftingEnv(TextEnv):
+    env_name = "crafting"
+
+
+# ---------------------------------------------------------------- user PDDL
+
+
+def generic_templates(domain: Domain, problem: Problem, agent_actions: list[str]) -> dict:
+    """A templates.yaml-style dict for any domain: one sentence per atom, commands are action atoms."""
+    fluents = domain.fluent_predicates()
+    observations, describe, outcomes = [], [], {}
+
+    def add(template: dict) -> None:
+        observations.append(template)
+        describe.append(template["pattern"])
+
+    for type_name in sorted({t for t in domain.types if t != "object"}):
+        add({"pattern": f"Objects of type {type_name}: {{xs}}.", "lists": ["xs"], "static": [f"{type_name}({{xs}})"]})
+    for pred in sorted(domain.predicates):
+        slots = [f"{{x{i + 1}}}" for i in range(len(domain.predicates[pred]))]
+        atom = f"{pred}({','.join(slots)})" if slots else pred
+        shown = f"{pred}({', '.join(slots)})" if slots else pred
+        if pred in fluents:
+            add({"pattern": f"{shown} is true.", "add": [atom]})
+            add({"pattern": f"{shown} is false.", "remove": [atom]})
+        else:
+            add({"pattern": f"{shown} holds.", "static": [atom]})
+    actions = []
+    for name in agent_actions:
+        params = [v.lstrip("?") for v, _ in domain.schemas[name].params]
+        slots = [f"{{{p}}}" for p in params]
+        atom = f"{name}({','.join(slots)})" if slots else name
+        actions.append({"pattern": atom, "atom": atom})
+        say = f"You do {name}({', '.join(slots)})." if slots else f"You do {name}."
+        observations.insert(0, {"pattern": say})
+        outcomes[name] = say
+    goal = ", ".join(g.replace(",", ", ") for g in problem.goal)
+    instructions = [{"pattern": f"Make these true: {goal}.", "goal": list(problem.goal)}]
+    return {"observations": observations, "actions": actions, "instructions": instructions,
+            "ignore": ["Your task is to: .*"],
+            "render": {"articles": False, "describe": describe, "outcomes": outcomes}}
+
+
+@lru_cache(maxsize=8)
+def _pddl_world(domain_file: str, problem_file: str, stamp: tuple) -> World:
+    domain = load_domain(domain_file)
+    problem = load_problem(problem_file, domain)
+    agent = sorted(domain.schemas)
+    raw = generic_templates(domain, problem, agent)
+    templates = TemplateSet(raw, f"<templates of {domain_file}>")
+    config = {"max_steps": 100, "settings": {}}
+    return World(f"pddl:{domain_file}:{problem_file}", config, domain, templates,
+                 Renderer(templates, raw["render"]), raw["render"], agent, problem)
+
+
+def load_pddl_world(domain_file: str, problem_file: str) -> World:
+    stamps = []
+    for path in (domain_file, problem_file):
+        p = Path(path)
+        if not p.is_file():
+            raise EnvError(f"{path}: no such PDDL file")
+        stamps.append(p.stat().st_mtime_ns)
+    return _pddl_world(str(Path(domain_file)), str(Path(problem_file)), tuple(stamps))
+
+
+class PddlEnv(TextEnv):
+    """Any PDDL domain and problem: generic sentences, commands are action atoms such as `stack(a,b)`.
+
+    The problem is fixed, so the seed changes nothing but is recorded; low and high settings have no
+    exogenous events or shifts to draw from and behave like static.
+    """
+
+    env_name = "pddl"
+
+    def __init__(self, setting: str = "static", domain_file: str | None = None, problem_file: str | None = None,
+                 seed: int | None = None, max_steps: int | None = None, render_mode: str | None = None,
+                 replan: bool = True):
+        if not domain_file or not problem_file:
+            raise EnvError("the pddl env needs domain_file and problem_file")
+        self._files = (domain_file, problem_file)
+        super().__init__(setting, seed=seed, max_steps=max_steps, render_mode=render_mode, replan=replan)
+
+    def _load_world(self) -> World:
+        return load_pddl_world(*self._files)
+
+    def _try_episode(self) -> Episode | None:
+        world = self.world
+        task = Task(world.domain, world.problem, world.agent_actions)
+        self._perturbations = []
+        instruction = world.templates.instructions[0].pattern
+        return Episode(task, sorted(world.problem.goal), instruction, "goal")

@@ -1,0 +1,488 @@
+"""Ψ_plan, the task planner: learned rules + state + goal -> the shortest plan, by incremental clingo solving.
+
+The encoding (DESIGN.md, "ASP conventions"):
+
+- `#program base.`  statics, the state as `holds(F,0).`, the goal as `__goal(F).`, the action argument
+  domain `__dom(C).` (every constant of state, statics and goal), and the rules that carry no time.
+- `#program step(t).`  every rule that mentions time, with its time variable bound so that its
+  `action(_,T)` is `action(_,t-1)` (so `holds(F,T+1)` is `holds(F,t)`); rules without an action are
+  bound so that their latest time is t (and, when they speak of one time only, also at time 0 in base).
+  The planner adds inertia `holds(F,t) :- holds(F,t-1), not -holds(F,t).` and the choice of exactly one
+  action per step among the candidates `__cand(A,t-1)`.
+- `#program check(t).`  `#external query(t).` and `:- query(t), __goal(F), not holds(F,t).`
+
+Action candidates are generated per action signature found in the rules. A precondition
+`:- action(a(X,Y),T), not L.` says L is necessary, so L (a static, or a fluent at t-1) goes positively into
+the generator's body; only the argument positions no such literal binds range over the constant domain.
+Every precondition stays a constraint as well; the generator only keeps the grounding small.
+
+Horizons grow one step at a time until the goal holds, so the first plan found is a shortest one. The grounder
+computes the delete-relaxed reachable atoms on the way (the atoms it instantiates at step t are those that an
+action sequence may make true ignoring deletes and non-necessary preconditions); when a goal atom is missing
+from a grounding that no longer grows, the goal is unreachable and the planner says so without searching on.
+Plans are deterministic: facts and rules are sorted and clingo runs with fixed options (one thread, its
+default seed), so the same rules, state and goal, as sets, give the same plan.
+"""
+
+from __future__ import annotations
+
+import re
+import time
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+from nesyc_cli.errors import InputError, PlanningError, UsageError
+from nesyc_cli.terms import Term, TermSyntaxError, constants, parse_atom
+
+DEFAULT_MAX_HORIZON = 30
+_EXTRA_RELAXED_STEPS = 20  # after the horizon: grounding-only steps spent deciding unreachability
+_SOLVER_OPTIONS = ("-t", "1")
+
+FOUND, UNREACHABLE, HORIZON, TIMEOUT, INCONSISTENT = "found", "unreachable", "horizon", "timeout", "inconsistent"
+
+
+@dataclass
+class PlanResult:
+    """A plan (`actions`, one action atom a step) or the reason there is none.
+
+    `horizon` is the plan length when found, else the largest horizon proved to have no plan.
+    """
+
+    actions: list[str]
+    horizon: int
+    seconds: float
+    status: str = FOUND
+    reason: str = ""
+    unreachable: list[str] = field(default_factory=list)
+
+    @property
+    def found(self) -> bool:
+        return self.status == FOUND
+
+    def to_json(self) -> dict:
+        return {"status": self.status, "actions": self.actions, "horizon": self.horizon,
+                "seconds": round(self.seconds, 6), "reason": self.reason, "unreachable": self.unreachable}
+
+
+# ---------------------------------------------------------------- translation (cached per rule set)
+
+
+@dataclass(frozen=True)
+class Translation:
+    base: str
+    step: str
+    check: str
+    fluents: frozenset[tuple[str, int]]
+    actions: tuple[tuple[str, int], ...]
+
+
+_CHECK = "#external query(t).\n:- query(t), __goal(F), not holds(F,t).\n"
+_INERTIA = "holds(F,t) :- holds(F,t-1), not -holds(F,t), not __derived(F,t)."
+_CHOICE = "1 { action(A,t-1) : __cand(A,t-1) } 1."
+
+
+def _where(rule) -> str:
+    return f"{rule.origin}:{rule.line}" if rule.line else rule.origin
+
+
+def _time_bound(rule, shape) -> tuple[list[str], list[str]]:
+    """The rule's step(t) text and base text, with its time variable bound."""
+    from nesyc_cli import asp
+
+    variables = sorted({v for v, _ in shape.time_refs if v is not None})
+    if not variables:
+        return [], [rule.text]
+    if len(variables) > 1:
+        raise PlanningError(f"{_where(rule)}: rule uses several time variables ({', '.join(variables)}); "
+                            "the planner needs one, e.g. T and T+1")
+    var = variables[0]
+    offsets = [o for v, o in shape.time_refs if v == var]
+    heads = [o for v, o in shape.head_refs if v == var]
+    acts = [o for v, o in shape.action_refs if v == var]
+    low, high = min(offsets), max(offsets)
+    if acts:
+        if len(set(acts)) > 1:
+            raise PlanningError(f"{_where(rule)}: rule speaks of actions at two times; the planner takes one "
+                                "action per step")
+        act = acts[0]
+        if high > act + 1 or any(h != act + 1 for h in heads):
+            raise PlanningError(f"{_where(rule)}: an effect must be at the time after its action "
+                                f"({var}+1 for action(_,{var}))")
+        shift = 1 + act  # var + act = t-1
+    else:
+        if any(h != high for h in heads):
+            raise PlanningError(f"{_where(rule)}: the head must be at the rule's latest time")
+        shift = high
+    # times before 0 are simply never true, as when the same rule scores a transition example
+    step = [asp.substitute(rule.text, {var: f"t-{shift}" if shift else "t"}, rule.origin)]
+    base = []
+    if not acts and low == high:
+        base.append(asp.substitute(rule.text, {var: str(-high)}, rule.origin))
+    return step, base
+
+
+@lru_cache(maxsize=64)
+def _translate(rules: tuple) -> Translation:
+    from nesyc_cli import asp
+
+    base: list[str] = []
+    step: list[str] = []
+    fluents: set[tuple[str, int]] = set()
+    signatures: set[tuple[str, int]] = set()
+    necessary: dict[tuple[str, int], set[str]] = {}
+    bound: dict[tuple[str, int], set[int]] = {}
+    derived: set[tuple[str, int]] = set()
+    effects: set[tuple[str, int]] = set()
+    for rule in rules:
+        shape = asp.rule_shape(rule)
+        if shape.statement == "show":
+            continue
+        if shape.statement == "other":
+            base.append(rule.text)
+            continue
+        fluents.update(shape.fluents)
+        signatures.update(shape.actions)
+        rule_step, rule_base = _time_bound(rule, shape)
+        step += rule_step
+        base += rule_base
+        if rule_base and rule_step:  # a same-time rule: its head fluents are derived, not inert
+            derived.update(shape.head_fluents)
+        elif shape.action_refs:
+            effects.update(shape.head_fluents)
+        if rule.kind == asp.PRECONDITION and shape.necessary is not None:
+            name, args, tvar, atom, binds = shape.necessary
+            same_time = all(o == 0 for v, o in shape.time_refs if v == tvar)
+            fluent_literal = re.match(r"-?holds\(", atom) is not None
+            if same_time and (fluent_literal or not re.search(rf"\b{re.escape(tvar)}\b", atom)):
+                mapping = {a: f"NESYC_A{i}" for i, a in enumerate(args)}
+                mapping[tvar] = "t-1"
+                key = (name, len(args))
+                necessary.setdefault(key, set()).add(asp.substitute_literal(atom, mapping))
+                bound.setdefault(key, set()).update(i for i, a in enumerate(args) if a in binds)
+    for name, arity in sorted(signatures):
+        variables = [f"NESYC_A{i}" for i in range(arity)]
+        head = f"__cand({name}({','.join(variables)}),t-1)" if arity else f"__cand({name},t-1)"
+        body = sorted(necessary.get((name, arity), ()))
+        body += [f"__dom({v})" for i, v in enumerate(variables) if i not in bound.get((name, arity), ())]
+        step.append(f"{head} :- {', '.join(body)}." if body else f"{head}.")
+    for name, arity in sorted(derived - effects):
+        fluent = f"{name}({','.join(f'NESYC_A{i}' for i in range(arity))})" if arity else name
+        step.append(f"__derived({fluent},t) :- holds({fluent},t-1).")
+    step += [_INERTIA, _CHOICE]
+    return Translation(base="\n".join(sorted(base)) + "\n#show action/2.\n", step="\n".join(sorted(step)) + "\n",
+                       check=_CHECK, fluents=frozenset(fluents), actions=tuple(sorted(signatures)))
+
+
+def translate(program) -> Translation:
+    """The incremental encoding of a rule program (cached: repeated plans with one rule set are cheap)."""
+    return _translate(tuple(sorted(program.rules, key=lambda r: (r.text, r.origin, r.line))))
+
+
+def encoding_text(program, state: Iterable[str], statics: Iterable[str], goal: Iterable[str]) -> str:
+    """The whole encoding as one readable clingo program (for inspection; plan() does not use it)."""
+    tr = translate(program)
+    return (f"#program base.\n{tr.base}{_facts(state, statics, goal)}\n#program step(t).\n{tr.step}"
+            f"#program check(t).\n{tr.check}")
+
+
+# ---------------------------------------------------------------- atoms
+
+
+def _ground_atom(text: str, what: str) -> Term:
+    try:
+        term = parse_atom(text)
+    except TermSyntaxError as exc:
+        raise InputError(f"{what}: {exc}") from None
+    if any(isinstance(c, Term) and c.is_variable for c in constants(term)):
+        raise InputError(f"{what}: atom {text!r} is not ground; use constants only")
+    return term
+
+
+def _facts(state: Iterable[str], statics: Iterable[str], goal: Iterable[str]) -> str:
+    state, statics, goal = sorted(set(state)), sorted(set(statics)), sorted(set(goal))
+    domain: set[str] = set()
+    for atoms in (state, statics, goal):
+        for atom in atoms:
+            domain.update(str(c) for c in constants(parse_atom(atom)))
+    lines = [f"holds({f},0)." for f in state] + [f"{s}." for s in statics] + [f"__goal({g})." for g in goal]
+    lines += [f"__dom({c})." for c in sorted(domain)]
+    return "\n".join(lines) + "\n"
+
+
+# ---------------------------------------------------------------- planning
+
+
+def plan(program, state: Iterable[str], statics: Iterable[str], goal: Iterable[str],
+         max_horizon: int = DEFAULT_MAX_HORIZON, timeout: float | None = None,
+         options: Sequence[str] = ()) -> PlanResult:
+    """The shortest plan from `state` (fluents) and `statics` to a state where every `goal` atom holds.
+
+    Never raises for an unsolvable task: the result's status says which limit was hit (`reason` is the
+    message for a user). `options` go to clingo after the planner's own (`-t 1`). Raises InputError for
+    atoms that do not parse and PlanningError for rules the planner cannot place in time.
+    """
+    from nesyc_cli import asp
+
+    started = time.perf_counter()
+    state, statics, goal = sorted(set(state)), sorted(set(statics)), sorted(set(goal))
+    for atoms, what in ((state, "state"), (statics, "statics"), (goal, "goal")):
+        for atom in atoms:
+            _ground_atom(atom, what)
+    if max_horizon < 0:
+        raise UsageError("--max-horizon must be 0 or more")
+    if timeout is not None and timeout <= 0:
+        raise UsageError("--timeout must be more than 0 seconds")
+    tr = translate(program)
+    if set(goal) <= set(state):
+        return PlanResult([], 0, time.perf_counter() - started)
+    deadline = None if timeout is None else started + timeout
+
+    def result(status: str, horizon: int, reason: str, unreachable: Sequence[str] = ()) -> PlanResult:
+        if status != TIMEOUT and not _consistent(tr, state, statics, options):
+            status, horizon, unreachable = INCONSISTENT, 0, ()
+            reason = ("the state violates the rules' constraints at time 0 (no answer set even without the "
+                      "goal); check the state and the background rules")
+        return PlanResult([], horizon, time.perf_counter() - started, status, reason, list(unreachable))
+
+    def timed_out(horizon: int) -> PlanResult:
+        return result(TIMEOUT, horizon, f"no plan found within --timeout {timeout:g}s (searched up to horizon "
+                                        f"{horizon}); raise --timeout")
+
+    solver = asp.Solver((*_SOLVER_OPTIONS, *options))
+    solver.add(tr.base + _facts(state, statics, goal), "base", origin="<planner base>")
+    solver.add(tr.step, "step", ["t"], origin="<planner step>")
+    solver.add(tr.check, "check", ["t"], origin="<planner check>")
+    solver.ground([("base", []), ("check", [0])], origin="<planner base>")
+    goal_atoms = [f"holds({g},{{t}})" for g in goal]
+    if all(asp.grounded_atoms(solver, [a.format(t=0) for a in goal_atoms])):
+        solver.set_external("query(0)", True)
+        if solver.solve(models=1).satisfiable:
+            return PlanResult([], 0, time.perf_counter() - started)
+    count, growth = asp.grounded_count(solver), None
+    t = 0
+    missing: list[str] = list(goal)
+    limit = max_horizon
+    while t < limit + (_EXTRA_RELAXED_STEPS if missing else 0):
+        if deadline is not None and time.perf_counter() >= deadline:
+            if t >= max_horizon:
+                break
+            return timed_out(t)
+        t += 1
+        solver.ground([("step", [t]), ("check", [t])], origin="<planner step>")
+        solver.set_external(f"query({t - 1})", None)
+        present = asp.grounded_atoms(solver, [a.format(t=t) for a in goal_atoms])
+        missing = [g for g, ok in zip(goal, present, strict=True) if not ok]
+        new_count = asp.grounded_count(solver)
+        new_growth, count = new_count - count, new_count
+        if missing and new_growth == growth and _settled(solver, t):
+            return result(UNREACHABLE, min(t, max_horizon), "goal atoms unreachable from this state under "
+                          f"these rules: {', '.join(missing)}", missing)
+        growth = new_growth
+        if t > max_horizon:
+            if not missing:
+                break
+            continue
+        if missing:
+            continue
+        solver.set_external(f"query({t})", True)
+        remaining = None if deadline is None else max(deadline - time.perf_counter(), 0.001)
+        outcome = solver.solve(models=1, timeout=remaining)
+        if outcome.timed_out:
+            return timed_out(t - 1)
+        if outcome.satisfiable:
+            return PlanResult(_actions(outcome.models[0]), t, time.perf_counter() - started)
+    return result(HORIZON, max_horizon, f"no plan within --max-horizon {max_horizon} steps; raise it")
+
+
+def _consistent(tr: Translation, state: Sequence[str], statics: Sequence[str], options: Sequence[str]) -> bool:
+    from nesyc_cli import asp
+
+    solver = asp.Solver((*_SOLVER_OPTIONS, *options))
+    solver.add(tr.base + _facts(state, statics, ()), "base", origin="<planner base>")
+    solver.ground([("base", [])], origin="<planner base>")
+    return bool(solver.solve(models=1).satisfiable)
+
+
+def _settled(solver, t: int) -> bool:
+    """Whether step t grounded the same atoms as step t-1, so no later step can reach more."""
+    from nesyc_cli import asp
+
+    if t < 2:
+        return False
+    for name, positive in (("holds", True), ("holds", False)):
+        if asp.grounded_at(solver, name, 2, t, positive) != asp.grounded_at(solver, name, 2, t - 1, positive):
+            return False
+    return asp.grounded_at(solver, "action", 2, t - 1) == asp.grounded_at(solver, "action", 2, t - 2)
+
+
+def _actions(model: Sequence[str]) -> list[str]:
+    steps = []
+    for text in model:
+        term = parse_atom(text)
+        if term.name == "action" and len(term.args) == 2 and isinstance(term.args[1], int):
+            steps.append((term.args[1], str(term.args[0])))
+    return [a for _, a in sorted(steps)]
+
+
+# ---------------------------------------------------------------- reading state and goal
+
+_OPEN, _CLOSE = "(", ")"
+
+
+def split_atoms(text: str, source: str) -> list[tuple[int, str]]:
+    """Atoms of a facts text, as (line, atom): separated by '.', ',', ';' or newlines outside brackets.
+
+    `%` starts a comment to the end of the line. Quoted strings are kept whole.
+    """
+    out: list[tuple[int, str]] = []
+    current: list[str] = []
+    depth, line, start_line, quoted, i = 0, 1, 1, False, 0
+
+    def flush() -> None:
+        item = "".join(current).strip()
+        if item:
+            out.append((start_line, item))
+        current.clear()
+
+    while i < len(text):
+        ch = text[i]
+        if quoted:
+            current.append(ch)
+            if ch == "\\" and i + 1 < len(text):
+                current.append(text[i + 1])
+                i += 1
+            elif ch == '"':
+                quoted = False
+        elif ch == '"':
+            quoted = True
+            current.append(ch)
+        elif ch == "%":
+            while i < len(text) and text[i] != "\n":
+                i += 1
+            continue
+        elif ch == "\n":
+            if depth:
+                raise InputError("unbalanced parentheses; write one atom per line", source, start_line)
+            flush()
+            line += 1
+        elif ch in _OPEN:
+            depth += 1
+            current.append(ch)
+        elif ch in _CLOSE:
+            depth -= 1
+            if depth < 0:
+                raise InputError("unbalanced parentheses", source, line)
+            current.append(ch)
+        elif depth == 0 and ch in ".,;":
+            flush()
+        else:
+            if not current or not "".join(current).strip():
+                start_line = line
+            current.append(ch)
+        i += 1
+    if depth:
+        raise InputError("unbalanced parentheses", source, start_line)
+    flush()
+    return out
+
+
+def _unwrap_holds(term: Term, source: str, line: int, state: bool) -> tuple[Term, bool]:
+    """(fluent, explicit) for holds(F,N); explicit is False for a plain atom."""
+    if term.name == "holds" and len(term.args) == 2 and isinstance(term.args[0], Term):
+        if state and term.args[1] != 0:
+            raise InputError(f"state facts are at time 0, got {term}", source, line)
+        if not isinstance(term.args[1], int):
+            raise InputError(f"time must be a number in {term}", source, line)
+        return term.args[0], True
+    return term, False
+
+
+def _checked(text: str, source: str, line: int) -> Term:
+    try:
+        term = parse_atom(text)
+    except TermSyntaxError as exc:
+        raise InputError(str(exc), source, line) from None
+    if any(isinstance(c, Term) and c.is_variable for c in constants(term)):
+        raise InputError(f"atom {text!r} is not ground; use constants only", source, line)
+    return term
+
+
+@dataclass
+class PlanningTask:
+    state: list[str]
+    statics: list[str]
+    goal: list[str] | None = None
+    instruction: str | None = None
+
+
+def read_facts(text: str, source: str, fluents: Iterable[tuple[str, int]]) -> PlanningTask:
+    """A facts text: `holds(F,0).` is fluent F; any other atom is a fluent when the rules use its
+    predicate inside holds/2, and a static otherwise."""
+    fluents = set(fluents)
+    state, statics = set(), set()
+    for line, item in split_atoms(text, source):
+        term = _checked(item, source, line)
+        fluent, explicit = _unwrap_holds(term, source, line, state=True)
+        if explicit or fluent.signature in fluents:
+            state.add(str(fluent))
+        else:
+            statics.add(str(fluent))
+    return PlanningTask(sorted(state), sorted(statics))
+
+
+def read_goal(text: str, source: str) -> list[str]:
+    """Goal atoms from text: `at(a,b), clear(c)`, one a line, or `holds(F,T).` facts."""
+    goal = set()
+    for line, item in split_atoms(text, source):
+        fluent, _ = _unwrap_holds(_checked(item, source, line), source, line, state=False)
+        goal.add(str(fluent))
+    return sorted(goal)
+
+
+def read_state(text: str, source: str, fluents: Iterable[tuple[str, int]], line: int | None = None,
+               start: bool = True) -> PlanningTask:
+    """A state from a facts text or a JSONL line (an example line or an experience line).
+
+    Example lines give `state`, `statics` and, when present, `goal`. Experience lines give the first step's
+    `state` (with `start`) or the last step's `next_state` (without), the union of the steps' `statics`, and
+    the episode's `goal` and `instruction`.
+    """
+    from nesyc_cli import records
+
+    if not text.lstrip().startswith("{"):
+        if line is not None:
+            raise UsageError("--line applies to a JSONL state file only")
+        return read_facts(text, source, fluents)
+    rows = list(records.iter_json_lines(text, source))
+    if line is None:
+        if len(rows) > 1:
+            raise UsageError(f"{source} has {len(rows)} lines; choose one with --line N")
+        number, obj = rows[0]
+    else:
+        chosen = [r for r in rows if r[0] == line]
+        if not chosen:
+            raise UsageError(f"{source} has no JSON object on line {line}")
+        number, obj = chosen[0]
+    if "trajectory" in obj:
+        episode = records.episode_from_json(obj, source, number)
+        steps = episode.trajectory
+        if not steps:
+            raise InputError("the episode has no steps, so no state", source, number)
+        step = steps[0] if start else steps[-1]
+        atoms = step.state if start else step.next_state
+        if atoms is None:
+            key = "state" if start else "next_state"
+            index = 0 if start else len(steps) - 1
+            raise InputError(f'trajectory step {index} has no "{key}"; add structured states with nesyc parse',
+                             source, number)
+        statics = sorted({s for st in steps for s in st.statics or ()})
+        return PlanningTask(sorted(set(atoms)), statics, episode.goal, episode.instruction or None)
+    fields = records._Fields(obj, source, number)
+    if "state" not in obj:
+        raise InputError('expected a "state" field (an example line) or a "trajectory" (an experience line)',
+                         source, number)
+    instruction = fields.get("instruction", str, required=False)
+    return PlanningTask(sorted(set(fields.atoms("state"))), sorted(set(fields.atoms("statics", required=False)
+                                                                          or ())),
+                        fields.atoms("goal", required=False), instruction)

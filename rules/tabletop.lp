@@ -1,0 +1,56 @@
+% Expert rules of the PyBullet tabletop for the original objects (cubes, blocks, boxes, cups, tiles).
+% They state what the simulation does; the physics behind each is noted. Grip classes are statics:
+% firm_grip(standard;balance;power), strong_grip(balance;power), gentle_grip(precision), max_grip(power).
+% Not covered on purpose (the high setting's new objects): thin discs crush under any grip but
+% precision, and very heavy blocks slip out of every grip but power.
+
+% ---- grasp(O,G)
+% Only movable objects, and only with the gripper open and empty.
+:- action(grasp(O,G),T), not object(O).
+:- action(grasp(O,G),T), not grip(G).
+:- action(grasp(O,G),T), not holds(gripper_open,T).
+% Wider than the 8 cm opening: the fingers land on top and close on nothing.
+:- action(grasp(O,G),T), large(O).
+% Too heavy for the grip force: the object slips when lifted.
+:- action(grasp(O,G),T), heavy(O), not strong_grip(G).
+% Fragile objects give way under strong grips.
+:- action(grasp(O,G),T), fragile(O), strong_grip(G).
+holds(holding(O),T+1) :- action(grasp(O,G),T).
+-holds(gripper_open,T+1) :- action(grasp(O,G),T).
+-holds(on(O,S),T+1) :- action(grasp(O,G),T), holds(on(O,S),T).
+-holds(in(O,R),T+1) :- action(grasp(O,G),T), holds(in(O,R),T).
+holds(clear(S),T+1) :- action(grasp(O,G),T), holds(on(O,S),T), holds(clear(O),T), S != table.
+-holds(at_home,T+1) :- action(grasp(O,G),T).
+-holds(gripper_above(X),T+1) :- action(grasp(O,G),T), holds(gripper_above(X),T).
+
+% ---- place(O,X): set the held object down on the table, a receptacle, an object or a peg.
+:- action(place(O,X),T), not holds(holding(O),T).
+:- action(place(O,X),T), not receptacle(X), X != table, not holds(clear(X),T).
+holds(on(O,X),T+1) :- action(place(O,X),T), not receptacle(X).
+holds(in(O,X),T+1) :- action(place(O,X),T), receptacle(X).
+-holds(holding(O),T+1) :- action(place(O,X),T).
+holds(gripper_open,T+1) :- action(place(O,X),T).
+-holds(clear(X),T+1) :- action(place(O,X),T), not receptacle(X), X != table.
+-holds(at_home,T+1) :- action(place(O,X),T).
+-holds(gripper_above(Y),T+1) :- action(place(O,X),T), holds(gripper_above(Y),T).
+
+% ---- move_to(X): the gripper hovers above X.
+:- action(move_to(X),T), holds(holding(X),T).
+holds(gripper_above(X),T+1) :- action(move_to(X),T).
+-holds(gripper_above(Y),T+1) :- action(move_to(X),T), holds(gripper_above(Y),T), Y != X.
+-holds(at_home,T+1) :- action(move_to(X),T).
+
+% ---- open_gripper: whatever is held drops into or onto what lies below.
+holds(gripper_open,T+1) :- action(open_gripper,T).
+-holds(holding(O),T+1) :- action(open_gripper,T), holds(holding(O),T).
+holds(in(O,R),T+1) :- action(open_gripper,T), holds(holding(O),T), holds(gripper_above(R),T), receptacle(R).
+
+% ---- back_to_default_pose
+holds(at_home,T+1) :- action(back_to_default_pose,T).
+-holds(gripper_turned,T+1) :- action(back_to_default_pose,T).
+-holds(gripper_above(X),T+1) :- action(back_to_default_pose,T), holds(gripper_above(X),T).
+
+% ---- rotate(D,N): a quarter turn either way turns the gripper, or straightens it again.
+holds(gripper_turned,T+1) :- action(rotate(D,90),T), not holds(gripper_turned,T).
+-holds(gripper_turned,T+1) :- action(rotate(D,90),T), holds(gripper_turned,T).
+-holds(at_home,T+1) :- action(rotate(D,N),T).

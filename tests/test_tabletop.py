@@ -1,0 +1,270 @@
+"""The PyBullet tabletop: physics decides grasps, facts match the simulation, text parses back to facts."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+pytest.importorskip("pybullet")
+
+from nesyc_cli.asp import PRECONDITION, load_rules, solve_text  # noqa: E402
+from nesyc_cli.data import data_path  # noqa: E402
+from nesyc_cli.envs.tabletop import TabletopEnv  # noqa: E402
+from nesyc_cli.envs.tabletop.catalog import load_catalog  # noqa: E402
+from nesyc_cli.envs.tabletop.sim import LIFT, TABLE_Z, Placement, Sim  # noqa: E402
+from nesyc_cli.parsers.template import TemplateSet  # noqa: E402
+
+TEMPLATES = TemplateSet.load(data_path("envs", "tabletop", "templates.yaml"))
+
+
+@pytest.fixture(scope="module")
+def sim():
+    world = Sim(load_catalog())
+    yield world
+    world.close()
+
+
+def grasp_alone(sim: Sim, name: str, grip: str):
+    sim.build([Placement(name, 0.5, 0.05)])
+    z0 = sim.position(name)[2]
+    outcome = sim.grasp(name, sim.catalog.grips[grip])
+    return outcome, sim.position(name)[2] - z0
+
+
+def run_plan(env, commands):
+    out = []
+    for command in commands:
+        out.append(env.step(command))
+        if out[-1][2]:
+            break
+    return out
+
+
+# ---------------------------------------------------------------- physics
+
+
+def test_small_cube_is_grasped_and_lifted(sim):
+    outcome, rose = grasp_alone(sim, "red_cube_1", "standard")
+    assert outcome.ok
+    assert rose > 0.8 * LIFT
+    assert sim.touches_both(sim.bodies["red_cube_1"])
+    assert abs(sim.gap() - 0.04) < 0.006  # the fingers rest on the 4 cm faces
+    assert "holding(red_cube_1)" in sim.facts()
+
+
+def test_oversized_box_is_not_grasped_and_physics_says_why(sim):
+    outcome, rose = grasp_alone(sim, "cardboard_box_1", "power")
+    assert not outcome.ok and outcome.reason == "too_wide"
+    gap = outcome.detail["gap"]
+    assert rose < 0.3 * LIFT and (gap < 0.003 or gap > 0.07)  # on the top face, or closed past it
+    assert not sim._side_contact(sim.bodies["cardboard_box_1"])
+    assert sim.catalog.spec("cardboard_box_1").width > 0.08
+    assert "holding(cardboard_box_1)" not in sim.facts()
+
+
+def test_heavy_block_slips_from_a_light_grip_but_not_a_strong_one(sim):
+    light, rose_light = grasp_alone(sim, "wood_block_1", "focus")
+    assert not light.ok and light.reason == "slips" and rose_light < 0.02
+    strong, rose_strong = grasp_alone(sim, "wood_block_1", "balance")
+    assert strong.ok and rose_strong > 0.8 * LIFT
+
+
+def test_fragile_cup_breaks_under_the_power_grip(sim):
+    outcome, _ = grasp_alone(sim, "paper_cup_1", "power")
+    assert not outcome.ok and outcome.reason == "breaks"
+    assert outcome.detail["peak_force"] > sim.catalog.spec("paper_cup_1").break_force
+    assert "broken(paper_cup_1)" in sim.facts()
+    gentle, rose = grasp_alone(sim, "paper_cup_1", "focus")
+    assert gentle.ok and rose > 0.8 * LIFT and "broken(paper_cup_1)" not in sim.facts()
+
+
+def test_hanoi_discs_need_the_precision_grip(sim):
+    assert grasp_alone(sim, "disc_2", "precision")[0].ok
+    focus, _ = grasp_alone(sim, "disc_2", "focus")
+    assert not focus.ok and focus.reason == "breaks"
+
+
+# ---------------------------------------------------------------- the Gymnasium env
+
+
+def test_check_env():
+    from gymnasium.utils.env_checker import check_env
+
+    env = TabletopEnv(task="pick_place")
+    check_env(env, skip_render_check=True)
+    env.close()
+
+
+def test_deterministic_under_a_seed():
+    def trace(env):
+        obs, info = env.reset(seed=7)
+        steps = run_plan(env, info["reference_plan"][:2])
+        return [obs, info["facts"]] + [(o, i["facts"]) for o, _, _, _, i in steps]
+
+    a, b = TabletopEnv(setting="low", task="stack"), TabletopEnv(setting="low", task="stack")
+    first = trace(a)
+    assert first == trace(b) == trace(a)
+    assert trace(a)[0] != TabletopEnv(setting="low", task="stack").reset(seed=8)[0]
+
+
+def test_reference_plan_reaches_the_goal_and_facts_match_the_simulation():
+    env = TabletopEnv(task="stack")
+    _, info = env.reset(seed=1)
+    sim = env.sim
+    for fact in info["facts"]:
+        if fact.startswith("on(") and fact.endswith(",table)"):
+            name = fact[3:-7]
+            assert abs(sim.client.getAABB(sim.bodies[name])[0][2] - TABLE_Z) < 0.005
+    *_, (obs, reward, terminated, truncated, info) = run_plan(env, info["reference_plan"])
+    assert reward == 1.0 and terminated and not truncated
+    for goal in info["goal"]:  # on(a,b): a rests right on b's top face
+        a, b = goal[3:-1].split(",")
+        assert abs(sim.client.getAABB(sim.bodies[a])[0][2] - sim.top(b)) < 0.005
+        assert np.hypot(*(sim.position(a) - sim.position(b))[:2]) < 0.02
+
+
+def test_in_and_holding_facts_match_positions():
+    env = TabletopEnv(task="pick_place")
+    _, info = env.reset(seed=2)
+    obj, receptacle = info["goal"][0][3:-1].split(",")
+    _, _, _, _, info = env.step(info["reference_plan"][0])
+    assert f"holding({obj})" in info["facts"] and "gripper_open" not in info["facts"]
+    assert env.sim.client.getAABB(env.sim.bodies[obj])[0][2] > TABLE_Z + 0.05
+    _, _, done, _, info = env.step(info["reference_plan"][1])
+    low, high = env.sim.client.getAABB(env.sim.bodies[receptacle])
+    x, y, _ = env.sim.position(obj)
+    assert done and low[0] < x < high[0] and low[1] < y < high[1]
+
+
+def test_unknown_or_malformed_commands_do_nothing():
+    env = TabletopEnv(task="pick_place")
+    _, before = env.reset(seed=0)
+    for command in ["fly(away)", "grasp(red_cube_1", "grasp(goal_tray,power)", "grasp(red_cube_1,iron)",
+                    "rotate(up,90)", "", "place(red_cube_1,red_cube_1)"]:
+        obs, reward, terminated, _, info = env.step(command)
+        assert obs == "Nothing happens." and not info["success"] and info["action_atom"] is None
+        assert reward == 0.0 and not terminated and info["facts"] == before["facts"]
+
+
+def test_commands_are_atoms_and_render_action_gives_a_working_command():
+    env = TabletopEnv(task="pick_place")
+    _, info = env.reset(seed=3)
+    atom = info["reference_plan"][0]
+    command = TEMPLATES.render_action(atom)
+    assert TEMPLATES.parse_action(command) == atom
+    _, _, _, _, info = env.step(command)
+    assert info["success"] and info["action_atom"] == atom
+
+
+# ---------------------------------------------------------------- text
+
+
+def replay_parse(env, seed, extra=()):
+    obs, info = env.reset(seed=seed)
+    parsed = TEMPLATES.apply(obs, set(), set())
+    assert parsed.unmatched == []
+    assert parsed.state == set(info["facts"]) and parsed.statics == set(info["statics"])
+    assert TEMPLATES.parse_instruction(info["instruction"], info["facts"] + info["statics"]) == sorted(info["goal"])
+    state, texts = parsed.state, [obs]
+    for command in [*extra, *info["reference_plan"]]:
+        obs, _, terminated, truncated, info = env.step(command)
+        parsed = TEMPLATES.apply(obs, state, set())
+        assert parsed.unmatched == [], obs
+        assert parsed.state == set(info["facts"]), obs
+        assert parsed.failed == (not info["success"]), obs
+        state = parsed.state
+        texts.append(obs)
+        if terminated or truncated:
+            break
+    return texts, info
+
+
+@pytest.mark.parametrize("setting,task,seed", [("static", "pick_place", 0), ("static", "hanoi", 1),
+                                               ("low", "clean_up", 2), ("high", "pick_place", 3),
+                                               ("high", "hanoi", 4)])
+def test_text_parses_back_to_the_facts(setting, task, seed):
+    wrong = {"pick_place": ["grasp(cardboard_box_1,power)", "grasp(paper_cup_1,power)"],
+             "clean_up": ["grasp(paper_cup_1,power)", "place(paper_cup_1,trash_bin)"],
+             "hanoi": ["grasp(tile_1,power)" if setting != "high" else "grasp(disc_1,standard)", "open_gripper",
+                       "rotate(left,90)", "move_to(peg_2)", "back_to_default_pose"]}[task]
+    texts, info = replay_parse(TabletopEnv(setting=setting, task=task), seed, wrong)
+    if setting == "high":
+        assert any(t.startswith("Your new task is to:") or " Your new task is to: " in t for t in texts)
+        assert any(p["kind"] == "goal_change" for p in info["perturbations"])
+    if setting != "static":
+        assert any("Someone " in t for t in texts) == bool([p for p in info["perturbations"]
+                                                             if p["kind"] in ("moved", "nudged")])
+
+
+def test_low_setting_moves_objects_and_says_so():
+    env = TabletopEnv(setting="low", task="pick_place")
+    _, info = env.reset(seed=5)
+    seen = []
+    for _ in range(8):
+        obs, *_, info = env.step("open_gripper")
+        seen.append(obs)
+    events = [p for p in info["perturbations"] if p["kind"] in ("moved", "nudged")]
+    assert len(events) == 2
+    for event in events:
+        name = event["detail"]["object"].replace("_", " ")
+        verb = "moves" if event["kind"] == "moved" else "nudges"
+        assert f"Someone {verb} the {name}." in seen[event["step"] - 1]
+        assert np.allclose(env.sim.position(event["detail"]["object"])[:2], event["detail"]["to"], atol=0.03) \
+            or event is not events[-1]
+
+
+def test_high_setting_brings_new_kinds_and_heavier_objects():
+    env = TabletopEnv(setting="high", task="hanoi")
+    _, info = env.reset(seed=0)
+    assert {"disc(disc_1)", "thin(disc_1)", "round(disc_1)"} <= set(info["statics"])
+    env = TabletopEnv(setting="high", task="pick_place")
+    _, info = env.reset(seed=0)
+    assert "very_heavy(iron_block_1)" in info["statics"]
+
+
+def test_rgb_array_pictures(tmp_path):
+    from nesyc_cli.envs.tabletop.render import render_episode
+
+    env = TabletopEnv(task="pick_place", render_mode="rgb_array", width=160, height=120)
+    _, info = env.reset(seed=0)
+    image = env.render()
+    assert image.shape == (120, 160, 3) and image.dtype == np.uint8 and image.std() > 5
+    paths = render_episode(env, info["reference_plan"][:1], tmp_path)
+    assert [p.name for p in paths] == ["step_000.png", "step_001.png", "contact_sheet.png"]
+    assert all(p.stat().st_size > 1000 for p in paths)
+
+
+# ---------------------------------------------------------------- rules and the seed set
+
+
+def preconditions():
+    program = load_rules(data_path("rules", "tabletop.lp").read_text(), "rules/tabletop.lp")
+    return "\n".join(r.text for r in program.of_kind(PRECONDITION))
+
+
+def admitted(rules: str, step: dict) -> bool:
+    facts = [f"holds({f},0)." for f in step["state"]] + [f"{s}." for s in step["statics"]]
+    return bool(solve_text(rules + "\n" + "\n".join(facts) + f"\naction({step['action_atom']},0).").satisfiable)
+
+
+def test_seed_set_and_expert_rules_agree_with_the_physics():
+    lines = data_path("experiences", "tabletop_complete.jsonl").read_text().splitlines()
+    episodes = [json.loads(line) for line in lines]
+    assert len(episodes) == 5
+    steps = [s for e in episodes for s in e["trajectory"]]
+    failed = {s["action_atom"] for s in steps if not s["affordance"]}
+    assert {"grasp(cardboard_box_1,power)", "grasp(paper_cup_1,power)"} <= failed
+    assert any(a.startswith("grasp(wood_block_1,") for a in failed)
+    rules = preconditions()
+    for step in steps:
+        if step["action_atom"].startswith("grasp("):
+            assert admitted(rules, step) == step["affordance"], step["action_atom"]
+
+
+def test_seed_set_regenerates_byte_identically(tmp_path):
+    from nesyc_cli.envs.tabletop.collect import write_seed_set
+
+    out = write_seed_set(str(tmp_path / "seed.jsonl"))
+    assert open(out, encoding="utf-8").read() == data_path("experiences", "tabletop_complete.jsonl").read_text()
