@@ -122,6 +122,18 @@ def _time_bound(rule, shape) -> tuple[list[str], list[str]]:
     return step, base
 
 
+@lru_cache(maxsize=4096)
+def _rule_parts(rule):
+    """One rule's shape and time-bound texts (cached per rule, so rule sets that share rules are cheap)."""
+    from nesyc_cli import asp
+
+    shape = asp.rule_shape(rule)
+    if shape.statement != "rule":
+        return shape, (), ()
+    step, base = _time_bound(rule, shape)
+    return shape, tuple(step), tuple(base)
+
+
 @lru_cache(maxsize=64)
 def _translate(rules: tuple) -> Translation:
     from nesyc_cli import asp
@@ -135,7 +147,7 @@ def _translate(rules: tuple) -> Translation:
     derived: set[tuple[str, int]] = set()
     effects: set[tuple[str, int]] = set()
     for rule in rules:
-        shape = asp.rule_shape(rule)
+        shape, rule_step, rule_base = _rule_parts(rule)
         if shape.statement == "show":
             continue
         if shape.statement == "other":
@@ -143,7 +155,6 @@ def _translate(rules: tuple) -> Translation:
             continue
         fluents.update(shape.fluents)
         signatures.update(shape.actions)
-        rule_step, rule_base = _time_bound(rule, shape)
         step += rule_step
         base += rule_base
         if rule_base and rule_step:  # a same-time rule: its head fluents are derived, not inert

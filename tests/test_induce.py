@@ -15,8 +15,8 @@ def test_learns_the_golden_preconditions_and_effects(runner, tmp_path):
     out = tmp_path / "rules.lp"
     result = runner.invoke(app, ["induce", str(GOLDEN / "examples.jsonl"), "-o", str(out)])
     assert result.exit_code == 0, result.stderr
+    # one failure while holding something is not evidence enough for a rule about any held object
     assert _rules(out.read_text()) == sorted([
-        ":- action(pick_up(O,B),T), holds(holding(Y1),T).",
         ":- action(pick_up(O,B),T), holds(locked(B),T).",
         ":- action(pick_up(O,B),T), not holds(at(O,B),T).",
         "holds(holding(O),T+1) :- action(pick_up(O,B),T).",
@@ -24,7 +24,7 @@ def test_learns_the_golden_preconditions_and_effects(runner, tmp_path):
         "holds(opened(A),T+1) :- action(open(A),T)."])
     assert "% hi=0.25 tpr=1.00 fpr=0.50 pos=1 neg=3 rejects=1\n:- action(pick_up(O,B),T), holds(locked(B),T)." \
         in out.read_text()
-    assert "round 1/8: HI 0.5000" in result.stderr
+    assert "round 1/8: HI 0.3750 (TPR 1.000, FPR 0.250)" in result.stderr
 
 
 def test_output_is_byte_identical_across_runs(runner, tmp_path):

@@ -28,6 +28,9 @@ def induce(
                              "safe: every constraint no admissible example violates (most specific, as SAM)."),
     min_support: int = typer.Option(1, "--min-support", min=1,
                                     help="Failed examples a new constraint must reject to be kept."),
+    significance: float = typer.Option(0.05, "--significance", min=0.0, max=1.0,
+                                       help="A new constraint backed only by the experience set must beat "
+                                       "chance at this level (one-sided Fisher test); 1 turns the test off."),
     effect_precision: float = typer.Option(0.9, "--effect-precision", min=0.0, max=1.0,
                                            help="Share of right predicted changes an effect rule needs."),
     llm: str = options.LLM_MODEL,
@@ -50,7 +53,7 @@ def induce(
 
     check_writable(output)
     config = InductionConfig(generator=generator, bias=bias, alpha=alpha, lam=lam, itermax=itermax,
-                             batch_size=batch_size, seed=seed, min_support=min_support,
+                             batch_size=batch_size, seed=seed, min_support=min_support, significance=significance,
                              effect_precision=effect_precision)
     config.validate()
     data = read_examples(examples)

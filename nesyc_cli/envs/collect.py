@@ -6,6 +6,8 @@ ones (state, action_atom, next_state, statics, goal). Failed trials are recorded
 
 from __future__ import annotations
 
+from collections import Counter
+
 from collections.abc import Iterator
 
 import numpy as np
@@ -38,6 +40,7 @@ def collect(name: str, setting: str = "static", episodes: int = 10, seed: int = 
     if explore is None:
         explore = 0.3 if name.startswith("pddl:") else 0.0
     out: list[Episode] = []
+    exercised: Counter = Counter()  # how often each (action, failed precondition) has been tried
     tries = 0
     indices = progress(range(episodes)) if progress else range(episodes)
     for index in indices:
@@ -47,7 +50,7 @@ def collect(name: str, setting: str = "static", episodes: int = 10, seed: int = 
             if tries > 50 * episodes + 50:
                 raise UsageError("could not find episodes without the omitted actions; omit fewer")
             record = _episode(env, inner, name, setting, index, episode_seed, rng, set(omit_actions), fail_rate,
-                              explore)
+                              explore, exercised)
             if record is not None:
                 out.append(record)
                 break
@@ -57,7 +60,7 @@ def collect(name: str, setting: str = "static", episodes: int = 10, seed: int = 
 
 
 def _episode(env, inner, name, setting, index, episode_seed, rng, omit: set[str], fail_rate: float,
-             explore: float):
+             explore: float, exercised: Counter):
     observation, info = env.reset(seed=episode_seed)
     if any(a.split("(")[0] in omit for a in info["reference_plan_atoms"]):
         return None
@@ -66,7 +69,7 @@ def _episode(env, inner, name, setting, index, episode_seed, rng, omit: set[str]
     for _ in range(inner.max_steps):
         command = None
         if fail_rate and rng.random() < fail_rate:
-            command = _inadmissible(inner, rng, omit)
+            command = _inadmissible(inner, rng, omit, exercised)
         elif explore and rng.random() < explore:
             moves = [ga for ga in inner.task.applicable_actions(inner.state) if ga.name not in omit]
             command = inner.world.command(choice(rng, moves).atom) if moves else None
@@ -103,14 +106,21 @@ def _label(inner, env_name: str) -> str:
     return f"pddl_{inner.world.domain.name}" if env_name == "pddl" else env_name
 
 
-def _inadmissible(inner, rng, omit: set[str]) -> str | None:
-    """A command that fails now: a near miss (one fluent precondition false) or a mistyped/static miss."""
+def _inadmissible(inner, rng, omit: set[str], exercised: Counter) -> str | None:
+    """A command that fails now: a near miss (one fluent precondition false) or a mistyped/static miss.
+
+    Near misses go to the (action, precondition) pairs tried least so far, so that a complete set
+    exercises every precondition it can reach, not only the common ones."""
     task, state = inner.task, inner.state
     if rng.random() < 0.6:
         misses = [ga for ga in task.action_list
                   if ga.name not in omit and len(ga.pos - state) + len(ga.neg & state) == 1]
         if misses:
-            return inner.world.command(choice(rng, misses).atom)
+            keys = [_violated(task, ga, state) for ga in misses]
+            least = min(exercised[k] for k in keys)
+            pick = choice(rng, [ga for ga, k in zip(misses, keys, strict=True) if exercised[k] == least])
+            exercised[_violated(task, pick, state)] += 1
+            return inner.world.command(pick.atom)
     schemas = [n for n in inner.world.agent_actions if n not in omit and task.domain.schemas[n].params]
     if not schemas:
         return None
@@ -121,6 +131,13 @@ def _inadmissible(inner, rng, omit: set[str]) -> str | None:
     if ga is not None and task.applicable(ga, state):
         return None
     return inner.world.command(atom)
+
+
+def _violated(task, action, state) -> tuple[str, str, bool]:
+    """The action's name, the predicate of the one precondition it misses, and whether that is a must-hold."""
+    missing = action.pos - state
+    fact = next(iter(missing)) if missing else next(iter(action.neg & state))
+    return action.name, task.facts(frozenset([fact]))[0].split("(")[0], bool(missing)
 
 
 def _flip(episodes: list[Episode], share: float, rng) -> None:

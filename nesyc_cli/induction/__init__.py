@@ -35,6 +35,8 @@ class InductionConfig:
     batch_size: int = 64
     seed: int = 0
     min_support: int = 1
+    min_purity: float = 0.6
+    significance: float = 0.05
     effect_precision: float = 0.9
     max_existentials: int = 1
     typing: bool = True
@@ -115,7 +117,8 @@ def induce(examples: Sequence[Example], config: InductionConfig, old: asp.Progra
     states = {s: _SchemaState(s, idx, examples, config.max_existentials, old)
               for s, idx in group_by_schema(examples).items()}
     old_rules = _old_preconditions(old, states, example_set, bk_rules)
-    settings = SearchSettings(bias=config.bias, min_support=config.min_support)
+    settings = SearchSettings(bias=config.bias, min_support=config.min_support, significance=config.significance,
+                              min_purity=config.min_purity)
     order = _stratified_order(examples, rng)
     extension = _static_extension(examples)
     seen: set[int] = set()
@@ -243,8 +246,14 @@ def _coverage(texts: list[str], example_set: scoring.ExampleSet, bk_rules: list[
 
 
 def _body_size(text: str) -> int:
+    """Literals in a rule body besides the action itself (commas inside terms do not count)."""
     body = text.split(":-", 1)[1] if ":-" in text else ""
-    return max(1, body.count(",") + body.count(";"))
+    depth, literals = 0, 1
+    for ch in body:
+        depth += ch == "("
+        depth -= ch == ")"
+        literals += ch in ",;" and depth == 0
+    return max(1, literals - 1)
 
 
 def _pool(state: _SchemaState, generator: str) -> list[Candidate]:

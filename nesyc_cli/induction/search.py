@@ -9,7 +9,9 @@ that action's examples, so each action schema is searched on its own.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+import math
+from dataclasses import dataclass, replace
+from functools import lru_cache
 
 import numpy as np
 
@@ -57,6 +59,7 @@ class Objective:
         self.labels = np.array([e.label for e in examples], dtype=bool)
         self.weights = np.array([e.weight for e in examples], dtype=float)
         sources = np.array([e.source for e in examples])
+        self.memory = sources == "M"
         self.value = np.zeros(len(examples))
         share = {"T": lam, "M": 1.0 - lam}
         for positive, scale in ((True, -alpha), (False, 1.0 - alpha)):
@@ -94,6 +97,8 @@ class SearchSettings:
     bias: str = "general"
     min_support: int = 1
     min_purity: float = 0.7
+    significance: float = 0.05
+    tests: int = 1  # complex candidates in the pool, set per search
     max_units: int = 2
     max_pair_pool: int = 400
 
@@ -107,20 +112,24 @@ def select(units: list[Candidate], objective: Objective, members: np.ndarray, se
     pool = [u for u in units if (u.covers & members & ~labels).any()]
     if settings.max_units > 1:
         pool += _conjunctions(pool, members, labels, settings.max_pair_pool)
+    simple = sum(1 for c in pool if len(c.body) == 1 and c.body[0].size == 1 and not c.body[0].existentials
+                 and "=" not in c.body[0].text)
+    settings = replace(settings, tests=len(pool) - simple)
     chosen = _greedy(pool, objective, members, settings, list(start or []))
     return _improve(chosen, pool, objective, members, settings, list(start or []))
 
 
-def _total(chosen: list[Candidate], objective: Objective, members: np.ndarray) -> float:
+def _value(chosen: list[Candidate], objective: Objective, members: np.ndarray) -> tuple[float, int]:
+    """HI gain of a rule set, then (on ties) fewer admissible examples blocked."""
     blocked = np.zeros_like(members)
     for rule in chosen:
         blocked |= rule.covers & members
-    return objective.gain(blocked)
+    return round(objective.gain(blocked), 9), -int((blocked & objective.labels).sum())
 
 
 def _improve(chosen, pool, objective, members, settings, start, rounds: int = 3) -> list[Candidate]:
     """Local search: drop one chosen rule from the pool and re-run the greedy; keep what scores higher."""
-    best, best_value = chosen, _total(chosen, objective, members)
+    best, best_value = chosen, _value(chosen, objective, members)
     for _ in range(rounds):
         improved = False
         for rule in list(best):
@@ -129,13 +138,40 @@ def _improve(chosen, pool, objective, members, settings, start, rounds: int = 3)
             same = rule.covers & members
             rest = [c for c in pool if not np.array_equal(c.covers & members, same)]
             alternative = _greedy(rest, objective, members, settings, list(start))
-            value = _total(alternative, objective, members)
-            if value > best_value + EPSILON:
+            value = _value(alternative, objective, members)
+            if value > best_value:
                 best, best_value, pool, improved = alternative, value, rest, True
                 break
         if not improved:
             break
     return best
+
+
+@lru_cache(maxsize=100_000)
+def fisher_p(hits: int, fired: int, negatives: int, total: int) -> float:
+    """One-sided Fisher exact test: the chance that a rule firing on `fired` examples at random would
+    catch at least `hits` of the `negatives` failures among `total` examples."""
+    if fired == 0:
+        return 1.0
+    denominator = math.comb(total, fired)
+    return sum(math.comb(negatives, h) * math.comb(total - negatives, fired - h)
+               for h in range(hits, min(fired, negatives) + 1)) / denominator
+
+
+def _significant(candidate: Candidate, objective: Objective, members: np.ndarray, new: np.ndarray,
+                 settings: SearchSettings) -> bool:
+    """Evidence from the experience set must beat chance, unless the rule is one literal over the action's
+    own arguments (the simplest kind, plausible a priori); a failure in working memory is trusted as is."""
+    if (new & ~objective.labels & objective.memory).any():
+        return True
+    unit = candidate.body[0]
+    if len(candidate.body) == 1 and unit.size == 1 and not unit.existentials and "=" not in unit.text:
+        return True
+    fired = candidate.covers & members
+    negatives = members & ~objective.labels
+    p = fisher_p(int((fired & negatives).sum()), int(fired.sum()), int(negatives.sum()), int(members.sum()))
+    # Bonferroni: the more complex candidates were tried, the more one fits by chance
+    return p <= settings.significance / max(settings.tests, 1)
 
 
 def _greedy(pool, objective, members, settings, chosen: list[Candidate]) -> list[Candidate]:
@@ -154,7 +190,7 @@ def _greedy(pool, objective, members, settings, chosen: list[Candidate]) -> list
             if new_negatives < settings.min_purity * int(new.sum()):
                 continue
             gain = objective.gain(new)
-            if gain <= EPSILON:
+            if gain <= EPSILON or not _significant(candidate, objective, members, new, settings):
                 continue
             key = (round(gain, 12), -candidate.size, -int((candidate.covers & members & ~labels).sum()),
                    _sort_text(candidate))
