@@ -24,6 +24,9 @@ def score(
                                          help="Background knowledge added to the rules (repeatable)."),
     clingo_option: list[str] = typer.Option([], "--clingo", metavar="OPT",
                                             help="Pass an option to clingo, e.g. --clingo=--seed=1 (repeatable)."),
+    against: str = typer.Option(None, "--against", metavar="EXPERT.lp",
+                                help="Also report rule F1 against these reference rules (behavioural match "
+                                "on the examples), as the paper's Tables 13-14."),
     output: str = options.OUTPUT,
 ) -> None:
     """Score a rule program on examples: HI, TPR/FPR, TP/FP/TN/FN per source and action, effect quality.
@@ -43,6 +46,10 @@ def score(
     data = read_examples(examples)
     results = scoring.evaluate(program, scoring.ExampleSet(data), exact=exact, options=clingo_option)
     summary = scoring.summarize(data, results, alpha, lam)
+    if against:
+        from nesyc_cli.rulecompare import rule_f1
+
+        summary["rule_f1"] = rule_f1(program, asp.load_rule_file(against), data)
     if as_json:
         write_output(output, json.dumps(summary, sort_keys=False) + "\n")
     elif explain:
@@ -67,6 +74,10 @@ def _print_table(summary: dict) -> None:
         table.add_row(name, *(fmt(row[k]) for k in ("tp", "fp", "tn", "fn", "precision", "recall")))
     effects = summary["effects"]
     err.print(table)
+    if "rule_f1" in summary:
+        f = summary["rule_f1"]
+        err.print(f"rule F1 {f['f1']:.3f} (precision {f['precision']:.3f}, recall {f['recall']:.3f}; "
+                  f"{f['matched']} of {f['learned']} learned match {f['reference']} reference rules)", markup=False)
     err.print(f"effects on {effects['examples']} positives: precision {fmt(effects['precision'])}, "
               f"recall {fmt(effects['recall'])}, exact next state {fmt(effects['exact'])}", markup=False)
 

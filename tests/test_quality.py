@@ -1,0 +1,89 @@
+"""Learned rules against ground truth (issue: rule reformulation quality).
+
+PDDL domains: preconditions learned from 5 episodes must predict the applicability of every action in
+held-out states exactly. Seed sets: applicability on transitions collected with another seed.
+"""
+
+import itertools
+
+import pytest
+
+from nesyc_cli import asp, scoring
+from nesyc_cli.envs import make_env
+from nesyc_cli.envs.collect import collect
+from nesyc_cli.induction import InductionConfig, induce, render
+from nesyc_cli.parsers import parse_episodes
+from nesyc_cli.records import Example
+from tests.conftest import DATA
+
+PDDL = {name: f"pddl:{DATA}/{name}/domain.pddl:{DATA}/{name}/problem.pddl" for name in ("blocksworld", "gripper")}
+
+
+def _learn(episodes, **config) -> asp.Program:
+    examples = parse_episodes(episodes, "facts")
+    return asp.load_rules(render(induce(examples, InductionConfig(**config))))
+
+
+def _exhaustive(env_name: str, seed: int) -> list[Example]:
+    """Every action over every tuple of objects, in every state of held-out episodes, labelled by the simulator."""
+    env = make_env(env_name)
+    env.reset(seed=seed)
+    task = env.unwrapped.task
+    states = {tuple(s.state) for e in collect(env_name, episodes=3, seed=seed, fail_rate=0.3) for s in e.trajectory}
+    objects = sorted(task.objects)
+    examples = []
+    for s_index, state in enumerate(sorted(states)):
+        ids = task.state_of(state)
+        for schema in task.agent_actions:
+            arity = len(task.domain.schemas[schema].params)
+            for args in itertools.product(objects, repeat=arity):
+                atom = f"{schema}({','.join(args)})" if args else schema
+                ga = task.actions.get(atom)
+                label = int(ga is not None and task.applicable(ga, ids))
+                examples.append(Example(f"{s_index}:{atom}", label, atom, list(state), sorted(task.statics)))
+    env.close()
+    return examples
+
+
+def _precision_recall(program: asp.Program, examples: list[Example]) -> tuple[float, float]:
+    results = scoring.evaluate(program, scoring.ExampleSet(examples))
+    tp = sum(e.label and r.admitted for e, r in zip(examples, results, strict=True))
+    fp = sum(not e.label and r.admitted for e, r in zip(examples, results, strict=True))
+    fn = sum(e.label and not r.admitted for e, r in zip(examples, results, strict=True))
+    return tp / (tp + fp), tp / (tp + fn)
+
+
+@pytest.mark.parametrize("domain", sorted(PDDL))
+def test_pddl_preconditions_are_exact_on_held_out_states(domain):
+    rules = _learn(collect(PDDL[domain], episodes=5, seed=0, fail_rate=0.6))
+    held_out = _exhaustive(PDDL[domain], seed=100)
+    assert len(held_out) > 500 and sum(e.label for e in held_out) > 20
+    assert _precision_recall(rules, held_out) == (1.0, 1.0)
+
+
+def test_blocksworld_effects_match_the_domain():
+    rules = _learn(collect(PDDL["blocksworld"], episodes=5, seed=0, fail_rate=0.6))
+    effects = {r.text for r in rules.of_kind(asp.ADD, asp.DELETE) if r.action == "unstack"}
+    assert effects == {"holds(clear(B2),T+1) :- action(unstack(B,B2),T), not holds(clear(B2),T).",
+                       "holds(holding(B),T+1) :- action(unstack(B,B2),T).",
+                       "-holds(clear(B),T+1) :- action(unstack(B,B2),T), holds(clear(B),T).",
+                       "-holds(handempty,T+1) :- action(unstack(B,B2),T).",
+                       "-holds(on(B,B2),T+1) :- action(unstack(B,B2),T)."}
+
+
+@pytest.fixture(scope="module")
+def held_out():
+    return {env: parse_episodes(collect(env, episodes=20, seed=100), "facts") for env in ("household", "crafting")}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("env, noise, floor", [
+    ("household", 0.0, 0.98), ("crafting", 0.0, 0.98),
+    ("household", 0.1, 0.83), ("crafting", 0.1, 0.95),
+    ("household", 0.2, 0.90), ("crafting", 0.2, 0.87),
+])
+def test_seed_set_applicability_on_held_out_transitions(held_out, env, noise, floor):
+    episodes = {"household": 10, "crafting": 6}[env]
+    rules = _learn(collect(env, episodes=episodes, seed=0, fail_rate=0.6, noise=noise))
+    precision, recall = _precision_recall(rules, held_out[env])
+    assert min(precision, recall) >= floor, (precision, recall)
