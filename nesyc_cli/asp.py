@@ -7,9 +7,9 @@ its boundary. Rules from outside are untrusted: anything clingo would execute or
 from __future__ import annotations
 
 import re
-from functools import lru_cache
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
+from functools import lru_cache
 from pathlib import Path
 
 import clingo

@@ -63,3 +63,27 @@ def scoring_speed(n_examples: int = 2000, n_rules: int = 40, exact_examples: int
             "exact_examples": len(sample), "exact_seconds": round(exact_seconds, 4),
             "batch_pairs_per_s": round(batch_rate), "exact_pairs_per_s": round(exact_rate),
             "ratio": round(batch_rate / exact_rate, 1), "agreement": agree / len(sample)}
+
+
+def induction_speed(seed: int = 0) -> dict:
+    """Seconds to induce rules from each shipped seed set (parse with the facts backend, then induce)."""
+    from nesyc_cli.data import data_path
+    from nesyc_cli.induction import InductionConfig, induce
+    from nesyc_cli.parsers import parse_episodes
+    from nesyc_cli.records import read_episodes
+
+    out = {}
+    for path in sorted(data_path("experiences").glob("*.jsonl")):
+        examples = parse_episodes(read_episodes(str(path)), "facts", source_file=str(path))
+        started = time.perf_counter()
+        result = induce(examples, InductionConfig(seed=seed))
+        out[path.stem] = {"examples": len(examples), "rules": len(result.rules),
+                          "seconds": round(time.perf_counter() - started, 3)}
+    return out
+
+
+def env_speed(seed: int = 0, steps: int = 2000) -> dict:
+    from nesyc_cli.envs.bench import env_steps_per_second
+
+    return {name: round(env_steps_per_second(name, steps=steps, seed=seed))
+            for name in ("household", "virtualhome", "crafting")}

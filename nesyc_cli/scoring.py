@@ -96,10 +96,10 @@ def evaluate(program: asp.Program, examples: ExampleSet, exact: bool = False,
         for e in hits:
             results[e].blocked_by.append(index)
             results[e].admitted = False
-    for index, per_example in outcome.adds.items():
+    for per_example in outcome.adds.values():
         for e, fluents in per_example.items():
             results[e].adds |= fluents
-    for index, per_example in outcome.deletes.items():
+    for per_example in outcome.deletes.values():
         for e, fluents in per_example.items():
             results[e].deletes |= fluents
     for r in results:

@@ -20,7 +20,7 @@ def run_table(envs: Sequence[str], settings: Sequence[str], methods: Sequence[st
             for method in methods:
                 say(f"== {env} / {setting} / {method}")
                 report = agent.run(env, setting, episodes, seed, method, seeds,
-                                   say=lambda m: say(m) if m.startswith(env) else None)
+                                   say=lambda m, prefix=env: say(m) if m.startswith(prefix) else None)
                 rows.append(report.summary())
                 r = rows[-1]
                 say(f"   SR {r['sr']['mean']:.1f}±{r['sr']['std']:.1f}  GC {r['gc']['mean']:.1f}  "

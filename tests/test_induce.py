@@ -49,14 +49,14 @@ def _noisy_pickups(n, flip):
     """pick_up(o,l) succeeds iff at(o,l) and the hand is empty; every flip-th label is wrong."""
     out = []
     for i in range(n):
-        o, l = f"obj_{i % 5}", f"loc_{i % 3}"
+        o, loc = f"obj_{i % 5}", f"loc_{i % 3}"
         here = i % 4 != 0
         free = i % 7 != 0
-        state = [f"at({o},{l})" if here else f"at({o},loc_9)"] + ([] if free else ["holding(obj_8)"])
+        state = [f"at({o},{loc})" if here else f"at({o},loc_9)"] + ([] if free else ["holding(obj_8)"])
         label = int(here and free)
         if flip and i % flip == 0:
             label = 1 - label
-        out.append(Example(f"e{i}", label, f"pick_up({o},{l})", sorted(state), [f"thing({o})"]))
+        out.append(Example(f"e{i}", label, f"pick_up({o},{loc})", sorted(state), [f"thing({o})"]))
     return out
 
 

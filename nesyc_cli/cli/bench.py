@@ -10,7 +10,7 @@ from nesyc_cli.cli import options
 
 app = typer.Typer(no_args_is_help=True, help="Benchmarks: speed ratios from one run, and task tables.")
 
-ENTRIES = ("scoring",)
+ENTRIES = ("scoring", "induction", "envs", "planning", "tabletop")
 
 
 @app.command("speed")
@@ -28,8 +28,7 @@ def speed(
       nesyc bench speed
       nesyc bench speed --only scoring --examples 5000 -o speed.jsonl
     """
-    from nesyc_cli import benchmarks
-    from nesyc_cli.console import info, status
+    from nesyc_cli.console import status
     from nesyc_cli.errors import UsageError
     from nesyc_cli.records import check_writable, write_output
 
@@ -41,14 +40,46 @@ def speed(
     lines = []
     for entry in chosen:
         with status(f"bench {entry}"):
-            if entry == "scoring":
-                result = benchmarks.scoring_speed(examples, rules, seed=seed)
-                info(f"scoring: {result['rules']} rules x {result['examples']} examples: batch "
-                     f"{result['batch_pairs_per_s']:,} pairs/s, one solve per example "
-                     f"{result['exact_pairs_per_s']:,} pairs/s, ratio {result['ratio']}x "
-                     f"(agreement {result['agreement']:.3f})")
+            result = _measure(entry, examples, rules, seed)
         lines.append(json.dumps({"entry": entry, "seed": seed, **result}))
     write_output(output, "\n".join(lines) + "\n")
+
+
+def _measure(entry: str, examples: int, rules: int, seed: int) -> dict:
+    from nesyc_cli import benchmarks
+    from nesyc_cli.console import info
+
+    if entry == "scoring":
+        r = benchmarks.scoring_speed(examples, rules, seed=seed)
+        info(f"scoring: {r['rules']} rules x {r['examples']} examples: batch {r['batch_pairs_per_s']:,} pairs/s, "
+             f"one solve per example {r['exact_pairs_per_s']:,} pairs/s, ratio {r['ratio']}x "
+             f"(agreement {r['agreement']:.3f})")
+        return r
+    if entry == "induction":
+        r = benchmarks.induction_speed(seed)
+        for name, row in r.items():
+            info(f"induction: {name}: {row['examples']} examples -> {row['rules']} rules in {row['seconds']:.2f} s")
+        return {"seed_sets": r}
+    if entry == "envs":
+        r = benchmarks.env_speed(seed)
+        info("env steps/s: " + ", ".join(f"{k} {v:,}" for k, v in r.items()))
+        return {"steps_per_s": r}
+    if entry == "planning":
+        from nesyc_cli.bench_planning import bench_planning
+
+        r = bench_planning(seed=seed)
+        r.pop("per_task", None)
+        info(f"planning: {r['solved']}/{r['tasks']} tasks, nesyc median {r['nesyc']['median_s'] * 1000:.1f} ms "
+             f"p95 {r['nesyc']['p95_s'] * 1000:.1f} ms; {r['reference']['planner']} median "
+             f"{r['reference']['median_s'] * 1000:.1f} ms; ratio (reference/nesyc) {r['ratio']} median, "
+             f"{r['ratio_p95']} p95; same plan length {r['same_length']}/{r['tasks']}")
+        return r
+    from nesyc_cli.envs.tabletop.bench import bench
+
+    r = bench(seed=seed)
+    info(f"tabletop: {r['sim_steps_per_s']:,} sim steps/s; pick-and-place {r['pick_and_place_s']:.3f} s; "
+         + ", ".join(f"{k} {v:.3f} s" for k, v in r["seconds_per_skill"].items()))
+    return r
 
 
 @app.command("tasks")

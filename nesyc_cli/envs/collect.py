@@ -7,7 +7,6 @@ ones (state, action_atom, next_state, statics, goal). Failed trials are recorded
 from __future__ import annotations
 
 from collections import Counter
-
 from collections.abc import Iterator
 
 import numpy as np

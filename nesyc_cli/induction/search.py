@@ -8,8 +8,8 @@ that action's examples, so each action schema is searched on its own.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from functools import lru_cache
 

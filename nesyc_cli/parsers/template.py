@@ -216,9 +216,9 @@ class TemplateSet:
             binding = _bind(lifted, target)
             if binding is not None:
                 # a command written as the atom itself keeps constants as they are
-                show = (lambda c: c) if template.pattern.replace(" ", "") == template.atom.replace(" ", "") \
-                    else to_display
-                return _SLOT.sub(lambda m: show(binding[m.group(1).upper() + "_SLOT"]), template.pattern)
+                verbatim = template.pattern.replace(" ", "") == template.atom.replace(" ", "")
+                return _SLOT.sub(lambda m, b=binding, v=verbatim: _shown(b[m.group(1).upper() + "_SLOT"], v),
+                                 template.pattern)
         return None
 
     def parse_instruction(self, text: str, known: Iterable[str] = ()) -> list[str] | None:
@@ -230,6 +230,10 @@ class TemplateSet:
                 resolved = {k: [resolve_name(v, known) for v in vs] for k, vs in values.items()}
                 return sorted(set(_fill(template.goal, resolved)))
         return None
+
+
+def _shown(constant: str, verbatim: bool) -> str:
+    return constant if verbatim else to_display(constant)
 
 
 def _bind(pattern: Term | int, atom: Term | int) -> dict[str, str] | None:
