@@ -11,6 +11,7 @@ episode, to score it.
 
 from __future__ import annotations
 
+import itertools
 import re
 import statistics
 import time
@@ -35,10 +36,11 @@ class AgentConfig:
     lam: float = 0.3
     max_steps: int = 40
     max_horizon: int = 25
-    plan_timeout: float = 20.0
+    plan_timeout: float = 10.0
     itermax: int = 4
     max_refinements: int = 8
-    explore_tries: int = 6
+    explore_tries: int = 4
+    experiments: int = 3
 
     def validate(self) -> None:
         if self.method not in METHODS:
@@ -157,7 +159,7 @@ class Agent:
         steps: list[Step] = []
         executed: list[str] = []
         plan: list[str] = []
-        failed = refinements = replans = 0
+        failed = refinements = replans = experiments = 0
         tried: set[str] = set()  # failed actions, not retried until a success changes what they touch
         note = ""
         terminated = truncated = False
@@ -171,6 +173,12 @@ class Agent:
                 replans += 1
                 if not result.found and self.config.method == "nesyc":
                     result = self._explore(state, statics, goal, tabu) or result
+                if not result.found and self.config.method == "nesyc" and experiments < self.config.experiments:
+                    trial = self._experiment(state, statics, goal, executed, tried)
+                    if trial is not None:
+                        experiments += 1
+                        self.say(f"  no plan; trying an action whose effects are unknown: {trial}")
+                        result = planner.PlanResult([trial], 1, 0.0)
                 if not result.found:
                     note = result.reason
                     self.say(f"  no plan: {result.reason}")
@@ -236,6 +244,49 @@ class Agent:
                 self.say(f"  exploring without: {rule.text}")
                 return result
         return None
+
+    def _experiment(self, state: set[str], statics: set[str], goal: list[str], executed: list[str],
+                    tried: set[str]) -> str | None:
+        """An admissible action of a kind whose effects the rules do not know, on the objects of the goal or
+        of the last action: trying it is how the agent learns what, say, `unlock` does."""
+        from nesyc_cli.terms import constants, parse_atom
+
+        known_effects = {r.action for r in self.rules.of_kind(asp.ADD, asp.DELETE)}
+        focus = list(dict.fromkeys(str(c) for atom in [*executed[-1:], *goal] for c in constants(parse_atom(atom))))
+        slot_types = self._slot_types()
+        succeeded = {e.action.split("(")[0] for e in self.experience if e.label}
+        kinds: dict[str, set[str]] = {}
+        for fact in statics:
+            name, _, rest = fact.partition("(")
+            if rest and "," not in rest:
+                kinds.setdefault(rest.rstrip(")"), set()).add(name)
+        signatures = sorted(self.templates.action_slots().items(), key=lambda item: item[0][1])
+        for (name, arity), slots in signatures:
+            if name in known_effects or not arity:
+                continue
+            # what filled a slot elsewhere (the {r} of "take {o} from {r}") says what may fill it here
+            choices = [[c for c in focus if slot_types.get(slot, set()) <= kinds.get(c, set())] for slot in slots]
+            for args in itertools.product(*choices):
+                atom = f"{name}({','.join(args)})"
+                # rules for an action never seen to succeed are guesses; the experiment is what tests them
+                if atom not in tried and (name not in succeeded or _predict(self.rules, state, statics, atom)[0]):
+                    return atom
+        return None
+
+    def _slot_types(self) -> dict[str, set[str]]:
+        """Per template slot, the unary statics that every constant seen in it (in admissible actions) has."""
+        from nesyc_cli.terms import parse_atom
+
+        slots = self.templates.action_slots()
+        out: dict[str, set[str]] = {}
+        for example in self.experience:
+            if not example.label:
+                continue
+            atom = parse_atom(example.action)
+            for slot, arg in zip(slots.get(atom.signature, ()), atom.args, strict=False):
+                kinds = {f.partition("(")[0] for f in example.statics if f.endswith(f"({arg})") and "," not in f}
+                out[slot] = out[slot] & kinds if slot in out else kinds
+        return out
 
     def _goal(self, instruction: str, known: set[str]) -> list[str]:
         goal = self.templates.parse_instruction(instruction, known)

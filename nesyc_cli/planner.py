@@ -146,6 +146,7 @@ def _translate(rules: tuple) -> Translation:
     bound: dict[tuple[str, int], set[int]] = {}
     derived: set[tuple[str, int]] = set()
     effects: set[tuple[str, int]] = set()
+    acting: set[tuple[str, int]] = set()  # actions with at least one effect rule
     for rule in rules:
         shape, rule_step, rule_base = _rule_parts(rule)
         if shape.statement == "show":
@@ -155,6 +156,8 @@ def _translate(rules: tuple) -> Translation:
             continue
         fluents.update(shape.fluents)
         signatures.update(shape.actions)
+        if rule.kind in (asp.ADD, asp.DELETE):
+            acting.update(shape.actions)
         step += rule_step
         base += rule_base
         if rule_base and rule_step:  # a same-time rule: its head fluents are derived, not inert
@@ -171,7 +174,8 @@ def _translate(rules: tuple) -> Translation:
                 key = (name, len(args))
                 necessary.setdefault(key, set()).add(asp.substitute_literal(atom, mapping))
                 bound.setdefault(key, set()).update(i for i, a in enumerate(args) if a in binds)
-    for name, arity in sorted(signatures):
+    # an action that changes nothing can never shorten a plan, so it is not even a candidate
+    for name, arity in sorted(signatures & acting):
         variables = [f"NESYC_A{i}" for i in range(arity)]
         head = f"__cand({name}({','.join(variables)}),t-1)" if arity else f"__cand({name},t-1)"
         body = sorted(necessary.get((name, arity), ()))

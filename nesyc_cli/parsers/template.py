@@ -221,6 +221,15 @@ class TemplateSet:
                                  template.pattern)
         return None
 
+    def action_slots(self) -> dict[tuple[str, int], list[str]]:
+        """For every action the templates can say, (name, arity) -> the slot name of each argument."""
+        out: dict[tuple[str, int], list[str]] = {}
+        for template in self.actions:
+            atom = parse_atom(_SLOT.sub(lambda m: m.group(1).upper() + "_SLOT", template.atom))
+            slots = [str(a)[: -len("_SLOT")].lower() if str(a).endswith("_SLOT") else "" for a in atom.args]
+            out.setdefault(atom.signature, slots)
+        return out
+
     def parse_instruction(self, text: str, known: Iterable[str] = ()) -> list[str] | None:
         """Goal atoms of an instruction, resolving bare names against known constants."""
         text = text.strip()
