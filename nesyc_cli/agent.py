@@ -205,7 +205,8 @@ class Agent:
             if not success:
                 failed += 1
                 plan = []
-                tried.add(action)
+                if self.config.method == "nesyc":  # memory of failures is part of NeSyC, not of the baselines
+                    tried.add(action)
             if surprised and self.config.method == "nesyc" and refinements < self.config.max_refinements:
                 self.refine(memory)
                 refinements += 1
@@ -260,17 +261,19 @@ class Agent:
             name, _, rest = fact.partition("(")
             if rest and "," not in rest:
                 kinds.setdefault(rest.rstrip(")"), set()).add(name)
-        signatures = sorted(self.templates.action_slots().items(), key=lambda item: item[0][1])
-        for (name, arity), slots in signatures:
+        candidates = []
+        for order, ((name, arity), slots) in enumerate(self.templates.action_slots().items()):
             if name in known_effects or not arity:
                 continue
             # what filled a slot elsewhere (the {r} of "take {o} from {r}") says what may fill it here
             choices = [[c for c in focus if slot_types.get(slot, set()) <= kinds.get(c, set())] for slot in slots]
             for args in itertools.product(*choices):
-                atom = f"{name}({','.join(args)})"
-                # rules for an action never seen to succeed are guesses; the experiment is what tests them
-                if atom not in tried and (name not in succeeded or _predict(self.rules, state, statics, atom)[0]):
-                    return atom
+                closest = min(focus.index(a) for a in args)  # the objects of the last action come first
+                candidates.append((closest, arity, order, f"{name}({','.join(args)})", name))
+        for *_, atom, name in sorted(candidates):
+            # rules for an action never seen to succeed are guesses; the experiment is what tests them
+            if atom not in tried and (name not in succeeded or _predict(self.rules, state, statics, atom)[0]):
+                return atom
         return None
 
     def _slot_types(self) -> dict[str, set[str]]:

@@ -1,0 +1,73 @@
+"""The continual agent (Algorithm 2) against the simulator."""
+
+import json
+
+import pytest
+
+from nesyc_cli import agent, asp, planner
+from nesyc_cli.cli import app
+from nesyc_cli.envs import make_env
+from nesyc_cli.envs.ground_truth import expert_rules
+from nesyc_cli.parsers import load_templates
+
+
+@pytest.mark.parametrize("env_name", ["household", "virtualhome", "crafting"])
+def test_plans_from_expert_rules_execute_and_reach_the_goal(env_name):
+    templates = load_templates(env_name)
+    env = make_env(env_name, "static")
+    for seed in range(3):
+        observation, info = env.reset(seed=seed)
+        rules = asp.load_rules(expert_rules(env_name, "static", seed))
+        parsed = templates.apply(observation, set(), set())
+        goal = templates.parse_instruction(info["instruction"], parsed.state | parsed.statics)
+        result = planner.plan(rules, parsed.state, parsed.statics, goal, max_horizon=30, timeout=30)
+        assert result.found, result.reason
+        assert len(result.actions) <= len(info["reference_plan_atoms"])  # shortest
+        for action in result.actions:
+            observation, _, terminated, _, info = env.step(templates.render_action(action))
+            assert info["success"], action
+        assert terminated and set(info["goal"]) <= set(info["facts"])
+    env.close()
+
+
+def _first_episode(method, rules=None):
+    report = agent.run("household", "high", 1, 0, method, rules=rules)
+    return report.episodes[0], report.final_rules
+
+
+def test_agent_learns_an_injected_precondition_that_the_baseline_misses():
+    env = make_env("household", "high")
+    _, info = env.reset(seed=0)
+    shift = [p for p in info["perturbations"] if p["kind"] == "precondition_shift"]
+    assert shift and "locked" in json.dumps(shift)
+    ours, rules = _first_episode("nesyc")
+    assert ours.success and ours.refinements >= 1
+    learned = [r.text for r in rules.of_kind(asp.PRECONDITION) if "locked(" in r.text]
+    assert learned, "the new constraint over locked/1 is not in the rules"
+    assert any(r.action == "unlock" for r in rules.of_kind(asp.DELETE))  # and what unlock does
+    baseline, _ = _first_episode("clmasp")
+    assert not baseline.success
+
+
+def test_a_precondition_that_no_longer_holds_is_dropped(tmp_path):
+    wrong = ":- action(go_to(R),T), holds(hand_empty,T).  "
+    rules = tmp_path / "rules.lp"
+    rules.write_text(expert_rules("household", "static", 0) + "% hi=0.10 rejects=1\n" + wrong.strip() + "\n")
+    report = agent.run("household", "static", 1, 0, "nesyc", rules=str(rules))
+    assert wrong.strip() not in report.final_rules.text
+    assert report.episodes[0].success
+
+
+def test_run_is_deterministic_under_a_seed(runner, tmp_path):
+    outputs = []
+    for name in ("a", "b"):
+        log = tmp_path / f"{name}.jsonl"
+        result = runner.invoke(app, ["run", "--env", "crafting", "--setting", "high", "-n", "2", "--seed", "3",
+                                     "--json", "--log", str(log)])
+        assert result.exit_code == 0, result.stderr
+        summary = json.loads(result.stdout)
+        for episode in summary["episodes"]:
+            episode.pop("seconds")
+        outputs.append((json.dumps(summary), log.read_bytes()))
+    assert outputs[0] == outputs[1]
+    assert json.loads(outputs[0][0])["summary"]["seeds"] == [3]
