@@ -43,8 +43,15 @@ def collect(
         raise UsageError(f"--setting must be one of {', '.join(SETTINGS)}, got {setting!r}")
     check_writable(output)
     omitted = tuple(a.strip() for a in omit_actions.split(",") if a.strip())
-    records = run_collect(env, setting, episodes, seed, noise, omitted, fail_rate, max_steps,
-                          progress=lambda items: track(items, "collecting", total=episodes), explore=explore)
+    if env == "tabletop":
+        if noise or omitted:
+            raise UsageError("--noise and --omit-actions are not available for the tabletop yet")
+        from nesyc_cli.envs.tabletop.collect import collect_episodes
+
+        records = collect_episodes(setting, episodes, seed)
+    else:
+        records = run_collect(env, setting, episodes, seed, noise, omitted, fail_rate, max_steps,
+                              progress=lambda items: track(items, "collecting", total=episodes), explore=explore)
     write_output(output, dumps_jsonl(e.to_json() for e in records))
     steps = sum(len(e.trajectory) for e in records)
     failed = sum(not s.affordance for e in records for s in e.trajectory)
