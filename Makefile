@@ -14,7 +14,7 @@ $(BIN)/nesyc: pyproject.toml
 install: $(BIN)/nesyc
 
 run: install
-	$(BIN)/nesyc run --env household --setting high --episodes 3 --seed 0
+	$(BIN)/nesyc run --env household --setting high --episodes 5 --seed 0 -v
 
 test: install
 	$(BIN)/pytest

@@ -19,6 +19,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 from nesyc_cli import asp, planner
+from nesyc_cli.envs.metrics import goal_conditions, step_match
 from nesyc_cli.errors import EnvError, UsageError
 from nesyc_cli.induction import InductionConfig, induce, render
 from nesyc_cli.parsers import load_templates, parse_episodes
@@ -105,10 +106,10 @@ def _without(program: asp.Program, actions: set[str]) -> asp.Program:
 
 
 def _touches(action: str, changed: set[str]) -> bool:
-    from nesyc_cli.terms import constants, parse_atom
+    from nesyc_cli.terms import constant_names
 
-    names = {str(c) for c in constants(parse_atom(action))}
-    return any(names & {str(c) for c in constants(parse_atom(f))} for f in changed)
+    names = constant_names(action)
+    return any(names & constant_names(f) for f in changed)
 
 
 def _support(rule: asp.Rule) -> int:
@@ -221,10 +222,10 @@ class Agent:
                 break
         if self.config.method == "nesyc":
             self.experience += memory  # T <- T ∪ M once the episode is over
-        met, total = _goal_conditions(info.get("goal", goal), info.get("facts", sorted(state)))
+        met, total = goal_conditions(info.get("goal", goal), info.get("facts", sorted(state)))
         return EpisodeResult(
             episode=episode_id, seed=seed, success=total > 0 and met == total,
-            goal_conditions=met / total if total else 0.0, step_score=_step_score(executed, reference),
+            goal_conditions=met / total if total else 0.0, step_score=step_match(executed, reference),
             steps=len(steps), failed_actions=failed, refinements=refinements, replans=replans,
             rules_before=rules_before, rules_after=_rule_count(self.rules), seconds=time.perf_counter() - started,
             note=note, log=Episode(episode=episode_id, instruction=instruction,
@@ -301,27 +302,6 @@ class Agent:
 def _as_source(example: Example, source: str) -> Example:
     return Example(example.id, example.label, example.action, example.state, example.statics, example.next_state,
                    source, example.weight)
-
-
-def _goal_conditions(goal: Sequence[str], facts: Sequence[str]) -> tuple[int, int]:
-    try:
-        from nesyc_cli.envs.metrics import goal_conditions
-
-        return goal_conditions(goal, facts)
-    except ImportError:
-        return sum(g in set(facts) for g in goal), len(goal)
-
-
-def _step_score(executed: Sequence[str], reference: Sequence[str]) -> float:
-    """Share of the reference plan that the executed actions match from the start (paper's Step)."""
-    if not reference:
-        return 0.0
-    matched = 0
-    for ours, theirs in zip(executed, reference, strict=False):
-        if ours != theirs:
-            break
-        matched += 1
-    return matched / len(reference)
 
 
 # ---------------------------------------------------------------- starting rules

@@ -102,3 +102,8 @@ def constants(term: Term | int) -> list[Term | int]:
 
     walk(term, True)
     return out
+
+
+def constant_names(atom_text: str) -> set[str]:
+    """The names of the constants in an atom's arguments: `at(mug_1,c(2))` -> {"mug_1", "2"}."""
+    return {str(c) for c in constants(parse_atom(atom_text))}

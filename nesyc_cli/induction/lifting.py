@@ -20,7 +20,7 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 from nesyc_cli.records import Example
-from nesyc_cli.terms import Term, parse_atom
+from nesyc_cli.terms import Term, constant_names, parse_atom
 
 MAX_CATEGORY_VALUES = 6
 
@@ -110,7 +110,7 @@ class Vocabulary:
         binding: dict[str, str] = {}
         for constant, variable in zip(constants, self.variables, strict=True):
             binding.setdefault(constant, variable)
-        mentioned = set().union(*(_constant_names(f) for f in (*example.state, *example.statics)))
+        mentioned = set().union(*(constant_names(f) for f in (*example.state, *example.statics)))
         self._argument_relations(constants, mentioned)
         facts = [(f, True) for f in example.state] + [(f, False) for f in example.statics]
         anchors: dict[str, list[str]] = defaultdict(list)
@@ -140,7 +140,7 @@ class Vocabulary:
         local = dict(binding, **{constant: "Y1"})
         partners: list[str] = []
         for fact, fluent in facts:
-            if constant not in _constant_names(fact):
+            if constant not in constant_names(fact):
                 continue
             fresh: list[str] = []
             lifted = _lift(parse_atom(fact), local, fresh)
@@ -175,21 +175,6 @@ def _mentions(lifted: str, variables: Iterable[str]) -> bool:
 
 def _marks_to(lifted: str, prefix: str) -> str:
     return re.sub(r"@(\d+)", lambda m: f"{prefix}{m.group(1)}", lifted)
-
-
-def _constant_names(fact: str) -> set[str]:
-    out: set[str] = set()
-
-    def walk(t):
-        if isinstance(t, Term):
-            if not t.args:
-                out.add(t.name)
-            for a in t.args:
-                walk(a)
-
-    for a in parse_atom(fact).args:
-        walk(a)
-    return out
 
 
 def group_by_schema(examples: Iterable[Example]) -> dict[Schema, list[int]]:

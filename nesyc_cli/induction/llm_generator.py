@@ -21,7 +21,7 @@ from nesyc_cli.errors import LLMError
 from nesyc_cli.induction.lifting import Schema
 from nesyc_cli.llm import Client, extract_code
 from nesyc_cli.records import Example
-from nesyc_cli.terms import Term, TermSyntaxError, parse_atom, parse_term
+from nesyc_cli.terms import Term, TermSyntaxError, constant_names, parse_atom, parse_term
 
 MAX_EXAMPLES_SHOWN = 12
 REPAIR_ATTEMPTS = 1
@@ -136,24 +136,10 @@ def format_examples(examples: Sequence[Example], limit: int = MAX_EXAMPLES_SHOWN
     lines = []
     for e in list(examples)[:limit]:
         args = {str(a) for a in parse_atom(e.action).args}
-        relevant = [f for f in [*e.state, *e.statics] if args & _constant_texts(f)] or e.state[:8]
+        relevant = [f for f in [*e.state, *e.statics] if args & constant_names(f)] or e.state[:8]
         sign = "E+" if e.label else "E-"
         lines.append(f"{sign} {e.id}: action {e.action} in {{{', '.join(sorted(relevant))}}}")
     return "\n".join(lines)
-
-
-def _constant_texts(atom: str) -> set[str]:
-    out: set[str] = set()
-
-    def walk(t):
-        if isinstance(t, Term):
-            if not t.args:
-                out.add(t.name)
-            for a in t.args:
-                walk(a)
-
-    walk(parse_atom(atom))
-    return out
 
 
 class LLMGenerator:
