@@ -11,7 +11,8 @@ from rich.console import Console
 
 T = TypeVar("T")
 
-err = Console(stderr=True, highlight=False, soft_wrap=True)
+# a log file or pipe has no width; 120 columns keep tables readable there
+err = Console(stderr=True, highlight=False, soft_wrap=True, width=None if sys.stderr.isatty() else 120)
 
 
 def info(message: str) -> None:

@@ -100,12 +100,12 @@ def _table(rows: list[dict]) -> None:
     from nesyc_cli.console import err
 
     table = Table(title="NeSyC results (mean ± std over " + rows[0]["std_over"] + ")")
-    for column in ("env", "setting", "method", "episodes", "SR", "GC", "Step", "refinements", "rules"):
-        table.add_column(column)
+    for column in ("env", "setting", "method", "n", "SR", "GC", "Step", "refined", "rules"):
+        table.add_column(column, no_wrap=True)
     for r in rows:
         table.add_row(r["env"], r["setting"], r["method"], str(r["episodes"]),
-                      *(f"{r[k]['mean']:.1f} ± {r[k]['std']:.1f}" for k in ("sr", "gc", "step")),
-                      str(r["refinements"]), f"{r['rules_before']} → {r['rules_after']}")
+                      *(f"{r[k]['mean']:.1f}±{r[k]['std']:.1f}" for k in ("sr", "gc", "step")),
+                      str(r["refinements"]), f"{r['rules_before']}→{r['rules_after']}")
     err.print(table)
 
 
