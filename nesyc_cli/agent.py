@@ -264,13 +264,13 @@ class Agent:
                 kinds.setdefault(rest.rstrip(")"), set()).add(name)
         candidates = []
         for order, ((name, arity), slots) in enumerate(self.templates.action_slots().items()):
-            if name in known_effects or name in succeeded or not arity:
+            if name in known_effects or name in succeeded:
                 continue  # effects already learned, or seen to succeed and change nothing
             # what filled a slot elsewhere (the {r} of "take {o} from {r}") says what may fill it here
             choices = [[c for c in focus if slot_types.get(slot, set()) <= kinds.get(c, set())] for slot in slots]
             for args in itertools.product(*choices):
-                closest = min(focus.index(a) for a in args)  # the objects of the last action come first
-                candidates.append((closest, arity, order, f"{name}({','.join(args)})", name))
+                closest = min((focus.index(a) for a in args), default=-1)  # the last action's objects first
+                candidates.append((closest, arity, order, f"{name}({','.join(args)})" if args else name, name))
         for *_, atom, _name in sorted(candidates):
             # rules for an action never seen to succeed are guesses; the experiment is what tests them
             if atom not in tried:
