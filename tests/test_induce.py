@@ -101,6 +101,7 @@ def test_llm_generator_validates_and_recovers(runner, tmp_path):
     assert result.exit_code == 0, result.stderr
     assert "rejected `:- action(pick_up(O,L),T), holds(flying(O),T).`: unknown fluent flying/1" in result.stderr
     assert "unsafe variable Q" in result.stderr
+    assert "rejected `:- action(pick_up(O,L),T), holds(at(O,L),T.`: syntax error, unexpected ." in result.stderr
     assert "argument types do not fit: O is argument 1 of pick_up and argument 2 of at" in result.stderr
     learned = out.read_text()
     assert ":- action(pick_up(O,L),T), not holds(at(O,L),T)." in learned  # paper-style at(O,L,T) rewritten

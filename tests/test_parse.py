@@ -89,3 +89,30 @@ def test_list_sentences_expand(runner):
     templates = TemplateSet.load(TEMPLATES)
     parsed = templates.apply("On the desk 1, you see a pen 1, an apple 2, and a mug 3.", {"at(x_1,desk_1)"})
     assert parsed.state == {"at(pen_1,desk_1)", "at(apple_2,desk_1)", "at(mug_3,desk_1)"}
+
+
+def test_llm_backend_reads_replies_with_prose_and_fences(runner, tmp_path):
+    replies = tmp_path / "replies.jsonl"
+    replies.write_text("\n".join(json.dumps(r) for r in [
+        "Sure! Here is the state:\n```asp\nrobot_at(countertop_1)\nat(mug_1,countertop_1)\nstatic openable(fridge_1)\n```",
+        "pick_up(mug_1,countertop_1)",
+        "```\nholding(mug_1)\nrobot_at(countertop_1)\n```\nThe mug is now held.",
+        "put(mug_1,fridge_1)",
+        "```asp\nholding(mug_1)\nrobot_at(countertop_1)\n```",
+        "```\nrobot_at(fridge_1)\n```",
+        "open(fridge_1)",
+        "```\nrobot_at(fridge_1)\nopened(fridge_1)\n```",
+    ]) + "\n")
+    llm = runner.invoke(app, ["parse", str(GOLDEN / "experiences.jsonl"), "--parser", "llm", "--env", TEMPLATES,
+                              "--llm", f"scripted:{replies}"])
+    assert llm.exit_code == 0, llm.stderr
+    facts = runner.invoke(app, ["parse", str(GOLDEN / "experiences.jsonl"), "--parser", "facts"])
+    by_llm = [json.loads(line) for line in llm.stdout.splitlines()]
+    by_facts = [json.loads(line) for line in facts.stdout.splitlines()]
+    assert [(r["action"], r["state"], r["next_state"]) for r in by_llm] == \
+        [(r["action"], r["state"], r["next_state"]) for r in by_facts]
+
+
+def test_llm_backend_without_a_model_says_so(runner):
+    result = runner.invoke(app, ["parse", str(GOLDEN / "experiences.jsonl"), "--parser", "llm", "--env", TEMPLATES])
+    assert result.stderr == "nesyc: error: the llm parser needs a model: pass --llm MODEL\n"
