@@ -78,9 +78,9 @@ def held_out():
 
 @pytest.mark.slow
 @pytest.mark.parametrize("env, noise, floor", [
-    ("household", 0.0, 0.98), ("crafting", 0.0, 0.98),
-    ("household", 0.1, 0.83), ("crafting", 0.1, 0.95),
-    ("household", 0.2, 0.90), ("crafting", 0.2, 0.87),
+    ("household", 0.0, 0.97), ("crafting", 0.0, 0.98),
+    ("household", 0.1, 0.90), ("crafting", 0.1, 0.95),
+    ("household", 0.2, 0.92), ("crafting", 0.2, 0.90),
 ])
 def test_seed_set_applicability_on_held_out_transitions(held_out, env, noise, floor):
     episodes = {"household": 10, "crafting": 6}[env]

@@ -9,6 +9,7 @@ when HI stops improving or after itermax rounds. Effects are learned from all po
 from __future__ import annotations
 
 import random
+import re
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
@@ -90,8 +91,6 @@ class _SchemaState:
 
 def _old_variables(schema: Schema, old: asp.Program | None) -> list[str] | None:
     """The argument names the old rules use for this action, so a refined file diffs cleanly."""
-    import re
-
     for rule in old.rules if old else []:
         m = re.search(rf"\baction\({re.escape(schema.name)}\(([^()]*)\)\s*,\s*T\)", rule.text)
         if rule.action == schema.name and m:
@@ -229,7 +228,7 @@ def _grow_pool(states: dict[Schema, _SchemaState], batch: list[int], examples: S
         if kind == "unit":
             state.units[text] = Candidate(body, covers)
         else:
-            state.proposed[text] = Candidate((Unit(text, _body_size(text)),), covers, raw=text)
+            state.proposed[text] = Candidate((_unit_of(text),), covers, raw=text)
 
 
 def _coverage(texts: list[str], example_set: scoring.ExampleSet, bk_rules: list[asp.Rule]) -> list[np.ndarray]:
@@ -245,15 +244,29 @@ def _coverage(texts: list[str], example_set: scoring.ExampleSet, bk_rules: list[
     return out
 
 
-def _body_size(text: str) -> int:
-    """Literals in a rule body besides the action itself (commas inside terms do not count)."""
-    body = text.split(":-", 1)[1] if ":-" in text else ""
-    depth, literals = 0, 1
+def _body_literals(text: str) -> list[str]:
+    """The literals of a constraint's body besides the action itself (commas inside terms do not split)."""
+    body = text.split(":-", 1)[1].strip().rstrip(".") if ":-" in text else ""
+    parts, depth, current = [], 0, ""
     for ch in body:
+        if ch in ",;" and depth == 0:
+            parts.append(current.strip())
+            current = ""
+            continue
         depth += ch == "("
         depth -= ch == ")"
-        literals += ch in ",;" and depth == 0
-    return max(1, literals - 1)
+        current += ch
+    parts.append(current.strip())
+    return [p for p in parts if p and not p.startswith("action(")]
+
+
+def _unit_of(text: str) -> Unit:
+    """A rule from outside as one unit: its body (for the search's priors) and its size."""
+    literals = _body_literals(text)
+    action = re.search(r"action\((.*?)\)\s*,\s*T\s*\)", text)
+    bound = set(re.findall(r"\b[A-Z][A-Za-z0-9_]*", action.group(1))) if action else set()
+    free = set(re.findall(r"\b[A-Z][A-Za-z0-9_]*", " ".join(literals))) - bound - {"T"}
+    return Unit(", ".join(literals), max(1, len(literals)), len(free))
 
 
 def _pool(state: _SchemaState, generator: str) -> list[Candidate]:
@@ -321,8 +334,7 @@ def _old_preconditions(old: asp.Program | None, states, example_set, bk_rules) -
     for rule, cover in zip(rules, covers, strict=True):
         schema = by_name.get(rule.action or "")
         if schema is not None:
-            out.setdefault(schema, []).append(Candidate((Unit(rule.text, _body_size(rule.text)),), cover,
-                                                        raw=rule.text, old=True))
+            out.setdefault(schema, []).append(Candidate((_unit_of(rule.text),), cover, raw=rule.text, old=True))
     return out
 
 

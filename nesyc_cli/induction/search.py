@@ -165,7 +165,7 @@ def _significant(candidate: Candidate, objective: Objective, members: np.ndarray
     if (new & ~objective.labels & objective.memory).any():
         return True
     unit = candidate.body[0]
-    if len(candidate.body) == 1 and unit.size == 1 and not unit.existentials and "=" not in unit.text:
+    if len(candidate.body) == 1 and unit.size == 1 and not unit.existentials and unit.text.removeprefix("not ").startswith("holds("):
         return True
     fired = candidate.covers & members
     negatives = members & ~objective.labels
