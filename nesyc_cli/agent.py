@@ -39,9 +39,9 @@ class AgentConfig:
     max_horizon: int = 25
     plan_timeout: float = 10.0
     itermax: int = 4
-    max_refinements: int = 8
+    max_refinements: int = 20
     explore_tries: int = 4
-    experiments: int = 3
+    experiments: int = 5
 
     def validate(self) -> None:
         if self.method not in METHODS:
@@ -175,7 +175,8 @@ class Agent:
                 if not result.found and self.config.method == "nesyc":
                     result = self._explore(state, statics, goal, tabu) or result
                 if not result.found and self.config.method == "nesyc" and experiments < self.config.experiments:
-                    trial = self._experiment(state, statics, goal, executed, tried)
+                    trial = self._experiment(state, statics, goal, executed, tried | set(executed),
+                                             [m.action for m in memory if not m.label], memory)
                     if trial is not None:
                         experiments += 1
                         self.say(f"  no plan; trying an action whose effects are unknown: {trial}")
@@ -248,15 +249,17 @@ class Agent:
         return None
 
     def _experiment(self, state: set[str], statics: set[str], goal: list[str], executed: list[str],
-                    tried: set[str]) -> str | None:
+                    tried: set[str], failures: list[str], memory: list[Example]) -> str | None:
         """An admissible action of a kind whose effects the rules do not know, on the objects of the goal or
         of the last action: trying it is how the agent learns what, say, `unlock` does."""
         from nesyc_cli.terms import constants, parse_atom
 
         known_effects = {r.action for r in self.rules.of_kind(asp.ADD, asp.DELETE)}
-        focus = list(dict.fromkeys(str(c) for atom in [*executed[-1:], *goal] for c in constants(parse_atom(atom))))
+        # the objects of the last action, then of the failures so far (latest first), then of the goal
+        recent = [*executed[-1:], *reversed(failures), *goal]
+        focus = list(dict.fromkeys(str(c) for atom in recent for c in constants(parse_atom(atom))))
         slot_types = self._slot_types()
-        succeeded = {e.action.split("(")[0] for e in self.experience if e.label}
+        succeeded = {e.action.split("(")[0] for e in [*self.experience, *memory] if e.label}
         kinds: dict[str, set[str]] = {}
         for fact in statics:
             name, _, rest = fact.partition("(")
@@ -269,8 +272,8 @@ class Agent:
             # what filled a slot elsewhere (the {r} of "take {o} from {r}") says what may fill it here
             choices = [[c for c in focus if slot_types.get(slot, set()) <= kinds.get(c, set())] for slot in slots]
             for args in itertools.product(*choices):
-                closest = min((focus.index(a) for a in args), default=-1)  # the last action's objects first
-                candidates.append((closest, arity, order, f"{name}({','.join(args)})" if args else name, name))
+                closest = min((focus.index(a) for a in args), default=-1)  # simplest, then nearest first
+                candidates.append((arity, closest, order, f"{name}({','.join(args)})" if args else name, name))
         for *_, atom, _name in sorted(candidates):
             # rules for an action never seen to succeed are guesses; the experiment is what tests them
             if atom not in tried:

@@ -192,8 +192,8 @@ def _greedy(pool, objective, members, settings, chosen: list[Candidate]) -> list
             gain = objective.gain(new)
             if gain <= EPSILON or not _significant(candidate, objective, members, new, settings):
                 continue
-            key = (round(gain, 12), -candidate.size, -int((candidate.covers & members & ~labels).sum()),
-                   _sort_text(candidate))
+            key = (round(gain, 12), -candidate.size, -sum(u.existentials for u in candidate.body),
+                   -int((candidate.covers & members & ~labels).sum()), _sort_text(candidate))
             if best_key is None or key > best_key:
                 best, best_key = candidate, key
         if best is None:
