@@ -162,6 +162,7 @@ class Agent:
         plan: list[str] = []
         failed = refinements = replans = experiments = 0
         tried: set[str] = set()  # failed actions, not retried until a success changes what they touch
+        visited: set[frozenset] = {frozenset(state)}
         note = ""
         terminated = truncated = False
         for _ in range(self.config.max_steps):
@@ -186,6 +187,7 @@ class Agent:
                     self.say(f"  no plan: {result.reason}")
                     break
                 plan = list(result.actions)
+                self.say(f"  plan: {' '.join(plan)}")
             action = plan.pop(0)
             command = self.templates.render_action(action) or action
             admitted, expected = _predict(self.rules, state, statics, action)
@@ -203,7 +205,13 @@ class Agent:
             if announced:
                 instruction, goal, plan = announced, self._goal(announced, next_state | statics), []
                 self.say(f"  new task: {announced}")
-            surprised = not success or not admitted  # the world disagreed with the rules either way
+            # the world disagreed with the rules: a failure, a success they forbade, or effects they got wrong
+            # on the action's own objects (other changes may be exogenous events)
+            surprised = not success or not admitted or (success and _touches(action, expected ^ next_state))
+            # back in a state already left, by plan: the rules' picture of the world is off somewhere
+            revisited = success and frozenset(next_state) in visited and next_state != state
+            visited.add(frozenset(next_state))
+            surprised = surprised or (revisited and next_state != expected)
             if not success:
                 failed += 1
                 plan = []
