@@ -17,8 +17,16 @@ KIND_ORDER = {"precondition": 0, "add": 1, "delete": 2}
 
 
 def expert_rules(name: str, setting: str = "static", seed: int | None = None) -> str:
-    """Rule text for env `name`; for the high setting, the precondition shift drawn for `seed`."""
+    """Rule text for env `name`; for the high setting, the precondition shift drawn for `seed`.
+
+    The tabletop has no PDDL domain (physics decides); its expert rules for the original objects ship
+    as rules/tabletop.lp."""
     from nesyc_cli.envs import make_env
+
+    if name == "tabletop":
+        from nesyc_cli.data import data_path
+
+        return data_path("rules", "tabletop.lp").read_text(encoding="utf-8")
 
     env = make_env(name, setting, seed=seed, replan=False).unwrapped
     env.reset(seed=seed)
