@@ -69,8 +69,9 @@ def chart(rows: list[dict], path: Path) -> None:
         ax.set_ylim(0, 100)
         ax.set_title(env)
         ax.set_ylabel("SR (%)")
-    axes[0][0].legend(loc="lower left")
-    fig.tight_layout()
+    handles, labels = axes[0][0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="upper center", ncol=len(labels), frameon=False)
+    fig.tight_layout(rect=(0, 0, 1, 0.9))
     fig.savefig(path, dpi=110)
     plt.close(fig)
 

@@ -92,3 +92,25 @@ def test_real_pipe_parse_into_score():
 def test_version(runner):
     result = runner.invoke(app, ["--version"])
     assert result.stdout.startswith("nesyc ")
+
+
+def test_bench_speed_prints_the_ratio_as_json(runner):
+    result = runner.invoke(app, ["bench", "speed", "--only", "scoring", "--examples", "200", "--rules", "10"])
+    assert result.exit_code == 0, result.stderr
+    row = json.loads(result.stdout)
+    assert row["entry"] == "scoring" and row["agreement"] == 1.0
+    assert row["examples"] == 200 and row["rules"] == 10 and row["ratio"] > 1
+    assert "pairs/s" in result.stderr
+    bad = runner.invoke(app, ["bench", "speed", "--only", "nope"])
+    assert bad.stderr.startswith("nesyc: error: unknown bench entry 'nope': choose from scoring, induction")
+
+
+def test_bench_tasks_saves_json_markdown_and_a_chart(runner, tmp_path):
+    result = runner.invoke(app, ["bench", "tasks", "--envs", "crafting", "--settings", "static", "--methods",
+                                 "clmasp", "-n", "1", "--seeds", "1", "--out", str(tmp_path)])
+    assert result.exit_code == 0, result.stderr
+    rows = [json.loads(line) for line in result.stdout.splitlines()]
+    assert [(r["env"], r["setting"], r["method"], r["episodes"]) for r in rows] == [("crafting", "static", "clmasp", 1)]
+    assert json.loads((tmp_path / "table1.json").read_text()) == rows
+    assert "| clmasp |" in (tmp_path / "table1.md").read_text()
+    assert (tmp_path / "table1.png").read_bytes()[:4] == b"\x89PNG"
