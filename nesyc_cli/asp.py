@@ -233,10 +233,6 @@ def check_syntax(text: str, origin: str = "<rule>") -> str | None:
 # ---------------------------------------------------------------- symbols to plain data
 
 
-def symbol_text(symbol: clingo.Symbol) -> str:
-    return str(symbol)
-
-
 def symbol_value(symbol: clingo.Symbol):
     """A clingo symbol as plain data: int, str, or (name, args) tuples."""
     if symbol.type == clingo.SymbolType.Number:

@@ -10,6 +10,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -144,8 +145,6 @@ class _Script:
 
 def extract_code(reply: str) -> str:
     """The ASP code in a reply: fenced blocks when there are any, otherwise the lines that look like rules."""
-    import re
-
     blocks = re.findall(r"```[a-zA-Z]*\s*\n(.*?)```", reply, re.S)
     if blocks:
         return "\n".join(b.strip() for b in blocks) + "\n"

@@ -148,8 +148,6 @@ def induce(examples: Sequence[Example], config: InductionConfig, old: asp.Progra
             feedback = scoring.explain(program, examples, results)
         if (not improved and round_index > 0) or (not wrong and len(seen) == len(examples)):
             break
-        if len(seen) == len(examples) and not improved:
-            break
     effect_rules = _learn_effects(states, examples, example_set, config, old)
     learned = _precondition_rules(states, best_choice, objective, examples, config) + effect_rules
     learned += _untouched_old_rules(old, states)

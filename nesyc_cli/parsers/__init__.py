@@ -83,7 +83,7 @@ def transitions_from_text(episode: Episode, ctx: ParseContext, read_state: State
         raise ctx.fail(f"initial observation: {exc}") from None
     out = []
     for index, step in enumerate(episode.trajectory):
-        atom = step.action_atom if step.action_atom and read_action is None else read_action(step.action)
+        atom = read_action(step.action)
         if atom is None:
             raise ctx.fail(f"trajectory step {index}: no action template matches {step.action!r}")
         try:
