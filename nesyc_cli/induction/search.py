@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from functools import lru_cache
 
 import numpy as np
@@ -98,7 +98,7 @@ class SearchSettings:
     min_support: int = 1
     min_purity: float = 0.7
     significance: float = 0.05
-    tests: int = 1  # complex candidates in the pool, set per search
+    tests: dict = field(default_factory=dict)  # candidates of each kind in the pool, set per search
     max_units: int = 2
     max_pair_pool: int = 400
 
@@ -112,9 +112,8 @@ def select(units: list[Candidate], objective: Objective, members: np.ndarray, se
     pool = [u for u in units if (u.covers & members & ~labels).any()]
     if settings.max_units > 1:
         pool += _conjunctions(pool, members, labels, settings.max_pair_pool)
-    simple = sum(1 for c in pool if len(c.body) == 1 and c.body[0].size == 1 and not c.body[0].existentials
-                 and "=" not in c.body[0].text)
-    settings = replace(settings, tests=len(pool) - simple)
+    kinds = [_kind(c) for c in pool]
+    settings = replace(settings, tests={k: kinds.count(k) for k in set(kinds)})
     chosen = _greedy(pool, objective, members, settings, list(start or []))
     return _improve(chosen, pool, objective, members, settings, list(start or []))
 
@@ -164,14 +163,22 @@ def _significant(candidate: Candidate, objective: Objective, members: np.ndarray
     own arguments (the simplest kind, plausible a priori); a failure in working memory is trusted as is."""
     if (new & ~objective.labels & objective.memory).any():
         return True
-    unit = candidate.body[0]
-    if len(candidate.body) == 1 and unit.size == 1 and not unit.existentials and unit.text.removeprefix("not ").startswith("holds("):
+    kind = _kind(candidate)
+    if kind == "fluent":
         return True
     fired = candidate.covers & members
     negatives = members & ~objective.labels
     p = fisher_p(int((fired & negatives).sum()), int(fired.sum()), int(negatives.sum()), int(members.sum()))
-    # Bonferroni: the more complex candidates were tried, the more one fits by chance
-    return p <= settings.significance / max(settings.tests, 1)
+    # Bonferroni within each kind: the more candidates of a kind were tried, the more one fits by chance
+    return p <= settings.significance / max(settings.tests.get(kind, 1), 1)
+
+
+def _kind(candidate: Candidate) -> str:
+    """fluent: one literal over the action's own arguments; static: one static literal; else complex."""
+    unit = candidate.body[0]
+    if len(candidate.body) == 1 and unit.size == 1 and not unit.existentials and "=" not in unit.text:
+        return "fluent" if unit.text.removeprefix("not ").startswith("holds(") else "static"
+    return "complex"
 
 
 def _greedy(pool, objective, members, settings, chosen: list[Candidate]) -> list[Candidate]:
