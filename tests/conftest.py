@@ -6,6 +6,7 @@ from typer.testing import CliRunner
 
 os.environ.setdefault("LITELLM_LOCAL_MODEL_COST_MAP", "True")
 
+ROOT = Path(__file__).parents[1]
 DATA = Path(__file__).parent / "data"
 GOLDEN = DATA / "golden"
 

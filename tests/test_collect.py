@@ -26,8 +26,8 @@ SEED_SETS = {
 def _variants(env: str):
     episodes, omitted = SEED_SETS[env]
     base = ["collect", "--env", env, "--episodes", str(episodes), "--seed", "0"]
-    yield "complete", [*base, "--fail-rate", "0.6"]
-    yield "noisy", [*base, "--fail-rate", "0.6", "--noise", "0.1"]
+    yield "complete", [*base, "--fail-rate", "0.6", "--explore", "0.3"]
+    yield "noisy", [*base, "--fail-rate", "0.6", "--explore", "0.3", "--noise", "0.1"]
     yield "imperfect", [*base, "--omit-actions", omitted, "--fail-rate", "0.1"]
 
 

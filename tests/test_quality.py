@@ -12,9 +12,10 @@ from nesyc_cli import asp, scoring
 from nesyc_cli.envs import make_env
 from nesyc_cli.envs.collect import collect
 from nesyc_cli.induction import InductionConfig, induce, render
+from nesyc_cli.induction.labels import contradicted
 from nesyc_cli.parsers import parse_episodes
-from nesyc_cli.records import Example
-from tests.conftest import DATA
+from nesyc_cli.records import Example, read_episodes
+from tests.conftest import DATA, ROOT
 
 PDDL = {name: f"pddl:{DATA}/{name}/domain.pddl:{DATA}/{name}/problem.pddl" for name in ("blocksworld", "gripper")}
 
@@ -76,14 +77,37 @@ def held_out():
     return {env: parse_episodes(collect(env, episodes=20, seed=100), "facts") for env in ("household", "crafting")}
 
 
+def _seed_set(env: str, noise: float):
+    """The shipped complete and noisy sets; the 20 % set by the same command with --noise 0.2."""
+    if noise in (0.0, 0.1):
+        return read_episodes(str(ROOT / "experiences" / f"{env}_{'noisy' if noise else 'complete'}.jsonl"))
+    episodes = {"household": 10, "crafting": 6}[env]
+    return collect(env, episodes=episodes, seed=0, fail_rate=0.6, explore=0.3, noise=noise)
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("env, noise, floor", [
-    ("household", 0.0, 0.97), ("crafting", 0.0, 0.98),
-    ("household", 0.1, 0.90), ("crafting", 0.1, 0.95),
-    ("household", 0.2, 0.92), ("crafting", 0.2, 0.90),
+    ("household", 0.0, 0.98), ("crafting", 0.0, 0.98),
+    ("household", 0.1, 0.95), ("crafting", 0.1, 0.95),
+    ("household", 0.2, 0.90), ("crafting", 0.2, 0.90),
 ])
 def test_seed_set_applicability_on_held_out_transitions(held_out, env, noise, floor):
-    episodes = {"household": 10, "crafting": 6}[env]
-    rules = _learn(collect(env, episodes=episodes, seed=0, fail_rate=0.6, noise=noise))
+    rules = _learn(_seed_set(env, noise))
     precision, recall = _precision_recall(rules, held_out[env])
     assert min(precision, recall) >= floor, (precision, recall)
+
+
+@pytest.mark.parametrize("env", ["household", "crafting", "virtualhome"])
+def test_labels_that_contradict_their_transitions_are_the_flipped_ones(env):
+    episodes = _seed_set(env, 0.1) if env != "virtualhome" else \
+        read_episodes(str(ROOT / "experiences" / "virtualhome_noisy.jsonl"))
+    flipped = {f"{e.episode}#{i}" for e in episodes for i in e.extra["flipped_steps"]}
+    examples = parse_episodes(episodes, "facts")
+    flagged = {examples[i].id for i in contradicted(examples)}
+    assert len(flagged) >= 0.6 * len(flipped)
+    assert len(flagged - flipped) <= 0.05 * len(flagged)
+
+
+def test_a_complete_set_has_no_contradicted_labels():
+    examples = parse_episodes(read_episodes(str(ROOT / "experiences" / "household_complete.jsonl")), "facts")
+    assert contradicted(examples) == []

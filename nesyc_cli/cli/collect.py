@@ -21,14 +21,14 @@ def collect(
                                     help="Chance per step that the expert tries an inadmissible action."),
     max_steps: int = typer.Option(None, "--max-steps", min=1, help="Step limit per episode (default: the env's)."),
     explore: float = typer.Option(None, "--explore", min=0.0, max=1.0,
-                                  help="Chance per step of a random admissible action off the plan "
-                                  "(default 0.3 for pddl:..., else 0)."),
+                                  help="Chance per step of a detour off the plan that ends in an action of the "
+                                  "type seen to succeed least so far (default 0.3 for pddl:..., else 0)."),
 ) -> None:
     """Write experience episodes (JSONL, one a line) of an expert that follows the reference plan and
     sometimes tries an action that fails. The same options always give byte-identical output.
 
     \b
-      nesyc collect --env household --episodes 10 --seed 0 -o experiences/household_complete.jsonl
+      nesyc collect --env household --episodes 10 --fail-rate 0.6 --explore 0.3 -o complete.jsonl
       nesyc collect --env household --noise 0.1 -o noisy.jsonl
       nesyc collect --env crafting --omit-actions recall,craftplank -o imperfect.jsonl
       nesyc collect --env pddl:tests/data/blocksworld/domain.pddl:tests/data/blocksworld/problem.pddl

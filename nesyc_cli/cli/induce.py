@@ -33,6 +33,10 @@ def induce(
                                        "chance at this level (one-sided Fisher test); 1 turns the test off."),
     effect_precision: float = typer.Option(0.9, "--effect-precision", min=0.0, max=1.0,
                                            help="Share of right predicted changes an effect rule needs."),
+    trust_labels: bool = typer.Option(False, "--trust-labels",
+                                      help="Use every label as given. By default an example whose next state "
+                                      "contradicts its label (a failure that shows the action's usual effects, "
+                                      "a success that shows none of them) is set aside as mislabelled."),
     llm: str = options.LLM_MODEL,
     no_cache: bool = options.NO_CACHE,
     report: bool = typer.Option(True, "--report/--no-report", help="Print kept rules and why on stderr."),
@@ -54,7 +58,7 @@ def induce(
     check_writable(output)
     config = InductionConfig(generator=generator, bias=bias, alpha=alpha, lam=lam, itermax=itermax,
                              batch_size=batch_size, seed=seed, min_support=min_support, significance=significance,
-                             effect_precision=effect_precision)
+                             effect_precision=effect_precision, trust_labels=trust_labels)
     config.validate()
     data = read_examples(examples)
     old = asp.load_rule_file(rules) if rules else None
@@ -94,6 +98,9 @@ def _report(result) -> None:
          f"FPR {summary['fpr']:.4f} on {summary['examples']} examples")
     for rule in result.rules:
         info(f"  {rule.text}  {rule.comment}")
+    if result.set_aside:
+        shown = ", ".join(result.set_aside[:5]) + (", ..." if len(result.set_aside) > 5 else "")
+        info(f"set aside {len(result.set_aside)} examples whose next state contradicts their label: {shown}")
     if result.dropped_old:
         info(f"dropped {len(result.dropped_old)} old rules the evidence refutes:")
         for text in result.dropped_old:

@@ -1,4 +1,5 @@
-"""The exploring expert: follows the reference plan and, at seeded steps, tries an inadmissible action.
+"""The exploring expert: follows the reference plan and, at seeded steps, tries an inadmissible action
+or takes a detour to show an action type working that the plans seldom need.
 
 Each episode becomes one DESIGN.md experience line, with the natural-language fields and the structured
 ones (state, action_atom, next_state, statics, goal). Failed trials are recorded with affordance false.
@@ -6,14 +7,19 @@ ones (state, action_atom, next_state, statics, goal). Failed trials are recorded
 
 from __future__ import annotations
 
+import itertools
+import math
 from collections import Counter
 from collections.abc import Iterator
 
 import numpy as np
 
+from nesyc_cli.envs import planner
 from nesyc_cli.envs.generators import choice
 from nesyc_cli.errors import UsageError
 from nesyc_cli.records import Episode, Step
+
+DETOUR_EXPANSIONS = 2000
 
 
 def collect(name: str, setting: str = "static", episodes: int = 10, seed: int = 0, noise: float = 0.0,
@@ -23,8 +29,8 @@ def collect(name: str, setting: str = "static", episodes: int = 10, seed: int = 
 
     `omit_actions` keeps only episodes whose plans never use those action types (and never tries them),
     so the set is imperfect on purpose. `noise` flips that share of all affordance labels. `explore` is
-    the chance of a random admissible step off the plan (default 0.3 for a user PDDL problem, whose
-    episodes would otherwise all be alike, and 0 for the generated worlds).
+    the chance per step of starting a detour (see `_detour`); the default is 0.3 for a user PDDL
+    problem, whose episodes would otherwise all be alike, and 0 for the generated worlds.
     """
     if not 0.0 <= noise <= 1.0 or not 0.0 <= fail_rate <= 1.0:
         raise UsageError("--noise and --fail-rate must lie between 0 and 1")
@@ -40,6 +46,7 @@ def collect(name: str, setting: str = "static", episodes: int = 10, seed: int = 
         explore = 0.3 if name.startswith("pddl:") else 0.0
     out: list[Episode] = []
     exercised: Counter = Counter()  # how often each (action, failed precondition) has been tried
+    succeeded: Counter = Counter()  # how often each action type has succeeded
     tries = 0
     indices = progress(range(episodes)) if progress else range(episodes)
     for index in indices:
@@ -49,7 +56,7 @@ def collect(name: str, setting: str = "static", episodes: int = 10, seed: int = 
             if tries > 50 * episodes + 50:
                 raise UsageError("could not find episodes without the omitted actions; omit fewer")
             record = _episode(env, inner, name, setting, index, episode_seed, rng, set(omit_actions), fail_rate,
-                              explore, exercised)
+                              explore, exercised, succeeded)
             if record is not None:
                 out.append(record)
                 break
@@ -59,19 +66,25 @@ def collect(name: str, setting: str = "static", episodes: int = 10, seed: int = 
 
 
 def _episode(env, inner, name, setting, index, episode_seed, rng, omit: set[str], fail_rate: float,
-             explore: float, exercised: Counter):
+             explore: float, exercised: Counter, succeeded: Counter):
     observation, info = env.reset(seed=episode_seed)
     if any(a.split("(")[0] in omit for a in info["reference_plan_atoms"]):
         return None
     initial, steps = observation, []
     instruction = info["instruction"]
-    for _ in range(inner.max_steps):
+    static_misses = _static_near_misses(inner.task, omit)
+    quest: list = []  # a detour that sets up, then takes, an action of a type seldom seen to succeed
+    for step_index in range(inner.max_steps):
         command = None
+        if quest and not planner.valid(inner.task, inner.state, quest, frozenset(), frozenset()):
+            quest = []
         if fail_rate and rng.random() < fail_rate:
-            command = _inadmissible(inner, rng, omit, exercised)
+            command = _inadmissible(inner, rng, omit, exercised, static_misses)
+        elif quest:
+            command = inner.world.command(quest.pop(0).atom)
         elif explore and rng.random() < explore:
-            moves = [ga for ga in inner.task.applicable_actions(inner.state) if ga.name not in omit]
-            command = inner.world.command(choice(rng, moves).atom) if moves else None
+            quest = _detour(inner, rng, omit, succeeded, inner.max_steps - step_index)
+            command = inner.world.command(quest.pop(0).atom) if quest else None
         if command is None:
             plan = inner.reference_plan()
             if not plan:
@@ -80,6 +93,8 @@ def _episode(env, inner, name, setting, index, episode_seed, rng, omit: set[str]
         before = info
         observation_before = observation
         observation, _, terminated, truncated, info = env.step(command)
+        if info["success"] and info["action_atom"]:
+            succeeded[info["action_atom"].split("(")[0]] += 1
         steps.append(Step(observation=observation_before, action=command, affordance=bool(info["success"]),
                           next_observation=observation, state=before["facts"], action_atom=info["action_atom"],
                           next_state=info["facts"], statics=info["statics"]))
@@ -105,21 +120,42 @@ def _label(inner, env_name: str) -> str:
     return f"pddl_{inner.world.domain.name}" if env_name == "pddl" else env_name
 
 
-def _inadmissible(inner, rng, omit: set[str], exercised: Counter) -> str | None:
-    """A command that fails now: a near miss (one fluent precondition false) or a mistyped/static miss.
+def _detour(inner, rng, omit: set[str], succeeded: Counter, steps_left: int, tries: int = 4) -> list:
+    """A short plan that ends by taking an action of the type that has succeeded least so far, so that a
+    complete set shows every action type working, not only the ones its tasks need. Empty when no such
+    detour fits in the steps left beside the reference plan."""
+    task, state = inner.task, inner.state
+    actions = [ga for ga in task.action_list if ga.name not in omit]
+    if not actions:
+        return []
+    by_type: dict[str, list] = {}
+    for ga in actions:
+        by_type.setdefault(ga.name, []).append(ga)
+    budget = steps_left - len(inner.reference_plan()) - 2
+    for name in sorted(by_type, key=lambda n: (succeeded[n], n))[:tries]:
+        target = choice(rng, by_type[name])
+        steps = planner.plan(task, state, target.pos, target.neg, max_expansions=DETOUR_EXPANSIONS)
+        if steps is not None and 2 * (len(steps) + 1) <= budget:
+            return steps + [target]
+    return []
+
+
+def _inadmissible(inner, rng, omit: set[str], exercised: Counter, static_misses: list) -> str | None:
+    """A command that fails now: a near miss (exactly one precondition false, fluent or static) or a
+    random mistyped miss.
 
     Near misses go to the (action, precondition) pairs tried least so far, so that a complete set
     exercises every precondition it can reach, not only the common ones."""
     task, state = inner.task, inner.state
     if rng.random() < 0.6:
-        misses = [ga for ga in task.action_list
+        misses = [(ga.atom, _violated(task, ga, state)) for ga in task.action_list
                   if ga.name not in omit and len(ga.pos - state) + len(ga.neg & state) == 1]
+        misses += [(atom, key) for atom, key, pos, neg in static_misses if pos <= state and not neg & state]
         if misses:
-            keys = [_violated(task, ga, state) for ga in misses]
-            least = min(exercised[k] for k in keys)
-            pick = choice(rng, [ga for ga, k in zip(misses, keys, strict=True) if exercised[k] == least])
-            exercised[_violated(task, pick, state)] += 1
-            return inner.world.command(pick.atom)
+            least = min(exercised[key] for _, key in misses)
+            atom, key = choice(rng, sorted(m for m in misses if exercised[m[1]] == least))
+            exercised[key] += 1
+            return inner.world.command(atom)
     schemas = [n for n in inner.world.agent_actions if n not in omit and task.domain.schemas[n].params]
     if not schemas:
         return None
@@ -130,6 +166,32 @@ def _inadmissible(inner, rng, omit: set[str], exercised: Counter) -> str | None:
     if ga is not None and task.applicable(ga, state):
         return None
     return inner.world.command(atom)
+
+
+def _static_near_misses(task, omit: set[str], limit: int = 20_000) -> list:
+    """Typed actions that fail exactly one static precondition: (atom, key, fluent must-hold ids,
+    fluent must-not-hold ids). Schemas with more than `limit` typed bindings are left out."""
+    out = []
+    for name in task.agent_actions:
+        schema = task.domain.schemas[name]
+        static = [lit for lit in schema.pre if task._is_static(lit)]
+        if name in omit or not static:
+            continue
+        pools = [task.objects_of(t) for _, t in schema.params]
+        if math.prod(len(p) for p in pools) > limit:
+            continue
+        variables = [v for v, _ in schema.params]
+        fluent = [lit for lit in schema.pre if not task._is_static(lit)]
+        for values in itertools.product(*pools):
+            binding = dict(zip(variables, values, strict=True))
+            failed = [lit for lit in static if not task._holds_static(lit, binding)]
+            if len(failed) != 1:
+                continue
+            pos = frozenset(task.fid(lit.ground(binding)) for lit in fluent if lit.positive)
+            neg = frozenset(task.fid(lit.ground(binding)) for lit in fluent if not lit.positive)
+            key = (name, failed[0].pred, failed[0].positive)
+            out.append((f"{name}({','.join(values)})" if values else name, key, pos, neg))
+    return out
 
 
 def _violated(task, action, state) -> tuple[str, str, bool]:

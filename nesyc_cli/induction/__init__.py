@@ -18,6 +18,7 @@ import numpy as np
 from nesyc_cli import asp, scoring
 from nesyc_cli.errors import UsageError
 from nesyc_cli.induction import effects as effect_learning
+from nesyc_cli.induction.labels import contradicted
 from nesyc_cli.induction.lifting import Schema, Unit, Vocabulary, group_by_schema, schema_of, variable_names
 from nesyc_cli.induction.search import EPSILON, Candidate, Objective, SearchSettings, coverage, select
 from nesyc_cli.records import Example
@@ -36,11 +37,12 @@ class InductionConfig:
     batch_size: int = 64
     seed: int = 0
     min_support: int = 1
-    min_purity: float = 0.6
+    min_purity: float = 0.75
     significance: float = 0.05
     effect_precision: float = 0.9
     max_existentials: int = 1
     typing: bool = True
+    trust_labels: bool = False
 
     def validate(self) -> None:
         if self.generator not in GENERATORS:
@@ -71,6 +73,7 @@ class InductionResult:
     kept_old: list[str] = field(default_factory=list)
     dropped_old: list[str] = field(default_factory=list)
     header: str = ""
+    set_aside: list[str] = field(default_factory=list)  # ids of examples whose transitions contradict their labels
 
 
 Proposer = Callable[[Schema, str, list[Example], str], list[str]]
@@ -110,11 +113,18 @@ def induce(examples: Sequence[Example], config: InductionConfig, old: asp.Progra
         raise UsageError(f"the {config.generator} generator needs a model: pass --llm MODEL")
     say = progress or (lambda _m: None)
     rng = random.Random(config.seed)
+    set_aside: list[str] = []
+    if not config.trust_labels:
+        drop = set(contradicted(examples))
+        set_aside = [examples[i].id for i in sorted(drop)]
+        examples = [e for i, e in enumerate(examples) if i not in drop]
+        if drop:
+            say(f"set aside {len(drop)} examples whose next state contradicts their label")
     example_set = scoring.ExampleSet(examples)
-    objective = Objective(examples, config.alpha, config.lam)
     bk_rules = list(background.rules) if background else []
     states = {s: _SchemaState(s, idx, examples, config.max_existentials, old)
               for s, idx in group_by_schema(examples).items()}
+    objective = Objective(examples, config.alpha, config.lam, [st.members for st in states.values()])
     old_rules = _old_preconditions(old, states, example_set, bk_rules)
     settings = SearchSettings(bias=config.bias, min_support=config.min_support, significance=config.significance,
                               min_purity=config.min_purity)
@@ -157,7 +167,7 @@ def induce(examples: Sequence[Example], config: InductionConfig, old: asp.Progra
     summary = scoring.summarize(examples, results, config.alpha, config.lam)
     kept, dropped = _old_changes(old, learned)
     return InductionResult(sorted(learned, key=lambda r: r.sort_key), rounds, summary, kept, dropped,
-                           _header(config, examples, summary, rounds))
+                           _header(config, examples, summary, rounds, len(set_aside)), set_aside)
 
 
 # ---------------------------------------------------------------- rounds
@@ -410,14 +420,16 @@ def _old_effects(old: asp.Program | None, schema: Schema) -> list[LearnedRule]:
             for r in old.of_kind(asp.ADD, asp.DELETE) if r.action == schema.name]
 
 
-def _header(config: InductionConfig, examples: Sequence[Example], summary: dict, rounds: list[dict]) -> str:
+def _header(config: InductionConfig, examples: Sequence[Example], summary: dict, rounds: list[dict],
+            set_aside: int) -> str:
     pos = sum(e.label for e in examples)
+    aside = f" set_aside={set_aside}" if set_aside else ""
     sources = {s: sum(e.source == s for e in examples) for s in scoring.SOURCES}
     return (f"% nesyc induce: generator={config.generator} bias={config.bias} alpha={config.alpha} "
             f"lambda={config.lam} itermax={config.itermax} batch={config.batch_size} seed={config.seed}\n"
             f"% examples={len(examples)} (T={sources['T']} M={sources['M']}) positives={pos} "
             f"negatives={len(examples) - pos}; HI={summary['hi']:.4f} TPR={summary['tpr']:.4f} "
-            f"FPR={summary['fpr']:.4f} rounds={len(rounds)}\n")
+            f"FPR={summary['fpr']:.4f} rounds={len(rounds)}{aside}\n")
 
 
 def render(result: InductionResult) -> str:

@@ -53,24 +53,32 @@ def _renumber(units: Sequence[Unit]) -> list[str]:
 
 
 class Objective:
-    """Per-example HI value of being blocked, for examples of the whole set."""
+    """Per-example HI value of being blocked.
 
-    def __init__(self, examples: Sequence[Example], alpha: float, lam: float):
+    HI is normalised within each group of examples (an action schema's): a blocked positive of an action
+    costs α·λ_s/|E+_s| of that action's positives, so a rarely seen action's few successes weigh as much
+    as a common action's many, and are never traded for its failures."""
+
+    def __init__(self, examples: Sequence[Example], alpha: float, lam: float,
+                 groups: Sequence[Sequence[int]] | None = None):
         self.labels = np.array([e.label for e in examples], dtype=bool)
         self.weights = np.array([e.weight for e in examples], dtype=float)
         sources = np.array([e.source for e in examples])
         self.memory = sources == "M"
         self.value = np.zeros(len(examples))
         share = {"T": lam, "M": 1.0 - lam}
-        for positive, scale in ((True, -alpha), (False, 1.0 - alpha)):
-            mask = self.labels == positive
-            totals = {s: self.weights[mask & (sources == s)].sum() for s in SOURCES}
-            present = [s for s in SOURCES if totals[s] > 0]
-            norm = sum(share[s] for s in present)
-            for s in present:
-                weight = share[s] / norm if len(present) > 1 and norm > 0 else 1.0 / len(present)
-                selected = mask & (sources == s)
-                self.value[selected] = scale * weight * self.weights[selected] / totals[s]
+        for group in groups if groups is not None else [range(len(examples))]:
+            inside = np.zeros(len(examples), dtype=bool)
+            inside[list(group)] = True
+            for positive, scale in ((True, -alpha), (False, 1.0 - alpha)):
+                mask = inside & (self.labels == positive)
+                totals = {s: self.weights[mask & (sources == s)].sum() for s in SOURCES}
+                present = [s for s in SOURCES if totals[s] > 0]
+                norm = sum(share[s] for s in present)
+                for s in present:
+                    weight = share[s] / norm if len(present) > 1 and norm > 0 else 1.0 / len(present)
+                    selected = mask & (sources == s)
+                    self.value[selected] = scale * weight * self.weights[selected] / totals[s]
 
     def gain(self, newly_blocked: np.ndarray) -> float:
         return float(self.value[newly_blocked].sum())
@@ -157,20 +165,25 @@ def fisher_p(hits: int, fired: int, negatives: int, total: int) -> float:
                for h in range(hits, min(fired, negatives) + 1)) / denominator
 
 
-def _significant(candidate: Candidate, objective: Objective, members: np.ndarray, new: np.ndarray,
+def _significant(candidate: Candidate, objective: Objective, unexplained: np.ndarray, new: np.ndarray,
                  settings: SearchSettings) -> bool:
     """Evidence from the experience set must beat chance, unless the rule is one literal over the action's
-    own arguments (the simplest kind, plausible a priori); a failure in working memory is trusted as is."""
+    own arguments (the simplest kind, plausible a priori); a failure in working memory is trusted as is.
+
+    The test asks whether the rule separates the failures that the rules chosen so far leave unexplained
+    from the successes better than a random rule would: a static that covers the five failures nothing
+    else explains is significant even where most failures have other causes. The level is corrected by
+    the square root of the number of candidates of the kind: the candidates are strongly correlated (a
+    literal and its negation, one predicate on each argument), so a full Bonferroni would over-correct."""
     if (new & ~objective.labels & objective.memory).any():
         return True
     kind = _kind(candidate)
     if kind == "fluent":
         return True
-    fired = candidate.covers & members
-    negatives = members & ~objective.labels
-    p = fisher_p(int((fired & negatives).sum()), int(fired.sum()), int(negatives.sum()), int(members.sum()))
-    # Bonferroni within each kind: the more candidates of a kind were tried, the more one fits by chance
-    return p <= settings.significance / max(settings.tests.get(kind, 1), 1)
+    fired = candidate.covers & unexplained
+    negatives = unexplained & ~objective.labels
+    p = fisher_p(int((fired & negatives).sum()), int(fired.sum()), int(negatives.sum()), int(unexplained.sum()))
+    return p <= settings.significance / math.sqrt(max(settings.tests.get(kind, 1), 1))
 
 
 def _kind(candidate: Candidate) -> str:
@@ -197,7 +210,7 @@ def _greedy(pool, objective, members, settings, chosen: list[Candidate]) -> list
             if new_negatives < settings.min_purity * int(new.sum()):
                 continue
             gain = objective.gain(new)
-            if gain <= EPSILON or not _significant(candidate, objective, members, new, settings):
+            if gain <= EPSILON or not _significant(candidate, objective, members & ~blocked, new, settings):
                 continue
             key = (round(gain, 12), -candidate.size, -sum(u.existentials for u in candidate.body),
                    -int((candidate.covers & members & ~labels).sum()), _sort_text(candidate))

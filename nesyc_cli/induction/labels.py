@@ -1,0 +1,63 @@
+"""Labels that contradict their own transitions.
+
+A failed action leaves the world as it was, and a successful one shows its effects. So where an
+experience records the next state, the observed change can overrule a mislabelled affordance:
+
+- a "failure" whose next state shows every change that the action's successes usually make (its core
+  changes) in fact succeeded;
+- a "success" that shows none of the core changes, where the action's successes do show them, most
+  likely failed.
+
+Only changes to facts over the action's own arguments count, so an exogenous event elsewhere is never
+taken for an effect. Contradicted examples are set aside, not flipped: a success whose effects already
+held (heating what is hot) also shows no change, and dropping it costs little.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from collections.abc import Sequence
+
+from nesyc_cli.induction.lifting import _lift, group_by_schema
+from nesyc_cli.records import Example
+from nesyc_cli.terms import parse_atom
+
+MIN_POSITIVES = 3
+CORE_SHARE = 0.5
+
+
+def contradicted(examples: Sequence[Example]) -> list[int]:
+    """Indices of examples whose label the observed transition contradicts."""
+    out: list[int] = []
+    for members in group_by_schema(examples).values():
+        observed = [i for i in members if examples[i].next_state is not None]
+        changes = {i: _changes(examples[i]) for i in observed}
+        positives = [i for i in observed if examples[i].label]
+        if len(positives) < MIN_POSITIVES:
+            continue
+        counts = Counter(c for i in positives for c in changes[i])
+        core = {c for c, n in counts.items() if n > CORE_SHARE * len(positives)}
+        if not core:
+            continue
+        for i in observed:
+            if examples[i].label and not changes[i] & core:
+                out.append(i)
+            elif not examples[i].label and core <= changes[i]:
+                out.append(i)
+    return sorted(out)
+
+
+def _changes(example: Example) -> frozenset[tuple[str, str]]:
+    """The changed facts that mention only the action's arguments, lifted to argument positions."""
+    binding: dict[str, str] = {}
+    for position, constant in enumerate(str(a) for a in parse_atom(example.action).args):
+        binding.setdefault(constant, f"A{position}")
+    before, after = set(example.state), set(example.next_state or ())
+    out = set()
+    for sign, facts in (("+", after - before), ("-", before - after)):
+        for fact in facts:
+            fresh: list[str] = []
+            lifted = _lift(parse_atom(fact), binding, fresh)
+            if not fresh:
+                out.add((sign, lifted))
+    return frozenset(out)
