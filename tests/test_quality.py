@@ -81,7 +81,7 @@ def _seed_set(env: str, noise: float):
     """The shipped complete and noisy sets; the 20 % set by the same command with --noise 0.2."""
     if noise in (0.0, 0.1):
         return read_episodes(str(ROOT / "experiences" / f"{env}_{'noisy' if noise else 'complete'}.jsonl"))
-    episodes = {"household": 10, "crafting": 6}[env]
+    episodes = {"household": 10, "crafting": 6, "virtualhome": 15}[env]
     return collect(env, episodes=episodes, seed=0, fail_rate=0.6, explore=0.3, noise=noise)
 
 
@@ -99,8 +99,7 @@ def test_seed_set_applicability_on_held_out_transitions(held_out, env, noise, fl
 
 @pytest.mark.parametrize("env", ["household", "crafting", "virtualhome"])
 def test_labels_that_contradict_their_transitions_are_the_flipped_ones(env):
-    episodes = _seed_set(env, 0.1) if env != "virtualhome" else \
-        read_episodes(str(ROOT / "experiences" / "virtualhome_noisy.jsonl"))
+    episodes = _seed_set(env, 0.1)
     flipped = {f"{e.episode}#{i}" for e in episodes for i in e.extra["flipped_steps"]}
     examples = parse_episodes(episodes, "facts")
     flagged = {examples[i].id for i in contradicted(examples)}
@@ -111,3 +110,14 @@ def test_labels_that_contradict_their_transitions_are_the_flipped_ones(env):
 def test_a_complete_set_has_no_contradicted_labels():
     examples = parse_episodes(read_episodes(str(ROOT / "experiences" / "household_complete.jsonl")), "facts")
     assert contradicted(examples) == []
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("env", ["household", "crafting", "virtualhome"])
+def test_learned_effects_predict_held_out_next_states_exactly(env):
+    """virtualhome's walk deletes close_to of everything not held: an effect bound through the state with
+    a condition on the bound object, `not holds(holding(Y1),T)`."""
+    rules = _learn(_seed_set(env, 0.1))
+    held = parse_episodes(collect(env, episodes=20, seed=100), "facts")
+    quality = scoring.effect_quality(held, scoring.evaluate(rules, scoring.ExampleSet(held)))
+    assert quality["examples"] > 50 and quality["exact"] == 1.0, quality

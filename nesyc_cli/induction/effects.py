@@ -139,19 +139,55 @@ def learn(vocabulary: Vocabulary, positives: Sequence[tuple[int, Example]], fact
         candidates |= propose(example, vocabulary)
     ordered = sorted(candidates)
     stats = evaluate(ordered, vocabulary.head, facts, with_next)
-    refined = _refine([c for c, s in zip(ordered, stats, strict=True)
-                       if s.correct >= 2 and s.precision < settings.min_precision], vocabulary, facts, with_next)
-    pool = list(zip(ordered, stats, strict=True)) + refined
+    pool = list(zip(ordered, stats, strict=True))
+    weak = [c for c, s in pool if s.correct >= 2 and s.precision < settings.min_precision]
+    bound = _bound_conditions(vocabulary)
+    linked = _linked_conditions(with_next, vocabulary.variables)
+    for _ in range(MAX_CONDITIONS):
+        if not weak:
+            break
+        refined = _refine(weak, bound, linked, vocabulary, facts, with_next)
+        pool += refined
+        weak = [c for c, s in sorted(refined, key=lambda cs: (-cs[1].precision, -cs[1].correct, cs[0]))
+                if s.correct >= 2 and s.precision < settings.min_precision][:MAX_WEAK]
     return _choose(pool, with_next, settings)
 
 
-def _refine(weak: list[EffectCandidate], vocabulary: Vocabulary, facts: str,
+MAX_CONDITIONS = 3  # condition literals an effect may gain, one per round
+MAX_WEAK = 12  # weak candidates carried into the next round
+
+
+def _bound_conditions(vocabulary: Vocabulary) -> list[str]:
+    return [u.text for u in vocabulary.all_units() if u.size == 1 and not u.existentials
+            and "!=" not in u.text and not re.fullmatch(r"[A-Z]\w* = [A-Z]\w*", u.text)]
+
+
+def _linked_conditions(examples: Sequence[tuple[int, Example]], variables: list[str]) -> list[str]:
+    """Literals over Y1, the object an effect is bound to through the state, and the action's arguments:
+    `not holds(holding(Y1),T)`, `holds(on(Y1,O),T)`. Both signs, from the facts of the positives."""
+    out: set[str] = set()
+    for _, example in examples:
+        binding = _binding(example, variables)
+        facts = [(f, True) for f in example.state] + [(f, False) for f in example.statics]
+        for fact, fluent in facts:
+            fresh: list[str] = []
+            lifted = _lift(parse_atom(fact), binding, fresh)
+            if len(fresh) == 1:
+                literal = _wrap(_marks_to(lifted, "Y"), fluent)
+                out |= {literal, f"not {literal}"}
+    return sorted(out)
+
+
+def _refine(weak: list[EffectCandidate], bound: list[str], linked: list[str], vocabulary: Vocabulary, facts: str,
             examples: Sequence[tuple[int, Example]]) -> list[tuple[EffectCandidate, EffectStats]]:
-    """Conditional effects: the weak candidates with one extra bound literal from the bottom clauses."""
-    conditions = [u.text for u in vocabulary.all_units() if u.size == 1 and not u.existentials
-                  and "!=" not in u.text and not re.fullmatch(r"[A-Z]\w* = [A-Z]\w*", u.text)]
-    refined = sorted({EffectCandidate(c.kind, c.fluent, c.conditions + (cond,), c.constants)
-                      for c in weak for cond in conditions})
+    """Conditional effects: each weak candidate with one more literal, over the arguments or, for an effect
+    bound through the state, over the bound object."""
+    refined = set()
+    for c in weak:
+        options = bound + (linked if "Y1" in c.fluent else [])
+        refined |= {EffectCandidate(c.kind, c.fluent, c.conditions + (cond,), c.constants)
+                    for cond in options if cond not in c.conditions}
+    refined = sorted(refined)
     return list(zip(refined, evaluate(refined, vocabulary.head, facts, examples), strict=True))
 
 
