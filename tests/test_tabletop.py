@@ -252,7 +252,7 @@ def admitted(rules: str, step: dict) -> bool:
 def test_seed_set_and_expert_rules_agree_with_the_physics():
     lines = data_path("experiences", "tabletop_complete.jsonl").read_text().splitlines()
     episodes = [json.loads(line) for line in lines]
-    assert len(episodes) == 5
+    assert len(episodes) == 10
     steps = [s for e in episodes for s in e["trajectory"]]
     failed = {s["action_atom"] for s in steps if not s["affordance"]}
     assert {"grasp(cardboard_box_1,power)", "grasp(paper_cup_1,power)"} <= failed

@@ -16,7 +16,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 from nesyc_cli import asp
-from nesyc_cli.induction.lifting import Vocabulary, _lift, _marks_to, _mentions, _wrap
+from nesyc_cli.induction.lifting import Vocabulary, _marks_to, _mentions, _wrap, lift_fact
 from nesyc_cli.records import Example
 from nesyc_cli.terms import parse_atom
 
@@ -37,6 +37,7 @@ class EffectCandidate:
 class EffectStats:
     hits: set = field(default_factory=set)  # (example position, fluent) changes predicted rightly
     wrong: int = 0
+    misses: list = field(default_factory=list)  # (example position, fluent) changes predicted wrongly
 
     @property
     def correct(self) -> int:
@@ -63,7 +64,7 @@ def propose(example: Example, vocabulary: Vocabulary) -> set[EffectCandidate]:
     for kind, changed in ((asp.ADD, after - state), (asp.DELETE, state - after)):
         for fact in sorted(changed):
             fresh: list[str] = []
-            lifted = _lift(parse_atom(fact), binding, fresh)
+            lifted = lift_fact(fact, binding, fresh)
             if not fresh:
                 out.add(EffectCandidate(kind, lifted))
                 continue
@@ -93,7 +94,7 @@ def _binders(constant: str, facts, binding: dict[str, str], variables: list[str]
     local = dict(binding, **{constant: "Y1"})
     for fact, fluent in facts:
         fresh: list[str] = []
-        lifted = _lift(parse_atom(fact), local, fresh)
+        lifted = lift_fact(fact, local, fresh)
         if not fresh and "Y1" in lifted and _mentions(lifted, variables):
             out.append(_wrap(lifted, fluent))
     return sorted(set(out))[:6]
@@ -121,6 +122,7 @@ def evaluate(candidates: Sequence[EffectCandidate], head: str, facts: str,
                     stats[index].hits.add((position, fluent))
                 else:
                     stats[index].wrong += 1
+                    stats[index].misses.append((position, fluent))
     return stats
 
 
@@ -140,21 +142,24 @@ def learn(vocabulary: Vocabulary, positives: Sequence[tuple[int, Example]], fact
     ordered = sorted(candidates)
     stats = evaluate(ordered, vocabulary.head, facts, with_next)
     pool = list(zip(ordered, stats, strict=True))
-    weak = [c for c, s in pool if s.correct >= 2 and s.precision < settings.min_precision]
-    bound = _bound_conditions(vocabulary)
-    linked = _linked_conditions(with_next, vocabulary.variables)
-    for _ in range(MAX_CONDITIONS):
-        if not weak:
-            break
-        refined = _refine(weak, bound, linked, vocabulary, facts, with_next)
-        pool += refined
-        weak = [c for c, s in sorted(refined, key=lambda cs: (-cs[1].precision, -cs[1].correct, cs[0]))
-                if s.correct >= 2 and s.precision < settings.min_precision][:MAX_WEAK]
+    conditions = _bound_conditions(vocabulary) + _linked_conditions(with_next, vocabulary.variables)
+    by_position = dict(with_next)
+    refined = sorted({r for c, st in _weakest(pool, settings)
+                      for r in _refine(c, st, conditions, by_position, vocabulary.variables, settings)})
+    pool += list(zip(refined, evaluate(refined, vocabulary.head, facts, with_next), strict=True))
     return _choose(pool, with_next, settings)
 
 
-MAX_CONDITIONS = 3  # condition literals an effect may gain, one per round
-MAX_WEAK = 12  # weak candidates carried into the next round
+MAX_CONDITIONS = 3  # condition literals an effect may gain
+MAX_WEAK = 12  # imprecise candidates refined per action
+FIRST_CHOICES = 3  # alternatives kept for the first condition
+
+
+def _weakest(pool, settings: EffectSettings) -> list[tuple[EffectCandidate, EffectStats]]:
+    """The imprecise candidates worth a condition: those that predict the most right changes."""
+    weak = [(c, s) for c, s in pool if s.correct >= 2 and s.precision < settings.min_precision]
+    weak.sort(key=lambda cs: (-cs[1].correct, -cs[1].precision, cs[0]))
+    return weak[:MAX_WEAK]
 
 
 def _bound_conditions(vocabulary: Vocabulary) -> list[str]:
@@ -171,24 +176,92 @@ def _linked_conditions(examples: Sequence[tuple[int, Example]], variables: list[
         facts = [(f, True) for f in example.state] + [(f, False) for f in example.statics]
         for fact, fluent in facts:
             fresh: list[str] = []
-            lifted = _lift(parse_atom(fact), binding, fresh)
+            lifted = lift_fact(fact, binding, fresh)
             if len(fresh) == 1:
                 literal = _wrap(_marks_to(lifted, "Y"), fluent)
                 out |= {literal, f"not {literal}"}
     return sorted(out)
 
 
-def _refine(weak: list[EffectCandidate], bound: list[str], linked: list[str], vocabulary: Vocabulary, facts: str,
-            examples: Sequence[tuple[int, Example]]) -> list[tuple[EffectCandidate, EffectStats]]:
-    """Conditional effects: each weak candidate with one more literal, over the arguments or, for an effect
-    bound through the state, over the bound object."""
-    refined = set()
-    for c in weak:
-        options = bound + (linked if "Y1" in c.fluent else [])
-        refined |= {EffectCandidate(c.kind, c.fluent, c.conditions + (cond,), c.constants)
-                    for cond in options if cond not in c.conditions}
-    refined = sorted(refined)
-    return list(zip(refined, evaluate(refined, vocabulary.head, facts, examples), strict=True))
+def _refine(candidate: EffectCandidate, stats: EffectStats, conditions: list[str], by_position: dict,
+            variables: list[str], settings: EffectSettings) -> list[EffectCandidate]:
+    """Conditional effects: add the literal that best separates the candidate's right predictions from its
+    wrong ones, up to MAX_CONDITIONS of them. Each prediction is checked here against its own example, so
+    only the refined rules go to clingo. The first step keeps a few alternatives."""
+    predictions = [(p, f, True) for p, f in sorted(stats.hits)] + [(p, f, False) for p, f in stats.misses]
+    options = [c for c in conditions if "Y1" not in c or "Y1" in candidate.fluent]
+    frontier, out = [(candidate, predictions)], []
+    for depth in range(MAX_CONDITIONS):
+        following = []
+        for current, kept in frontier:
+            ranked = _rank_conditions(current, kept, options, by_position, variables)
+            for score, condition, survivors in ranked[:FIRST_CHOICES if depth == 0 else 1]:
+                refined = EffectCandidate(current.kind, current.fluent, current.conditions + (condition,),
+                                          current.constants)
+                out.append(refined)
+                if score[0] < settings.min_precision:
+                    following.append((refined, survivors))
+        frontier = following
+    return out
+
+
+def _rank_conditions(candidate, predictions, options, by_position, variables):
+    """Conditions that raise the precision and keep at least two right predictions, best first."""
+    right = sum(truly for *_, truly in predictions)
+    base = right / len(predictions) if predictions else 0.0
+    ranked = []
+    for condition in options:
+        if condition in candidate.conditions:
+            continue
+        survivors = [pr for pr in predictions if _holds(condition, candidate.fluent, pr, by_position, variables)]
+        kept_right = sum(truly for *_, truly in survivors)
+        if kept_right < 2 or not survivors:
+            continue
+        precision = kept_right / len(survivors)
+        if precision > base:
+            ranked.append(((precision, kept_right), condition, survivors))
+    ranked.sort(key=lambda item: (-item[0][0], -item[0][1], item[1]))
+    return ranked
+
+
+def _holds(condition: str, pattern: str, prediction, by_position, variables) -> bool:
+    """Whether a condition literal is true in the example of one prediction, with the effect's variables
+    bound by the action and by the predicted fluent."""
+    position, fluent, _ = prediction
+    example = by_position[position]
+    binding = {v: c for c, v in reversed(list(_binding(example, variables).items()))}
+    if not _unify(parse_atom(pattern), parse_atom(fluent), binding):
+        return False
+    negated = condition.startswith("not ")
+    literal = condition.removeprefix("not ")
+    if literal.startswith("holds("):
+        atom, facts = literal[len("holds("):-len(",T)")], example.state
+    else:
+        atom, facts = literal, example.statics
+    ground = _substitute(parse_atom(atom), binding)
+    return (ground in set(facts)) != negated
+
+
+def _unify(pattern, term, binding: dict[str, str]) -> bool:
+    if isinstance(pattern, int) or isinstance(term, int):
+        return str(pattern) == str(term)
+    if pattern.is_variable:
+        if binding.setdefault(pattern.name, str(term)) != str(term):
+            return False
+        return True
+    if pattern.name != term.name or len(pattern.args) != len(term.args):
+        return False
+    return all(_unify(a, b, binding) for a, b in zip(pattern.args, term.args, strict=True))
+
+
+def _substitute(term, binding: dict[str, str]) -> str:
+    if isinstance(term, int):
+        return str(term)
+    if term.is_variable:
+        return binding.get(term.name, term.name)
+    if not term.args:
+        return term.name
+    return f"{term.name}({','.join(_substitute(a, binding) for a in term.args)})"
 
 
 def _choose(pool, examples, settings: EffectSettings):

@@ -18,7 +18,7 @@ from __future__ import annotations
 from collections import Counter
 from collections.abc import Sequence
 
-from nesyc_cli.induction.lifting import _lift, group_by_schema
+from nesyc_cli.induction.lifting import group_by_schema, lift_fact
 from nesyc_cli.records import Example
 from nesyc_cli.terms import parse_atom
 
@@ -57,7 +57,7 @@ def _changes(example: Example) -> frozenset[tuple[str, str]]:
     for sign, facts in (("+", after - before), ("-", before - after)):
         for fact in facts:
             fresh: list[str] = []
-            lifted = _lift(parse_atom(fact), binding, fresh)
+            lifted = lift_fact(fact, binding, fresh)
             if not fresh:
                 out.add((sign, lifted))
     return frozenset(out)

@@ -86,6 +86,12 @@ def _lift(term: Term | int, binding: dict[str, str], fresh: list[str]) -> str:
     return f"{term.name}({','.join(_lift(a, binding, fresh) for a in term.args)})"
 
 
+def lift_fact(fact: str, binding: dict[str, str], fresh: list[str]) -> str:
+    """A fact with its constants lifted; a fact without arguments (`hand_empty`) stays as it is."""
+    term = parse_atom(fact)
+    return term.name if not term.args else _lift(term, binding, fresh)
+
+
 def _wrap(fact: str, fluent: bool) -> str:
     return f"holds({fact},T)" if fluent else fact
 
@@ -116,12 +122,14 @@ class Vocabulary:
         anchors: dict[str, list[str]] = defaultdict(list)
         for fact, fluent in facts:
             fresh: list[str] = []
-            lifted = _lift(parse_atom(fact), binding, fresh)
+            lifted = lift_fact(fact, binding, fresh)
             if not fresh:
                 self.units.add(Unit(_wrap(lifted, fluent), 1))
                 self.units.add(Unit("not " + _wrap(lifted, fluent), 1))
             elif len(fresh) <= self.max_existentials:
-                self.units.add(Unit(_wrap(_marks_to(lifted, "Y"), fluent), 1, len(fresh)))
+                # a static about other objects only ("some block exists") tells worlds apart, not states
+                if fluent or _mentions(lifted, self.variables):
+                    self.units.add(Unit(_wrap(_marks_to(lifted, "Y"), fluent), 1, len(fresh)))
                 if len(fresh) == 1 and _mentions(lifted, self.variables):  # joined to the action's arguments
                     anchors[fresh[0]].append(_wrap(_marks_to(lifted, "Y"), fluent))
         for constant, anchor_texts in anchors.items():
@@ -143,7 +151,7 @@ class Vocabulary:
             if constant not in constant_names(fact):
                 continue
             fresh: list[str] = []
-            lifted = _lift(parse_atom(fact), local, fresh)
+            lifted = lift_fact(fact, local, fresh)
             if not fresh:
                 partners.append(_wrap(lifted, fluent))
         for anchor in anchor_texts:

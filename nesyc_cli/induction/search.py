@@ -187,10 +187,14 @@ def _significant(candidate: Candidate, objective: Objective, unexplained: np.nda
 
 
 def _kind(candidate: Candidate) -> str:
-    """fluent: one literal over the action's own arguments; static: one static literal; else complex."""
+    """fluent: one fluent literal over the action's own arguments; static: one static literal; global: one
+    fluent without arguments (`hand_empty`), which says nothing about the action's objects; else complex."""
     unit = candidate.body[0]
     if len(candidate.body) == 1 and unit.size == 1 and not unit.existentials and "=" not in unit.text:
-        return "fluent" if unit.text.removeprefix("not ").startswith("holds(") else "static"
+        literal = unit.text.removeprefix("not ")
+        if not literal.startswith("holds("):
+            return "static"
+        return "fluent" if "(" in literal[len("holds("):] else "global"
     return "complex"
 
 

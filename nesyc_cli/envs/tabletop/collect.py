@@ -33,13 +33,14 @@ SEED_SET = "tabletop_complete.jsonl"
 def collect_episodes(setting: str = "static", episodes: int = 5, seed: int = 0,
                      probes: list[tuple[str, list[str]]] | None = None) -> list[Episode]:
     """Run `episodes` episodes (tasks in turn, seeds seed, seed+1, ...). Each runs its probing commands
-    (from `probes`, or random wrong grips before each expert grasp) and then the reference plan."""
+    (from `probes` while they last, then random wrong grips before each expert grasp) and then the
+    reference plan."""
     rng = np.random.default_rng(seed)
     env = TabletopEnv(setting=setting)
     out = []
     try:
         for i in range(episodes):
-            task, probe = probes[i] if probes else (TASKS[i % len(TASKS)], None)
+            task, probe = probes[i] if probes and i < len(probes) else (TASKS[i % len(TASKS)], None)
             out.append(_episode(env, setting, task, seed + i, probe, rng, i))
     finally:
         env.close()
@@ -89,7 +90,9 @@ def _other_grip(env: TabletopEnv, command: str, rng) -> str:
 
 
 def write_seed_set(path: str | None = None) -> str:
-    """Write experiences/tabletop_complete.jsonl (5 static episodes); returns the path written."""
+    """Write experiences/tabletop_complete.jsonl (10 static episodes: the scripted probes, then five with
+    random wrong grips, so that a grasp's outcome is not confounded with where the arm starts); returns
+    the path written."""
     target = path or str(data_path("experiences", SEED_SET))
-    write_output(target, dumps_jsonl(e.to_json() for e in collect_episodes("static", 5, 0, SEED_PROBES)))
+    write_output(target, dumps_jsonl(e.to_json() for e in collect_episodes("static", 10, 0, SEED_PROBES)))
     return target
