@@ -132,3 +132,34 @@ def test_render_sections_are_sorted():
     result = induce(read_examples(str(GOLDEN / "examples.jsonl")), InductionConfig())
     text = render(result)
     assert text.index("% ---- open/1") < text.index("% ---- pick_up/2")
+
+
+def _board(i, label, boarded_before, boarded_after, floor="f1"):
+    state = [f"lift_at({floor})"] + (["boarded(p1)"] if boarded_before else [])
+    after = [f"lift_at({floor})"] + (["boarded(p1)"] if boarded_after else [])
+    return Example(f"b{i}", label, f"board({floor},p1)", state, ["origin(p1,f1)"], after)
+
+
+def test_contradicted_labels_set_aside_but_real_no_ops_kept():
+    from nesyc_cli.induction.labels import contradicted
+
+    moves = [_board(i, 1, False, True) for i in range(3)]
+    shown_failure = _board(3, 0, False, True)  # the passenger boarded: it did not fail
+    no_change = _board(4, 1, False, False)  # nothing happened and it should have: it did not succeed
+    no_op = _board(5, 1, True, True)  # boarding who is on board changes nothing, and may be legal
+    assert contradicted([*moves, shown_failure, no_change, no_op]) == [3, 4]
+    # where going again to where one is mostly fails, a "success" of it is taken for a failure
+    failed_again = [_board(6 + i, 0, True, True) for i in range(2)]
+    assert contradicted([*moves, no_op, *failed_again]) == [3]
+
+
+def test_trust_labels_keeps_every_example(runner, tmp_path):
+    examples = [_board(i, 1, False, True) for i in range(3)] + [_board(3, 0, False, True)]
+    path = tmp_path / "ex.jsonl"
+    path.write_text("".join(json.dumps(e.to_json()) + "\n" for e in examples))
+    kept = runner.invoke(app, ["induce", str(path), "--trust-labels"])
+    aside = runner.invoke(app, ["induce", str(path)])
+    assert kept.exit_code == 0 and aside.exit_code == 0, aside.stderr
+    assert "set_aside" not in kept.stdout
+    assert "set_aside=1" in aside.stdout
+    assert "set aside 1 examples whose next state contradicts their label: b3" in aside.stderr

@@ -189,16 +189,22 @@ def _static_near_misses(task, omit: set[str], limit: int = 20_000) -> list:
                 continue
             pos = frozenset(task.fid(lit.ground(binding)) for lit in fluent if lit.positive)
             neg = frozenset(task.fid(lit.ground(binding)) for lit in fluent if not lit.positive)
-            key = (name, failed[0].pred, failed[0].positive)
+            key = (name, failed[0].pred, failed[0].args, failed[0].positive)
             out.append((f"{name}({','.join(values)})" if values else name, key, pos, neg))
     return out
 
 
-def _violated(task, action, state) -> tuple[str, str, bool]:
-    """The action's name, the predicate of the one precondition it misses, and whether that is a must-hold."""
+def _violated(task, action, state) -> tuple[str, str, tuple[str, ...], bool]:
+    """The one precondition the action misses: its schema, predicate, arguments (as the schema writes
+    them, so `door_of(?d,?from)` and `door_of(?d,?to)` count apart) and whether it must hold."""
     missing = action.pos - state
-    fact = next(iter(missing)) if missing else next(iter(action.neg & state))
-    return action.name, task.facts(frozenset([fact]))[0].split("(")[0], bool(missing)
+    fact = task.facts(frozenset([next(iter(missing)) if missing else next(iter(action.neg & state))]))[0]
+    schema = task.domain.schemas[action.name]
+    binding = dict(zip((v for v, _ in schema.params), action.args, strict=True))
+    for lit in schema.pre:
+        if lit.positive == bool(missing) and lit.pred != "=" and lit.ground(binding) == fact:
+            return action.name, lit.pred, lit.args, lit.positive
+    return action.name, fact.split("(")[0], (), bool(missing)
 
 
 def _flip(episodes: list[Episode], share: float, rng) -> None:

@@ -292,41 +292,51 @@ def _program(states, choice, bk_rules) -> asp.Program:
     return program
 
 
-def _static_extension(examples: Sequence[Example]) -> dict[str, int]:
-    """How many constants each unary static holds of: the broader, the more type-like."""
+def _static_extension(examples: Sequence[Example]) -> dict[str, set[str]]:
+    """The constants each unary static holds of."""
     members: dict[str, set[str]] = {}
     for e in examples:
         for fact in e.statics:
             name, _, rest = fact.partition("(")
             if rest and "," not in rest and "(" not in rest:
                 members.setdefault(name, set()).add(rest.rstrip(")"))
-    return {name: len(values) for name, values in members.items()}
+    return members
 
 
-def _with_typing(chosen: list[Candidate], state: _SchemaState, examples, extension: dict[str, int]) -> list[Candidate]:
-    """Add a type for each argument: the broadest unary static true of it in every admissible example.
+def _with_typing(chosen: list[Candidate], state: _SchemaState, examples,
+                 extension: dict[str, set[str]]) -> list[Candidate]:
+    """Add a type for each argument: of the unary statics true of it in every admissible example, the
+    narrowest that still holds of every constant seen in that position, failures included.
 
     The most general hypothesis leaves arguments untyped where no failure says otherwise, and a planner
-    then tries a grip as an object. A type that every admissible example has blocks none of them."""
+    then flies a package as if it were an airplane. The narrowest static that covers everything tried in
+    the position is the best guess at its declared type; a property that some tried constant lacks (say
+    `openable` for `open`) is left to the search, which weighs the failures it explains."""
     positives = [examples[i] for i in state.members if examples[i].label]
     if len(positives) < 2:
         return chosen
     out = list(chosen)
     texts = {c.text(state.vocabulary.head) for c in chosen}
     for position, variable in enumerate(state.variables):
+        seen = {_argument(examples[i].action, position) for i in state.members}
         common = None
         for e in positives:
-            arg = str(e.action.split("(", 1)[1].rstrip(")").split(",")[position]) if "(" in e.action else ""
+            arg = _argument(e.action, position)
             having = {f.partition("(")[0] for f in e.statics if f == f"{f.partition('(')[0]}({arg})"}
             common = having if common is None else common & having
-        if not common:
+        covering = [n for n in sorted(common or ()) if seen <= extension.get(n, set())]
+        if not covering:
             continue
-        best = max(sorted(common), key=lambda n: extension.get(n, 0))
+        best = min(covering, key=lambda n: len(extension[n]))
         unit_text = f":- {state.vocabulary.head}, not {best}({variable})."
         candidate = state.units.get(unit_text)
         if candidate is not None and unit_text not in texts:
             out.append(Candidate(candidate.body, candidate.covers, typing=True))
     return out
+
+
+def _argument(action: str, position: int) -> str:
+    return action.split("(", 1)[1].rstrip(")").split(",")[position] if "(" in action else ""
 
 
 # ---------------------------------------------------------------- continual mode

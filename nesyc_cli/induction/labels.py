@@ -6,15 +6,18 @@ experience records the next state, the observed change can overrule a mislabelle
 - a "failure" whose next state shows every change that the action's successes usually make (its core
   changes) in fact succeeded;
 - a "success" that shows none of the core changes, where the action's successes do show them, most
-  likely failed.
+  likely failed. Where the state already was as the core changes would leave it, the success may be a
+  real no-op (boarding a passenger who is on board); it is kept unless most such attempts failed (going
+  to where one already is).
 
 Only changes to facts over the action's own arguments count, so an exogenous event elsewhere is never
 taken for an effect. Contradicted examples are set aside, not flipped: a success whose effects already
-held (heating what is hot) also shows no change, and dropping it costs little.
+held is kept, but one with other effects still can look like a failure, and dropping it costs little.
 """
 
 from __future__ import annotations
 
+import re
 from collections import Counter
 from collections.abc import Sequence
 
@@ -39,8 +42,11 @@ def contradicted(examples: Sequence[Example]) -> list[int]:
         core = {c for c, n in counts.items() if n > CORE_SHARE * len(positives)}
         if not core:
             continue
+        # where the state already is as the action would leave it, do such attempts mostly fail?
+        already = {i for i in observed if _already_so(examples[i], core)}
+        noop_fails = sum(not examples[i].label for i in already) >= sum(examples[i].label for i in already)
         for i in observed:
-            if examples[i].label and not changes[i] & core:
+            if examples[i].label and not changes[i] & core and (i not in already or noop_fails):
                 out.append(i)
             elif not examples[i].label and core <= changes[i]:
                 out.append(i)
@@ -61,3 +67,14 @@ def _changes(example: Example) -> frozenset[tuple[str, str]]:
             if not fresh:
                 out.add((sign, lifted))
     return frozenset(out)
+
+
+def _already_so(example: Example, core: set[tuple[str, str]]) -> bool:
+    """Whether the state before already had every core change of the action in place."""
+    args = [str(a) for a in parse_atom(example.action).args]
+    state = set(example.state)
+    for sign, lifted in core:
+        fact = re.sub(r"\bA(\d+)\b", lambda m: args[int(m.group(1))], lifted)
+        if (fact in state) != (sign == "+"):
+            return False
+    return True

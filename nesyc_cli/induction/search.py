@@ -216,8 +216,9 @@ def _greedy(pool, objective, members, settings, chosen: list[Candidate]) -> list
             gain = objective.gain(new)
             if gain <= EPSILON or not _significant(candidate, objective, members & ~blocked, new, settings):
                 continue
+            # on ties: simpler, then the rule that rejects more failures in all (more evidence for it)
             key = (round(gain, 12), -candidate.size, -sum(u.existentials for u in candidate.body),
-                   -int((candidate.covers & members & ~labels).sum()), _sort_text(candidate))
+                   int((candidate.covers & members & ~labels).sum()), _sort_text(candidate))
             if best_key is None or key > best_key:
                 best, best_key = candidate, key
         if best is None:
