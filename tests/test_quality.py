@@ -17,7 +17,8 @@ from nesyc_cli.parsers import parse_episodes
 from nesyc_cli.records import Example, read_episodes
 from tests.conftest import DATA, ROOT
 
-PDDL = {name: f"pddl:{DATA}/{name}/domain.pddl:{DATA}/{name}/problem.pddl" for name in ("blocksworld", "gripper")}
+PDDL = {name: f"pddl:{DATA}/{name}/domain.pddl:{DATA}/{name}/problem.pddl"
+        for name in ("blocksworld", "gripper", "ferry")}
 
 
 def _learn(episodes, **config) -> asp.Program:
@@ -54,9 +55,9 @@ def _precision_recall(program: asp.Program, examples: list[Example]) -> tuple[fl
     return tp / (tp + fp), tp / (tp + fn)
 
 
-@pytest.mark.parametrize("domain", sorted(PDDL))
-def test_pddl_preconditions_are_exact_on_held_out_states(domain):
-    rules = _learn(collect(PDDL[domain], episodes=5, seed=0, fail_rate=0.6))
+@pytest.mark.parametrize("domain, noise", [(d, n) for d in sorted(PDDL) for n in (0.0, 0.1)])
+def test_pddl_preconditions_are_exact_on_held_out_states(domain, noise):
+    rules = _learn(collect(PDDL[domain], episodes=5, seed=0, fail_rate=0.6, noise=noise))
     held_out = _exhaustive(PDDL[domain], seed=100)
     assert len(held_out) > 500 and sum(e.label for e in held_out) > 20
     assert _precision_recall(rules, held_out) == (1.0, 1.0)

@@ -30,6 +30,7 @@ class Candidate:
     raw: str | None = None  # the full rule text, for rules from outside (old rules, a model)
     old: bool = False
     typing: bool = False
+    parts: tuple = ()  # for a conjunction: the single-unit candidates it joins
 
     @property
     def size(self) -> int:
@@ -186,6 +187,22 @@ def _significant(candidate: Candidate, objective: Objective, unexplained: np.nda
     return p <= settings.significance / math.sqrt(max(settings.tests.get(kind, 1), 1))
 
 
+def _needs_both(candidate: Candidate, objective: Objective, unexplained: np.ndarray,
+                settings: SearchSettings) -> bool:
+    """A conjunction earns its second literal only if each part alone would also block significantly
+    more successes: otherwise it is carving around a few mislabelled examples."""
+    labels = objective.labels
+    inside = candidate.covers & unexplained
+    for part in candidate.parts:
+        extra = part.covers & unexplained & ~candidate.covers
+        union = inside | extra
+        positives = int((union & labels).sum())
+        p = fisher_p(int((extra & labels).sum()), int(extra.sum()), positives, int(union.sum()))
+        if p > settings.significance:
+            return False
+    return True
+
+
 def _kind(candidate: Candidate) -> str:
     """fluent: one fluent literal over the action's own arguments; static: one static literal; global: one
     fluent without arguments (`hand_empty`), which says nothing about the action's objects; else complex."""
@@ -215,6 +232,8 @@ def _greedy(pool, objective, members, settings, chosen: list[Candidate]) -> list
                 continue
             gain = objective.gain(new)
             if gain <= EPSILON or not _significant(candidate, objective, members & ~blocked, new, settings):
+                continue
+            if candidate.parts and not _needs_both(candidate, objective, members & ~blocked, settings):
                 continue
             # on ties: simpler, then the rule that rejects more failures in all (more evidence for it)
             key = (round(gain, 12), -candidate.size, -sum(u.existentials for u in candidate.body),
@@ -246,7 +265,7 @@ def _conjunctions(pool: list[Candidate], members: np.ndarray, labels: np.ndarray
                 continue
             if (both & members & labels).sum() < min((a.covers & members & labels).sum(),
                                                       (b.covers & members & labels).sum()):
-                out.append(Candidate(a.body + b.body, both))
+                out.append(Candidate(a.body + b.body, both, parts=(a, b)))
     return out
 
 
