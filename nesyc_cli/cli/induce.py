@@ -33,10 +33,7 @@ def induce(
                                        "chance at this level (one-sided Fisher test); 1 turns the test off."),
     effect_precision: float = typer.Option(0.9, "--effect-precision", min=0.0, max=1.0,
                                            help="Share of right predicted changes an effect rule needs."),
-    trust_labels: bool = typer.Option(False, "--trust-labels",
-                                      help="Use every label as given. By default an example whose next state "
-                                      "contradicts its label (a failure that shows the action's usual effects, "
-                                      "a success that shows none of them) is set aside as mislabelled."),
+    trust_labels: bool = options.TRUST_LABELS,
     llm: str = options.LLM_MODEL,
     no_cache: bool = options.NO_CACHE,
     report: bool = typer.Option(True, "--report/--no-report", help="Print kept rules and why on stderr."),

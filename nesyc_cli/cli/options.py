@@ -22,3 +22,8 @@ def llm_client(model: str | None, no_cache: bool = False, timeout: float = 120.0
     from nesyc_cli.llm import Client, LLMConfig
 
     return Client(LLMConfig(model=model, use_cache=not no_cache, timeout=timeout))
+
+TRUST_LABELS = typer.Option(False, "--trust-labels",
+                            help="Use every label as given. By default an example whose next state "
+                            "contradicts its label (a failure that shows the action's usual effects, "
+                            "a success that shows none of them) is set aside as mislabelled.")

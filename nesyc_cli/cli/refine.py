@@ -21,6 +21,7 @@ def refine(
     lam: float = options.LAMBDA,
     itermax: int = typer.Option(8, "--itermax", min=1, help="Most rounds of generate-and-interpret."),
     seed: int = options.SEED,
+    trust_labels: bool = options.TRUST_LABELS,
     llm: str = options.LLM_MODEL,
     no_cache: bool = options.NO_CACHE,
 ) -> None:
@@ -44,7 +45,7 @@ def refine(
     for path in experiences:
         examples += parse_episodes(read_episodes(path), parser, env, source_name(path), "T", llm_client=client)
     examples += parse_episodes(read_episodes(run_log), parser, env, source_name(run_log), "M", llm_client=client)
-    config = InductionConfig(alpha=alpha, lam=lam, itermax=itermax, seed=seed)
+    config = InductionConfig(alpha=alpha, lam=lam, itermax=itermax, seed=seed, trust_labels=trust_labels)
     result = induce(examples, config, old=old, progress=info)
     text = render(result)
     write_output(output, text)
