@@ -122,3 +122,12 @@ def test_learned_effects_predict_held_out_next_states_exactly(env):
     held = parse_episodes(collect(env, episodes=20, seed=100), "facts")
     quality = scoring.effect_quality(held, scoring.evaluate(rules, scoring.ExampleSet(held)))
     assert quality["examples"] > 50 and quality["exact"] == 1.0, quality
+
+
+def test_a_fluent_the_action_deletes_is_learned_as_its_precondition():
+    """In the doors domain every failed `move` that lacks at(FROM) also has the robot at TO, so the rule
+    `holds(at(R2),T)` alone rejects them; that `move` deletes at(FROM) is what says it needs it."""
+    doors = f"pddl:{DATA}/doors/domain.pddl:{DATA}/doors/problem.pddl"
+    rules = _learn(collect(doors, episodes=5, seed=0, fail_rate=0.6))
+    move = {r.text: r.comment for r in rules.of_kind(asp.PRECONDITION) if r.action == "move"}
+    assert move.get(":- action(move(R,R2,D),T), not holds(at(R),T).", "").endswith(" deleted")

@@ -159,6 +159,9 @@ def induce(examples: Sequence[Example], config: InductionConfig, old: asp.Progra
         if (not improved and round_index > 0) or (not wrong and len(seen) == len(examples)):
             break
     effect_rules = _learn_effects(states, examples, example_set, config, old)
+    if config.bias == "general" and best_choice:
+        best_choice = {sch: _with_deleted(chosen, states[sch], effect_rules, objective)
+                       for sch, chosen in best_choice.items()}
     learned = _precondition_rules(states, best_choice, objective, examples, config) + effect_rules
     learned += _untouched_old_rules(old, states)
     final = asp.load_rules("\n".join(r.text for r in learned) + "\n", "<learned>")
@@ -335,6 +338,35 @@ def _with_typing(chosen: list[Candidate], state: _SchemaState, examples,
     return out
 
 
+MIN_DELETE_SUPPORT = 3  # successes that showed the delete, before it counts as evidence of a precondition
+
+
+def _with_deleted(chosen: list[Candidate], state: _SchemaState, effect_rules: list[LearnedRule],
+                  objective: Objective) -> list[Candidate]:
+    """Add, as a precondition, each fluent over the action's arguments that the action always deletes,
+    where no success lacked it, some failure did, and at least three successes showed the delete (one
+    could be a delete of what merely happened to hold): in STRIPS an action deletes only what held, so
+    `move(F,T2,D)` deleting `at(F)` is itself the evidence that it needs `at(F)`, even where another
+    rule happened to reject the same failures first."""
+    members = _mask(state.members, len(objective.labels))
+    texts = {c.text(state.vocabulary.head) for c in chosen}
+    out = list(chosen)
+    for rule in effect_rules:
+        m = re.fullmatch(r"-holds\((.+),T\+1\) :- ([^,]+\(.*\),T\)|[^,]+,T\))(, holds\(\1,T\))?\.", rule.text)
+        support = re.search(r"support=(\d+)", rule.comment)
+        if rule.kind != asp.DELETE or rule.schema != str(state.schema) or not m or "Y" in m.group(1) \
+                or not support or int(support.group(1)) < MIN_DELETE_SUPPORT:
+            continue
+        unit_text = f":- {state.vocabulary.head}, not holds({m.group(1)},T)."
+        candidate = state.units.get(unit_text)
+        if candidate is None or unit_text in texts:
+            continue
+        covers = candidate.covers & members
+        if not (covers & objective.labels).any() and (covers & ~objective.labels).any():
+            out.append(Candidate(candidate.body, candidate.covers, deleted=True))
+    return out
+
+
 def _argument(action: str, position: int) -> str:
     return action.split("(", 1)[1].rstrip(")").split(",")[position] if "(" in action else ""
 
@@ -400,7 +432,7 @@ def _precondition_comment(candidate: Candidate, members: np.ndarray, examples, c
     pos = sum(c.positives for c in by_source.values())
     neg = sum(c.negatives for c in by_source.values())
     blocked = sum(c.tn for c in by_source.values())
-    origin = " kept" if candidate.old else (" type" if candidate.typing else "")
+    origin = " kept" if candidate.old else (" type" if candidate.typing else (" deleted" if candidate.deleted else ""))
     return (f"% hi={hi:.2f} tpr={tpr:.2f} fpr={fpr:.2f} pos={_int(pos)} neg={_int(neg)} "
             f"rejects={_int(blocked)}{origin}")
 

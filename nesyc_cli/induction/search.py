@@ -30,6 +30,7 @@ class Candidate:
     raw: str | None = None  # the full rule text, for rules from outside (old rules, a model)
     old: bool = False
     typing: bool = False
+    deleted: bool = False  # added because the action deletes the fluent
     parts: tuple = ()  # for a conjunction: the single-unit candidates it joins
 
     @property
