@@ -107,3 +107,25 @@ def constants(term: Term | int) -> list[Term | int]:
 def constant_names(atom_text: str) -> set[str]:
     """The names of the constants in an atom's arguments: `at(mug_1,c(2))` -> {"mug_1", "2"}."""
     return {str(c) for c in constants(parse_atom(atom_text))}
+
+
+def unify(pattern: Term | int, term: Term | int, binding: dict[str, str]) -> bool:
+    """Match a pattern with variables against a ground term, extending `binding` (variable -> text)."""
+    if isinstance(pattern, int) or isinstance(term, int):
+        return str(pattern) == str(term)
+    if pattern.is_variable:
+        return binding.setdefault(pattern.name, str(term)) == str(term)
+    if pattern.name != term.name or len(pattern.args) != len(term.args):
+        return False
+    return all(unify(a, b, binding) for a, b in zip(pattern.args, term.args, strict=True))
+
+
+def substitute(term: Term | int, binding: dict[str, str]) -> str:
+    """The term's text with its variables replaced as `binding` says (others kept as they are)."""
+    if isinstance(term, int):
+        return str(term)
+    if term.is_variable:
+        return binding.get(term.name, term.name)
+    if not term.args:
+        return term.name
+    return f"{term.name}({','.join(substitute(a, binding) for a in term.args)})"

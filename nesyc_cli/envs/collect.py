@@ -174,17 +174,17 @@ def _static_near_misses(task, omit: set[str], limit: int = 20_000) -> list:
     out = []
     for name in task.agent_actions:
         schema = task.domain.schemas[name]
-        static = [lit for lit in schema.pre if task._is_static(lit)]
+        static = [lit for lit in schema.pre if task.is_static(lit)]
         if name in omit or not static:
             continue
         pools = [task.objects_of(t) for _, t in schema.params]
         if math.prod(len(p) for p in pools) > limit:
             continue
         variables = [v for v, _ in schema.params]
-        fluent = [lit for lit in schema.pre if not task._is_static(lit)]
+        fluent = [lit for lit in schema.pre if not task.is_static(lit)]
         for values in itertools.product(*pools):
             binding = dict(zip(variables, values, strict=True))
-            failed = [lit for lit in static if not task._holds_static(lit, binding)]
+            failed = [lit for lit in static if not task.holds_static(lit, binding)]
             if len(failed) != 1:
                 continue
             pos = frozenset(task.fid(lit.ground(binding)) for lit in fluent if lit.positive)

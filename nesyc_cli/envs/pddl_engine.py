@@ -296,30 +296,30 @@ class Task:
 
     # ---- grounding
 
-    def _holds_static(self, lit: Lit, binding: dict[str, str]) -> bool:
+    def holds_static(self, lit: Lit, binding: dict[str, str]) -> bool:
         if lit.pred == "=":
             a, b = (binding.get(x, x) for x in lit.args)
             return (a == b) == lit.positive
         return (lit.ground(binding) in self.statics) == lit.positive
 
-    def _is_static(self, lit: Lit) -> bool:
+    def is_static(self, lit: Lit) -> bool:
         return lit.pred == "=" or lit.pred not in self.fluent_preds
 
     def _candidates(self, schema: Schema) -> list[list[str]]:
         out = []
         for var, type_name in schema.params:
-            unary = [lit for lit in schema.pre if lit.args == (var,) and self._is_static(lit)]
+            unary = [lit for lit in schema.pre if lit.args == (var,) and self.is_static(lit)]
             out.append([o for o in self._by_type.get(type_name, [])
-                        if all(self._holds_static(lit, {var: o}) for lit in unary)])
+                        if all(self.holds_static(lit, {var: o}) for lit in unary)])
         return out
 
     def _ground(self, schema: Schema):
-        static = [lit for lit in schema.pre if self._is_static(lit)]
-        fluent = [lit for lit in schema.pre if not self._is_static(lit)]
+        static = [lit for lit in schema.pre if self.is_static(lit)]
+        fluent = [lit for lit in schema.pre if not self.is_static(lit)]
         variables = [v for v, _ in schema.params]
         for values in itertools.product(*self._candidates(schema)):
             binding = dict(zip(variables, values, strict=True))
-            if not all(self._holds_static(lit, binding) for lit in static):
+            if not all(self.holds_static(lit, binding) for lit in static):
                 continue
             yield self._ground_action(schema, binding, values, fluent)
 
@@ -327,9 +327,9 @@ class Task:
         add, delete, cond = set(), set(), []
         for eff in schema.effects:
             for b in self._forall(eff, binding):
-                if not all(self._holds_static(lit, b) for lit in eff.when if self._is_static(lit)):
+                if not all(self.holds_static(lit, b) for lit in eff.when if self.is_static(lit)):
                     continue
-                dynamic = [lit for lit in eff.when if not self._is_static(lit)]
+                dynamic = [lit for lit in eff.when if not self.is_static(lit)]
                 target = self.fid(eff.lit.ground(b))
                 if not dynamic or (len(dynamic) == 1 and not eff.lit.positive and dynamic[0].positive
                                    and self.fid(dynamic[0].ground(b)) == target):

@@ -158,9 +158,9 @@ def induce(examples: Sequence[Example], config: InductionConfig, old: asp.Progra
             feedback = scoring.explain(program, examples, results)
         if (not improved and round_index > 0) or (not wrong and len(seen) == len(examples)):
             break
-    effect_rules = _learn_effects(states, examples, example_set, config, old)
+    effect_rules, effects = _learn_effects(states, examples, example_set, config, old)
     if config.bias == "general" and best_choice:
-        best_choice = {sch: _with_deleted(chosen, states[sch], effect_rules, objective)
+        best_choice = {sch: _with_deleted(chosen, states[sch], effects.get(sch, []), objective)
                        for sch, chosen in best_choice.items()}
     learned = _precondition_rules(states, best_choice, objective, examples, config) + effect_rules
     learned += _untouched_old_rules(old, states)
@@ -341,8 +341,7 @@ def _with_typing(chosen: list[Candidate], state: _SchemaState, examples,
 MIN_DELETE_SUPPORT = 3  # successes that showed the delete, before it counts as evidence of a precondition
 
 
-def _with_deleted(chosen: list[Candidate], state: _SchemaState, effect_rules: list[LearnedRule],
-                  objective: Objective) -> list[Candidate]:
+def _with_deleted(chosen: list[Candidate], state: _SchemaState, effects: list, objective: Objective) -> list[Candidate]:
     """Add, as a precondition, each fluent over the action's arguments that the action always deletes,
     where no success lacked it, some failure did, and at least three successes showed the delete (one
     could be a delete of what merely happened to hold): in STRIPS an action deletes only what held, so
@@ -351,13 +350,12 @@ def _with_deleted(chosen: list[Candidate], state: _SchemaState, effect_rules: li
     members = _mask(state.members, len(objective.labels))
     texts = {c.text(state.vocabulary.head) for c in chosen}
     out = list(chosen)
-    for rule in effect_rules:
-        m = re.fullmatch(r"-holds\((.+),T\+1\) :- ([^,]+\(.*\),T\)|[^,]+,T\))(, holds\(\1,T\))?\.", rule.text)
-        support = re.search(r"support=(\d+)", rule.comment)
-        if rule.kind != asp.DELETE or rule.schema != str(state.schema) or not m or "Y" in m.group(1) \
-                or not support or int(support.group(1)) < MIN_DELETE_SUPPORT:
+    for effect, stat in effects:
+        unconditional = effect.conditions in ((), (f"holds({effect.fluent},T)",))
+        if effect.kind != asp.DELETE or effect.constants or "Y" in effect.fluent or not unconditional \
+                or stat.correct < MIN_DELETE_SUPPORT:
             continue
-        unit_text = f":- {state.vocabulary.head}, not holds({m.group(1)},T)."
+        unit_text = f":- {state.vocabulary.head}, not holds({effect.fluent},T)."
         candidate = state.units.get(unit_text)
         if candidate is None or unit_text in texts:
             continue
@@ -441,18 +439,20 @@ def _int(value: float) -> str:
     return str(int(value)) if float(value).is_integer() else f"{value:.1f}"
 
 
-def _learn_effects(states, examples, example_set, config, old: asp.Program | None) -> list[LearnedRule]:
+def _learn_effects(states, examples, example_set, config, old: asp.Program | None) -> tuple[list[LearnedRule], dict]:
+    """The effect rules, and per schema the learned effects themselves with their statistics."""
     settings = effect_learning.EffectSettings(min_precision=config.effect_precision)
-    out = []
+    out, learned = [], {}
     for schema, state in states.items():
         positives = [(i, examples[i]) for i in state.members if examples[i].label]
         if not any(e.next_state is not None for _, e in positives):
             out += _old_effects(old, schema)
             continue
-        for candidate, stat in effect_learning.learn(state.vocabulary, positives, example_set.facts, settings):
+        learned[schema] = effect_learning.learn(state.vocabulary, positives, example_set.facts, settings)
+        for candidate, stat in learned[schema]:
             out.append(LearnedRule(candidate.text(state.vocabulary.head), candidate.kind, str(schema),
                                    f"% precision={stat.precision:.2f} support={stat.correct}"))
-    return out
+    return out, learned
 
 
 def _old_effects(old: asp.Program | None, schema: Schema) -> list[LearnedRule]:

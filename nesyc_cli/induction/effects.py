@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 from nesyc_cli import asp
 from nesyc_cli.induction.lifting import Vocabulary, _marks_to, _mentions, _wrap, lift_fact
 from nesyc_cli.records import Example
-from nesyc_cli.terms import parse_atom
+from nesyc_cli.terms import parse_atom, substitute, unify
 
 
 @dataclass(frozen=True, order=True)
@@ -230,7 +230,7 @@ def _holds(condition: str, pattern: str, prediction, by_position, variables) -> 
     position, fluent, _ = prediction
     example = by_position[position]
     binding = {v: c for c, v in reversed(list(_binding(example, variables).items()))}
-    if not _unify(parse_atom(pattern), parse_atom(fluent), binding):
+    if not unify(parse_atom(pattern), parse_atom(fluent), binding):
         return False
     negated = condition.startswith("not ")
     literal = condition.removeprefix("not ")
@@ -238,30 +238,8 @@ def _holds(condition: str, pattern: str, prediction, by_position, variables) -> 
         atom, facts = literal[len("holds("):-len(",T)")], example.state
     else:
         atom, facts = literal, example.statics
-    ground = _substitute(parse_atom(atom), binding)
+    ground = substitute(parse_atom(atom), binding)
     return (ground in set(facts)) != negated
-
-
-def _unify(pattern, term, binding: dict[str, str]) -> bool:
-    if isinstance(pattern, int) or isinstance(term, int):
-        return str(pattern) == str(term)
-    if pattern.is_variable:
-        if binding.setdefault(pattern.name, str(term)) != str(term):
-            return False
-        return True
-    if pattern.name != term.name or len(pattern.args) != len(term.args):
-        return False
-    return all(_unify(a, b, binding) for a, b in zip(pattern.args, term.args, strict=True))
-
-
-def _substitute(term, binding: dict[str, str]) -> str:
-    if isinstance(term, int):
-        return str(term)
-    if term.is_variable:
-        return binding.get(term.name, term.name)
-    if not term.args:
-        return term.name
-    return f"{term.name}({','.join(_substitute(a, binding) for a in term.args)})"
 
 
 def _choose(pool, examples, settings: EffectSettings):

@@ -17,13 +17,12 @@ held is kept, but one with other effects still can look like a failure, and drop
 
 from __future__ import annotations
 
-import re
 from collections import Counter
 from collections.abc import Sequence
 
 from nesyc_cli.induction.lifting import group_by_schema, lift_fact
 from nesyc_cli.records import Example
-from nesyc_cli.terms import parse_atom
+from nesyc_cli.terms import parse_atom, substitute
 
 MIN_POSITIVES = 3
 CORE_SHARE = 0.5
@@ -71,10 +70,10 @@ def _changes(example: Example) -> frozenset[tuple[str, str]]:
 
 def _already_so(example: Example, core: set[tuple[str, str]]) -> bool:
     """Whether the state before already had every core change of the action in place."""
-    args = [str(a) for a in parse_atom(example.action).args]
+    binding = {f"A{i}": str(a) for i, a in enumerate(parse_atom(example.action).args)}
     state = set(example.state)
     for sign, lifted in core:
-        fact = re.sub(r"\bA(\d+)\b", lambda m: args[int(m.group(1))], lifted)
+        fact = substitute(parse_atom(lifted), binding)
         if (fact in state) != (sign == "+"):
             return False
     return True
