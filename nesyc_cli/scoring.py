@@ -10,8 +10,8 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 
 from nesyc_cli import asp
-from nesyc_cli.records import Example
-from nesyc_cli.terms import parse_atom
+from nesyc_cli.formats.records import Example
+from nesyc_cli.logic.terms import parse_atom
 
 SOURCES = ("T", "M")
 

@@ -4,11 +4,13 @@ import json
 
 import pytest
 
-from nesyc_cli import agent, asp, planner
+from nesyc_cli import asp
+from nesyc_cli.agent import agent
 from nesyc_cli.cli import app
 from nesyc_cli.envs import make_env
 from nesyc_cli.envs.ground_truth import expert_rules
 from nesyc_cli.parsers import load_templates
+from nesyc_cli.planning import planner
 
 
 @pytest.mark.parametrize("env_name", ["household", "virtualhome", "crafting"])

@@ -9,7 +9,7 @@ from typer.testing import CliRunner
 
 from nesyc_cli.cli import app
 from nesyc_cli.envs.collect import collect
-from nesyc_cli.records import dumps_jsonl, read_episodes
+from nesyc_cli.formats.records import dumps_jsonl, read_episodes
 
 ROOT = Path(__file__).parents[1]
 DATA = Path(__file__).parent / "data"

@@ -9,10 +9,10 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 from nesyc_cli import asp
+from nesyc_cli.agent.metrics import goal_conditions, step_match
+from nesyc_cli.bench.envs import env_steps_per_second
 from nesyc_cli.envs import make_env
-from nesyc_cli.envs.bench import env_steps_per_second
 from nesyc_cli.envs.ground_truth import expert_rules
-from nesyc_cli.envs.metrics import goal_conditions, step_match
 from nesyc_cli.errors import EnvError
 
 TEXT_ENVS = ("household", "virtualhome", "crafting")

@@ -2,8 +2,8 @@ import json
 
 from nesyc_cli import asp
 from nesyc_cli.cli import app
+from nesyc_cli.formats.records import Example, read_examples
 from nesyc_cli.induction import InductionConfig, induce, render
-from nesyc_cli.records import Example, read_examples
 from tests.conftest import GOLDEN
 
 

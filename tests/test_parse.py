@@ -3,7 +3,7 @@ import json
 import pytest
 
 from nesyc_cli.cli import app
-from nesyc_cli.parsers.template import TemplateSet, to_constant
+from nesyc_cli.templates import TemplateSet, to_constant
 from tests.conftest import GOLDEN
 
 TEMPLATES = str(GOLDEN / "templates.yaml")

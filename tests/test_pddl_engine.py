@@ -9,9 +9,9 @@ import pytest
 
 from nesyc_cli.envs import make_env
 from nesyc_cli.envs.pddl_engine import Problem, Task, load_domain, load_problem, problem_to_pddl, split_atom
-from nesyc_cli.envs.planner import plan, valid
+from nesyc_cli.envs.reference_planner import plan, valid
 from nesyc_cli.errors import EnvError
-from nesyc_cli.parsers.template import to_constant
+from nesyc_cli.templates import to_constant
 
 DATA = Path(__file__).parent / "data"
 

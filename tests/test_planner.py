@@ -10,9 +10,10 @@ from pathlib import Path
 
 import pytest
 
-from nesyc_cli import asp, planner
+from nesyc_cli import asp
 from nesyc_cli.cli import app
 from nesyc_cli.errors import InputError, PlanningError, UsageError
+from nesyc_cli.planning import planner
 
 PLANNER = Path(__file__).parent / "data" / "planner"
 BLOCKS = str(PLANNER / "blocksworld.lp")
@@ -357,7 +358,7 @@ def test_cli_reads_a_goal_from_the_state_line(runner, tmp_path):
 
 
 def test_bench_planning_reports_times_and_agrees_with_pyperplan():
-    from nesyc_cli.bench_planning import bench_planning
+    from nesyc_cli.bench.planning import bench_planning
 
     result = bench_planning(blocks=(3,), balls=(2,), per_size=2, seed=1)
     assert result["tasks"] == result["solved"] == result["same_length"] == 4

@@ -11,10 +11,10 @@ import pytest
 from nesyc_cli import asp, scoring
 from nesyc_cli.envs import make_env
 from nesyc_cli.envs.collect import collect
+from nesyc_cli.formats.records import Example, read_episodes
 from nesyc_cli.induction import InductionConfig, induce, render
 from nesyc_cli.induction.labels import contradicted
 from nesyc_cli.parsers import parse_episodes
-from nesyc_cli.records import Example, read_episodes
 from tests.conftest import DATA, ROOT
 
 PDDL = {name: f"pddl:{DATA}/{name}/domain.pddl:{DATA}/{name}/problem.pddl"

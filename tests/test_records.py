@@ -3,7 +3,7 @@ import json
 import pytest
 
 from nesyc_cli.errors import InputError, OutputError
-from nesyc_cli.records import read_episodes, read_examples, write_output
+from nesyc_cli.formats.records import read_episodes, read_examples, write_output
 from tests.conftest import GOLDEN
 
 

@@ -5,7 +5,7 @@ from hypothesis import strategies as st
 
 from nesyc_cli import asp, scoring
 from nesyc_cli.cli import app
-from nesyc_cli.records import Example, read_examples
+from nesyc_cli.formats.records import Example, read_examples
 from tests.conftest import GOLDEN
 
 

@@ -14,7 +14,7 @@ from nesyc_cli.data import data_path  # noqa: E402
 from nesyc_cli.envs.tabletop import TabletopEnv  # noqa: E402
 from nesyc_cli.envs.tabletop.catalog import load_catalog  # noqa: E402
 from nesyc_cli.envs.tabletop.sim import LIFT, TABLE_Z, Placement, Sim  # noqa: E402
-from nesyc_cli.parsers.template import TemplateSet  # noqa: E402
+from nesyc_cli.templates import TemplateSet  # noqa: E402
 
 TEMPLATES = TemplateSet.load(data_path("envs", "tabletop", "templates.yaml"))
 

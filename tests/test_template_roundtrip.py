@@ -10,7 +10,7 @@ import pytest
 
 from nesyc_cli.envs import make_env
 from nesyc_cli.envs.generators import fill, kind
-from nesyc_cli.parsers.template import to_display
+from nesyc_cli.templates import to_display
 
 EPISODES = 102   # per domain, split over the three settings
 STEPS = 8

@@ -30,7 +30,7 @@ def speed(
     """
     from nesyc_cli.console import status
     from nesyc_cli.errors import UsageError
-    from nesyc_cli.records import check_writable, write_output
+    from nesyc_cli.formats.records import check_writable, write_output
 
     unknown = set(only) - set(ENTRIES)
     if unknown:
@@ -46,26 +46,26 @@ def speed(
 
 
 def _measure(entry: str, examples: int, rules: int, seed: int) -> dict:
-    from nesyc_cli import benchmarks
+    from nesyc_cli.bench import speed
     from nesyc_cli.console import info
 
     if entry == "scoring":
-        r = benchmarks.scoring_speed(examples, rules, seed=seed)
+        r = speed.scoring_speed(examples, rules, seed=seed)
         info(f"scoring: {r['rules']} rules x {r['examples']} examples: batch {r['batch_pairs_per_s']:,} pairs/s, "
              f"one solve per example {r['exact_pairs_per_s']:,} pairs/s, ratio {r['ratio']}x "
              f"(agreement {r['agreement']:.3f})")
         return r
     if entry == "induction":
-        r = benchmarks.induction_speed(seed)
+        r = speed.induction_speed(seed)
         for name, row in r.items():
             info(f"induction: {name}: {row['examples']} examples -> {row['rules']} rules in {row['seconds']:.2f} s")
         return {"seed_sets": r}
     if entry == "envs":
-        r = benchmarks.env_speed(seed)
+        r = speed.env_speed(seed)
         info("env steps/s: " + ", ".join(f"{k} {v:,}" for k, v in r.items()))
         return {"steps_per_s": r}
     if entry == "planning":
-        from nesyc_cli.bench_planning import bench_planning
+        from nesyc_cli.bench.planning import bench_planning
 
         r = bench_planning(seed=seed)
         r.pop("per_task", None)
@@ -74,7 +74,7 @@ def _measure(entry: str, examples: int, rules: int, seed: int) -> dict:
              f"{r['reference']['median_s'] * 1000:.1f} ms; ratio (reference/nesyc) {r['ratio']} median, "
              f"{r['ratio_p95']} p95; same plan length {r['same_length']}/{r['tasks']}")
         return r
-    from nesyc_cli.envs.tabletop.bench import bench
+    from nesyc_cli.bench.tabletop import bench
 
     r = bench(seed=seed)
     info(f"tabletop: {r['sim_steps_per_s']:,} sim steps/s; pick-and-place {r['pick_and_place_s']:.3f} s; "
@@ -101,14 +101,14 @@ def tasks(
     """
     from pathlib import Path
 
-    from nesyc_cli import tables
+    from nesyc_cli.bench import tasks
     from nesyc_cli.console import info
-    from nesyc_cli.records import dumps_jsonl, write_output
+    from nesyc_cli.formats.records import dumps_jsonl, write_output
 
-    rows = tables.run_table(_split(envs), _split(settings), _split(methods), episodes, seeds, seed, say=info)
-    for path in tables.save(rows, Path(out)):
+    rows = tasks.run_table(_split(envs), _split(settings), _split(methods), episodes, seeds, seed, say=info)
+    for path in tasks.save(rows, Path(out)):
         info(f"wrote {path}")
-    info(tables.markdown(rows))
+    info(tasks.markdown(rows))
     write_output(None, dumps_jsonl(rows))
 
 

@@ -37,7 +37,7 @@ def collect(
     from nesyc_cli.envs import SETTINGS
     from nesyc_cli.envs.collect import collect as run_collect
     from nesyc_cli.errors import UsageError
-    from nesyc_cli.records import check_writable, dumps_jsonl, write_output
+    from nesyc_cli.formats.records import check_writable, dumps_jsonl, write_output
 
     if setting not in SETTINGS:
         raise UsageError(f"--setting must be one of {', '.join(SETTINGS)}, got {setting!r}")

@@ -24,7 +24,7 @@ def export_rules(
     from nesyc_cli.envs import SETTINGS
     from nesyc_cli.envs.ground_truth import expert_rules
     from nesyc_cli.errors import UsageError
-    from nesyc_cli.records import check_writable, write_output
+    from nesyc_cli.formats.records import check_writable, write_output
 
     if setting not in SETTINGS:
         raise UsageError(f"--setting must be one of {', '.join(SETTINGS)}, got {setting!r}")

@@ -48,9 +48,9 @@ def induce(
     """
     from nesyc_cli import asp
     from nesyc_cli.console import info
+    from nesyc_cli.formats.records import check_writable, read_examples, write_output
     from nesyc_cli.induction import InductionConfig, render
     from nesyc_cli.induction import induce as run_induction
-    from nesyc_cli.records import check_writable, read_examples, write_output
 
     check_writable(output)
     config = InductionConfig(generator=generator, bias=bias, alpha=alpha, lam=lam, itermax=itermax,

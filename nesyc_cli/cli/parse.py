@@ -36,8 +36,14 @@ def parse(
     """
     from nesyc_cli.console import info
     from nesyc_cli.errors import UsageError
+    from nesyc_cli.formats.records import (
+        check_writable,
+        dumps_jsonl,
+        read_episodes,
+        source_name,
+        write_output,
+    )
     from nesyc_cli.parsers import parse_episodes, parse_instruction
-    from nesyc_cli.records import check_writable, dumps_jsonl, read_episodes, source_name, write_output
 
     if source not in ("T", "M"):
         raise UsageError(f'--source must be T or M, got "{source}"')

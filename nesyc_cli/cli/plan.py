@@ -43,10 +43,11 @@ def plan(
       nesyc plan --rules learned.lp --state episode.jsonl --text --env household
       nesyc parse exp.jsonl | nesyc plan --rules r.lp --state - --line 3 --max-horizon 50
     """
-    from nesyc_cli import asp, planner
+    from nesyc_cli import asp
     from nesyc_cli.console import info
     from nesyc_cli.errors import PlanningError, UsageError
-    from nesyc_cli.records import check_writable, dumps_jsonl, read_text, source_name, write_output
+    from nesyc_cli.formats.records import check_writable, dumps_jsonl, read_text, source_name, write_output
+    from nesyc_cli.planning import planner
 
     check_writable(output)
     if goal == "-" and state == "-":
@@ -74,7 +75,7 @@ def plan(
 
 def _templates(env: str):
     from nesyc_cli.errors import UsageError
-    from nesyc_cli.parsers.template import TemplateSet
+    from nesyc_cli.templates import TemplateSet
 
     path = Path(env)
     if not (path.suffix in (".yaml", ".yml") and path.is_file()):
@@ -87,9 +88,9 @@ def _templates(env: str):
 
 
 def _goal(goal: str | None, task, templates, env: str | None) -> list[str]:
-    from nesyc_cli import planner
     from nesyc_cli.errors import InputError, UsageError
-    from nesyc_cli.records import read_text
+    from nesyc_cli.formats.records import read_text
+    from nesyc_cli.planning import planner
 
     if goal is None:
         if task.goal is not None:

@@ -32,11 +32,12 @@ def refine(
       nesyc refine rules.lp run.jsonl -e experiences/household_complete.jsonl --lambda 0.3 -o rules2.lp
       git diff --no-index rules.lp rules2.lp
     """
-    from nesyc_cli import asp, rulediff
+    from nesyc_cli import asp
+    from nesyc_cli.compare import diff as rulediff
     from nesyc_cli.console import info
+    from nesyc_cli.formats.records import check_writable, read_episodes, source_name, write_output
     from nesyc_cli.induction import InductionConfig, induce, render
     from nesyc_cli.parsers import parse_episodes
-    from nesyc_cli.records import check_writable, read_episodes, source_name, write_output
 
     check_writable(output)
     old = asp.load_rule_file(rules)

@@ -45,11 +45,11 @@ def run(
       nesyc run --env crafting --method clmasp --seeds 3 --json > clmasp.json
       nesyc run --env household --setting low --log run.jsonl && nesyc refine rules.lp run.jsonl
     """
-    from nesyc_cli import agent
+    from nesyc_cli.agent import agent
     from nesyc_cli.console import info
     from nesyc_cli.envs import SETTINGS
     from nesyc_cli.errors import UsageError
-    from nesyc_cli.records import check_writable, dumps_jsonl, write_output
+    from nesyc_cli.formats.records import check_writable, dumps_jsonl, write_output
 
     if setting not in SETTINGS:
         raise UsageError(f"unknown setting {setting!r}: choose {', '.join(SETTINGS)}")

@@ -37,7 +37,7 @@ def score(
       nesyc score learned.lp examples.jsonl --explain
     """
     from nesyc_cli import asp, scoring
-    from nesyc_cli.records import check_writable, read_examples, write_output
+    from nesyc_cli.formats.records import check_writable, read_examples, write_output
 
     check_writable(output)
     program = asp.load_rule_file(rules)
@@ -47,7 +47,7 @@ def score(
     results = scoring.evaluate(program, scoring.ExampleSet(data), exact=exact, options=clingo_option)
     summary = scoring.summarize(data, results, alpha, lam)
     if against:
-        from nesyc_cli.rulecompare import rule_f1
+        from nesyc_cli.compare.f1 import rule_f1
 
         summary["rule_f1"] = rule_f1(program, asp.load_rule_file(against), data)
     if as_json:

@@ -14,10 +14,10 @@ from collections.abc import Iterator
 
 import numpy as np
 
-from nesyc_cli.envs import planner
+from nesyc_cli.envs import reference_planner
 from nesyc_cli.envs.generators import choice
 from nesyc_cli.errors import UsageError
-from nesyc_cli.records import Episode, Step
+from nesyc_cli.formats.records import Episode, Step
 
 DETOUR_EXPANSIONS = 2000
 
@@ -76,7 +76,7 @@ def _episode(env, inner, name, setting, index, episode_seed, rng, omit: set[str]
     quest: list = []  # a detour that sets up, then takes, an action of a type seldom seen to succeed
     for step_index in range(inner.max_steps):
         command = None
-        if quest and not planner.valid(inner.task, inner.state, quest, frozenset(), frozenset()):
+        if quest and not reference_planner.valid(inner.task, inner.state, quest, frozenset(), frozenset()):
             quest = []
         if fail_rate and rng.random() < fail_rate:
             command = _inadmissible(inner, rng, omit, exercised, static_misses)
@@ -134,7 +134,7 @@ def _detour(inner, rng, omit: set[str], succeeded: Counter, steps_left: int, tri
     budget = steps_left - len(inner.reference_plan()) - 2
     for name in sorted(by_type, key=lambda n: (succeeded[n], n))[:tries]:
         target = choice(rng, by_type[name])
-        steps = planner.plan(task, state, target.pos, target.neg, max_expansions=DETOUR_EXPANSIONS)
+        steps = reference_planner.plan(task, state, target.pos, target.neg, max_expansions=DETOUR_EXPANSIONS)
         if steps is not None and 2 * (len(steps) + 1) <= budget:
             return steps + [target]
     return []

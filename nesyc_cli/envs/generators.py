@@ -13,7 +13,7 @@ import numpy as np
 
 from nesyc_cli.envs.pddl_engine import Lit, Problem, split_atom
 from nesyc_cli.errors import EnvError
-from nesyc_cli.parsers.template import to_display
+from nesyc_cli.templates import to_display
 
 _SLOT = re.compile(r"\{([A-Za-z_][A-Za-z0-9_]*)\}")
 

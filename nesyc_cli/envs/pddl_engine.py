@@ -13,8 +13,8 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from nesyc_cli.errors import EnvError
-from nesyc_cli.parsers.template import to_constant
-from nesyc_cli.terms import TermSyntaxError, parse_atom
+from nesyc_cli.logic.terms import TermSyntaxError, parse_atom
+from nesyc_cli.templates import to_constant
 
 ROOT_TYPE = "object"
 

@@ -23,11 +23,11 @@ from gymnasium import spaces
 
 from nesyc_cli.data import data_path
 from nesyc_cli.envs import generators as gen
-from nesyc_cli.envs import planner
+from nesyc_cli.envs import reference_planner
+from nesyc_cli.envs.observations import Renderer
 from nesyc_cli.envs.pddl_engine import Domain, GroundAction, Problem, Task, load_domain, load_problem
-from nesyc_cli.envs.render import Renderer
 from nesyc_cli.errors import EnvError
-from nesyc_cli.parsers.template import TemplateSet
+from nesyc_cli.templates import TemplateSet
 
 CHARSET = string.ascii_letters + string.digits + " .,;:!?'\"()[]{}<>-_/=+*&%$#@|~^`\\\n\t"
 MAX_OBSERVATION = 1 << 16
@@ -290,9 +290,9 @@ class TextEnv(gym.Env):
 
     def _search(self, task: Task, state: frozenset[int], goal: list[str]) -> list[GroundAction] | None:
         if getattr(self, "_relaxed_task", None) is not task:
-            self._relaxation = planner.Relaxation(task.action_list)
+            self._relaxation = reference_planner.Relaxation(task.action_list)
             self._relaxed_task = task
-        return planner.plan(task, state, task.state_of(goal), relaxation=self._relaxation,
+        return reference_planner.plan(task, state, task.state_of(goal), relaxation=self._relaxation,
                             max_expansions=PLAN_EXPANSIONS)
 
     def _advance_plan(self, done: GroundAction | None) -> None:
@@ -302,14 +302,14 @@ class TextEnv(gym.Env):
         goal = task.state_of(self._episode.goal)
         if task.goal_met(self._state, goal, frozenset()):
             self._plan = []
-        elif not planner.valid(task, self._state, self._plan, goal, frozenset()):
+        elif not reference_planner.valid(task, self._state, self._plan, goal, frozenset()):
             self._plan = self._make_plan() if self.replan else []
 
     def reference_plan(self) -> list[str]:
         """The current reference plan as commands (replanned now if it no longer reaches the goal)."""
         task = self._episode.task
         goal = task.state_of(self._episode.goal)
-        if not planner.valid(task, self._state, self._plan, goal, frozenset()):
+        if not reference_planner.valid(task, self._state, self._plan, goal, frozenset()):
             self._plan = self._make_plan()
         return [self.world.command(ga.atom) for ga in self._plan]
 

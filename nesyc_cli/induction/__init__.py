@@ -17,11 +17,11 @@ import numpy as np
 
 from nesyc_cli import asp, scoring
 from nesyc_cli.errors import UsageError
+from nesyc_cli.formats.records import Example
 from nesyc_cli.induction import effects as effect_learning
 from nesyc_cli.induction.labels import contradicted
 from nesyc_cli.induction.lifting import Schema, Unit, Vocabulary, group_by_schema, schema_of, variable_names
 from nesyc_cli.induction.search import EPSILON, Candidate, Objective, SearchSettings, coverage, select
-from nesyc_cli.records import Example
 
 GENERATORS = ("symbolic", "llm", "hybrid")
 BIASES = ("general", "safe")

@@ -16,9 +16,9 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 from nesyc_cli import asp
+from nesyc_cli.formats.records import Example
 from nesyc_cli.induction.lifting import Vocabulary, _marks_to, _mentions, _wrap, lift_fact
-from nesyc_cli.records import Example
-from nesyc_cli.terms import parse_atom, substitute, unify
+from nesyc_cli.logic.terms import parse_atom, substitute, unify
 
 
 @dataclass(frozen=True, order=True)

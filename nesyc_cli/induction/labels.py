@@ -20,9 +20,9 @@ from __future__ import annotations
 from collections import Counter
 from collections.abc import Sequence
 
+from nesyc_cli.formats.records import Example
 from nesyc_cli.induction.lifting import group_by_schema, lift_fact
-from nesyc_cli.records import Example
-from nesyc_cli.terms import parse_atom, substitute
+from nesyc_cli.logic.terms import parse_atom, substitute
 
 MIN_POSITIVES = 3
 CORE_SHARE = 0.5

@@ -19,8 +19,8 @@ from collections import Counter, defaultdict
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
-from nesyc_cli.records import Example
-from nesyc_cli.terms import Term, constant_names, parse_atom
+from nesyc_cli.formats.records import Example
+from nesyc_cli.logic.terms import Term, constant_names, parse_atom
 
 MAX_CATEGORY_VALUES = 6
 

@@ -18,10 +18,10 @@ import yaml
 from nesyc_cli import asp
 from nesyc_cli.console import info
 from nesyc_cli.errors import LLMError
+from nesyc_cli.formats.records import Example
 from nesyc_cli.induction.lifting import Schema
 from nesyc_cli.llm import Client, extract_code
-from nesyc_cli.records import Example
-from nesyc_cli.terms import Term, TermSyntaxError, constant_names, parse_atom, parse_term
+from nesyc_cli.logic.terms import Term, TermSyntaxError, constant_names, parse_atom, parse_term
 
 MAX_EXAMPLES_SHOWN = 12
 REPAIR_ATTEMPTS = 1

@@ -16,8 +16,8 @@ from functools import lru_cache
 import numpy as np
 
 from nesyc_cli import asp
+from nesyc_cli.formats.records import Example
 from nesyc_cli.induction.lifting import Unit
-from nesyc_cli.records import Example
 from nesyc_cli.scoring import SOURCES
 
 EPSILON = 1e-9

@@ -12,8 +12,8 @@ from functools import lru_cache
 from pathlib import Path
 
 from nesyc_cli.errors import InputError, NesycError, UsageError
-from nesyc_cli.parsers.template import TemplateSet
-from nesyc_cli.records import Episode, Example
+from nesyc_cli.formats.records import Episode, Example
+from nesyc_cli.templates import TemplateSet
 
 BACKENDS = ("facts", "template", "llm")
 

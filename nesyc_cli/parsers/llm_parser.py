@@ -8,8 +8,8 @@ import yaml
 
 from nesyc_cli.errors import LLMError
 from nesyc_cli.llm import Client, extract_code
-from nesyc_cli.parsers.template import TemplateSet
-from nesyc_cli.terms import TermSyntaxError, parse_atom
+from nesyc_cli.logic.terms import TermSyntaxError, parse_atom
+from nesyc_cli.templates import TemplateSet
 
 
 def load_prompt(name: str) -> dict:

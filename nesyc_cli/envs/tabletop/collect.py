@@ -12,7 +12,7 @@ import numpy as np
 from nesyc_cli.data import data_path
 from nesyc_cli.envs.tabletop.env import TabletopEnv
 from nesyc_cli.envs.tabletop.tasks import TASKS, reference_plan
-from nesyc_cli.records import Episode, Step, dumps_jsonl, write_output
+from nesyc_cli.formats.records import Episode, Step, dumps_jsonl, write_output
 
 # Commands tried before the reference plan in the seed set: wrong grips, a box too wide for the
 # gripper, a heavy block under a light grip, a fragile cup under the power grip, a placement

@@ -14,8 +14,8 @@ from nesyc_cli.envs.tabletop.catalog import load_catalog
 from nesyc_cli.envs.tabletop.sim import Outcome, Placement, Sim
 from nesyc_cli.envs.tabletop.tasks import TASKS, free_at, hanoi_goal, make_scenario, reference_plan
 from nesyc_cli.errors import EnvError
-from nesyc_cli.parsers.template import TemplateSet
-from nesyc_cli.terms import TermSyntaxError, parse_atom
+from nesyc_cli.logic.terms import TermSyntaxError, parse_atom
+from nesyc_cli.templates import TemplateSet
 
 SETTINGS = ("static", "low", "high")
 CHARSET = string.ascii_letters + string.digits + " .,:;!?'()_-"

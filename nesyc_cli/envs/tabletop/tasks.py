@@ -13,7 +13,7 @@ import numpy as np
 from nesyc_cli.envs.tabletop.catalog import Catalog
 from nesyc_cli.envs.tabletop.sim import TABLE_Z, Placement
 from nesyc_cli.errors import EnvError
-from nesyc_cli.terms import parse_atom
+from nesyc_cli.logic.terms import parse_atom
 
 TASKS = ("pick_place", "clean_up", "stack", "hanoi")
 CLEARANCE = 0.025

@@ -7,8 +7,8 @@ sentence per fact that changed, removals first.
 from __future__ import annotations
 
 from nesyc_cli.envs.tabletop.catalog import PLURALS, Catalog
-from nesyc_cli.parsers.template import to_display
-from nesyc_cli.terms import parse_atom
+from nesyc_cli.logic.terms import parse_atom
+from nesyc_cli.templates import to_display
 
 STATIC_GROUPS = [("small", "small objects"), ("medium", "medium-sized objects"), ("large", "large objects"),
                  ("light", "light objects"), ("heavy", "heavy objects"), ("very_heavy", "very heavy objects"),

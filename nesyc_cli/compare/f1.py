@@ -10,7 +10,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from nesyc_cli import asp
-from nesyc_cli.records import Example
+from nesyc_cli.formats.records import Example
 from nesyc_cli.scoring import ExampleSet
 
 

@@ -33,7 +33,7 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 
 from nesyc_cli.errors import InputError, PlanningError, UsageError
-from nesyc_cli.terms import Term, TermSyntaxError, constants, parse_atom
+from nesyc_cli.logic.terms import Term, TermSyntaxError, constants, parse_atom
 
 DEFAULT_MAX_HORIZON = 30
 _EXTRA_RELAXED_STEPS = 20  # after the horizon: grounding-only steps spent deciding unreachability
@@ -270,11 +270,11 @@ def plan(program, state: Iterable[str], statics: Iterable[str], goal: Iterable[s
     solver.add(tr.check, "check", ["t"], origin="<planner check>")
     solver.ground([("base", []), ("check", [0])], origin="<planner base>")
     goal_atoms = [f"holds({g},{{t}})" for g in goal]
-    if all(asp.grounded_atoms(solver, [a.format(t=0) for a in goal_atoms])):
+    if all(solver.grounded_atoms([a.format(t=0) for a in goal_atoms])):
         solver.set_external("query(0)", True)
         if solver.solve(models=1).satisfiable:
             return PlanResult([], 0, time.perf_counter() - started)
-    count, growth = asp.grounded_count(solver), None
+    count, growth = solver.grounded_count(), None
     t = 0
     missing: list[str] = list(goal)
     limit = max_horizon
@@ -286,9 +286,9 @@ def plan(program, state: Iterable[str], statics: Iterable[str], goal: Iterable[s
         t += 1
         solver.ground([("step", [t]), ("check", [t])], origin="<planner step>")
         solver.set_external(f"query({t - 1})", None)
-        present = asp.grounded_atoms(solver, [a.format(t=t) for a in goal_atoms])
+        present = solver.grounded_atoms([a.format(t=t) for a in goal_atoms])
         missing = [g for g, ok in zip(goal, present, strict=True) if not ok]
-        new_count = asp.grounded_count(solver)
+        new_count = solver.grounded_count()
         new_growth, count = new_count - count, new_count
         if missing and new_growth == growth and _settled(solver, t):
             return result(UNREACHABLE, min(t, max_horizon), "goal atoms unreachable from this state under "
@@ -321,14 +321,13 @@ def _consistent(tr: Translation, state: Sequence[str], statics: Sequence[str], o
 
 def _settled(solver, t: int) -> bool:
     """Whether step t grounded the same atoms as step t-1, so no later step can reach more."""
-    from nesyc_cli import asp
 
     if t < 2:
         return False
     for name, positive in (("holds", True), ("holds", False)):
-        if asp.grounded_at(solver, name, 2, t, positive) != asp.grounded_at(solver, name, 2, t - 1, positive):
+        if solver.grounded_at(name, 2, t, positive) != solver.grounded_at(name, 2, t - 1, positive):
             return False
-    return asp.grounded_at(solver, "action", 2, t - 1) == asp.grounded_at(solver, "action", 2, t - 2)
+    return solver.grounded_at("action", 2, t - 1) == solver.grounded_at("action", 2, t - 2)
 
 
 def _actions(model: Sequence[str]) -> list[str]:
@@ -463,7 +462,7 @@ def read_state(text: str, source: str, fluents: Iterable[tuple[str, int]], line:
     `state` (with `start`) or the last step's `next_state` (without), the union of the steps' `statics`, and
     the episode's `goal` and `instruction`.
     """
-    from nesyc_cli import records
+    from nesyc_cli.formats import records
 
     if not text.lstrip().startswith("{"):
         if line is not None:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import random
 import time
 
-from nesyc_cli.records import Example
+from nesyc_cli.formats.records import Example
 
 
 def synthetic_domain(n_examples: int, n_rules: int, seed: int = 0) -> tuple[str, list[Example]]:
@@ -68,9 +68,9 @@ def scoring_speed(n_examples: int = 2000, n_rules: int = 40, exact_examples: int
 def induction_speed(seed: int = 0) -> dict:
     """Seconds to induce rules from each shipped seed set (parse with the facts backend, then induce)."""
     from nesyc_cli.data import data_path
+    from nesyc_cli.formats.records import read_episodes
     from nesyc_cli.induction import InductionConfig, induce
     from nesyc_cli.parsers import parse_episodes
-    from nesyc_cli.records import read_episodes
 
     out = {}
     for path in sorted(data_path("experiences").glob("*.jsonl")):
@@ -83,7 +83,7 @@ def induction_speed(seed: int = 0) -> dict:
 
 
 def env_speed(seed: int = 0, steps: int = 2000) -> dict:
-    from nesyc_cli.envs.bench import env_steps_per_second
+    from nesyc_cli.bench.envs import env_steps_per_second
 
     return {name: round(env_steps_per_second(name, steps=steps, seed=seed))
             for name in ("household", "virtualhome", "crafting")}

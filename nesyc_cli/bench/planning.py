@@ -159,14 +159,14 @@ def generate_tasks(blocks: tuple[int, ...] = (3, 4, 5, 6), balls: tuple[int, ...
 
 
 def _pddl_atom(atom: str) -> str:
-    from nesyc_cli.terms import parse_atom
+    from nesyc_cli.logic.terms import parse_atom
 
     term = parse_atom(atom)
     return f"({' '.join([term.name, *(str(a) for a in term.args)])})"
 
 
 def problem_pddl(task: dict) -> str:
-    from nesyc_cli.terms import constants, parse_atom
+    from nesyc_cli.logic.terms import constants, parse_atom
 
     objects = sorted({str(c) for a in task["state"] + task["statics"] + task["goal"]
                       for c in constants(parse_atom(a))})
@@ -204,7 +204,8 @@ def bench_planning(blocks: tuple[int, ...] = (3, 4, 5, 6), balls: tuple[int, ...
                    per_size: int = 3, seed: int = 0, reference: bool = True,
                    max_horizon: int = 40) -> dict:
     """Planning time per task (median, p95) for nesyc and, in the same run, pyperplan on the true PDDL."""
-    from nesyc_cli import asp, planner
+    from nesyc_cli import asp
+    from nesyc_cli.planning import planner
 
     tasks = generate_tasks(blocks, balls, per_size, seed)
     programs = {d: asp.load_rules(rules, f"<{d}>") for d, (rules, _) in DOMAINS.items()}

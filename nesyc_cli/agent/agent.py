@@ -18,13 +18,14 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
-from nesyc_cli import asp, planner
-from nesyc_cli.envs.metrics import goal_conditions, step_match
+from nesyc_cli import asp
+from nesyc_cli.agent.metrics import goal_conditions, step_match
 from nesyc_cli.errors import EnvError, UsageError
+from nesyc_cli.formats.records import Episode, Example, Step
 from nesyc_cli.induction import InductionConfig, induce, render
 from nesyc_cli.parsers import load_templates, parse_episodes
-from nesyc_cli.parsers.template import TemplateSet
-from nesyc_cli.records import Episode, Example, Step
+from nesyc_cli.planning import planner
+from nesyc_cli.templates import TemplateSet
 
 METHODS = ("nesyc", "clmasp", "norefine")
 _NEW_TASK = re.compile(r"\s*Your (?:new )?task is to:?\s*(.+?[.!?])(?=\s|$)", re.I)
@@ -106,7 +107,7 @@ def _without(program: asp.Program, actions: set[str]) -> asp.Program:
 
 
 def _touches(action: str, changed: set[str]) -> bool:
-    from nesyc_cli.terms import constant_names
+    from nesyc_cli.logic.terms import constant_names
 
     names = constant_names(action)
     return any(names & constant_names(f) for f in changed)
@@ -260,7 +261,7 @@ class Agent:
                     tried: set[str], failures: list[str], memory: list[Example]) -> str | None:
         """An admissible action of a kind whose effects the rules do not know, on the objects of the goal or
         of the last action: trying it is how the agent learns what, say, `unlock` does."""
-        from nesyc_cli.terms import constants, parse_atom
+        from nesyc_cli.logic.terms import constants, parse_atom
 
         known_effects = {r.action for r in self.rules.of_kind(asp.ADD, asp.DELETE)}
         # the objects of the last action, then of the failures so far (latest first), then of the goal
@@ -290,7 +291,7 @@ class Agent:
 
     def _slot_types(self) -> dict[str, set[str]]:
         """Per template slot, the unary statics that every constant seen in it (in admissible actions) has."""
-        from nesyc_cli.terms import parse_atom
+        from nesyc_cli.logic.terms import parse_atom
 
         slots = self.templates.action_slots()
         out: dict[str, set[str]] = {}
@@ -321,7 +322,7 @@ def _as_source(example: Example, source: str) -> Example:
 def seed_examples(env_name: str, path: str | None = None) -> list[Example]:
     """The experience set T: the env's shipped complete seed set, or a given experience file."""
     from nesyc_cli.data import data_path
-    from nesyc_cli.records import read_episodes, source_name
+    from nesyc_cli.formats.records import read_episodes, source_name
 
     if path is None:
         candidate = data_path("experiences", f"{env_name}_complete.jsonl")

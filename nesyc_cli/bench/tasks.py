@@ -11,7 +11,7 @@ METRICS = (("sr", "SR"), ("gc", "GC"), ("step", "Step"))
 
 def run_table(envs: Sequence[str], settings: Sequence[str], methods: Sequence[str], episodes: int, seeds: int,
               seed: int = 0, say: Callable[[str], None] | None = None) -> list[dict]:
-    from nesyc_cli import agent
+    from nesyc_cli.agent import agent
 
     say = say or (lambda _m: None)
     rows = []

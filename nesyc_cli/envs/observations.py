@@ -23,8 +23,8 @@ import re
 from dataclasses import dataclass
 
 from nesyc_cli.errors import EnvError
-from nesyc_cli.parsers.template import Template, TemplateSet, to_display
-from nesyc_cli.terms import Term, parse_atom
+from nesyc_cli.logic.terms import Term, parse_atom
+from nesyc_cli.templates import Template, TemplateSet, to_display
 
 _SLOT = re.compile(r"\{([A-Za-z_][A-Za-z0-9_]*)\}")
 _MARK = "SLOT__"

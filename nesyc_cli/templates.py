@@ -37,7 +37,7 @@ from pathlib import Path
 import yaml
 
 from nesyc_cli.errors import InputError
-from nesyc_cli.terms import Term, TermSyntaxError, parse_atom
+from nesyc_cli.logic.terms import Term, TermSyntaxError, parse_atom
 
 _SLOT = re.compile(r"\{([A-Za-z_][A-Za-z0-9_]*)\}")
 _SENTENCE_END = re.compile(r"(?<=[.!?])\s+")

@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from nesyc_cli.errors import InputError, OutputError
-from nesyc_cli.terms import TermSyntaxError, parse_atom
+from nesyc_cli.logic.terms import TermSyntaxError, parse_atom
 
 STDIO = "-"
 

@@ -1,0 +1,29 @@
+"""The only package that talks to clingo.
+
+`program` reads untrusted rule text, `solver` wraps clingo.Control, `batch` scores many rules on many
+examples in one solve, and `shape` tells the planner how a rule uses time. Clingo symbols become plain
+Python data at this boundary.
+"""
+
+from nesyc_cli.asp.batch import BatchOutcome, evaluate_batch, evaluate_one, example_facts
+from nesyc_cli.asp.program import (
+    ADD,
+    BACKGROUND,
+    DELETE,
+    EXAMPLE_VAR,
+    KIND_ORDER,
+    PRECONDITION,
+    Program,
+    Rule,
+    check_syntax,
+    load_rule_file,
+    load_rules,
+)
+from nesyc_cli.asp.shape import RuleShape, rule_shape, substitute, substitute_literal
+from nesyc_cli.asp.solver import Solver, SolveResult, solve_text, symbol_value
+
+__all__ = [
+    "ADD", "BACKGROUND", "DELETE", "EXAMPLE_VAR", "KIND_ORDER", "PRECONDITION", "BatchOutcome", "Program", "Rule",
+    "RuleShape", "SolveResult", "Solver", "check_syntax", "evaluate_batch", "evaluate_one", "example_facts",
+    "load_rule_file", "load_rules", "rule_shape", "solve_text", "substitute", "substitute_literal", "symbol_value",
+]

@@ -1,0 +1,228 @@
+"""Rule programs from text: validation of untrusted input and classification into rules.
+
+Rules from outside are untrusted: anything clingo would execute or read is refused.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import clingo
+import clingo.ast as cast
+
+from nesyc_cli.errors import InputError, RuleError
+
+PRECONDITION, ADD, DELETE, BACKGROUND = "precondition", "add", "delete", "background"
+KIND_ORDER = {PRECONDITION: 0, ADD: 1, DELETE: 2, BACKGROUND: 3}
+EXAMPLE_VAR = "NESYC_E"
+
+_FORBIDDEN = {
+    "include": "#include is not allowed: nesyc never reads other files from a rule file; paste the rules in",
+    "script": "#script is not allowed: nesyc never runs code from a rule file; remove the block",
+    "external": "#external is not allowed in rules: externals belong to the planner; remove the statement",
+    "program": "#program is not allowed in rules: the planner places rules in its own parts; remove it",
+    "theory": "#theory is not allowed in rules: theory atoms are not supported; remove it",
+}
+_COMMENT_OR_STRING = re.compile(r'%\*.*?\*%|%[^\n]*|"(?:[^"\\\n]|\\.)*"', re.S)
+_DIRECTIVE = re.compile(r"#\s*(include|script|external|program|theory)\b|(@)\s*[a-z_]")
+_MESSAGE = re.compile(r"^<(?:string|block)>:(\d+):(\d+)(?:-[\d:]+)?: (error|info|warning): (.*)$")
+
+
+@dataclass(frozen=True)
+class Rule:
+    """One statement of a rule program, as plain data."""
+
+    text: str
+    kind: str
+    action: str | None = None
+    fluent: str | None = None
+    line: int = 0
+    origin: str = "<rules>"
+    comment: str = ""
+
+    @property
+    def sort_key(self) -> tuple:
+        return (self.action or "~", KIND_ORDER[self.kind], self.text)
+
+
+@dataclass
+class Program:
+    rules: list[Rule] = field(default_factory=list)
+
+    def of_kind(self, *kinds: str) -> list[Rule]:
+        return [r for r in self.rules if r.kind in kinds]
+
+    @property
+    def text(self) -> str:
+        return "\n".join(r.text for r in self.rules) + ("\n" if self.rules else "")
+
+
+# ---------------------------------------------------------------- validation
+
+
+def _blank_comments(text: str) -> str:
+    """Replace comments and strings by spaces, keeping line and column positions."""
+    return _COMMENT_OR_STRING.sub(lambda m: re.sub(r"[^\n]", " ", m.group(0)), text)
+
+
+def _refuse_unsafe_constructs(text: str, origin: str) -> None:
+    for match in _DIRECTIVE.finditer(_blank_comments(text)):
+        line = text.count("\n", 0, match.start()) + 1
+        if match.group(2):
+            raise RuleError("@-terms are not allowed: they call script functions; use plain terms", origin, line)
+        raise RuleError(_FORBIDDEN[match.group(1)], origin, line)
+
+
+class Log:
+    def __init__(self) -> None:
+        self.messages: list[str] = []
+
+    def __call__(self, code: clingo.MessageCode, message: str) -> None:
+        self.messages.append(message)
+
+    def first_error(self, origin: str, line_offset: int = 0) -> RuleError | None:
+        for message in self.messages:
+            head, *rest = message.strip().splitlines()
+            m = _MESSAGE.match(head)
+            if not m or m.group(3) != "error":
+                continue
+            reason = m.group(4)
+            if reason.startswith("unsafe variables"):
+                names = sorted(set(re.findall(r"'([^']+)' is unsafe", message)))
+                reason = (f"unsafe variable{'s' if len(names) > 1 else ''} {', '.join(names)}: each variable "
+                          "must also occur in a positive body literal")
+            elif rest and reason.endswith(":"):
+                reason = f"{reason} {rest[0].strip()}"
+            return RuleError(reason, origin, int(m.group(1)) + line_offset)
+        return None
+
+
+def parse_statements(text: str, origin: str) -> list[cast.AST]:
+    log = Log()
+    statements: list[cast.AST] = []
+    try:
+        cast.parse_string(text, statements.append, logger=log, message_limit=5)
+    except RuntimeError:
+        raise log.first_error(origin) or RuleError("syntax error", origin) from None
+    return statements
+
+
+def _check_grounds(text: str, origin: str) -> None:
+    log = Log()
+    control = clingo.Control(["--warn=none"], logger=log, message_limit=5)
+    try:
+        control.add("base", [], text)
+        control.ground([("base", [])])
+    except RuntimeError as exc:
+        raise log.first_error(origin) or RuleError(str(exc), origin) from None
+
+
+def function_of(term: cast.AST) -> tuple[cast.AST | None, bool]:
+    """The function under a symbolic atom, and whether it is classically negated."""
+    if term.ast_type == cast.ASTType.UnaryOperation and term.operator_type == cast.UnaryOperator.Minus:
+        inner = term.argument
+        return (inner, True) if inner.ast_type == cast.ASTType.Function else (None, True)
+    return (term, False) if term.ast_type == cast.ASTType.Function else (None, False)
+
+
+def positive_atom(literal: cast.AST, name: str, arity: int) -> cast.AST | None:
+    if literal.ast_type != cast.ASTType.Literal or literal.sign != cast.Sign.NoSign:
+        return None
+    if literal.atom.ast_type != cast.ASTType.SymbolicAtom:
+        return None
+    fn, negated = function_of(literal.atom.symbol)
+    if fn is None or negated or fn.name != name or len(fn.arguments) != arity:
+        return None
+    return fn
+
+
+def _action_name(body: Sequence[cast.AST]) -> str | None:
+    for literal in body:
+        fn = positive_atom(literal, "action", 2)
+        if fn is not None:
+            act = fn.arguments[0]
+            if act.ast_type == cast.ASTType.Function:
+                return act.name
+            if act.ast_type == cast.ASTType.SymbolicTerm:
+                return str(act.symbol)
+    return None
+
+
+def _classify(statement: cast.AST) -> tuple[str, str | None, str | None]:
+    head, body = statement.head, statement.body
+    action = _action_name(body)
+    if head.ast_type == cast.ASTType.Literal and head.atom.ast_type == cast.ASTType.BooleanConstant:
+        return (PRECONDITION, action, None) if action and not head.atom.value else (BACKGROUND, None, None)
+    if head.ast_type == cast.ASTType.Literal and head.sign == cast.Sign.NoSign and \
+            head.atom.ast_type == cast.ASTType.SymbolicAtom:
+        fn, negated = function_of(head.atom.symbol)
+        if fn is not None and fn.name == "holds" and len(fn.arguments) == 2 and \
+                fn.arguments[1].ast_type == cast.ASTType.BinaryOperation:
+            return (DELETE if negated else ADD), action, str(fn.arguments[0])
+    return BACKGROUND, None, None
+
+
+def _source_slice(lines: list[str], loc: cast.Location) -> str:
+    begin, end = loc.begin, loc.end
+    if begin.line == end.line:
+        return lines[begin.line - 1][begin.column - 1:end.column - 1]
+    parts = [lines[begin.line - 1][begin.column - 1:]]
+    parts += lines[begin.line:end.line - 1]
+    parts.append(lines[end.line - 1][:end.column - 1])
+    return "\n".join(parts)
+
+
+def load_rules(text: str, origin: str = "<rules>") -> Program:
+    """Validate untrusted rule text and split it into classified rules.
+
+    Raises RuleError as ORIGIN:LINE: reason for forbidden constructs, syntax errors and unsafe variables.
+    """
+    _refuse_unsafe_constructs(text, origin)
+    statements = parse_statements(text, origin)
+    _check_grounds(text, origin)
+    lines = text.splitlines()
+    program = Program()
+    comments: dict[int, str] = {}
+    for statement in statements:
+        kind = statement.ast_type
+        if kind == cast.ASTType.Comment:
+            comments[statement.location.end.line] = str(statement.value).strip()
+            continue
+        if kind == cast.ASTType.Program:
+            continue
+        loc = statement.location
+        line = loc.begin.line
+        comment = comments.get(line - 1, "")
+        if kind == cast.ASTType.Rule:
+            rule_kind, action, fluent = _classify(statement)
+        else:
+            rule_kind, action, fluent = BACKGROUND, None, None
+        program.rules.append(Rule(text=_source_slice(lines, loc).strip(), kind=rule_kind, action=action,
+                                  fluent=fluent, line=line, origin=origin, comment=comment))
+    return program
+
+
+def load_rule_file(path: str) -> Program:
+    if path == "-":
+        import sys
+
+        return load_rules(sys.stdin.read(), "<stdin>")
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise InputError("no such rule file; check the path", path) from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InputError(f"cannot read rule file: {exc}", path) from None
+    return load_rules(text, path)
+
+
+def check_syntax(text: str, origin: str = "<rule>") -> str | None:
+    """The reason why `text` is not a valid, safe rule program, or None."""
+    try:
+        load_rules(text, origin)
+    except RuleError as exc:
+        return str(exc)
+    return None

@@ -1,0 +1,176 @@
+"""Rule shapes for the planner: time references, signatures, substitution and grounding queries."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import clingo
+import clingo.ast as cast
+
+from nesyc_cli.asp.program import Rule, function_of, parse_statements, positive_atom
+from nesyc_cli.errors import RuleError
+
+# ---- planner support
+# Small helpers for nesyc_cli.planner: rule shapes as plain data, variable substitution, grounding queries.
+
+
+@dataclass(frozen=True)
+class RuleShape:
+    """What the planner needs to know about one statement, as plain data.
+
+    Time references are the second arguments of holds/2, -holds/2 and action/2, as (variable, offset).
+    `necessary` is set for a precondition `:- action(a(X1,..,Xn),T), not L.` whose only other literal is
+    one negated atom L, with distinct variables as the action's arguments: (name, variables, T, L, the
+    variables of L outside arithmetic).
+    """
+
+    statement: str  # "rule", "show" or "other"
+    time_refs: tuple[tuple[str | None, int], ...] = ()
+    head_refs: tuple[tuple[str | None, int], ...] = ()
+    action_refs: tuple[tuple[str | None, int], ...] = ()
+    actions: tuple[tuple[str, int], ...] = ()
+    fluents: tuple[tuple[str, int], ...] = ()
+    necessary: tuple[str, tuple[str, ...], str, str, tuple[str, ...]] | None = None
+    head_fluents: tuple[tuple[str, int], ...] = ()  # fluents of positive holds/2 atoms in the head
+
+
+def _time_ref(term: cast.AST) -> tuple[str | None, int] | None:
+    """(variable, offset) of a time argument T, T+k or T-k; (None, n) for a number; None otherwise."""
+    if term.ast_type == cast.ASTType.Variable:
+        return term.name, 0
+    if term.ast_type == cast.ASTType.SymbolicTerm and term.symbol.type == clingo.SymbolType.Number:
+        return None, term.symbol.number
+    if term.ast_type == cast.ASTType.BinaryOperation and term.left.ast_type == cast.ASTType.Variable and \
+            term.right.ast_type == cast.ASTType.SymbolicTerm and \
+            term.right.symbol.type == clingo.SymbolType.Number:
+        sign = {cast.BinaryOperator.Plus: 1, cast.BinaryOperator.Minus: -1}.get(term.operator_type)
+        if sign is not None:
+            return term.left.name, sign * term.right.symbol.number
+    return None
+
+
+class _Collect(cast.Transformer):
+    def __init__(self) -> None:
+        self.refs: list[tuple[str | None, int]] = []
+        self.actions: list[tuple[tuple[str, int] | None, tuple[str | None, int]]] = []
+        self.fluents: set[tuple[str, int]] = set()
+        self.positive: set[tuple[str, int]] = set()
+        self.bad: list[str] = []
+
+    def visit_SymbolicAtom(self, node: cast.AST) -> cast.AST:
+        fn, negated = function_of(node.symbol)
+        if fn is None or fn.name not in ("holds", "action") or len(fn.arguments) != 2:
+            return node
+        ref = _time_ref(fn.arguments[1])
+        if ref is None:
+            self.bad.append(str(fn.arguments[1]))
+            return node
+        self.refs.append(ref)
+        first = fn.arguments[0]
+        signature = None
+        if first.ast_type == cast.ASTType.Function and first.name:
+            signature = (first.name, len(first.arguments))
+        elif first.ast_type == cast.ASTType.SymbolicTerm and first.symbol.type == clingo.SymbolType.Function:
+            signature = (first.symbol.name, len(first.symbol.arguments))
+        if fn.name == "holds" and signature:
+            self.fluents.add(signature)
+            if not negated:
+                self.positive.add(signature)
+        elif fn.name == "action":
+            self.actions.append((signature, ref))
+        return node
+
+
+def _binding_variables(node: cast.AST) -> list[str]:
+    """Variables of a term that a positive literal binds (not those inside arithmetic)."""
+    if node.ast_type == cast.ASTType.Variable:
+        return [] if node.name == "_" else [node.name]
+    if node.ast_type in (cast.ASTType.Function, cast.ASTType.Pool):
+        items = node.arguments
+        return [v for a in items for v in _binding_variables(a)]
+    if node.ast_type == cast.ASTType.UnaryOperation and node.operator_type == cast.UnaryOperator.Minus:
+        return _binding_variables(node.argument)
+    if node.ast_type == cast.ASTType.SymbolicAtom:
+        return _binding_variables(node.symbol)
+    return []
+
+
+def _necessary(body: Sequence[cast.AST]) -> tuple | None:
+    if len(body) != 2:
+        return None
+    for first, second in ((body[0], body[1]), (body[1], body[0])):
+        fn = positive_atom(first, "action", 2)
+        if fn is None or second.ast_type != cast.ASTType.Literal or second.sign != cast.Sign.Negation or \
+                second.atom.ast_type != cast.ASTType.SymbolicAtom:
+            continue
+        act, time = fn.arguments
+        if act.ast_type != cast.ASTType.Function or time.ast_type != cast.ASTType.Variable or not act.name:
+            return None
+        names = [a.name if a.ast_type == cast.ASTType.Variable else None for a in act.arguments]
+        if None in names or "_" in names or len(set(names)) != len(names) or time.name in names:
+            return None
+        return (act.name, tuple(names), time.name, str(second.atom), tuple(_binding_variables(second.atom)))
+    return None
+
+
+def rule_shape(rule: Rule) -> RuleShape:
+    """Time references, action signatures, fluent signatures and a necessary precondition of one rule."""
+    statements = [s for s in parse_statements(rule.text, rule.origin)
+                  if s.ast_type not in (cast.ASTType.Comment, cast.ASTType.Program)]
+    if len(statements) != 1:
+        raise RuleError("expected one statement", rule.origin, rule.line)
+    statement = statements[0]
+    if statement.ast_type in (cast.ASTType.ShowSignature, cast.ASTType.ShowTerm):
+        return RuleShape("show")
+    if statement.ast_type != cast.ASTType.Rule:
+        return RuleShape("other")
+    head, body = _Collect(), _Collect()
+    head(statement.head)
+    for literal in statement.body:
+        body(literal)
+    if head.bad or body.bad:
+        raise RuleError(f"unsupported time argument {(head.bad or body.bad)[0]}: use T, T+1 or a number",
+                        rule.origin, rule.line)
+    actions = tuple(sorted({s for s, _ in head.actions + body.actions if s}))
+    return RuleShape("rule", tuple(head.refs + body.refs), tuple(head.refs),
+                     tuple(r for _, r in body.actions), actions,
+                     tuple(sorted(head.fluents | body.fluents)), _necessary(statement.body),
+                     tuple(sorted(head.positive)))
+
+
+class _Substitute(cast.Transformer):
+    def __init__(self, mapping: dict[str, cast.AST]):
+        self.mapping = mapping
+
+    def visit_Variable(self, node: cast.AST) -> cast.AST:
+        return self.mapping.get(node.name, node)
+
+
+_TERMS: dict[str, cast.AST] = {}
+
+
+def _term_ast(text: str) -> cast.AST:
+    if text not in _TERMS:
+        statements = parse_statements(f"__t({text}).", "<term>")
+        _TERMS[text] = statements[-1].head.atom.symbol.arguments[0]
+    return _TERMS[text]
+
+
+def substitute(text: str, mapping: dict[str, str], origin: str = "<rule>") -> str:
+    """Rule text with variables replaced by terms, e.g. T -> t-1 (clingo prints the result)."""
+    transformer = _Substitute({k: _term_ast(v) for k, v in mapping.items()})
+    out = []
+    for statement in parse_statements(text, origin):
+        if statement.ast_type == cast.ASTType.Rule:
+            out.append(str(transformer(statement)))
+        elif statement.ast_type != cast.ASTType.Program and statement.ast_type != cast.ASTType.Comment:
+            out.append(str(transformer(statement)))
+    return "\n".join(out)
+
+
+def substitute_literal(text: str, mapping: dict[str, str]) -> str:
+    """One body literal (e.g. `holds(on(X,Y),T)`) with variables replaced by terms."""
+    statement = [s for s in parse_statements(f":- {text}.", "<literal>") if s.ast_type == cast.ASTType.Rule][0]
+    transformer = _Substitute({k: _term_ast(v) for k, v in mapping.items()})
+    return str(transformer(statement.body[0]))
