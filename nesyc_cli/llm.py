@@ -22,7 +22,8 @@ Message = dict[str, str]
 
 def default_cache_dir() -> Path:
     root = os.environ.get("NESYC_CACHE_DIR") or os.path.join(
-        os.environ.get("XDG_CACHE_HOME", os.path.expanduser("~/.cache")), "nesyc")
+        os.environ.get("XDG_CACHE_HOME", os.path.expanduser("~/.cache")), "nesyc"
+    )
     return Path(root) / "llm"
 
 
@@ -56,7 +57,9 @@ class Client:
         self.config = config
         self.calls = 0
         self.cache_hits = 0
-        self._script = _Script(config.model[len("scripted:"):]) if config.model.startswith("scripted:") else None
+        self._script = (
+            _Script(config.model[len("scripted:") :]) if config.model.startswith("scripted:") else None
+        )
 
     def complete(self, messages: list[Message]) -> str:
         params = self.config.params()
@@ -70,8 +73,12 @@ class Client:
         if self.config.use_cache and self._script is None:
             cached.parent.mkdir(parents=True, exist_ok=True)
             tmp = cached.with_suffix(".tmp")
-            tmp.write_text(json.dumps({"model": self.config.model, "messages": messages, "params": params,
-                                       "reply": reply}), encoding="utf-8")
+            tmp.write_text(
+                json.dumps(
+                    {"model": self.config.model, "messages": messages, "params": params, "reply": reply}
+                ),
+                encoding="utf-8",
+            )
             os.replace(tmp, cached)
         return reply
 
@@ -83,8 +90,13 @@ class Client:
         import litellm
 
         try:
-            response = litellm.completion(model=self.config.model, messages=messages, timeout=self.config.timeout,
-                                          num_retries=self.config.num_retries, **params)
+            response = litellm.completion(
+                model=self.config.model,
+                messages=messages,
+                timeout=self.config.timeout,
+                num_retries=self.config.num_retries,
+                **params,
+            )
         except Exception as exc:  # litellm raises many provider-specific types; all become one line
             raise LLMError(describe_failure(self.config.model, exc)) from None
         content = response.choices[0].message.content
@@ -95,8 +107,10 @@ def describe_failure(model: str, exc: Exception) -> str:
     name = type(exc).__name__
     text = " ".join(str(exc).split())[:300]
     if "AuthenticationError" in name or "api_key" in text.lower() or "api key" in text.lower():
-        return (f"model {model}: no valid API key; set the provider's key (e.g. OPENAI_API_KEY) "
-                f"or use a local model such as ollama/llama3 ({name})")
+        return (
+            f"model {model}: no valid API key; set the provider's key (e.g. OPENAI_API_KEY) "
+            f"or use a local model such as ollama/llama3 ({name})"
+        )
     if "BadRequestError" in name and "provider" in text.lower():
         return f"model {model}: litellm does not know this provider; use a string like openai/gpt-4o ({text})"
     if "Timeout" in name:
@@ -133,8 +147,10 @@ class _Script:
         if isinstance(reply, dict) and "error" in reply:
             kind = reply["error"]
             if kind == "timeout":
-                raise LLMError(f"model scripted:{self.path}: the request timed out after retries; "
-                               "raise --llm-timeout or try later")
+                raise LLMError(
+                    f"model scripted:{self.path}: the request timed out after retries; "
+                    "raise --llm-timeout or try later"
+                )
             raise LLMError(f"model scripted:{self.path}: {kind}")
         if isinstance(reply, dict):
             reply = reply.get("reply", "")
@@ -148,6 +164,9 @@ def extract_code(reply: str) -> str:
     blocks = re.findall(r"```[a-zA-Z]*\s*\n(.*?)```", reply, re.S)
     if blocks:
         return "\n".join(b.strip() for b in blocks) + "\n"
-    keep = [line for line in reply.splitlines()
-            if re.match(r"^\s*(:-|-?[a-z_][A-Za-z0-9_]*\(.*\)\s*(:-|\.)|%)", line)]
+    keep = [
+        line
+        for line in reply.splitlines()
+        if re.match(r"^\s*(:-|-?[a-z_][A-Za-z0-9_]*\(.*\)\s*(:-|\.)|%)", line)
+    ]
     return "\n".join(keep) + ("\n" if keep else "")

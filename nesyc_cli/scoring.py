@@ -55,10 +55,16 @@ def _weighted_rate(hits: dict[str, float], totals: dict[str, float], lam: float)
     return sum(weights[s] * hits[s] / totals[s] for s in present) / norm
 
 
-def hi_score(by_source: dict[str, Counts], alpha: float = 0.5, lam: float = 0.5) -> tuple[float, float, float]:
+def hi_score(
+    by_source: dict[str, Counts], alpha: float = 0.5, lam: float = 0.5
+) -> tuple[float, float, float]:
     """(HI, f_TPR, f_FPR) from weighted counts per source."""
-    tpr = _weighted_rate({s: by_source[s].tp for s in SOURCES}, {s: by_source[s].positives for s in SOURCES}, lam)
-    fpr = _weighted_rate({s: by_source[s].fp for s in SOURCES}, {s: by_source[s].negatives for s in SOURCES}, lam)
+    tpr = _weighted_rate(
+        {s: by_source[s].tp for s in SOURCES}, {s: by_source[s].positives for s in SOURCES}, lam
+    )
+    fpr = _weighted_rate(
+        {s: by_source[s].fp for s in SOURCES}, {s: by_source[s].negatives for s in SOURCES}, lam
+    )
     return alpha * tpr - (1 - alpha) * fpr, tpr, fpr
 
 
@@ -78,15 +84,17 @@ class ExampleSet:
 
     def __init__(self, examples: Sequence[Example]):
         self.examples = list(examples)
-        self.facts = "\n".join(asp.example_facts(i, e.state, e.action, e.statics)
-                               for i, e in enumerate(self.examples))
+        self.facts = "\n".join(
+            asp.example_facts(i, e.state, e.action, e.statics) for i, e in enumerate(self.examples)
+        )
 
     def __len__(self) -> int:
         return len(self.examples)
 
 
-def evaluate(program: asp.Program, examples: ExampleSet, exact: bool = False,
-             options: Iterable[str] = ()) -> list[ExampleResult]:
+def evaluate(
+    program: asp.Program, examples: ExampleSet, exact: bool = False, options: Iterable[str] = ()
+) -> list[ExampleResult]:
     """Admission and predicted effects of every example under the program's rules."""
     if exact:
         return [_evaluate_one(program, e, options) for e in examples.examples]
@@ -110,8 +118,9 @@ def evaluate(program: asp.Program, examples: ExampleSet, exact: bool = False,
 
 
 def _evaluate_one(program: asp.Program, example: Example, options: Iterable[str]) -> ExampleResult:
-    admitted, adds, deletes = asp.evaluate_one(program.text, example.state, example.action, example.statics,
-                                               options)
+    admitted, adds, deletes = asp.evaluate_one(
+        program.text, example.state, example.action, example.statics, options
+    )
     return ExampleResult(admitted=admitted, adds=adds, deletes=deletes)
 
 
@@ -143,8 +152,9 @@ def _ratio(a: float, b: float) -> float | None:
     return round(a / b, 6) if b else None
 
 
-def summarize(examples: Sequence[Example], results: Sequence[ExampleResult], alpha: float = 0.5,
-              lam: float = 0.5) -> dict:
+def summarize(
+    examples: Sequence[Example], results: Sequence[ExampleResult], alpha: float = 0.5, lam: float = 0.5
+) -> dict:
     """The `nesyc score --json` object."""
     unweighted = {s: Counts() for s in SOURCES}
     weighted = {s: Counts() for s in SOURCES}
@@ -159,13 +169,27 @@ def summarize(examples: Sequence[Example], results: Sequence[ExampleResult], alp
     for s in SOURCES:
         c = unweighted[s]
         if c.positives + c.negatives:
-            by_source[s] = {**_confusion(c), "tpr": _ratio(weighted[s].tp, weighted[s].positives),
-                            "fpr": _ratio(weighted[s].fp, weighted[s].negatives)}
-    by_action = {name: {**_confusion(c), "precision": _ratio(c.tp, c.tp + c.fp), "recall": _ratio(c.tp, c.positives)}
-                 for name, c in sorted(per_action.items())}
-    return {"hi": round(hi, 6), "tpr": round(tpr, 6), "fpr": round(fpr, 6), **_confusion(total),
-            "examples": len(examples), "alpha": alpha, "lambda": lam,
-            "by_source": by_source, "by_action": by_action, "effects": effect_quality(examples, results)}
+            by_source[s] = {
+                **_confusion(c),
+                "tpr": _ratio(weighted[s].tp, weighted[s].positives),
+                "fpr": _ratio(weighted[s].fp, weighted[s].negatives),
+            }
+    by_action = {
+        name: {**_confusion(c), "precision": _ratio(c.tp, c.tp + c.fp), "recall": _ratio(c.tp, c.positives)}
+        for name, c in sorted(per_action.items())
+    }
+    return {
+        "hi": round(hi, 6),
+        "tpr": round(tpr, 6),
+        "fpr": round(fpr, 6),
+        **_confusion(total),
+        "examples": len(examples),
+        "alpha": alpha,
+        "lambda": lam,
+        "by_source": by_source,
+        "by_action": by_action,
+        "effects": effect_quality(examples, results),
+    }
 
 
 def effect_quality(examples: Sequence[Example], results: Sequence[ExampleResult]) -> dict:
@@ -181,8 +205,12 @@ def effect_quality(examples: Sequence[Example], results: Sequence[ExampleResult]
         predicted += len(guess)
         actual += len(truth)
         exact += truth == guess
-    return {"precision": _ratio(hits, predicted), "recall": _ratio(hits, actual),
-            "exact": _ratio(exact, scored), "examples": scored}
+    return {
+        "precision": _ratio(hits, predicted),
+        "recall": _ratio(hits, actual),
+        "exact": _ratio(exact, scored),
+        "examples": scored,
+    }
 
 
 def explain(program: asp.Program, examples: Sequence[Example], results: Sequence[ExampleResult]) -> str:
@@ -193,22 +221,28 @@ def explain(program: asp.Program, examples: Sequence[Example], results: Sequence
             continue
         wrong = [examples[i].id for i, r in enumerate(results) if index in r.blocked_by and examples[i].label]
         if wrong:
-            lines.append(f"Rule `{rule.text}` (line {rule.line}) wrongly blocks {len(wrong)} admissible "
-                         f"action{'s' if len(wrong) > 1 else ''}: {_listing(wrong, examples)}")
+            lines.append(
+                f"Rule `{rule.text}` (line {rule.line}) wrongly blocks {len(wrong)} admissible "
+                f"action{'s' if len(wrong) > 1 else ''}: {_listing(wrong, examples)}"
+            )
     missed: dict[str, list[str]] = {}
     for example, result in zip(examples, results, strict=True):
         if not example.label and result.admitted:
             missed.setdefault(action_name(example.action), []).append(example.id)
     for name, ids in sorted(missed.items()):
-        lines.append(f"No rule rejects {len(ids)} failed `{name}` action{'s' if len(ids) > 1 else ''}: "
-                     f"{_listing(ids, examples)}")
+        lines.append(
+            f"No rule rejects {len(ids)} failed `{name}` action{'s' if len(ids) > 1 else ''}: "
+            f"{_listing(ids, examples)}"
+        )
     for example, result in zip(examples, results, strict=True):
         if example.label and example.next_state is not None:
             truth = _changes(example.state, example.next_state)
             guess = _changes(example.state, predicted_next_state(example, result))
             if truth != guess:
-                lines.append(f"Effects of {example.action} in {example.id}: missing "
-                             f"{_signed(truth - guess)}, wrong {_signed(guess - truth)}")
+                lines.append(
+                    f"Effects of {example.action} in {example.id}: missing "
+                    f"{_signed(truth - guess)}, wrong {_signed(guess - truth)}"
+                )
     return "\n".join(lines) + ("\n" if lines else "")
 
 

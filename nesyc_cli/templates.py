@@ -76,7 +76,7 @@ class Template:
     def regex(self) -> re.Pattern:
         parts, last = [], 0
         for m in _SLOT.finditer(self.pattern):
-            parts.append(re.escape(self.pattern[last:m.start()]))
+            parts.append(re.escape(self.pattern[last : m.start()]))
             parts.append(f"(?P<{m.group(1)}>{self.slot_patterns.get(m.group(1), '.+?')})")
             last = m.end()
         parts.append(re.escape(self.pattern[last:]))
@@ -112,8 +112,11 @@ def _matches(pattern: Term | int, atom: Term | int) -> bool:
         return True
     if isinstance(pattern, int) or isinstance(atom, int):
         return pattern == atom
-    return (pattern.name == atom.name and len(pattern.args) == len(atom.args)
-            and all(_matches(p, a) for p, a in zip(pattern.args, atom.args, strict=True)))
+    return (
+        pattern.name == atom.name
+        and len(pattern.args) == len(atom.args)
+        and all(_matches(p, a) for p, a in zip(pattern.args, atom.args, strict=True))
+    )
 
 
 @dataclass
@@ -154,8 +157,9 @@ class TemplateSet:
             raise InputError("no such template file", str(path)) from None
         except yaml.YAMLError as exc:
             mark = getattr(exc, "problem_mark", None)
-            raise InputError(f"bad YAML: {getattr(exc, 'problem', exc)}", str(path),
-                             mark.line + 1 if mark else None) from None
+            raise InputError(
+                f"bad YAML: {getattr(exc, 'problem', exc)}", str(path), mark.line + 1 if mark else None
+            ) from None
         return cls(data or {}, str(path))
 
     # ------------------------------------------------------------ observations
@@ -217,8 +221,10 @@ class TemplateSet:
             if binding is not None:
                 # a command written as the atom itself keeps constants as they are
                 verbatim = template.pattern.replace(" ", "") == template.atom.replace(" ", "")
-                return _SLOT.sub(lambda m, b=binding, v=verbatim: _shown(b[m.group(1).upper() + "_SLOT"], v),
-                                 template.pattern)
+                return _SLOT.sub(
+                    lambda m, b=binding, v=verbatim: _shown(b[m.group(1).upper() + "_SLOT"], v),
+                    template.pattern,
+                )
         return None
 
     def action_slots(self) -> dict[tuple[str, int], list[str]]:

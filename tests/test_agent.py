@@ -64,8 +64,23 @@ def test_run_is_deterministic_under_a_seed(runner, tmp_path):
     outputs = []
     for name in ("a", "b"):
         log = tmp_path / f"{name}.jsonl"
-        result = runner.invoke(app, ["run", "--env", "crafting", "--setting", "high", "-n", "2", "--seed", "3",
-                                     "--json", "--log", str(log)])
+        result = runner.invoke(
+            app,
+            [
+                "run",
+                "--env",
+                "crafting",
+                "--setting",
+                "high",
+                "-n",
+                "2",
+                "--seed",
+                "3",
+                "--json",
+                "--log",
+                str(log),
+            ],
+        )
         assert result.exit_code == 0, result.stderr
         summary = json.loads(result.stdout)
         for episode in summary["episodes"]:
@@ -78,18 +93,22 @@ def test_run_is_deterministic_under_a_seed(runner, tmp_path):
 def test_tabletop_high_learns_a_grip_rule_after_a_failed_grasp():
     report = agent.run("tabletop", "high", 1, 0, "nesyc")
     episode = report.episodes[0]
-    failed_grasps = [s for s in episode.log.trajectory if s.action_atom.startswith("grasp(") and not s.affordance]
+    failed_grasps = [
+        s for s in episode.log.trajectory if s.action_atom.startswith("grasp(") and not s.affordance
+    ]
     assert failed_grasps, "the high setting brings objects that need another grip"
     examples = agent.seed_examples("tabletop")
     before = agent.starting_rules("tabletop", "nesyc", examples, None, 0, agent.AgentConfig())
-    new = {r.text for r in report.final_rules.of_kind(asp.PRECONDITION) if r.action == "grasp"} - \
-        {r.text for r in before.of_kind(asp.PRECONDITION)}
+    new = {r.text for r in report.final_rules.of_kind(asp.PRECONDITION) if r.action == "grasp"} - {
+        r.text for r in before.of_kind(asp.PRECONDITION)
+    }
     assert new, "no new grasp constraint was learned"
 
 
 def test_render_writes_a_contact_sheet_per_episode(runner, tmp_path):
-    result = runner.invoke(app, ["run", "--env", "tabletop", "--setting", "high", "-n", "1", "--render",
-                                 str(tmp_path)])
+    result = runner.invoke(
+        app, ["run", "--env", "tabletop", "--setting", "high", "-n", "1", "--render", str(tmp_path)]
+    )
     assert result.exit_code == 0, result.stderr
     sheets = list(tmp_path.glob("*/contact_sheet.png"))
     assert len(sheets) == 1 and sheets[0].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

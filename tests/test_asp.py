@@ -8,9 +8,14 @@ from tests.conftest import GOLDEN
 def test_rules_are_classified():
     program = asp.load_rule_file(str(GOLDEN / "pickup.lp"))
     kinds = [(r.kind, r.action, r.fluent) for r in program.rules]
-    assert kinds == [("precondition", "pick_up", None), ("precondition", "pick_up", None),
-                     ("precondition", "open", None), ("add", "pick_up", "holding(O)"),
-                     ("delete", "pick_up", "at(O,L)"), ("add", "open", "opened(R)")]
+    assert kinds == [
+        ("precondition", "pick_up", None),
+        ("precondition", "pick_up", None),
+        ("precondition", "open", None),
+        ("add", "pick_up", "holding(O)"),
+        ("delete", "pick_up", "at(O,L)"),
+        ("add", "open", "opened(R)"),
+    ]
     assert program.rules[0].line == 2
     assert program.rules[0].comment == "% A tiny household fragment in DESIGN.md conventions."
     assert program.rules[0].text == ":- action(pick_up(O,L),T), not holds(at(O,L),T)."
@@ -21,16 +26,27 @@ def test_provenance_comment_is_kept():
     assert program.rules[0].comment == "% hi=0.97 tpr=1.00"
 
 
-@pytest.mark.parametrize("text, message", [
-    ('#include "other.lp".', "r.lp:1: #include is not allowed: nesyc never reads other files from a rule file; "
-                             "paste the rules in"),
-    ("p.\n#external q.", "r.lp:2: #external is not allowed in rules: externals belong to the planner; "
-                         "remove the statement"),
-    ("p(@f(1)).", "r.lp:1: @-terms are not allowed: they call script functions; use plain terms"),
-    ("p :- q(.\n", "r.lp:1: syntax error, unexpected ., expecting ) or ;"),
-    ("\n:- action(a(X),T), not holds(b(Y),T).", "r.lp:2: unsafe variable Y: each variable must also occur in a "
-                                                 "positive body literal"),
-])
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        (
+            '#include "other.lp".',
+            "r.lp:1: #include is not allowed: nesyc never reads other files from a rule file; "
+            "paste the rules in",
+        ),
+        (
+            "p.\n#external q.",
+            "r.lp:2: #external is not allowed in rules: externals belong to the planner; "
+            "remove the statement",
+        ),
+        ("p(@f(1)).", "r.lp:1: @-terms are not allowed: they call script functions; use plain terms"),
+        ("p :- q(.\n", "r.lp:1: syntax error, unexpected ., expecting ) or ;"),
+        (
+            "\n:- action(a(X),T), not holds(b(Y),T).",
+            "r.lp:2: unsafe variable Y: each variable must also occur in a positive body literal",
+        ),
+    ],
+)
 def test_bad_rules_are_reported_with_line(text, message):
     with pytest.raises(RuleError) as info:
         asp.load_rules(text, "r.lp")
@@ -43,7 +59,10 @@ def test_script_block_never_runs(tmp_path):
     rules.write_text(f'p.\n#script (python)\nopen("{marker}", "w").write("x")\n#end.\nq :- p.\n')
     with pytest.raises(RuleError) as info:
         asp.load_rule_file(str(rules))
-    assert str(info.value) == f"{rules}:2: #script is not allowed: nesyc never runs code from a rule file; remove the block"
+    assert (
+        str(info.value)
+        == f"{rules}:2: #script is not allowed: nesyc never runs code from a rule file; remove the block"
+    )
     assert not marker.exists()
 
 
@@ -53,8 +72,9 @@ def test_forbidden_words_inside_comments_and_strings_are_fine():
 
 
 def test_solver_passes_clingo_options_and_returns_plain_atoms():
-    result = asp.solve_text("{a; b}. :- a, b. #show a/0. #show b/0.",
-                            options=["--opt-mode=optN", "-t", "1", "--seed=3"], models=0)
+    result = asp.solve_text(
+        "{a; b}. :- a, b. #show a/0. #show b/0.", options=["--opt-mode=optN", "-t", "1", "--seed=3"], models=0
+    )
     assert result.satisfiable is True
     assert sorted(result.models) == [[], ["a"], ["b"]]
 
@@ -67,4 +87,4 @@ def test_bad_clingo_option_is_one_line():
 def test_symbol_value_is_plain_data():
     import clingo
 
-    assert asp.symbol_value(clingo.parse_term("at(mug_1,c(2),\"x\")")) == ("at", ("mug_1", ("c", (2,)), "x"))
+    assert asp.symbol_value(clingo.parse_term('at(mug_1,c(2),"x")')) == ("at", ("mug_1", ("c", (2,)), "x"))

@@ -34,9 +34,11 @@ def test_every_subcommand_has_help_text_and_examples(runner):
 
 
 def test_help_does_not_import_heavy_libraries():
-    code = ("import sys; from nesyc_cli.cli import app; from typer.testing import CliRunner; "
-            "r = CliRunner().invoke(app, ['--help']); assert r.exit_code == 0; "
-            "print(sorted(m for m in ('litellm', 'pybullet', 'clingo', 'gymnasium') if m in sys.modules))")
+    code = (
+        "import sys; from nesyc_cli.cli import app; from typer.testing import CliRunner; "
+        "r = CliRunner().invoke(app, ['--help']); assert r.exit_code == 0; "
+        "print(sorted(m for m in ('litellm', 'pybullet', 'clingo', 'gymnasium') if m in sys.modules))"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
 
@@ -53,19 +55,38 @@ def test_errors_are_one_line_and_leave_output_untouched(runner, tmp_path):
 
 
 def test_unwritable_output_is_refused_before_work(runner, tmp_path):
-    result = runner.invoke(app, ["score", str(GOLDEN / "pickup.lp"), str(GOLDEN / "examples.jsonl"), "--json",
-                                 "-o", str(tmp_path / "nope" / "out.json")])
+    result = runner.invoke(
+        app,
+        [
+            "score",
+            str(GOLDEN / "pickup.lp"),
+            str(GOLDEN / "examples.jsonl"),
+            "--json",
+            "-o",
+            str(tmp_path / "nope" / "out.json"),
+        ],
+    )
     assert result.exit_code == 1
-    assert result.stderr == (f"nesyc: error: {tmp_path}/nope/out.json: directory {tmp_path}/nope does not exist; "
-                             "create it first\n")
+    assert result.stderr == (
+        f"nesyc: error: {tmp_path}/nope/out.json: directory {tmp_path}/nope does not exist; create it first\n"
+    )
 
 
 @pytest.mark.skipif(os.geteuid() == 0, reason="root can write anywhere")
 def test_read_only_output_is_refused(runner, tmp_path):
     locked = tmp_path / "locked"
     locked.mkdir(mode=0o500)
-    result = runner.invoke(app, ["score", str(GOLDEN / "pickup.lp"), str(GOLDEN / "examples.jsonl"), "--json",
-                                 "-o", str(locked / "x.json")])
+    result = runner.invoke(
+        app,
+        [
+            "score",
+            str(GOLDEN / "pickup.lp"),
+            str(GOLDEN / "examples.jsonl"),
+            "--json",
+            "-o",
+            str(locked / "x.json"),
+        ],
+    )
     assert "permission denied" in result.stderr
 
 
@@ -77,10 +98,19 @@ def test_missing_input_file(runner, tmp_path):
 def test_real_pipe_parse_into_score():
     env = dict(os.environ, LITELLM_LOCAL_MODEL_COST_MAP="True")
     nesyc = [sys.executable, "-m", "nesyc_cli"]
-    parse = subprocess.Popen([*nesyc, "parse", str(GOLDEN / "experiences.jsonl"), "--parser", "facts"],
-                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env)
-    score = subprocess.run([*nesyc, "score", str(GOLDEN / "pickup.lp"), "-", "--json"], stdin=parse.stdout,
-                           capture_output=True, text=True, env=env)
+    parse = subprocess.Popen(
+        [*nesyc, "parse", str(GOLDEN / "experiences.jsonl"), "--parser", "facts"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        env=env,
+    )
+    score = subprocess.run(
+        [*nesyc, "score", str(GOLDEN / "pickup.lp"), "-", "--json"],
+        stdin=parse.stdout,
+        capture_output=True,
+        text=True,
+        env=env,
+    )
     parse.stdout.close()
     assert parse.wait() == 0
     assert score.returncode == 0, score.stderr
@@ -106,11 +136,30 @@ def test_bench_speed_prints_the_ratio_as_json(runner):
 
 
 def test_bench_tasks_saves_json_markdown_and_a_chart(runner, tmp_path):
-    result = runner.invoke(app, ["bench", "tasks", "--envs", "crafting", "--settings", "static", "--methods",
-                                 "clmasp", "-n", "1", "--seeds", "1", "--out", str(tmp_path)])
+    result = runner.invoke(
+        app,
+        [
+            "bench",
+            "tasks",
+            "--envs",
+            "crafting",
+            "--settings",
+            "static",
+            "--methods",
+            "clmasp",
+            "-n",
+            "1",
+            "--seeds",
+            "1",
+            "--out",
+            str(tmp_path),
+        ],
+    )
     assert result.exit_code == 0, result.stderr
     rows = [json.loads(line) for line in result.stdout.splitlines()]
-    assert [(r["env"], r["setting"], r["method"], r["episodes"]) for r in rows] == [("crafting", "static", "clmasp", 1)]
+    assert [(r["env"], r["setting"], r["method"], r["episodes"]) for r in rows] == [
+        ("crafting", "static", "clmasp", 1)
+    ]
     assert json.loads((tmp_path / "table1.json").read_text()) == rows
     assert "| clmasp |" in (tmp_path / "table1.md").read_text()
     assert (tmp_path / "table1.png").read_bytes()[:4] == b"\x89PNG"

@@ -70,8 +70,11 @@ def test_experience_lines_are_consistent_and_record_failures(tmp_path):
 def test_noise_flips_the_stated_share_of_labels():
     clean = collect("virtualhome", "static", episodes=5, seed=2)
     noisy = collect("virtualhome", "static", episodes=5, seed=2, noise=0.2)
-    pairs = [(a.affordance, b.affordance) for x, y in zip(clean, noisy, strict=True)
-             for a, b in zip(x.trajectory, y.trajectory, strict=True)]
+    pairs = [
+        (a.affordance, b.affordance)
+        for x, y in zip(clean, noisy, strict=True)
+        for a, b in zip(x.trajectory, y.trajectory, strict=True)
+    ]
     assert sum(a != b for a, b in pairs) == round(0.2 * len(pairs))
     assert all(e.extra["label_noise"] == 0.2 for e in noisy)
     assert sum(len(e.extra["flipped_steps"]) for e in noisy) == round(0.2 * len(pairs))

@@ -19,8 +19,19 @@ TEXT_ENVS = ("household", "virtualhome", "crafting")
 DATA = Path(__file__).parent / "data"
 BLOCKS = f"pddl:{DATA}/blocksworld/domain.pddl:{DATA}/blocksworld/problem.pddl"
 GRIPPER = f"pddl:{DATA}/gripper/domain.pddl:{DATA}/gripper/problem.pddl"
-INFO_KEYS = {"facts", "statics", "goal", "instruction", "success", "action_atom", "reference_plan",
-             "reference_plan_atoms", "perturbations", "goal_conditions_met", "seed"}
+INFO_KEYS = {
+    "facts",
+    "statics",
+    "goal",
+    "instruction",
+    "success",
+    "action_atom",
+    "reference_plan",
+    "reference_plan_atoms",
+    "perturbations",
+    "goal_conditions_met",
+    "seed",
+}
 
 
 @pytest.mark.parametrize("name", [*TEXT_ENVS, BLOCKS])
@@ -57,8 +68,10 @@ def test_same_seed_same_episode_and_different_seeds_differ(name):
     assert run(5) != run(6)
 
 
-@pytest.mark.parametrize("command", ["", "fly to the moon", "take", "go to nowhere 9", "put (( in/on ))",
-                                     "\x00\n\t", "open countertop 1"])
+@pytest.mark.parametrize(
+    "command",
+    ["", "fly to the moon", "take", "go to nowhere 9", "put (( in/on ))", "\x00\n\t", "open countertop 1"],
+)
 def test_unknown_or_inadmissible_commands_do_nothing(command):
     env = make_env("household", seed=0)
     _, before = env.reset()
@@ -106,7 +119,8 @@ def test_locked_shift_blocks_open_until_unlocked():
         env = make_env("household", "high", seed=seed)
         _, info = env.reset()
         if info["perturbations"][0]["detail"]["shift"] == "locked_receptacles" and "unlock" in " ".join(
-                info["reference_plan"]):
+            info["reference_plan"]
+        ):
             break
     else:
         pytest.fail("no episode with a locked receptacle on the plan")
@@ -148,7 +162,9 @@ def test_high_setting_exports_the_shifted_variant():
         text = expert_rules("household", "high", seed)
         if "locked_receptacles" in text:
             assert ":- action(open(R),T), holds(is_locked(R),T)." in text
-            assert ":- action(open(R),T), holds(is_locked(R),T)." not in expert_rules("household", "static", seed)
+            assert ":- action(open(R),T), holds(is_locked(R),T)." not in expert_rules(
+                "household", "static", seed
+            )
             return
     pytest.fail("no seed drew the locked_receptacles shift")
 

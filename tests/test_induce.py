@@ -16,21 +16,31 @@ def test_learns_the_golden_preconditions_and_effects(runner, tmp_path):
     result = runner.invoke(app, ["induce", str(GOLDEN / "examples.jsonl"), "-o", str(out)])
     assert result.exit_code == 0, result.stderr
     # one failure while holding something is not evidence enough for a rule about any held object
-    assert _rules(out.read_text()) == sorted([
-        ":- action(pick_up(O,B),T), holds(locked(B),T).",
-        ":- action(pick_up(O,B),T), not holds(at(O,B),T).",
-        "holds(holding(O),T+1) :- action(pick_up(O,B),T).",
-        "-holds(at(O,B),T+1) :- action(pick_up(O,B),T).",
-        "holds(opened(A),T+1) :- action(open(A),T)."])
-    assert "% hi=0.25 tpr=1.00 fpr=0.50 pos=1 neg=3 rejects=1\n:- action(pick_up(O,B),T), holds(locked(B),T)." \
+    assert _rules(out.read_text()) == sorted(
+        [
+            ":- action(pick_up(O,B),T), holds(locked(B),T).",
+            ":- action(pick_up(O,B),T), not holds(at(O,B),T).",
+            "holds(holding(O),T+1) :- action(pick_up(O,B),T).",
+            "-holds(at(O,B),T+1) :- action(pick_up(O,B),T).",
+            "holds(opened(A),T+1) :- action(open(A),T).",
+        ]
+    )
+    assert (
+        "% hi=0.25 tpr=1.00 fpr=0.50 pos=1 neg=3 rejects=1\n:- action(pick_up(O,B),T), holds(locked(B),T)."
         in out.read_text()
+    )
     assert "round 1/8: HI 0.3750 (TPR 1.000, FPR 0.250)" in result.stderr
 
 
 def test_output_is_byte_identical_across_runs(runner, tmp_path):
     a, b = tmp_path / "a.lp", tmp_path / "b.lp"
     for path in (a, b):
-        assert runner.invoke(app, ["induce", str(GOLDEN / "examples.jsonl"), "-o", str(path), "--seed", "3"]).exit_code == 0
+        assert (
+            runner.invoke(
+                app, ["induce", str(GOLDEN / "examples.jsonl"), "-o", str(path), "--seed", "3"]
+            ).exit_code
+            == 0
+        )
     assert a.read_bytes() == b.read_bytes()
     assert "seed=3" in a.read_text().splitlines()[0]
 
@@ -63,16 +73,22 @@ def _noisy_pickups(n, flip):
 def test_one_mislabeled_example_does_not_sink_a_supported_rule():
     result = induce(_noisy_pickups(120, flip=10), InductionConfig())
     texts = {r.text for r in result.rules if r.kind == "precondition"}
-    assert texts == {":- action(pick_up(X,B),T), not holds(at(X,B),T).",
-                     ":- action(pick_up(X,B),T), holds(holding(Y1),T).",
-                     ":- action(pick_up(X,B),T), not thing(X)."}  # the argument's type
+    assert texts == {
+        ":- action(pick_up(X,B),T), not holds(at(X,B),T).",
+        ":- action(pick_up(X,B),T), holds(holding(Y1),T).",
+        ":- action(pick_up(X,B),T), not thing(X).",
+    }  # the argument's type
 
 
 def test_continual_mode_drops_refuted_and_keeps_unexercised_rules():
-    old = asp.load_rules(":- action(pick_up(O,L),T), holds(locked(L),T).\n"
-                         ":- action(fly(X),T), not wings(X).\n")
-    memory = [Example("m0", 1, "pick_up(mug_1,drawer_1)", ["at(mug_1,drawer_1)", "locked(drawer_1)"], [],
-                      source="M")]
+    old = asp.load_rules(
+        ":- action(pick_up(O,L),T), holds(locked(L),T).\n:- action(fly(X),T), not wings(X).\n"
+    )
+    memory = [
+        Example(
+            "m0", 1, "pick_up(mug_1,drawer_1)", ["at(mug_1,drawer_1)", "locked(drawer_1)"], [], source="M"
+        )
+    ]
     result = induce(memory, InductionConfig(), old=old)
     assert result.dropped_old == [":- action(pick_up(O,L),T), holds(locked(L),T)."]
     assert ":- action(fly(X),T), not wings(X)." in [r.text for r in result.rules]
@@ -80,12 +96,24 @@ def test_continual_mode_drops_refuted_and_keeps_unexercised_rules():
 
 def test_refine_prints_a_rule_diff(runner, tmp_path):
     old = tmp_path / "old.lp"
-    old.write_text(":- action(pick_up(O,L),T), holds(locked(L),T).\n:- action(pick_up(O,L),T), not holds(at(O,L),T).\n")
+    old.write_text(
+        ":- action(pick_up(O,L),T), holds(locked(L),T).\n:- action(pick_up(O,L),T), not holds(at(O,L),T).\n"
+    )
     log = tmp_path / "run.jsonl"
-    step = {"action": "take", "affordance": True, "state": ["at(mug_1,drawer_1)", "locked(drawer_1)"],
-            "action_atom": "pick_up(mug_1,drawer_1)", "next_state": ["holding(mug_1)", "locked(drawer_1)"]}
-    fail = {"action": "take", "affordance": False, "state": ["at(mug_1,desk_1)"],
-            "action_atom": "pick_up(mug_1,drawer_1)", "next_state": ["at(mug_1,desk_1)"]}
+    step = {
+        "action": "take",
+        "affordance": True,
+        "state": ["at(mug_1,drawer_1)", "locked(drawer_1)"],
+        "action_atom": "pick_up(mug_1,drawer_1)",
+        "next_state": ["holding(mug_1)", "locked(drawer_1)"],
+    }
+    fail = {
+        "action": "take",
+        "affordance": False,
+        "state": ["at(mug_1,desk_1)"],
+        "action_atom": "pick_up(mug_1,drawer_1)",
+        "next_state": ["at(mug_1,desk_1)"],
+    }
     log.write_text(json.dumps({"episode": "run/0", "trajectory": [step, fail]}) + "\n")
     result = runner.invoke(app, ["refine", str(old), str(log), "-o", str(tmp_path / "new.lp")])
     assert result.exit_code == 0, result.stderr
@@ -96,12 +124,29 @@ def test_refine_prints_a_rule_diff(runner, tmp_path):
 
 def test_llm_generator_validates_and_recovers(runner, tmp_path):
     out = tmp_path / "rules.lp"
-    result = runner.invoke(app, ["induce", str(GOLDEN / "examples.jsonl"), "-g", "llm", "--llm",
-                                 f"scripted:{GOLDEN / 'llm_replies.jsonl'}", "--itermax", "1", "-o", str(out)])
+    result = runner.invoke(
+        app,
+        [
+            "induce",
+            str(GOLDEN / "examples.jsonl"),
+            "-g",
+            "llm",
+            "--llm",
+            f"scripted:{GOLDEN / 'llm_replies.jsonl'}",
+            "--itermax",
+            "1",
+            "-o",
+            str(out),
+        ],
+    )
     assert result.exit_code == 0, result.stderr
-    assert "rejected `:- action(pick_up(O,L),T), holds(flying(O),T).`: unknown fluent flying/1" in result.stderr
+    assert (
+        "rejected `:- action(pick_up(O,L),T), holds(flying(O),T).`: unknown fluent flying/1" in result.stderr
+    )
     assert "unsafe variable Q" in result.stderr
-    assert "rejected `:- action(pick_up(O,L),T), holds(at(O,L),T.`: syntax error, unexpected ." in result.stderr
+    assert (
+        "rejected `:- action(pick_up(O,L),T), holds(at(O,L),T.`: syntax error, unexpected ." in result.stderr
+    )
     assert "argument types do not fit: O is argument 1 of pick_up and argument 2 of at" in result.stderr
     learned = out.read_text()
     assert ":- action(pick_up(O,L),T), not holds(at(O,L),T)." in learned  # paper-style at(O,L,T) rewritten
@@ -112,18 +157,43 @@ def test_llm_generator_validates_and_recovers(runner, tmp_path):
 def test_llm_generator_that_never_helps_writes_nothing(runner, tmp_path):
     out = tmp_path / "rules.lp"
     out.write_text("% old\n")
-    result = runner.invoke(app, ["induce", str(GOLDEN / "examples.jsonl"), "-g", "llm", "--llm",
-                                 f"scripted:{GOLDEN / 'llm_broken.jsonl'}", "--itermax", "1", "-o", str(out)])
+    result = runner.invoke(
+        app,
+        [
+            "induce",
+            str(GOLDEN / "examples.jsonl"),
+            "-g",
+            "llm",
+            "--llm",
+            f"scripted:{GOLDEN / 'llm_broken.jsonl'}",
+            "--itermax",
+            "1",
+            "-o",
+            str(out),
+        ],
+    )
     assert result.exit_code == 1
-    assert result.stderr.splitlines()[-1].startswith("nesyc: error: the model gave no usable rules, so nothing "
-                                                     "was written (model scripted:")
+    assert result.stderr.splitlines()[-1].startswith(
+        "nesyc: error: the model gave no usable rules, so nothing was written (model scripted:"
+    )
     assert "timed out" in result.stderr
     assert out.read_text() == "% old\n"
 
 
 def test_hybrid_pools_both(runner, tmp_path):
-    result = runner.invoke(app, ["induce", str(GOLDEN / "examples.jsonl"), "-g", "hybrid", "--llm",
-                                 f"scripted:{GOLDEN / 'llm_replies.jsonl'}", "--itermax", "1"])
+    result = runner.invoke(
+        app,
+        [
+            "induce",
+            str(GOLDEN / "examples.jsonl"),
+            "-g",
+            "hybrid",
+            "--llm",
+            f"scripted:{GOLDEN / 'llm_replies.jsonl'}",
+            "--itermax",
+            "1",
+        ],
+    )
     assert result.exit_code == 0, result.stderr
     assert "holds(locked(" in result.stdout
 

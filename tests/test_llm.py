@@ -14,15 +14,20 @@ def _script(tmp_path, *replies):
 
 
 def test_litellm_mock_response_and_disk_cache(tmp_path):
-    config = LLMConfig(model="gpt-4o-mini", cache_dir=tmp_path / "c", extra={"mock_response": "```asp\np.\n```"})
+    config = LLMConfig(
+        model="gpt-4o-mini", cache_dir=tmp_path / "c", extra={"mock_response": "```asp\np.\n```"}
+    )
     first = Client(config)
     assert first.complete([{"role": "user", "content": "hi"}]) == "```asp\np.\n```"
     assert (first.calls, first.cache_hits) == (1, 0)
     again = Client(config)
     assert again.complete([{"role": "user", "content": "hi"}]) == "```asp\np.\n```"
     assert (again.calls, again.cache_hits) == (0, 1)
-    fresh = Client(LLMConfig(model="gpt-4o-mini", cache_dir=tmp_path / "c", use_cache=False,
-                             extra={"mock_response": "other"}))
+    fresh = Client(
+        LLMConfig(
+            model="gpt-4o-mini", cache_dir=tmp_path / "c", use_cache=False, extra={"mock_response": "other"}
+        )
+    )
     assert fresh.complete([{"role": "user", "content": "hi"}]) == "other"
 
 

@@ -23,14 +23,29 @@ def _task(name: str) -> Task:
 
 def test_blocksworld_grounds_and_simulates_strips():
     task = _task("blocksworld")
-    assert task.facts(task.init) == ["clear(c)", "clear(e)", "handempty", "on(b,a)", "on(c,b)", "on(e,d)",
-                                     "ontable(a)", "ontable(d)"]
+    assert task.facts(task.init) == [
+        "clear(c)",
+        "clear(e)",
+        "handempty",
+        "on(b,a)",
+        "on(c,b)",
+        "on(e,d)",
+        "ontable(a)",
+        "ontable(d)",
+    ]
     assert "block(a)" in task.statics
     applicable = sorted(ga.atom for ga in task.applicable_actions(task.init))
     assert applicable == ["unstack(c,b)", "unstack(e,d)"]
     after = task.apply(task.actions["unstack(c,b)"], task.init)
-    assert set(task.facts(after)) == {"clear(b)", "clear(e)", "holding(c)", "on(b,a)", "on(e,d)",
-                                      "ontable(a)", "ontable(d)"}
+    assert set(task.facts(after)) == {
+        "clear(b)",
+        "clear(e)",
+        "holding(c)",
+        "on(b,a)",
+        "on(e,d)",
+        "ontable(a)",
+        "ontable(d)",
+    }
 
 
 def test_planner_reaches_the_goal_and_plans_are_deterministic():
@@ -49,10 +64,10 @@ def test_negative_preconditions_equality_and_conditional_effects(tmp_path):
     here = [ga for ga in task.action_list if ga.name == "go_to"][0]
     state = task.apply(here, task.init)
     moved = task.apply([ga for ga in task.action_list if ga.name == "go_to" and ga is not here][0], state)
-    assert sum(a.startswith("robot_at(") for a in task.facts(moved)) == 1   # forall/when deleted the old place
-    assert not task.applicable(here, state)                                   # (not (robot_at ?r))
+    assert sum(a.startswith("robot_at(") for a in task.facts(moved)) == 1  # forall/when deleted the old place
+    assert not task.applicable(here, state)  # (not (robot_at ?r))
     drift = [ga for ga in task.events.values() if ga.name == "drift_move"]
-    assert drift and all(ga.args[1] != ga.args[2] for ga in drift)            # (not (= ?from ?to))
+    assert drift and all(ga.args[1] != ga.args[2] for ga in drift)  # (not (= ?from ?to))
     assert "drift_move" in domain.schemas
 
 
@@ -64,9 +79,11 @@ def test_bad_input_raises_env_error(tmp_path):
     with pytest.raises(EnvError, match="cannot parse PDDL domain"):
         load_domain(broken)
     disjunctive = tmp_path / "or.pddl"
-    disjunctive.write_text("(define (domain d) (:requirements :strips :disjunctive-preconditions)"
-                           " (:predicates (p) (q)) (:action a :parameters () :precondition (or (p) (q))"
-                           " :effect (p)))")
+    disjunctive.write_text(
+        "(define (domain d) (:requirements :strips :disjunctive-preconditions)"
+        " (:predicates (p) (q)) (:action a :parameters () :precondition (or (p) (q))"
+        " :effect (p)))"
+    )
     with pytest.raises(EnvError, match="unsupported PDDL construct"):
         load_domain(disjunctive)
 
@@ -134,6 +151,8 @@ def test_engine_agrees_with_unified_planning(tmp_path):
                 assert fluents - dynamic <= task.statics, (name, step)
                 mine = {a for a, ga in actions.items() if task.applicable(ga, state)}
                 assert {a for a, _, _ in up_actions} == mine, (name, step)
-                atom, action, params = sorted(up_actions, key=lambda x: x[0])[int(rng.integers(len(up_actions)))]
+                atom, action, params = sorted(up_actions, key=lambda x: x[0])[
+                    int(rng.integers(len(up_actions)))
+                ]
                 up_state = simulator.apply(up_state, action, params)
                 state = task.apply(actions[atom], state)

@@ -29,18 +29,29 @@ SUSSMAN_GOAL = ["on(a,b)", "on(b,c)"]
 def blocks_ops(blocks):
     ops = {}
     for x in blocks:
-        ops[f"pick_up({x})"] = ({f"clear({x})", f"ontable({x})", "handempty"}, {f"holding({x})"},
-                                {f"ontable({x})", f"clear({x})", "handempty"})
-        ops[f"put_down({x})"] = ({f"holding({x})"}, {f"ontable({x})", f"clear({x})", "handempty"},
-                                 {f"holding({x})"})
+        ops[f"pick_up({x})"] = (
+            {f"clear({x})", f"ontable({x})", "handempty"},
+            {f"holding({x})"},
+            {f"ontable({x})", f"clear({x})", "handempty"},
+        )
+        ops[f"put_down({x})"] = (
+            {f"holding({x})"},
+            {f"ontable({x})", f"clear({x})", "handempty"},
+            {f"holding({x})"},
+        )
         for y in blocks:
             if x == y:
                 continue
-            ops[f"stack({x},{y})"] = ({f"holding({x})", f"clear({y})"}, {f"on({x},{y})", f"clear({x})",
-                                      "handempty"}, {f"holding({x})", f"clear({y})"})
-            ops[f"unstack({x},{y})"] = ({f"on({x},{y})", f"clear({x})", "handempty"},
-                                        {f"holding({x})", f"clear({y})"},
-                                        {f"on({x},{y})", f"clear({x})", "handempty"})
+            ops[f"stack({x},{y})"] = (
+                {f"holding({x})", f"clear({y})"},
+                {f"on({x},{y})", f"clear({x})", "handempty"},
+                {f"holding({x})", f"clear({y})"},
+            )
+            ops[f"unstack({x},{y})"] = (
+                {f"on({x},{y})", f"clear({x})", "handempty"},
+                {f"holding({x})", f"clear({y})"},
+                {f"on({x},{y})", f"clear({x})", "handempty"},
+            )
     return ops
 
 
@@ -49,10 +60,16 @@ def gripper_ops(rooms, balls, grippers):
     for a, b in itertools.permutations(rooms, 2):
         ops[f"move({a},{b})"] = ({f"at_robby({a})"}, {f"at_robby({b})"}, {f"at_robby({a})"})
     for ball, room, g in itertools.product(balls, rooms, grippers):
-        ops[f"pick({ball},{room},{g})"] = ({f"at({ball},{room})", f"at_robby({room})", f"free({g})"},
-                                           {f"carry({ball},{g})"}, {f"at({ball},{room})", f"free({g})"})
-        ops[f"drop({ball},{room},{g})"] = ({f"carry({ball},{g})", f"at_robby({room})"},
-                                           {f"at({ball},{room})", f"free({g})"}, {f"carry({ball},{g})"})
+        ops[f"pick({ball},{room},{g})"] = (
+            {f"at({ball},{room})", f"at_robby({room})", f"free({g})"},
+            {f"carry({ball},{g})"},
+            {f"at({ball},{room})", f"free({g})"},
+        )
+        ops[f"drop({ball},{room},{g})"] = (
+            {f"carry({ball},{g})", f"at_robby({room})"},
+            {f"at({ball},{room})", f"free({g})"},
+            {f"carry({ball},{g})"},
+        )
     return ops
 
 
@@ -136,7 +153,9 @@ def test_random_blocksworld_plans_are_valid_and_optimal(blocks, seed):
 def test_gripper_plan_is_valid_optimal_and_admitted_by_the_rules(gripper):
     rooms, balls, grippers = ["ra", "rb"], ["b1", "b2", "b3"], ["left", "right"]
     state = ["at_robby(ra)", "free(left)", "free(right)", "at(b1,ra)", "at(b2,ra)", "at(b3,rb)"]
-    statics = [f"room({r})" for r in rooms] + [f"ball({b})" for b in balls] + [f"gripper({g})" for g in grippers]
+    statics = (
+        [f"room({r})" for r in rooms] + [f"ball({b})" for b in balls] + [f"gripper({g})" for g in grippers]
+    )
     goal = ["at(b1,rb)", "at(b2,rb)", "at(b3,ra)"]
     ops = gripper_ops(rooms, balls, grippers)
     result = planner.plan(gripper, state, statics, goal)
@@ -154,9 +173,18 @@ def test_gripper_plan_is_valid_optimal_and_admitted_by_the_rules(gripper):
 
 def test_planner_does_not_depend_on_predicate_or_variable_names(blocks):
     renamed = (BLOCKS_TEXT := (PLANNER / "blocksworld.lp").read_text())
-    for old, new in (("pick_up", "grab"), ("put_down", "drop"), ("stack", "place"), ("ontable", "low"),
-                     ("clear", "free"), ("holding", "carried"), ("handempty", "idle"), ("block", "cube"),
-                     ("(on(", "(atop("), ("T", "Step")):
+    for old, new in (
+        ("pick_up", "grab"),
+        ("put_down", "drop"),
+        ("stack", "place"),
+        ("ontable", "low"),
+        ("clear", "free"),
+        ("holding", "carried"),
+        ("handempty", "idle"),
+        ("block", "cube"),
+        ("(on(", "(atop("),
+        ("T", "Step"),
+    ):
         renamed = renamed.replace(old, new)
     assert renamed != BLOCKS_TEXT
     program = asp.load_rules(renamed, "renamed.lp")
@@ -166,8 +194,12 @@ def test_planner_does_not_depend_on_predicate_or_variable_names(blocks):
         name, _, rest = atom.partition("(")
         return rename.get(name, name) + (("(" + rest) if rest else "")
 
-    result = planner.plan(program, [tr(a) for a in SUSSMAN_STATE], ["cube(a)", "cube(b)", "cube(c)"],
-                          [tr(a) for a in SUSSMAN_GOAL])
+    result = planner.plan(
+        program,
+        [tr(a) for a in SUSSMAN_STATE],
+        ["cube(a)", "cube(b)", "cube(c)"],
+        [tr(a) for a in SUSSMAN_GOAL],
+    )
     assert len(result.actions) == 6 and result.actions[-1] == "place(a,b)"
 
 
@@ -184,14 +216,22 @@ def test_translation_is_cached_per_rule_set(blocks):
 
 def test_candidates_use_necessary_preconditions_and_fall_back_to_the_domain(gripper):
     step = planner.translate(gripper).step
-    assert ("__cand(move(NESYC_A0,NESYC_A1),t-1) :- holds(at_robby(NESYC_A0),(t-1)), room(NESYC_A1)."
-            in step.splitlines())
+    assert (
+        "__cand(move(NESYC_A0,NESYC_A1),t-1) :- holds(at_robby(NESYC_A0),(t-1)), room(NESYC_A1)."
+        in step.splitlines()
+    )
     program = asp.load_rules("holds(p(X),T+1) :- action(a(X,Y),T).\n:- action(a(X,Y),T), holds(q(X),T).")
-    assert "__cand(a(NESYC_A0,NESYC_A1),t-1) :- __dom(NESYC_A0), __dom(NESYC_A1)." in \
-        planner.translate(program).step.splitlines()
+    assert (
+        "__cand(a(NESYC_A0,NESYC_A1),t-1) :- __dom(NESYC_A0), __dom(NESYC_A1)."
+        in planner.translate(program).step.splitlines()
+    )
     # the constraint that is not a single negated literal still holds: never move into the same room
-    result = planner.plan(gripper, ["at_robby(r1)", "at(x,r2)", "free(g)"],
-                          ["room(r1)", "room(r2)", "ball(x)", "gripper(g)"], ["at(x,r1)"])
+    result = planner.plan(
+        gripper,
+        ["at_robby(r1)", "at(x,r2)", "free(g)"],
+        ["room(r1)", "room(r2)", "ball(x)", "gripper(g)"],
+        ["at(x,r1)"],
+    )
     assert result.actions == ["move(r1,r2)", "pick(x,r2,g)", "move(r2,r1)", "drop(x,r1,g)"]
 
 
@@ -203,7 +243,8 @@ def test_negative_preconditions_and_background_rules_apply_per_step():
         ":- action(toggle(L),T), not lamp(L).\n"
         ":- holds(on(L),T), broken(L).\n"
         "lamp(L) :- desk_lamp(L).\n"
-        "holds(warm(L),T) :- holds(on(L),T).\n")
+        "holds(warm(L),T) :- holds(on(L),T).\n"
+    )
     result = planner.plan(rules, ["on(a)"], ["desk_lamp(a)", "lamp(b)"], ["on(b)", "warm(b)"])
     assert result.actions == ["toggle(b)"]
     result = planner.plan(rules, [], ["lamp(a)", "lamp(b)", "broken(b)"], ["on(b)"], max_horizon=3)
@@ -232,7 +273,9 @@ def test_horizon_limit_is_named(blocks):
 def test_timeout_is_named(blocks):
     result = planner.plan(blocks, SUSSMAN_STATE, SUSSMAN_STATICS, SUSSMAN_GOAL, timeout=1e-9)
     assert result.status == "timeout"
-    assert result.reason == "no plan found within --timeout 1e-09s (searched up to horizon 0); raise --timeout"
+    assert (
+        result.reason == "no plan found within --timeout 1e-09s (searched up to horizon 0); raise --timeout"
+    )
 
 
 def test_empty_goal_and_goal_already_true_give_the_empty_plan(blocks):
@@ -245,12 +288,18 @@ def test_bad_atoms_and_rules_the_planner_cannot_place(blocks):
     with pytest.raises(InputError, match=r"goal: atom 'on\(X,b\)' is not ground; use constants only"):
         planner.plan(blocks, SUSSMAN_STATE, SUSSMAN_STATICS, ["on(X,b)"])
     two_times = asp.load_rules(":- action(a(X),T), holds(p(X),U), U < T.", "two.lp")
-    with pytest.raises(PlanningError, match=r"^two.lp:1: rule uses several time variables \(T, U\); the planner "
-                       r"needs one, e.g. T and T\+1$"):
+    with pytest.raises(
+        PlanningError,
+        match=r"^two.lp:1: rule uses several time variables \(T, U\); the planner "
+        r"needs one, e.g. T and T\+1$",
+    ):
         planner.plan(two_times, [], [], ["p(a)"])
     same_time = asp.load_rules("holds(p(X),T) :- action(a(X),T).", "same.lp")
-    with pytest.raises(PlanningError, match=r"^same.lp:1: an effect must be at the time after its action "
-                       r"\(T\+1 for action\(_,T\)\)$"):
+    with pytest.raises(
+        PlanningError,
+        match=r"^same.lp:1: an effect must be at the time after its action "
+        r"\(T\+1 for action\(_,T\)\)$",
+    ):
         planner.plan(same_time, [], [], ["p(a)"])
     with pytest.raises(UsageError, match="--timeout must be more than 0 seconds"):
         planner.plan(blocks, [], [], ["on(a,b)"], timeout=0)
@@ -261,33 +310,51 @@ def test_bad_atoms_and_rules_the_planner_cannot_place(blocks):
 
 def test_facts_files_split_fluents_and_statics_by_the_rules(blocks):
     fluents = planner.translate(blocks).fluents
-    task = planner.read_state("holds(on(c,a),0). ontable(a)\nclear(b), block(a). % comment\n",
-                              "s.lp", fluents)
+    task = planner.read_state(
+        "holds(on(c,a),0). ontable(a)\nclear(b), block(a). % comment\n", "s.lp", fluents
+    )
     assert task.state == ["clear(b)", "on(c,a)", "ontable(a)"] and task.statics == ["block(a)"]
     with pytest.raises(InputError, match=r"^s.lp:2: state facts are at time 0, got holds\(clear\(b\),1\)$"):
         planner.read_state("block(a).\nholds(clear(b),1).", "s.lp", fluents)
     with pytest.raises(InputError, match=r"^s.lp:1: unbalanced parentheses$"):
         planner.read_state("on(a,b", "s.lp", fluents)
-    assert planner.read_goal("on(a,b), holds(clear(c),3).\nontable(d)", "g") == ["clear(c)", "on(a,b)",
-                                                                                "ontable(d)"]
+    assert planner.read_goal("on(a,b), holds(clear(c),3).\nontable(d)", "g") == [
+        "clear(c)",
+        "on(a,b)",
+        "ontable(d)",
+    ]
 
 
 def test_jsonl_example_and_experience_lines():
-    example = {"id": "e1", "label": 1, "action": "pick_up(a)", "state": ["clear(a)"], "statics": ["block(a)"],
-               "goal": ["holding(a)"]}
+    example = {
+        "id": "e1",
+        "label": 1,
+        "action": "pick_up(a)",
+        "state": ["clear(a)"],
+        "statics": ["block(a)"],
+        "goal": ["holding(a)"],
+    }
     task = planner.read_state(json.dumps(example), "ex.jsonl", set())
     assert (task.state, task.statics, task.goal) == (["clear(a)"], ["block(a)"], ["holding(a)"])
-    episode = {"episode": "ep", "instruction": "", "trajectory": [
-        {"action": "a", "affordance": True, "state": ["p"], "next_state": ["q"], "statics": ["s1"]},
-        {"action": "b", "affordance": "true", "state": ["q"], "next_state": ["r"], "statics": ["s2"]}]}
+    episode = {
+        "episode": "ep",
+        "instruction": "",
+        "trajectory": [
+            {"action": "a", "affordance": True, "state": ["p"], "next_state": ["q"], "statics": ["s1"]},
+            {"action": "b", "affordance": "true", "state": ["q"], "next_state": ["r"], "statics": ["s2"]},
+        ],
+    }
     text = json.dumps(example) + "\n" + json.dumps(episode) + "\n"
     with pytest.raises(UsageError, match=r"^two.jsonl has 2 lines; choose one with --line N$"):
         planner.read_state(text, "two.jsonl", set())
     start = planner.read_state(text, "two.jsonl", set(), line=2)
     end = planner.read_state(text, "two.jsonl", set(), line=2, start=False)
     assert (start.state, end.state, end.statics) == (["p"], ["r"], ["s1", "s2"])
-    with pytest.raises(InputError, match=r'^x.jsonl:1: expected a "state" field \(an example line\) or a '
-                       r'"trajectory" \(an experience line\)$'):
+    with pytest.raises(
+        InputError,
+        match=r'^x.jsonl:1: expected a "state" field \(an example line\) or a '
+        r'"trajectory" \(an experience line\)$',
+    ):
         planner.read_state('{"goal": []}', "x.jsonl", set())
 
 
@@ -310,17 +377,43 @@ def test_cli_prints_jsonl_and_text(runner, tmp_path):
 
 
 def test_cli_env_templates_parse_the_instruction_and_render_commands(runner):
-    result = runner.invoke(app, ["plan", "--rules", BLOCKS, "--state", str(PLANNER / "sussman.lp"), "--env",
-                                 str(PLANNER / "templates.yaml"), "--goal", "Build a tower of a on b on c.",
-                                 "--text"])
+    result = runner.invoke(
+        app,
+        [
+            "plan",
+            "--rules",
+            BLOCKS,
+            "--state",
+            str(PLANNER / "sussman.lp"),
+            "--env",
+            str(PLANNER / "templates.yaml"),
+            "--goal",
+            "Build a tower of a on b on c.",
+            "--text",
+        ],
+    )
     assert result.exit_code == 0, result.output
     assert result.stdout.splitlines()[0] == "unstack c from a"
     assert result.stdout.splitlines()[-1] == "stack a on b"
-    bad = runner.invoke(app, ["plan", "--rules", BLOCKS, "--state", str(PLANNER / "sussman.lp"), "--env",
-                              str(PLANNER / "templates.yaml"), "--goal", "Make tea."])
+    bad = runner.invoke(
+        app,
+        [
+            "plan",
+            "--rules",
+            BLOCKS,
+            "--state",
+            str(PLANNER / "sussman.lp"),
+            "--env",
+            str(PLANNER / "templates.yaml"),
+            "--goal",
+            "Make tea.",
+        ],
+    )
     assert bad.exit_code == 1
-    assert bad.stderr == "nesyc: error: no instruction template of --env " \
+    assert (
+        bad.stderr == "nesyc: error: no instruction template of --env "
         f"{PLANNER / 'templates.yaml'} matches 'Make tea.'\n"
+    )
 
 
 def test_cli_failures_are_one_line(runner, tmp_path):
@@ -329,24 +422,39 @@ def test_cli_failures_are_one_line(runner, tmp_path):
     assert (result.exit_code, result.stdout) == (1, "")
     assert result.stderr == "nesyc: error: no plan within --max-horizon 5 steps; raise it\n"
     result = runner.invoke(app, [*base, "--goal", "holding(zz)"])
-    assert result.stderr == "nesyc: error: goal atoms unreachable from this state under these rules: holding(zz)\n"
+    assert (
+        result.stderr
+        == "nesyc: error: goal atoms unreachable from this state under these rules: holding(zz)\n"
+    )
     result = runner.invoke(app, [*base, "--goal", "on(c,a)"])
     assert (result.exit_code, result.stdout) == (0, "")
     assert "the goal already holds in this state: empty plan" in result.stderr
     result = runner.invoke(app, base)
-    assert (result.exit_code, result.stderr) == (2, 'nesyc: error: give --goal (the state has no "goal" field)\n')
+    assert (result.exit_code, result.stderr) == (
+        2,
+        'nesyc: error: give --goal (the state has no "goal" field)\n',
+    )
     unsafe = tmp_path / "unsafe.lp"
-    unsafe.write_text('#script (python)\nimport os\n#end.\n')
-    result = runner.invoke(app, ["plan", "--rules", str(unsafe), "--state", str(PLANNER / "sussman.lp"),
-                                 "--goal", "on(a,b)"])
+    unsafe.write_text("#script (python)\nimport os\n#end.\n")
+    result = runner.invoke(
+        app, ["plan", "--rules", str(unsafe), "--state", str(PLANNER / "sussman.lp"), "--goal", "on(a,b)"]
+    )
     assert result.exit_code == 1
-    assert result.stderr == (f"nesyc: error: {unsafe}:1: #script is not allowed: nesyc never runs code from a "
-                             "rule file; remove the block\n")
+    assert result.stderr == (
+        f"nesyc: error: {unsafe}:1: #script is not allowed: nesyc never runs code from a "
+        "rule file; remove the block\n"
+    )
 
 
 def test_cli_reads_a_goal_from_the_state_line(runner, tmp_path):
-    line = {"id": "x", "label": 1, "action": "pick_up(a)", "state": SUSSMAN_STATE, "statics": SUSSMAN_STATICS,
-            "goal": SUSSMAN_GOAL}
+    line = {
+        "id": "x",
+        "label": 1,
+        "action": "pick_up(a)",
+        "state": SUSSMAN_STATE,
+        "statics": SUSSMAN_STATICS,
+        "goal": SUSSMAN_GOAL,
+    }
     path = tmp_path / "task.jsonl"
     path.write_text(json.dumps(line) + "\n")
     result = runner.invoke(app, ["plan", "--rules", BLOCKS, "--state", str(path)])
@@ -368,33 +476,56 @@ def test_bench_planning_reports_times_and_agrees_with_pyperplan():
 
 def test_a_state_that_violates_the_constraints_is_reported(blocks):
     rules = asp.Program([*blocks.rules, *asp.load_rules(":- holds(on(X,X),T).").rules])
-    result = planner.plan(rules, ["on(a,a)", "clear(b)", "ontable(b)", "handempty"], ["block(a)", "block(b)"],
-                          ["holding(b)"], max_horizon=3)
+    result = planner.plan(
+        rules,
+        ["on(a,a)", "clear(b)", "ontable(b)", "handempty"],
+        ["block(a)", "block(b)"],
+        ["holding(b)"],
+        max_horizon=3,
+    )
     assert result.status == "inconsistent"
-    assert result.reason == ("the state violates the rules' constraints at time 0 (no answer set even without "
-                             "the goal); check the state and the background rules")
-    assert planner.plan(rules, ["on(a,b)", "clear(a)", "ontable(b)", "handempty"], ["block(a)", "block(b)"],
-                        ["holding(a)"]).actions == ["unstack(a,b)"]
+    assert result.reason == (
+        "the state violates the rules' constraints at time 0 (no answer set even without "
+        "the goal); check the state and the background rules"
+    )
+    assert planner.plan(
+        rules, ["on(a,b)", "clear(a)", "ontable(b)", "handempty"], ["block(a)", "block(b)"], ["holding(a)"]
+    ).actions == ["unstack(a,b)"]
     unreachable = planner.plan(rules, ["on(a,a)", "handempty"], ["block(a)"], ["holding(zz)"])
     assert unreachable.status == "inconsistent"
 
 
 def test_cli_unknown_env_is_a_usage_error(runner):
-    result = runner.invoke(app, ["plan", "--rules", BLOCKS, "--state", str(PLANNER / "sussman.lp"), "--env",
-                                 "no_such_env", "--goal", "on(a,b)"])
+    result = runner.invoke(
+        app,
+        [
+            "plan",
+            "--rules",
+            BLOCKS,
+            "--state",
+            str(PLANNER / "sussman.lp"),
+            "--env",
+            "no_such_env",
+            "--goal",
+            "on(a,b)",
+        ],
+    )
     assert result.exit_code == 2
     assert result.stderr.startswith("nesyc: error: unknown --env no_such_env: no templates at ")
     assert result.stderr.endswith("no_such_env/templates.yaml\n")
-    one = runner.invoke(app, ["plan", "--rules", BLOCKS, "--state", str(PLANNER / "sussman.lp"), "--goal",
-                              "holding(b)"])
+    one = runner.invoke(
+        app, ["plan", "--rules", BLOCKS, "--state", str(PLANNER / "sussman.lp"), "--goal", "holding(b)"]
+    )
     assert one.stdout == '{"step": 0, "action": "pick_up(b)"}\n' and "plan: 1 step (shortest)" in one.stderr
 
 
 def test_derived_fluents_lose_inertia_but_state_constraints_do_not(blocks):
-    lamps = asp.load_rules("holds(on(L),T+1) :- action(toggle(L),T), not holds(on(L),T).\n"
-                           "-holds(on(L),T+1) :- action(toggle(L),T), holds(on(L),T).\n"
-                           ":- action(toggle(L),T), not lamp(L).\n"
-                           "holds(warm(L),T) :- holds(on(L),T).\n")
+    lamps = asp.load_rules(
+        "holds(on(L),T+1) :- action(toggle(L),T), not holds(on(L),T).\n"
+        "-holds(on(L),T+1) :- action(toggle(L),T), holds(on(L),T).\n"
+        ":- action(toggle(L),T), not lamp(L).\n"
+        "holds(warm(L),T) :- holds(on(L),T).\n"
+    )
     assert "__derived(warm(NESYC_A0),t) :- holds(warm(NESYC_A0),t-1)." in planner.translate(lamps).step
     # a background rule with a strongly negated head (a state constraint) keeps clear/1 inert
     extra = asp.load_rules("-holds(clear(Y),T) :- holds(on(X,Y),T).")

@@ -17,8 +17,10 @@ from nesyc_cli.induction.labels import contradicted
 from nesyc_cli.parsers import parse_episodes
 from tests.conftest import DATA, ROOT
 
-PDDL = {name: f"pddl:{DATA}/{name}/domain.pddl:{DATA}/{name}/problem.pddl"
-        for name in ("blocksworld", "gripper", "ferry")}
+PDDL = {
+    name: f"pddl:{DATA}/{name}/domain.pddl:{DATA}/{name}/problem.pddl"
+    for name in ("blocksworld", "gripper", "ferry")
+}
 
 
 def _learn(episodes, **config) -> asp.Program:
@@ -31,7 +33,9 @@ def _exhaustive(env_name: str, seed: int) -> list[Example]:
     env = make_env(env_name)
     env.reset(seed=seed)
     task = env.unwrapped.task
-    states = {tuple(s.state) for e in collect(env_name, episodes=3, seed=seed, fail_rate=0.3) for s in e.trajectory}
+    states = {
+        tuple(s.state) for e in collect(env_name, episodes=3, seed=seed, fail_rate=0.3) for s in e.trajectory
+    }
     objects = sorted(task.objects)
     examples = []
     for s_index, state in enumerate(sorted(states)):
@@ -66,16 +70,20 @@ def test_pddl_preconditions_are_exact_on_held_out_states(domain, noise):
 def test_blocksworld_effects_match_the_domain():
     rules = _learn(collect(PDDL["blocksworld"], episodes=5, seed=0, fail_rate=0.6))
     effects = {r.text for r in rules.of_kind(asp.ADD, asp.DELETE) if r.action == "unstack"}
-    assert effects == {"holds(clear(B2),T+1) :- action(unstack(B,B2),T), not holds(clear(B2),T).",
-                       "holds(holding(B),T+1) :- action(unstack(B,B2),T).",
-                       "-holds(clear(B),T+1) :- action(unstack(B,B2),T), holds(clear(B),T).",
-                       "-holds(handempty,T+1) :- action(unstack(B,B2),T).",
-                       "-holds(on(B,B2),T+1) :- action(unstack(B,B2),T)."}
+    assert effects == {
+        "holds(clear(B2),T+1) :- action(unstack(B,B2),T), not holds(clear(B2),T).",
+        "holds(holding(B),T+1) :- action(unstack(B,B2),T).",
+        "-holds(clear(B),T+1) :- action(unstack(B,B2),T), holds(clear(B),T).",
+        "-holds(handempty,T+1) :- action(unstack(B,B2),T).",
+        "-holds(on(B,B2),T+1) :- action(unstack(B,B2),T).",
+    }
 
 
 @pytest.fixture(scope="module")
 def held_out():
-    return {env: parse_episodes(collect(env, episodes=20, seed=100), "facts") for env in ("household", "crafting")}
+    return {
+        env: parse_episodes(collect(env, episodes=20, seed=100), "facts") for env in ("household", "crafting")
+    }
 
 
 def _seed_set(env: str, noise: float):
@@ -87,11 +95,17 @@ def _seed_set(env: str, noise: float):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("env, noise, floor", [
-    ("household", 0.0, 0.98), ("crafting", 0.0, 0.98),
-    ("household", 0.1, 0.95), ("crafting", 0.1, 0.95),
-    ("household", 0.2, 0.90), ("crafting", 0.2, 0.90),
-])
+@pytest.mark.parametrize(
+    "env, noise, floor",
+    [
+        ("household", 0.0, 0.98),
+        ("crafting", 0.0, 0.98),
+        ("household", 0.1, 0.95),
+        ("crafting", 0.1, 0.95),
+        ("household", 0.2, 0.90),
+        ("crafting", 0.2, 0.90),
+    ],
+)
 def test_seed_set_applicability_on_held_out_transitions(held_out, env, noise, floor):
     rules = _learn(_seed_set(env, noise))
     precision, recall = _precision_recall(rules, held_out[env])

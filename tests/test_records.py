@@ -23,20 +23,34 @@ def test_examples_round_trip():
     assert [json.loads(line) for line in lines] == [e.to_json() for e in examples]
 
 
-@pytest.mark.parametrize("line, message", [
-    ('{"id": "a", "label": 1, "action": "p(a)", "state": [', "bad.jsonl:2: invalid JSON: Expecting value (column 53)"),
-    ('{"id": "a", "action": "p(a)", "state": []}', 'bad.jsonl:2: missing field "label"'),
-    ('{"id": "a", "label": 1, "action": "p(a)"}', 'bad.jsonl:2: missing field "state"'),
-    ('{"id": "a", "label": 1, "action": "p(a)", "state": "at(a,b)"}',
-     'bad.jsonl:2: field "state" must be an array, got string'),
-    ('{"id": "a", "label": 2, "action": "p(a)", "state": []}',
-     'bad.jsonl:2: unknown label 2: use 1/0, true/false or "true"/"false"'),
-    ('{"id": "a", "label": 1, "action": "p(a", "state": []}',
-     "bad.jsonl:2: field \"action\": unexpected end of atom 'p(a'"),
-    ('{"id": "a", "label": 1, "action": "p(a)", "state": [], "source": "X"}',
-     'bad.jsonl:2: field "source" must be "T" or "M", got "X"'),
-    ('[1, 2]', "bad.jsonl:2: expected a JSON object, got list"),
-])
+@pytest.mark.parametrize(
+    "line, message",
+    [
+        (
+            '{"id": "a", "label": 1, "action": "p(a)", "state": [',
+            "bad.jsonl:2: invalid JSON: Expecting value (column 53)",
+        ),
+        ('{"id": "a", "action": "p(a)", "state": []}', 'bad.jsonl:2: missing field "label"'),
+        ('{"id": "a", "label": 1, "action": "p(a)"}', 'bad.jsonl:2: missing field "state"'),
+        (
+            '{"id": "a", "label": 1, "action": "p(a)", "state": "at(a,b)"}',
+            'bad.jsonl:2: field "state" must be an array, got string',
+        ),
+        (
+            '{"id": "a", "label": 2, "action": "p(a)", "state": []}',
+            'bad.jsonl:2: unknown label 2: use 1/0, true/false or "true"/"false"',
+        ),
+        (
+            '{"id": "a", "label": 1, "action": "p(a", "state": []}',
+            "bad.jsonl:2: field \"action\": unexpected end of atom 'p(a'",
+        ),
+        (
+            '{"id": "a", "label": 1, "action": "p(a)", "state": [], "source": "X"}',
+            'bad.jsonl:2: field "source" must be "T" or "M", got "X"',
+        ),
+        ("[1, 2]", "bad.jsonl:2: expected a JSON object, got list"),
+    ],
+)
 def test_bad_example_lines_name_file_and_line(tmp_path, line, message):
     good = '{"id": "g", "label": 0, "action": "p(a)", "state": []}'
     path = tmp_path / "bad.jsonl"
@@ -55,11 +69,14 @@ def test_empty_file_is_an_error(tmp_path):
 
 def test_bad_trajectory_step_is_located(tmp_path):
     path = tmp_path / "exp.jsonl"
-    path.write_text(json.dumps({"episode": "e", "trajectory": [{"action": "go", "affordance": "maybe"}]}) + "\n")
+    path.write_text(
+        json.dumps({"episode": "e", "trajectory": [{"action": "go", "affordance": "maybe"}]}) + "\n"
+    )
     with pytest.raises(InputError) as info:
         read_episodes(str(path))
-    assert str(info.value).endswith('exp.jsonl:1: trajectory step 0: unknown affordance "maybe": '
-                                    'use 1/0, true/false or "true"/"false"')
+    assert str(info.value).endswith(
+        'exp.jsonl:1: trajectory step 0: unknown affordance "maybe": use 1/0, true/false or "true"/"false"'
+    )
 
 
 def test_atomic_write_keeps_old_file_on_failure(tmp_path):

@@ -31,8 +31,9 @@ def test_empty_set_drops_out_and_weights_renormalise():
 
 
 def test_golden_score_json(runner):
-    result = runner.invoke(app, ["score", str(GOLDEN / "pickup.lp"), str(GOLDEN / "examples.jsonl"), "--json",
-                                 "--lambda", "0.7"])
+    result = runner.invoke(
+        app, ["score", str(GOLDEN / "pickup.lp"), str(GOLDEN / "examples.jsonl"), "--json", "--lambda", "0.7"]
+    )
     assert result.exit_code == 0, result.stderr
     summary = json.loads(result.stdout)
     assert (summary["tp"], summary["fp"], summary["tn"], summary["fn"]) == (2, 1, 2, 1)
@@ -40,16 +41,27 @@ def test_golden_score_json(runner):
     assert summary["by_source"]["M"] == {"tp": 0, "fp": 1, "tn": 0, "fn": 1, "tpr": 0.0, "fpr": 1.0}
     assert summary["tpr"] == 0.7 and summary["fpr"] == 0.3
     assert summary["hi"] == round(0.5 * 0.7 - 0.5 * 0.3, 6)
-    assert summary["by_action"]["open"] == {"tp": 1, "fp": 0, "tn": 0, "fn": 1, "precision": 1.0, "recall": 0.5}
+    assert summary["by_action"]["open"] == {
+        "tp": 1,
+        "fp": 0,
+        "tn": 0,
+        "fn": 1,
+        "precision": 1.0,
+        "recall": 0.5,
+    }
     assert summary["effects"] == {"precision": 1.0, "recall": 1.0, "exact": 1.0, "examples": 3}
 
 
 def test_explain_names_wrong_blocks_and_misses(runner):
-    result = runner.invoke(app, ["score", str(GOLDEN / "pickup.lp"), str(GOLDEN / "examples.jsonl"), "--explain"])
+    result = runner.invoke(
+        app, ["score", str(GOLDEN / "pickup.lp"), str(GOLDEN / "examples.jsonl"), "--explain"]
+    )
     assert result.exit_code == 0
     lines = result.stdout.splitlines()
-    assert lines[0].startswith("Rule `:- action(open(R),T), not openable(R).` (line 4) wrongly blocks 1 "
-                               "admissible action: run0#0 (open(drawer_1) in state {")
+    assert lines[0].startswith(
+        "Rule `:- action(open(R),T), not openable(R).` (line 4) wrongly blocks 1 "
+        "admissible action: run0#0 (open(drawer_1) in state {"
+    )
     assert lines[1].startswith("No rule rejects 1 failed `pick_up` action: run0#1 (pick_up(mug_1,drawer_1)")
     assert "HI" in result.stderr
 
@@ -57,10 +69,16 @@ def test_explain_names_wrong_blocks_and_misses(runner):
 def test_effect_errors_are_explained():
     examples = [Example("e", 1, "open(f)", ["closed(f)"], [], ["opened(f)"])]
     program, results = _score("holds(opened(R),T+1) :- action(open(R),T).", examples)
-    assert scoring.effect_quality(examples, results) == {"precision": 1.0, "recall": 0.5, "exact": 0.0,
-                                                         "examples": 1}
-    assert scoring.explain(program, examples, results) == \
-        "Effects of open(f) in e: missing {-closed(f)}, wrong {}\n"
+    assert scoring.effect_quality(examples, results) == {
+        "precision": 1.0,
+        "recall": 0.5,
+        "exact": 0.0,
+        "examples": 1,
+    }
+    assert (
+        scoring.explain(program, examples, results)
+        == "Effects of open(f) in e: missing {-closed(f)}, wrong {}\n"
+    )
 
 
 def test_weights_count_in_hi_but_not_in_counts():
@@ -74,8 +92,18 @@ def test_weights_count_in_hi_but_not_in_counts():
 
 _FLUENTS = ["p(a)", "p(b)", "q(a,b)", "q(b,a)", "q(a,a)", "r(b)"]
 _STATICS = ["s(a)", "s(b)", "u(a)"]
-_BODIES = ["holds(p(X),T)", "not holds(p(X),T)", "holds(q(X,Y),T)", "not holds(q(Y,X),T)", "s(Y)", "not u(X)",
-           "holds(q(X,Z),T), Z != Y", "not holds(r(Y),T)", "X = Y", "X != Y"]
+_BODIES = [
+    "holds(p(X),T)",
+    "not holds(p(X),T)",
+    "holds(q(X,Y),T)",
+    "not holds(q(Y,X),T)",
+    "s(Y)",
+    "not u(X)",
+    "holds(q(X,Z),T), Z != Y",
+    "not holds(r(Y),T)",
+    "X = Y",
+    "X != Y",
+]
 _HEADS = ["holds(r(X),T+1)", "-holds(p(X),T+1)", "holds(q(Y,X),T+1)", "-holds(q(X,Y),T+1)"]
 
 
@@ -87,7 +115,9 @@ def _rules_and_examples(draw):
         act = draw(st.sampled_from(["go", "take"]))
         rules.append(f":- action({act}(X,Y),T), {body}.")
     for _ in range(draw(st.integers(0, 3))):
-        rules.append(f"{draw(st.sampled_from(_HEADS))} :- action({draw(st.sampled_from(['go', 'take']))}(X,Y),T).")
+        rules.append(
+            f"{draw(st.sampled_from(_HEADS))} :- action({draw(st.sampled_from(['go', 'take']))}(X,Y),T)."
+        )
     examples = []
     for i in range(draw(st.integers(1, 8))):
         state = sorted(draw(st.sets(st.sampled_from(_FLUENTS))))

@@ -141,8 +141,15 @@ def test_in_and_holding_facts_match_positions():
 def test_unknown_or_malformed_commands_do_nothing():
     env = TabletopEnv(task="pick_place")
     _, before = env.reset(seed=0)
-    for command in ["fly(away)", "grasp(red_cube_1", "grasp(goal_tray,power)", "grasp(red_cube_1,iron)",
-                    "rotate(up,90)", "", "place(red_cube_1,red_cube_1)"]:
+    for command in [
+        "fly(away)",
+        "grasp(red_cube_1",
+        "grasp(goal_tray,power)",
+        "grasp(red_cube_1,iron)",
+        "rotate(up,90)",
+        "",
+        "place(red_cube_1,red_cube_1)",
+    ]:
         obs, reward, terminated, _, info = env.step(command)
         assert obs == "Nothing happens." and not info["success"] and info["action_atom"] is None
         assert reward == 0.0 and not terminated and info["facts"] == before["facts"]
@@ -166,7 +173,9 @@ def replay_parse(env, seed, extra=()):
     parsed = TEMPLATES.apply(obs, set(), set())
     assert parsed.unmatched == []
     assert parsed.state == set(info["facts"]) and parsed.statics == set(info["statics"])
-    assert TEMPLATES.parse_instruction(info["instruction"], info["facts"] + info["statics"]) == sorted(info["goal"])
+    assert TEMPLATES.parse_instruction(info["instruction"], info["facts"] + info["statics"]) == sorted(
+        info["goal"]
+    )
     state, texts = parsed.state, [obs]
     for command in [*extra, *info["reference_plan"]]:
         obs, _, terminated, truncated, info = env.step(command)
@@ -181,21 +190,36 @@ def replay_parse(env, seed, extra=()):
     return texts, info
 
 
-@pytest.mark.parametrize("setting,task,seed", [("static", "pick_place", 0), ("static", "hanoi", 1),
-                                               ("low", "clean_up", 2), ("high", "pick_place", 3),
-                                               ("high", "hanoi", 4)])
+@pytest.mark.parametrize(
+    "setting,task,seed",
+    [
+        ("static", "pick_place", 0),
+        ("static", "hanoi", 1),
+        ("low", "clean_up", 2),
+        ("high", "pick_place", 3),
+        ("high", "hanoi", 4),
+    ],
+)
 def test_text_parses_back_to_the_facts(setting, task, seed):
-    wrong = {"pick_place": ["grasp(cardboard_box_1,power)", "grasp(paper_cup_1,power)"],
-             "clean_up": ["grasp(paper_cup_1,power)", "place(paper_cup_1,trash_bin)"],
-             "hanoi": ["grasp(tile_1,power)" if setting != "high" else "grasp(disc_1,standard)", "open_gripper",
-                       "rotate(left,90)", "move_to(peg_2)", "back_to_default_pose"]}[task]
+    wrong = {
+        "pick_place": ["grasp(cardboard_box_1,power)", "grasp(paper_cup_1,power)"],
+        "clean_up": ["grasp(paper_cup_1,power)", "place(paper_cup_1,trash_bin)"],
+        "hanoi": [
+            "grasp(tile_1,power)" if setting != "high" else "grasp(disc_1,standard)",
+            "open_gripper",
+            "rotate(left,90)",
+            "move_to(peg_2)",
+            "back_to_default_pose",
+        ],
+    }[task]
     texts, info = replay_parse(TabletopEnv(setting=setting, task=task), seed, wrong)
     if setting == "high":
         assert any(t.startswith("Your new task is to:") or " Your new task is to: " in t for t in texts)
         assert any(p["kind"] == "goal_change" for p in info["perturbations"])
     if setting != "static":
-        assert any("Someone " in t for t in texts) == bool([p for p in info["perturbations"]
-                                                             if p["kind"] in ("moved", "nudged")])
+        assert any("Someone " in t for t in texts) == bool(
+            [p for p in info["perturbations"] if p["kind"] in ("moved", "nudged")]
+        )
 
 
 def test_low_setting_moves_objects_and_says_so():
@@ -211,8 +235,10 @@ def test_low_setting_moves_objects_and_says_so():
         name = event["detail"]["object"].replace("_", " ")
         verb = "moves" if event["kind"] == "moved" else "nudges"
         assert f"Someone {verb} the {name}." in seen[event["step"] - 1]
-        assert np.allclose(env.sim.position(event["detail"]["object"])[:2], event["detail"]["to"], atol=0.03) \
+        assert (
+            np.allclose(env.sim.position(event["detail"]["object"])[:2], event["detail"]["to"], atol=0.03)
             or event is not events[-1]
+        )
 
 
 def test_high_setting_brings_new_kinds_and_heavier_objects():
@@ -246,7 +272,9 @@ def preconditions():
 
 def admitted(rules: str, step: dict) -> bool:
     facts = [f"holds({f},0)." for f in step["state"]] + [f"{s}." for s in step["statics"]]
-    return bool(solve_text(rules + "\n" + "\n".join(facts) + f"\naction({step['action_atom']},0).").satisfiable)
+    return bool(
+        solve_text(rules + "\n" + "\n".join(facts) + f"\naction({step['action_atom']},0).").satisfiable
+    )
 
 
 def test_seed_set_and_expert_rules_agree_with_the_physics():
@@ -267,4 +295,6 @@ def test_seed_set_regenerates_byte_identically(tmp_path):
     from nesyc_cli.envs.tabletop.collect import write_seed_set
 
     out = write_seed_set(str(tmp_path / "seed.jsonl"))
-    assert open(out, encoding="utf-8").read() == data_path("experiences", "tabletop_complete.jsonl").read_text()
+    assert (
+        open(out, encoding="utf-8").read() == data_path("experiences", "tabletop_complete.jsonl").read_text()
+    )

@@ -12,7 +12,7 @@ from nesyc_cli.envs import make_env
 from nesyc_cli.envs.generators import fill, kind
 from nesyc_cli.templates import to_display
 
-EPISODES = 102   # per domain, split over the three settings
+EPISODES = 102  # per domain, split over the three settings
 STEPS = 8
 
 
@@ -51,7 +51,9 @@ def test_observations_and_instructions_round_trip(name):
                 assert parsed.state == set(info["facts"]), (seed, command, obs)
                 assert parsed.failed == (not info["success"])
                 state = parsed.state
-                if any(p["kind"] == "goal_change" and p["step"] == info["step"] for p in info["perturbations"]):
+                if any(
+                    p["kind"] == "goal_change" and p["step"] == info["step"] for p in info["perturbations"]
+                ):
                     _check_instruction(templates, info)
                 if done or trunc:
                     break
@@ -61,7 +63,9 @@ def test_observations_and_instructions_round_trip(name):
 
 def _check_instruction(templates, info):
     known = info["facts"] + info["statics"]
-    assert templates.parse_instruction(info["instruction"], known) == sorted(info["goal"]), info["instruction"]
+    assert templates.parse_instruction(info["instruction"], known) == sorted(info["goal"]), info[
+        "instruction"
+    ]
 
 
 @pytest.mark.parametrize("name", ["household", "virtualhome", "crafting"])
@@ -78,15 +82,22 @@ def test_every_paraphrase_parses_back_to_its_goal(name):
         kinds = [kind(c) for c in scene.objects]
         from nesyc_cli.envs.generators import sample_task
 
-        spec = sample_task(inner.world.config, scene, lambda c, s=scene: inner.world.types_of(s.objects[c]),
-                           np.random.default_rng(seed), set(known))
+        spec = sample_task(
+            inner.world.config,
+            scene,
+            lambda c, s=scene: inner.world.types_of(s.objects[c]),
+            np.random.default_rng(seed),
+            set(known),
+        )
         goal_patterns = sorted(tasks[spec.task_type]["goal"])
         for template in templates.instructions:
             if sorted(template.goal) != goal_patterns:
                 continue
             for bare in (True, False):
-                names = {s: to_display(kind(c) if bare and kinds.count(kind(c)) == 1 else c)
-                         for s, c in spec.binding.items()}
+                names = {
+                    s: to_display(kind(c) if bare and kinds.count(kind(c)) == 1 else c)
+                    for s, c in spec.binding.items()
+                }
                 text = fill(template.pattern, names)
                 assert templates.parse_instruction(text, known) == sorted(spec.goal), text
             covered.add(template.pattern)

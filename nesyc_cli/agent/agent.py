@@ -68,10 +68,21 @@ class EpisodeResult:
     seed_group: int = 0
 
     def to_json(self) -> dict:
-        return {"episode": self.episode, "seed": self.seed, "sr": int(self.success), "gc": round(self.goal_conditions, 4),
-                "step": round(self.step_score, 4), "steps": self.steps, "failed_actions": self.failed_actions,
-                "refinements": self.refinements, "replans": self.replans, "rules_before": self.rules_before,
-                "rules_after": self.rules_after, "seconds": round(self.seconds, 3), "note": self.note}
+        return {
+            "episode": self.episode,
+            "seed": self.seed,
+            "sr": int(self.success),
+            "gc": round(self.goal_conditions, 4),
+            "step": round(self.step_score, 4),
+            "steps": self.steps,
+            "failed_actions": self.failed_actions,
+            "refinements": self.refinements,
+            "replans": self.replans,
+            "rules_before": self.rules_before,
+            "rules_after": self.rules_after,
+            "seconds": round(self.seconds, 3),
+            "note": self.note,
+        }
 
 
 Say = Callable[[str], None]
@@ -82,7 +93,7 @@ def _split_task(text: str) -> tuple[str, str | None]:
     match = _NEW_TASK.search(text)
     if not match:
         return text, None
-    return (text[:match.start()] + text[match.end():]).strip(), match.group(1).strip()
+    return (text[: match.start()] + text[match.end() :]).strip(), match.group(1).strip()
 
 
 def _rule_count(program: asp.Program) -> int:
@@ -121,8 +132,16 @@ def _support(rule: asp.Rule) -> int:
 class Agent:
     """One NeSyC agent: rules, the experience set T, and working memory M across episodes."""
 
-    def __init__(self, env_name: str, rules: asp.Program, experiences: Sequence[Example], config: AgentConfig,
-                 seed: int = 0, say: Say | None = None, llm_client=None):
+    def __init__(
+        self,
+        env_name: str,
+        rules: asp.Program,
+        experiences: Sequence[Example],
+        config: AgentConfig,
+        seed: int = 0,
+        say: Say | None = None,
+        llm_client=None,
+    ):
         config.validate()
         self.env_name = env_name
         self.rules = rules
@@ -143,8 +162,9 @@ class Agent:
 
     def refine(self, memory: list[Example]) -> None:
         examples = [_as_source(e, "T") for e in self.experience] + [_as_source(e, "M") for e in memory]
-        induction = InductionConfig(alpha=self.config.alpha, lam=self.config.lam, itermax=self.config.itermax,
-                                    seed=self.seed)
+        induction = InductionConfig(
+            alpha=self.config.alpha, lam=self.config.lam, itermax=self.config.itermax, seed=self.seed
+        )
         result = induce(examples, induction, old=self.rules)
         self.rules = asp.load_rules(render(result), "<refined>")
 
@@ -171,14 +191,31 @@ class Agent:
                 break
             if not plan:
                 tabu = set(tried)
-                result = planner.plan(_without(self.rules, tabu), state, statics, goal, self.config.max_horizon,
-                                      self.config.plan_timeout)
+                result = planner.plan(
+                    _without(self.rules, tabu),
+                    state,
+                    statics,
+                    goal,
+                    self.config.max_horizon,
+                    self.config.plan_timeout,
+                )
                 replans += 1
                 if not result.found and self.config.method == "nesyc":
                     result = self._explore(state, statics, goal, tabu) or result
-                if not result.found and self.config.method == "nesyc" and experiments < self.config.experiments:
-                    trial = self._experiment(state, statics, goal, executed, tried | set(executed),
-                                             [m.action for m in memory if not m.label], memory)
+                if (
+                    not result.found
+                    and self.config.method == "nesyc"
+                    and experiments < self.config.experiments
+                ):
+                    trial = self._experiment(
+                        state,
+                        statics,
+                        goal,
+                        executed,
+                        tried | set(executed),
+                        [m.action for m in memory if not m.label],
+                        memory,
+                    )
                     if trial is not None:
                         experiments += 1
                         self.say(f"  no plan; trying an action whose effects are unknown: {trial}")
@@ -196,10 +233,29 @@ class Agent:
             success = bool(info.get("success", True))
             text, announced = _split_task(next_observation)
             next_state, statics = self.read_state(text, state, statics)
-            memory.append(Example(f"{episode_id}#{len(steps)}", int(success), action, sorted(state),
-                                  sorted(statics), sorted(next_state), source="M"))
-            steps.append(Step(observation, command, success, next_observation, sorted(state), action,
-                              sorted(next_state), sorted(statics)))
+            memory.append(
+                Example(
+                    f"{episode_id}#{len(steps)}",
+                    int(success),
+                    action,
+                    sorted(state),
+                    sorted(statics),
+                    sorted(next_state),
+                    source="M",
+                )
+            )
+            steps.append(
+                Step(
+                    observation,
+                    command,
+                    success,
+                    next_observation,
+                    sorted(state),
+                    action,
+                    sorted(next_state),
+                    sorted(statics),
+                )
+            )
             executed.append(action)
             self.say(f"  {len(steps):>2}. {command} -> {'ok' if success else 'FAILED'}")
             observation = next_observation
@@ -234,14 +290,29 @@ class Agent:
             self.experience += memory  # T <- T ∪ M once the episode is over
         met, total = goal_conditions(info.get("goal", goal), info.get("facts", sorted(state)))
         return EpisodeResult(
-            episode=episode_id, seed=seed, success=total > 0 and met == total,
-            goal_conditions=met / total if total else 0.0, step_score=step_match(executed, reference),
-            steps=len(steps), failed_actions=failed, refinements=refinements, replans=replans,
-            rules_before=rules_before, rules_after=_rule_count(self.rules), seconds=time.perf_counter() - started,
-            note=note, log=Episode(episode=episode_id, instruction=instruction,
-                                   initial_observation=steps[0].observation if steps else observation,
-                                   trajectory=steps, env=self.env_name, goal=sorted(goal),
-                                   extra={"method": self.config.method, "seed": seed}))
+            episode=episode_id,
+            seed=seed,
+            success=total > 0 and met == total,
+            goal_conditions=met / total if total else 0.0,
+            step_score=step_match(executed, reference),
+            steps=len(steps),
+            failed_actions=failed,
+            refinements=refinements,
+            replans=replans,
+            rules_before=rules_before,
+            rules_after=_rule_count(self.rules),
+            seconds=time.perf_counter() - started,
+            note=note,
+            log=Episode(
+                episode=episode_id,
+                instruction=instruction,
+                initial_observation=steps[0].observation if steps else observation,
+                trajectory=steps,
+                env=self.env_name,
+                goal=sorted(goal),
+                extra={"method": self.config.method, "seed": seed},
+            ),
+        )
 
     def _explore(self, state: set[str], statics: set[str], goal: list[str], tabu: set[str]):
         """No plan under the rules: try without one weakly supported constraint that stands in the way.
@@ -251,14 +322,24 @@ class Agent:
         suspects = sorted(self.rules.of_kind(asp.PRECONDITION), key=lambda r: (_support(r), r.sort_key))
         for rule in suspects[: self.config.explore_tries]:
             relaxed = _without(asp.Program([r for r in self.rules.rules if r is not rule]), tabu)
-            result = planner.plan(relaxed, state, statics, goal, self.config.max_horizon, self.config.plan_timeout)
+            result = planner.plan(
+                relaxed, state, statics, goal, self.config.max_horizon, self.config.plan_timeout
+            )
             if result.found:
                 self.say(f"  exploring without: {rule.text}")
                 return result
         return None
 
-    def _experiment(self, state: set[str], statics: set[str], goal: list[str], executed: list[str],
-                    tried: set[str], failures: list[str], memory: list[Example]) -> str | None:
+    def _experiment(
+        self,
+        state: set[str],
+        statics: set[str],
+        goal: list[str],
+        executed: list[str],
+        tried: set[str],
+        failures: list[str],
+        memory: list[Example],
+    ) -> str | None:
         """An admissible action of a kind whose effects the rules do not know, on the objects of the goal or
         of the last action: trying it is how the agent learns what, say, `unlock` does."""
         from nesyc_cli.logic.terms import constants, parse_atom
@@ -279,10 +360,14 @@ class Agent:
             if name in known_effects or name in succeeded:
                 continue  # effects already learned, or seen to succeed and change nothing
             # what filled a slot elsewhere (the {r} of "take {o} from {r}") says what may fill it here
-            choices = [[c for c in focus if slot_types.get(slot, set()) <= kinds.get(c, set())] for slot in slots]
+            choices = [
+                [c for c in focus if slot_types.get(slot, set()) <= kinds.get(c, set())] for slot in slots
+            ]
             for args in itertools.product(*choices):
                 closest = min((focus.index(a) for a in args), default=-1)  # simplest, then nearest first
-                candidates.append((arity, closest, order, f"{name}({','.join(args)})" if args else name, name))
+                candidates.append(
+                    (arity, closest, order, f"{name}({','.join(args)})" if args else name, name)
+                )
         for *_, atom, _name in sorted(candidates):
             # rules for an action never seen to succeed are guesses; the experiment is what tests them
             if atom not in tried:
@@ -300,7 +385,9 @@ class Agent:
                 continue
             atom = parse_atom(example.action)
             for slot, arg in zip(slots.get(atom.signature, ()), atom.args, strict=False):
-                kinds = {f.partition("(")[0] for f in example.statics if f.endswith(f"({arg})") and "," not in f}
+                kinds = {
+                    f.partition("(")[0] for f in example.statics if f.endswith(f"({arg})") and "," not in f
+                }
                 out[slot] = out[slot] & kinds if slot in out else kinds
         return out
 
@@ -312,8 +399,16 @@ class Agent:
 
 
 def _as_source(example: Example, source: str) -> Example:
-    return Example(example.id, example.label, example.action, example.state, example.statics, example.next_state,
-                   source, example.weight)
+    return Example(
+        example.id,
+        example.label,
+        example.action,
+        example.state,
+        example.statics,
+        example.next_state,
+        source,
+        example.weight,
+    )
 
 
 # ---------------------------------------------------------------- starting rules
@@ -332,8 +427,14 @@ def seed_examples(env_name: str, path: str | None = None) -> list[Example]:
     return parse_episodes(read_episodes(path), "facts", None, source_name(path))
 
 
-def starting_rules(env_name: str, method: str, examples: Sequence[Example], rules_path: str | None,
-                   seed: int, config: AgentConfig) -> asp.Program:
+def starting_rules(
+    env_name: str,
+    method: str,
+    examples: Sequence[Example],
+    rules_path: str | None,
+    seed: int,
+    config: AgentConfig,
+) -> asp.Program:
     if rules_path:
         return asp.load_rule_file(rules_path)
     if method == "clmasp":
@@ -358,28 +459,51 @@ class RunReport:
         for r in self.episodes:
             groups.setdefault(r.seed_group, []).append(r)
         metrics = {}
-        for key, get in (("sr", lambda r: 100.0 * r.success), ("gc", lambda r: 100.0 * r.goal_conditions),
-                         ("step", lambda r: 100.0 * r.step_score)):
+        for key, get in (
+            ("sr", lambda r: 100.0 * r.success),
+            ("gc", lambda r: 100.0 * r.goal_conditions),
+            ("step", lambda r: 100.0 * r.step_score),
+        ):
             if len(groups) > 1:
                 values = [statistics.mean(get(r) for r in g) for g in groups.values()]
                 over = "seeds"
             else:
                 values = [get(r) for r in self.episodes]
                 over = "episodes"
-            metrics[key] = {"mean": round(statistics.mean(values), 2) if values else 0.0,
-                            "std": round(statistics.pstdev(values), 2) if len(values) > 1 else 0.0}
+            metrics[key] = {
+                "mean": round(statistics.mean(values), 2) if values else 0.0,
+                "std": round(statistics.pstdev(values), 2) if len(values) > 1 else 0.0,
+            }
         first = self.episodes[0] if self.episodes else None
-        return {"env": self.env, "setting": self.setting, "method": self.method, "seeds": self.seeds,
-                "episodes": len(self.episodes), "std_over": over if self.episodes else "episodes", **metrics,
-                "refinements": sum(r.refinements for r in self.episodes),
-                "failed_actions": sum(r.failed_actions for r in self.episodes),
-                "rules_before": first.rules_before if first else 0,
-                "rules_after": self.episodes[-1].rules_after if first else 0}
+        return {
+            "env": self.env,
+            "setting": self.setting,
+            "method": self.method,
+            "seeds": self.seeds,
+            "episodes": len(self.episodes),
+            "std_over": over if self.episodes else "episodes",
+            **metrics,
+            "refinements": sum(r.refinements for r in self.episodes),
+            "failed_actions": sum(r.failed_actions for r in self.episodes),
+            "rules_before": first.rules_before if first else 0,
+            "rules_after": self.episodes[-1].rules_after if first else 0,
+        }
 
 
-def run(env_name: str, setting: str, episodes: int, seed: int, method: str = "nesyc", seeds: int = 1,
-        experiences: str | None = None, rules: str | None = None, config: AgentConfig | None = None,
-        say: Say | None = None, env_kwargs: dict | None = None, llm_client=None) -> RunReport:
+def run(
+    env_name: str,
+    setting: str,
+    episodes: int,
+    seed: int,
+    method: str = "nesyc",
+    seeds: int = 1,
+    experiences: str | None = None,
+    rules: str | None = None,
+    config: AgentConfig | None = None,
+    say: Say | None = None,
+    env_kwargs: dict | None = None,
+    llm_client=None,
+) -> RunReport:
     """Run one method for `episodes` episodes under each of `seeds` consecutive seeds."""
     from nesyc_cli.envs import make_env
 
@@ -401,9 +525,11 @@ def run(env_name: str, setting: str, episodes: int, seed: int, method: str = "ne
                 result = agent.run_episode(env, episode_seed, episode_id)
                 result.seed_group = group
                 report.episodes.append(result)
-                say(f"  {'SUCCESS' if result.success else 'fail'}: GC {result.goal_conditions:.2f}, "
+                say(
+                    f"  {'SUCCESS' if result.success else 'fail'}: GC {result.goal_conditions:.2f}, "
                     f"{result.steps} steps, {result.failed_actions} failed, {result.refinements} refinements"
-                    + (f" ({result.note})" if result.note else ""))
+                    + (f" ({result.note})" if result.note else "")
+                )
         finally:
             env.close()
         report.final_rules = agent.rules

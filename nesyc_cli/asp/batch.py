@@ -65,9 +65,11 @@ def _batch_statements(text: str, origin: str, kind: str, fluent: str | None) -> 
 
 def _batch_text(rules: Sequence[Rule]) -> str:
     """Rewrite rules so that violations and effects are reported per example and per rule index."""
-    out = [statement.replace(_INDEX, str(index))
-           for index, rule in enumerate(rules)
-           for statement in _batch_statements(rule.text, rule.origin, rule.kind, rule.fluent)]
+    out = [
+        statement.replace(_INDEX, str(index))
+        for index, rule in enumerate(rules)
+        for statement in _batch_statements(rule.text, rule.origin, rule.kind, rule.fluent)
+    ]
     out.append("#show __viol/2. #show __bgviol/2. #show __add/3. #show __delete/3.")
     return "\n".join(out)
 
@@ -117,13 +119,16 @@ def evaluate_batch(rules: Sequence[Rule], facts: str, options: Iterable[str] = (
     return outcome
 
 
-def evaluate_one(rules_text: str, state: Iterable[str], action: str, statics: Iterable[str],
-                 options: Iterable[str] = ()) -> tuple[bool, set[str], set[str]]:
+def evaluate_one(
+    rules_text: str, state: Iterable[str], action: str, statics: Iterable[str], options: Iterable[str] = ()
+) -> tuple[bool, set[str], set[str]]:
     """Reference semantics: one solve of the rule text on one transition's interpretation.
 
     Returns (admitted, fluents added at time 1, fluents deleted at time 1).
     """
-    facts = " ".join([f"holds({f},0)." for f in state] + [f"action({action},0)."] + [f"{s}." for s in statics])
+    facts = " ".join(
+        [f"holds({f},0)." for f in state] + [f"action({action},0)."] + [f"{s}." for s in statics]
+    )
     result = solve_text(rules_text + "\n" + facts + "\n#show holds/2. #show -holds/2.", options)
     admitted = bool(result.satisfiable)
     if not admitted:

@@ -72,7 +72,9 @@ def _refuse_unsafe_constructs(text: str, origin: str) -> None:
     for match in _DIRECTIVE.finditer(_blank_comments(text)):
         line = text.count("\n", 0, match.start()) + 1
         if match.group(2):
-            raise RuleError("@-terms are not allowed: they call script functions; use plain terms", origin, line)
+            raise RuleError(
+                "@-terms are not allowed: they call script functions; use plain terms", origin, line
+            )
         raise RuleError(_FORBIDDEN[match.group(1)], origin, line)
 
 
@@ -92,8 +94,10 @@ class Log:
             reason = m.group(4)
             if reason.startswith("unsafe variables"):
                 names = sorted(set(re.findall(r"'([^']+)' is unsafe", message)))
-                reason = (f"unsafe variable{'s' if len(names) > 1 else ''} {', '.join(names)}: each variable "
-                          "must also occur in a positive body literal")
+                reason = (
+                    f"unsafe variable{'s' if len(names) > 1 else ''} {', '.join(names)}: each variable "
+                    "must also occur in a positive body literal"
+                )
             elif rest and reason.endswith(":"):
                 reason = f"{reason} {rest[0].strip()}"
             return RuleError(reason, origin, int(m.group(1)) + line_offset)
@@ -156,11 +160,18 @@ def _classify(statement: cast.AST) -> tuple[str, str | None, str | None]:
     action = _action_name(body)
     if head.ast_type == cast.ASTType.Literal and head.atom.ast_type == cast.ASTType.BooleanConstant:
         return (PRECONDITION, action, None) if action and not head.atom.value else (BACKGROUND, None, None)
-    if head.ast_type == cast.ASTType.Literal and head.sign == cast.Sign.NoSign and \
-            head.atom.ast_type == cast.ASTType.SymbolicAtom:
+    if (
+        head.ast_type == cast.ASTType.Literal
+        and head.sign == cast.Sign.NoSign
+        and head.atom.ast_type == cast.ASTType.SymbolicAtom
+    ):
         fn, negated = function_of(head.atom.symbol)
-        if fn is not None and fn.name == "holds" and len(fn.arguments) == 2 and \
-                fn.arguments[1].ast_type == cast.ASTType.BinaryOperation:
+        if (
+            fn is not None
+            and fn.name == "holds"
+            and len(fn.arguments) == 2
+            and fn.arguments[1].ast_type == cast.ASTType.BinaryOperation
+        ):
             return (DELETE if negated else ADD), action, str(fn.arguments[0])
     return BACKGROUND, None, None
 
@@ -168,10 +179,10 @@ def _classify(statement: cast.AST) -> tuple[str, str | None, str | None]:
 def _source_slice(lines: list[str], loc: cast.Location) -> str:
     begin, end = loc.begin, loc.end
     if begin.line == end.line:
-        return lines[begin.line - 1][begin.column - 1:end.column - 1]
-    parts = [lines[begin.line - 1][begin.column - 1:]]
-    parts += lines[begin.line:end.line - 1]
-    parts.append(lines[end.line - 1][:end.column - 1])
+        return lines[begin.line - 1][begin.column - 1 : end.column - 1]
+    parts = [lines[begin.line - 1][begin.column - 1 :]]
+    parts += lines[begin.line : end.line - 1]
+    parts.append(lines[end.line - 1][: end.column - 1])
     return "\n".join(parts)
 
 
@@ -200,8 +211,17 @@ def load_rules(text: str, origin: str = "<rules>") -> Program:
             rule_kind, action, fluent = _classify(statement)
         else:
             rule_kind, action, fluent = BACKGROUND, None, None
-        program.rules.append(Rule(text=_source_slice(lines, loc).strip(), kind=rule_kind, action=action,
-                                  fluent=fluent, line=line, origin=origin, comment=comment))
+        program.rules.append(
+            Rule(
+                text=_source_slice(lines, loc).strip(),
+                kind=rule_kind,
+                action=action,
+                fluent=fluent,
+                line=line,
+                origin=origin,
+                comment=comment,
+            )
+        )
     return program
 
 

@@ -41,9 +41,12 @@ def _time_ref(term: cast.AST) -> tuple[str | None, int] | None:
         return term.name, 0
     if term.ast_type == cast.ASTType.SymbolicTerm and term.symbol.type == clingo.SymbolType.Number:
         return None, term.symbol.number
-    if term.ast_type == cast.ASTType.BinaryOperation and term.left.ast_type == cast.ASTType.Variable and \
-            term.right.ast_type == cast.ASTType.SymbolicTerm and \
-            term.right.symbol.type == clingo.SymbolType.Number:
+    if (
+        term.ast_type == cast.ASTType.BinaryOperation
+        and term.left.ast_type == cast.ASTType.Variable
+        and term.right.ast_type == cast.ASTType.SymbolicTerm
+        and term.right.symbol.type == clingo.SymbolType.Number
+    ):
         sign = {cast.BinaryOperator.Plus: 1, cast.BinaryOperator.Minus: -1}.get(term.operator_type)
         if sign is not None:
             return term.left.name, sign * term.right.symbol.number
@@ -101,8 +104,12 @@ def _necessary(body: Sequence[cast.AST]) -> tuple | None:
         return None
     for first, second in ((body[0], body[1]), (body[1], body[0])):
         fn = positive_atom(first, "action", 2)
-        if fn is None or second.ast_type != cast.ASTType.Literal or second.sign != cast.Sign.Negation or \
-                second.atom.ast_type != cast.ASTType.SymbolicAtom:
+        if (
+            fn is None
+            or second.ast_type != cast.ASTType.Literal
+            or second.sign != cast.Sign.Negation
+            or second.atom.ast_type != cast.ASTType.SymbolicAtom
+        ):
             continue
         act, time = fn.arguments
         if act.ast_type != cast.ASTType.Function or time.ast_type != cast.ASTType.Variable or not act.name:
@@ -116,8 +123,11 @@ def _necessary(body: Sequence[cast.AST]) -> tuple | None:
 
 def rule_shape(rule: Rule) -> RuleShape:
     """Time references, action signatures, fluent signatures and a necessary precondition of one rule."""
-    statements = [s for s in parse_statements(rule.text, rule.origin)
-                  if s.ast_type not in (cast.ASTType.Comment, cast.ASTType.Program)]
+    statements = [
+        s
+        for s in parse_statements(rule.text, rule.origin)
+        if s.ast_type not in (cast.ASTType.Comment, cast.ASTType.Program)
+    ]
     if len(statements) != 1:
         raise RuleError("expected one statement", rule.origin, rule.line)
     statement = statements[0]
@@ -130,13 +140,22 @@ def rule_shape(rule: Rule) -> RuleShape:
     for literal in statement.body:
         body(literal)
     if head.bad or body.bad:
-        raise RuleError(f"unsupported time argument {(head.bad or body.bad)[0]}: use T, T+1 or a number",
-                        rule.origin, rule.line)
+        raise RuleError(
+            f"unsupported time argument {(head.bad or body.bad)[0]}: use T, T+1 or a number",
+            rule.origin,
+            rule.line,
+        )
     actions = tuple(sorted({s for s, _ in head.actions + body.actions if s}))
-    return RuleShape("rule", tuple(head.refs + body.refs), tuple(head.refs),
-                     tuple(r for _, r in body.actions), actions,
-                     tuple(sorted(head.fluents | body.fluents)), _necessary(statement.body),
-                     tuple(sorted(head.positive)))
+    return RuleShape(
+        "rule",
+        tuple(head.refs + body.refs),
+        tuple(head.refs),
+        tuple(r for _, r in body.actions),
+        actions,
+        tuple(sorted(head.fluents | body.fluents)),
+        _necessary(statement.body),
+        tuple(sorted(head.positive)),
+    )
 
 
 class _Substitute(cast.Transformer):
@@ -171,6 +190,8 @@ def substitute(text: str, mapping: dict[str, str], origin: str = "<rule>") -> st
 
 def substitute_literal(text: str, mapping: dict[str, str]) -> str:
     """One body literal (e.g. `holds(on(X,Y),T)`) with variables replaced by terms."""
-    statement = [s for s in parse_statements(f":- {text}.", "<literal>") if s.ast_type == cast.ASTType.Rule][0]
+    statement = [s for s in parse_statements(f":- {text}.", "<literal>") if s.ast_type == cast.ASTType.Rule][
+        0
+    ]
     transformer = _Substitute({k: _term_ast(v) for k, v in mapping.items()})
     return str(transformer(statement.body[0]))

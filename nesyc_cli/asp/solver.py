@@ -20,8 +20,10 @@ def symbol_value(symbol: clingo.Symbol):
     if symbol.type == clingo.SymbolType.Function:
         if not symbol.arguments:
             return ("-" if symbol.negative else "") + symbol.name
-        return (("-" if symbol.negative else "") + symbol.name,
-                tuple(symbol_value(a) for a in symbol.arguments))
+        return (
+            ("-" if symbol.negative else "") + symbol.name,
+            tuple(symbol_value(a) for a in symbol.arguments),
+        )
     return str(symbol)
 
 
@@ -43,7 +45,9 @@ class Solver:
         except RuntimeError as exc:
             raise NesycError(f"bad clingo option in {' '.join(options)}: {exc}") from None
 
-    def add(self, text: str, part: str = "base", params: Sequence[str] = (), origin: str = "<program>") -> None:
+    def add(
+        self, text: str, part: str = "base", params: Sequence[str] = (), origin: str = "<program>"
+    ) -> None:
         try:
             self._control.add(part, list(params), text)
         except RuntimeError:

@@ -7,8 +7,9 @@ import time
 import numpy as np
 
 
-def env_steps_per_second(name: str, steps: int = 2000, seed: int = 0, setting: str = "static",
-                         replan: bool = False) -> float:
+def env_steps_per_second(
+    name: str, steps: int = 2000, seed: int = 0, setting: str = "static", replan: bool = False
+) -> float:
     """Steps per second of env.step on a seeded walk (half reference plan, half random actions).
 
     Only env.step and env.reset are timed; choosing the next command is not.

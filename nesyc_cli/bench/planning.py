@@ -131,8 +131,13 @@ def blocksworld_task(n: int, rng: random.Random) -> dict:
     goal = sorted(a for a in _tower_facts(_towers(blocks, rng)) if a.startswith("on("))
     if set(goal) <= set(state) or not goal:
         return blocksworld_task(n, rng)
-    return {"domain": "blocksworld", "name": f"blocks{n}", "state": state,
-            "statics": [f"block({b})" for b in blocks], "goal": goal}
+    return {
+        "domain": "blocksworld",
+        "name": f"blocks{n}",
+        "state": state,
+        "statics": [f"block({b})" for b in blocks],
+        "goal": goal,
+    }
 
 
 def gripper_task(n: int, rng: random.Random) -> dict:
@@ -142,16 +147,28 @@ def gripper_task(n: int, rng: random.Random) -> dict:
     target = rng.choice(rooms)
     if all(r == target for r in where.values()):
         where[balls[0]] = rooms[1 - rooms.index(target)]
-    state = sorted([f"at_robby({rng.choice(rooms)})", "free(left)", "free(right)"]
-                   + [f"at({b},{r})" for b, r in where.items()])
-    statics = sorted([f"room({r})" for r in rooms] + [f"ball({b})" for b in balls]
-                     + ["gripper(left)", "gripper(right)"])
-    return {"domain": "gripper", "name": f"gripper{n}", "state": state, "statics": statics,
-            "goal": sorted(f"at({b},{target})" for b in balls)}
+    state = sorted(
+        [f"at_robby({rng.choice(rooms)})", "free(left)", "free(right)"]
+        + [f"at({b},{r})" for b, r in where.items()]
+    )
+    statics = sorted(
+        [f"room({r})" for r in rooms] + [f"ball({b})" for b in balls] + ["gripper(left)", "gripper(right)"]
+    )
+    return {
+        "domain": "gripper",
+        "name": f"gripper{n}",
+        "state": state,
+        "statics": statics,
+        "goal": sorted(f"at({b},{target})" for b in balls),
+    }
 
 
-def generate_tasks(blocks: tuple[int, ...] = (3, 4, 5, 6), balls: tuple[int, ...] = (2, 3, 4),
-                   per_size: int = 3, seed: int = 0) -> list[dict]:
+def generate_tasks(
+    blocks: tuple[int, ...] = (3, 4, 5, 6),
+    balls: tuple[int, ...] = (2, 3, 4),
+    per_size: int = 3,
+    seed: int = 0,
+) -> list[dict]:
     rng = random.Random(seed)
     tasks = [blocksworld_task(n, rng) for n in blocks for _ in range(per_size)]
     tasks += [gripper_task(n, rng) for n in balls for _ in range(per_size)]
@@ -168,12 +185,15 @@ def _pddl_atom(atom: str) -> str:
 def problem_pddl(task: dict) -> str:
     from nesyc_cli.logic.terms import constants, parse_atom
 
-    objects = sorted({str(c) for a in task["state"] + task["statics"] + task["goal"]
-                      for c in constants(parse_atom(a))})
+    objects = sorted(
+        {str(c) for a in task["state"] + task["statics"] + task["goal"] for c in constants(parse_atom(a))}
+    )
     init = " ".join(_pddl_atom(a) for a in task["state"] + task["statics"])
     goal = " ".join(_pddl_atom(a) for a in task["goal"])
-    return (f"(define (problem {task['name']}) (:domain {task['domain']})\n  (:objects {' '.join(objects)})\n"
-            f"  (:init {init})\n  (:goal (and {goal})))\n")
+    return (
+        f"(define (problem {task['name']}) (:domain {task['domain']})\n  (:objects {' '.join(objects)})\n"
+        f"  (:init {init})\n  (:goal (and {goal})))\n"
+    )
 
 
 def _percentile(values: list[float], q: float) -> float:
@@ -183,8 +203,12 @@ def _percentile(values: list[float], q: float) -> float:
 
 
 def _summary(values: list[float]) -> dict:
-    return {"median_s": round(statistics.median(values), 6), "p95_s": round(_percentile(values, 0.95), 6),
-            "mean_s": round(statistics.fmean(values), 6), "max_s": round(max(values), 6)}
+    return {
+        "median_s": round(statistics.median(values), 6),
+        "p95_s": round(_percentile(values, 0.95), 6),
+        "mean_s": round(statistics.fmean(values), 6),
+        "max_s": round(max(values), 6),
+    }
 
 
 def reference_plan(domain_file: str, problem_file: str) -> list[str] | None:
@@ -200,9 +224,14 @@ def reference_plan(domain_file: str, problem_file: str) -> list[str] | None:
     return None if solution is None else [op.name for op in solution]
 
 
-def bench_planning(blocks: tuple[int, ...] = (3, 4, 5, 6), balls: tuple[int, ...] = (2, 3, 4),
-                   per_size: int = 3, seed: int = 0, reference: bool = True,
-                   max_horizon: int = 40) -> dict:
+def bench_planning(
+    blocks: tuple[int, ...] = (3, 4, 5, 6),
+    balls: tuple[int, ...] = (2, 3, 4),
+    per_size: int = 3,
+    seed: int = 0,
+    reference: bool = True,
+    max_horizon: int = 40,
+) -> dict:
     """Planning time per task (median, p95) for nesyc and, in the same run, pyperplan on the true PDDL."""
     from nesyc_cli import asp
     from nesyc_cli.planning import planner
@@ -218,10 +247,17 @@ def bench_planning(blocks: tuple[int, ...] = (3, 4, 5, 6), balls: tuple[int, ...
         for index, task in enumerate(tasks):
             program = programs[task["domain"]]
             started = time.perf_counter()
-            result = planner.plan(program, task["state"], task["statics"], task["goal"], max_horizon=max_horizon)
+            result = planner.plan(
+                program, task["state"], task["statics"], task["goal"], max_horizon=max_horizon
+            )
             ours.append(time.perf_counter() - started)
-            row = {"task": task["name"], "domain": task["domain"], "length": len(result.actions),
-                   "found": result.found, "seconds": round(ours[-1], 6)}
+            row = {
+                "task": task["name"],
+                "domain": task["domain"],
+                "length": len(result.actions),
+                "found": result.found,
+                "seconds": round(ours[-1], 6),
+            }
             if reference:
                 problem = Path(tmp, f"p{index}.pddl")
                 problem.write_text(problem_pddl(task), encoding="utf-8")

@@ -13,7 +13,11 @@ def synthetic_domain(n_examples: int, n_rules: int, seed: int = 0) -> tuple[str,
     rng = random.Random(seed)
     objects = [f"o{i}" for i in range(30)]
     actions = [f"a{i}" for i in range(5)]
-    unary, binary, statics = [f"p{i}" for i in range(4)], [f"q{i}" for i in range(4)], [f"s{i}" for i in range(4)]
+    unary, binary, statics = (
+        [f"p{i}" for i in range(4)],
+        [f"q{i}" for i in range(4)],
+        [f"s{i}" for i in range(4)],
+    )
     rules: list[str] = []
     while len(rules) < n_rules:
         act = rng.choice(actions)
@@ -32,17 +36,28 @@ def synthetic_domain(n_examples: int, n_rules: int, seed: int = 0) -> tuple[str,
             rules.append(f"holds({rng.choice(unary)}(X),T+1) :- action({act}(X,Y),T).")
     examples = []
     for i in range(n_examples):
-        state = sorted({f"{rng.choice(unary)}({rng.choice(objects)})" for _ in range(12)}
-                       | {f"{rng.choice(binary)}({rng.choice(objects)},{rng.choice(objects)})" for _ in range(12)})
+        state = sorted(
+            {f"{rng.choice(unary)}({rng.choice(objects)})" for _ in range(12)}
+            | {f"{rng.choice(binary)}({rng.choice(objects)},{rng.choice(objects)})" for _ in range(12)}
+        )
         static = sorted({f"{rng.choice(statics)}({rng.choice(objects)})" for _ in range(10)})
         action = f"{rng.choice(actions)}({rng.choice(objects)},{rng.choice(objects)})"
-        examples.append(Example(id=f"syn#{i}", label=rng.randint(0, 1), action=action, state=state,
-                                statics=static, next_state=state))
+        examples.append(
+            Example(
+                id=f"syn#{i}",
+                label=rng.randint(0, 1),
+                action=action,
+                state=state,
+                statics=static,
+                next_state=state,
+            )
+        )
     return "\n".join(rules[:n_rules]) + "\n", examples
 
 
-def scoring_speed(n_examples: int = 2000, n_rules: int = 40, exact_examples: int | None = None,
-                  seed: int = 0) -> dict:
+def scoring_speed(
+    n_examples: int = 2000, n_rules: int = 40, exact_examples: int | None = None, seed: int = 0
+) -> dict:
     """Batch scoring (one ground and solve) against one clingo solve per example, on the same data."""
     from nesyc_cli import asp, scoring
 
@@ -59,10 +74,17 @@ def scoring_speed(n_examples: int = 2000, n_rules: int = 40, exact_examples: int
     rules = len(program.rules)
     batch_rate = rules * len(examples) / batch_seconds
     exact_rate = rules * len(sample) / exact_seconds
-    return {"examples": len(examples), "rules": rules, "batch_seconds": round(batch_seconds, 4),
-            "exact_examples": len(sample), "exact_seconds": round(exact_seconds, 4),
-            "batch_pairs_per_s": round(batch_rate), "exact_pairs_per_s": round(exact_rate),
-            "ratio": round(batch_rate / exact_rate, 1), "agreement": agree / len(sample)}
+    return {
+        "examples": len(examples),
+        "rules": rules,
+        "batch_seconds": round(batch_seconds, 4),
+        "exact_examples": len(sample),
+        "exact_seconds": round(exact_seconds, 4),
+        "batch_pairs_per_s": round(batch_rate),
+        "exact_pairs_per_s": round(exact_rate),
+        "ratio": round(batch_rate / exact_rate, 1),
+        "agreement": agree / len(sample),
+    }
 
 
 def induction_speed(seed: int = 0) -> dict:
@@ -77,13 +99,18 @@ def induction_speed(seed: int = 0) -> dict:
         examples = parse_episodes(read_episodes(str(path)), "facts", source_file=str(path))
         started = time.perf_counter()
         result = induce(examples, InductionConfig(seed=seed))
-        out[path.stem] = {"examples": len(examples), "rules": len(result.rules),
-                          "seconds": round(time.perf_counter() - started, 3)}
+        out[path.stem] = {
+            "examples": len(examples),
+            "rules": len(result.rules),
+            "seconds": round(time.perf_counter() - started, 3),
+        }
     return out
 
 
 def env_speed(seed: int = 0, steps: int = 2000) -> dict:
     from nesyc_cli.bench.envs import env_steps_per_second
 
-    return {name: round(env_steps_per_second(name, steps=steps, seed=seed))
-            for name in ("household", "virtualhome", "crafting")}
+    return {
+        name: round(env_steps_per_second(name, steps=steps, seed=seed))
+        for name in ("household", "virtualhome", "crafting")
+    }

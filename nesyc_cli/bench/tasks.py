@@ -9,8 +9,15 @@ from pathlib import Path
 METRICS = (("sr", "SR"), ("gc", "GC"), ("step", "Step"))
 
 
-def run_table(envs: Sequence[str], settings: Sequence[str], methods: Sequence[str], episodes: int, seeds: int,
-              seed: int = 0, say: Callable[[str], None] | None = None) -> list[dict]:
+def run_table(
+    envs: Sequence[str],
+    settings: Sequence[str],
+    methods: Sequence[str],
+    episodes: int,
+    seeds: int,
+    seed: int = 0,
+    say: Callable[[str], None] | None = None,
+) -> list[dict]:
     from nesyc_cli.agent import agent
 
     say = say or (lambda _m: None)
@@ -19,12 +26,21 @@ def run_table(envs: Sequence[str], settings: Sequence[str], methods: Sequence[st
         for setting in settings:
             for method in methods:
                 say(f"== {env} / {setting} / {method}")
-                report = agent.run(env, setting, episodes, seed, method, seeds,
-                                   say=lambda m, prefix=env: say(m) if m.startswith(prefix) else None)
+                report = agent.run(
+                    env,
+                    setting,
+                    episodes,
+                    seed,
+                    method,
+                    seeds,
+                    say=lambda m, prefix=env: say(m) if m.startswith(prefix) else None,
+                )
                 rows.append(report.summary())
                 r = rows[-1]
-                say(f"   SR {r['sr']['mean']:.1f}±{r['sr']['std']:.1f}  GC {r['gc']['mean']:.1f}  "
-                    f"Step {r['step']['mean']:.1f}  refinements {r['refinements']}")
+                say(
+                    f"   SR {r['sr']['mean']:.1f}±{r['sr']['std']:.1f}  GC {r['gc']['mean']:.1f}  "
+                    f"Step {r['step']['mean']:.1f}  refinements {r['refinements']}"
+                )
     return rows
 
 
@@ -33,12 +49,16 @@ def markdown(rows: list[dict]) -> str:
     for env in dict.fromkeys(r["env"] for r in rows):
         settings = list(dict.fromkeys(r["setting"] for r in rows if r["env"] == env))
         out.append(f"### {env}\n")
-        out.append("| Method | " + " | ".join(f"{s} {label}" for s in settings for _, label in METRICS) + " |")
+        out.append(
+            "| Method | " + " | ".join(f"{s} {label}" for s in settings for _, label in METRICS) + " |"
+        )
         out.append("|---|" + "---|" * (len(settings) * len(METRICS)))
         for method in dict.fromkeys(r["method"] for r in rows if r["env"] == env):
             cells = []
             for s in settings:
-                row = next((r for r in rows if (r["env"], r["setting"], r["method"]) == (env, s, method)), None)
+                row = next(
+                    (r for r in rows if (r["env"], r["setting"], r["method"]) == (env, s, method)), None
+                )
                 cells += [f"{row[k]['mean']:.1f} ± {row[k]['std']:.1f}" if row else "-" for k, _ in METRICS]
             out.append(f"| {method} | " + " | ".join(cells) + " |")
         out.append("")
@@ -59,12 +79,22 @@ def chart(rows: list[dict], path: Path) -> None:
         methods = list(dict.fromkeys(r["method"] for r in subset))
         width = 0.8 / max(len(methods), 1)
         for i, method in enumerate(methods):
-            values = [next((r["sr"]["mean"] for r in subset if (r["setting"], r["method"]) == (s, method)), 0)
-                      for s in settings]
-            errors = [next((r["sr"]["std"] for r in subset if (r["setting"], r["method"]) == (s, method)), 0)
-                      for s in settings]
-            ax.bar([x + i * width for x in range(len(settings))], values, width, yerr=errors, label=method,
-                   capsize=3)
+            values = [
+                next((r["sr"]["mean"] for r in subset if (r["setting"], r["method"]) == (s, method)), 0)
+                for s in settings
+            ]
+            errors = [
+                next((r["sr"]["std"] for r in subset if (r["setting"], r["method"]) == (s, method)), 0)
+                for s in settings
+            ]
+            ax.bar(
+                [x + i * width for x in range(len(settings))],
+                values,
+                width,
+                yerr=errors,
+                label=method,
+                capsize=3,
+            )
         ax.set_xticks([x + width * (len(methods) - 1) / 2 for x in range(len(settings))], settings)
         ax.set_ylim(0, 100)
         ax.set_title(env)

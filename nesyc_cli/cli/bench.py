@@ -15,8 +15,9 @@ ENTRIES = ("scoring", "induction", "envs", "planning", "tabletop")
 
 @app.command("speed")
 def speed(
-    only: list[str] = typer.Option([], "--only", metavar="ENTRY",
-                                   help=f"Run only these entries (repeatable): {', '.join(ENTRIES)}."),
+    only: list[str] = typer.Option(
+        [], "--only", metavar="ENTRY", help=f"Run only these entries (repeatable): {', '.join(ENTRIES)}."
+    ),
     examples: int = typer.Option(2000, "--examples", min=1, help="Generated examples for the scoring entry."),
     rules: int = typer.Option(40, "--rules", min=1, help="Generated rules for the scoring entry."),
     seed: int = options.SEED,
@@ -51,14 +52,18 @@ def _measure(entry: str, examples: int, rules: int, seed: int) -> dict:
 
     if entry == "scoring":
         r = speed.scoring_speed(examples, rules, seed=seed)
-        info(f"scoring: {r['rules']} rules x {r['examples']} examples: batch {r['batch_pairs_per_s']:,} pairs/s, "
-             f"one solve per example {r['exact_pairs_per_s']:,} pairs/s, ratio {r['ratio']}x "
-             f"(agreement {r['agreement']:.3f})")
+        info(
+            f"scoring: {r['rules']} rules x {r['examples']} examples: batch {r['batch_pairs_per_s']:,} pairs/s, "
+            f"one solve per example {r['exact_pairs_per_s']:,} pairs/s, ratio {r['ratio']}x "
+            f"(agreement {r['agreement']:.3f})"
+        )
         return r
     if entry == "induction":
         r = speed.induction_speed(seed)
         for name, row in r.items():
-            info(f"induction: {name}: {row['examples']} examples -> {row['rules']} rules in {row['seconds']:.2f} s")
+            info(
+                f"induction: {name}: {row['examples']} examples -> {row['rules']} rules in {row['seconds']:.2f} s"
+            )
         return {"seed_sets": r}
     if entry == "envs":
         r = speed.env_speed(seed)
@@ -69,29 +74,36 @@ def _measure(entry: str, examples: int, rules: int, seed: int) -> dict:
 
         r = bench_planning(seed=seed)
         r.pop("per_task", None)
-        info(f"planning: {r['solved']}/{r['tasks']} tasks, nesyc median {r['nesyc']['median_s'] * 1000:.1f} ms "
-             f"p95 {r['nesyc']['p95_s'] * 1000:.1f} ms; {r['reference']['planner']} median "
-             f"{r['reference']['median_s'] * 1000:.1f} ms; ratio (reference/nesyc) {r['ratio']} median, "
-             f"{r['ratio_p95']} p95; same plan length {r['same_length']}/{r['tasks']}")
+        info(
+            f"planning: {r['solved']}/{r['tasks']} tasks, nesyc median {r['nesyc']['median_s'] * 1000:.1f} ms "
+            f"p95 {r['nesyc']['p95_s'] * 1000:.1f} ms; {r['reference']['planner']} median "
+            f"{r['reference']['median_s'] * 1000:.1f} ms; ratio (reference/nesyc) {r['ratio']} median, "
+            f"{r['ratio_p95']} p95; same plan length {r['same_length']}/{r['tasks']}"
+        )
         return r
     from nesyc_cli.bench.tabletop import bench
 
     r = bench(seed=seed)
-    info(f"tabletop: {r['sim_steps_per_s']:,} sim steps/s; pick-and-place {r['pick_and_place_s']:.3f} s; "
-         + ", ".join(f"{k} {v:.3f} s" for k, v in r["seconds_per_skill"].items()))
+    info(
+        f"tabletop: {r['sim_steps_per_s']:,} sim steps/s; pick-and-place {r['pick_and_place_s']:.3f} s; "
+        + ", ".join(f"{k} {v:.3f} s" for k, v in r["seconds_per_skill"].items())
+    )
     return r
 
 
 @app.command("tasks")
 def tasks(
-    envs: str = typer.Option("household,virtualhome,crafting", "--envs", help="Comma-separated environments."),
+    envs: str = typer.Option(
+        "household,virtualhome,crafting", "--envs", help="Comma-separated environments."
+    ),
     settings: str = typer.Option("static,low,high", "--settings", help="Comma-separated settings."),
     methods: str = typer.Option("nesyc,clmasp,norefine", "--methods", help="Comma-separated methods."),
     episodes: int = typer.Option(5, "--episodes", "-n", min=1, help="Episodes per seed and cell."),
     seeds: int = typer.Option(3, "--seeds", min=1, help="Seeds per cell; std is over seeds."),
     seed: int = options.SEED,
-    out: str = typer.Option("bench-tasks", "--out", metavar="DIR",
-                            help="Folder for table1.json, table1.md and table1.png."),
+    out: str = typer.Option(
+        "bench-tasks", "--out", metavar="DIR", help="Folder for table1.json, table1.md and table1.png."
+    ),
 ) -> None:
     """Lay out the paper's Table 1 (SR/GC/Step ± std over seeds) and save JSON, markdown and a PNG chart.
 

@@ -8,21 +8,44 @@ from nesyc_cli.cli import options
 
 
 def collect(
-    env: str = typer.Option(..., "--env", help="household, virtualhome, crafting or pddl:DOMAIN.pddl:PROBLEM.pddl."),
+    env: str = typer.Option(
+        ..., "--env", help="household, virtualhome, crafting or pddl:DOMAIN.pddl:PROBLEM.pddl."
+    ),
     setting: str = typer.Option("static", "--setting", help="static, low or high."),
     episodes: int = typer.Option(10, "--episodes", min=1, help="How many episodes to write."),
     seed: int = options.SEED,
     output: str = options.OUTPUT,
-    noise: float = typer.Option(0.0, "--noise", min=0.0, max=1.0,
-                                help="Share of all affordance labels to flip (a noisy experience set)."),
-    omit_actions: str = typer.Option("", "--omit-actions", metavar="A,B",
-                                     help="Keep only episodes that never use these action types (imperfect set)."),
-    fail_rate: float = typer.Option(0.25, "--fail-rate", min=0.0, max=1.0,
-                                    help="Chance per step that the expert tries an inadmissible action."),
-    max_steps: int = typer.Option(None, "--max-steps", min=1, help="Step limit per episode (default: the env's)."),
-    explore: float = typer.Option(None, "--explore", min=0.0, max=1.0,
-                                  help="Chance per step of a detour off the plan that ends in an action of the "
-                                  "type seen to succeed least so far (default 0.3 for pddl:..., else 0)."),
+    noise: float = typer.Option(
+        0.0,
+        "--noise",
+        min=0.0,
+        max=1.0,
+        help="Share of all affordance labels to flip (a noisy experience set).",
+    ),
+    omit_actions: str = typer.Option(
+        "",
+        "--omit-actions",
+        metavar="A,B",
+        help="Keep only episodes that never use these action types (imperfect set).",
+    ),
+    fail_rate: float = typer.Option(
+        0.25,
+        "--fail-rate",
+        min=0.0,
+        max=1.0,
+        help="Chance per step that the expert tries an inadmissible action.",
+    ),
+    max_steps: int = typer.Option(
+        None, "--max-steps", min=1, help="Step limit per episode (default: the env's)."
+    ),
+    explore: float = typer.Option(
+        None,
+        "--explore",
+        min=0.0,
+        max=1.0,
+        help="Chance per step of a detour off the plan that ends in an action of the "
+        "type seen to succeed least so far (default 0.3 for pddl:..., else 0).",
+    ),
 ) -> None:
     """Write experience episodes (JSONL, one a line) of an expert that follows the reference plan and
     sometimes tries an action that fails. The same options always give byte-identical output.
@@ -50,8 +73,18 @@ def collect(
 
         records = collect_episodes(setting, episodes, seed)
     else:
-        records = run_collect(env, setting, episodes, seed, noise, omitted, fail_rate, max_steps,
-                              progress=lambda items: track(items, "collecting", total=episodes), explore=explore)
+        records = run_collect(
+            env,
+            setting,
+            episodes,
+            seed,
+            noise,
+            omitted,
+            fail_rate,
+            max_steps,
+            progress=lambda items: track(items, "collecting", total=episodes),
+            explore=explore,
+        )
     write_output(output, dumps_jsonl(e.to_json() for e in records))
     steps = sum(len(e.trajectory) for e in records)
     failed = sum(not s.affordance for e in records for s in e.trajectory)

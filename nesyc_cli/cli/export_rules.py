@@ -8,7 +8,9 @@ from nesyc_cli.cli import options
 
 
 def export_rules(
-    env: str = typer.Option(..., "--env", help="household, virtualhome, crafting or pddl:DOMAIN.pddl:PROBLEM.pddl."),
+    env: str = typer.Option(
+        ..., "--env", help="household, virtualhome, crafting or pddl:DOMAIN.pddl:PROBLEM.pddl."
+    ),
     setting: str = typer.Option("static", "--setting", help="static, low or high (high: that seed's shift)."),
     seed: int = options.SEED,
     output: str = options.OUTPUT,

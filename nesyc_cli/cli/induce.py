@@ -8,31 +8,56 @@ from nesyc_cli.cli import options
 
 
 def induce(
-    examples: str = typer.Argument(..., metavar="EXAMPLES", help="Example file (JSONL) from `nesyc parse`, or -."),
+    examples: str = typer.Argument(
+        ..., metavar="EXAMPLES", help="Example file (JSONL) from `nesyc parse`, or -."
+    ),
     output: str = options.OUTPUT,
-    generator: str = typer.Option("symbolic", "--generator", "-g",
-                                  help="symbolic: ILP search over lifted bottom clauses (offline); llm: the "
-                                  "paper's prompted generator (needs --llm); hybrid: both pooled."),
-    rules: str = typer.Option(None, "--rules", metavar="OLD.lp",
-                              help="Continual mode: start from these rules; keep what holds, drop what the "
-                              "examples refute, add what is missing."),
-    background: list[str] = typer.Option([], "--background", "-b", metavar="BK.lp",
-                                         help="Background knowledge used when scoring (repeatable)."),
+    generator: str = typer.Option(
+        "symbolic",
+        "--generator",
+        "-g",
+        help="symbolic: ILP search over lifted bottom clauses (offline); llm: the "
+        "paper's prompted generator (needs --llm); hybrid: both pooled.",
+    ),
+    rules: str = typer.Option(
+        None,
+        "--rules",
+        metavar="OLD.lp",
+        help="Continual mode: start from these rules; keep what holds, drop what the "
+        "examples refute, add what is missing.",
+    ),
+    background: list[str] = typer.Option(
+        [], "--background", "-b", metavar="BK.lp", help="Background knowledge used when scoring (repeatable)."
+    ),
     alpha: float = options.ALPHA,
     lam: float = options.LAMBDA,
     itermax: int = typer.Option(8, "--itermax", min=1, help="Most rounds of generate-and-interpret."),
     batch_size: int = typer.Option(64, "--batch-size", "-k", min=1, help="Examples sampled per round (k)."),
     seed: int = options.SEED,
-    bias: str = typer.Option("general", "--bias",
-                             help="general: the fewest constraints that reject the failures (most general); "
-                             "safe: every constraint no admissible example violates (most specific, as SAM)."),
-    min_support: int = typer.Option(1, "--min-support", min=1,
-                                    help="Failed examples a new constraint must reject to be kept."),
-    significance: float = typer.Option(0.05, "--significance", min=0.0, max=1.0,
-                                       help="A new constraint backed only by the experience set must beat "
-                                       "chance at this level (one-sided Fisher test); 1 turns the test off."),
-    effect_precision: float = typer.Option(0.9, "--effect-precision", min=0.0, max=1.0,
-                                           help="Share of right predicted changes an effect rule needs."),
+    bias: str = typer.Option(
+        "general",
+        "--bias",
+        help="general: the fewest constraints that reject the failures (most general); "
+        "safe: every constraint no admissible example violates (most specific, as SAM).",
+    ),
+    min_support: int = typer.Option(
+        1, "--min-support", min=1, help="Failed examples a new constraint must reject to be kept."
+    ),
+    significance: float = typer.Option(
+        0.05,
+        "--significance",
+        min=0.0,
+        max=1.0,
+        help="A new constraint backed only by the experience set must beat "
+        "chance at this level (one-sided Fisher test); 1 turns the test off.",
+    ),
+    effect_precision: float = typer.Option(
+        0.9,
+        "--effect-precision",
+        min=0.0,
+        max=1.0,
+        help="Share of right predicted changes an effect rule needs.",
+    ),
     trust_labels: bool = options.TRUST_LABELS,
     llm: str = options.LLM_MODEL,
     no_cache: bool = options.NO_CACHE,
@@ -53,20 +78,35 @@ def induce(
     from nesyc_cli.induction import induce as run_induction
 
     check_writable(output)
-    config = InductionConfig(generator=generator, bias=bias, alpha=alpha, lam=lam, itermax=itermax,
-                             batch_size=batch_size, seed=seed, min_support=min_support, significance=significance,
-                             effect_precision=effect_precision, trust_labels=trust_labels)
+    config = InductionConfig(
+        generator=generator,
+        bias=bias,
+        alpha=alpha,
+        lam=lam,
+        itermax=itermax,
+        batch_size=batch_size,
+        seed=seed,
+        min_support=min_support,
+        significance=significance,
+        effect_precision=effect_precision,
+        trust_labels=trust_labels,
+    )
     config.validate()
     data = read_examples(examples)
     old = asp.load_rule_file(rules) if rules else None
-    bk = asp.Program([r for path in background for r in asp.load_rule_file(path).rules]) if background else None
+    bk = (
+        asp.Program([r for path in background for r in asp.load_rule_file(path).rules])
+        if background
+        else None
+    )
     model = None
     if generator != "symbolic":
         from nesyc_cli.induction.llm_generator import LLMGenerator
 
         model = LLMGenerator(options.llm_client(llm, no_cache), data, bk)
-    result = run_induction(data, config, old=old, background=bk, proposer=model.propose if model else None,
-                           progress=info)
+    result = run_induction(
+        data, config, old=old, background=bk, proposer=model.propose if model else None, progress=info
+    )
     if model is not None:
         _check_model_output(model, generator)
     write_output(output, render(result))
@@ -78,8 +118,10 @@ def _check_model_output(model, generator: str) -> None:
     from nesyc_cli.console import info
     from nesyc_cli.errors import LLMError
 
-    info(f"model: {model.accepted} rules accepted, {len(model.rejected)} rejected, "
-         f"{model.client.calls} calls, {model.client.cache_hits} from cache")
+    info(
+        f"model: {model.accepted} rules accepted, {len(model.rejected)} rejected, "
+        f"{model.client.calls} calls, {model.client.cache_hits} from cache"
+    )
     for reason in model.rejected[:5]:
         info(f"  rejected {reason}")
     if generator == "llm" and model.accepted == 0:
@@ -91,8 +133,10 @@ def _report(result) -> None:
     from nesyc_cli.console import info
 
     summary = result.summary
-    info(f"learned {len(result.rules)} rules: HI {summary['hi']:.4f}, TPR {summary['tpr']:.4f}, "
-         f"FPR {summary['fpr']:.4f} on {summary['examples']} examples")
+    info(
+        f"learned {len(result.rules)} rules: HI {summary['hi']:.4f}, TPR {summary['tpr']:.4f}, "
+        f"FPR {summary['fpr']:.4f} on {summary['examples']} examples"
+    )
     for rule in result.rules:
         info(f"  {rule.text}  {rule.comment}")
     if result.set_aside:

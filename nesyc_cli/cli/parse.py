@@ -10,20 +10,35 @@ from nesyc_cli.cli import options
 
 
 def parse(
-    experiences: str = typer.Argument(None, metavar="EXPERIENCES",
-                                      help="Experience file (one episode a line), or - for stdin."),
+    experiences: str = typer.Argument(
+        None, metavar="EXPERIENCES", help="Experience file (one episode a line), or - for stdin."
+    ),
     output: str = options.OUTPUT,
-    parser: str = typer.Option("template", "--parser", "-p",
-                               help="facts: structured fields; template: invert the env's text templates; "
-                               "llm: ask the model given by --llm."),
-    env: str = typer.Option(None, "--env",
-                            help="Environment whose templates to use (default: each episode's env field); "
-                            "also a templates.yaml path or pddl:DOMAIN:PROBLEM."),
-    source: str = typer.Option("T", "--source", help="Mark examples as T (experience set) or M (working memory)."),
-    instruction: str = typer.Option(None, "--instruction", metavar="TEXT",
-                                    help="Parse this instruction into goal atoms instead (needs --env)."),
-    lenient: bool = typer.Option(False, "--lenient",
-                                 help="Warn about sentences no template matches instead of failing."),
+    parser: str = typer.Option(
+        "template",
+        "--parser",
+        "-p",
+        help="facts: structured fields; template: invert the env's text templates; "
+        "llm: ask the model given by --llm.",
+    ),
+    env: str = typer.Option(
+        None,
+        "--env",
+        help="Environment whose templates to use (default: each episode's env field); "
+        "also a templates.yaml path or pddl:DOMAIN:PROBLEM.",
+    ),
+    source: str = typer.Option(
+        "T", "--source", help="Mark examples as T (experience set) or M (working memory)."
+    ),
+    instruction: str = typer.Option(
+        None,
+        "--instruction",
+        metavar="TEXT",
+        help="Parse this instruction into goal atoms instead (needs --env).",
+    ),
+    lenient: bool = typer.Option(
+        False, "--lenient", help="Warn about sentences no template matches instead of failing."
+    ),
     llm: str = options.LLM_MODEL,
     no_cache: bool = options.NO_CACHE,
 ) -> None:
@@ -58,12 +73,22 @@ def parse(
         raise UsageError("give an EXPERIENCES file (or - for stdin), or --instruction TEXT")
     episodes = read_episodes(experiences)
     client = options.llm_client(llm, no_cache)
-    examples = parse_episodes(episodes, parser, env, source_name(experiences), source, lenient, client,
-                              warn=lambda m: info(f"warning: {m}"))
+    examples = parse_episodes(
+        episodes,
+        parser,
+        env,
+        source_name(experiences),
+        source,
+        lenient,
+        client,
+        warn=lambda m: info(f"warning: {m}"),
+    )
     write_output(output, dumps_jsonl(e.to_json() for e in examples))
     positives = sum(e.label for e in examples)
-    info(f"parsed {len(episodes)} episodes into {len(examples)} examples "
-         f"({positives} admissible, {len(examples) - positives} failed)")
+    info(
+        f"parsed {len(episodes)} episodes into {len(examples)} examples "
+        f"({positives} admissible, {len(examples) - positives} failed)"
+    )
 
 
 def register(app: typer.Typer) -> None:

@@ -11,26 +11,53 @@ from nesyc_cli.cli import options
 
 def plan(
     rules: str = typer.Option(..., "--rules", metavar="R.lp", help="Rule program (DESIGN.md conventions)."),
-    state: str = typer.Option(..., "--state", metavar="STATE",
-                              help="Facts file (holds(F,0). are fluents; other atoms are fluents when the rules "
-                              "use them inside holds/2, else statics), or a JSONL example/experience line, "
-                              "or - for stdin."),
-    goal: str = typer.Option(None, "--goal", metavar="GOAL",
-                             help='Goal atoms ("on(a,b), clear(c)") or a file of them; with --env, an '
-                             'instruction. Default: the "goal" of a JSONL state line.'),
-    max_horizon: int = typer.Option(30, "--max-horizon", metavar="H", min=0,
-                                    help="Longest plan searched for, in steps."),
-    timeout: float = typer.Option(None, "--timeout", metavar="S", min=0.0,
-                                  help="Give up after this many seconds (default: no limit)."),
-    text: bool = typer.Option(False, "--text", help="Print one command per line instead of JSONL "
-                              "(rendered with the env's action templates when --env is given)."),
-    env: str = typer.Option(None, "--env", metavar="ENV",
-                            help="Environment name (or a templates.yaml path) whose templates parse an "
-                            "instruction goal and render --text commands."),
-    line: int = typer.Option(None, "--line", metavar="N", min=1,
-                             help="Line of a JSONL state file to plan from (needed when it has several)."),
-    from_end: bool = typer.Option(False, "--from-end", help="For an experience line: plan from the last "
-                                  "step's next_state instead of the first step's state."),
+    state: str = typer.Option(
+        ...,
+        "--state",
+        metavar="STATE",
+        help="Facts file (holds(F,0). are fluents; other atoms are fluents when the rules "
+        "use them inside holds/2, else statics), or a JSONL example/experience line, "
+        "or - for stdin.",
+    ),
+    goal: str = typer.Option(
+        None,
+        "--goal",
+        metavar="GOAL",
+        help='Goal atoms ("on(a,b), clear(c)") or a file of them; with --env, an '
+        'instruction. Default: the "goal" of a JSONL state line.',
+    ),
+    max_horizon: int = typer.Option(
+        30, "--max-horizon", metavar="H", min=0, help="Longest plan searched for, in steps."
+    ),
+    timeout: float = typer.Option(
+        None, "--timeout", metavar="S", min=0.0, help="Give up after this many seconds (default: no limit)."
+    ),
+    text: bool = typer.Option(
+        False,
+        "--text",
+        help="Print one command per line instead of JSONL "
+        "(rendered with the env's action templates when --env is given).",
+    ),
+    env: str = typer.Option(
+        None,
+        "--env",
+        metavar="ENV",
+        help="Environment name (or a templates.yaml path) whose templates parse an "
+        "instruction goal and render --text commands.",
+    ),
+    line: int = typer.Option(
+        None,
+        "--line",
+        metavar="N",
+        min=1,
+        help="Line of a JSONL state file to plan from (needed when it has several).",
+    ),
+    from_end: bool = typer.Option(
+        False,
+        "--from-end",
+        help="For an experience line: plan from the last "
+        "step's next_state instead of the first step's state.",
+    ),
     output: str = options.OUTPUT,
 ) -> None:
     """Find a shortest plan with the rules, from a state to a goal, by incremental clingo solving.
@@ -57,8 +84,9 @@ def plan(
     task = planner.read_state(read_text(state), source_name(state), fluents, line=line, start=not from_end)
     templates = _templates(env) if env else None
     goal_atoms = _goal(goal, task, templates, env)
-    result = planner.plan(program, task.state, task.statics, goal_atoms, max_horizon=max_horizon,
-                          timeout=timeout)
+    result = planner.plan(
+        program, task.state, task.statics, goal_atoms, max_horizon=max_horizon, timeout=timeout
+    )
     if not result.found:
         raise PlanningError(result.reason)
     if text:

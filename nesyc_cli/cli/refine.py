@@ -11,12 +11,19 @@ def refine(
     rules: str = typer.Argument(..., metavar="RULES.lp", help="The rules the run used."),
     run_log: str = typer.Argument(..., metavar="RUN.jsonl", help="Run log (an experience file), or -."),
     output: str = options.OUTPUT,
-    experiences: list[str] = typer.Option([], "--experiences", "-e", metavar="EXP.jsonl",
-                                          help="The experience set T to learn over with the run log M "
-                                          "(repeatable)."),
-    parser: str = typer.Option("facts", "--parser", "-p",
-                               help="How to read the logs: facts (structured fields), template or llm."),
-    env: str = typer.Option(None, "--env", help="Templates for --parser template (default: each episode's env)."),
+    experiences: list[str] = typer.Option(
+        [],
+        "--experiences",
+        "-e",
+        metavar="EXP.jsonl",
+        help="The experience set T to learn over with the run log M (repeatable).",
+    ),
+    parser: str = typer.Option(
+        "facts", "--parser", "-p", help="How to read the logs: facts (structured fields), template or llm."
+    ),
+    env: str = typer.Option(
+        None, "--env", help="Templates for --parser template (default: each episode's env)."
+    ),
     alpha: float = options.ALPHA,
     lam: float = options.LAMBDA,
     itermax: int = typer.Option(8, "--itermax", min=1, help="Most rounds of generate-and-interpret."),
@@ -44,8 +51,12 @@ def refine(
     client = options.llm_client(llm, no_cache)
     examples = []
     for path in experiences:
-        examples += parse_episodes(read_episodes(path), parser, env, source_name(path), "T", llm_client=client)
-    examples += parse_episodes(read_episodes(run_log), parser, env, source_name(run_log), "M", llm_client=client)
+        examples += parse_episodes(
+            read_episodes(path), parser, env, source_name(path), "T", llm_client=client
+        )
+    examples += parse_episodes(
+        read_episodes(run_log), parser, env, source_name(run_log), "M", llm_client=client
+    )
     config = InductionConfig(alpha=alpha, lam=lam, itermax=itermax, seed=seed, trust_labels=trust_labels)
     result = induce(examples, config, old=old, progress=info)
     text = render(result)

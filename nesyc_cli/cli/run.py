@@ -10,32 +10,61 @@ from nesyc_cli.cli import options
 
 
 def run(
-    env: str = typer.Option("household", "--env", help="household, virtualhome, crafting, tabletop or "
-                            "pddl:DOMAIN.pddl:PROBLEM.pddl."),
+    env: str = typer.Option(
+        "household",
+        "--env",
+        help="household, virtualhome, crafting, tabletop or pddl:DOMAIN.pddl:PROBLEM.pddl.",
+    ),
     setting: str = typer.Option("static", "--setting", help="static, low or high (dynamic)."),
     episodes: int = typer.Option(5, "--episodes", "-n", min=1, help="Episodes per seed."),
     seed: int = options.SEED,
-    seeds: int = typer.Option(1, "--seeds", min=1, help="Run under this many consecutive seeds; std is over seeds."),
-    method: str = typer.Option("nesyc", "--method", "-m",
-                               help="nesyc: learn and refine; clmasp: the env's expert static rules, never "
-                               "refined; norefine: rules learned once from the seed set."),
-    experiences: str = typer.Option(None, "--experiences", metavar="EXP.jsonl",
-                                    help="Experience set T (default: the env's shipped complete seed set)."),
+    seeds: int = typer.Option(
+        1, "--seeds", min=1, help="Run under this many consecutive seeds; std is over seeds."
+    ),
+    method: str = typer.Option(
+        "nesyc",
+        "--method",
+        "-m",
+        help="nesyc: learn and refine; clmasp: the env's expert static rules, never "
+        "refined; norefine: rules learned once from the seed set.",
+    ),
+    experiences: str = typer.Option(
+        None,
+        "--experiences",
+        metavar="EXP.jsonl",
+        help="Experience set T (default: the env's shipped complete seed set).",
+    ),
     rules: str = typer.Option(None, "--rules", metavar="R.lp", help="Start from these rules instead."),
-    log: str = typer.Option(None, "--log", metavar="RUN.jsonl",
-                            help="Write every episode as an experience line (readable by parse and refine)."),
-    save_rules: str = typer.Option(None, "--save-rules", metavar="FILE.lp", help="Write the final rules here."),
+    log: str = typer.Option(
+        None,
+        "--log",
+        metavar="RUN.jsonl",
+        help="Write every episode as an experience line (readable by parse and refine).",
+    ),
+    save_rules: str = typer.Option(
+        None, "--save-rules", metavar="FILE.lp", help="Write the final rules here."
+    ),
     as_json: bool = typer.Option(False, "--json", help="Print the summary and episodes as JSON on stdout."),
     alpha: float = options.ALPHA,
-    lam: float = typer.Option(0.3, "--lambda", min=0.0, max=1.0,
-                              help="Weight of T against working memory M when refining (low favours M)."),
+    lam: float = typer.Option(
+        0.3,
+        "--lambda",
+        min=0.0,
+        max=1.0,
+        help="Weight of T against working memory M when refining (low favours M).",
+    ),
     max_steps: int = typer.Option(40, "--max-steps", min=1, help="Actions per episode at most."),
     max_horizon: int = typer.Option(25, "--max-horizon", min=1, help="Longest plan the planner searches."),
-    render_dir: str = typer.Option(None, "--render", metavar="DIR",
-                                   help="tabletop: save a PNG per step and a contact sheet per episode here."),
+    render_dir: str = typer.Option(
+        None,
+        "--render",
+        metavar="DIR",
+        help="tabletop: save a PNG per step and a contact sheet per episode here.",
+    ),
     verbose: bool = typer.Option(False, "--verbose", "-v", help="Print every action and refinement."),
-    llm: str = typer.Option(None, "--llm", metavar="MODEL",
-                            help="Parse observations with this model instead of the templates."),
+    llm: str = typer.Option(
+        None, "--llm", metavar="MODEL", help="Parse observations with this model instead of the templates."
+    ),
     no_cache: bool = options.NO_CACHE,
 ) -> None:
     """Run the NeSyC agent (or a baseline) and report SR, GC and Step (paper Table 1).
@@ -55,13 +84,36 @@ def run(
         raise UsageError(f"unknown setting {setting!r}: choose {', '.join(SETTINGS)}")
     for path in (log, save_rules):
         check_writable(path)
-    config = agent.AgentConfig(method=method, alpha=alpha, lam=lam, max_steps=max_steps, max_horizon=max_horizon)
+    config = agent.AgentConfig(
+        method=method, alpha=alpha, lam=lam, max_steps=max_steps, max_horizon=max_horizon
+    )
     if render_dir and env != "tabletop":
         raise UsageError("--render works with --env tabletop")
-    say = info if verbose else (lambda m: info(m) if not m.startswith("  ") or m.startswith("  SUCCESS")
-                                or m.startswith("  fail") else None)
-    report = agent.run(env, setting, episodes, seed, method, seeds, experiences, rules, config, say, None,
-                       options.llm_client(llm, no_cache))
+    say = (
+        info
+        if verbose
+        else (
+            lambda m: (
+                info(m)
+                if not m.startswith("  ") or m.startswith("  SUCCESS") or m.startswith("  fail")
+                else None
+            )
+        )
+    )
+    report = agent.run(
+        env,
+        setting,
+        episodes,
+        seed,
+        method,
+        seeds,
+        experiences,
+        rules,
+        config,
+        say,
+        None,
+        options.llm_client(llm, no_cache),
+    )
     if render_dir:
         _render(report, render_dir, setting)
     if log:
@@ -71,7 +123,9 @@ def run(
     summary = report.summary()
     _table([summary])
     if as_json:
-        write_output(None, json.dumps({"summary": summary, "episodes": [e.to_json() for e in report.episodes]}) + "\n")
+        write_output(
+            None, json.dumps({"summary": summary, "episodes": [e.to_json() for e in report.episodes]}) + "\n"
+        )
 
 
 def _render(report, directory: str, setting: str) -> None:
@@ -103,9 +157,15 @@ def _table(rows: list[dict]) -> None:
     for column in ("env", "setting", "method", "n", "SR", "GC", "Step", "refined", "rules"):
         table.add_column(column, no_wrap=True)
     for r in rows:
-        table.add_row(r["env"], r["setting"], r["method"], str(r["episodes"]),
-                      *(f"{r[k]['mean']:.1f}±{r[k]['std']:.1f}" for k in ("sr", "gc", "step")),
-                      str(r["refinements"]), f"{r['rules_before']}→{r['rules_after']}")
+        table.add_row(
+            r["env"],
+            r["setting"],
+            r["method"],
+            str(r["episodes"]),
+            *(f"{r[k]['mean']:.1f}±{r[k]['std']:.1f}" for k in ("sr", "gc", "step")),
+            str(r["refinements"]),
+            f"{r['rules_before']}→{r['rules_after']}",
+        )
     err.print(table)
 
 

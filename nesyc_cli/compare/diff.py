@@ -36,7 +36,9 @@ def diff(old: asp.Program, new: asp.Program) -> list[RuleChange]:
             changes.append(RuleChange("changed", rule, partner))
             removed.remove(rule)
             added.remove(partner)
-    changes += [RuleChange("removed", r, None) for r in removed] + [RuleChange("added", None, r) for r in added]
+    changes += [RuleChange("removed", r, None) for r in removed] + [
+        RuleChange("added", None, r) for r in added
+    ]
     return sorted(changes, key=lambda c: (c.new or c.old).sort_key)
 
 

@@ -41,5 +41,11 @@ def rule_f1(learned: asp.Program, reference: asp.Program, examples: Sequence[Exa
     precision = matched / len(ours) if ours else 0.0
     recall = matched / len(theirs) if theirs else 0.0
     f1 = 2 * precision * recall / (precision + recall) if precision + recall else 0.0
-    return {"precision": round(precision, 4), "recall": round(recall, 4), "f1": round(f1, 4),
-            "matched": matched, "learned": len(ours), "reference": len(theirs)}
+    return {
+        "precision": round(precision, 4),
+        "recall": round(recall, 4),
+        "f1": round(f1, 4),
+        "matched": matched,
+        "learned": len(ours),
+        "reference": len(theirs),
+    }

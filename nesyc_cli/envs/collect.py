@@ -22,9 +22,18 @@ from nesyc_cli.formats.records import Episode, Step
 DETOUR_EXPANSIONS = 2000
 
 
-def collect(name: str, setting: str = "static", episodes: int = 10, seed: int = 0, noise: float = 0.0,
-            omit_actions: tuple[str, ...] = (), fail_rate: float = 0.25, max_steps: int | None = None,
-            progress=None, explore: float | None = None) -> list[Episode]:
+def collect(
+    name: str,
+    setting: str = "static",
+    episodes: int = 10,
+    seed: int = 0,
+    noise: float = 0.0,
+    omit_actions: tuple[str, ...] = (),
+    fail_rate: float = 0.25,
+    max_steps: int | None = None,
+    progress=None,
+    explore: float | None = None,
+) -> list[Episode]:
     """Episodes of the exploring expert; episode i resets the env with seed `seed + j` for the j-th try.
 
     `omit_actions` keeps only episodes whose plans never use those action types (and never tries them),
@@ -55,8 +64,20 @@ def collect(name: str, setting: str = "static", episodes: int = 10, seed: int = 
             tries += 1
             if tries > 50 * episodes + 50:
                 raise UsageError("could not find episodes without the omitted actions; omit fewer")
-            record = _episode(env, inner, name, setting, index, episode_seed, rng, set(omit_actions), fail_rate,
-                              explore, exercised, succeeded)
+            record = _episode(
+                env,
+                inner,
+                name,
+                setting,
+                index,
+                episode_seed,
+                rng,
+                set(omit_actions),
+                fail_rate,
+                explore,
+                exercised,
+                succeeded,
+            )
             if record is not None:
                 out.append(record)
                 break
@@ -65,8 +86,20 @@ def collect(name: str, setting: str = "static", episodes: int = 10, seed: int = 
     return out
 
 
-def _episode(env, inner, name, setting, index, episode_seed, rng, omit: set[str], fail_rate: float,
-             explore: float, exercised: Counter, succeeded: Counter):
+def _episode(
+    env,
+    inner,
+    name,
+    setting,
+    index,
+    episode_seed,
+    rng,
+    omit: set[str],
+    fail_rate: float,
+    explore: float,
+    exercised: Counter,
+    succeeded: Counter,
+):
     observation, info = env.reset(seed=episode_seed)
     if any(a.split("(")[0] in omit for a in info["reference_plan_atoms"]):
         return None
@@ -95,21 +128,41 @@ def _episode(env, inner, name, setting, index, episode_seed, rng, omit: set[str]
         observation, _, terminated, truncated, info = env.step(command)
         if info["success"] and info["action_atom"]:
             succeeded[info["action_atom"].split("(")[0]] += 1
-        steps.append(Step(observation=observation_before, action=command, affordance=bool(info["success"]),
-                          next_observation=observation, state=before["facts"], action_atom=info["action_atom"],
-                          next_state=info["facts"], statics=info["statics"]))
+        steps.append(
+            Step(
+                observation=observation_before,
+                action=command,
+                affordance=bool(info["success"]),
+                next_observation=observation,
+                state=before["facts"],
+                action_atom=info["action_atom"],
+                next_state=info["facts"],
+                statics=info["statics"],
+            )
+        )
         if terminated or truncated:
             break
     env_name = name.split(":")[0] if name.startswith("pddl:") else name
-    extra = {"seed": episode_seed, "task_type": info["task_type"], "success": bool(info["goal_conditions_met"]
-             == info["goal_conditions_total"]), "reference_plan": _first_plan(inner)}
+    extra = {
+        "seed": episode_seed,
+        "task_type": info["task_type"],
+        "success": bool(info["goal_conditions_met"] == info["goal_conditions_total"]),
+        "reference_plan": _first_plan(inner),
+    }
     if info["perturbations"]:
         extra["perturbations"] = info["perturbations"]
     if info["instruction"] != instruction:
         extra["final_instruction"], extra["final_goal"] = info["instruction"], info["goal"]
-    return Episode(episode=f"{_label(inner, env_name)}/{setting}/{index:04d}", instruction=instruction,
-                   initial_observation=initial, trajectory=steps, env=env_name, setting=setting,
-                   goal=sorted(inner.initial_goal), extra=extra)
+    return Episode(
+        episode=f"{_label(inner, env_name)}/{setting}/{index:04d}",
+        instruction=instruction,
+        initial_observation=initial,
+        trajectory=steps,
+        env=env_name,
+        setting=setting,
+        goal=sorted(inner.initial_goal),
+        extra=extra,
+    )
 
 
 def _first_plan(inner) -> list[str]:
@@ -148,8 +201,11 @@ def _inadmissible(inner, rng, omit: set[str], exercised: Counter, static_misses:
     exercises every precondition it can reach, not only the common ones."""
     task, state = inner.task, inner.state
     if rng.random() < 0.6:
-        misses = [(ga.atom, _violated(task, ga, state)) for ga in task.action_list
-                  if ga.name not in omit and len(ga.pos - state) + len(ga.neg & state) == 1]
+        misses = [
+            (ga.atom, _violated(task, ga, state))
+            for ga in task.action_list
+            if ga.name not in omit and len(ga.pos - state) + len(ga.neg & state) == 1
+        ]
         misses += [(atom, key) for atom, key, pos, neg in static_misses if pos <= state and not neg & state]
         if misses:
             least = min(exercised[key] for _, key in misses)

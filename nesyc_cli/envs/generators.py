@@ -40,8 +40,8 @@ def count(rng: np.random.Generator, bounds) -> int:
 
 @dataclass
 class Scene:
-    objects: dict[str, str]          # constant -> PDDL type
-    init: set[str]                   # statics and fluents
+    objects: dict[str, str]  # constant -> PDDL type
+    init: set[str]  # statics and fluents
     room: str = ""
 
 
@@ -140,8 +140,14 @@ GENERATORS = {"scene": scene_generator, "grid": grid_generator}
 # ---------------------------------------------------------------- tasks
 
 
-def sample_task(config: dict, scene: Scene, types_of, rng: np.random.Generator,
-                known: set[str], avoid: list[str] | None = None) -> TaskSpec | None:
+def sample_task(
+    config: dict,
+    scene: Scene,
+    types_of,
+    rng: np.random.Generator,
+    known: set[str],
+    avoid: list[str] | None = None,
+) -> TaskSpec | None:
     """A task whose goal does not hold in `known` (facts and statics); None when none fits."""
     tasks = config["tasks"]
     order = [sorted(tasks)[i] for i in rng.permutation(len(tasks))]
@@ -178,16 +184,19 @@ def _bind_slots(slots: dict, scene: Scene, types_of, known: set[str], rng) -> di
     return binding
 
 
-def instruction_text(templates, task: TaskSpec, goal_patterns: list[str], objects: list[str],
-                     rng: np.random.Generator) -> str:
+def instruction_text(
+    templates, task: TaskSpec, goal_patterns: list[str], objects: list[str], rng: np.random.Generator
+) -> str:
     """One of the instruction templates (or paraphrases) whose goal is this task's goal."""
     fitting = [t for t in templates.instructions if sorted(t.goal) == sorted(goal_patterns)]
     if not fitting:
         raise EnvError(f"{templates.source}: no instruction template has goal {goal_patterns}")
     template = choice(rng, fitting)
     kinds = [kind(o) for o in objects]
-    names = {slot: (to_display(kind(c)) if kinds.count(kind(c)) == 1 and kind(c) != c else to_display(c))
-             for slot, c in task.binding.items()}
+    names = {
+        slot: (to_display(kind(c)) if kinds.count(kind(c)) == 1 and kind(c) != c else to_display(c))
+        for slot, c in task.binding.items()
+    }
     return fill(template.pattern, names)
 
 
@@ -204,11 +213,18 @@ def parse_literal(text: str) -> Lit:
 
 
 def shift_preconditions(spec: dict) -> dict[str, list[Lit]]:
-    return {action: [parse_literal(p) for p in pres] for action, pres in sorted(spec["preconditions"].items())}
+    return {
+        action: [parse_literal(p) for p in pres] for action, pres in sorted(spec["preconditions"].items())
+    }
 
 
-def shift_pool(spec: dict, scene: Scene, facts: set[str] | None = None, statics: set[str] | None = None,
-               goal: list[str] = ()) -> list[str]:
+def shift_pool(
+    spec: dict,
+    scene: Scene,
+    facts: set[str] | None = None,
+    statics: set[str] | None = None,
+    goal: list[str] = (),
+) -> list[str]:
     """Constants a shift's setup could change (before a task is drawn, judged on the scene alone)."""
     if "setup" not in spec:
         return ["*"]
@@ -218,13 +234,24 @@ def shift_pool(spec: dict, scene: Scene, facts: set[str] | None = None, statics:
     facts = scene.init if facts is None else facts
     known = facts | (statics or set())
     goal_constants = {a for g in goal for a in split_atom(g)[1]} if setup.get("avoid_goal") else set()
-    return [c for c in sorted(scene.objects)
-            if c not in goal_constants and all(fill(w, {"x": c}) in known for w in setup.get("where", []))
-            and (fill(pattern, {"x": c}) in facts) != adding]
+    return [
+        c
+        for c in sorted(scene.objects)
+        if c not in goal_constants
+        and all(fill(w, {"x": c}) in known for w in setup.get("where", []))
+        and (fill(pattern, {"x": c}) in facts) != adding
+    ]
 
 
-def shift_setup(spec: dict, scene: Scene, facts: set[str], statics: set[str], prefer: list[str],
-                goal: list[str], rng: np.random.Generator) -> tuple[set[str], set[str], list[str]]:
+def shift_setup(
+    spec: dict,
+    scene: Scene,
+    facts: set[str],
+    statics: set[str],
+    prefer: list[str],
+    goal: list[str],
+    rng: np.random.Generator,
+) -> tuple[set[str], set[str], list[str]]:
     """Fluents to add and to remove so that the shift matters, and the constants affected."""
     if "setup" not in spec:
         return set(), set(), []
@@ -236,7 +263,7 @@ def shift_setup(spec: dict, scene: Scene, facts: set[str], statics: set[str], pr
         return set(), set(), []
     shuffled = [pool[i] for i in rng.permutation(len(pool))]
     ranked = [c for c in shuffled if c in prefer] + [c for c in shuffled if c not in prefer]
-    chosen = sorted(ranked[:count(rng, setup.get("count", 1))])
+    chosen = sorted(ranked[: count(rng, setup.get("count", 1))])
     atoms = {fill(pattern, {"x": c}) for c in chosen}
     return (atoms, set(), chosen) if adding else (set(), atoms, chosen)
 

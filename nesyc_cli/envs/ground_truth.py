@@ -35,12 +35,14 @@ def expert_rules(name: str, setting: str = "static", seed: int | None = None) ->
     if episode.shift:
         spec = env.world.config["shifts"][episode.shift]
         header.append(f"% hidden precondition shift: {episode.shift}: {spec.get('description', '')}")
-    return domain_rules(episode.task.domain, env.world.agent_actions,
-                        env.world.config.get("type_statics") or {}, header)
+    return domain_rules(
+        episode.task.domain, env.world.agent_actions, env.world.config.get("type_statics") or {}, header
+    )
 
 
-def domain_rules(domain: Domain, actions: list[str], type_names: dict[str, str],
-                 header: list[str] = ()) -> str:
+def domain_rules(
+    domain: Domain, actions: list[str], type_names: dict[str, str], header: list[str] = ()
+) -> str:
     fluents = domain.fluent_predicates()
     rules: list[tuple[str, int, str]] = []
     for name in sorted(actions):
@@ -50,7 +52,9 @@ def domain_rules(domain: Domain, actions: list[str], type_names: dict[str, str],
         trigger = f"action({head},T)"
         for var, type_name in schema.params:
             if type_name != ROOT_TYPE:
-                rules.append((name, 0, f":- {trigger}, not {type_names.get(type_name, type_name)}({names[var]})."))
+                rules.append(
+                    (name, 0, f":- {trigger}, not {type_names.get(type_name, type_name)}({names[var]}).")
+                )
         for lit in schema.pre:
             rules.append((name, 0, f":- {trigger}, {_negated(lit, names, fluents)}."))
         for effect in schema.effects:
@@ -98,8 +102,14 @@ def _negated(lit: Lit, names: dict[str, str], fluents: set[str]) -> str:
     return _holds(Lit(lit.pred, lit.args, not lit.positive), names, fluents)
 
 
-def _effect_rule(action: str, trigger: str, effect: Effect, names: dict[str, str], fluents: set[str],
-                 type_names: dict[str, str]) -> tuple[str, int, str]:
+def _effect_rule(
+    action: str,
+    trigger: str,
+    effect: Effect,
+    names: dict[str, str],
+    fluents: set[str],
+    type_names: dict[str, str],
+) -> tuple[str, int, str]:
     local = dict(names)
     local.update(_variables([v for v, _ in effect.forall], set(names.values())))
     body = [trigger]

@@ -35,7 +35,7 @@ def _lift(pattern: str) -> Term:
 
 
 def _slot(arg) -> str | None:
-    return arg.name[len(_MARK):] if isinstance(arg, Term) and arg.name.startswith(_MARK) else None
+    return arg.name[len(_MARK) :] if isinstance(arg, Term) and arg.name.startswith(_MARK) else None
 
 
 def _unify(pattern: Term, atom: Term, binding: dict) -> dict | None:
@@ -80,8 +80,12 @@ class Compiled:
         state = set(state)
         for pattern in self.remove:
             if any(isinstance(a, Term) and a.name == "_" for a in pattern.args):
-                for atom in [a for a in state if _unify(pattern, parse_atom(a), binding) is not None
-                             and _wild_match(pattern, parse_atom(a), binding)]:
+                for atom in [
+                    a
+                    for a in state
+                    if _unify(pattern, parse_atom(a), binding) is not None
+                    and _wild_match(pattern, parse_atom(a), binding)
+                ]:
                     state.discard(atom)
             else:
                 state.difference_update(_ground(pattern, binding))
@@ -131,12 +135,20 @@ class Renderer:
 
         def compiled(pattern: str) -> Compiled:
             if pattern not in by_pattern:
-                raise EnvError(f"{templates.source}: render names {pattern!r}, which is no observation template")
+                raise EnvError(
+                    f"{templates.source}: render names {pattern!r}, which is no observation template"
+                )
             t = by_pattern[pattern]
-            return Compiled(t, [_lift(p) for p in t.add], [_lift(p) for p in t.remove],
-                            [_lift(p) for p in t.static], [_lift(p) for p in conditions.get(pattern, [])])
+            return Compiled(
+                t,
+                [_lift(p) for p in t.add],
+                [_lift(p) for p in t.remove],
+                [_lift(p) for p in t.static],
+                [_lift(p) for p in conditions.get(pattern, [])],
+            )
 
         self.describe = [compiled(p) for p in render.get("describe") or []]
+
         def alternative(entry) -> tuple[Compiled, dict[str, str]]:
             if isinstance(entry, str):
                 return compiled(entry), {}
@@ -146,7 +158,9 @@ class Renderer:
         for name, spec in (render.get("outcomes") or {}).items():
             spec = {"say": spec} if isinstance(spec, str) else spec
             say = compiled(spec["say"]) if spec.get("say") else None
-            also = [[alternative(e) for e in (a if isinstance(a, list) else [a])] for a in spec.get("also", [])]
+            also = [
+                [alternative(e) for e in (a if isinstance(a, list) else [a])] for a in spec.get("also", [])
+            ]
             self.outcomes[name] = (say, also)
         self._rank = self._predicate_rank()
 
@@ -160,8 +174,9 @@ class Renderer:
 
     # ---------------------------------------------------------------- outcomes
 
-    def outcome(self, name: str, params: dict[str, str], state: set[str], statics: set[str],
-                after: set[str]) -> tuple[list[str], set[str]]:
+    def outcome(
+        self, name: str, params: dict[str, str], state: set[str], statics: set[str], after: set[str]
+    ) -> tuple[list[str], set[str]]:
         """Sentences for an action or event of schema `name` (bound to `params`) and the parsed state."""
         say, also = self.outcomes.get(name, (None, []))
         sentences: list[str] = []
@@ -174,7 +189,9 @@ class Renderer:
             state, _ = say.apply(state, statics, binding)
         for alternatives in also:
             for c, bind in alternatives:
-                names = {slot: params[bind.get(slot, slot)] for slot in c.slots if bind.get(slot, slot) in params}
+                names = {
+                    slot: params[bind.get(slot, slot)] for slot in c.slots if bind.get(slot, slot) in params
+                }
                 binding = self._restating(c, names, after, statics)
                 if binding is not None:
                     sentences.append(c.text(binding, self.articles))
@@ -219,8 +236,9 @@ class Renderer:
 
     # ---------------------------------------------------------------- describing differences
 
-    def describe_changes(self, state: set[str], statics: set[str], target: set[str],
-                         target_statics: set[str]) -> list[str]:
+    def describe_changes(
+        self, state: set[str], statics: set[str], target: set[str], target_statics: set[str]
+    ) -> list[str]:
         """Sentences that take the parsed (state, statics) to (target, target_statics)."""
         sentences: list[str] = []
         state, statics = set(state), set(statics)
@@ -236,12 +254,17 @@ class Renderer:
                     break
             else:
                 role, atom = pending[0]
-                raise EnvError(f"{self.templates.source}: no render template can express "
-                               f"{'that ' + atom + ' stops' if role == 'del' else atom}")
+                raise EnvError(
+                    f"{self.templates.source}: no render template can express "
+                    f"{'that ' + atom + ' stops' if role == 'del' else atom}"
+                )
 
     def _pending(self, state, statics, target, target_statics) -> list[tuple[str, str]]:
-        items = ([("add", a) for a in target - state] + [("del", a) for a in state - target]
-                 + [("static", a) for a in target_statics - statics])
+        items = (
+            [("add", a) for a in target - state]
+            + [("del", a) for a in state - target]
+            + [("static", a) for a in target_statics - statics]
+        )
 
         def key(item):
             role, atom = item

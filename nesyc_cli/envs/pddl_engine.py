@@ -52,11 +52,11 @@ class Schema:
 @dataclass
 class Domain:
     name: str
-    types: dict[str, str]                      # type -> parent type
-    constants: dict[str, str]                  # constant -> type
-    predicates: dict[str, tuple[str, ...]]     # predicate -> argument types
+    types: dict[str, str]  # type -> parent type
+    constants: dict[str, str]  # constant -> type
+    predicates: dict[str, tuple[str, ...]]  # predicate -> argument types
     schemas: dict[str, Schema]
-    pddl_names: dict[str, str] = field(default_factory=dict)   # ASP name -> PDDL name
+    pddl_names: dict[str, str] = field(default_factory=dict)  # ASP name -> PDDL name
 
     def fluent_predicates(self, schemas: list[str] | None = None) -> set[str]:
         chosen = self.schemas.values() if schemas is None else [self.schemas[s] for s in schemas]
@@ -84,9 +84,9 @@ class Domain:
 @dataclass
 class Problem:
     name: str
-    objects: dict[str, str]     # object -> type (domain constants excluded)
-    init: set[str]              # ground atoms, statics and fluents
-    goal: list[str]             # positive ground atoms
+    objects: dict[str, str]  # object -> type (domain constants excluded)
+    init: set[str]  # ground atoms, statics and fluents
+    goal: list[str]  # positive ground atoms
     goal_negative: list[str] = field(default_factory=list)
 
 
@@ -155,8 +155,9 @@ def _effects(effect, names: _Names, where: str, forall=(), when=()) -> list[Effe
         new = tuple(sorted((_var(v), _type_of(v, names)) for v in effect.variables))
         return _effects(effect.effect, names, where, forall + new, when)
     if isinstance(effect, When):
-        return _effects(effect.effect, names, where, forall,
-                        when + tuple(_literals(effect.condition, names, where)))
+        return _effects(
+            effect.effect, names, where, forall, when + tuple(_literals(effect.condition, names, where))
+        )
     return [Effect(lit, forall, when) for lit in _literals(effect, names, where)]
 
 
@@ -192,8 +193,12 @@ def load_domain(path: str | Path) -> Domain:
         name = names(action.name)
         where = f"{path}: action {action.name}"
         params = tuple((_var(v), _type_of(v, names)) for v in action.parameters)
-        schemas[name] = Schema(name, params, tuple(_literals(action.precondition, names, where)),
-                               tuple(_effects(action.effect, names, where)))
+        schemas[name] = Schema(
+            name,
+            params,
+            tuple(_literals(action.precondition, names, where)),
+            tuple(_effects(action.effect, names, where)),
+        )
     return Domain(names(raw.name), types, constants, predicates, schemas, names.to_pddl)
 
 
@@ -209,9 +214,13 @@ def load_problem(path: str | Path, domain: Domain) -> Problem:
         init.update(lit.ground({}) for lit in lits if lit.positive)
     goal = _literals(raw.goal, names, f"{path}: goal")
     domain.pddl_names.update(names.to_pddl)
-    return Problem(name, objects, init,
-                   [g.ground({}) for g in goal if g.positive],
-                   [g.ground({}) for g in goal if not g.positive])
+    return Problem(
+        name,
+        objects,
+        init,
+        [g.ground({}) for g in goal if g.positive],
+        [g.ground({}) for g in goal if not g.positive],
+    )
 
 
 # ---------------------------------------------------------------- grounding
@@ -240,8 +249,13 @@ class GroundAction:
 class Task:
     """A domain grounded over one problem's objects: ground actions, fluent ids, the initial state."""
 
-    def __init__(self, domain: Domain, problem: Problem, agent_actions: list[str] | None = None,
-                 type_names: dict[str, str] | None = None):
+    def __init__(
+        self,
+        domain: Domain,
+        problem: Problem,
+        agent_actions: list[str] | None = None,
+        type_names: dict[str, str] | None = None,
+    ):
         self.domain, self.problem = domain, problem
         self.type_names = type_names or {}
         self.objects = dict(domain.constants) | problem.objects
@@ -259,8 +273,7 @@ class Task:
         self._events: dict[str, GroundAction] | None = None
         fluents = sorted(a for a in problem.init if split_atom(a)[0] in self.fluent_preds)
         self.init = frozenset(self.fid(a) for a in fluents)
-        self.goal_ids = frozenset(self.fid(g) for g in problem.goal
-                                  if split_atom(g)[0] in self.fluent_preds)
+        self.goal_ids = frozenset(self.fid(g) for g in problem.goal if split_atom(g)[0] in self.fluent_preds)
         self.goal_neg_ids = frozenset(self.fid(g) for g in problem.goal_negative)
 
     # ---- facts
@@ -309,8 +322,13 @@ class Task:
         out = []
         for var, type_name in schema.params:
             unary = [lit for lit in schema.pre if lit.args == (var,) and self.is_static(lit)]
-            out.append([o for o in self._by_type.get(type_name, [])
-                        if all(self.holds_static(lit, {var: o}) for lit in unary)])
+            out.append(
+                [
+                    o
+                    for o in self._by_type.get(type_name, [])
+                    if all(self.holds_static(lit, {var: o}) for lit in unary)
+                ]
+            )
         return out
 
     def _ground(self, schema: Schema):
@@ -331,21 +349,36 @@ class Task:
                     continue
                 dynamic = [lit for lit in eff.when if not self.is_static(lit)]
                 target = self.fid(eff.lit.ground(b))
-                if not dynamic or (len(dynamic) == 1 and not eff.lit.positive and dynamic[0].positive
-                                   and self.fid(dynamic[0].ground(b)) == target):
+                if not dynamic or (
+                    len(dynamic) == 1
+                    and not eff.lit.positive
+                    and dynamic[0].positive
+                    and self.fid(dynamic[0].ground(b)) == target
+                ):
                     # "delete f when f" is an unconditional delete
                     (add if eff.lit.positive else delete).add(target)
                     continue
                 pos = frozenset(self.fid(lit.ground(b)) for lit in dynamic if lit.positive)
                 neg = frozenset(self.fid(lit.ground(b)) for lit in dynamic if not lit.positive)
                 one = frozenset([target])
-                cond.append(CondEffect(pos, neg, one if eff.lit.positive else frozenset(),
-                                       frozenset() if eff.lit.positive else one))
+                cond.append(
+                    CondEffect(
+                        pos,
+                        neg,
+                        one if eff.lit.positive else frozenset(),
+                        frozenset() if eff.lit.positive else one,
+                    )
+                )
         return GroundAction(
-            atom=atom_text(schema.name, tuple(values)), name=schema.name, args=tuple(values),
+            atom=atom_text(schema.name, tuple(values)),
+            name=schema.name,
+            args=tuple(values),
             pos=frozenset(self.fid(lit.ground(binding)) for lit in fluent if lit.positive),
             neg=frozenset(self.fid(lit.ground(binding)) for lit in fluent if not lit.positive),
-            add=frozenset(add), delete=frozenset(delete), cond=tuple(cond))
+            add=frozenset(add),
+            delete=frozenset(delete),
+            cond=tuple(cond),
+        )
 
     def _forall(self, eff: Effect, binding: dict[str, str]):
         if not eff.forall:
@@ -399,11 +432,16 @@ class Task:
         candidates = list(self._untriggered)
         for f in state:
             candidates.extend(self._triggers.get(f, ()))
-        return sorted((ga for ga in candidates if ga.pos <= state and not (ga.neg & state)),
-                      key=lambda ga: ga.atom)
+        return sorted(
+            (ga for ga in candidates if ga.pos <= state and not (ga.neg & state)), key=lambda ga: ga.atom
+        )
 
-    def goal_met(self, state: frozenset[int], goal: frozenset[int] | None = None,
-                 goal_neg: frozenset[int] | None = None) -> bool:
+    def goal_met(
+        self,
+        state: frozenset[int],
+        goal: frozenset[int] | None = None,
+        goal_neg: frozenset[int] | None = None,
+    ) -> bool:
         goal = self.goal_ids if goal is None else goal
         goal_neg = self.goal_neg_ids if goal_neg is None else goal_neg
         return goal <= state and not (goal_neg & state)
@@ -426,5 +464,7 @@ def problem_to_pddl(domain: Domain, problem: Problem) -> str:
     objects = " ".join(f"{name(o)} - {name(t)}" for o, t in sorted(problem.objects.items()))
     init = " ".join(atom(a) for a in sorted(problem.init) if split_atom(a)[0] in domain.predicates)
     goals = [atom(g) for g in problem.goal] + [f"(not {atom(g)})" for g in problem.goal_negative]
-    return (f"(define (problem {name(problem.name)}) (:domain {name(domain.name)})\n"
-            f"  (:objects {objects})\n  (:init {init})\n  (:goal (and {' '.join(goals)})))\n")
+    return (
+        f"(define (problem {name(problem.name)}) (:domain {name(domain.name)})\n"
+        f"  (:objects {objects})\n  (:init {init})\n  (:goal (and {' '.join(goals)})))\n"
+    )

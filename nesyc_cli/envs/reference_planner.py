@@ -85,9 +85,14 @@ class Relaxation:
         return len(actions), helpful
 
 
-def plan(task: Task, state: frozenset[int], goal: frozenset[int] | None = None,
-         goal_neg: frozenset[int] | None = None, max_expansions: int = 20000,
-         relaxation: Relaxation | None = None) -> list[GroundAction] | None:
+def plan(
+    task: Task,
+    state: frozenset[int],
+    goal: frozenset[int] | None = None,
+    goal_neg: frozenset[int] | None = None,
+    max_expansions: int = 20000,
+    relaxation: Relaxation | None = None,
+) -> list[GroundAction] | None:
     """A plan from `state` to the goal, or None when none is found within the limit."""
     goal = task.goal_ids if goal is None else goal
     goal_neg = frozenset() if goal_neg is None else goal_neg
@@ -113,7 +118,9 @@ def plan(task: Task, state: frozenset[int], goal: frozenset[int] | None = None,
             if child in parents:
                 continue
             parents[child] = (current, index)
-            heapq.heappush(queue, (g + 1 + WEIGHT * h, 0 if index in preferred else 1, g + 1, next(tie), child))
+            heapq.heappush(
+                queue, (g + 1 + WEIGHT * h, 0 if index in preferred else 1, g + 1, next(tie), child)
+            )
     return None
 
 
@@ -140,7 +147,7 @@ def shorten(task: Task, state, steps: list[GroundAction], goal, goal_neg) -> lis
     for width in (1, 2):
         i = 0
         while i + width <= len(steps):
-            candidate = steps[:i] + steps[i + width:]
+            candidate = steps[:i] + steps[i + width :]
             if valid(task, state, candidate, goal, goal_neg):
                 steps = candidate
             else:

@@ -97,8 +97,14 @@ class TextEnv(gym.Env):
     metadata = {"render_modes": ["ansi"], "render_fps": 4}
     env_name = ""
 
-    def __init__(self, setting: str = "static", seed: int | None = None, max_steps: int | None = None,
-                 render_mode: str | None = None, replan: bool = True):
+    def __init__(
+        self,
+        setting: str = "static",
+        seed: int | None = None,
+        max_steps: int | None = None,
+        render_mode: str | None = None,
+        replan: bool = True,
+    ):
         if setting not in SETTINGS:
             raise EnvError(f"unknown setting {setting!r}: choose one of {', '.join(SETTINGS)}")
         self.world = self._load_world()
@@ -137,8 +143,9 @@ class TextEnv(gym.Env):
         render = self.world.render
         body = self.world.renderer.describe_changes(set(), set(), self._facts, self._static_set)
         sentences = ([render["intro"]] if render.get("intro") else []) + body
-        sentences.append(render.get("task", "Your task is to: {instruction}").format(
-            instruction=self._episode.instruction))
+        sentences.append(
+            render.get("task", "Your task is to: {instruction}").format(instruction=self._episode.instruction)
+        )
         self._observation = " ".join(sentences)
         return self._observation, self._info(True, None)
 
@@ -188,15 +195,18 @@ class TextEnv(gym.Env):
 
     def _instruction(self, spec: gen.TaskSpec, scene: gen.Scene) -> str:
         patterns = self.world.config["tasks"][spec.task_type]["goal"]
-        return gen.instruction_text(self.world.templates, spec, patterns, sorted(scene.objects), self.np_random)
+        return gen.instruction_text(
+            self.world.templates, spec, patterns, sorted(scene.objects), self.np_random
+        )
 
     def _apply_shift(self, episode: Episode, shift: str, steps: list[GroundAction]) -> bool:
         spec = self.world.config["shifts"][shift]
         task = episode.task
         facts = set(task.facts(task.init))
         prefer = sorted({a for ga in steps for a in ga.args})
-        add, remove, chosen = gen.shift_setup(spec, episode.scene, facts, task.statics, prefer,
-                                              episode.goal, self.np_random)
+        add, remove, chosen = gen.shift_setup(
+            spec, episode.scene, facts, task.statics, prefer, episode.goal, self.np_random
+        )
         if not chosen and "setup" in spec:
             return False
         new_init = task.state_of((facts - remove) | add)
@@ -204,10 +214,18 @@ class TextEnv(gym.Env):
             return False
         task.init = new_init
         episode.shift = shift
-        self._perturbations.append({
-            "kind": "precondition_shift", "step": 0,
-            "detail": {"shift": shift, "description": spec.get("description", ""),
-                       "preconditions": spec["preconditions"], "constants": chosen}})
+        self._perturbations.append(
+            {
+                "kind": "precondition_shift",
+                "step": 0,
+                "detail": {
+                    "shift": shift,
+                    "description": spec.get("description", ""),
+                    "preconditions": spec["preconditions"],
+                    "constants": chosen,
+                },
+            }
+        )
         return True
 
     # ---------------------------------------------------------------- stepping
@@ -224,8 +242,9 @@ class TextEnv(gym.Env):
         if success:
             self._state = task.apply(ga, self._state)
             self._facts = set(task.facts(self._state))
-            sentences, parsed = renderer.outcome(ga.name, self._params(ga), before, self._static_set,
-                                                 self._facts)
+            sentences, parsed = renderer.outcome(
+                ga.name, self._params(ga), before, self._static_set, self._facts
+            )
         else:
             sentences, parsed = [self.world.templates.failure[0]], set(before)
         sentences += self._exogenous(parsed)
@@ -259,8 +278,9 @@ class TextEnv(gym.Env):
         self._state = task.apply(event, self._state)
         self._facts = set(task.facts(self._state))
         self._perturbations.append({"kind": "exogenous", "step": self._steps, "detail": event.atom})
-        sentences, _ = self.world.renderer.outcome(event.name, self._params(event), parsed,
-                                                   self._static_set, self._facts)
+        sentences, _ = self.world.renderer.outcome(
+            event.name, self._params(event), parsed, self._static_set, self._facts
+        )
         return sentences
 
     def _goal_change(self) -> list[str]:
@@ -270,16 +290,30 @@ class TextEnv(gym.Env):
         task = episode.task
         known = self._facts | self._static_set
         scene = episode.scene
-        spec = gen.sample_task(self.world.config, scene, lambda c: self.world.types_of(scene.objects[c]),
-                               self.np_random, known, avoid=episode.goal)
+        spec = gen.sample_task(
+            self.world.config,
+            scene,
+            lambda c: self.world.types_of(scene.objects[c]),
+            self.np_random,
+            known,
+            avoid=episode.goal,
+        )
         if spec is None or self._search(task, self._state, spec.goal) is None:
             return []
         episode.goal, episode.task_type = sorted(spec.goal), spec.task_type
         episode.instruction = self._instruction(spec, scene)
         self._plan = []
-        self._perturbations.append({"kind": "goal_change", "step": self._steps,
-                                    "detail": {"instruction": episode.instruction, "goal": episode.goal,
-                                               "task_type": spec.task_type}})
+        self._perturbations.append(
+            {
+                "kind": "goal_change",
+                "step": self._steps,
+                "detail": {
+                    "instruction": episode.instruction,
+                    "goal": episode.goal,
+                    "task_type": spec.task_type,
+                },
+            }
+        )
         text = self.world.render.get("new_task", "Your new task is to: {instruction}")
         return [text.format(instruction=episode.instruction)]
 
@@ -292,8 +326,9 @@ class TextEnv(gym.Env):
         if getattr(self, "_relaxed_task", None) is not task:
             self._relaxation = reference_planner.Relaxation(task.action_list)
             self._relaxed_task = task
-        return reference_planner.plan(task, state, task.state_of(goal), relaxation=self._relaxation,
-                            max_expansions=PLAN_EXPANSIONS)
+        return reference_planner.plan(
+            task, state, task.state_of(goal), relaxation=self._relaxation, max_expansions=PLAN_EXPANSIONS
+        )
 
     def _advance_plan(self, done: GroundAction | None) -> None:
         task = self._episode.task
@@ -320,13 +355,21 @@ class TextEnv(gym.Env):
         goal = episode.goal
         met = sum(g in self._facts for g in goal)
         return {
-            "facts": sorted(self._facts), "statics": list(self._statics), "goal": list(goal),
-            "instruction": episode.instruction, "success": bool(success), "action_atom": atom,
+            "facts": sorted(self._facts),
+            "statics": list(self._statics),
+            "goal": list(goal),
+            "instruction": episode.instruction,
+            "success": bool(success),
+            "action_atom": atom,
             "reference_plan": [self.world.command(ga.atom) for ga in self._plan],
             "reference_plan_atoms": [ga.atom for ga in self._plan],
-            "perturbations": [dict(p) for p in self._perturbations], "goal_conditions_met": met,
-            "goal_conditions_total": len(goal), "seed": self._seed, "setting": self.setting,
-            "task_type": episode.task_type, "step": self._steps,
+            "perturbations": [dict(p) for p in self._perturbations],
+            "goal_conditions_met": met,
+            "goal_conditions_total": len(goal),
+            "seed": self._seed,
+            "setting": self.setting,
+            "task_type": episode.task_type,
+            "step": self._steps,
         }
 
     def render(self):
@@ -368,7 +411,13 @@ def generic_templates(domain: Domain, problem: Problem, agent_actions: list[str]
         describe.append(template["pattern"])
 
     for type_name in sorted({t for t in domain.types if t != "object"}):
-        add({"pattern": f"Objects of type {type_name}: {{xs}}.", "lists": ["xs"], "static": [f"{type_name}({{xs}})"]})
+        add(
+            {
+                "pattern": f"Objects of type {type_name}: {{xs}}.",
+                "lists": ["xs"],
+                "static": [f"{type_name}({{xs}})"],
+            }
+        )
     for pred in sorted(domain.predicates):
         slots = [f"{{x{i + 1}}}" for i in range(len(domain.predicates[pred]))]
         atom = f"{pred}({','.join(slots)})" if slots else pred
@@ -389,9 +438,13 @@ def generic_templates(domain: Domain, problem: Problem, agent_actions: list[str]
         outcomes[name] = say
     goal = ", ".join(g.replace(",", ", ") for g in problem.goal)
     instructions = [{"pattern": f"Make these true: {goal}.", "goal": list(problem.goal)}]
-    return {"observations": observations, "actions": actions, "instructions": instructions,
-            "ignore": ["Your task is to: .*"],
-            "render": {"articles": False, "describe": describe, "outcomes": outcomes}}
+    return {
+        "observations": observations,
+        "actions": actions,
+        "instructions": instructions,
+        "ignore": ["Your task is to: .*"],
+        "render": {"articles": False, "describe": describe, "outcomes": outcomes},
+    }
 
 
 @lru_cache(maxsize=8)
@@ -402,8 +455,16 @@ def _pddl_world(domain_file: str, problem_file: str, stamp: tuple) -> World:
     raw = generic_templates(domain, problem, agent)
     templates = TemplateSet(raw, f"<templates of {domain_file}>")
     config = {"max_steps": 100, "settings": {}}
-    return World(f"pddl:{domain_file}:{problem_file}", config, domain, templates,
-                 Renderer(templates, raw["render"]), raw["render"], agent, problem)
+    return World(
+        f"pddl:{domain_file}:{problem_file}",
+        config,
+        domain,
+        templates,
+        Renderer(templates, raw["render"]),
+        raw["render"],
+        agent,
+        problem,
+    )
 
 
 def load_pddl_world(domain_file: str, problem_file: str) -> World:
@@ -425,9 +486,16 @@ class PddlEnv(TextEnv):
 
     env_name = "pddl"
 
-    def __init__(self, setting: str = "static", domain_file: str | None = None, problem_file: str | None = None,
-                 seed: int | None = None, max_steps: int | None = None, render_mode: str | None = None,
-                 replan: bool = True):
+    def __init__(
+        self,
+        setting: str = "static",
+        domain_file: str | None = None,
+        problem_file: str | None = None,
+        seed: int | None = None,
+        max_steps: int | None = None,
+        render_mode: str | None = None,
+        replan: bool = True,
+    ):
         if not domain_file or not problem_file:
             raise EnvError("the pddl env needs domain_file and problem_file")
         self._files = (domain_file, problem_file)

@@ -32,8 +32,13 @@ class Example:
     weight: float = 1.0
 
     def to_json(self) -> dict[str, Any]:
-        out = {"id": self.id, "source": self.source, "label": self.label, "action": self.action,
-               "state": self.state}
+        out = {
+            "id": self.id,
+            "source": self.source,
+            "label": self.label,
+            "action": self.action,
+            "state": self.state,
+        }
         if self.next_state is not None:
             out["next_state"] = self.next_state
         out["statics"] = self.statics
@@ -178,8 +183,15 @@ def _article(name: str) -> str:
 
 
 def _json_type(value: Any) -> str:
-    return {bool: "boolean", int: "number", float: "number", str: "string", list: "array",
-            dict: "object", type(None): "null"}.get(type(value), type(value).__name__)
+    return {
+        bool: "boolean",
+        int: "number",
+        float: "number",
+        str: "string",
+        list: "array",
+        dict: "object",
+        type(None): "null",
+    }.get(type(value), type(value).__name__)
 
 
 def parse_label(value: Any, fields: _Fields, key: str) -> int:
@@ -200,9 +212,16 @@ def example_from_json(obj: dict[str, Any], source: str, line: int) -> Example:
     weight = f.get("weight", float, required=False, default=1.0)
     if weight < 0:
         raise f.fail('field "weight" must not be negative')
-    return Example(id=f.get("id", str), label=parse_label(obj["label"], f, "label"), action=f.atom("action"),
-                   state=f.atoms("state"), statics=f.atoms("statics", required=False) or [],
-                   next_state=f.atoms("next_state", required=False), source=origin, weight=weight)
+    return Example(
+        id=f.get("id", str),
+        label=parse_label(obj["label"], f, "label"),
+        action=f.atom("action"),
+        state=f.atoms("state"),
+        statics=f.atoms("statics", required=False) or [],
+        next_state=f.atoms("next_state", required=False),
+        source=origin,
+        weight=weight,
+    )
 
 
 def read_examples(path: str) -> list[Example]:
@@ -216,11 +235,16 @@ def _step_from_json(obj: Any, f: _Fields, index: str) -> Step:
     s = _Fields(obj, f.source, f.line, where=f"trajectory step {index}: ")
     if "affordance" not in obj:
         raise s.fail('missing field "affordance"')
-    return Step(observation=s.get("observation", str, required=False, default=""), action=s.get("action", str),
-                affordance=bool(parse_label(obj["affordance"], s, "affordance")),
-                next_observation=s.get("next_observation", str, required=False, default=""),
-                state=s.atoms("state", required=False), action_atom=s.atom("action_atom", required=False),
-                next_state=s.atoms("next_state", required=False), statics=s.atoms("statics", required=False))
+    return Step(
+        observation=s.get("observation", str, required=False, default=""),
+        action=s.get("action", str),
+        affordance=bool(parse_label(obj["affordance"], s, "affordance")),
+        next_observation=s.get("next_observation", str, required=False, default=""),
+        state=s.atoms("state", required=False),
+        action_atom=s.atom("action_atom", required=False),
+        next_state=s.atoms("next_state", required=False),
+        statics=s.atoms("statics", required=False),
+    )
 
 
 _EPISODE_KEYS = {"episode", "env", "setting", "instruction", "initial_observation", "trajectory", "goal"}
@@ -241,12 +265,19 @@ def episode_from_json(obj: dict[str, Any], source: str, line: int) -> Episode:
     episode_id = obj.get("episode", obj.get("id"))
     if episode_id is None:
         raise f.fail('missing field "episode"')
-    return Episode(episode=str(episode_id), instruction=f.get("instruction", str, required=False, default=""),
-                   initial_observation=f.get("initial_observation", str, required=False,
-                                             default=steps[0].observation if steps else ""),
-                   trajectory=steps, env=f.get("env", str, required=False),
-                   setting=f.get("setting", str, required=False), goal=f.atoms("goal", required=False),
-                   extra={k: v for k, v in obj.items() if k not in _EPISODE_KEYS and k != "id"}, line=line)
+    return Episode(
+        episode=str(episode_id),
+        instruction=f.get("instruction", str, required=False, default=""),
+        initial_observation=f.get(
+            "initial_observation", str, required=False, default=steps[0].observation if steps else ""
+        ),
+        trajectory=steps,
+        env=f.get("env", str, required=False),
+        setting=f.get("setting", str, required=False),
+        goal=f.atoms("goal", required=False),
+        extra={k: v for k, v in obj.items() if k not in _EPISODE_KEYS and k != "id"},
+        line=line,
+    )
 
 
 def read_episodes(path: str) -> list[Episode]:

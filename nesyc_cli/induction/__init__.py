@@ -73,7 +73,9 @@ class InductionResult:
     kept_old: list[str] = field(default_factory=list)
     dropped_old: list[str] = field(default_factory=list)
     header: str = ""
-    set_aside: list[str] = field(default_factory=list)  # ids of examples whose transitions contradict their labels
+    set_aside: list[str] = field(
+        default_factory=list
+    )  # ids of examples whose transitions contradict their labels
 
 
 Proposer = Callable[[Schema, str, list[Example], str], list[str]]
@@ -81,8 +83,14 @@ Progress = Callable[[str], None]
 
 
 class _SchemaState:
-    def __init__(self, schema: Schema, members: list[int], examples: Sequence[Example], max_existentials: int,
-                 old: asp.Program | None = None):
+    def __init__(
+        self,
+        schema: Schema,
+        members: list[int],
+        examples: Sequence[Example],
+        max_existentials: int,
+        old: asp.Program | None = None,
+    ):
         self.schema = schema
         self.members = members
         self.variables = _old_variables(schema, old) or variable_names(schema, [examples[i] for i in members])
@@ -98,15 +106,23 @@ def _old_variables(schema: Schema, old: asp.Program | None) -> list[str] | None:
         m = re.search(rf"\baction\({re.escape(schema.name)}\(([^()]*)\)\s*,\s*T\)", rule.text)
         if rule.action == schema.name and m:
             names = [n.strip() for n in m.group(1).split(",")]
-            if len(names) == schema.arity and len(set(names)) == len(names) and \
-                    all(re.fullmatch(r"[A-SU-XZ][A-Za-z0-9_]*", n) for n in names):
+            if (
+                len(names) == schema.arity
+                and len(set(names)) == len(names)
+                and all(re.fullmatch(r"[A-SU-XZ][A-Za-z0-9_]*", n) for n in names)
+            ):
                 return names
     return None
 
 
-def induce(examples: Sequence[Example], config: InductionConfig, old: asp.Program | None = None,
-           background: asp.Program | None = None, proposer: Proposer | None = None,
-           progress: Progress | None = None) -> InductionResult:
+def induce(
+    examples: Sequence[Example],
+    config: InductionConfig,
+    old: asp.Program | None = None,
+    background: asp.Program | None = None,
+    proposer: Proposer | None = None,
+    progress: Progress | None = None,
+) -> InductionResult:
     """Learn preconditions and effects for every action schema in the examples."""
     config.validate()
     if config.generator != "symbolic" and proposer is None:
@@ -122,12 +138,18 @@ def induce(examples: Sequence[Example], config: InductionConfig, old: asp.Progra
             say(f"set aside {len(drop)} examples whose next state contradicts their label")
     example_set = scoring.ExampleSet(examples)
     bk_rules = list(background.rules) if background else []
-    states = {s: _SchemaState(s, idx, examples, config.max_existentials, old)
-              for s, idx in group_by_schema(examples).items()}
+    states = {
+        s: _SchemaState(s, idx, examples, config.max_existentials, old)
+        for s, idx in group_by_schema(examples).items()
+    }
     objective = Objective(examples, config.alpha, config.lam, [st.members for st in states.values()])
     old_rules = _old_preconditions(old, states, example_set, bk_rules)
-    settings = SearchSettings(bias=config.bias, min_support=config.min_support, significance=config.significance,
-                              min_purity=config.min_purity)
+    settings = SearchSettings(
+        bias=config.bias,
+        min_support=config.min_support,
+        significance=config.significance,
+        min_purity=config.min_purity,
+    )
     order = _stratified_order(examples, rng)
     extension = _static_extension(examples)
     seen: set[int] = set()
@@ -138,20 +160,40 @@ def induce(examples: Sequence[Example], config: InductionConfig, old: asp.Progra
         batch = _next_batch(order, seen, wrong, config.batch_size, rng)
         seen.update(batch)
         _grow_pool(states, batch, examples, example_set, config, bk_rules, proposer, feedback)
-        choice = {s: select(_pool(st, config.generator), objective, _mask(st.members, len(examples)), settings,
-                            start=old_rules.get(s)) for s, st in states.items()}
+        choice = {
+            s: select(
+                _pool(st, config.generator),
+                objective,
+                _mask(st.members, len(examples)),
+                settings,
+                start=old_rules.get(s),
+            )
+            for s, st in states.items()
+        }
         if config.typing and config.bias == "general":
             for s, st in states.items():
                 choice[s] = _with_typing(choice[s], st, examples, extension)
         program = _program(states, choice, bk_rules)
         results = scoring.evaluate(program, example_set)
         summary = scoring.summarize(examples, results, config.alpha, config.lam)
-        wrong = [i for i, (e, r) in enumerate(zip(examples, results, strict=True)) if bool(e.label) != r.admitted]
-        rounds.append({"round": round_index + 1, "batch": len(batch), "hi": summary["hi"], "tpr": summary["tpr"],
-                       "fpr": summary["fpr"], "rules": sum(len(c) for c in choice.values())})
-        say(f"round {round_index + 1}/{config.itermax}: HI {summary['hi']:.4f} (TPR {summary['tpr']:.3f}, "
+        wrong = [
+            i for i, (e, r) in enumerate(zip(examples, results, strict=True)) if bool(e.label) != r.admitted
+        ]
+        rounds.append(
+            {
+                "round": round_index + 1,
+                "batch": len(batch),
+                "hi": summary["hi"],
+                "tpr": summary["tpr"],
+                "fpr": summary["fpr"],
+                "rules": sum(len(c) for c in choice.values()),
+            }
+        )
+        say(
+            f"round {round_index + 1}/{config.itermax}: HI {summary['hi']:.4f} (TPR {summary['tpr']:.3f}, "
             f"FPR {summary['fpr']:.3f}), {rounds[-1]['rules']} constraints, {len(seen)}/{len(examples)} "
-            "examples seen")
+            "examples seen"
+        )
         improved = summary["hi"] > best_hi + EPSILON
         if improved:
             best_hi, best_choice = summary["hi"], choice
@@ -160,8 +202,10 @@ def induce(examples: Sequence[Example], config: InductionConfig, old: asp.Progra
             break
     effect_rules, effects = _learn_effects(states, examples, example_set, config, old)
     if config.bias == "general" and best_choice:
-        best_choice = {sch: _with_deleted(chosen, states[sch], effects.get(sch, []), objective)
-                       for sch, chosen in best_choice.items()}
+        best_choice = {
+            sch: _with_deleted(chosen, states[sch], effects.get(sch, []), objective)
+            for sch, chosen in best_choice.items()
+        }
     learned = _precondition_rules(states, best_choice, objective, examples, config) + effect_rules
     learned += _untouched_old_rules(old, states)
     final = asp.load_rules("\n".join(r.text for r in learned) + "\n", "<learned>")
@@ -169,8 +213,15 @@ def induce(examples: Sequence[Example], config: InductionConfig, old: asp.Progra
     results = scoring.evaluate(final, example_set)
     summary = scoring.summarize(examples, results, config.alpha, config.lam)
     kept, dropped = _old_changes(old, learned)
-    return InductionResult(sorted(learned, key=lambda r: r.sort_key), rounds, summary, kept, dropped,
-                           _header(config, examples, summary, rounds, len(set_aside)), set_aside)
+    return InductionResult(
+        sorted(learned, key=lambda r: r.sort_key),
+        rounds,
+        summary,
+        kept,
+        dropped,
+        _header(config, examples, summary, rounds, len(set_aside)),
+        set_aside,
+    )
 
 
 # ---------------------------------------------------------------- rounds
@@ -193,7 +244,9 @@ def _stratified_order(examples: Sequence[Example], rng: random.Random) -> list[i
     return out
 
 
-def _next_batch(order: list[int], seen: set[int], wrong: list[int], size: int, rng: random.Random) -> list[int]:
+def _next_batch(
+    order: list[int], seen: set[int], wrong: list[int], size: int, rng: random.Random
+) -> list[int]:
     """Misclassified examples first (the interpreter's feedback), then unseen ones in order."""
     chosen = [i for i in wrong if i not in seen][: size // 2]
     for i in order:
@@ -212,9 +265,16 @@ def _mask(indices: list[int], n: int) -> np.ndarray:
     return mask
 
 
-def _grow_pool(states: dict[Schema, _SchemaState], batch: list[int], examples: Sequence[Example],
-               example_set: scoring.ExampleSet, config: InductionConfig, bk_rules: list[asp.Rule],
-               proposer: Proposer | None, feedback: str) -> None:
+def _grow_pool(
+    states: dict[Schema, _SchemaState],
+    batch: list[int],
+    examples: Sequence[Example],
+    example_set: scoring.ExampleSet,
+    config: InductionConfig,
+    bk_rules: list[asp.Rule],
+    proposer: Proposer | None,
+    feedback: str,
+) -> None:
     texts: list[str] = []
     owners: list[tuple[_SchemaState, str, tuple[Unit, ...] | None]] = []
     for schema, state in states.items():
@@ -234,15 +294,18 @@ def _grow_pool(states: dict[Schema, _SchemaState], batch: list[int], examples: S
                 if text not in state.proposed:
                     texts.append(text)
                     owners.append((state, "raw", None))
-    for (state, kind, body), covers, text in zip(owners, _coverage(texts, example_set, bk_rules), texts,
-                                                 strict=True):
+    for (state, kind, body), covers, text in zip(
+        owners, _coverage(texts, example_set, bk_rules), texts, strict=True
+    ):
         if kind == "unit":
             state.units[text] = Candidate(body, covers)
         else:
             state.proposed[text] = Candidate((_unit_of(text),), covers, raw=text)
 
 
-def _coverage(texts: list[str], example_set: scoring.ExampleSet, bk_rules: list[asp.Rule]) -> list[np.ndarray]:
+def _coverage(
+    texts: list[str], example_set: scoring.ExampleSet, bk_rules: list[asp.Rule]
+) -> list[np.ndarray]:
     if not bk_rules:
         return coverage(texts, example_set.facts, len(example_set))
     program = asp.load_rules("\n".join(texts), "<candidates>") if texts else asp.Program()
@@ -306,8 +369,9 @@ def _static_extension(examples: Sequence[Example]) -> dict[str, set[str]]:
     return members
 
 
-def _with_typing(chosen: list[Candidate], state: _SchemaState, examples,
-                 extension: dict[str, set[str]]) -> list[Candidate]:
+def _with_typing(
+    chosen: list[Candidate], state: _SchemaState, examples, extension: dict[str, set[str]]
+) -> list[Candidate]:
     """Add a type for each argument: of the unary statics true of it in every admissible example, the
     narrowest that still holds of every constant seen in that position, failures included.
 
@@ -341,7 +405,9 @@ def _with_typing(chosen: list[Candidate], state: _SchemaState, examples,
 MIN_DELETE_SUPPORT = 3  # successes that showed the delete, before it counts as evidence of a precondition
 
 
-def _with_deleted(chosen: list[Candidate], state: _SchemaState, effects: list, objective: Objective) -> list[Candidate]:
+def _with_deleted(
+    chosen: list[Candidate], state: _SchemaState, effects: list, objective: Objective
+) -> list[Candidate]:
     """Add, as a precondition, each fluent over the action's arguments that the action always deletes,
     where no success lacked it, some failure did, and at least three successes showed the delete (one
     could be a delete of what merely happened to hold): in STRIPS an action deletes only what held, so
@@ -352,8 +418,13 @@ def _with_deleted(chosen: list[Candidate], state: _SchemaState, effects: list, o
     out = list(chosen)
     for effect, stat in effects:
         unconditional = effect.conditions in ((), (f"holds({effect.fluent},T)",))
-        if effect.kind != asp.DELETE or effect.constants or "Y" in effect.fluent or not unconditional \
-                or stat.correct < MIN_DELETE_SUPPORT:
+        if (
+            effect.kind != asp.DELETE
+            or effect.constants
+            or "Y" in effect.fluent
+            or not unconditional
+            or stat.correct < MIN_DELETE_SUPPORT
+        ):
             continue
         unit_text = f":- {state.vocabulary.head}, not holds({effect.fluent},T)."
         candidate = state.units.get(unit_text)
@@ -372,7 +443,9 @@ def _argument(action: str, position: int) -> str:
 # ---------------------------------------------------------------- continual mode
 
 
-def _old_preconditions(old: asp.Program | None, states, example_set, bk_rules) -> dict[Schema, list[Candidate]]:
+def _old_preconditions(
+    old: asp.Program | None, states, example_set, bk_rules
+) -> dict[Schema, list[Candidate]]:
     if old is None:
         return {}
     rules = [r for r in old.of_kind(asp.PRECONDITION)]
@@ -382,7 +455,9 @@ def _old_preconditions(old: asp.Program | None, states, example_set, bk_rules) -
     for rule, cover in zip(rules, covers, strict=True):
         schema = by_name.get(rule.action or "")
         if schema is not None:
-            out.setdefault(schema, []).append(Candidate((_unit_of(rule.text),), cover, raw=rule.text, old=True))
+            out.setdefault(schema, []).append(
+                Candidate((_unit_of(rule.text),), cover, raw=rule.text, old=True)
+            )
     return out
 
 
@@ -391,8 +466,11 @@ def _untouched_old_rules(old: asp.Program | None, states) -> list[LearnedRule]:
     if old is None:
         return []
     names = {s.name for s in states}
-    return [LearnedRule(r.text, r.kind, f"{r.action}", r.comment or "% kept: no examples of this action")
-            for r in old.rules if r.kind != asp.BACKGROUND and r.action not in names]
+    return [
+        LearnedRule(r.text, r.kind, f"{r.action}", r.comment or "% kept: no examples of this action")
+        for r in old.rules
+        if r.kind != asp.BACKGROUND and r.action not in names
+    ]
 
 
 def _old_changes(old: asp.Program | None, learned: list[LearnedRule]) -> tuple[list[str], list[str]]:
@@ -400,8 +478,10 @@ def _old_changes(old: asp.Program | None, learned: list[LearnedRule]) -> tuple[l
         return [], []
     new_texts = {_normal(r.text) for r in learned}
     old_rules = [r for r in old.rules if r.kind != asp.BACKGROUND]
-    return ([r.text for r in old_rules if _normal(r.text) in new_texts],
-            [r.text for r in old_rules if _normal(r.text) not in new_texts])
+    return (
+        [r.text for r in old_rules if _normal(r.text) in new_texts],
+        [r.text for r in old_rules if _normal(r.text) not in new_texts],
+    )
 
 
 def _normal(text: str) -> str:
@@ -416,8 +496,14 @@ def _precondition_rules(states, choice, objective: Objective, examples, config) 
     for schema, chosen in (choice or {}).items():
         members = _mask(states[schema].members, len(examples))
         for candidate in chosen:
-            out.append(LearnedRule(candidate.text(states[schema].vocabulary.head), asp.PRECONDITION, str(schema),
-                                   _precondition_comment(candidate, members, examples, config)))
+            out.append(
+                LearnedRule(
+                    candidate.text(states[schema].vocabulary.head),
+                    asp.PRECONDITION,
+                    str(schema),
+                    _precondition_comment(candidate, members, examples, config),
+                )
+            )
     return out
 
 
@@ -430,16 +516,24 @@ def _precondition_comment(candidate: Candidate, members: np.ndarray, examples, c
     pos = sum(c.positives for c in by_source.values())
     neg = sum(c.negatives for c in by_source.values())
     blocked = sum(c.tn for c in by_source.values())
-    origin = " kept" if candidate.old else (" type" if candidate.typing else (" deleted" if candidate.deleted else ""))
-    return (f"% hi={hi:.2f} tpr={tpr:.2f} fpr={fpr:.2f} pos={_int(pos)} neg={_int(neg)} "
-            f"rejects={_int(blocked)}{origin}")
+    origin = (
+        " kept"
+        if candidate.old
+        else (" type" if candidate.typing else (" deleted" if candidate.deleted else ""))
+    )
+    return (
+        f"% hi={hi:.2f} tpr={tpr:.2f} fpr={fpr:.2f} pos={_int(pos)} neg={_int(neg)} "
+        f"rejects={_int(blocked)}{origin}"
+    )
 
 
 def _int(value: float) -> str:
     return str(int(value)) if float(value).is_integer() else f"{value:.1f}"
 
 
-def _learn_effects(states, examples, example_set, config, old: asp.Program | None) -> tuple[list[LearnedRule], dict]:
+def _learn_effects(
+    states, examples, example_set, config, old: asp.Program | None
+) -> tuple[list[LearnedRule], dict]:
     """The effect rules, and per schema the learned effects themselves with their statistics."""
     settings = effect_learning.EffectSettings(min_precision=config.effect_precision)
     out, learned = [], {}
@@ -450,28 +544,40 @@ def _learn_effects(states, examples, example_set, config, old: asp.Program | Non
             continue
         learned[schema] = effect_learning.learn(state.vocabulary, positives, example_set.facts, settings)
         for candidate, stat in learned[schema]:
-            out.append(LearnedRule(candidate.text(state.vocabulary.head), candidate.kind, str(schema),
-                                   f"% precision={stat.precision:.2f} support={stat.correct}"))
+            out.append(
+                LearnedRule(
+                    candidate.text(state.vocabulary.head),
+                    candidate.kind,
+                    str(schema),
+                    f"% precision={stat.precision:.2f} support={stat.correct}",
+                )
+            )
     return out, learned
 
 
 def _old_effects(old: asp.Program | None, schema: Schema) -> list[LearnedRule]:
     if old is None:
         return []
-    return [LearnedRule(r.text, r.kind, str(schema), r.comment or "% kept: no transitions observed")
-            for r in old.of_kind(asp.ADD, asp.DELETE) if r.action == schema.name]
+    return [
+        LearnedRule(r.text, r.kind, str(schema), r.comment or "% kept: no transitions observed")
+        for r in old.of_kind(asp.ADD, asp.DELETE)
+        if r.action == schema.name
+    ]
 
 
-def _header(config: InductionConfig, examples: Sequence[Example], summary: dict, rounds: list[dict],
-            set_aside: int) -> str:
+def _header(
+    config: InductionConfig, examples: Sequence[Example], summary: dict, rounds: list[dict], set_aside: int
+) -> str:
     pos = sum(e.label for e in examples)
     aside = f" set_aside={set_aside}" if set_aside else ""
     sources = {s: sum(e.source == s for e in examples) for s in scoring.SOURCES}
-    return (f"% nesyc induce: generator={config.generator} bias={config.bias} alpha={config.alpha} "
-            f"lambda={config.lam} itermax={config.itermax} batch={config.batch_size} seed={config.seed}\n"
-            f"% examples={len(examples)} (T={sources['T']} M={sources['M']}) positives={pos} "
-            f"negatives={len(examples) - pos}; HI={summary['hi']:.4f} TPR={summary['tpr']:.4f} "
-            f"FPR={summary['fpr']:.4f} rounds={len(rounds)}{aside}\n")
+    return (
+        f"% nesyc induce: generator={config.generator} bias={config.bias} alpha={config.alpha} "
+        f"lambda={config.lam} itermax={config.itermax} batch={config.batch_size} seed={config.seed}\n"
+        f"% examples={len(examples)} (T={sources['T']} M={sources['M']}) positives={pos} "
+        f"negatives={len(examples) - pos}; HI={summary['hi']:.4f} TPR={summary['tpr']:.4f} "
+        f"FPR={summary['fpr']:.4f} rounds={len(rounds)}{aside}\n"
+    )
 
 
 def render(result: InductionResult) -> str:

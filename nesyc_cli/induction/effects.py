@@ -72,8 +72,11 @@ def propose(example: Example, vocabulary: Vocabulary) -> set[EffectCandidate]:
             if len(fresh) != 1:
                 continue
             fluent = _marks_to(lifted, "Y")
-            binders = [f"holds({fluent},T)"] if kind == asp.DELETE else \
-                _binders(fresh[0], facts, binding, vocabulary.variables)
+            binders = (
+                [f"holds({fluent},T)"]
+                if kind == asp.DELETE
+                else _binders(fresh[0], facts, binding, vocabulary.variables)
+            )
             for binder in binders:
                 out.add(EffectCandidate(kind, fluent, (binder,)))
                 for variable in vocabulary.variables:
@@ -100,8 +103,9 @@ def _binders(constant: str, facts, binding: dict[str, str], variables: list[str]
     return sorted(set(out))[:6]
 
 
-def evaluate(candidates: Sequence[EffectCandidate], head: str, facts: str,
-             examples: Sequence[tuple[int, Example]]) -> list[EffectStats]:
+def evaluate(
+    candidates: Sequence[EffectCandidate], head: str, facts: str, examples: Sequence[tuple[int, Example]]
+) -> list[EffectStats]:
     """Right and wrong predicted changes of each candidate over positive transitions (one batch solve)."""
     if not candidates:
         return []
@@ -132,8 +136,9 @@ class EffectSettings:
     min_support: int = 1
 
 
-def learn(vocabulary: Vocabulary, positives: Sequence[tuple[int, Example]], facts: str,
-          settings: EffectSettings) -> list[tuple[EffectCandidate, EffectStats]]:
+def learn(
+    vocabulary: Vocabulary, positives: Sequence[tuple[int, Example]], facts: str, settings: EffectSettings
+) -> list[tuple[EffectCandidate, EffectStats]]:
     """The effect rules of one action schema."""
     with_next = [(i, e) for i, e in positives if e.next_state is not None]
     candidates: set[EffectCandidate] = set()
@@ -144,8 +149,13 @@ def learn(vocabulary: Vocabulary, positives: Sequence[tuple[int, Example]], fact
     pool = list(zip(ordered, stats, strict=True))
     conditions = _bound_conditions(vocabulary) + _linked_conditions(with_next, vocabulary.variables)
     by_position = dict(with_next)
-    refined = sorted({r for c, st in _weakest(pool, settings)
-                      for r in _refine(c, st, conditions, by_position, vocabulary.variables, settings)})
+    refined = sorted(
+        {
+            r
+            for c, st in _weakest(pool, settings)
+            for r in _refine(c, st, conditions, by_position, vocabulary.variables, settings)
+        }
+    )
     pool += list(zip(refined, evaluate(refined, vocabulary.head, facts, with_next), strict=True))
     return _choose(pool, with_next, settings)
 
@@ -163,8 +173,14 @@ def _weakest(pool, settings: EffectSettings) -> list[tuple[EffectCandidate, Effe
 
 
 def _bound_conditions(vocabulary: Vocabulary) -> list[str]:
-    return [u.text for u in vocabulary.all_units() if u.size == 1 and not u.existentials
-            and "!=" not in u.text and not re.fullmatch(r"[A-Z]\w* = [A-Z]\w*", u.text)]
+    return [
+        u.text
+        for u in vocabulary.all_units()
+        if u.size == 1
+        and not u.existentials
+        and "!=" not in u.text
+        and not re.fullmatch(r"[A-Z]\w* = [A-Z]\w*", u.text)
+    ]
 
 
 def _linked_conditions(examples: Sequence[tuple[int, Example]], variables: list[str]) -> list[str]:
@@ -183,8 +199,14 @@ def _linked_conditions(examples: Sequence[tuple[int, Example]], variables: list[
     return sorted(out)
 
 
-def _refine(candidate: EffectCandidate, stats: EffectStats, conditions: list[str], by_position: dict,
-            variables: list[str], settings: EffectSettings) -> list[EffectCandidate]:
+def _refine(
+    candidate: EffectCandidate,
+    stats: EffectStats,
+    conditions: list[str],
+    by_position: dict,
+    variables: list[str],
+    settings: EffectSettings,
+) -> list[EffectCandidate]:
     """Conditional effects: add the literal that best separates the candidate's right predictions from its
     wrong ones, up to MAX_CONDITIONS of them. Each prediction is checked here against its own example, so
     only the refined rules go to clingo. The first step keeps a few alternatives."""
@@ -195,9 +217,10 @@ def _refine(candidate: EffectCandidate, stats: EffectStats, conditions: list[str
         following = []
         for current, kept in frontier:
             ranked = _rank_conditions(current, kept, options, by_position, variables)
-            for score, condition, survivors in ranked[:FIRST_CHOICES if depth == 0 else 1]:
-                refined = EffectCandidate(current.kind, current.fluent, current.conditions + (condition,),
-                                          current.constants)
+            for score, condition, survivors in ranked[: FIRST_CHOICES if depth == 0 else 1]:
+                refined = EffectCandidate(
+                    current.kind, current.fluent, current.conditions + (condition,), current.constants
+                )
                 out.append(refined)
                 if score[0] < settings.min_precision:
                     following.append((refined, survivors))
@@ -213,7 +236,9 @@ def _rank_conditions(candidate, predictions, options, by_position, variables):
     for condition in options:
         if condition in candidate.conditions:
             continue
-        survivors = [pr for pr in predictions if _holds(condition, candidate.fluent, pr, by_position, variables)]
+        survivors = [
+            pr for pr in predictions if _holds(condition, candidate.fluent, pr, by_position, variables)
+        ]
         kept_right = sum(truly for *_, truly in survivors)
         if kept_right < 2 or not survivors:
             continue
@@ -235,7 +260,7 @@ def _holds(condition: str, pattern: str, prediction, by_position, variables) -> 
     negated = condition.startswith("not ")
     literal = condition.removeprefix("not ")
     if literal.startswith("holds("):
-        atom, facts = literal[len("holds("):-len(",T)")], example.state
+        atom, facts = literal[len("holds(") : -len(",T)")], example.state
     else:
         atom, facts = literal, example.statics
     ground = substitute(parse_atom(atom), binding)
@@ -244,7 +269,9 @@ def _holds(condition: str, pattern: str, prediction, by_position, variables) -> 
 
 def _choose(pool, examples, settings: EffectSettings):
     """Greedy cover of the observed changes by precise candidates: most new changes first, simplest on ties."""
-    good = [(c, s) for c, s in pool if s.correct >= settings.min_support and s.precision >= settings.min_precision]
+    good = [
+        (c, s) for c, s in pool if s.correct >= settings.min_support and s.precision >= settings.min_precision
+    ]
     chosen: list[tuple[EffectCandidate, EffectStats]] = []
     explained: set = set()
     while True:
@@ -266,6 +293,7 @@ def _guard_toggles(chosen):
     """Where an action both adds and deletes a fluent of one predicate (a toggle), condition the add on the
     fluent being false and the delete on it being true: each is a no-op otherwise, and together they
     would contradict each other in a successor state."""
+
     def predicate(c: EffectCandidate) -> tuple[str, int]:
         return parse_atom(c.fluent).signature
 
@@ -274,10 +302,14 @@ def _guard_toggles(chosen):
     out = []
     for candidate, stat in chosen:
         if predicate(candidate) in adds & dels:
-            guard = (f"not holds({candidate.fluent},T)" if candidate.kind == asp.ADD
-                     else f"holds({candidate.fluent},T)")
+            guard = (
+                f"not holds({candidate.fluent},T)"
+                if candidate.kind == asp.ADD
+                else f"holds({candidate.fluent},T)"
+            )
             if guard not in candidate.conditions:
-                candidate = EffectCandidate(candidate.kind, candidate.fluent, candidate.conditions + (guard,),
-                                            candidate.constants)
+                candidate = EffectCandidate(
+                    candidate.kind, candidate.fluent, candidate.conditions + (guard,), candidate.constants
+                )
         out.append((candidate, stat))
     return out

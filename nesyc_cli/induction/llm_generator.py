@@ -42,8 +42,11 @@ class Signature:
         self.actions: dict[str, int] = {}
         self.values: dict[tuple[str, int], set[str]] = defaultdict(set)
         for e in examples:
-            for table, atoms in ((self.fluents, [*e.state, *(e.next_state or ())]), (self.statics, e.statics),
-                                 (self.actions, [e.action])):
+            for table, atoms in (
+                (self.fluents, [*e.state, *(e.next_state or ())]),
+                (self.statics, e.statics),
+                (self.actions, [e.action]),
+            ):
                 for atom in atoms:
                     term = parse_atom(atom)
                     table[term.name] = term.arity
@@ -77,12 +80,15 @@ class Signature:
             for (p1, i1), (p2, i2) in zip(places, places[1:], strict=False):
                 a, b = self.values.get((p1, i1), set()), self.values.get((p2, i2), set())
                 if a and b and not a & b:
-                    return (f"argument types do not fit: {variable} is argument {i1 + 1} of {p1} and argument "
-                            f"{i2 + 1} of {p2}, which never share a value in the examples"), rewritten
+                    return (
+                        f"argument types do not fit: {variable} is argument {i1 + 1} of {p1} and argument "
+                        f"{i2 + 1} of {p2}, which never share a value in the examples"
+                    ), rewritten
         return None, rewritten
 
     def _lift_time_arguments(self, text: str) -> str:
         """`at(O,L,T)` (the paper's own style) becomes `holds(at(O,L),T)` when at/2 is a known fluent."""
+
         def fix(m: re.Match) -> str:
             name, args = m.group(1), m.group(2)
             parts = _split_args(args)
@@ -158,14 +164,17 @@ class LLMGenerator:
         self.bk_rules = background.text if background else ""
 
     def _ask(self, user: str) -> str:
-        return self.client.complete([{"role": "system", "content": self.prompts["system"]},
-                                     {"role": "user", "content": user}])
+        return self.client.complete(
+            [{"role": "system", "content": self.prompts["system"]}, {"role": "user", "content": user}]
+        )
 
     def _background(self, schema: Schema, examples: Sequence[Example]) -> str:
         if schema.name not in self.background:
-            prompt = self.prompts["background"].format(lfi_concept=self.prompts["lfi_concept"],
-                                                       predicates=self.signature.describe(),
-                                                       examples=format_examples(examples))
+            prompt = self.prompts["background"].format(
+                lfi_concept=self.prompts["lfi_concept"],
+                predicates=self.signature.describe(),
+                examples=format_examples(examples),
+            )
             self.background[schema.name] = (self.bk_rules + "\n" + self._ask(prompt)).strip()
         return self.background[schema.name]
 
@@ -179,12 +188,22 @@ class LLMGenerator:
 
     def _propose(self, schema: Schema, head: str, examples: list[Example], feedback: str) -> list[str]:
         target = head.replace("action(", "", 1).rsplit(",T)", 1)[0]
-        own_feedback = "\n".join(line for line in feedback.splitlines() if f"`{schema.name}`" in line
-                                 or f" {schema.name}(" in line) or "none yet"
+        own_feedback = (
+            "\n".join(
+                line
+                for line in feedback.splitlines()
+                if f"`{schema.name}`" in line or f" {schema.name}(" in line
+            )
+            or "none yet"
+        )
         prompt = self.prompts["hypothesis"].format(
-            lfi_concept=self.prompts["lfi_concept"], predicates=self.signature.describe(), feedback=own_feedback,
-            examples=format_examples(examples), background_knowledge=self._background(schema, examples),
-            target=target)
+            lfi_concept=self.prompts["lfi_concept"],
+            predicates=self.signature.describe(),
+            feedback=own_feedback,
+            examples=format_examples(examples),
+            background_knowledge=self._background(schema, examples),
+            target=target,
+        )
         reply = self._ask(prompt)
         good, bad = self._validate(reply, schema)
         self.rejected += bad

@@ -61,8 +61,13 @@ class Objective:
     costs α·λ_s/|E+_s| of that action's positives, so a rarely seen action's few successes weigh as much
     as a common action's many, and are never traded for its failures."""
 
-    def __init__(self, examples: Sequence[Example], alpha: float, lam: float,
-                 groups: Sequence[Sequence[int]] | None = None):
+    def __init__(
+        self,
+        examples: Sequence[Example],
+        alpha: float,
+        lam: float,
+        groups: Sequence[Sequence[int]] | None = None,
+    ):
         self.labels = np.array([e.label for e in examples], dtype=bool)
         self.weights = np.array([e.weight for e in examples], dtype=float)
         sources = np.array([e.source for e in examples])
@@ -113,8 +118,13 @@ class SearchSettings:
     max_pair_pool: int = 400
 
 
-def select(units: list[Candidate], objective: Objective, members: np.ndarray, settings: SearchSettings,
-           start: list[Candidate] | None = None) -> list[Candidate]:
+def select(
+    units: list[Candidate],
+    objective: Objective,
+    members: np.ndarray,
+    settings: SearchSettings,
+    start: list[Candidate] | None = None,
+) -> list[Candidate]:
     """Choose constraints for one action schema; `members` masks that schema's examples."""
     labels = objective.labels
     if settings.bias == "safe":
@@ -163,12 +173,22 @@ def fisher_p(hits: int, fired: int, negatives: int, total: int) -> float:
     if fired == 0:
         return 1.0
     denominator = math.comb(total, fired)
-    return sum(math.comb(negatives, h) * math.comb(total - negatives, fired - h)
-               for h in range(hits, min(fired, negatives) + 1)) / denominator
+    return (
+        sum(
+            math.comb(negatives, h) * math.comb(total - negatives, fired - h)
+            for h in range(hits, min(fired, negatives) + 1)
+        )
+        / denominator
+    )
 
 
-def _significant(candidate: Candidate, objective: Objective, unexplained: np.ndarray, new: np.ndarray,
-                 settings: SearchSettings) -> bool:
+def _significant(
+    candidate: Candidate,
+    objective: Objective,
+    unexplained: np.ndarray,
+    new: np.ndarray,
+    settings: SearchSettings,
+) -> bool:
     """Evidence from the experience set must beat chance, unless the rule is one literal over the action's
     own arguments (the simplest kind, plausible a priori); a failure in working memory is trusted as is.
 
@@ -184,12 +204,15 @@ def _significant(candidate: Candidate, objective: Objective, unexplained: np.nda
         return True
     fired = candidate.covers & unexplained
     negatives = unexplained & ~objective.labels
-    p = fisher_p(int((fired & negatives).sum()), int(fired.sum()), int(negatives.sum()), int(unexplained.sum()))
+    p = fisher_p(
+        int((fired & negatives).sum()), int(fired.sum()), int(negatives.sum()), int(unexplained.sum())
+    )
     return p <= settings.significance / math.sqrt(max(settings.tests.get(kind, 1), 1))
 
 
-def _needs_both(candidate: Candidate, objective: Objective, unexplained: np.ndarray,
-                settings: SearchSettings) -> bool:
+def _needs_both(
+    candidate: Candidate, objective: Objective, unexplained: np.ndarray, settings: SearchSettings
+) -> bool:
     """A conjunction earns its second literal only if each part alone would also block significantly
     more successes: otherwise it is carving around a few mislabelled examples."""
     labels = objective.labels
@@ -212,7 +235,7 @@ def _kind(candidate: Candidate) -> str:
         literal = unit.text.removeprefix("not ")
         if not literal.startswith("holds("):
             return "static"
-        return "fluent" if "(" in literal[len("holds("):] else "global"
+        return "fluent" if "(" in literal[len("holds(") :] else "global"
     return "complex"
 
 
@@ -237,8 +260,13 @@ def _greedy(pool, objective, members, settings, chosen: list[Candidate]) -> list
             if candidate.parts and not _needs_both(candidate, objective, members & ~blocked, settings):
                 continue
             # on ties: simpler, then the rule that rejects more failures in all (more evidence for it)
-            key = (round(gain, 12), -candidate.size, -sum(u.existentials for u in candidate.body),
-                   int((candidate.covers & members & ~labels).sum()), _sort_text(candidate))
+            key = (
+                round(gain, 12),
+                -candidate.size,
+                -sum(u.existentials for u in candidate.body),
+                int((candidate.covers & members & ~labels).sum()),
+                _sort_text(candidate),
+            )
             if best_key is None or key > best_key:
                 best, best_key = candidate, key
         if best is None:
@@ -253,19 +281,22 @@ def _sort_text(candidate: Candidate) -> tuple:
     return tuple(-ord(c) for c in " ".join(u.text for u in candidate.body))
 
 
-def _conjunctions(pool: list[Candidate], members: np.ndarray, labels: np.ndarray, limit: int) -> list[Candidate]:
+def _conjunctions(
+    pool: list[Candidate], members: np.ndarray, labels: np.ndarray, limit: int
+) -> list[Candidate]:
     """Pairs of units whose conjunction blocks fewer positives than either alone."""
     impure = [u for u in pool if (u.covers & members & labels).any()]
     impure.sort(key=lambda u: (-int((u.covers & members & ~labels).sum()), u.body))
     impure = impure[:limit]
     out = []
     for i, a in enumerate(impure):
-        for b in impure[i + 1:]:
+        for b in impure[i + 1 :]:
             both = a.covers & b.covers
             if not (both & members & ~labels).any():
                 continue
-            if (both & members & labels).sum() < min((a.covers & members & labels).sum(),
-                                                      (b.covers & members & labels).sum()):
+            if (both & members & labels).sum() < min(
+                (a.covers & members & labels).sum(), (b.covers & members & labels).sum()
+            ):
                 out.append(Candidate(a.body + b.body, both, parts=(a, b)))
     return out
 

@@ -32,8 +32,10 @@ def load_templates(env: str) -> TemplateSet:
     path = data_path("envs", env, "templates.yaml")
     if not path.is_file():
         known = sorted(p.name for p in Path(data_path("envs")).iterdir() if (p / "templates.yaml").is_file())
-        raise UsageError(f"no templates for env {env!r}; known: {', '.join(known) or 'none'} "
-                         "(or pass a templates.yaml path to --env)")
+        raise UsageError(
+            f"no templates for env {env!r}; known: {', '.join(known) or 'none'} "
+            "(or pass a templates.yaml path to --env)"
+        )
     return TemplateSet.load(path)
 
 
@@ -63,19 +65,24 @@ def transitions_from_facts(episode: Episode, ctx: ParseContext) -> list[Transiti
     for index, step in enumerate(episode.trajectory):
         missing = [k for k in ("state", "action_atom") if getattr(step, k) is None]
         if missing:
-            raise ctx.fail(f'trajectory step {index} has no "{missing[0]}"; use --parser template, '
-                           "or collect experiences with structured fields")
+            raise ctx.fail(
+                f'trajectory step {index} has no "{missing[0]}"; use --parser template, '
+                "or collect experiences with structured fields"
+            )
         next_state = step.next_state
         if next_state is None:
             next_state = step.state if not step.affordance else None
         if next_state is None:
             raise ctx.fail(f'trajectory step {index} has no "next_state"')
-        out.append(Transition(sorted(step.state), sorted(step.statics or []), step.action_atom, sorted(next_state)))
+        out.append(
+            Transition(sorted(step.state), sorted(step.statics or []), step.action_atom, sorted(next_state))
+        )
     return out
 
 
-def transitions_from_text(episode: Episode, ctx: ParseContext, read_state: StateReader,
-                          read_action: Callable[[str], str | None]) -> list[Transition]:
+def transitions_from_text(
+    episode: Episode, ctx: ParseContext, read_state: StateReader, read_action: Callable[[str], str | None]
+) -> list[Transition]:
     """Rebuild each state from the observations so far, sentence by sentence."""
     try:
         state, statics = read_state(episode.initial_observation, set(), set())
@@ -99,8 +106,9 @@ class _Unparsed(NesycError):
     pass
 
 
-def template_reader(templates: TemplateSet, lenient: bool = False,
-                    warn: Callable[[str], None] | None = None) -> StateReader:
+def template_reader(
+    templates: TemplateSet, lenient: bool = False, warn: Callable[[str], None] | None = None
+) -> StateReader:
     def read(text: str, state: set[str], statics: set[str]) -> tuple[set[str], set[str]]:
         parsed = templates.apply(text, state, statics)
         if parsed.unmatched:
@@ -115,14 +123,30 @@ def template_reader(templates: TemplateSet, lenient: bool = False,
 
 
 def episode_examples(episode: Episode, transitions: list[Transition], source: str = "T") -> list[Example]:
-    return [Example(id=f"{episode.episode}#{i}", source=source, label=int(step.affordance), action=t.action,
-                    state=t.state, statics=t.statics, next_state=t.next_state)
-            for i, (step, t) in enumerate(zip(episode.trajectory, transitions, strict=True))]
+    return [
+        Example(
+            id=f"{episode.episode}#{i}",
+            source=source,
+            label=int(step.affordance),
+            action=t.action,
+            state=t.state,
+            statics=t.statics,
+            next_state=t.next_state,
+        )
+        for i, (step, t) in enumerate(zip(episode.trajectory, transitions, strict=True))
+    ]
 
 
-def parse_episodes(episodes: Iterable[Episode], backend: str = "template", env: str | None = None,
-                   source_file: str = "<input>", example_source: str = "T", lenient: bool = False,
-                   llm_client=None, warn: Callable[[str], None] | None = None) -> list[Example]:
+def parse_episodes(
+    episodes: Iterable[Episode],
+    backend: str = "template",
+    env: str | None = None,
+    source_file: str = "<input>",
+    example_source: str = "T",
+    lenient: bool = False,
+    llm_client=None,
+    warn: Callable[[str], None] | None = None,
+) -> list[Example]:
     """Turn episodes into examples with the chosen backend."""
     if backend not in BACKENDS:
         raise UsageError(f"unknown parser {backend!r}: choose {', '.join(BACKENDS)}")
@@ -136,12 +160,15 @@ def parse_episodes(episodes: Iterable[Episode], backend: str = "template", env: 
             if not name:
                 raise ctx.fail('no "env" field to choose templates; pass --env, or use --parser facts')
             templates = load_templates(name)
-            transitions = transitions_from_text(episode, ctx, template_reader(templates, lenient, warn),
-                                                templates.parse_action)
+            transitions = transitions_from_text(
+                episode, ctx, template_reader(templates, lenient, warn), templates.parse_action
+            )
         else:
             from nesyc_cli.parsers.llm_parser import LLMParser
 
-            parser = LLMParser(llm_client, load_templates(env or episode.env) if (env or episode.env) else None)
+            parser = LLMParser(
+                llm_client, load_templates(env or episode.env) if (env or episode.env) else None
+            )
             transitions = transitions_from_text(episode, ctx, parser.read_state, parser.read_action)
         examples.extend(episode_examples(episode, transitions, example_source))
     return examples
@@ -151,6 +178,8 @@ def parse_instruction(text: str, env: str, known: Iterable[str] = ()) -> list[st
     templates = load_templates(env)
     goal = templates.parse_instruction(text, known)
     if goal is None:
-        raise InputError(f"no instruction template of env {env} matches {text!r}; rephrase it or add a "
-                         "template to the env's templates.yaml")
+        raise InputError(
+            f"no instruction template of env {env} matches {text!r}; rephrase it or add a "
+            "template to the env's templates.yaml"
+        )
     return goal

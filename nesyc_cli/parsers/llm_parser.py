@@ -40,10 +40,14 @@ class LLMParser:
         self.predicates, self.actions = _signatures(obs), _signatures(acts)
 
     def _ask(self, user: str) -> list[str]:
-        reply = self.client.complete([{"role": "system", "content": self.prompt["system"]},
-                                      {"role": "user", "content": user}])
-        lines = [ln.strip().rstrip(".") for ln in extract_code(reply).splitlines() + ([] if "```" in reply else
-                 reply.splitlines()) if ln.strip() and not ln.strip().startswith("%")]
+        reply = self.client.complete(
+            [{"role": "system", "content": self.prompt["system"]}, {"role": "user", "content": user}]
+        )
+        lines = [
+            ln.strip().rstrip(".")
+            for ln in extract_code(reply).splitlines() + ([] if "```" in reply else reply.splitlines())
+            if ln.strip() and not ln.strip().startswith("%")
+        ]
         return list(dict.fromkeys(lines))
 
     def read_state(self, text: str, state: set[str], statics: set[str]) -> tuple[set[str], set[str]]:
@@ -52,7 +56,7 @@ class LLMParser:
         new_state, new_statics = set(), set(statics)
         for line in self._ask(user):
             is_static = line.startswith("static ")
-            atom = line[len("static "):].strip() if is_static else line
+            atom = line[len("static ") :].strip() if is_static else line
             try:
                 parse_atom(atom)
             except TermSyntaxError:

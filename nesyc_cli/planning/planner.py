@@ -39,7 +39,13 @@ DEFAULT_MAX_HORIZON = 30
 _EXTRA_RELAXED_STEPS = 20  # after the horizon: grounding-only steps spent deciding unreachability
 _SOLVER_OPTIONS = ("-t", "1")
 
-FOUND, UNREACHABLE, HORIZON, TIMEOUT, INCONSISTENT = "found", "unreachable", "horizon", "timeout", "inconsistent"
+FOUND, UNREACHABLE, HORIZON, TIMEOUT, INCONSISTENT = (
+    "found",
+    "unreachable",
+    "horizon",
+    "timeout",
+    "inconsistent",
+)
 
 
 @dataclass
@@ -61,8 +67,14 @@ class PlanResult:
         return self.status == FOUND
 
     def to_json(self) -> dict:
-        return {"status": self.status, "actions": self.actions, "horizon": self.horizon,
-                "seconds": round(self.seconds, 6), "reason": self.reason, "unreachable": self.unreachable}
+        return {
+            "status": self.status,
+            "actions": self.actions,
+            "horizon": self.horizon,
+            "seconds": round(self.seconds, 6),
+            "reason": self.reason,
+            "unreachable": self.unreachable,
+        }
 
 
 # ---------------------------------------------------------------- translation (cached per rule set)
@@ -94,8 +106,10 @@ def _time_bound(rule, shape) -> tuple[list[str], list[str]]:
     if not variables:
         return [], [rule.text]
     if len(variables) > 1:
-        raise PlanningError(f"{_where(rule)}: rule uses several time variables ({', '.join(variables)}); "
-                            "the planner needs one, e.g. T and T+1")
+        raise PlanningError(
+            f"{_where(rule)}: rule uses several time variables ({', '.join(variables)}); "
+            "the planner needs one, e.g. T and T+1"
+        )
     var = variables[0]
     offsets = [o for v, o in shape.time_refs if v == var]
     heads = [o for v, o in shape.head_refs if v == var]
@@ -103,12 +117,15 @@ def _time_bound(rule, shape) -> tuple[list[str], list[str]]:
     low, high = min(offsets), max(offsets)
     if acts:
         if len(set(acts)) > 1:
-            raise PlanningError(f"{_where(rule)}: rule speaks of actions at two times; the planner takes one "
-                                "action per step")
+            raise PlanningError(
+                f"{_where(rule)}: rule speaks of actions at two times; the planner takes one action per step"
+            )
         act = acts[0]
         if high > act + 1 or any(h != act + 1 for h in heads):
-            raise PlanningError(f"{_where(rule)}: an effect must be at the time after its action "
-                                f"({var}+1 for action(_,{var}))")
+            raise PlanningError(
+                f"{_where(rule)}: an effect must be at the time after its action "
+                f"({var}+1 for action(_,{var}))"
+            )
         shift = 1 + act  # var + act = t-1
     else:
         if any(h != high for h in heads):
@@ -185,8 +202,13 @@ def _translate(rules: tuple) -> Translation:
         fluent = f"{name}({','.join(f'NESYC_A{i}' for i in range(arity))})" if arity else name
         step.append(f"__derived({fluent},t) :- holds({fluent},t-1).")
     step += [_INERTIA, _CHOICE]
-    return Translation(base="\n".join(sorted(base)) + "\n#show action/2.\n", step="\n".join(sorted(step)) + "\n",
-                       check=_CHECK, fluents=frozenset(fluents), actions=tuple(sorted(signatures)))
+    return Translation(
+        base="\n".join(sorted(base)) + "\n#show action/2.\n",
+        step="\n".join(sorted(step)) + "\n",
+        check=_CHECK,
+        fluents=frozenset(fluents),
+        actions=tuple(sorted(signatures)),
+    )
 
 
 def translate(program) -> Translation:
@@ -197,8 +219,10 @@ def translate(program) -> Translation:
 def encoding_text(program, state: Iterable[str], statics: Iterable[str], goal: Iterable[str]) -> str:
     """The whole encoding as one readable clingo program (for inspection; plan() does not use it)."""
     tr = translate(program)
-    return (f"#program base.\n{tr.base}{_facts(state, statics, goal)}\n#program step(t).\n{tr.step}"
-            f"#program check(t).\n{tr.check}")
+    return (
+        f"#program base.\n{tr.base}{_facts(state, statics, goal)}\n#program step(t).\n{tr.step}"
+        f"#program check(t).\n{tr.check}"
+    )
 
 
 # ---------------------------------------------------------------- atoms
@@ -228,9 +252,15 @@ def _facts(state: Iterable[str], statics: Iterable[str], goal: Iterable[str]) ->
 # ---------------------------------------------------------------- planning
 
 
-def plan(program, state: Iterable[str], statics: Iterable[str], goal: Iterable[str],
-         max_horizon: int = DEFAULT_MAX_HORIZON, timeout: float | None = None,
-         options: Sequence[str] = ()) -> PlanResult:
+def plan(
+    program,
+    state: Iterable[str],
+    statics: Iterable[str],
+    goal: Iterable[str],
+    max_horizon: int = DEFAULT_MAX_HORIZON,
+    timeout: float | None = None,
+    options: Sequence[str] = (),
+) -> PlanResult:
     """The shortest plan from `state` (fluents) and `statics` to a state where every `goal` atom holds.
 
     Never raises for an unsolvable task: the result's status says which limit was hit (`reason` is the
@@ -256,13 +286,19 @@ def plan(program, state: Iterable[str], statics: Iterable[str], goal: Iterable[s
     def result(status: str, horizon: int, reason: str, unreachable: Sequence[str] = ()) -> PlanResult:
         if status != TIMEOUT and not _consistent(tr, state, statics, options):
             status, horizon, unreachable = INCONSISTENT, 0, ()
-            reason = ("the state violates the rules' constraints at time 0 (no answer set even without the "
-                      "goal); check the state and the background rules")
+            reason = (
+                "the state violates the rules' constraints at time 0 (no answer set even without the "
+                "goal); check the state and the background rules"
+            )
         return PlanResult([], horizon, time.perf_counter() - started, status, reason, list(unreachable))
 
     def timed_out(horizon: int) -> PlanResult:
-        return result(TIMEOUT, horizon, f"no plan found within --timeout {timeout:g}s (searched up to horizon "
-                                        f"{horizon}); raise --timeout")
+        return result(
+            TIMEOUT,
+            horizon,
+            f"no plan found within --timeout {timeout:g}s (searched up to horizon "
+            f"{horizon}); raise --timeout",
+        )
 
     solver = asp.Solver((*_SOLVER_OPTIONS, *options))
     solver.add(tr.base + _facts(state, statics, goal), "base", origin="<planner base>")
@@ -291,8 +327,12 @@ def plan(program, state: Iterable[str], statics: Iterable[str], goal: Iterable[s
         new_count = solver.grounded_count()
         new_growth, count = new_count - count, new_count
         if missing and new_growth == growth and _settled(solver, t):
-            return result(UNREACHABLE, min(t, max_horizon), "goal atoms unreachable from this state under "
-                          f"these rules: {', '.join(missing)}", missing)
+            return result(
+                UNREACHABLE,
+                min(t, max_horizon),
+                f"goal atoms unreachable from this state under these rules: {', '.join(missing)}",
+                missing,
+            )
         growth = new_growth
         if t > max_horizon:
             if not missing:
@@ -310,7 +350,9 @@ def plan(program, state: Iterable[str], statics: Iterable[str], goal: Iterable[s
     return result(HORIZON, max_horizon, f"no plan within --max-horizon {max_horizon} steps; raise it")
 
 
-def _consistent(tr: Translation, state: Sequence[str], statics: Sequence[str], options: Sequence[str]) -> bool:
+def _consistent(
+    tr: Translation, state: Sequence[str], statics: Sequence[str], options: Sequence[str]
+) -> bool:
     from nesyc_cli import asp
 
     solver = asp.Solver((*_SOLVER_OPTIONS, *options))
@@ -454,8 +496,9 @@ def read_goal(text: str, source: str) -> list[str]:
     return sorted(goal)
 
 
-def read_state(text: str, source: str, fluents: Iterable[tuple[str, int]], line: int | None = None,
-               start: bool = True) -> PlanningTask:
+def read_state(
+    text: str, source: str, fluents: Iterable[tuple[str, int]], line: int | None = None, start: bool = True
+) -> PlanningTask:
     """A state from a facts text or a JSONL line (an example line or an experience line).
 
     Example lines give `state`, `statics` and, when present, `goal`. Experience lines give the first step's
@@ -488,15 +531,24 @@ def read_state(text: str, source: str, fluents: Iterable[tuple[str, int]], line:
         if atoms is None:
             key = "state" if start else "next_state"
             index = 0 if start else len(steps) - 1
-            raise InputError(f'trajectory step {index} has no "{key}"; add structured states with nesyc parse',
-                             source, number)
+            raise InputError(
+                f'trajectory step {index} has no "{key}"; add structured states with nesyc parse',
+                source,
+                number,
+            )
         statics = sorted({s for st in steps for s in st.statics or ()})
         return PlanningTask(sorted(set(atoms)), statics, episode.goal, episode.instruction or None)
     fields = records._Fields(obj, source, number)
     if "state" not in obj:
-        raise InputError('expected a "state" field (an example line) or a "trajectory" (an experience line)',
-                         source, number)
+        raise InputError(
+            'expected a "state" field (an example line) or a "trajectory" (an experience line)',
+            source,
+            number,
+        )
     instruction = fields.get("instruction", str, required=False)
-    return PlanningTask(sorted(set(fields.atoms("state"))), sorted(set(fields.atoms("statics", required=False)
-                                                                          or ())),
-                        fields.atoms("goal", required=False), instruction)
+    return PlanningTask(
+        sorted(set(fields.atoms("state"))),
+        sorted(set(fields.atoms("statics", required=False) or ())),
+        fields.atoms("goal", required=False),
+        instruction,
+    )

@@ -12,8 +12,17 @@ from nesyc_cli.errors import EnvError
 
 MOVABLE = ("cube", "block", "box", "cup", "tile", "disc")
 RECEPTACLES = ("tray", "bin")
-PLURALS = {"cube": "cubes", "block": "blocks", "box": "boxes", "cup": "cups", "tile": "tiles",
-           "disc": "discs", "peg": "pegs", "tray": "trays", "bin": "bins"}
+PLURALS = {
+    "cube": "cubes",
+    "block": "blocks",
+    "box": "boxes",
+    "cup": "cups",
+    "tile": "tiles",
+    "disc": "discs",
+    "peg": "pegs",
+    "tray": "trays",
+    "bin": "bins",
+}
 
 
 @dataclass(frozen=True)
@@ -120,8 +129,10 @@ def load_catalog() -> Catalog:
         raw = yaml.safe_load(path.read_text(encoding="utf-8"))
     except (OSError, yaml.YAMLError) as exc:
         raise EnvError(f"{path}: cannot read the tabletop catalogue: {exc}") from None
-    grips = {name: Grip(name, (g["region"][0] + g["region"][1]) / 2, float(g["force"]), tuple(g["classes"]))
-             for name, g in raw["grips"].items()}
+    grips = {
+        name: Grip(name, (g["region"][0] + g["region"][1]) / 2, float(g["force"]), tuple(g["classes"]))
+        for name, g in raw["grips"].items()
+    }
     specs = {name: _spec(name, entry, raw) for name, entry in raw["instances"].items()}
     return Catalog(grips, specs, raw["classes"], raw["layout"], raw["tasks"])
 

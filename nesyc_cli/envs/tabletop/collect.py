@@ -18,20 +18,52 @@ from nesyc_cli.formats.records import Episode, Step, dumps_jsonl, write_output
 # gripper, a heavy block under a light grip, a fragile cup under the power grip, a placement
 # without holding. What happens to each is up to the simulation.
 SEED_PROBES = [
-    ("pick_place", ["grasp(wood_block_1,focus)", "grasp(cardboard_box_1,power)", "grasp(wood_block_1,power)",
-                    "place(wood_block_1,table)"]),
+    (
+        "pick_place",
+        [
+            "grasp(wood_block_1,focus)",
+            "grasp(cardboard_box_1,power)",
+            "grasp(wood_block_1,power)",
+            "place(wood_block_1,table)",
+        ],
+    ),
     ("clean_up", ["grasp(paper_cup_1,power)", "place(paper_cup_2,trash_bin)", "grasp(paper_cup_2,balance)"]),
-    ("stack", ["grasp(wood_block_1,standard)", "grasp(wood_block_1,balance)", "move_to(goal_tray)",
-               "open_gripper", "grasp(red_cube_1,precision)", "back_to_default_pose", "place(red_cube_1,table)"]),
-    ("hanoi", ["rotate(left,90)", "grasp(red_cube_1,focus)", "place(red_cube_1,goal_tray)", "rotate(right,90)"]),
-    ("pick_place", ["grasp(paper_cup_1,balance)", "grasp(cardboard_box_1,standard)", "grasp(blue_cube_1,power)",
-                    "place(blue_cube_1,table)", "grasp(wood_block_1,precision)"]),
+    (
+        "stack",
+        [
+            "grasp(wood_block_1,standard)",
+            "grasp(wood_block_1,balance)",
+            "move_to(goal_tray)",
+            "open_gripper",
+            "grasp(red_cube_1,precision)",
+            "back_to_default_pose",
+            "place(red_cube_1,table)",
+        ],
+    ),
+    (
+        "hanoi",
+        ["rotate(left,90)", "grasp(red_cube_1,focus)", "place(red_cube_1,goal_tray)", "rotate(right,90)"],
+    ),
+    (
+        "pick_place",
+        [
+            "grasp(paper_cup_1,balance)",
+            "grasp(cardboard_box_1,standard)",
+            "grasp(blue_cube_1,power)",
+            "place(blue_cube_1,table)",
+            "grasp(wood_block_1,precision)",
+        ],
+    ),
 ]
 SEED_SET = "tabletop_complete.jsonl"
 
 
-def collect_episodes(setting: str = "static", episodes: int = 5, seed: int = 0,
-                     probes: list[tuple[str, list[str]]] | None = None) -> list[Episode]:
+def collect_episodes(
+    setting: str = "static",
+    episodes: int = 5,
+    seed: int = 0,
+    probes: list[tuple[str, list[str]]] | None = None,
+) -> list[Episode]:
     """Run `episodes` episodes (tasks in turn, seeds seed, seed+1, ...). Each runs its probing commands
     (from `probes` while they last, then random wrong grips before each expert grasp) and then the
     reference plan."""
@@ -59,9 +91,15 @@ def _episode(env: TabletopEnv, setting: str, task: str, seed: int, probe, rng, i
                 if command[6:-1].split(",")[0] in {a[8:-1] for a in env.facts if a.startswith("holding(")}:
                     continue
             record.run(command)
-    return Episode(episode=f"tabletop/{setting}/{index:04d}", instruction=record.info["instruction"],
-                   initial_observation=record.first, trajectory=record.steps, env="tabletop", setting=setting,
-                   goal=list(record.info["goal"]))
+    return Episode(
+        episode=f"tabletop/{setting}/{index:04d}",
+        instruction=record.info["instruction"],
+        initial_observation=record.first,
+        trajectory=record.steps,
+        env="tabletop",
+        setting=setting,
+        goal=list(record.info["goal"]),
+    )
 
 
 class _Recorder:
@@ -77,9 +115,18 @@ class _Recorder:
             return
         state = self.info["facts"]
         obs, _, terminated, truncated, self.info = self.env.step(command)
-        self.steps.append(Step(observation=self.obs, action=command, affordance=bool(self.info["success"]),
-                               next_observation=obs, state=state, action_atom=self.info["action_atom"] or command,
-                               next_state=self.info["facts"], statics=self.info["statics"]))
+        self.steps.append(
+            Step(
+                observation=self.obs,
+                action=command,
+                affordance=bool(self.info["success"]),
+                next_observation=obs,
+                state=state,
+                action_atom=self.info["action_atom"] or command,
+                next_state=self.info["facts"],
+                statics=self.info["statics"],
+            )
+        )
         self.obs, self.over = obs, terminated or truncated
 
 

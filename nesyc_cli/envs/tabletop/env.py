@@ -33,8 +33,15 @@ class TabletopEnv(gym.Env):
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 2}
 
-    def __init__(self, setting: str = "static", task: str | None = None, max_steps: int = 40,
-                 render_mode: str | None = None, width: int = 320, height: int = 240):
+    def __init__(
+        self,
+        setting: str = "static",
+        task: str | None = None,
+        max_steps: int = 40,
+        render_mode: str | None = None,
+        width: int = 320,
+        height: int = 240,
+    ):
         if setting not in SETTINGS:
             raise EnvError(f"tabletop: unknown setting {setting!r}: choose one of {', '.join(SETTINGS)}")
         if task is not None and task not in TASKS:
@@ -119,11 +126,21 @@ class TabletopEnv(gym.Env):
             return lambda: self.sim.grasp(args[0], self.catalog.grips[args[1]])
         if term.name == "move_to" and len(args) == 1 and args[0] in self.names:
             return lambda: self.sim.move_to(args[0])
-        if term.name == "place" and len(args) == 2 and args[0] in movable and args[1] in places \
-                and args[0] != args[1]:
+        if (
+            term.name == "place"
+            and len(args) == 2
+            and args[0] in movable
+            and args[1] in places
+            and args[0] != args[1]
+        ):
             return lambda: self._place(*args)
-        if term.name == "rotate" and len(args) == 2 and args[0] in DIRECTIONS and isinstance(term.args[1], int) \
-                and 0 < term.args[1] <= 360:
+        if (
+            term.name == "rotate"
+            and len(args) == 2
+            and args[0] in DIRECTIONS
+            and isinstance(term.args[1], int)
+            and 0 < term.args[1] <= 360
+        ):
             return lambda: self.sim.rotate(DIRECTIONS[args[0]] * term.args[1])
         if term.name in ("open_gripper", "back_to_default_pose") and not args:
             return getattr(self.sim, term.name)
@@ -149,9 +166,13 @@ class TabletopEnv(gym.Env):
         if not spec.receptacle:
             return float(centre[0]), float(centre[1])
         quarter = [s / 4 for s in spec.size[:2]]
-        slots = [(centre[0] + dx * quarter[0], centre[1] + dy * quarter[1]) for dx in (-1, 1) for dy in (-1, 1)]
+        slots = [
+            (centre[0] + dx * quarter[0], centre[1] + dy * quarter[1]) for dx in (-1, 1) for dy in (-1, 1)
+        ]
         others = [self.sim.position(n) for n in self.names if n != obj and self.catalog.spec(n).movable]
-        return max(slots, key=lambda s: min((math.hypot(s[0] - o[0], s[1] - o[1]) for o in others), default=1.0))
+        return max(
+            slots, key=lambda s: min((math.hypot(s[0] - o[0], s[1] - o[1]) for o in others), default=1.0)
+        )
 
     def _free_spot(self, obj: str, near: tuple[float, float], rng=None) -> tuple[float, float]:
         area = self.catalog.layout["area"]
@@ -184,8 +205,14 @@ class TabletopEnv(gym.Env):
         if kind is None:
             return []
         held = self.sim.holding()
-        candidates = [n for n in self.names if self.catalog.spec(n).movable and n != held
-                      and f"clear({n})" in self.facts and self.catalog.spec(n).kind not in ("box",)]
+        candidates = [
+            n
+            for n in self.names
+            if self.catalog.spec(n).movable
+            and n != held
+            and f"clear({n})" in self.facts
+            and self.catalog.spec(n).kind not in ("box",)
+        ]
         if not candidates:
             return []
         name = candidates[int(self.np_random.integers(len(candidates)))]
@@ -199,16 +226,27 @@ class TabletopEnv(gym.Env):
             if not self._free(name, x, y) or f"on({name},table)" not in self.facts:
                 x, y = pos[0], pos[1]
         self.sim.displace(name, float(x), float(y), yaw)
-        self.perturbations.append({"kind": kind, "step": self.steps, "detail": {
-            "object": name, "to": [round(float(x), 3), round(float(y), 3)]}})
+        self.perturbations.append(
+            {
+                "kind": kind,
+                "step": self.steps,
+                "detail": {"object": name, "to": [round(float(x), 3), round(float(y), 3)]},
+            }
+        )
         return [text.EVENTS[kind].format(text.say(name))]
 
     def _maybe_change_goal(self) -> list[str]:
         if self.goal_change_step != self.steps:
             return []
         in_goal = {str(parse_atom(g).args[0]) for g in self.goal}
-        options = [n for n in self.names if self.catalog.spec(n).movable and self.catalog.spec(n).grip
-                   and n not in in_goal and not self.catalog.spec(n).kind == "disc"]
+        options = [
+            n
+            for n in self.names
+            if self.catalog.spec(n).movable
+            and self.catalog.spec(n).grip
+            and n not in in_goal
+            and not self.catalog.spec(n).kind == "disc"
+        ]
         receptacles = [n for n in self.names if self.catalog.spec(n).receptacle]
         if not options or not receptacles:
             return []
@@ -224,9 +262,12 @@ class TabletopEnv(gym.Env):
     # ------------------------------------------------------------ text and info
 
     def _instruction(self, task: str, slots: dict) -> str:
-        shapes = {"pick_place": ["in({o},{r})"], "clean_up": ["in({cups},{r})"],
-                  "stack": ["on({a},{b})", "on({b},{c})"],
-                  "hanoi": hanoi_goal(["{a}", "{b}", "{c}"], "{p}")}
+        shapes = {
+            "pick_place": ["in({o},{r})"],
+            "clean_up": ["in({cups},{r})"],
+            "stack": ["on({a},{b})", "on({b},{c})"],
+            "hanoi": hanoi_goal(["{a}", "{b}", "{c}"], "{p}"),
+        }
         fitting = [t for t in self.templates.instructions if sorted(t.goal) == sorted(shapes[task])]
         template = fitting[int(self.np_random.integers(len(fitting)))]
         values = {k: (text.listing(v) if isinstance(v, list) else text.say(v)) for k, v in slots.items()}
@@ -239,11 +280,19 @@ class TabletopEnv(gym.Env):
         return "peg_1", self.scenario.slots["p"], self.scenario.slots["aux"]
 
     def _info(self, ok: bool, atom: str | None) -> dict:
-        return {"facts": sorted(self.facts), "statics": sorted(self.statics), "goal": list(self.goal),
-                "instruction": self.instruction, "success": ok, "action_atom": atom,
-                "reference_plan": list(self.plan), "reference_plan_atoms": list(self.plan),
-                "perturbations": [dict(p) for p in self.perturbations], "seed": self._seed,
-                "task": self.scenario.task}
+        return {
+            "facts": sorted(self.facts),
+            "statics": sorted(self.statics),
+            "goal": list(self.goal),
+            "instruction": self.instruction,
+            "success": ok,
+            "action_atom": atom,
+            "reference_plan": list(self.plan),
+            "reference_plan_atoms": list(self.plan),
+            "perturbations": [dict(p) for p in self.perturbations],
+            "seed": self._seed,
+            "task": self.scenario.task,
+        }
 
 
 def _command_atom(command: str | None):

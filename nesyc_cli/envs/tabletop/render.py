@@ -33,7 +33,9 @@ def save_png(image: np.ndarray, path: Path) -> Path:
     return path
 
 
-def contact_sheet(frames: Sequence[np.ndarray], captions: Sequence[str], path: Path, columns: int = 4) -> Path:
+def contact_sheet(
+    frames: Sequence[np.ndarray], captions: Sequence[str], path: Path, columns: int = 4
+) -> Path:
     """All frames of an episode on one page, each with its caption (the command and its outcome)."""
     import matplotlib
 
@@ -56,7 +58,9 @@ def contact_sheet(frames: Sequence[np.ndarray], captions: Sequence[str], path: P
     return path
 
 
-def render_episode(env, plan_commands: Sequence[str], out_dir: str | Path, prefix: str = "step") -> list[Path]:
+def render_episode(
+    env, plan_commands: Sequence[str], out_dir: str | Path, prefix: str = "step"
+) -> list[Path]:
     """Step `env` through `plan_commands`, saving step_000.png (the state before the first command),
     step_001.png, ... and contact_sheet.png in `out_dir`. Stops early when the episode ends.
     Returns the paths written, the contact sheet last. `env` needs render_mode="rgb_array"."""

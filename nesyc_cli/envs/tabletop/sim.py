@@ -60,6 +60,7 @@ class BulletClient:
         with contextlib.suppress(Exception):
             self.disconnect()
 
+
 TABLE_Z = 0.625
 TIME_STEP = 1.0 / 120.0
 SOLVER_ITERATIONS = 200
@@ -129,8 +130,16 @@ class Sim:
             c.resetJointState(self.robot, joint, angle)
         for finger in FINGERS:
             c.resetJointState(self.robot, finger, FINGER_OPEN)
-        gear = c.createConstraint(self.robot, FINGERS[0], self.robot, FINGERS[1], pybullet.JOINT_GEAR,
-                                  [1, 0, 0], [0, 0, 0], [0, 0, 0])
+        gear = c.createConstraint(
+            self.robot,
+            FINGERS[0],
+            self.robot,
+            FINGERS[1],
+            pybullet.JOINT_GEAR,
+            [1, 0, 0],
+            [0, 0, 0],
+            [0, 0, 0],
+        )
         c.changeConstraint(gear, gearRatio=-1, erp=0.1, maxForce=50)
         self._hold_arm(HOME)
         self._set_fingers(FINGER_OPEN, OPEN_FORCE)
@@ -147,9 +156,12 @@ class Sim:
         elif spec.kind == "peg":
             col = c.createCollisionShape(pybullet.GEOM_CYLINDER, radius=spec.radius, height=spec.height)
             vis = c.createVisualShapeArray(
-                [pybullet.GEOM_CYLINDER, pybullet.GEOM_CYLINDER], radii=[spec.radius, 0.005],
-                lengths=[spec.height, 0.1], rgbaColors=[rgba, rgba],
-                visualFramePositions=[[0, 0, 0], [0, 0, 0.05]])
+                [pybullet.GEOM_CYLINDER, pybullet.GEOM_CYLINDER],
+                radii=[spec.radius, 0.005],
+                lengths=[spec.height, 0.1],
+                rgbaColors=[rgba, rgba],
+                visualFramePositions=[[0, 0, 0], [0, 0, 0.05]],
+            )
             body = c.createMultiBody(0, col, vis, [at.x, at.y, at.z + spec.height / 2], orn)
         else:
             body = self._movable(spec, rgba, [at.x, at.y, at.z + spec.tall / 2], orn)
@@ -160,27 +172,43 @@ class Sim:
         c = self.client
         if spec.shape == "cylinder":
             col = c.createCollisionShape(pybullet.GEOM_CYLINDER, radius=spec.radius, height=spec.height)
-            vis = c.createVisualShape(pybullet.GEOM_CYLINDER, radius=spec.radius, length=spec.height,
-                                      rgbaColor=rgba)
+            vis = c.createVisualShape(
+                pybullet.GEOM_CYLINDER, radius=spec.radius, length=spec.height, rgbaColor=rgba
+            )
         else:
             half = [s / 2 for s in spec.size]
             col = c.createCollisionShape(pybullet.GEOM_BOX, halfExtents=half)
             vis = c.createVisualShape(pybullet.GEOM_BOX, halfExtents=half, rgbaColor=rgba)
         body = c.createMultiBody(spec.mass, col, vis, pos, orn)
-        c.changeDynamics(body, -1, lateralFriction=spec.friction, spinningFriction=0.001,
-                         rollingFriction=0.0001)
+        c.changeDynamics(
+            body, -1, lateralFriction=spec.friction, spinningFriction=0.001, rollingFriction=0.0001
+        )
         return body
 
     def _receptacle(self, spec: Spec, rgba: list[float], pos: list[float], orn) -> int:
         sx, sy, wall = spec.size[0] / 2, spec.size[1] / 2, spec.wall
         t = 0.005
-        halves = [[sx, sy, FLOOR / 2], [t, sy, wall / 2], [t, sy, wall / 2], [sx, t, wall / 2], [sx, t, wall / 2]]
-        frames = [[0, 0, FLOOR / 2], [sx - t, 0, wall / 2], [t - sx, 0, wall / 2], [0, sy - t, wall / 2],
-                  [0, t - sy, wall / 2]]
+        halves = [
+            [sx, sy, FLOOR / 2],
+            [t, sy, wall / 2],
+            [t, sy, wall / 2],
+            [sx, t, wall / 2],
+            [sx, t, wall / 2],
+        ]
+        frames = [
+            [0, 0, FLOOR / 2],
+            [sx - t, 0, wall / 2],
+            [t - sx, 0, wall / 2],
+            [0, sy - t, wall / 2],
+            [0, t - sy, wall / 2],
+        ]
         c = self.client
-        col = c.createCollisionShapeArray([pybullet.GEOM_BOX] * 5, halfExtents=halves, collisionFramePositions=frames)
-        vis = c.createVisualShapeArray([pybullet.GEOM_BOX] * 5, halfExtents=halves, visualFramePositions=frames,
-                                       rgbaColors=[rgba] * 5)
+        col = c.createCollisionShapeArray(
+            [pybullet.GEOM_BOX] * 5, halfExtents=halves, collisionFramePositions=frames
+        )
+        vis = c.createVisualShapeArray(
+            [pybullet.GEOM_BOX] * 5, halfExtents=halves, visualFramePositions=frames, rgbaColors=[rgba] * 5
+        )
         return c.createMultiBody(0, col, vis, pos, orn)
 
     # ------------------------------------------------------------ low-level control
@@ -204,8 +232,15 @@ class Sim:
 
     def _hold_arm(self, q) -> None:
         for joint, angle, force in zip(ARM, q, ARM_FORCES, strict=True):
-            self.client.setJointMotorControl2(self.robot, joint, pybullet.POSITION_CONTROL, targetPosition=float(angle),
-                                              force=force, positionGain=0.12, maxVelocity=JOINT_SPEED)
+            self.client.setJointMotorControl2(
+                self.robot,
+                joint,
+                pybullet.POSITION_CONTROL,
+                targetPosition=float(angle),
+                force=force,
+                positionGain=0.12,
+                maxVelocity=JOINT_SPEED,
+            )
 
     def _drive(self, q, cap: int = 120, tol: float = 2e-3, watch=None) -> bool:
         """Drive the arm to joint angles `q`; False when it stalls or runs out of steps."""
@@ -231,9 +266,18 @@ class Sim:
         upper = [2.9, 1.76, 2.9, -0.07, 2.9, 3.75, 2.9, 0.04, 0.04]
         ranges = [u - lo for u, lo in zip(upper, lower, strict=True)]
         rest = HOME[:6] + [HOME[6] - yaw, FINGER_OPEN, FINGER_OPEN]
-        q = c.calculateInverseKinematics(self.robot, EE_LINK, list(pos), orn, lowerLimits=lower, upperLimits=upper,
-                                         jointRanges=ranges, restPoses=rest, maxNumIterations=100,
-                                         residualThreshold=1e-5)
+        q = c.calculateInverseKinematics(
+            self.robot,
+            EE_LINK,
+            list(pos),
+            orn,
+            lowerLimits=lower,
+            upperLimits=upper,
+            jointRanges=ranges,
+            restPoses=rest,
+            maxNumIterations=100,
+            residualThreshold=1e-5,
+        )
         return np.array(q[:7])
 
     def _go(self, pos, cap: int = 120, tol: float = 2e-3, watch=None) -> bool:
@@ -253,8 +297,10 @@ class Sim:
         legs = max(1, math.ceil(dist / 0.2))
         for i in range(1, legs + 1):
             f = i / legs
-            self._go([here[0] + f * (x - here[0]), here[1] + f * (y - here[1]), hover],
-                     tol=2e-3 if i == legs else 2e-2)
+            self._go(
+                [here[0] + f * (x - here[0]), here[1] + f * (y - here[1]), hover],
+                tol=2e-3 if i == legs else 2e-2,
+            )
         if z is None:
             return math.dist(self.ee(), [x, y, hover]) < 0.02
         self._go([x, y, z])
@@ -262,14 +308,22 @@ class Sim:
 
     def _set_fingers(self, target: float, force: float, speed: float = 0.3) -> None:
         for finger in FINGERS:
-            self.client.setJointMotorControl2(self.robot, finger, pybullet.POSITION_CONTROL, targetPosition=target,
-                                              force=force, maxVelocity=speed)
+            self.client.setJointMotorControl2(
+                self.robot,
+                finger,
+                pybullet.POSITION_CONTROL,
+                targetPosition=target,
+                force=force,
+                maxVelocity=speed,
+            )
 
     def gap(self) -> float:
         return sum(s[0] for s in self.client.getJointStates(self.robot, FINGERS))
 
     def _finger_forces(self, body: int) -> list[float]:
-        return [sum(p[9] for p in self.client.getContactPoints(self.robot, body, finger)) for finger in FINGERS]
+        return [
+            sum(p[9] for p in self.client.getContactPoints(self.robot, body, finger)) for finger in FINGERS
+        ]
 
     def _side_contact(self, body: int) -> bool:
         """Both fingers press on the body from the side (contact normals mostly horizontal)."""
@@ -315,8 +369,13 @@ class Sim:
         self._go([here[0], here[1], here[2] + LIFT], cap=90, tol=5e-3, watch=watch)
         self._step(10)
         rose = self.client.getBasePositionAndOrientation(body)[0][2] - z0
-        detail = {"grip": grip.name, "force": grip.force, "gap": round(self.gap(), 4),
-                  "peak_force": round(peak[0], 1), "rose": round(rose, 3)}
+        detail = {
+            "grip": grip.name,
+            "force": grip.force,
+            "gap": round(self.gap(), 4),
+            "peak_force": round(peak[0], 1),
+            "rose": round(rose, 3),
+        }
         if spec.break_force is not None and peak[0] > spec.break_force:
             self.broken.add(name)
             self.client.changeVisualShape(body, -1, rgbaColor=BROKEN_RGBA)
@@ -497,8 +556,11 @@ class Sim:
 
     def render(self, width: int = 320, height: int = 240) -> np.ndarray:
         c = self.client
-        view = c.computeViewMatrix(cameraEyePosition=[1.25, 0.0, 1.35], cameraTargetPosition=[0.45, 0.0, 0.62],
-                                   cameraUpVector=[0, 0, 1])
+        view = c.computeViewMatrix(
+            cameraEyePosition=[1.25, 0.0, 1.35],
+            cameraTargetPosition=[0.45, 0.0, 0.62],
+            cameraUpVector=[0, 0, 1],
+        )
         proj = c.computeProjectionMatrixFOV(fov=50, aspect=width / height, nearVal=0.05, farVal=4.0)
         _, _, rgba, _, _ = c.getCameraImage(width, height, view, proj, renderer=pybullet.ER_TINY_RENDERER)
         return np.asarray(rgba, dtype=np.uint8).reshape(height, width, 4)[:, :, :3].copy()

@@ -53,14 +53,20 @@ def make_scenario(catalog: Catalog, task: str, setting: str, rng: np.random.Gene
         return Scenario(task, placements, [f"in({obj},{receptacle})"], {"o": obj, "r": receptacle})
     if task == "clean_up":
         cups = sorted(n for n in names if catalog.spec(n).kind == "cup")
-        return Scenario(task, placements, [f"in({c},trash_bin)" for c in cups], {"cups": cups, "r": "trash_bin"})
+        return Scenario(
+            task, placements, [f"in({c},trash_bin)" for c in cups], {"cups": cups, "r": "trash_bin"}
+        )
     if task == "stack":
         cubes = [n for n in names if catalog.spec(n).kind == "cube"]
         a, b, c = (str(x) for x in rng.permutation(cubes)[:3])
         return Scenario(task, placements, [f"on({a},{b})", f"on({b},{c})"], {"a": a, "b": b, "c": c})
     small, mid, large = tower
-    return Scenario(task, placements, hanoi_goal(tower, target),
-                    {"a": small, "b": mid, "c": large, "p": target, "aux": aux})
+    return Scenario(
+        task,
+        placements,
+        hanoi_goal(tower, target),
+        {"a": small, "b": mid, "c": large, "p": target, "aux": aux},
+    )
 
 
 def hanoi_goal(tower: list[str], peg: str) -> list[str]:
@@ -73,7 +79,9 @@ def _fixtures(catalog: Catalog, names: list[str], rng) -> list[Placement]:
     out = []
     for name in names:
         x, y = catalog.layout[name]
-        out.append(Placement(name, x + rng.uniform(-jitter, jitter), y + rng.uniform(-jitter, jitter), TABLE_Z))
+        out.append(
+            Placement(name, x + rng.uniform(-jitter, jitter), y + rng.uniform(-jitter, jitter), TABLE_Z)
+        )
     return out
 
 
@@ -101,7 +109,7 @@ def _scatter(catalog: Catalog, names: list[str], taken: list[Placement], rng) ->
             else:
                 break
         else:
-            spots = {p.name: p for p in placed[len(taken):]}
+            spots = {p.name: p for p in placed[len(taken) :]}
             return [spots[n] for n in names]
     raise EnvError(f"tabletop: no free layout for {', '.join(names)} on the table")
 
@@ -120,7 +128,9 @@ def free_at(catalog: Catalog, name: str, x: float, y: float, others) -> bool:
 # ---------------------------------------------------------------- reference plans
 
 
-def reference_plan(catalog: Catalog, facts: set[str], goal: list[str], tower_pegs: tuple | None = None) -> list[str]:
+def reference_plan(
+    catalog: Catalog, facts: set[str], goal: list[str], tower_pegs: tuple | None = None
+) -> list[str]:
     """An expert plan from `facts` to `goal`, with each object's expert grip."""
     plan: list[str] = []
     held = next((str(parse_atom(f).args[0]) for f in facts if f.startswith("holding(")), None)
@@ -133,7 +143,9 @@ def reference_plan(catalog: Catalog, facts: set[str], goal: list[str], tower_peg
     pending = [parse_atom(g) for g in goal if g not in facts]
     done: set[str] = set()
     while pending:
-        ready = [g for g in pending if g.name == "in" or str(g.args[1]) in done or not _is_goal_object(g, pending)]
+        ready = [
+            g for g in pending if g.name == "in" or str(g.args[1]) in done or not _is_goal_object(g, pending)
+        ]
         step = ready[0] if ready else pending[0]
         pending.remove(step)
         obj, place = str(step.args[0]), str(step.args[1])

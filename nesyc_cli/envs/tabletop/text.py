@@ -10,22 +10,46 @@ from nesyc_cli.envs.tabletop.catalog import PLURALS, Catalog
 from nesyc_cli.logic.terms import parse_atom
 from nesyc_cli.templates import to_display
 
-STATIC_GROUPS = [("small", "small objects"), ("medium", "medium-sized objects"), ("large", "large objects"),
-                 ("light", "light objects"), ("heavy", "heavy objects"), ("very_heavy", "very heavy objects"),
-                 ("fragile", "fragile objects"), ("round", "round objects"), ("thin", "thin objects")]
-GRIP_GROUPS = [("gentle_grip", "gentle grips"), ("firm_grip", "firm grips"), ("strong_grip", "strong grips"),
-               ("max_grip", "strongest grips")]
+STATIC_GROUPS = [
+    ("small", "small objects"),
+    ("medium", "medium-sized objects"),
+    ("large", "large objects"),
+    ("light", "light objects"),
+    ("heavy", "heavy objects"),
+    ("very_heavy", "very heavy objects"),
+    ("fragile", "fragile objects"),
+    ("round", "round objects"),
+    ("thin", "thin objects"),
+]
+GRIP_GROUPS = [
+    ("gentle_grip", "gentle grips"),
+    ("firm_grip", "firm grips"),
+    ("strong_grip", "strong grips"),
+    ("max_grip", "strongest grips"),
+]
 
-ADDED = {"on": "The {0} is now on the {1}.", "in": "The {0} is now in the {1}.",
-         "holding": "You are now holding the {0}.", "clear": "The {0} is now clear.",
-         "broken": "The {0} is now broken.", "gripper_above": "The gripper is now above the {0}.",
-         "gripper_open": "The gripper is now open.", "at_home": "The arm is now in its default pose.",
-         "gripper_turned": "The gripper is now turned."}
-REMOVED = {"on": "The {0} is no longer on the {1}.", "in": "The {0} is no longer in the {1}.",
-           "holding": "You are no longer holding the {0}.", "clear": "The {0} is no longer clear.",
-           "broken": "The {0} is no longer broken.", "gripper_above": "The gripper is no longer above the {0}.",
-           "gripper_open": "The gripper is now closed.", "at_home": "The arm has left its default pose.",
-           "gripper_turned": "The gripper is now straight."}
+ADDED = {
+    "on": "The {0} is now on the {1}.",
+    "in": "The {0} is now in the {1}.",
+    "holding": "You are now holding the {0}.",
+    "clear": "The {0} is now clear.",
+    "broken": "The {0} is now broken.",
+    "gripper_above": "The gripper is now above the {0}.",
+    "gripper_open": "The gripper is now open.",
+    "at_home": "The arm is now in its default pose.",
+    "gripper_turned": "The gripper is now turned.",
+}
+REMOVED = {
+    "on": "The {0} is no longer on the {1}.",
+    "in": "The {0} is no longer in the {1}.",
+    "holding": "You are no longer holding the {0}.",
+    "clear": "The {0} is no longer clear.",
+    "broken": "The {0} is no longer broken.",
+    "gripper_above": "The gripper is no longer above the {0}.",
+    "gripper_open": "The gripper is now closed.",
+    "at_home": "The arm has left its default pose.",
+    "gripper_turned": "The gripper is now straight.",
+}
 
 OUTCOMES = {
     "grasp": "You grasp the {0} with the {1} grip.",
@@ -35,8 +59,12 @@ OUTCOMES = {
     "back_to_default_pose": "You move the arm back to its default pose.",
     "rotate": "You rotate the gripper {0} by {1} degrees.",
 }
-FAILURES = {"grasp": "The grasp fails.", "place": "The placement fails.", "move_to": "The move fails.",
-            "rotate": "The rotation fails."}
+FAILURES = {
+    "grasp": "The grasp fails.",
+    "place": "The placement fails.",
+    "move_to": "The move fails.",
+    "rotate": "The rotation fails.",
+}
 REASONS = {
     "too_wide": "The {0} does not fit between the fingers.",
     "closes_on_nothing": "The fingers close on nothing.",
@@ -62,8 +90,10 @@ def listing(names: list[str]) -> str:
 
 def first_observation(catalog: Catalog, names: list[str], facts: set[str], statics: set[str]) -> str:
     grips = list(catalog.grips)
-    out = ["You control a robot arm with a two-finger gripper at a table.",
-           f"Your grips are {', '.join(grips[:-1])} and {grips[-1]}."]
+    out = [
+        "You control a robot arm with a two-finger gripper at a table.",
+        f"Your grips are {', '.join(grips[:-1])} and {grips[-1]}.",
+    ]
     for cls, label in GRIP_GROUPS:
         members = [g for g in grips if f"{cls}({g})" in statics]
         if members:
