@@ -21,6 +21,8 @@ test: install
 
 lint: install
 	$(BIN)/ruff check .
+	$(BIN)/ruff format --check .
+	$(BIN)/mypy nesyc_cli
 
 bench: install
 	$(BIN)/nesyc bench speed
