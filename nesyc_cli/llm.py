@@ -1,23 +1,34 @@
 """The one module that talks to litellm (imported lazily, on the first real call).
 
-One call path for any litellm model string, temperature 0 by default, a disk cache keyed by the full
-request, and litellm's own retries and timeouts. A model string `scripted:FILE` replays replies from a
-file instead (one JSON string, or {"error": "timeout"}, a line), for tests and offline demos.
+One call path for any litellm model string, temperature 0 by default, and a disk cache keyed by the full
+request (api base included). Retries are our own, not litellm's: rate limits, server errors, dropped
+connections and timeouts are retried with backoff (honouring Retry-After); every failure becomes one
+line. A Client also keeps a budget (calls and seconds per command) and stops after repeated failures,
+so a hung or broken model costs seconds, not minutes. A model string `scripted:FILE` replays replies
+from a file instead (one JSON string, or {"error": "timeout"}, a line), for tests and offline demos.
 """
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import os
 import re
+import sys
+import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from nesyc_cli.errors import InputError, LLMError
+from nesyc_cli.errors import InputError, LLMError, UsageError
 
 Message = dict[str, str]
+
+MAX_REPLY_CHARS = 100_000  # ~25k tokens: far above any max_tokens we ask for, far below what hurts
+FAILURES_BEFORE_STOP = 3
+_RESERVED_OPTIONS = {"model", "messages", "timeout", "num_retries", "max_retries", "api_base", "stream"}
 
 
 def default_cache_dir() -> Path:
@@ -27,13 +38,26 @@ def default_cache_dir() -> Path:
     return Path(root) / "llm"
 
 
+def default_backoff() -> float:
+    """Seconds before the first retry (then doubled); NESYC_LLM_BACKOFF overrides, e.g. 0 in tests."""
+    try:
+        return max(0.0, float(os.environ.get("NESYC_LLM_BACKOFF", "1")))
+    except ValueError:
+        raise UsageError("NESYC_LLM_BACKOFF must be a number of seconds") from None
+
+
 @dataclass
 class LLMConfig:
     model: str
     temperature: float = 0.0
     max_tokens: int | None = 2048
-    timeout: float = 120.0
+    timeout: float = 60.0
     num_retries: int = 2
+    backoff: float = field(default_factory=default_backoff)
+    max_wait: float = 30.0
+    api_base: str | None = None
+    max_calls: int | None = 200
+    max_seconds: float | None = 600.0
     use_cache: bool = True
     cache_dir: Path = field(default_factory=default_cache_dir)
     extra: dict[str, Any] = field(default_factory=dict)
@@ -41,83 +65,298 @@ class LLMConfig:
     def params(self) -> dict[str, Any]:
         out = {"temperature": self.temperature, **self.extra}
         if self.max_tokens is not None:
-            out["max_tokens"] = self.max_tokens
+            out.setdefault("max_tokens", self.max_tokens)
         return out
 
 
-def request_key(model: str, messages: list[Message], params: dict[str, Any]) -> str:
-    blob = json.dumps({"model": model, "messages": messages, "params": params}, sort_keys=True)
+def provider_options(pairs: list[str]) -> dict[str, Any]:
+    """KEY=VALUE strings as litellm keyword arguments; VALUE is read as JSON when it is JSON."""
+    out: dict[str, Any] = {}
+    for pair in pairs:
+        key, sep, value = pair.partition("=")
+        key = key.strip()
+        if not sep or not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", key):
+            raise UsageError(f"--llm-option {pair!r}: write KEY=VALUE, e.g. --llm-option top_p=0.9")
+        if key in _RESERVED_OPTIONS:
+            raise UsageError(f"--llm-option {key}: nesyc sets this itself; use its own option instead")
+        try:
+            out[key] = json.loads(value)
+        except json.JSONDecodeError:
+            out[key] = value
+    return out
+
+
+def request_key(
+    model: str, messages: list[Message], params: dict[str, Any], api_base: str | None = None
+) -> str:
+    request: dict[str, Any] = {"model": model, "messages": messages, "params": params}
+    if api_base is not None:
+        request["api_base"] = api_base
+    blob = json.dumps(request, sort_keys=True)
     return hashlib.sha256(blob.encode()).hexdigest()
+
+
+class _Failure(Exception):
+    """One failed request: its one-line description and whether trying again may help."""
+
+    def __init__(self, message: str, transient: bool, fatal: bool = False, wait: float | None = None):
+        super().__init__(message)
+        self.transient, self.fatal, self.wait = transient, fatal, wait
 
 
 class Client:
     """Calls a model; repeated identical requests are answered from the disk cache."""
 
-    def __init__(self, config: LLMConfig):
+    def __init__(self, config: LLMConfig, warn: Callable[[str], None] | None = None):
         self.config = config
         self.calls = 0
         self.cache_hits = 0
+        self.requests = 0
+        self.tokens_in = 0
+        self.tokens_out = 0
+        self.seconds = 0.0
+        self.failures_in_a_row = 0
+        self.stopped: str | None = None
+        self._warn = warn
         self._script = (
             _Script(config.model[len("scripted:") :]) if config.model.startswith("scripted:") else None
         )
 
-    def complete(self, messages: list[Message]) -> str:
+    def complete(self, messages: list[Message], usable: Callable[[str], bool] | None = None) -> str:
+        """The reply to `messages`; it is cached only when it is non-empty and `usable` accepts it."""
         params = self.config.params()
-        key = request_key(self.config.model, messages, params)
+        key = request_key(self.config.model, messages, params, self.config.api_base)
         cached = self._cache_path(key)
-        if self.config.use_cache and self._script is None and cached.is_file():
+        caching = self.config.use_cache and self._script is None
+        if caching and cached.is_file():
             self.cache_hits += 1
             return json.loads(cached.read_text(encoding="utf-8"))["reply"]
+        if self.stopped:
+            raise LLMError(self.stopped)
         self.calls += 1
-        reply = self._script.next() if self._script else self._call_litellm(messages, params)
-        if self.config.use_cache and self._script is None:
-            cached.parent.mkdir(parents=True, exist_ok=True)
-            tmp = cached.with_suffix(".tmp")
-            tmp.write_text(
-                json.dumps(
-                    {"model": self.config.model, "messages": messages, "params": params, "reply": reply}
-                ),
-                encoding="utf-8",
-            )
-            os.replace(tmp, cached)
+        reply = self._script.next() if self._script else self._call_with_retries(messages, params)
+        if caching and reply.strip() and (usable is None or usable(reply)):
+            self._store(cached, messages, params, reply)
         return reply
+
+    def summary(self) -> str:
+        text = f"{self.calls} calls, {self.cache_hits} from cache"
+        if self.requests:
+            text += f", {self.requests} requests, {self.tokens_in} tokens in, {self.tokens_out} out"
+        return text
+
+    def _store(self, path: Path, messages: list[Message], params: dict[str, Any], reply: str) -> None:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        record = {"model": self.config.model, "api_base": self.config.api_base, "messages": messages}
+        tmp = path.with_suffix(".tmp")
+        tmp.write_text(json.dumps({**record, "params": params, "reply": reply}), encoding="utf-8")
+        os.replace(tmp, path)
 
     def _cache_path(self, key: str) -> Path:
         return self.config.cache_dir / key[:2] / f"{key}.json"
 
-    def _call_litellm(self, messages: list[Message], params: dict[str, Any]) -> str:
+    def _call_with_retries(self, messages: list[Message], params: dict[str, Any]) -> str:
+        last = self.config.num_retries
+        for attempt in range(last + 1):
+            self._check_budget()
+            started = time.monotonic()
+            try:
+                reply = self._request(messages, params)
+            except _Failure as failure:
+                self.seconds += time.monotonic() - started
+                if failure.fatal:
+                    self.stopped = f"{failure}; stopped calling the model"
+                    raise LLMError(str(failure)) from None
+                if not failure.transient or attempt == last:
+                    raise self._failed(str(failure), attempt) from None
+                delay = self._delay(failure, attempt)
+                self._check_budget(delay, str(failure))
+                self._say(f"warning: {failure}; retry {attempt + 1}/{last} in {delay:g} s")
+                time.sleep(delay)
+                self.seconds += delay
+                continue
+            self.seconds += time.monotonic() - started
+            self.failures_in_a_row = 0
+            return reply
+        raise AssertionError("unreachable: the last attempt returns or raises")
+
+    def _failed(self, message: str, retries: int) -> LLMError:
+        text = message + (f" (after {retries} retries)" if retries else "")
+        self.failures_in_a_row += 1
+        if self.failures_in_a_row >= FAILURES_BEFORE_STOP:
+            self.stopped = (
+                f"model {self.config.model}: stopped after {self.failures_in_a_row} failed calls in a row; "
+                f"last: {text}"
+            )
+            return LLMError(self.stopped)
+        return LLMError(text)
+
+    def _delay(self, failure: _Failure, attempt: int) -> float:
+        if failure.wait is not None:
+            return min(failure.wait, self.config.max_wait)
+        return min(self.config.backoff * 2**attempt, self.config.max_wait)
+
+    def _check_budget(self, upcoming: float = 0.0, last_failure: str | None = None) -> None:
+        limit_calls, limit_seconds = self.config.max_calls, self.config.max_seconds
+        if limit_calls is not None and self.requests >= limit_calls:
+            spent = (
+                f"the budget of {limit_calls} model requests for this command is spent; raise --llm-max-calls"
+            )
+        elif limit_seconds is not None and self.seconds + upcoming >= limit_seconds:
+            spent = (
+                f"the budget of {limit_seconds:g} s of model time for this command is spent; "
+                "raise --llm-max-seconds"
+            )
+        else:
+            return
+        self.stopped = f"model {self.config.model}: {spent}" + (
+            f" (last failure: {last_failure})" if last_failure else ""
+        )
+        raise LLMError(self.stopped)
+
+    def _timeout(self) -> float:
+        if self.config.max_seconds is None:
+            return self.config.timeout
+        return max(0.1, min(self.config.timeout, self.config.max_seconds - self.seconds))
+
+    def _say(self, message: str) -> None:
+        if self._warn is not None:
+            self._warn(message)
+        else:
+            from nesyc_cli.console import info
+
+            info(message)
+
+    def _request(self, messages: list[Message], params: dict[str, Any]) -> str:
         os.environ.setdefault("LITELLM_LOCAL_MODEL_COST_MAP", "True")
         import litellm
 
+        litellm.suppress_debug_info = True  # its "Give Feedback" banner goes to stdout, which is data
+        options = {"api_base": self.config.api_base} if self.config.api_base else {}
+        timeout = self._timeout()
+        self.requests += 1
         try:
-            response = litellm.completion(
-                model=self.config.model,
-                messages=messages,
-                timeout=self.config.timeout,
-                num_retries=self.config.num_retries,
-                **params,
+            with contextlib.redirect_stdout(sys.stderr):
+                response = litellm.completion(
+                    model=self.config.model,
+                    messages=messages,
+                    timeout=timeout,
+                    num_retries=0,
+                    max_retries=0,
+                    **options,
+                    **params,
+                )
+        except Exception as exc:  # litellm raises many provider-specific types; each becomes one line
+            raise classify_failure(self.config.model, self.config.api_base, timeout, exc) from None
+        return self._content(response)
+
+    def _content(self, response: Any) -> str:
+        model = self.config.model
+        usage = getattr(response, "usage", None)
+        self.tokens_in += int(getattr(usage, "prompt_tokens", 0) or 0)
+        self.tokens_out += int(getattr(usage, "completion_tokens", 0) or 0)
+        choices = getattr(response, "choices", None) or []
+        if not choices:
+            raise _Failure(
+                f"model {model}: malformed reply: no choices; check that the api base serves an "
+                "OpenAI-compatible chat API",
+                transient=False,
             )
-        except Exception as exc:  # litellm raises many provider-specific types; all become one line
-            raise LLMError(describe_failure(self.config.model, exc)) from None
-        content = response.choices[0].message.content
-        return content or ""
+        content = getattr(getattr(choices[0], "message", None), "content", None) or ""
+        if len(content) > MAX_REPLY_CHARS:
+            raise _Failure(
+                f"model {model}: the reply has {len(content)} characters, more than the {MAX_REPLY_CHARS} "
+                "nesyc reads; lower max_tokens or check the model",
+                transient=False,
+            )
+        return content
 
 
-def describe_failure(model: str, exc: Exception) -> str:
-    name = type(exc).__name__
-    text = " ".join(str(exc).split())[:300]
-    if "AuthenticationError" in name or "api_key" in text.lower() or "api key" in text.lower():
-        return (
-            f"model {model}: no valid API key; set the provider's key (e.g. OPENAI_API_KEY) "
-            f"or use a local model such as ollama/llama3 ({name})"
+def _chain(exc: BaseException) -> list[BaseException]:
+    out: list[BaseException] = []
+    current: BaseException | None = exc
+    while current is not None and len(out) < 10:
+        out.append(current)
+        current = current.__cause__ or current.__context__
+    return out
+
+
+def _retry_after(exc: BaseException) -> float | None:
+    for error in _chain(exc):
+        headers = getattr(error, "litellm_response_headers", None) or getattr(
+            getattr(error, "response", None), "headers", None
         )
-    if "BadRequestError" in name and "provider" in text.lower():
-        return f"model {model}: litellm does not know this provider; use a string like openai/gpt-4o ({text})"
-    if "Timeout" in name:
-        return f"model {model}: the request timed out after retries; raise --llm-timeout or try later"
-    if "APIConnectionError" in name or "ConnectionError" in name:
-        return f"model {model}: cannot reach the provider ({text}); check the network or the api base"
-    return f"model {model}: {name}: {text}"
+        value = headers.get("retry-after") if headers is not None else None
+        if value is not None:
+            try:
+                return max(0.0, float(value))
+            except ValueError:
+                return None  # an HTTP date; the normal backoff is close enough
+    return None
+
+
+def classify_failure(model: str, api_base: str | None, timeout: float, exc: Exception) -> _Failure:
+    """One line for a failed request, and whether it is worth retrying."""
+    names = {type(e).__name__ for e in _chain(exc)}
+    text = " ".join(str(exc).split())[:300]
+    where = api_base or "the provider"
+    status = getattr(exc, "status_code", None)
+    lowered = text.lower()
+    if "AuthenticationError" in names or "api_key" in lowered or "api key" in lowered:
+        return _Failure(
+            f"model {model}: no valid API key; set the provider's key (e.g. OPENAI_API_KEY) "
+            f"or use a local model such as ollama/llama3 ({type(exc).__name__})",
+            transient=False,
+            fatal=True,
+        )
+    if "BadRequestError" in names and "provider" in lowered:
+        return _Failure(
+            f"model {model}: litellm does not know this provider; use a string like openai/gpt-4o ({text})",
+            transient=False,
+            fatal=True,
+        )
+    if names & {"Timeout", "APITimeoutError", "TimeoutException", "ReadTimeout", "ConnectTimeout"}:
+        return _Failure(
+            f"model {model}: no reply from {where} within {timeout:g} s; raise --llm-timeout or check "
+            "the server",
+            transient=True,
+        )
+    if "RateLimitError" in names or status == 429:
+        return _Failure(
+            f"model {model}: rate-limited by {where} (HTTP 429); wait, or lower the request rate",
+            transient=True,
+            wait=_retry_after(exc),
+        )
+    if names & {"ConnectionRefusedError", "ConnectError"}:
+        return _Failure(
+            f"model {model}: cannot connect to {where} (connection refused); check --api-base and that "
+            "the server runs",
+            transient=True,
+        )
+    if names & {"APIConnectionError", "RemoteProtocolError", "ConnectionResetError", "ReadError"}:
+        return _Failure(
+            f"model {model}: the connection to {where} dropped before a reply; check the server",
+            transient=True,
+        )
+    if "JSONDecodeError" in names or "no 'choices'" in text:
+        return _Failure(
+            f"model {model}: malformed reply from {where}: not a chat completion; check that --api-base "
+            "serves an OpenAI-compatible chat API",
+            transient=False,
+        )
+    if isinstance(status, int) and status >= 500:
+        return _Failure(
+            f"model {model}: {where} failed with HTTP {status}; try later or check the server",
+            transient=True,
+        )
+    if "NotFoundError" in names or status == 404:
+        return _Failure(
+            f"model {model}: {where} does not serve this model or path (HTTP 404); check the model "
+            "string and --api-base",
+            transient=False,
+            fatal=True,
+        )
+    return _Failure(f"model {model}: {type(exc).__name__}: {text}", transient=False)
 
 
 class _Script:

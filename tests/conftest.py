@@ -19,3 +19,15 @@ def runner():
 @pytest.fixture(autouse=True)
 def _isolated_cache(tmp_path, monkeypatch):
     monkeypatch.setenv("NESYC_CACHE_DIR", str(tmp_path / "cache"))
+
+
+@pytest.fixture
+def llm_server(monkeypatch):
+    """A local OpenAI-compatible server on 127.0.0.1 (tests/llm_server.py), stopped after the test."""
+    from llm_server import LLMServer
+
+    monkeypatch.setenv("NESYC_LLM_BACKOFF", "0")
+    monkeypatch.setenv("OPENAI_API_KEY", "dummy")
+    server = LLMServer(lifetime=120.0, hang_limit=10.0).start()
+    yield server
+    server.stop()

@@ -239,6 +239,72 @@ def load_rule_file(path: str) -> Program:
     return load_rules(text, path)
 
 
+MAX_INTERVAL_ELEMENTS = 10_000
+
+
+def _interval_elements(node: object) -> int:
+    """How many values the intervals in `node` range over together (their product); -1 when unbounded."""
+    if isinstance(node, cast.AST):
+        total = 1
+        if node.ast_type == cast.ASTType.Interval:
+            bounds = [node.left, node.right]
+            if not all(b.ast_type == cast.ASTType.SymbolicTerm for b in bounds):
+                return -1
+            low, high = (b.symbol for b in bounds)
+            if low.type != clingo.SymbolType.Number or high.type != clingo.SymbolType.Number:
+                return -1
+            total = max(0, high.number - low.number + 1)
+        for key in node.child_keys:
+            inner = _interval_elements(getattr(node, key))
+            if inner < 0:
+                return -1
+            total *= max(1, inner)
+        return total
+    if isinstance(node, Sequence) and not isinstance(node, str):
+        total = 1
+        for item in node:
+            inner = _interval_elements(item)
+            if inner < 0:
+                return -1
+            total *= max(1, inner)
+        return total
+    return 1
+
+
+def check_constraint(text: str, action: str, origin: str = "<rule>") -> str | None:
+    """Why untrusted `text` is not one safe precondition constraint of `action`, or None.
+
+    The statement is classified from clingo's parser before anything is grounded, so a fact such as
+    `p(1..30000000).` is refused unseen; a constraint grounded alone, with its intervals capped, stays small.
+    """
+    try:
+        _refuse_unsafe_constructs(text, origin)
+        statements = [
+            s
+            for s in parse_statements(text, origin)
+            if s.ast_type not in (cast.ASTType.Comment, cast.ASTType.Program)
+        ]
+    except RuleError as exc:
+        return exc.reason
+    if (
+        len(statements) != 1
+        or statements[0].ast_type != cast.ASTType.Rule
+        or _classify(statements[0])[:2] != (PRECONDITION, action)
+    ):
+        return f"not a precondition constraint of {action}"
+    elements = _interval_elements(statements[0])
+    if elements < 0 or elements > MAX_INTERVAL_ELEMENTS:
+        size = "unbounded intervals" if elements < 0 else f"intervals over {elements} values"
+        return (
+            f"{size}; a constraint may range over at most {MAX_INTERVAL_ELEMENTS} values with constant bounds"
+        )
+    try:
+        _check_grounds(text, origin)
+    except RuleError as exc:
+        return exc.reason
+    return None
+
+
 def check_syntax(text: str, origin: str = "<rule>") -> str | None:
     """The reason why `text` is not a valid, safe rule program, or None."""
     try:

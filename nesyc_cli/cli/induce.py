@@ -61,6 +61,11 @@ def induce(
     trust_labels: bool = options.TRUST_LABELS,
     llm: str = options.LLM_MODEL,
     no_cache: bool = options.NO_CACHE,
+    llm_timeout: float = options.LLM_TIMEOUT,
+    api_base: str = options.API_BASE,
+    llm_option: list[str] = options.LLM_OPTIONS,
+    llm_max_calls: int = options.LLM_MAX_CALLS,
+    llm_max_seconds: float = options.LLM_MAX_SECONDS,
     report: bool = typer.Option(True, "--report/--no-report", help="Print kept rules and why on stderr."),
 ) -> None:
     """Learn preconditions and effects as clingo rules from examples.
@@ -103,7 +108,13 @@ def induce(
     if generator != "symbolic":
         from nesyc_cli.induction.llm_generator import LLMGenerator
 
-        model = LLMGenerator(options.llm_client(llm, no_cache), data, bk)
+        model = LLMGenerator(
+            options.llm_client(
+                llm, no_cache, llm_timeout, api_base, llm_option, llm_max_calls, llm_max_seconds
+            ),
+            data,
+            bk,
+        )
     result = run_induction(
         data, config, old=old, background=bk, proposer=model.propose if model else None, progress=info
     )
@@ -118,15 +129,14 @@ def _check_model_output(model, generator: str) -> None:
     from nesyc_cli.console import info
     from nesyc_cli.errors import LLMError
 
-    info(
-        f"model: {model.accepted} rules accepted, {len(model.rejected)} rejected, "
-        f"{model.client.calls} calls, {model.client.cache_hits} from cache"
-    )
+    info(f"model: {model.accepted} rules accepted, {len(model.rejected)} rejected, {model.client.summary()}")
     for reason in model.rejected[:5]:
         info(f"  rejected {reason}")
-    if generator == "llm" and model.accepted == 0:
+    if model.accepted == 0:
         why = model.failures[-1] if model.failures else (model.rejected[-1] if model.rejected else "no reply")
-        raise LLMError(f"the model gave no usable rules, so nothing was written ({why})")
+        if generator == "llm":
+            raise LLMError(f"the model gave no usable rules, so nothing was written ({why})")
+        info(f"warning: the model gave no usable rules; these come from the symbolic search alone ({why})")
 
 
 def _report(result) -> None:

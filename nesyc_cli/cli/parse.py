@@ -41,6 +41,11 @@ def parse(
     ),
     llm: str = options.LLM_MODEL,
     no_cache: bool = options.NO_CACHE,
+    llm_timeout: float = options.LLM_TIMEOUT,
+    api_base: str = options.API_BASE,
+    llm_option: list[str] = options.LLM_OPTIONS,
+    llm_max_calls: int = options.LLM_MAX_CALLS,
+    llm_max_seconds: float = options.LLM_MAX_SECONDS,
 ) -> None:
     """Turn experiences into transition examples (JSONL), or an instruction into goal atoms.
 
@@ -72,7 +77,9 @@ def parse(
     if experiences is None:
         raise UsageError("give an EXPERIENCES file (or - for stdin), or --instruction TEXT")
     episodes = read_episodes(experiences)
-    client = options.llm_client(llm, no_cache)
+    client = options.llm_client(
+        llm, no_cache, llm_timeout, api_base, llm_option, llm_max_calls, llm_max_seconds
+    )
     examples = parse_episodes(
         episodes,
         parser,

@@ -31,6 +31,11 @@ def refine(
     trust_labels: bool = options.TRUST_LABELS,
     llm: str = options.LLM_MODEL,
     no_cache: bool = options.NO_CACHE,
+    llm_timeout: float = options.LLM_TIMEOUT,
+    api_base: str = options.API_BASE,
+    llm_option: list[str] = options.LLM_OPTIONS,
+    llm_max_calls: int = options.LLM_MAX_CALLS,
+    llm_max_seconds: float = options.LLM_MAX_SECONDS,
 ) -> None:
     """Re-learn rules over T ∪ M from a run log, and print what changed (added, removed, changed, with HI).
 
@@ -48,7 +53,9 @@ def refine(
 
     check_writable(output)
     old = asp.load_rule_file(rules)
-    client = options.llm_client(llm, no_cache)
+    client = options.llm_client(
+        llm, no_cache, llm_timeout, api_base, llm_option, llm_max_calls, llm_max_seconds
+    )
     examples = []
     for path in experiences:
         examples += parse_episodes(

@@ -66,6 +66,11 @@ def run(
         None, "--llm", metavar="MODEL", help="Parse observations with this model instead of the templates."
     ),
     no_cache: bool = options.NO_CACHE,
+    llm_timeout: float = options.LLM_TIMEOUT,
+    api_base: str = options.API_BASE,
+    llm_option: list[str] = options.LLM_OPTIONS,
+    llm_max_calls: int = options.LLM_MAX_CALLS,
+    llm_max_seconds: float = options.LLM_MAX_SECONDS,
 ) -> None:
     """Run the NeSyC agent (or a baseline) and report SR, GC and Step (paper Table 1).
 
@@ -112,7 +117,7 @@ def run(
         config,
         say,
         None,
-        options.llm_client(llm, no_cache),
+        options.llm_client(llm, no_cache, llm_timeout, api_base, llm_option, llm_max_calls, llm_max_seconds),
     )
     if render_dir:
         _render(report, render_dir, setting)

@@ -25,6 +25,10 @@ from nesyc_cli.logic.terms import Term, TermSyntaxError, constant_names, parse_a
 
 MAX_EXAMPLES_SHOWN = 12
 REPAIR_ATTEMPTS = 1
+MAX_RULES_PER_REPLY = 20
+MAX_BACKGROUND_CHARS = 4_000  # background text carried into each hypothesis prompt
+MAX_FEEDBACK_CHARS = 2_000
+MAX_RULE_SHOWN = 200  # characters of a rejected rule quoted in reports and repair prompts
 
 
 def _load_prompts() -> dict:
@@ -138,6 +142,18 @@ def split_rules(code: str) -> list[str]:
     return [s.strip() + "." for s in re.split(r"\.(?=\s|$)", code) if s.strip()]
 
 
+def clip(text: str, limit: int) -> str:
+    """`text` cut to `limit` characters at a line end, saying so, so a runaway reply cannot fill a prompt."""
+    if len(text) <= limit:
+        return text
+    cut = text.rfind("\n", 0, limit)
+    return text[: cut if cut > 0 else limit] + f"\n[... {len(text) - limit} more characters left out]"
+
+
+def _shown(statement: str) -> str:
+    return statement if len(statement) <= MAX_RULE_SHOWN else statement[:MAX_RULE_SHOWN] + " ..."
+
+
 def format_examples(examples: Sequence[Example], limit: int = MAX_EXAMPLES_SHOWN) -> str:
     lines = []
     for e in list(examples)[:limit]:
@@ -163,9 +179,10 @@ class LLMGenerator:
         self.accepted = 0
         self.bk_rules = background.text if background else ""
 
-    def _ask(self, user: str) -> str:
+    def _ask(self, user: str, wants_code: bool = True) -> str:
         return self.client.complete(
-            [{"role": "system", "content": self.prompts["system"]}, {"role": "user", "content": user}]
+            [{"role": "system", "content": self.prompts["system"]}, {"role": "user", "content": user}],
+            usable=(lambda reply: bool(extract_code(reply).strip())) if wants_code else None,
         )
 
     def _background(self, schema: Schema, examples: Sequence[Example]) -> str:
@@ -175,7 +192,8 @@ class LLMGenerator:
                 predicates=self.signature.describe(),
                 examples=format_examples(examples),
             )
-            self.background[schema.name] = (self.bk_rules + "\n" + self._ask(prompt)).strip()
+            reply = self._ask(prompt, wants_code=False)
+            self.background[schema.name] = clip((self.bk_rules + "\n" + reply).strip(), MAX_BACKGROUND_CHARS)
         return self.background[schema.name]
 
     def propose(self, schema: Schema, head: str, examples: list[Example], feedback: str) -> list[str]:
@@ -196,6 +214,7 @@ class LLMGenerator:
             )
             or "none yet"
         )
+        own_feedback = clip(own_feedback, MAX_FEEDBACK_CHARS)
         prompt = self.prompts["hypothesis"].format(
             lfi_concept=self.prompts["lfi_concept"],
             predicates=self.signature.describe(),
@@ -222,18 +241,17 @@ class LLMGenerator:
         if not code.strip():
             return [], ["the reply had no rules; answer with constraints in one ```asp code block"]
         good, bad = [], []
-        for statement in split_rules(code):
+        statements = split_rules(code)
+        if len(statements) > MAX_RULES_PER_REPLY:
+            bad.append(
+                f"the reply had {len(statements)} rules; only the first {MAX_RULES_PER_REPLY} were checked"
+            )
+        for statement in statements[:MAX_RULES_PER_REPLY]:
             reason, rule = self.signature.check(statement)
             if reason is None:
-                reason = asp.check_syntax(rule, "rule")
-                reason = reason.split(": ", 1)[1] if reason and ": " in reason else reason
-            if reason is None:
-                program = asp.load_rules(rule)
-                kinds = {(r.kind, r.action) for r in program.rules}
-                if kinds != {(asp.PRECONDITION, schema.name)}:
-                    reason = f"not a precondition constraint of {schema.name}"
+                reason = asp.check_constraint(rule, schema.name, "rule")
             if reason is None:
                 good.append(rule)
             else:
-                bad.append(f"`{statement}`: {reason}")
+                bad.append(f"`{_shown(statement)}`: {reason}")
         return good, bad

@@ -90,7 +90,10 @@ def transitions_from_text(
         raise ctx.fail(f"initial observation: {exc}") from None
     out = []
     for index, step in enumerate(episode.trajectory):
-        atom = read_action(step.action)
+        try:
+            atom = read_action(step.action)
+        except _Unparsed as exc:
+            raise ctx.fail(f"trajectory step {index}: {exc}") from None
         if atom is None:
             raise ctx.fail(f"trajectory step {index}: no action template matches {step.action!r}")
         try:
