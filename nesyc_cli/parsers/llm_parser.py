@@ -117,13 +117,13 @@ class LLMParser:
         user = self.prompt["state"].format(predicates=self.predicates, state=shown, observation=text)
         new_state, new_statics = set(), set(statics)
         lines = self._ask(user)
-        dropped, prose = [], 0
+        dropped, prose = [], []
         for line in lines[:MAX_ATOMS_PER_REPLY]:
             is_static = line.startswith("static ")
             atom = line[len("static ") :].strip() if is_static else line
             problem = self._problem(atom, self.predicate_signatures, "predicate")
             if problem == "not an atom":
-                prose += 1  # prose around the atoms; the atoms themselves are what we keep
+                prose.append(line)  # prose around the atoms; the atoms themselves are what we keep
             elif problem:
                 dropped.append(f"{atom[:80]} ({problem})")
             else:
@@ -133,7 +133,7 @@ class LLMParser:
         what = f"observation {_quote(text)}"
         if not new_state and not (new_statics - statics):
             why = "; ".join(dropped[:MAX_DROPPED_SHOWN]) or (
-                f"{prose} lines of prose" if prose else "an empty reply"
+                f"prose only: {_quote(' '.join(prose))}" if prose else "an empty reply"
             )
             raise _Unparsed(f"the model gave no usable atoms for {what} ({why})")
         self._drop(what, dropped)
@@ -154,4 +154,4 @@ class LLMParser:
 
 def _quote(text: str, limit: int = 60) -> str:
     text = " ".join(text.split())
-    return repr(text if len(text) <= limit else text[:limit] + "...")
+    return repr(text if len(text) <= limit else text[:limit].rstrip() + "...")
