@@ -3,8 +3,8 @@
 One call path for any litellm model string, temperature 0 by default, and a disk cache keyed by the full
 request (api base included). Retries are our own, not litellm's: rate limits, server errors, dropped
 connections and timeouts are retried with backoff (honouring Retry-After); every failure becomes one
-line. A Client also keeps a budget (calls and seconds per command) and stops after repeated failures,
-so a hung or broken model costs seconds, not minutes. A model string `scripted:FILE` replays replies
+line. A Client also keeps a budget (requests and seconds per command) and stops calling the model after
+three failed requests in a row, so a hung or broken model costs one call's retries, not every call's. A model string `scripted:FILE` replays replies
 from a file instead (one JSON string, or {"error": "timeout"}, a line), for tests and offline demos.
 """
 
@@ -27,7 +27,7 @@ from nesyc_cli.errors import InputError, LLMError, UsageError
 Message = dict[str, str]
 
 MAX_REPLY_CHARS = 100_000  # ~25k tokens: far above any max_tokens we ask for, far below what hurts
-FAILURES_BEFORE_STOP = 3
+FAILED_REQUESTS_BEFORE_STOP = 3  # in a row, across calls: the model is down, not unlucky
 _RESERVED_OPTIONS = {"model", "messages", "timeout", "num_retries", "max_retries", "api_base", "stream"}
 
 
@@ -115,7 +115,7 @@ class Client:
         self.tokens_in = 0
         self.tokens_out = 0
         self.seconds = 0.0
-        self.failures_in_a_row = 0
+        self.failed_in_a_row = 0
         self.stopped: str | None = None
         self._warn = warn
         self._script = (
@@ -164,11 +164,13 @@ class Client:
                 reply = self._request(messages, params)
             except _Failure as failure:
                 self.seconds += time.monotonic() - started
-                if failure.fatal:
-                    self.stopped = f"{failure}; stopped calling the model"
-                    raise LLMError(str(failure)) from None
+                self.failed_in_a_row += 1
+                if failure.fatal or self.failed_in_a_row >= FAILED_REQUESTS_BEFORE_STOP:
+                    why = "" if failure.fatal else f" after {self.failed_in_a_row} failed requests in a row"
+                    self.stopped = f"{failure}; stopped calling the model{why}"
+                    raise LLMError(self.stopped) from None
                 if not failure.transient or attempt == last:
-                    raise self._failed(str(failure), attempt) from None
+                    raise LLMError(str(failure)) from None
                 delay = self._delay(failure, attempt)
                 self._check_budget(delay, str(failure))
                 self._say(f"warning: {failure}; retry {attempt + 1}/{last} in {delay:g} s")
@@ -176,20 +178,9 @@ class Client:
                 self.seconds += delay
                 continue
             self.seconds += time.monotonic() - started
-            self.failures_in_a_row = 0
+            self.failed_in_a_row = 0
             return reply
         raise AssertionError("unreachable: the last attempt returns or raises")
-
-    def _failed(self, message: str, retries: int) -> LLMError:
-        text = message + (f" (after {retries} retries)" if retries else "")
-        self.failures_in_a_row += 1
-        if self.failures_in_a_row >= FAILURES_BEFORE_STOP:
-            self.stopped = (
-                f"model {self.config.model}: stopped after {self.failures_in_a_row} failed calls in a row; "
-                f"last: {text}"
-            )
-            return LLMError(self.stopped)
-        return LLMError(text)
 
     def _delay(self, failure: _Failure, attempt: int) -> float:
         if failure.wait is not None:

@@ -165,7 +165,7 @@ def _handler_for(server: LLMServer) -> type[BaseHTTPRequestHandler]:
 def main(argv: list[str]) -> None:
     kind = argv[0] if argv else "reply"
     text = argv[1] if len(argv) > 1 else ""
-    server = LLMServer(lifetime=3600.0)
+    server = LLMServer(lifetime=3600.0, hang_limit=3600.0)
     server.responder = lambda _request: Play(kind, text)
     server.start()
     print(server.url, flush=True)

@@ -194,10 +194,10 @@ def test_rate_limits_are_retried_after_the_servers_delay(llm_server, tmp_path):
 @pytest.mark.parametrize(
     ("play", "message"),
     [
-        ("rate_limit", "rate-limited by {url} (HTTP 429); wait, or lower the request rate (after 2 retries)"),
-        ("server_error", "{url} failed with HTTP 500; try later or check the server (after 2 retries)"),
-        ("hang", "no reply from {url} within 1 s; raise --llm-timeout or check the server (after 2 retries)"),
-        ("drop", "the connection to {url} dropped before a reply; check the server (after 2 retries)"),
+        ("rate_limit", "rate-limited by {url} (HTTP 429); wait, or lower the request rate"),
+        ("server_error", "{url} failed with HTTP 500; try later or check the server"),
+        ("hang", "no reply from {url} within 1 s; raise --llm-timeout or check the server"),
+        ("drop", "the connection to {url} dropped before a reply; check the server"),
     ],
 )
 def test_transient_failures_are_retried_then_one_line(llm_server, tmp_path, play, message):
@@ -205,7 +205,11 @@ def test_transient_failures_are_retried_then_one_line(llm_server, tmp_path, play
     client, warnings = _client(llm_server, tmp_path)
     with pytest.raises(LLMError) as info:
         client.complete(MESSAGES)
-    assert str(info.value) == "model openai/test: " + message.format(url=llm_server.url)
+    stop = "; stopped calling the model after 3 failed requests in a row"
+    assert str(info.value) == "model openai/test: " + message.format(url=llm_server.url) + stop
+    assert (
+        warnings[0] == f"warning: model openai/test: {message.format(url=llm_server.url)}; retry 1/2 in 0 s"
+    )
     assert (len(llm_server.requests), len(warnings)) == (3, 2)
 
 
@@ -252,9 +256,10 @@ def test_the_client_stops_after_repeated_failures(llm_server, tmp_path):
     for _ in range(2):
         with pytest.raises(LLMError, match="failed with HTTP 500"):
             client.complete(MESSAGES)
-    with pytest.raises(LLMError, match="^model openai/test: stopped after 3 failed calls in a row; last: "):
+    stop = "failed with HTTP 500; try later or check the server; stopped calling the model after 3 failed"
+    with pytest.raises(LLMError, match=stop):
         client.complete(MESSAGES)
-    with pytest.raises(LLMError, match="stopped after 3 failed calls in a row"):
+    with pytest.raises(LLMError, match=stop):
         client.complete([{"role": "user", "content": "another question"}])
     assert len(llm_server.requests) == 3
 
@@ -332,20 +337,21 @@ def test_hybrid_induce_keeps_stdout_pure_when_the_model_fails(llm_server, tmp_pa
     assert (
         "warning: the model gave no usable rules; these come from the symbolic search alone" in result.stderr
     )
-    assert "failed with HTTP 500; try later or check the server (after 2 retries)" in result.stderr
-    assert len(llm_server.requests) == 6  # two schemas, one round: two calls of three tries
+    assert "failed with HTTP 500; try later or check the server; stopped calling the model" in result.stderr
+    assert len(llm_server.requests) == 3  # the first call's three tries; then the model is not asked again
 
 
-def test_induce_gives_up_on_a_hung_model_within_its_budget(runner, llm_server, tmp_path):
+def test_induce_gives_up_on_a_hung_model(runner, llm_server, tmp_path):
     llm_server.responder = lambda _request: Play("hang")
-    args = ["induce", EXAMPLES, "-g", "llm", "--itermax", "1", "--llm-max-seconds", "2"]
+    args = ["induce", EXAMPLES, "-g", "llm", "--itermax", "1"]
     result = runner.invoke(app, args + _llm_args(llm_server))
     assert result.exit_code == 1
-    assert result.stderr.splitlines()[-1].startswith(
-        "nesyc: error: the model gave no usable rules, so nothing was written (model openai/test: the budget "
-        "of 2 s of model time for this command is spent"
+    assert result.stderr.splitlines()[-1] == (
+        "nesyc: error: the model gave no usable rules, so nothing was written (model openai/test: no reply "
+        f"from {llm_server.url} within 1 s; raise --llm-timeout or check the server; stopped calling the "
+        "model after 3 failed requests in a row)"
     )
-    assert len(llm_server.requests) == 2
+    assert len(llm_server.requests) == 3
 
 
 def test_parse_with_a_model_drops_what_the_env_does_not_know(runner, llm_server):

@@ -115,9 +115,11 @@ class LLMParser:
     def read_state(self, text: str, state: set[str], statics: set[str]) -> tuple[set[str], set[str]]:
         shown = "\n".join(sorted(state) + [f"static {s}" for s in sorted(statics)]) or "(nothing yet)"
         user = self.prompt["state"].format(predicates=self.predicates, state=shown, observation=text)
-        new_state, new_statics = set(), set(statics)
+        new_state: set[str] = set()
+        new_statics = set(statics)
         lines = self._ask(user)
-        dropped, prose = [], []
+        dropped: list[str] = []
+        prose: list[str] = []
         for line in lines[:MAX_ATOMS_PER_REPLY]:
             is_static = line.startswith("static ")
             atom = line[len("static ") :].strip() if is_static else line
