@@ -13,40 +13,54 @@ from __future__ import annotations
 
 import itertools
 import re
-import statistics
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 from nesyc_cli import asp
 from nesyc_cli.agent.metrics import goal_conditions, step_match
-from nesyc_cli.errors import EnvError, UsageError
+from nesyc_cli.errors import EnvError
 from nesyc_cli.formats.records import Episode, Example, Step
 from nesyc_cli.induction import InductionConfig, induce, render
-from nesyc_cli.parsers import load_templates, parse_episodes
+from nesyc_cli.parsers import load_templates
 from nesyc_cli.planning import planner
 from nesyc_cli.templates import TemplateSet
+from nesyc_cli.vocabulary import Method, choose
 
-METHODS = ("nesyc", "clmasp", "norefine")
 _NEW_TASK = re.compile(r"\s*Your (?:new )?task is to:?\s*(.+?[.!?])(?=\s|$)", re.I)
+
+
+# verbosity levels of what the agent says: a line per episode; every plan, action and refinement
+EPISODES, STEPS = 1, 2
+
+
+@dataclass(frozen=True)
+class Reporter:
+    """Passes on what the agent says up to a verbosity level."""
+
+    write: Callable[[str], None] | None = None
+    verbosity: int = EPISODES
+
+    def __call__(self, level: int, message: str) -> None:
+        if self.write is not None and level <= self.verbosity:
+            self.write(message)
 
 
 @dataclass
 class AgentConfig:
-    method: str = "nesyc"
+    method: str = Method.NESYC
     alpha: float = 0.5
-    lam: float = 0.3
+    lam: float = 0.3  # below the offline 0.5: while acting, what just happened (M) outweighs the seed set T
     max_steps: int = 40
     max_horizon: int = 25
     plan_timeout: float = 10.0
-    itermax: int = 4
+    itermax: int = InductionConfig.itermax
     max_refinements: int = 20
     explore_tries: int = 4
     experiments: int = 5
 
     def validate(self) -> None:
-        if self.method not in METHODS:
-            raise UsageError(f"unknown method {self.method!r}: choose {', '.join(METHODS)}")
+        choose(Method, self.method, "method")
 
 
 @dataclass
@@ -85,9 +99,6 @@ class EpisodeResult:
         }
 
 
-Say = Callable[[str], None]
-
-
 def _split_task(text: str) -> tuple[str, str | None]:
     """Take an announced task ("Your new task is to: ...") out of an observation."""
     match = _NEW_TASK.search(text)
@@ -96,7 +107,7 @@ def _split_task(text: str) -> tuple[str, str | None]:
     return (text[: match.start()] + text[match.end() :]).strip(), match.group(1).strip()
 
 
-def _rule_count(program: asp.Program) -> int:
+def rule_count(program: asp.Program) -> int:
     return len(program.of_kind(asp.PRECONDITION, asp.ADD, asp.DELETE))
 
 
@@ -129,26 +140,77 @@ def _support(rule: asp.Rule) -> int:
     return int(match.group(1)) if match else 1_000_000
 
 
+@dataclass
+class Transition:
+    """One executed action: what the rules expected of it and what the world answered."""
+
+    action: str
+    command: str
+    admitted: bool
+    expected: set[str]
+    success: bool
+    observation: str
+    next_state: set[str]
+    announced: str | None
+    ended: bool
+
+
+@dataclass
+class EpisodeState:
+    """What the agent knows and has done within one episode."""
+
+    id: str
+    seed: int
+    observation: str
+    instruction: str
+    state: set[str]
+    statics: set[str]
+    goal: list[str]
+    reference: list[str]
+    info: dict
+    started: float
+    rules_before: int
+    memory: list[Example] = field(default_factory=list)  # working memory M
+    steps: list[Step] = field(default_factory=list)
+    executed: list[str] = field(default_factory=list)
+    plan: list[str] = field(default_factory=list)
+    tried: set[str] = field(default_factory=set)  # failed actions, not retried until a success changes them
+    visited: set[frozenset] = field(default_factory=set)
+    failed: int = 0
+    refinements: int = 0
+    replans: int = 0
+    experiments: int = 0
+    note: str = ""
+
+    @property
+    def goal_reached(self) -> bool:
+        return bool(self.goal) and set(self.goal) <= self.state
+
+
 class Agent:
-    """One NeSyC agent: rules, the experience set T, and working memory M across episodes."""
+    """One NeSyC agent: rules, the experience set T, and working memory M across episodes.
+
+    An episode is a loop of named steps: perceive (once), then plan, act, observe and refine."""
 
     def __init__(
         self,
         env_name: str,
-        rules: asp.Program,
+        rules_text: str,
         experiences: Sequence[Example],
         config: AgentConfig,
         seed: int = 0,
-        say: Say | None = None,
+        say: Reporter | None = None,
         llm_client=None,
+        rules_origin: str = "<rules>",
     ):
         config.validate()
         self.env_name = env_name
-        self.rules = rules
+        self.rules_text = rules_text  # the current rules as a rule file, provenance comments included
+        self.rules = asp.load_rules(rules_text, rules_origin)
         self.experience = list(experiences)
         self.config = config
         self.seed = seed
-        self.say = say or (lambda _m: None)
+        self.say = say or Reporter()
         self.templates: TemplateSet = load_templates(env_name)
         self.read_state = self._template_state
         if llm_client is not None:
@@ -156,161 +218,203 @@ class Agent:
 
             self.read_state = LLMParser(llm_client, self.templates).read_state
 
+    @property
+    def learns(self) -> bool:
+        """Refinement, exploration and memory of failures are NeSyC's, not the baselines'."""
+        return self.config.method == Method.NESYC
+
     def _template_state(self, text: str, state: set[str], statics: set[str]) -> tuple[set[str], set[str]]:
         parsed = self.templates.apply(text, state, statics)
         return parsed.state, parsed.statics
 
-    def refine(self, memory: list[Example]) -> None:
+    def relearn(self, memory: list[Example]) -> None:
+        """Rule reformulation over T ∪ M, starting from the current rules."""
         examples = [_as_source(e, "T") for e in self.experience] + [_as_source(e, "M") for e in memory]
         induction = InductionConfig(
             alpha=self.config.alpha, lam=self.config.lam, itermax=self.config.itermax, seed=self.seed
         )
         result = induce(examples, induction, old=self.rules)
-        self.rules = asp.load_rules(render(result), "<refined>")
+        self.rules_text = render(result)
+        self.rules = asp.load_rules(self.rules_text, "<refined>")
 
     def run_episode(self, env, seed: int, episode_id: str) -> EpisodeResult:
+        episode = self.perceive(env, seed, episode_id)
+        for _ in range(self.config.max_steps):
+            if episode.goal_reached or not (episode.plan or self.plan(episode)):
+                break
+            transition = self.act(env, episode)
+            surprised = self.observe(episode, transition)
+            self.refine(episode, transition, surprised)
+            if transition.ended:
+                break
+        if self.learns:
+            self.experience += episode.memory  # T <- T ∪ M once the episode is over
+        return self._result(episode)
+
+    def perceive(self, env, seed: int, episode_id: str) -> EpisodeState:
+        """Φ_sem on the first observation: the state, and the goal of the instruction."""
         started = time.perf_counter()
         observation, info = env.reset(seed=seed)
-        reference = list(info.get("reference_plan_atoms") or [])
         observation, announced = _split_task(observation)
         instruction = announced or info.get("instruction", "")
         state, statics = self.read_state(observation, set(), set())
-        goal = self._goal(instruction, state | statics)
-        rules_before = _rule_count(self.rules)
-        memory: list[Example] = []
-        steps: list[Step] = []
-        executed: list[str] = []
-        plan: list[str] = []
-        failed = refinements = replans = experiments = 0
-        tried: set[str] = set()  # failed actions, not retried until a success changes what they touch
-        visited: set[frozenset] = {frozenset(state)}
-        note = ""
-        terminated = truncated = False
-        for _ in range(self.config.max_steps):
-            if goal and set(goal) <= state:
-                break
-            if not plan:
-                tabu = set(tried)
-                result = planner.plan(
-                    _without(self.rules, tabu),
-                    state,
-                    statics,
-                    goal,
-                    self.config.max_horizon,
-                    self.config.plan_timeout,
-                )
-                replans += 1
-                if not result.found and self.config.method == "nesyc":
-                    result = self._explore(state, statics, goal, tabu) or result
-                if (
-                    not result.found
-                    and self.config.method == "nesyc"
-                    and experiments < self.config.experiments
-                ):
-                    trial = self._experiment(
-                        state,
-                        statics,
-                        goal,
-                        executed,
-                        tried | set(executed),
-                        [m.action for m in memory if not m.label],
-                        memory,
-                    )
-                    if trial is not None:
-                        experiments += 1
-                        self.say(f"  no plan; trying an action whose effects are unknown: {trial}")
-                        result = planner.PlanResult([trial], 1, 0.0)
-                if not result.found:
-                    note = result.reason
-                    self.say(f"  no plan: {result.reason}")
-                    break
-                plan = list(result.actions)
-                self.say(f"  plan: {' '.join(plan)}")
-            action = plan.pop(0)
-            command = self.templates.render_action(action) or action
-            admitted, expected = _predict(self.rules, state, statics, action)
-            next_observation, _reward, terminated, truncated, info = env.step(command)
-            success = bool(info.get("success", True))
-            text, announced = _split_task(next_observation)
-            next_state, statics = self.read_state(text, state, statics)
-            memory.append(
-                Example(
-                    f"{episode_id}#{len(steps)}",
-                    int(success),
-                    action,
-                    sorted(state),
-                    sorted(statics),
-                    sorted(next_state),
-                    source="M",
-                )
-            )
-            steps.append(
-                Step(
-                    observation,
-                    command,
-                    success,
-                    next_observation,
-                    sorted(state),
-                    action,
-                    sorted(next_state),
-                    sorted(statics),
-                )
-            )
-            executed.append(action)
-            self.say(f"  {len(steps):>2}. {command} -> {'ok' if success else 'FAILED'}")
-            observation = next_observation
-            if announced:
-                instruction, goal, plan = announced, self._goal(announced, next_state | statics), []
-                self.say(f"  new task: {announced}")
-            # the world disagreed with the rules: a failure, a success they forbade, or effects they got wrong
-            # on the action's own objects (other changes may be exogenous events)
-            surprised = not success or not admitted or (success and _touches(action, expected ^ next_state))
-            # back in a state already left, by plan: the rules' picture of the world is off somewhere
-            revisited = success and frozenset(next_state) in visited and next_state != state
-            visited.add(frozenset(next_state))
-            surprised = surprised or (revisited and next_state != expected)
-            if not success:
-                failed += 1
-                plan = []
-                if self.config.method == "nesyc":  # memory of failures is part of NeSyC, not of the baselines
-                    tried.add(action)
-            if surprised and self.config.method == "nesyc" and refinements < self.config.max_refinements:
-                self.refine(memory)
-                refinements += 1
-                plan = []
-                self.say(f"  refined rules ({_rule_count(self.rules)} rules)")
-            elif success and next_state != expected:
-                plan = []
-            if success:
-                tried = {a for a in tried if not _touches(a, state ^ next_state)}
-            state = next_state
-            if terminated or truncated:
-                break
-        if self.config.method == "nesyc":
-            self.experience += memory  # T <- T ∪ M once the episode is over
-        met, total = goal_conditions(info.get("goal", goal), info.get("facts", sorted(state)))
-        return EpisodeResult(
-            episode=episode_id,
+        return EpisodeState(
+            id=episode_id,
             seed=seed,
+            observation=observation,
+            instruction=instruction,
+            state=state,
+            statics=statics,
+            goal=self._goal(instruction, state | statics),
+            reference=list(info.get("reference_plan_atoms") or []),
+            info=info,
+            started=started,
+            rules_before=rule_count(self.rules),
+            visited={frozenset(state)},
+        )
+
+    def plan(self, episode: EpisodeState) -> bool:
+        """Ψ_plan with the current rules; failing that, explore or experiment. False when nothing is left."""
+        tabu = set(episode.tried)
+        result = planner.plan(
+            _without(self.rules, tabu),
+            episode.state,
+            episode.statics,
+            episode.goal,
+            self.config.max_horizon,
+            self.config.plan_timeout,
+        )
+        episode.replans += 1
+        if not result.found and self.learns:
+            result = self._explore(episode.state, episode.statics, episode.goal, tabu) or result
+        if not result.found and self.learns and episode.experiments < self.config.experiments:
+            trial = self._experiment(
+                episode.state,
+                episode.statics,
+                episode.goal,
+                episode.executed,
+                episode.tried | set(episode.executed),
+                [m.action for m in episode.memory if not m.label],
+                episode.memory,
+            )
+            if trial is not None:
+                episode.experiments += 1
+                self.say(STEPS, f"  no plan; trying an action whose effects are unknown: {trial}")
+                result = planner.PlanResult([trial], 1, 0.0)
+        if not result.found:
+            episode.note = result.reason
+            self.say(STEPS, f"  no plan: {result.reason}")
+            return False
+        episode.plan = list(result.actions)
+        self.say(STEPS, f"  plan: {' '.join(episode.plan)}")
+        return True
+
+    def act(self, env, episode: EpisodeState) -> Transition:
+        """Φ_exe: execute the plan's next action; Φ_err: read its affordance and the next state."""
+        action = episode.plan.pop(0)
+        command = self.templates.render_action(action) or action
+        admitted, expected = _predict(self.rules, episode.state, episode.statics, action)
+        observation, _reward, terminated, truncated, episode.info = env.step(command)
+        text, announced = _split_task(observation)
+        next_state, episode.statics = self.read_state(text, episode.state, episode.statics)
+        return Transition(
+            action,
+            command,
+            admitted,
+            expected,
+            bool(episode.info.get("success", True)),
+            observation,
+            next_state,
+            announced,
+            terminated or truncated,
+        )
+
+    def observe(self, episode: EpisodeState, t: Transition) -> bool:
+        """Store the transition in M and the log; whether the world disagreed with the rules."""
+        state, next_state = episode.state, t.next_state
+        episode.memory.append(
+            Example(
+                f"{episode.id}#{len(episode.steps)}",
+                int(t.success),
+                t.action,
+                sorted(state),
+                sorted(episode.statics),
+                sorted(next_state),
+                source="M",
+            )
+        )
+        episode.steps.append(
+            Step(
+                episode.observation,
+                t.command,
+                t.success,
+                t.observation,
+                sorted(state),
+                t.action,
+                sorted(next_state),
+                sorted(episode.statics),
+            )
+        )
+        episode.executed.append(t.action)
+        self.say(STEPS, f"  {len(episode.steps):>2}. {t.command} -> {'ok' if t.success else 'FAILED'}")
+        episode.observation = t.observation
+        if t.announced:
+            episode.instruction, episode.plan = t.announced, []
+            episode.goal = self._goal(t.announced, next_state | episode.statics)
+            self.say(STEPS, f"  new task: {t.announced}")
+        # a failure, a success the rules forbade, or effects they got wrong on the action's own objects
+        # (other changes may be exogenous events)
+        surprised = not t.success or not t.admitted or _touches(t.action, t.expected ^ next_state)
+        # back in a state already left, by plan: the rules' picture of the world is off somewhere
+        revisited = t.success and frozenset(next_state) in episode.visited and next_state != state
+        episode.visited.add(frozenset(next_state))
+        if not t.success:
+            episode.failed += 1
+            episode.plan = []
+            if self.learns:
+                episode.tried.add(t.action)
+        return surprised or (revisited and next_state != t.expected)
+
+    def refine(self, episode: EpisodeState, t: Transition, surprised: bool) -> None:
+        """On surprise, rule reformulation over T ∪ M and a new plan; then move on to the next state."""
+        if surprised and self.learns and episode.refinements < self.config.max_refinements:
+            self.relearn(episode.memory)
+            episode.refinements += 1
+            episode.plan = []
+            self.say(STEPS, f"  refined rules ({rule_count(self.rules)} rules)")
+        elif t.success and t.next_state != t.expected:
+            episode.plan = []
+        if t.success:
+            changed = episode.state ^ t.next_state
+            episode.tried = {a for a in episode.tried if not _touches(a, changed)}
+        episode.state = t.next_state
+
+    def _result(self, episode: EpisodeState) -> EpisodeResult:
+        info = episode.info
+        met, total = goal_conditions(info.get("goal", episode.goal), info.get("facts", sorted(episode.state)))
+        steps = episode.steps
+        return EpisodeResult(
+            episode=episode.id,
+            seed=episode.seed,
             success=total > 0 and met == total,
             goal_conditions=met / total if total else 0.0,
-            step_score=step_match(executed, reference),
+            step_score=step_match(episode.executed, episode.reference),
             steps=len(steps),
-            failed_actions=failed,
-            refinements=refinements,
-            replans=replans,
-            rules_before=rules_before,
-            rules_after=_rule_count(self.rules),
-            seconds=time.perf_counter() - started,
-            note=note,
+            failed_actions=episode.failed,
+            refinements=episode.refinements,
+            replans=episode.replans,
+            rules_before=episode.rules_before,
+            rules_after=rule_count(self.rules),
+            seconds=time.perf_counter() - episode.started,
+            note=episode.note,
             log=Episode(
-                episode=episode_id,
-                instruction=instruction,
-                initial_observation=steps[0].observation if steps else observation,
+                episode=episode.id,
+                instruction=episode.instruction,
+                initial_observation=steps[0].observation if steps else episode.observation,
                 trajectory=steps,
                 env=self.env_name,
-                goal=sorted(goal),
-                extra={"method": self.config.method, "seed": seed},
+                goal=sorted(episode.goal),
+                extra={"method": self.config.method, "seed": episode.seed},
             ),
         )
 
@@ -326,7 +430,7 @@ class Agent:
                 relaxed, state, statics, goal, self.config.max_horizon, self.config.plan_timeout
             )
             if result.found:
-                self.say(f"  exploring without: {rule.text}")
+                self.say(STEPS, f"  exploring without: {rule.text}")
                 return result
         return None
 
@@ -409,128 +513,3 @@ def _as_source(example: Example, source: str) -> Example:
         source,
         example.weight,
     )
-
-
-# ---------------------------------------------------------------- starting rules
-
-
-def seed_examples(env_name: str, path: str | None = None) -> list[Example]:
-    """The experience set T: the env's shipped complete seed set, or a given experience file."""
-    from nesyc_cli.data import data_path
-    from nesyc_cli.formats.records import read_episodes, source_name
-
-    if path is None:
-        candidate = data_path("experiences", f"{env_name}_complete.jsonl")
-        if not candidate.is_file():
-            raise UsageError(f"no seed experience set for env {env_name!r}; pass --experiences FILE")
-        path = str(candidate)
-    return parse_episodes(read_episodes(path), "facts", None, source_name(path))
-
-
-def starting_rules(
-    env_name: str,
-    method: str,
-    examples: Sequence[Example],
-    rules_path: str | None,
-    seed: int,
-    config: AgentConfig,
-) -> asp.Program:
-    if rules_path:
-        return asp.load_rule_file(rules_path)
-    if method == "clmasp":
-        from nesyc_cli.envs.ground_truth import expert_rules
-
-        return asp.load_rules(expert_rules(env_name, "static", seed), f"<expert rules of {env_name}>")
-    result = induce(examples, InductionConfig(alpha=config.alpha, lam=config.lam, seed=seed))
-    return asp.load_rules(render(result), "<induced>")
-
-
-@dataclass
-class RunReport:
-    env: str
-    setting: str
-    method: str
-    seeds: list[int]
-    episodes: list[EpisodeResult] = field(default_factory=list)
-    final_rules: asp.Program | None = None
-
-    def summary(self) -> dict:
-        groups: dict[int, list[EpisodeResult]] = {}
-        for r in self.episodes:
-            groups.setdefault(r.seed_group, []).append(r)
-        metrics = {}
-        for key, get in (
-            ("sr", lambda r: 100.0 * r.success),
-            ("gc", lambda r: 100.0 * r.goal_conditions),
-            ("step", lambda r: 100.0 * r.step_score),
-        ):
-            if len(groups) > 1:
-                values = [statistics.mean(get(r) for r in g) for g in groups.values()]
-                over = "seeds"
-            else:
-                values = [get(r) for r in self.episodes]
-                over = "episodes"
-            metrics[key] = {
-                "mean": round(statistics.mean(values), 2) if values else 0.0,
-                "std": round(statistics.pstdev(values), 2) if len(values) > 1 else 0.0,
-            }
-        first = self.episodes[0] if self.episodes else None
-        return {
-            "env": self.env,
-            "setting": self.setting,
-            "method": self.method,
-            "seeds": self.seeds,
-            "episodes": len(self.episodes),
-            "std_over": over if self.episodes else "episodes",
-            **metrics,
-            "refinements": sum(r.refinements for r in self.episodes),
-            "failed_actions": sum(r.failed_actions for r in self.episodes),
-            "rules_before": first.rules_before if first else 0,
-            "rules_after": self.episodes[-1].rules_after if first else 0,
-        }
-
-
-def run(
-    env_name: str,
-    setting: str,
-    episodes: int,
-    seed: int,
-    method: str = "nesyc",
-    seeds: int = 1,
-    experiences: str | None = None,
-    rules: str | None = None,
-    config: AgentConfig | None = None,
-    say: Say | None = None,
-    env_kwargs: dict | None = None,
-    llm_client=None,
-) -> RunReport:
-    """Run one method for `episodes` episodes under each of `seeds` consecutive seeds."""
-    from nesyc_cli.envs import make_env
-
-    config = config or AgentConfig(method=method)
-    config.method = method
-    config.validate()
-    say = say or (lambda _m: None)
-    report = RunReport(env_name, setting, method, list(range(seed, seed + seeds)))
-    examples = [] if method == "clmasp" else seed_examples(env_name, experiences)
-    for group, run_seed in enumerate(report.seeds):
-        program = starting_rules(env_name, method, examples, rules, run_seed, config)
-        agent = Agent(env_name, program, examples, config, seed=run_seed, say=say, llm_client=llm_client)
-        env = make_env(env_name, setting, **(env_kwargs or {}))
-        try:
-            for index in range(episodes):
-                episode_seed = run_seed * 1000 + index
-                episode_id = f"{env_name}/{setting}/{method}/s{run_seed}/{index:04d}"
-                say(f"{episode_id}: {method} with {_rule_count(agent.rules)} rules")
-                result = agent.run_episode(env, episode_seed, episode_id)
-                result.seed_group = group
-                report.episodes.append(result)
-                say(
-                    f"  {'SUCCESS' if result.success else 'fail'}: GC {result.goal_conditions:.2f}, "
-                    f"{result.steps} steps, {result.failed_actions} failed, {result.refinements} refinements"
-                    + (f" ({result.note})" if result.note else "")
-                )
-        finally:
-            env.close()
-        report.final_rules = agent.rules
-    return report

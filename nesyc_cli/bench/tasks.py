@@ -17,25 +17,22 @@ def run_table(
     seeds: int,
     seed: int = 0,
     say: Callable[[str], None] | None = None,
+    verbosity: int = 0,
 ) -> list[dict]:
-    from nesyc_cli.agent import agent
+    """One run per env, setting and method; `say` gets a line per cell, and the agent's lines up to
+    `verbosity` (1: a line per episode, 2: every step)."""
+    from nesyc_cli.agent.agent import AgentConfig, Reporter
+    from nesyc_cli.agent.runner import RunConfig, run
 
     say = say or (lambda _m: None)
+    agent_says = Reporter(say, verbosity)
     rows = []
     for env in envs:
         for setting in settings:
             for method in methods:
                 say(f"== {env} / {setting} / {method}")
-                report = agent.run(
-                    env,
-                    setting,
-                    episodes,
-                    seed,
-                    method,
-                    seeds,
-                    say=lambda m, prefix=env: say(m) if m.startswith(prefix) else None,
-                )
-                rows.append(report.summary())
+                config = RunConfig(env, setting, episodes, seed, seeds, agent=AgentConfig(method=method))
+                rows.append(run(config, agent_says).summary())
                 r = rows[-1]
                 say(
                     f"   SR {r['sr']['mean']:.1f}±{r['sr']['std']:.1f}  GC {r['gc']['mean']:.1f}  "

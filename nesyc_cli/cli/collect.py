@@ -5,13 +5,14 @@ from __future__ import annotations
 import typer
 
 from nesyc_cli.cli import options
+from nesyc_cli.vocabulary import Setting
 
 
 def collect(
     env: str = typer.Option(
         ..., "--env", help="household, virtualhome, crafting or pddl:DOMAIN.pddl:PROBLEM.pddl."
     ),
-    setting: str = typer.Option("static", "--setting", help="static, low or high."),
+    setting: Setting = options.SETTING,
     episodes: int = typer.Option(10, "--episodes", min=1, help="How many episodes to write."),
     seed: int = options.SEED,
     output: str = options.OUTPUT,
@@ -57,13 +58,10 @@ def collect(
       nesyc collect --env pddl:tests/data/blocksworld/domain.pddl:tests/data/blocksworld/problem.pddl
     """
     from nesyc_cli.console import info, track
-    from nesyc_cli.envs import SETTINGS
     from nesyc_cli.envs.collect import collect as run_collect
     from nesyc_cli.errors import UsageError
     from nesyc_cli.formats.records import check_writable, dumps_jsonl, write_output
 
-    if setting not in SETTINGS:
-        raise UsageError(f"--setting must be one of {', '.join(SETTINGS)}, got {setting!r}")
     check_writable(output)
     omitted = tuple(a.strip() for a in omit_actions.split(",") if a.strip())
     if env == "tabletop":

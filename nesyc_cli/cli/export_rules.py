@@ -5,13 +5,14 @@ from __future__ import annotations
 import typer
 
 from nesyc_cli.cli import options
+from nesyc_cli.vocabulary import Setting
 
 
 def export_rules(
     env: str = typer.Option(
         ..., "--env", help="household, virtualhome, crafting or pddl:DOMAIN.pddl:PROBLEM.pddl."
     ),
-    setting: str = typer.Option("static", "--setting", help="static, low or high (high: that seed's shift)."),
+    setting: Setting = options.SETTING,
     seed: int = options.SEED,
     output: str = options.OUTPUT,
 ) -> None:
@@ -23,13 +24,9 @@ def export_rules(
       nesyc export-rules --env household --setting high --seed 3 -o shifted.lp
       nesyc export-rules --env pddl:tests/data/gripper/domain.pddl:tests/data/gripper/problem.pddl
     """
-    from nesyc_cli.envs import SETTINGS
     from nesyc_cli.envs.ground_truth import expert_rules
-    from nesyc_cli.errors import UsageError
     from nesyc_cli.formats.records import check_writable, write_output
 
-    if setting not in SETTINGS:
-        raise UsageError(f"--setting must be one of {', '.join(SETTINGS)}, got {setting!r}")
     check_writable(output)
     write_output(output, expert_rules(env, setting, seed))
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import typer
 
 from nesyc_cli.cli import options
+from nesyc_cli.vocabulary import Bias, Generator
 
 
 def induce(
@@ -12,13 +13,7 @@ def induce(
         ..., metavar="EXAMPLES", help="Example file (JSONL) from `nesyc parse`, or -."
     ),
     output: str = options.OUTPUT,
-    generator: str = typer.Option(
-        "symbolic",
-        "--generator",
-        "-g",
-        help="symbolic: ILP search over lifted bottom clauses (offline); llm: the "
-        "paper's prompted generator (needs --llm); hybrid: both pooled.",
-    ),
+    generator: Generator = options.GENERATOR,
     rules: str = typer.Option(
         None,
         "--rules",
@@ -31,15 +26,10 @@ def induce(
     ),
     alpha: float = options.ALPHA,
     lam: float = options.LAMBDA,
-    itermax: int = typer.Option(8, "--itermax", min=1, help="Most rounds of generate-and-interpret."),
+    itermax: int = options.ITERMAX,
     batch_size: int = typer.Option(64, "--batch-size", "-k", min=1, help="Examples sampled per round (k)."),
     seed: int = options.SEED,
-    bias: str = typer.Option(
-        "general",
-        "--bias",
-        help="general: the fewest constraints that reject the failures (most general); "
-        "safe: every constraint no admissible example violates (most specific, as SAM).",
-    ),
+    bias: Bias = options.BIAS,
     min_support: int = typer.Option(
         1, "--min-support", min=1, help="Failed examples a new constraint must reject to be kept."
     ),

@@ -7,6 +7,7 @@ import json
 import typer
 
 from nesyc_cli.cli import options
+from nesyc_cli.vocabulary import Parser, Source
 
 
 def parse(
@@ -14,12 +15,8 @@ def parse(
         None, metavar="EXPERIENCES", help="Experience file (one episode a line), or - for stdin."
     ),
     output: str = options.OUTPUT,
-    parser: str = typer.Option(
-        "template",
-        "--parser",
-        "-p",
-        help="facts: structured fields; template: invert the env's text templates; "
-        "llm: ask the model given by --llm.",
+    parser: Parser = options.parser_option(
+        Parser.TEMPLATE, "experiences are text first; reading it is what the parser is for."
     ),
     env: str = typer.Option(
         None,
@@ -27,8 +24,8 @@ def parse(
         help="Environment whose templates to use (default: each episode's env field); "
         "also a templates.yaml path or pddl:DOMAIN:PROBLEM.",
     ),
-    source: str = typer.Option(
-        "T", "--source", help="Mark examples as T (experience set) or M (working memory)."
+    source: Source = typer.Option(
+        Source.T, "--source", help="Mark examples as T (experience set) or M (working memory)."
     ),
     instruction: str = typer.Option(
         None,
@@ -60,8 +57,6 @@ def parse(
     )
     from nesyc_cli.parsers import parse_episodes, parse_instruction
 
-    if source not in ("T", "M"):
-        raise UsageError(f'--source must be T or M, got "{source}"')
     check_writable(output)
     if instruction is not None:
         if env is None:

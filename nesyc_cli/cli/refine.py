@@ -5,6 +5,7 @@ from __future__ import annotations
 import typer
 
 from nesyc_cli.cli import options
+from nesyc_cli.vocabulary import Parser
 
 
 def refine(
@@ -18,15 +19,15 @@ def refine(
         metavar="EXP.jsonl",
         help="The experience set T to learn over with the run log M (repeatable).",
     ),
-    parser: str = typer.Option(
-        "facts", "--parser", "-p", help="How to read the logs: facts (structured fields), template or llm."
+    parser: Parser = options.parser_option(
+        Parser.FACTS, "a run log already holds the states the agent read while acting."
     ),
     env: str = typer.Option(
         None, "--env", help="Templates for --parser template (default: each episode's env)."
     ),
     alpha: float = options.ALPHA,
     lam: float = options.LAMBDA,
-    itermax: int = typer.Option(8, "--itermax", min=1, help="Most rounds of generate-and-interpret."),
+    itermax: int = options.ITERMAX,
     seed: int = options.SEED,
     trust_labels: bool = options.TRUST_LABELS,
     llm: str = options.LLM_MODEL,

@@ -7,27 +7,18 @@ import json
 import typer
 
 from nesyc_cli.cli import options
+from nesyc_cli.vocabulary import Method, Setting
 
 
 def run(
-    env: str = typer.Option(
-        "household",
-        "--env",
-        help="household, virtualhome, crafting, tabletop or pddl:DOMAIN.pddl:PROBLEM.pddl.",
-    ),
-    setting: str = typer.Option("static", "--setting", help="static, low or high (dynamic)."),
+    env: str = typer.Option("household", "--env", help=options.ENV_HELP),
+    setting: Setting = options.SETTING,
     episodes: int = typer.Option(5, "--episodes", "-n", min=1, help="Episodes per seed."),
     seed: int = options.SEED,
     seeds: int = typer.Option(
         1, "--seeds", min=1, help="Run under this many consecutive seeds; std is over seeds."
     ),
-    method: str = typer.Option(
-        "nesyc",
-        "--method",
-        "-m",
-        help="nesyc: learn and refine; clmasp: the env's expert static rules, never "
-        "refined; norefine: rules learned once from the seed set.",
-    ),
+    method: Method = options.METHOD,
     experiences: str = typer.Option(
         None,
         "--experiences",
@@ -35,15 +26,22 @@ def run(
         help="Experience set T (default: the env's shipped complete seed set).",
     ),
     rules: str = typer.Option(None, "--rules", metavar="R.lp", help="Start from these rules instead."),
-    log: str = typer.Option(
+    output: str = typer.Option(
         None,
-        "--log",
+        "-o",
+        "--output",
         metavar="RUN.jsonl",
-        help="Write every episode as an experience line (readable by parse and refine).",
+        help="Write the run log here (- for stdout): every episode as an experience line, readable by "
+        "parse and refine.",
     ),
-    save_rules: str = typer.Option(
-        None, "--save-rules", metavar="FILE.lp", help="Write the final rules here."
+    rules_out: str = typer.Option(
+        None,
+        "--rules-out",
+        metavar="FILE.lp",
+        help="Write the final rules here, with the provenance comments and section headers of induce.",
     ),
+    log: str = typer.Option(None, "--log", hidden=True, help="Old name of -o/--output."),
+    save_rules: str = typer.Option(None, "--save-rules", hidden=True, help="Old name of --rules-out."),
     as_json: bool = typer.Option(False, "--json", help="Print the summary and episodes as JSON on stdout."),
     alpha: float = options.ALPHA,
     lam: float = typer.Option(
@@ -51,17 +49,24 @@ def run(
         "--lambda",
         min=0.0,
         max=1.0,
-        help="Weight of T against working memory M when refining (low favours M).",
+        help="Weight of the experience set T against working memory M when refining. Below the 0.5 of "
+        "induce and refine on purpose: while acting, what just happened (M) counts for more.",
     ),
     max_steps: int = typer.Option(40, "--max-steps", min=1, help="Actions per episode at most."),
-    max_horizon: int = typer.Option(25, "--max-horizon", min=1, help="Longest plan the planner searches."),
+    max_horizon: int = typer.Option(
+        25,
+        "--max-horizon",
+        min=1,
+        help="Longest plan the planner searches. Below plan's 30 on purpose: the agent replans after "
+        "every surprise, and each search that fails costs up to its timeout.",
+    ),
     render_dir: str = typer.Option(
         None,
         "--render",
         metavar="DIR",
         help="tabletop: save a PNG per step and a contact sheet per episode here.",
     ),
-    verbose: bool = typer.Option(False, "--verbose", "-v", help="Print every action and refinement."),
+    verbose: int = options.VERBOSE,
     llm: str = typer.Option(
         None, "--llm", metavar="MODEL", help="Parse observations with this model instead of the templates."
     ),
@@ -69,57 +74,44 @@ def run(
 ) -> None:
     """Run the NeSyC agent (or a baseline) and report SR, GC and Step (paper Table 1).
 
+    A line per episode on stderr; -v adds every plan, action and refinement.
+
     \b
       nesyc run --env household --setting high --episodes 5 --seed 0 -v
       nesyc run --env crafting --method clmasp --seeds 3 --json > clmasp.json
-      nesyc run --env household --setting low --log run.jsonl && nesyc refine rules.lp run.jsonl
+      nesyc run --env household --setting low -o run.jsonl --rules-out rules.lp
+      nesyc refine rules.lp run.jsonl -o rules2.lp
     """
-    from nesyc_cli.agent import agent
+    from nesyc_cli.agent import agent, runner
     from nesyc_cli.console import info
-    from nesyc_cli.envs import SETTINGS
     from nesyc_cli.errors import UsageError
-    from nesyc_cli.formats.records import check_writable, dumps_jsonl, write_output
+    from nesyc_cli.formats.records import STDIO, check_writable, dumps_jsonl, write_output
 
-    if setting not in SETTINGS:
-        raise UsageError(f"unknown setting {setting!r}: choose {', '.join(SETTINGS)}")
-    for path in (log, save_rules):
-        check_writable(path)
-    config = agent.AgentConfig(
-        method=method, alpha=alpha, lam=lam, max_steps=max_steps, max_horizon=max_horizon
-    )
+    output, rules_out = output or log, rules_out or save_rules
+    if as_json and output == STDIO:
+        raise UsageError("--json and -o - both write to stdout; give -o a file")
     if render_dir and env != "tabletop":
         raise UsageError("--render works with --env tabletop")
-    say = (
-        info
-        if verbose
-        else (
-            lambda m: (
-                info(m)
-                if not m.startswith("  ") or m.startswith("  SUCCESS") or m.startswith("  fail")
-                else None
-            )
-        )
-    )
-    report = agent.run(
+    for path in (output, rules_out):
+        check_writable(path)
+    config = runner.RunConfig(
         env,
         setting,
         episodes,
         seed,
-        method,
         seeds,
         experiences,
         rules,
-        config,
-        say,
-        None,
-        options.llm_client(llm, no_cache),
+        agent.AgentConfig(method=method, alpha=alpha, lam=lam, max_steps=max_steps, max_horizon=max_horizon),
     )
+    say = agent.Reporter(info, agent.EPISODES + verbose)
+    report = runner.run(config, say, options.llm_client(llm, no_cache))
     if render_dir:
         _render(report, render_dir, setting)
-    if log:
-        write_output(log, dumps_jsonl(e.log.to_json() for e in report.episodes))
-    if save_rules and report.final_rules is not None:
-        write_output(save_rules, report.final_rules.text)
+    if output:
+        write_output(output, dumps_jsonl(e.log.to_json() for e in report.episodes))
+    if rules_out:
+        write_output(rules_out, report.final_rule_file)
     summary = report.summary()
     _table([summary])
     if as_json:

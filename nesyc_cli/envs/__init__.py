@@ -7,8 +7,9 @@ Entry points are strings, so nothing heavy (PDDL engine, pybullet) is imported u
 from __future__ import annotations
 
 from nesyc_cli.errors import EnvError
+from nesyc_cli.vocabulary import SETTINGS, Setting, choose
 
-SETTINGS = ("static", "low", "high")
+__all__ = ["SETTINGS", "check_setting", "make_env"]
 
 ENV_IDS = {
     "household": "nesyc/Household-v0",
@@ -53,12 +54,15 @@ def env_id_and_kwargs(name: str) -> tuple[str, dict]:
     return ENV_IDS[name], {}
 
 
+def check_setting(setting: str) -> Setting:
+    return choose(Setting, setting, "setting", EnvError)
+
+
 def make_env(name: str, setting: str = "static", **kwargs):
     """Build an environment by its user-facing name, e.g. make_env("household", "high")."""
     import gymnasium as gym
 
-    if setting not in SETTINGS:
-        raise EnvError(f"unknown setting {setting!r}: choose one of {', '.join(SETTINGS)}")
+    check_setting(setting)
     register_all()
     env_id, extra = env_id_and_kwargs(name)
     return gym.make(env_id, setting=setting, **extra, **kwargs)

@@ -22,8 +22,8 @@ import yaml
 from gymnasium import spaces
 
 from nesyc_cli.data import data_path
+from nesyc_cli.envs import check_setting, reference_planner
 from nesyc_cli.envs import generators as gen
-from nesyc_cli.envs import reference_planner
 from nesyc_cli.envs.observations import Renderer
 from nesyc_cli.envs.pddl_engine import Domain, GroundAction, Problem, Task, load_domain, load_problem
 from nesyc_cli.errors import EnvError
@@ -32,7 +32,6 @@ from nesyc_cli.templates import TemplateSet
 CHARSET = string.ascii_letters + string.digits + " .,;:!?'\"()[]{}<>-_/=+*&%$#@|~^`\\\n\t"
 MAX_OBSERVATION = 1 << 16
 MAX_COMMAND = 512
-SETTINGS = ("static", "low", "high")
 PLAN_EXPANSIONS = 3000
 
 
@@ -105,8 +104,7 @@ class TextEnv(gym.Env):
         render_mode: str | None = None,
         replan: bool = True,
     ):
-        if setting not in SETTINGS:
-            raise EnvError(f"unknown setting {setting!r}: choose one of {', '.join(SETTINGS)}")
+        check_setting(setting)
         self.world = self._load_world()
         self.setting = setting
         self.settings = (self.world.config.get("settings") or {}).get(setting) or {}

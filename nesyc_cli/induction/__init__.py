@@ -22,9 +22,7 @@ from nesyc_cli.induction import effects as effect_learning
 from nesyc_cli.induction.labels import contradicted
 from nesyc_cli.induction.lifting import Schema, Unit, Vocabulary, group_by_schema, schema_of, variable_names
 from nesyc_cli.induction.search import EPSILON, Candidate, Objective, SearchSettings, coverage, select
-
-GENERATORS = ("symbolic", "llm", "hybrid")
-BIASES = ("general", "safe")
+from nesyc_cli.vocabulary import Bias, Generator, choose
 
 
 @dataclass
@@ -45,10 +43,8 @@ class InductionConfig:
     trust_labels: bool = False
 
     def validate(self) -> None:
-        if self.generator not in GENERATORS:
-            raise UsageError(f"unknown generator {self.generator!r}: choose {', '.join(GENERATORS)}")
-        if self.bias not in BIASES:
-            raise UsageError(f"unknown bias {self.bias!r}: choose {', '.join(BIASES)}")
+        choose(Generator, self.generator, "generator")
+        choose(Bias, self.bias, "bias")
         if self.itermax < 1 or self.batch_size < 1:
             raise UsageError("--itermax and --batch-size must be at least 1")
 

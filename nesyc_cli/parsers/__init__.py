@@ -14,8 +14,7 @@ from pathlib import Path
 from nesyc_cli.errors import InputError, NesycError, UsageError
 from nesyc_cli.formats.records import Episode, Example
 from nesyc_cli.templates import TemplateSet
-
-BACKENDS = ("facts", "template", "llm")
+from nesyc_cli.vocabulary import Parser, choose
 
 
 @lru_cache(maxsize=32)
@@ -148,8 +147,7 @@ def parse_episodes(
     warn: Callable[[str], None] | None = None,
 ) -> list[Example]:
     """Turn episodes into examples with the chosen backend."""
-    if backend not in BACKENDS:
-        raise UsageError(f"unknown parser {backend!r}: choose {', '.join(BACKENDS)}")
+    choose(Parser, backend, "parser")
     examples: list[Example] = []
     for episode in episodes:
         ctx = ParseContext(source_file, getattr(episode, "line", 0) or None, episode.episode)

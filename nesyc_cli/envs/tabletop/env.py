@@ -9,6 +9,7 @@ import gymnasium as gym
 import numpy as np
 
 from nesyc_cli.data import data_path
+from nesyc_cli.envs import check_setting
 from nesyc_cli.envs.tabletop import text
 from nesyc_cli.envs.tabletop.catalog import load_catalog
 from nesyc_cli.envs.tabletop.sim import Outcome, Placement, Sim
@@ -17,7 +18,6 @@ from nesyc_cli.errors import EnvError
 from nesyc_cli.logic.terms import TermSyntaxError, parse_atom
 from nesyc_cli.templates import TemplateSet
 
-SETTINGS = ("static", "low", "high")
 CHARSET = string.ascii_letters + string.digits + " .,:;!?'()_-"
 MAX_TEXT = 8192
 DIRECTIONS = {"left": 1, "counterclockwise": 1, "anticlockwise": 1, "right": -1, "clockwise": -1}
@@ -42,8 +42,7 @@ class TabletopEnv(gym.Env):
         width: int = 320,
         height: int = 240,
     ):
-        if setting not in SETTINGS:
-            raise EnvError(f"tabletop: unknown setting {setting!r}: choose one of {', '.join(SETTINGS)}")
+        check_setting(setting)
         if task is not None and task not in TASKS:
             raise EnvError(f"tabletop: unknown task {task!r}: choose one of {', '.join(TASKS)}")
         if render_mode not in (None, "rgb_array"):

@@ -1,0 +1,160 @@
+"""Runs of the agent: one method over episodes and seeds, from its starting rules, with the report."""
+
+from __future__ import annotations
+
+import statistics
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+from nesyc_cli import asp
+from nesyc_cli.agent.agent import EPISODES, Agent, AgentConfig, EpisodeResult, Reporter, rule_count
+from nesyc_cli.errors import UsageError
+from nesyc_cli.formats.records import Example
+from nesyc_cli.induction import InductionConfig, induce, render
+from nesyc_cli.parsers import parse_episodes
+from nesyc_cli.vocabulary import Method
+
+# episode seeds of consecutive run seeds never overlap while a run has fewer episodes than this
+EPISODE_SEEDS_PER_RUN_SEED = 1000
+
+
+@dataclass
+class RunConfig:
+    """What to run: an env and setting, episodes under consecutive seeds, the agent's settings."""
+
+    env: str
+    setting: str = "static"
+    episodes: int = 5
+    seed: int = 0
+    seeds: int = 1
+    experiences: str | None = None  # the experience set T (default: the env's shipped seed set)
+    rules: str | None = None  # a rule file to start from instead of learning one
+    agent: AgentConfig = field(default_factory=AgentConfig)
+    env_kwargs: dict = field(default_factory=dict)
+
+    @property
+    def method(self) -> str:
+        return self.agent.method
+
+    @property
+    def run_seeds(self) -> list[int]:
+        return list(range(self.seed, self.seed + self.seeds))
+
+
+def episode_seed(run_seed: int, index: int) -> int:
+    return run_seed * EPISODE_SEEDS_PER_RUN_SEED + index
+
+
+def seed_examples(env_name: str, path: str | None = None) -> list[Example]:
+    """The experience set T: the env's shipped complete seed set, or a given experience file."""
+    from nesyc_cli.data import data_path
+    from nesyc_cli.formats.records import read_episodes, source_name
+
+    if path is None:
+        candidate = data_path("experiences", f"{env_name}_complete.jsonl")
+        if not candidate.is_file():
+            raise UsageError(f"no seed experience set for env {env_name!r}; pass --experiences FILE")
+        path = str(candidate)
+    return parse_episodes(read_episodes(path), "facts", None, source_name(path))
+
+
+def starting_rules(
+    env_name: str,
+    method: str,
+    examples: Sequence[Example],
+    rules_path: str | None,
+    seed: int,
+    config: AgentConfig,
+) -> str:
+    """The rule file the agent starts from: the given one, the expert's (CLMASP), or one learned from T."""
+    if rules_path:
+        from nesyc_cli.formats.records import read_text
+
+        return read_text(rules_path)
+    if method == Method.CLMASP:
+        from nesyc_cli.envs.ground_truth import expert_rules
+
+        return expert_rules(env_name, "static", seed)
+    return render(induce(examples, InductionConfig(alpha=config.alpha, lam=config.lam, seed=seed)))
+
+
+@dataclass
+class RunReport:
+    env: str
+    setting: str
+    method: str
+    seeds: list[int]
+    episodes: list[EpisodeResult] = field(default_factory=list)
+    final_rules: asp.Program | None = None  # the rules the last seed ended with
+    final_rule_file: str = ""  # the same, as a rule file with provenance comments and section headers
+
+    def summary(self) -> dict:
+        groups: dict[int, list[EpisodeResult]] = {}
+        for r in self.episodes:
+            groups.setdefault(r.seed_group, []).append(r)
+        metrics = {}
+        for key, get in (
+            ("sr", lambda r: 100.0 * r.success),
+            ("gc", lambda r: 100.0 * r.goal_conditions),
+            ("step", lambda r: 100.0 * r.step_score),
+        ):
+            if len(groups) > 1:
+                values = [statistics.mean(get(r) for r in g) for g in groups.values()]
+                over = "seeds"
+            else:
+                values = [get(r) for r in self.episodes]
+                over = "episodes"
+            metrics[key] = {
+                "mean": round(statistics.mean(values), 2) if values else 0.0,
+                "std": round(statistics.pstdev(values), 2) if len(values) > 1 else 0.0,
+            }
+        first = self.episodes[0] if self.episodes else None
+        return {
+            "env": self.env,
+            "setting": self.setting,
+            "method": self.method,
+            "seeds": self.seeds,
+            "episodes": len(self.episodes),
+            "std_over": over if self.episodes else "episodes",
+            **metrics,
+            "refinements": sum(r.refinements for r in self.episodes),
+            "failed_actions": sum(r.failed_actions for r in self.episodes),
+            "rules_before": first.rules_before if first else 0,
+            "rules_after": self.episodes[-1].rules_after if first else 0,
+        }
+
+
+def run(config: RunConfig, say: Reporter | None = None, llm_client=None) -> RunReport:
+    """Run one method for `episodes` episodes under each of `seeds` consecutive seeds."""
+    from nesyc_cli.envs import make_env
+
+    config.agent.validate()
+    say = say or Reporter()
+    method, env_name, setting = config.method, config.env, config.setting
+    report = RunReport(env_name, setting, method, config.run_seeds)
+    examples = [] if method == Method.CLMASP else seed_examples(env_name, config.experiences)
+    for group, run_seed in enumerate(report.seeds):
+        text = starting_rules(env_name, method, examples, config.rules, run_seed, config.agent)
+        origin = config.rules or f"<starting rules of {env_name}>"
+        agent = Agent(env_name, text, examples, config.agent, run_seed, say, llm_client, origin)
+        env = make_env(env_name, setting, **config.env_kwargs)
+        try:
+            for index in range(config.episodes):
+                episode_id = f"{env_name}/{setting}/{method}/s{run_seed}/{index:04d}"
+                say(EPISODES, f"{episode_id}: {method} with {rule_count(agent.rules)} rules")
+                result = agent.run_episode(env, episode_seed(run_seed, index), episode_id)
+                result.seed_group = group
+                report.episodes.append(result)
+                say(EPISODES, _outcome(result))
+        finally:
+            env.close()
+        report.final_rules, report.final_rule_file = agent.rules, agent.rules_text
+    return report
+
+
+def _outcome(result: EpisodeResult) -> str:
+    return (
+        f"  {'SUCCESS' if result.success else 'fail'}: GC {result.goal_conditions:.2f}, "
+        f"{result.steps} steps, {result.failed_actions} failed, {result.refinements} refinements"
+        + (f" ({result.note})" if result.note else "")
+    )

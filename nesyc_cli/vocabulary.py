@@ -1,0 +1,61 @@
+"""The choices users name on the command line, each defined once.
+
+The CLI types its options with these Enums (typer rejects other values with one message); the library
+checks the same names with `choose`, so a caller that bypasses the CLI gets the same list.
+"""
+
+from __future__ import annotations
+
+from enum import StrEnum
+from typing import TypeVar
+
+from nesyc_cli.errors import NesycError, UsageError
+
+
+class Setting(StrEnum):
+    STATIC = "static"
+    LOW = "low"
+    HIGH = "high"
+
+
+class Method(StrEnum):
+    NESYC = "nesyc"
+    CLMASP = "clmasp"
+    NOREFINE = "norefine"
+
+
+class Generator(StrEnum):
+    SYMBOLIC = "symbolic"
+    LLM = "llm"
+    HYBRID = "hybrid"
+
+
+class Bias(StrEnum):
+    GENERAL = "general"
+    SAFE = "safe"
+
+
+class Parser(StrEnum):
+    FACTS = "facts"
+    TEMPLATE = "template"
+    LLM = "llm"
+
+
+class Source(StrEnum):
+    T = "T"
+    M = "M"
+
+
+SETTINGS = tuple(s.value for s in Setting)
+
+
+Choice = TypeVar("Choice", bound=StrEnum)
+
+
+def choose(kind: type[Choice], value: str, what: str, error: type[NesycError] = UsageError) -> Choice:
+    """`value` as a member of `kind`, or `error` naming the choices."""
+    try:
+        return kind(value)
+    except ValueError:
+        choices = ", ".join(member.value for member in kind)
+        raise error(f"unknown {what} {value!r}: choose one of {choices}") from None
