@@ -5,7 +5,7 @@ import json
 import pytest
 
 from nesyc_cli import asp
-from nesyc_cli.agent import agent
+from nesyc_cli.agent import agent, runner
 from nesyc_cli.cli import app
 from nesyc_cli.envs import make_env
 from nesyc_cli.envs.ground_truth import expert_rules
@@ -32,8 +32,13 @@ def test_plans_from_expert_rules_execute_and_reach_the_goal(env_name):
     env.close()
 
 
+def _run(env, setting, method="nesyc", episodes=1, rules=None):
+    config = runner.RunConfig(env, setting, episodes, rules=rules, agent=agent.AgentConfig(method=method))
+    return runner.run(config)
+
+
 def _first_episode(method, rules=None):
-    report = agent.run("household", "high", 1, 0, method, rules=rules)
+    report = _run("household", "high", method, rules=rules)
     return report.episodes[0], report.final_rules
 
 
@@ -55,7 +60,7 @@ def test_a_precondition_that_no_longer_holds_is_dropped(tmp_path):
     wrong = ":- action(go_to(R),T), holds(hand_empty,T).  "
     rules = tmp_path / "rules.lp"
     rules.write_text(expert_rules("household", "static", 0) + "% hi=0.10 rejects=1\n" + wrong.strip() + "\n")
-    report = agent.run("household", "static", 1, 0, "nesyc", rules=str(rules))
+    report = _run("household", "static", rules=str(rules))
     assert wrong.strip() not in report.final_rules.text
     assert report.episodes[0].success
 
@@ -77,7 +82,7 @@ def test_run_is_deterministic_under_a_seed(runner, tmp_path):
                 "--seed",
                 "3",
                 "--json",
-                "--log",
+                "-o",
                 str(log),
             ],
         )
@@ -91,14 +96,14 @@ def test_run_is_deterministic_under_a_seed(runner, tmp_path):
 
 
 def test_tabletop_high_learns_a_grip_rule_after_a_failed_grasp():
-    report = agent.run("tabletop", "high", 1, 0, "nesyc")
+    report = _run("tabletop", "high")
     episode = report.episodes[0]
     failed_grasps = [
         s for s in episode.log.trajectory if s.action_atom.startswith("grasp(") and not s.affordance
     ]
     assert failed_grasps, "the high setting brings objects that need another grip"
-    examples = agent.seed_examples("tabletop")
-    before = agent.starting_rules("tabletop", "nesyc", examples, None, 0, agent.AgentConfig())
+    examples = runner.seed_examples("tabletop")
+    before = asp.load_rules(runner.starting_rules("tabletop", "nesyc", examples, None, 0, agent.AgentConfig()))
     new = {r.text for r in report.final_rules.of_kind(asp.PRECONDITION) if r.action == "grasp"} - {
         r.text for r in before.of_kind(asp.PRECONDITION)
     }

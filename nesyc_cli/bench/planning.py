@@ -1,7 +1,7 @@
 """Planning-time benchmark: `nesyc plan` on generated blocksworld and gripper tasks, against pyperplan.
 
-Each task is planned twice: by nesyc_cli.planner with hand-written rules in DESIGN.md conventions, and by
-pyperplan (A* with the admissible LM-cut heuristic, so both planners return shortest plans) on the true
+Each task is planned twice: by nesyc_cli.planner with the domain's rules (ground_truth.domain_rules of the
+PDDL file in envs/planning/), and by pyperplan (A* with the admissible LM-cut heuristic, so both planners return shortest plans) on the true
 PDDL domain and a problem file written to a temporary folder. Times are wall-clock per task and include
 parsing and grounding on both sides. `ratio` is the reference planner's median time over nesyc's: above 1
 nesyc is faster.
@@ -15,92 +15,22 @@ import tempfile
 import time
 from pathlib import Path
 
-BLOCKSWORLD_RULES = """\
-:- action(pick_up(X),T), not block(X).
-:- action(pick_up(X),T), not holds(clear(X),T).
-:- action(pick_up(X),T), not holds(ontable(X),T).
-:- action(pick_up(X),T), not holds(handempty,T).
-holds(holding(X),T+1) :- action(pick_up(X),T).
--holds(ontable(X),T+1) :- action(pick_up(X),T).
--holds(clear(X),T+1) :- action(pick_up(X),T).
--holds(handempty,T+1) :- action(pick_up(X),T).
-:- action(put_down(X),T), not holds(holding(X),T).
-holds(ontable(X),T+1) :- action(put_down(X),T).
-holds(clear(X),T+1) :- action(put_down(X),T).
-holds(handempty,T+1) :- action(put_down(X),T).
--holds(holding(X),T+1) :- action(put_down(X),T).
-:- action(stack(X,Y),T), not block(Y).
-:- action(stack(X,Y),T), not holds(holding(X),T).
-:- action(stack(X,Y),T), not holds(clear(Y),T).
-holds(on(X,Y),T+1) :- action(stack(X,Y),T).
-holds(clear(X),T+1) :- action(stack(X,Y),T).
-holds(handempty,T+1) :- action(stack(X,Y),T).
--holds(holding(X),T+1) :- action(stack(X,Y),T).
--holds(clear(Y),T+1) :- action(stack(X,Y),T).
-:- action(unstack(X,Y),T), not holds(on(X,Y),T).
-:- action(unstack(X,Y),T), not holds(clear(X),T).
-:- action(unstack(X,Y),T), not holds(handempty,T).
-holds(holding(X),T+1) :- action(unstack(X,Y),T).
-holds(clear(Y),T+1) :- action(unstack(X,Y),T).
--holds(on(X,Y),T+1) :- action(unstack(X,Y),T).
--holds(clear(X),T+1) :- action(unstack(X,Y),T).
--holds(handempty,T+1) :- action(unstack(X,Y),T).
-"""
+DOMAINS = ("blocksworld", "gripper")  # PDDL files shipped in envs/planning/
 
-BLOCKSWORLD_PDDL = """\
-(define (domain blocksworld)
-  (:requirements :strips)
-  (:predicates (on ?x ?y) (ontable ?x) (clear ?x) (handempty) (holding ?x) (block ?x))
-  (:action pick_up :parameters (?x)
-    :precondition (and (block ?x) (clear ?x) (ontable ?x) (handempty))
-    :effect (and (holding ?x) (not (ontable ?x)) (not (clear ?x)) (not (handempty))))
-  (:action put_down :parameters (?x)
-    :precondition (holding ?x)
-    :effect (and (ontable ?x) (clear ?x) (handempty) (not (holding ?x))))
-  (:action stack :parameters (?x ?y)
-    :precondition (and (block ?y) (holding ?x) (clear ?y))
-    :effect (and (on ?x ?y) (clear ?x) (handempty) (not (holding ?x)) (not (clear ?y))))
-  (:action unstack :parameters (?x ?y)
-    :precondition (and (on ?x ?y) (clear ?x) (handempty))
-    :effect (and (holding ?x) (clear ?y) (not (on ?x ?y)) (not (clear ?x)) (not (handempty)))))
-"""
 
-GRIPPER_RULES = """\
-:- action(move(From,To),S), not holds(at_robby(From),S).
-:- action(move(From,To),S), not room(To).
-:- action(move(From,To),S), From = To.
-holds(at_robby(To),S+1) :- action(move(From,To),S).
--holds(at_robby(From),S+1) :- action(move(From,To),S).
-:- action(pick(B,R,G),S), not holds(at(B,R),S).
-:- action(pick(B,R,G),S), not holds(at_robby(R),S).
-:- action(pick(B,R,G),S), not holds(free(G),S).
-:- action(pick(B,R,G),S), not ball(B).
-holds(carry(B,G),S+1) :- action(pick(B,R,G),S).
--holds(at(B,R),S+1) :- action(pick(B,R,G),S).
--holds(free(G),S+1) :- action(pick(B,R,G),S).
-:- action(drop(B,R,G),S), not holds(carry(B,G),S).
-:- action(drop(B,R,G),S), not holds(at_robby(R),S).
-holds(at(B,R),S+1) :- action(drop(B,R,G),S).
-holds(free(G),S+1) :- action(drop(B,R,G),S).
--holds(carry(B,G),S+1) :- action(drop(B,R,G),S).
-"""
+def domain_file(name: str) -> Path:
+    from nesyc_cli.data import data_path
 
-GRIPPER_PDDL = """\
-(define (domain gripper)
-  (:requirements :strips)
-  (:predicates (room ?r) (ball ?b) (gripper ?g) (at_robby ?r) (at ?b ?r) (free ?g) (carry ?b ?g))
-  (:action move :parameters (?from ?to)
-    :precondition (and (room ?from) (room ?to) (at_robby ?from))
-    :effect (and (at_robby ?to) (not (at_robby ?from))))
-  (:action pick :parameters (?b ?r ?g)
-    :precondition (and (ball ?b) (room ?r) (gripper ?g) (at ?b ?r) (at_robby ?r) (free ?g))
-    :effect (and (carry ?b ?g) (not (at ?b ?r)) (not (free ?g))))
-  (:action drop :parameters (?b ?r ?g)
-    :precondition (and (ball ?b) (room ?r) (gripper ?g) (carry ?b ?g) (at_robby ?r))
-    :effect (and (at ?b ?r) (free ?g) (not (carry ?b ?g)))))
-"""
+    return data_path("envs", "planning", f"{name}.pddl")
 
-DOMAINS = {"blocksworld": (BLOCKSWORLD_RULES, BLOCKSWORLD_PDDL), "gripper": (GRIPPER_RULES, GRIPPER_PDDL)}
+
+def domain_rules(name: str) -> str:
+    """The domain's true preconditions and effects as rules, in the conventions of DESIGN.md."""
+    from nesyc_cli.envs import ground_truth
+    from nesyc_cli.envs.pddl_engine import load_domain
+
+    domain = load_domain(domain_file(name))
+    return ground_truth.domain_rules(domain, sorted(domain.schemas), {}, [f"% ground truth of {name}"])
 
 
 def _towers(blocks: list[str], rng: random.Random) -> list[list[str]]:
@@ -175,25 +105,17 @@ def generate_tasks(
     return tasks
 
 
-def _pddl_atom(atom: str) -> str:
-    from nesyc_cli.logic.terms import parse_atom
+def problem_pddl(task: dict, domain) -> str:
+    """The task as a PDDL problem of `domain`; objects are typed by the statics that name a type."""
+    from nesyc_cli.envs.pddl_engine import Problem, problem_to_pddl, split_atom
 
-    term = parse_atom(atom)
-    return f"({' '.join([term.name, *(str(a) for a in term.args)])})"
-
-
-def problem_pddl(task: dict) -> str:
-    from nesyc_cli.logic.terms import constants, parse_atom
-
-    objects = sorted(
-        {str(c) for a in task["state"] + task["statics"] + task["goal"] for c in constants(parse_atom(a))}
-    )
-    init = " ".join(_pddl_atom(a) for a in task["state"] + task["statics"])
-    goal = " ".join(_pddl_atom(a) for a in task["goal"])
-    return (
-        f"(define (problem {task['name']}) (:domain {task['domain']})\n  (:objects {' '.join(objects)})\n"
-        f"  (:init {init})\n  (:goal (and {goal})))\n"
-    )
+    facts = task["state"] + task["statics"]
+    objects = {}
+    for fact in facts:
+        pred, args = split_atom(fact)
+        if pred in domain.types and len(args) == 1:
+            objects[args[0]] = pred
+    return problem_to_pddl(domain, Problem(task["name"], objects, set(facts), list(task["goal"])))
 
 
 def _percentile(values: list[float], q: float) -> float:
@@ -234,16 +156,16 @@ def bench_planning(
 ) -> dict:
     """Planning time per task (median, p95) for nesyc and, in the same run, pyperplan on the true PDDL."""
     from nesyc_cli import asp
+    from nesyc_cli.envs.pddl_engine import load_domain
     from nesyc_cli.planning import planner
 
     tasks = generate_tasks(blocks, balls, per_size, seed)
-    programs = {d: asp.load_rules(rules, f"<{d}>") for d, (rules, _) in DOMAINS.items()}
+    programs = {d: asp.load_rules(domain_rules(d), f"<{d}>") for d in DOMAINS}
+    domains = {d: load_domain(domain_file(d)) for d in DOMAINS}
     ours: list[float] = []
     theirs: list[float] = []
     rows = []
     with tempfile.TemporaryDirectory(prefix="nesyc-bench-") as tmp:
-        for name, (_, pddl) in DOMAINS.items():
-            Path(tmp, f"{name}.pddl").write_text(pddl, encoding="utf-8")
         for index, task in enumerate(tasks):
             program = programs[task["domain"]]
             started = time.perf_counter()
@@ -260,9 +182,9 @@ def bench_planning(
             }
             if reference:
                 problem = Path(tmp, f"p{index}.pddl")
-                problem.write_text(problem_pddl(task), encoding="utf-8")
+                problem.write_text(problem_pddl(task, domains[task["domain"]]), encoding="utf-8")
                 started = time.perf_counter()
-                solution = reference_plan(str(Path(tmp, f"{task['domain']}.pddl")), str(problem))
+                solution = reference_plan(str(domain_file(task["domain"])), str(problem))
                 theirs.append(time.perf_counter() - started)
                 row["reference_length"] = None if solution is None else len(solution)
                 row["reference_seconds"] = round(theirs[-1], 6)

@@ -3,125 +3,116 @@
 from __future__ import annotations
 
 import json
+from enum import StrEnum
 
 import typer
 
+from nesyc_cli.bench import SPEED_ENTRIES, SpeedOptions
 from nesyc_cli.cli import options
+from nesyc_cli.vocabulary import Method, Setting
 
 app = typer.Typer(no_args_is_help=True, help="Benchmarks: speed ratios from one run, and task tables.")
 
-ENTRIES = ("scoring", "induction", "envs", "planning", "tabletop")
+Entry = StrEnum("Entry", {name: name for name in SPEED_ENTRIES})  # type: ignore[misc]
 
 
 @app.command("speed")
 def speed(
-    only: list[str] = typer.Option(
-        [], "--only", metavar="ENTRY", help=f"Run only these entries (repeatable): {', '.join(ENTRIES)}."
+    only: list[Entry] = typer.Option(
+        [],
+        "--only",
+        metavar="ENTRY",
+        help=f"Run only these entries (repeatable): {', '.join(SPEED_ENTRIES)}.",
     ),
-    examples: int = typer.Option(2000, "--examples", min=1, help="Generated examples for the scoring entry."),
-    rules: int = typer.Option(40, "--rules", min=1, help="Generated rules for the scoring entry."),
+    examples: int = typer.Option(
+        SpeedOptions.examples, "--examples", min=1, help="Generated examples for the scoring entry."
+    ),
+    rules: int = typer.Option(
+        SpeedOptions.rules, "--rules", min=1, help="Generated rules for the scoring entry."
+    ),
     seed: int = options.SEED,
     output: str = options.OUTPUT,
+    verbose: int = options.VERBOSE,
 ) -> None:
     """Measure speed in one run and print ratios; JSON lines on stdout, a table on stderr.
 
     \b
       nesyc bench speed
       nesyc bench speed --only scoring --examples 5000 -o speed.jsonl
+      nesyc bench speed --only planning -v
     """
-    from nesyc_cli.console import status
-    from nesyc_cli.errors import UsageError
+    from nesyc_cli.console import info, status
     from nesyc_cli.formats.records import check_writable, write_output
 
-    unknown = set(only) - set(ENTRIES)
-    if unknown:
-        raise UsageError(f"unknown bench entry {sorted(unknown)[0]!r}: choose from {', '.join(ENTRIES)}")
     check_writable(output)
-    chosen = [e for e in ENTRIES if not only or e in only]
+    settings = SpeedOptions(examples, rules, seed)
     lines = []
-    for entry in chosen:
-        with status(f"bench {entry}"):
-            result = _measure(entry, examples, rules, seed)
-        lines.append(json.dumps({"entry": entry, "seed": seed, **result}))
+    for name, entry in SPEED_ENTRIES.items():
+        if only and name not in only:
+            continue
+        with status(f"bench {name}"):
+            result = entry.measure(settings)
+        for line in entry.describe(result, verbose):
+            info(line)
+        lines.append(json.dumps({"entry": name, "seed": seed, **result}))
     write_output(output, "\n".join(lines) + "\n")
 
 
-def _measure(entry: str, examples: int, rules: int, seed: int) -> dict:
-    from nesyc_cli.bench import speed
-    from nesyc_cli.console import info
-
-    if entry == "scoring":
-        r = speed.scoring_speed(examples, rules, seed=seed)
-        info(
-            f"scoring: {r['rules']} rules x {r['examples']} examples: batch {r['batch_pairs_per_s']:,} pairs/s, "
-            f"one solve per example {r['exact_pairs_per_s']:,} pairs/s, ratio {r['ratio']}x "
-            f"(agreement {r['agreement']:.3f})"
-        )
-        return r
-    if entry == "induction":
-        r = speed.induction_speed(seed)
-        for name, row in r.items():
-            info(
-                f"induction: {name}: {row['examples']} examples -> {row['rules']} rules in {row['seconds']:.2f} s"
-            )
-        return {"seed_sets": r}
-    if entry == "envs":
-        r = speed.env_speed(seed)
-        info("env steps/s: " + ", ".join(f"{k} {v:,}" for k, v in r.items()))
-        return {"steps_per_s": r}
-    if entry == "planning":
-        from nesyc_cli.bench.planning import bench_planning
-
-        r = bench_planning(seed=seed)
-        r.pop("per_task", None)
-        info(
-            f"planning: {r['solved']}/{r['tasks']} tasks, nesyc median {r['nesyc']['median_s'] * 1000:.1f} ms "
-            f"p95 {r['nesyc']['p95_s'] * 1000:.1f} ms; {r['reference']['planner']} median "
-            f"{r['reference']['median_s'] * 1000:.1f} ms; ratio (reference/nesyc) {r['ratio']} median, "
-            f"{r['ratio_p95']} p95; same plan length {r['same_length']}/{r['tasks']}"
-        )
-        return r
-    from nesyc_cli.bench.tabletop import bench
-
-    r = bench(seed=seed)
-    info(
-        f"tabletop: {r['sim_steps_per_s']:,} sim steps/s; pick-and-place {r['pick_and_place_s']:.3f} s; "
-        + ", ".join(f"{k} {v:.3f} s" for k, v in r["seconds_per_skill"].items())
-    )
-    return r
+TEXT_ENVS = ["household", "virtualhome", "crafting"]
 
 
 @app.command("tasks")
 def tasks(
-    envs: str = typer.Option(
-        "household,virtualhome,crafting", "--envs", help="Comma-separated environments."
+    env: list[str] = typer.Option(
+        TEXT_ENVS, "--env", help="Environment (repeatable)."
     ),
-    settings: str = typer.Option("static,low,high", "--settings", help="Comma-separated settings."),
-    methods: str = typer.Option("nesyc,clmasp,norefine", "--methods", help="Comma-separated methods."),
+    setting: list[Setting] = typer.Option(
+        list(Setting), "--setting", help="Setting (repeatable; default all)."
+    ),
+    method: list[Method] = typer.Option(
+        list(Method), "--method", "-m", help="Method (repeatable; default all)."
+    ),
     episodes: int = typer.Option(5, "--episodes", "-n", min=1, help="Episodes per seed and cell."),
     seeds: int = typer.Option(3, "--seeds", min=1, help="Seeds per cell; std is over seeds."),
     seed: int = options.SEED,
-    out: str = typer.Option(
-        "bench-tasks", "--out", metavar="DIR", help="Folder for table1.json, table1.md and table1.png."
+    output: str = typer.Option(
+        None, "-o", "--output", metavar="FILE", help="Write the table rows (JSONL) here instead of stdout."
     ),
+    tables: str = typer.Option(
+        "bench-tasks", "--tables", metavar="DIR", help="Folder for table1.json, table1.md and table1.png."
+    ),
+    verbose: int = options.VERBOSE,
+    envs: str = typer.Option(None, "--envs", hidden=True, help="Old form: comma-separated --env."),
+    settings: str = typer.Option(
+        None, "--settings", hidden=True, help="Old form: comma-separated --setting."
+    ),
+    methods: str = typer.Option(None, "--methods", hidden=True, help="Old form: comma-separated --method."),
+    out: str = typer.Option(None, "--out", hidden=True, help="Old name of --tables."),
 ) -> None:
     """Lay out the paper's Table 1 (SR/GC/Step ± std over seeds) and save JSON, markdown and a PNG chart.
 
+    A line per cell on stderr; -v adds a line per episode, -vv every step.
+
     \b
       nesyc bench tasks --episodes 5 --seeds 3
-      nesyc bench tasks --envs household --settings high --methods nesyc,clmasp --out results/
+      nesyc bench tasks --env household --setting high -m nesyc -m clmasp --tables results/ -o rows.jsonl
     """
     from pathlib import Path
 
     from nesyc_cli.bench import tasks
     from nesyc_cli.console import info
-    from nesyc_cli.formats.records import dumps_jsonl, write_output
+    from nesyc_cli.formats.records import check_writable, dumps_jsonl, write_output
+    from nesyc_cli.vocabulary import choose
 
-    rows = tasks.run_table(_split(envs), _split(settings), _split(methods), episodes, seeds, seed, say=info)
-    for path in tasks.save(rows, Path(out)):
+    check_writable(output)
+    env = _split(envs) if envs else env
+    setting = [choose(Setting, s, "setting") for s in _split(settings)] if settings else setting
+    method = [choose(Method, m, "method") for m in _split(methods)] if methods else method
+    rows = tasks.run_table(env, setting, method, episodes, seeds, seed, say=info, verbosity=verbose)
+    for path in tasks.save(rows, Path(out or tables)):
         info(f"wrote {path}")
     info(tasks.markdown(rows))
-    write_output(None, dumps_jsonl(rows))
+    write_output(output, dumps_jsonl(rows))
 
 
 def _split(text: str) -> list[str]:

@@ -35,7 +35,7 @@ class InductionConfig:
     batch_size: int = 64
     seed: int = 0
     min_support: int = 1
-    min_purity: float = 0.75
+    min_purity: float = SearchSettings.min_purity
     significance: float = 0.05
     effect_precision: float = 0.9
     max_existentials: int = 1

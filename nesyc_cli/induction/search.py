@@ -111,7 +111,7 @@ def coverage(rules_text: list[str], facts: str, n_examples: int) -> list[np.ndar
 class SearchSettings:
     bias: str = "general"
     min_support: int = 1
-    min_purity: float = 0.7
+    min_purity: float = 0.75
     significance: float = 0.05
     tests: dict = field(default_factory=dict)  # candidates of each kind in the pool, set per search
     max_units: int = 2
