@@ -103,7 +103,9 @@ def test_tabletop_high_learns_a_grip_rule_after_a_failed_grasp():
     ]
     assert failed_grasps, "the high setting brings objects that need another grip"
     examples = runner.seed_examples("tabletop")
-    before = asp.load_rules(runner.starting_rules("tabletop", "nesyc", examples, None, 0, agent.AgentConfig()))
+    before = asp.load_rules(
+        runner.starting_rules("tabletop", "nesyc", examples, None, 0, agent.AgentConfig())
+    )
     new = {r.text for r in report.final_rules.of_kind(asp.PRECONDITION) if r.action == "grasp"} - {
         r.text for r in before.of_kind(asp.PRECONDITION)
     }
@@ -118,3 +120,54 @@ def test_render_writes_a_contact_sheet_per_episode(runner, tmp_path):
     sheets = list(tmp_path.glob("*/contact_sheet.png"))
     assert len(sheets) == 1 and sheets[0].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert len(list(sheets[0].parent.glob("step_*.png"))) >= 2
+
+
+def test_rules_out_is_the_rule_file_induce_writes(runner, tmp_path):
+    from nesyc_cli.data import data_path
+
+    seed_set = str(data_path("experiences", "crafting_complete.jsonl"))
+    examples, induced = tmp_path / "examples.jsonl", tmp_path / "induced.lp"
+    assert runner.invoke(app, ["parse", seed_set, "--parser", "facts", "-o", str(examples)]).exit_code == 0
+    result = runner.invoke(app, ["induce", str(examples), "--lambda", "0.3", "-o", str(induced)])
+    assert result.exit_code == 0, result.stderr
+    run = ["run", "--env", "crafting", "-m", "norefine", "-n", "1"]
+    new, old = tmp_path / "new.lp", tmp_path / "old.lp"
+    assert (
+        runner.invoke(app, [*run, "--rules-out", str(new), "-o", str(tmp_path / "new.jsonl")]).exit_code == 0
+    )
+    assert (
+        runner.invoke(app, [*run, "--save-rules", str(old), "--log", str(tmp_path / "old.jsonl")]).exit_code
+        == 0
+    )
+    assert new.read_bytes() == old.read_bytes() == induced.read_bytes()
+    assert (tmp_path / "new.jsonl").read_bytes() == (tmp_path / "old.jsonl").read_bytes()
+    assert "\n% ---- craftplank/3\n" in new.read_text()
+
+
+def test_verbosity_levels_choose_what_the_run_says(runner):
+    run = ["run", "--env", "crafting", "-m", "clmasp", "-n", "1"]
+    quiet, verbose = runner.invoke(app, run), runner.invoke(app, [*run, "-v"])
+    assert quiet.exit_code == verbose.exit_code == 0, quiet.stderr
+    header = "crafting/static/clmasp/s0/0000: clmasp with "
+    for result in (quiet, verbose):
+        assert header in result.stderr and "\n  SUCCESS: GC 1.00" in result.stderr
+    assert "  plan: " not in quiet.stderr and "   1. " not in quiet.stderr
+    assert "  plan: " in verbose.stderr and "   1. " in verbose.stderr
+
+
+def test_run_refuses_two_writers_on_stdout(runner):
+    result = runner.invoke(app, ["run", "--env", "crafting", "--json", "-o", "-"])
+    assert result.exit_code == 2
+    assert result.stderr == "nesyc: error: --json and -o - both write to stdout; give -o a file\n"
+
+
+def test_run_log_on_stdout_is_readable_by_parse(runner, tmp_path):
+    result = runner.invoke(app, ["run", "--env", "crafting", "-m", "clmasp", "-n", "2", "-o", "-"])
+    assert result.exit_code == 0, result.stderr
+    episodes = [json.loads(line) for line in result.stdout.splitlines()]
+    assert [e["episode"] for e in episodes] == [f"crafting/static/clmasp/s0/000{i}" for i in (0, 1)]
+    log = tmp_path / "run.jsonl"
+    log.write_text(result.stdout)
+    parsed = runner.invoke(app, ["parse", str(log), "--parser", "facts"])
+    assert parsed.exit_code == 0, parsed.stderr
+    assert len(parsed.stdout.splitlines()) == sum(len(e["trajectory"]) for e in episodes)

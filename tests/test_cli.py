@@ -131,35 +131,138 @@ def test_bench_speed_prints_the_ratio_as_json(runner):
     assert row["entry"] == "scoring" and row["agreement"] == 1.0
     assert row["examples"] == 200 and row["rules"] == 10 and row["ratio"] > 1
     assert "pairs/s" in result.stderr
-    bad = runner.invoke(app, ["bench", "speed", "--only", "nope"])
-    assert bad.stderr.startswith("nesyc: error: unknown bench entry 'nope': choose from scoring, induction")
 
 
 def test_bench_tasks_saves_json_markdown_and_a_chart(runner, tmp_path):
-    result = runner.invoke(
-        app,
-        [
-            "bench",
-            "tasks",
-            "--envs",
-            "crafting",
-            "--settings",
-            "static",
-            "--methods",
-            "clmasp",
-            "-n",
-            "1",
-            "--seeds",
-            "1",
-            "--out",
-            str(tmp_path),
-        ],
-    )
+    rows_file = tmp_path / "rows.jsonl"
+    args = ["bench", "tasks", "--env", "crafting", "--setting", "static", "-m", "clmasp", "-n", "1"]
+    result = runner.invoke(app, [*args, "--seeds", "1", "--tables", str(tmp_path), "-o", str(rows_file)])
     assert result.exit_code == 0, result.stderr
-    rows = [json.loads(line) for line in result.stdout.splitlines()]
+    assert result.stdout == ""
+    rows = [json.loads(line) for line in rows_file.read_text().splitlines()]
     assert [(r["env"], r["setting"], r["method"], r["episodes"]) for r in rows] == [
         ("crafting", "static", "clmasp", 1)
     ]
     assert json.loads((tmp_path / "table1.json").read_text()) == rows
     assert "| clmasp |" in (tmp_path / "table1.md").read_text()
     assert (tmp_path / "table1.png").read_bytes()[:4] == b"\x89PNG"
+
+
+# ---------------------------------------------------------------- one vocabulary
+
+
+def _leaves():
+    return [(path, command) for path, command in _commands(app) if not hasattr(command, "commands")]
+
+
+def test_every_command_writes_its_data_with_dash_o():
+    for path, command in _leaves():
+        names = {name for param in command.params for name in getattr(param, "opts", ())}
+        assert {"-o", "--output"} <= names, f"{' '.join(path)} has no -o/--output"
+
+
+LONG_COMMANDS = [("run",), ("collect",), ("induce",), ("refine",), ("bench", "speed"), ("bench", "tasks")]
+
+
+@pytest.mark.parametrize("path", LONG_COMMANDS, ids=" ".join)
+def test_every_long_command_takes_v(path):
+    command = dict(_leaves())[path]
+    assert any("-v" in getattr(param, "opts", ()) for param in command.params), path
+
+
+@pytest.mark.parametrize(
+    "args, label, choices",
+    [
+        (["run", "--setting"], "'--setting'", "'static', 'low', 'high'"),
+        (["collect", "--env", "household", "--setting"], "'--setting'", "'static', 'low', 'high'"),
+        (["export-rules", "--env", "household", "--setting"], "'--setting'", "'static', 'low', 'high'"),
+        (["bench", "tasks", "--setting"], "'--setting'", "'static', 'low', 'high'"),
+        (["run", "--method"], "'--method' / '-m'", "'nesyc', 'clmasp', 'norefine'"),
+        (["bench", "tasks", "-m"], "'--method' / '-m'", "'nesyc', 'clmasp', 'norefine'"),
+        (["induce", "x.jsonl", "--generator"], "'--generator' / '-g'", "'symbolic', 'llm', 'hybrid'"),
+        (["induce", "x.jsonl", "--bias"], "'--bias'", "'general', 'safe'"),
+        (["parse", "x.jsonl", "--parser"], "'--parser' / '-p'", "'facts', 'template', 'llm'"),
+        (["refine", "r.lp", "x.jsonl", "--parser"], "'--parser' / '-p'", "'facts', 'template', 'llm'"),
+        (["parse", "x.jsonl", "--source"], "'--source'", "'T', 'M'"),
+        (["bench", "speed", "--only"], "'--only'", "'scoring', 'induction', 'envs', 'planning', 'tabletop'"),
+    ],
+)
+def test_choices_reject_other_values_with_one_message(runner, args, label, choices):
+    result = runner.invoke(app, [*args, "nope"])
+    assert result.exit_code == 2
+    assert (
+        result.stderr.splitlines()[-1] == f"Error: Invalid value for {label}: 'nope' is not one of {choices}."
+    )
+
+
+def test_the_library_names_the_same_choices():
+    from nesyc_cli.agent.agent import AgentConfig
+    from nesyc_cli.envs import make_env
+    from nesyc_cli.errors import EnvError, UsageError
+    from nesyc_cli.induction import InductionConfig
+
+    with pytest.raises(EnvError) as setting:
+        make_env("household", "nope")
+    assert str(setting.value) == "unknown setting 'nope': choose one of static, low, high"
+    with pytest.raises(UsageError) as method:
+        AgentConfig(method="nope").validate()
+    assert str(method.value) == "unknown method 'nope': choose one of nesyc, clmasp, norefine"
+    with pytest.raises(UsageError) as bias:
+        InductionConfig(bias="nope").validate()
+    assert str(bias.value) == "unknown bias 'nope': choose one of general, safe"
+
+
+def test_shared_options_agree_across_commands_or_say_why():
+    from collections import defaultdict
+
+    defaults: dict[str, dict] = defaultdict(dict)
+    for path, command in _leaves():
+        for param in command.params:
+            default = param.default
+            if param.param_type_name != "option" or param.hidden or isinstance(default, bool | list | None):
+                continue
+            defaults[max(param.opts, key=len)][path] = (default, "on purpose" in (param.help or ""))
+    shared = {name: seen for name, seen in defaults.items() if len(seen) > 1}
+    assert {"--lambda", "--alpha", "--seed", "--itermax", "--max-horizon", "--parser"} <= set(shared)
+    for name, seen in shared.items():
+        unexplained = {default for default, explained in seen.values() if not explained}
+        assert len(unexplained) <= 1, f"{name} has defaults {seen} and no help says why they differ"
+
+
+def test_cli_defaults_are_the_librarys():
+    from nesyc_cli.agent.agent import AgentConfig
+    from nesyc_cli.cli import options
+    from nesyc_cli.induction import InductionConfig
+    from nesyc_cli.induction.search import SearchSettings
+    from nesyc_cli.planning.planner import DEFAULT_MAX_HORIZON
+
+    leaves = dict(_leaves())
+
+    def default(path, name):
+        return next(p.default for p in leaves[path].params if name in getattr(p, "opts", ()))
+
+    assert options.ITERMAX.default == InductionConfig().itermax == AgentConfig().itermax
+    assert options.LAMBDA.default == InductionConfig().lam
+    assert InductionConfig().min_purity == SearchSettings().min_purity
+    assert default(("run",), "--lambda") == AgentConfig().lam
+    assert default(("run",), "--max-horizon") == AgentConfig().max_horizon
+    assert default(("plan",), "--max-horizon") == DEFAULT_MAX_HORIZON
+
+
+def test_score_o_without_json_writes_the_table(runner, tmp_path):
+    target = tmp_path / "scores.txt"
+    rules, examples = str(GOLDEN / "pickup.lp"), str(GOLDEN / "examples.jsonl")
+    result = runner.invoke(app, ["score", rules, examples, "-o", str(target)])
+    assert result.exit_code == 0, result.stderr
+    assert result.stdout == ""
+    summary = json.loads(runner.invoke(app, ["score", rules, examples, "--json"]).stdout)
+    lines = target.read_text().splitlines()
+    assert lines[0].strip() == "HI 0.000  (TPR 0.500, FPR 0.500, α=0.5, λ=0.5)"
+    for name, row in summary["by_action"].items():
+        cells = [name, *(str(row[k]) for k in ("tp", "fp", "tn", "fn"))]
+        assert cells in [_cells(line)[:5] for line in lines], name
+    assert lines[-1] == "effects on 3 positives: precision 1.000, recall 1.000, exact next state 1.000"
+
+
+def _cells(line: str) -> list[str]:
+    return [cell.strip() for cell in line.strip("│").split("│")]

@@ -466,12 +466,41 @@ def test_cli_reads_a_goal_from_the_state_line(runner, tmp_path):
 
 
 def test_bench_planning_reports_times_and_agrees_with_pyperplan():
+    import statistics
+
     from nesyc_cli.bench.planning import bench_planning
 
     result = bench_planning(blocks=(3,), balls=(2,), per_size=2, seed=1)
     assert result["tasks"] == result["solved"] == result["same_length"] == 4
     assert result["nesyc"]["median_s"] <= result["nesyc"]["p95_s"]
-    assert result["ratio"] > 0 and result["reference"]["planner"] == "pyperplan astar lmcut"
+    assert result["reference"]["planner"] == "pyperplan astar lmcut"
+    rows = result["per_task"]
+    assert [r["domain"] for r in rows] == ["blocksworld"] * 2 + ["gripper"] * 2
+    medians = [statistics.median(r[k] for r in rows) for k in ("reference_seconds", "seconds")]
+    assert result["ratio"] == pytest.approx(medians[0] / medians[1], abs=0.01)
+
+
+@pytest.mark.parametrize("name, hand_written", [("blocksworld", BLOCKS), ("gripper", GRIPPER)])
+def test_bench_rules_from_the_shipped_pddl_plan_as_the_hand_written_ones(name, hand_written):
+    from nesyc_cli.bench.planning import domain_rules, generate_tasks
+
+    shipped, reference = asp.load_rules(domain_rules(name)), asp.load_rule_file(hand_written)
+    tasks = [t for t in generate_tasks(blocks=(4,), balls=(3,), per_size=2, seed=2) if t["domain"] == name]
+    for task in tasks:
+        ours = planner.plan(shipped, task["state"], task["statics"], task["goal"])
+        theirs = planner.plan(reference, task["state"], task["statics"], task["goal"])
+        assert ours.found and len(ours.actions) == len(theirs.actions)
+        simulate(_independent_ops(task), task["state"], ours.actions, task["goal"])
+
+
+def _independent_ops(task):
+    kinds = {}
+    for fact in task["statics"]:
+        kind, _, rest = fact.partition("(")
+        kinds.setdefault(kind, []).append(rest.rstrip(")"))
+    if task["domain"] == "blocksworld":
+        return blocks_ops(kinds["block"])
+    return gripper_ops(kinds["room"], kinds["ball"], kinds["gripper"])
 
 
 def test_a_state_that_violates_the_constraints_is_reported(blocks):

@@ -63,9 +63,7 @@ TEXT_ENVS = ["household", "virtualhome", "crafting"]
 
 @app.command("tasks")
 def tasks(
-    env: list[str] = typer.Option(
-        TEXT_ENVS, "--env", help="Environment (repeatable)."
-    ),
+    env: list[str] = typer.Option(TEXT_ENVS, "--env", help="Environment (repeatable)."),
     setting: list[Setting] = typer.Option(
         list(Setting), "--setting", help="Setting (repeatable; default all)."
     ),
@@ -73,7 +71,12 @@ def tasks(
         list(Method), "--method", "-m", help="Method (repeatable; default all)."
     ),
     episodes: int = typer.Option(5, "--episodes", "-n", min=1, help="Episodes per seed and cell."),
-    seeds: int = typer.Option(3, "--seeds", min=1, help="Seeds per cell; std is over seeds."),
+    seeds: int = typer.Option(
+        3,
+        "--seeds",
+        min=1,
+        help="Seeds per cell (more than run's 1 on purpose: the table's std is over seeds).",
+    ),
     seed: int = options.SEED,
     output: str = typer.Option(
         None, "-o", "--output", metavar="FILE", help="Write the table rows (JSONL) here instead of stdout."

@@ -13,7 +13,13 @@ def collect(
         ..., "--env", help="household, virtualhome, crafting or pddl:DOMAIN.pddl:PROBLEM.pddl."
     ),
     setting: Setting = options.SETTING,
-    episodes: int = typer.Option(10, "--episodes", min=1, help="How many episodes to write."),
+    episodes: int = typer.Option(
+        10,
+        "--episodes",
+        "-n",
+        min=1,
+        help="How many episodes to write (more than run's 5 on purpose: a seed set needs many failures).",
+    ),
     seed: int = options.SEED,
     output: str = options.OUTPUT,
     noise: float = typer.Option(
@@ -47,9 +53,11 @@ def collect(
         help="Chance per step of a detour off the plan that ends in an action of the "
         "type seen to succeed least so far (default 0.3 for pddl:..., else 0).",
     ),
+    verbose: int = options.VERBOSE,
 ) -> None:
     """Write experience episodes (JSONL, one a line) of an expert that follows the reference plan and
     sometimes tries an action that fails. The same options always give byte-identical output.
+    -v prints a line per episode.
 
     \b
       nesyc collect --env household --episodes 10 --fail-rate 0.6 --explore 0.3 -o complete.jsonl
@@ -86,6 +94,10 @@ def collect(
     write_output(output, dumps_jsonl(e.to_json() for e in records))
     steps = sum(len(e.trajectory) for e in records)
     failed = sum(not s.affordance for e in records for s in e.trajectory)
+    if verbose:
+        for e in records:
+            failures = sum(not s.affordance for s in e.trajectory)
+            info(f"  {e.episode}: {len(e.trajectory)} steps, {failures} failed: {e.instruction}")
     info(f"collected {len(records)} episodes, {steps} steps ({failed} labelled failed)")
 
 

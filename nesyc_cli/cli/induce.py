@@ -52,8 +52,12 @@ def induce(
     llm: str = options.LLM_MODEL,
     no_cache: bool = options.NO_CACHE,
     report: bool = typer.Option(True, "--report/--no-report", help="Print kept rules and why on stderr."),
+    verbose: int = options.VERBOSE,
 ) -> None:
     """Learn preconditions and effects as clingo rules from examples.
+
+    Prints each round's HI and the kept rules on stderr; -v lists every rejected model rule and every
+    example set aside, not only the first few.
 
     \b
       nesyc parse experiences/household_complete.jsonl | nesyc induce - -o household.lp
@@ -98,13 +102,21 @@ def induce(
         data, config, old=old, background=bk, proposer=model.propose if model else None, progress=info
     )
     if model is not None:
-        _check_model_output(model, generator)
+        _check_model_output(model, generator, verbose)
     write_output(output, render(result))
     if report:
-        _report(result)
+        report_rules(result, verbose)
 
 
-def _check_model_output(model, generator: str) -> None:
+# without -v, lists on stderr stop after this many items
+SHOWN_WITHOUT_VERBOSE = 5
+
+
+def _shown(items: list[str], verbose: int) -> list[str]:
+    return items if verbose else items[:SHOWN_WITHOUT_VERBOSE]
+
+
+def _check_model_output(model, generator: str, verbose: int) -> None:
     from nesyc_cli.console import info
     from nesyc_cli.errors import LLMError
 
@@ -112,14 +124,15 @@ def _check_model_output(model, generator: str) -> None:
         f"model: {model.accepted} rules accepted, {len(model.rejected)} rejected, "
         f"{model.client.calls} calls, {model.client.cache_hits} from cache"
     )
-    for reason in model.rejected[:5]:
+    for reason in _shown(model.rejected, verbose):
         info(f"  rejected {reason}")
     if generator == "llm" and model.accepted == 0:
         why = model.failures[-1] if model.failures else (model.rejected[-1] if model.rejected else "no reply")
         raise LLMError(f"the model gave no usable rules, so nothing was written ({why})")
 
 
-def _report(result) -> None:
+def report_rules(result, verbose: int = 0) -> None:
+    """The learned rules with their provenance, on stderr."""
     from nesyc_cli.console import info
 
     summary = result.summary
@@ -130,7 +143,8 @@ def _report(result) -> None:
     for rule in result.rules:
         info(f"  {rule.text}  {rule.comment}")
     if result.set_aside:
-        shown = ", ".join(result.set_aside[:5]) + (", ..." if len(result.set_aside) > 5 else "")
+        shown = ", ".join(_shown(result.set_aside, verbose))
+        shown += ", ..." if len(result.set_aside) > len(_shown(result.set_aside, verbose)) else ""
         info(f"set aside {len(result.set_aside)} examples whose next state contradicts their label: {shown}")
     if result.dropped_old:
         info(f"dropped {len(result.dropped_old)} old rules the evidence refutes:")

@@ -77,7 +77,9 @@ PARSER_HELP = (
 
 def parser_option(default: Parser, why: str) -> Parser:
     """--parser/-p; commands differ in default (each says why), so it is built per command."""
-    return typer.Option(default, "--parser", "-p", help=f"{PARSER_HELP} Default {default.value}: {why}")
+    return typer.Option(
+        default, "--parser", "-p", help=f"{PARSER_HELP} {default.value} by default here, on purpose: {why}"
+    )
 
 
 def llm_client(model: str | None, no_cache: bool = False, timeout: float = 120.0):

@@ -32,8 +32,11 @@ def refine(
     trust_labels: bool = options.TRUST_LABELS,
     llm: str = options.LLM_MODEL,
     no_cache: bool = options.NO_CACHE,
+    verbose: int = options.VERBOSE,
 ) -> None:
     """Re-learn rules over T ∪ M from a run log, and print what changed (added, removed, changed, with HI).
+
+    -v also prints every rule kept, with its provenance, as induce does.
 
     \b
       nesyc refine rules.lp run.jsonl -o rules2.lp
@@ -63,6 +66,10 @@ def refine(
     text = render(result)
     write_output(output, text)
     new = asp.load_rules(text, output or "<stdout>")
+    if verbose:
+        from nesyc_cli.cli.induce import report_rules
+
+        report_rules(result, verbose)
     info(rulediff.render(rulediff.diff(old, new)).rstrip("\n"))
 
 

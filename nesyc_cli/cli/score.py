@@ -3,10 +3,16 @@
 from __future__ import annotations
 
 import json
+from typing import TYPE_CHECKING
 
 import typer
 
 from nesyc_cli.cli import options
+
+if TYPE_CHECKING:
+    from rich.console import Console
+
+TEXT_WIDTH = 120  # columns of a table written to a file
 
 
 def score(
@@ -41,7 +47,14 @@ def score(
         help="Also report rule F1 against these reference rules (behavioural match "
         "on the examples), as the paper's Tables 13-14.",
     ),
-    output: str = options.OUTPUT,
+    output: str = typer.Option(
+        None,
+        "-o",
+        "--output",
+        metavar="FILE",
+        help="Write here (atomically): the JSON with --json, the explanation with --explain, else the table "
+        "(which otherwise goes to stderr).",
+    ),
 ) -> None:
     """Score a rule program on examples: HI, TPR/FPR, TP/FP/TN/FN per source and action, effect quality.
 
@@ -49,8 +62,10 @@ def score(
       nesyc score rules/household.lp examples.jsonl
       nesyc parse exp.jsonl | nesyc score rules.lp - --json | jq .hi
       nesyc score learned.lp examples.jsonl --explain
+      nesyc score learned.lp examples.jsonl -o scores.txt
     """
     from nesyc_cli import asp, scoring
+    from nesyc_cli.console import err
     from nesyc_cli.formats.records import check_writable, read_examples, write_output
 
     check_writable(output)
@@ -68,14 +83,27 @@ def score(
         write_output(output, json.dumps(summary, sort_keys=False) + "\n")
     elif explain:
         write_output(output, scoring.explain(program, data, results))
-    if not as_json:
-        _print_table(summary)
+    if as_json:
+        return
+    if output is not None and not explain:
+        write_output(output, _table_text(summary))
+    else:
+        _print_table(summary, err)
 
 
-def _print_table(summary: dict) -> None:
+def _table_text(summary: dict) -> str:
+    """The table as plain text, as wide as a log file's stderr."""
+    import io
+
+    from rich.console import Console
+
+    buffer = io.StringIO()
+    _print_table(summary, Console(file=buffer, width=TEXT_WIDTH, color_system=None, highlight=False))
+    return "".join(line.rstrip() + "\n" for line in buffer.getvalue().splitlines())
+
+
+def _print_table(summary: dict, console: Console) -> None:
     from rich.table import Table
-
-    from nesyc_cli.console import err
 
     def fmt(value) -> str:
         return "-" if value is None else (f"{value:.3f}" if isinstance(value, float) else str(value))
@@ -89,15 +117,15 @@ def _print_table(summary: dict) -> None:
     for name, row in summary["by_action"].items():
         table.add_row(name, *(fmt(row[k]) for k in ("tp", "fp", "tn", "fn", "precision", "recall")))
     effects = summary["effects"]
-    err.print(table)
+    console.print(table)
     if "rule_f1" in summary:
         f = summary["rule_f1"]
-        err.print(
+        console.print(
             f"rule F1 {f['f1']:.3f} (precision {f['precision']:.3f}, recall {f['recall']:.3f}; "
             f"{f['matched']} of {f['learned']} learned match {f['reference']} reference rules)",
             markup=False,
         )
-    err.print(
+    console.print(
         f"effects on {effects['examples']} positives: precision {fmt(effects['precision'])}, "
         f"recall {fmt(effects['recall'])}, exact next state {fmt(effects['exact'])}",
         markup=False,
