@@ -1,0 +1,47 @@
+"""The boundaries the layout promises: one clingo importer, one litellm importer, a light `--help`."""
+
+import ast
+import subprocess
+import sys
+from pathlib import Path
+
+PACKAGE = Path(__file__).parents[1] / "nesyc_cli"
+
+
+def _importers(module: str) -> set[str]:
+    found = set()
+    for path in PACKAGE.rglob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            names = []
+            if isinstance(node, ast.Import):
+                names = [alias.name for alias in node.names]
+            elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+                names = [node.module]
+            if any(name == module or name.startswith(module + ".") for name in names):
+                found.add(path.relative_to(PACKAGE).as_posix())
+    return found
+
+
+def test_only_the_asp_package_imports_clingo():
+    importers = _importers("clingo")
+    assert importers and all(path.startswith("asp/") for path in importers), importers
+
+
+def test_only_llm_py_imports_litellm():
+    assert _importers("litellm") == {"llm.py"}
+
+
+def test_only_the_tabletop_simulator_imports_pybullet():
+    assert _importers("pybullet") == {"envs/tabletop/sim.py"}
+
+
+def test_help_imports_neither_clingo_nor_litellm_nor_pybullet():
+    code = (
+        "import sys\n"
+        "from nesyc_cli.cli import app\n"
+        "from typer.main import get_command\n"
+        "get_command(app)\n"
+        "print(' '.join(m for m in ('clingo', 'litellm', 'pybullet') if m in sys.modules))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == ""
