@@ -35,13 +35,16 @@ def test_only_the_tabletop_simulator_imports_pybullet():
     assert _importers("pybullet") == {"envs/tabletop/sim.py"}
 
 
-def test_help_imports_neither_clingo_nor_litellm_nor_pybullet():
+def test_subcommand_help_imports_no_heavy_module():
+    """`nesyc X --help` must stay fast: no clingo, litellm, pybullet, nor pydantic (typer 0.29 pulls it in)."""
     code = (
         "import sys\n"
+        "from typer.testing import CliRunner\n"
         "from nesyc_cli.cli import app\n"
-        "from typer.main import get_command\n"
-        "get_command(app)\n"
-        "print(' '.join(m for m in ('clingo', 'litellm', 'pybullet') if m in sys.modules))"
+        "for name in ('score', 'plan', 'run', 'induce', 'bench'):\n"
+        "    assert CliRunner().invoke(app, [name, '--help']).exit_code == 0, name\n"
+        "heavy = ('clingo', 'litellm', 'pybullet', 'pydantic')\n"
+        "print(' '.join(m for m in heavy if m in sys.modules))"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == ""
