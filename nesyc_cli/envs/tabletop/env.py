@@ -57,6 +57,12 @@ class TabletopEnv(gym.Env):
         self.sim: Sim | None = None
         self._seed: int | None = None
 
+    @property
+    def live_sim(self) -> Sim:
+        if self.sim is None:
+            raise EnvError("the tabletop is not running: call reset() before step()")
+        return self.sim
+
     # ------------------------------------------------------------ gymnasium API
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
@@ -72,7 +78,8 @@ class TabletopEnv(gym.Env):
         self.statics = self.catalog.statics(self.names)
         self.goal = list(self.scenario.goal)
         self.instruction = self._instruction(task, self.scenario.slots)
-        self.steps, self.perturbations = 0, []
+        self.steps = 0
+        self.perturbations: list[dict] = []
         self._schedule()
         self.facts = self.sim.facts()
         self.pegs = self._pegs()
@@ -83,11 +90,11 @@ class TabletopEnv(gym.Env):
     def step(self, action):
         self.steps += 1
         atom, sentences, ok = self._act(str(action))
-        before, self.facts = self.facts, self.sim.facts()
+        before, self.facts = self.facts, self.live_sim.facts()
         events = self._perturb()
         if events:
             sentences += events
-            self.facts = self.sim.facts()
+            self.facts = self.live_sim.facts()
         sentences += text.changes(before, self.facts)
         sentences += self._maybe_change_goal()
         reached = all(g in self.facts for g in self.goal)
@@ -123,9 +130,9 @@ class TabletopEnv(gym.Env):
         movable = [n for n in self.names if self.catalog.spec(n).movable]
         places = ["table", *self.names]
         if term.name == "grasp" and len(args) == 2 and args[0] in movable and args[1] in self.catalog.grips:
-            return lambda: self.sim.grasp(args[0], self.catalog.grips[args[1]])
+            return lambda: self.live_sim.grasp(args[0], self.catalog.grips[args[1]])
         if term.name == "move_to" and len(args) == 1 and args[0] in self.names:
-            return lambda: self.sim.move_to(args[0])
+            return lambda: self.live_sim.move_to(args[0])
         if (
             term.name == "place"
             and len(args) == 2
@@ -141,18 +148,18 @@ class TabletopEnv(gym.Env):
             and isinstance(term.args[1], int)
             and 0 < term.args[1] <= 360
         ):
-            return lambda: self.sim.rotate(DIRECTIONS[args[0]] * term.args[1])
+            return lambda: self.live_sim.rotate(DIRECTIONS[args[0]] * term.args[1])
         if term.name in ("open_gripper", "back_to_default_pose") and not args:
-            return getattr(self.sim, term.name)
+            return getattr(self.live_sim, term.name)
         return None
 
     def _place(self, obj: str, target: str) -> Outcome:
-        if self.sim.holding() != obj:
+        if self.live_sim.holding() != obj:
             return Outcome(False, "not_held")
-        return self.sim.place(obj, target, self._spot(obj, target))
+        return self.live_sim.place(obj, target, self._spot(obj, target))
 
     def _check_place(self, obj: str, target: str) -> Outcome:
-        facts = self.sim.facts()
+        facts = self.live_sim.facts()
         if f"on({obj},{target})" in facts or f"in({obj},{target})" in facts:
             return Outcome(True)
         return Outcome(False, "misplaced")
@@ -160,23 +167,24 @@ class TabletopEnv(gym.Env):
     def _spot(self, obj: str, target: str) -> tuple[float, float]:
         spec = self.catalog.spec(target) if target != "table" else None
         if spec is None:
-            here = self.sim.ee()
+            here = self.live_sim.ee()
             return self._free_spot(obj, (here[0], here[1]))
-        centre = self.sim.position(target)
+        centre = self.live_sim.position(target)
         if not spec.receptacle:
             return float(centre[0]), float(centre[1])
         quarter = [s / 4 for s in spec.size[:2]]
         slots = [
             (centre[0] + dx * quarter[0], centre[1] + dy * quarter[1]) for dx in (-1, 1) for dy in (-1, 1)
         ]
-        others = [self.sim.position(n) for n in self.names if n != obj and self.catalog.spec(n).movable]
+        others = [self.live_sim.position(n) for n in self.names if n != obj and self.catalog.spec(n).movable]
         return max(
             slots, key=lambda s: min((math.hypot(s[0] - o[0], s[1] - o[1]) for o in others), default=1.0)
         )
 
     def _free_spot(self, obj: str, near: tuple[float, float], rng=None) -> tuple[float, float]:
         area = self.catalog.layout["area"]
-        xs, ys = np.linspace(*area["x"], 9), np.linspace(*area["y"], 13)
+        (x0, x1), (y0, y1) = area["x"], area["y"]
+        xs, ys = np.linspace(x0, x1, 9), np.linspace(y0, y1, 13)
         spots = [(float(x), float(y)) for x in xs for y in ys if self._free(obj, x, y)]
         if not spots:
             return near
@@ -185,7 +193,7 @@ class TabletopEnv(gym.Env):
         return min(spots, key=lambda s: (math.hypot(s[0] - near[0], s[1] - near[1]), s))
 
     def _free(self, obj: str, x: float, y: float) -> bool:
-        others = [Placement(n, *self.sim.position(n)[:2]) for n in self.names]
+        others = [Placement(n, *self.live_sim.position(n)[:2]) for n in self.names]
         return free_at(self.catalog, obj, x, y, others)
 
     # ------------------------------------------------------------ dynamics of the settings
@@ -204,7 +212,7 @@ class TabletopEnv(gym.Env):
         kind = self.events.get(self.steps)
         if kind is None:
             return []
-        held = self.sim.holding()
+        held = self.live_sim.holding()
         candidates = [
             n
             for n in self.names
@@ -216,7 +224,7 @@ class TabletopEnv(gym.Env):
         if not candidates:
             return []
         name = candidates[int(self.np_random.integers(len(candidates)))]
-        pos = self.sim.position(name)
+        pos = self.live_sim.position(name)
         yaw = float(self.np_random.uniform(-0.3, 0.3))
         if kind == "moved":
             x, y = self._free_spot(name, (pos[0], pos[1]), rng=self.np_random)
@@ -225,7 +233,7 @@ class TabletopEnv(gym.Env):
             x, y = pos[0] + 0.03 * math.cos(angle), pos[1] + 0.03 * math.sin(angle)
             if not self._free(name, x, y) or f"on({name},table)" not in self.facts:
                 x, y = pos[0], pos[1]
-        self.sim.displace(name, float(x), float(y), yaw)
+        self.live_sim.displace(name, float(x), float(y), yaw)
         self.perturbations.append(
             {
                 "kind": kind,
