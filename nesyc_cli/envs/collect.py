@@ -19,6 +19,11 @@ from nesyc_cli.envs.generators import choice
 from nesyc_cli.errors import UsageError
 from nesyc_cli.formats.records import Episode, Step
 
+# episode seeds tried per episode wanted before --omit-actions is given up as too strict
+SEEDS_TRIED_PER_EPISODE = 50
+# a schema with more typed bindings than this is too big to enumerate for static near misses
+MAX_TYPED_BINDINGS = 20_000
+
 DETOUR_EXPANSIONS = 2000
 
 
@@ -62,7 +67,7 @@ def collect(
         while True:
             episode_seed = seed + tries
             tries += 1
-            if tries > 50 * episodes + 50:
+            if tries > SEEDS_TRIED_PER_EPISODE * (episodes + 1):
                 raise UsageError("could not find episodes without the omitted actions; omit fewer")
             record = _episode(
                 env,
@@ -224,7 +229,7 @@ def _inadmissible(inner, rng, omit: set[str], exercised: Counter, static_misses:
     return inner.world.command(atom)
 
 
-def _static_near_misses(task, omit: set[str], limit: int = 20_000) -> list:
+def _static_near_misses(task, omit: set[str], limit: int = MAX_TYPED_BINDINGS) -> list:
     """Typed actions that fail exactly one static precondition: (atom, key, fluent must-hold ids,
     fluent must-not-hold ids). Schemas with more than `limit` typed bindings are left out."""
     out = []

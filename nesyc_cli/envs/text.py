@@ -33,6 +33,7 @@ CHARSET = string.ascii_letters + string.digits + " .,;:!?'\"()[]{}<>-_/=+*&%$#@|
 MAX_OBSERVATION = 1 << 16
 MAX_COMMAND = 512
 PLAN_EXPANSIONS = 3000
+TASK_DRAWS = 50  # random tasks drawn before a generator is called unable to make a solvable one
 
 
 @dataclass
@@ -148,7 +149,7 @@ class TextEnv(gym.Env):
         return self._observation, self._info(True, None)
 
     def _new_episode(self) -> Episode:
-        for _ in range(50):
+        for _ in range(TASK_DRAWS):
             episode = self._try_episode()
             if episode is not None:
                 return episode

@@ -20,6 +20,9 @@ from nesyc_cli.formats.records import Example
 from nesyc_cli.induction.lifting import Vocabulary, _marks_to, _mentions, _wrap, lift_fact
 from nesyc_cli.logic.terms import parse_atom, substitute, unify
 
+# literals tying a new constant to the action's arguments kept per constant: bounds the effect search
+MAX_TIE_LITERALS = 6
+
 
 @dataclass(frozen=True, order=True)
 class EffectCandidate:
@@ -100,7 +103,7 @@ def _binders(constant: str, facts, binding: dict[str, str], variables: list[str]
         lifted = lift_fact(fact, local, fresh)
         if not fresh and "Y1" in lifted and _mentions(lifted, variables):
             out.append(_wrap(lifted, fluent))
-    return sorted(set(out))[:6]
+    return sorted(set(out))[:MAX_TIE_LITERALS]
 
 
 def evaluate(

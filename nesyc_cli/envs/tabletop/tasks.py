@@ -15,6 +15,8 @@ from nesyc_cli.envs.tabletop.sim import TABLE_Z, Placement
 from nesyc_cli.errors import EnvError
 from nesyc_cli.logic.terms import parse_atom
 
+LAYOUT_DRAWS = 50  # whole layouts drawn before giving up on fitting the objects on the table
+
 TASKS = ("pick_place", "clean_up", "stack", "hanoi")
 CLEARANCE = 0.025
 
@@ -98,7 +100,7 @@ def _scatter(catalog: Catalog, names: list[str], taken: list[Placement], rng) ->
     """Random free spots, largest objects first; the whole layout is redrawn when one does not fit."""
     area = catalog.layout["area"]
     order = sorted(names, key=lambda n: -catalog.spec(n).footprint)
-    for _ in range(50):
+    for _ in range(LAYOUT_DRAWS):
         placed = list(taken)
         for name in order:
             for _ in range(100):
