@@ -77,8 +77,8 @@ class EpisodeResult:
     rules_before: int
     rules_after: int
     seconds: float
+    log: Episode  # the episode as an experience line
     note: str = ""
-    log: Episode | None = None
     seed_group: int = 0
 
     def to_json(self) -> dict:

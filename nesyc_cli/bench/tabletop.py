@@ -10,7 +10,7 @@ from nesyc_cli.envs.tabletop.env import TabletopEnv
 def bench(seed: int = 0) -> dict:
     env = TabletopEnv(setting="static", task="pick_place")
     env.reset(seed=seed)
-    sim = env.sim
+    sim = env.live_sim
     start = time.perf_counter()
     for _ in range(1000):
         sim.client.stepSimulation()

@@ -17,7 +17,8 @@ def export_rules(
     output: str = options.OUTPUT,
 ) -> None:
     """Write the ground-truth rules (expert knowledge for CLMASP, reference for rule F1), sorted by
-    action, then kind (precondition, add, delete), then text.
+    action, then kind (precondition, add, delete), then text. With --setting high, the rules include the
+    precondition shift that the high setting draws for --seed.
 
     \b
       nesyc export-rules --env household -o rules/household.lp
