@@ -5,31 +5,29 @@ from __future__ import annotations
 import typer
 
 from nesyc_cli.cli import options
+from nesyc_cli.vocabulary import Setting
 
 
 def export_rules(
     env: str = typer.Option(
         ..., "--env", help="household, virtualhome, crafting or pddl:DOMAIN.pddl:PROBLEM.pddl."
     ),
-    setting: str = typer.Option("static", "--setting", help="static, low or high (high: that seed's shift)."),
+    setting: Setting = options.SETTING,
     seed: int = options.SEED,
     output: str = options.OUTPUT,
 ) -> None:
     """Write the ground-truth rules (expert knowledge for CLMASP, reference for rule F1), sorted by
-    action, then kind (precondition, add, delete), then text.
+    action, then kind (precondition, add, delete), then text. With --setting high, the rules include the
+    precondition shift that the high setting draws for --seed.
 
     \b
       nesyc export-rules --env household -o rules/household.lp
       nesyc export-rules --env household --setting high --seed 3 -o shifted.lp
       nesyc export-rules --env pddl:tests/data/gripper/domain.pddl:tests/data/gripper/problem.pddl
     """
-    from nesyc_cli.envs import SETTINGS
     from nesyc_cli.envs.ground_truth import expert_rules
-    from nesyc_cli.errors import UsageError
     from nesyc_cli.formats.records import check_writable, write_output
 
-    if setting not in SETTINGS:
-        raise UsageError(f"--setting must be one of {', '.join(SETTINGS)}, got {setting!r}")
     check_writable(output)
     write_output(output, expert_rules(env, setting, seed))
 
