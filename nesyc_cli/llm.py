@@ -56,7 +56,7 @@ class LLMConfig:
     backoff: float = field(default_factory=default_backoff)
     max_wait: float = 30.0
     api_base: str | None = None
-    max_calls: int | None = 200
+    max_calls: int | None = 1000
     max_seconds: float | None = 600.0
     use_cache: bool = True
     cache_dir: Path = field(default_factory=default_cache_dir)

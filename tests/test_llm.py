@@ -128,6 +128,14 @@ def test_provider_options_are_json_or_text():
         provider_options(["api_base=http://127.0.0.1:1"])
 
 
+def test_cli_model_defaults_are_the_clients():
+    from nesyc_cli.cli import options
+
+    config = LLMConfig(model="m")
+    cli = (options.LLM_TIMEOUT.default, options.LLM_MAX_CALLS.default, options.LLM_MAX_SECONDS.default)
+    assert cli == (config.timeout, config.max_calls, config.max_seconds)
+
+
 def test_model_rules_are_checked_without_unbounded_grounding():
     assert asp.check_constraint(PICK_UP_RULE, "pick_up") is None
     assert asp.check_constraint("p(1..30000000).", "pick_up") == "not a precondition constraint of pick_up"

@@ -53,7 +53,7 @@ LLM_OPTIONS = typer.Option(
     "e.g. top_p=0.9 or max_tokens=4096; part of the cache key.",
 )
 LLM_MAX_CALLS = typer.Option(
-    200, "--llm-max-calls", min=1, help="Most model requests this command makes, retries included."
+    1000, "--llm-max-calls", min=1, help="Most model requests this command makes, retries included."
 )
 LLM_MAX_SECONDS = typer.Option(
     600.0,
@@ -111,23 +111,24 @@ def parser_option(default: Parser, why: str) -> Parser:
 def llm_client(
     model: str | None,
     no_cache: bool = False,
-    timeout: float = 60.0,
+    timeout: float | None = None,
     api_base: str | None = None,
     llm_options: list[str] | None = None,
-    max_calls: int | None = 200,
-    max_seconds: float | None = 600.0,
+    max_calls: int | None = None,
+    max_seconds: float | None = None,
 ):
+    """The model client for --llm and its options; limits left as None keep LLMConfig's defaults."""
     if model is None:
         return None
     from nesyc_cli.llm import Client, LLMConfig, provider_options
 
     config = LLMConfig(
-        model=model,
-        use_cache=not no_cache,
-        timeout=timeout,
-        api_base=api_base,
-        max_calls=max_calls,
-        max_seconds=max_seconds,
-        extra=provider_options(llm_options or []),
+        model=model, use_cache=not no_cache, api_base=api_base, extra=provider_options(llm_options or [])
     )
+    if timeout is not None:
+        config.timeout = timeout
+    if max_calls is not None:
+        config.max_calls = max_calls
+    if max_seconds is not None:
+        config.max_seconds = max_seconds
     return Client(config)
