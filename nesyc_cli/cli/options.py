@@ -53,12 +53,17 @@ LLM_OPTIONS = typer.Option(
     "e.g. top_p=0.9 or max_tokens=4096; part of the cache key.",
 )
 LLM_MAX_CALLS = typer.Option(
-    1000, "--llm-max-calls", min=1, help="Most model requests this command makes, retries included."
+    1000,
+    "--llm-max-calls",
+    min=1,
+    metavar="N",
+    help="Most model requests this command makes, retries included.",
 )
 LLM_MAX_SECONDS = typer.Option(
     600.0,
     "--llm-max-seconds",
     min=1.0,
+    metavar="SECONDS",
     help="Most seconds this command spends on model requests, waits before retries included.",
 )
 TRUST_LABELS = typer.Option(
