@@ -7,9 +7,8 @@ import pytest
 from nesyc_cli import asp
 from nesyc_cli.agent import agent
 from nesyc_cli.cli import app
-from nesyc_cli.envs import make_env
+from nesyc_cli.envs import load_templates, make_env
 from nesyc_cli.envs.ground_truth import expert_rules
-from nesyc_cli.parsers import load_templates
 from nesyc_cli.planning import planner
 
 

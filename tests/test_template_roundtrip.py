@@ -77,7 +77,7 @@ def test_every_paraphrase_parses_back_to_its_goal(name):
     covered = set()
     for seed in range(40):
         _, info = env.reset(seed=seed)
-        scene = inner._episode.scene
+        scene = inner.scene
         known = info["facts"] + info["statics"]
         kinds = [kind(c) for c in scene.objects]
         from nesyc_cli.envs.generators import sample_task

@@ -20,10 +20,11 @@ from dataclasses import dataclass, field
 
 from nesyc_cli import asp
 from nesyc_cli.agent.metrics import goal_conditions, step_match
+from nesyc_cli.envs import load_templates
 from nesyc_cli.errors import EnvError, UsageError
 from nesyc_cli.formats.records import Episode, Example, Step
 from nesyc_cli.induction import InductionConfig, induce, render
-from nesyc_cli.parsers import load_templates, parse_episodes
+from nesyc_cli.parsers import parse_episodes
 from nesyc_cli.planning import planner
 from nesyc_cli.templates import TemplateSet
 

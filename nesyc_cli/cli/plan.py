@@ -42,8 +42,8 @@ def plan(
         None,
         "--env",
         metavar="ENV",
-        help="Environment name (or a templates.yaml path) whose templates parse an "
-        "instruction goal and render --text commands.",
+        help="Environment name, pddl:DOMAIN.pddl:PROBLEM.pddl or a templates.yaml path, whose "
+        "templates parse an instruction goal and render --text commands.",
     ),
     line: int = typer.Option(
         None,
@@ -72,6 +72,7 @@ def plan(
     """
     from nesyc_cli import asp
     from nesyc_cli.console import info
+    from nesyc_cli.envs import load_templates
     from nesyc_cli.errors import PlanningError, UsageError
     from nesyc_cli.formats.records import check_writable, dumps_jsonl, read_text, source_name, write_output
     from nesyc_cli.planning import planner
@@ -82,7 +83,7 @@ def plan(
     program = asp.load_rule_file(rules)
     fluents = planner.translate(program).fluents
     task = planner.read_state(read_text(state), source_name(state), fluents, line=line, start=not from_end)
-    templates = _templates(env) if env else None
+    templates = load_templates(env) if env else None
     goal_atoms = _goal(goal, task, templates, env)
     result = planner.plan(
         program, task.state, task.statics, goal_atoms, max_horizon=max_horizon, timeout=timeout
@@ -99,20 +100,6 @@ def plan(
     else:
         n = len(result.actions)
         info(f"plan: {n} step{'s' if n != 1 else ''} (shortest), {result.seconds:.3f}s")
-
-
-def _templates(env: str):
-    from nesyc_cli.errors import UsageError
-    from nesyc_cli.templates import TemplateSet
-
-    path = Path(env)
-    if not (path.suffix in (".yaml", ".yml") and path.is_file()):
-        from nesyc_cli.data import data_path
-
-        path = data_path("envs", env, "templates.yaml")
-        if not path.is_file():
-            raise UsageError(f"unknown --env {env}: no templates at {path}")
-    return TemplateSet.load(path)
 
 
 def _goal(goal: str | None, task, templates, env: str | None) -> list[str]:

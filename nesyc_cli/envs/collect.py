@@ -10,7 +10,6 @@ from __future__ import annotations
 import itertools
 import math
 from collections import Counter
-from collections.abc import Iterator
 
 import numpy as np
 
@@ -101,6 +100,7 @@ def _episode(
     succeeded: Counter,
 ):
     observation, info = env.reset(seed=episode_seed)
+    first_plan = list(info["reference_plan"])
     if any(a.split("(")[0] in omit for a in info["reference_plan_atoms"]):
         return None
     initial, steps = observation, []
@@ -147,7 +147,7 @@ def _episode(
         "seed": episode_seed,
         "task_type": info["task_type"],
         "success": bool(info["goal_conditions_met"] == info["goal_conditions_total"]),
-        "reference_plan": _first_plan(inner),
+        "reference_plan": first_plan,
     }
     if info["perturbations"]:
         extra["perturbations"] = info["perturbations"]
@@ -163,10 +163,6 @@ def _episode(
         goal=sorted(inner.initial_goal),
         extra=extra,
     )
-
-
-def _first_plan(inner) -> list[str]:
-    return [inner.world.command(ga.atom) for ga in inner._reset_plan]
 
 
 def _label(inner, env_name: str) -> str:
@@ -276,8 +272,3 @@ def _flip(episodes: list[Episode], share: float, rng) -> None:
     for e, episode in enumerate(episodes):
         episode.extra["label_noise"] = share
         episode.extra["flipped_steps"] = flipped.get(e, [])
-
-
-def iter_records(episodes: list[Episode]) -> Iterator[dict]:
-    for episode in episodes:
-        yield episode.to_json()

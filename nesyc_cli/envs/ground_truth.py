@@ -29,14 +29,12 @@ def expert_rules(name: str, setting: str = "static", seed: int | None = None) ->
         return data_path("rules", "tabletop.lp").read_text(encoding="utf-8")
 
     env = make_env(name, setting, seed=seed, replan=False).unwrapped
-    env.reset(seed=seed)
-    episode = env._episode
+    _, info = env.reset(seed=seed)
     header = [f"% ground truth of {name} ({setting} setting, seed {seed})"]
-    if episode.shift:
-        spec = env.world.config["shifts"][episode.shift]
-        header.append(f"% hidden precondition shift: {episode.shift}: {spec.get('description', '')}")
+    for shift in (p["detail"] for p in info["perturbations"] if p["kind"] == "precondition_shift"):
+        header.append(f"% hidden precondition shift: {shift['shift']}: {shift['description']}")
     return domain_rules(
-        episode.task.domain, env.world.agent_actions, env.world.config.get("type_statics") or {}, header
+        env.task.domain, env.world.agent_actions, env.world.config.get("type_statics") or {}, header
     )
 
 

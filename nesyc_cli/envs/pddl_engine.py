@@ -70,9 +70,6 @@ class Domain:
             type_name = self.types.get(type_name, ROOT_TYPE)
         return out
 
-    def restrict(self, names: list[str]) -> Domain:
-        return replace(self, schemas={n: self.schemas[n] for n in names})
-
     def with_preconditions(self, extra: dict[str, list[Lit]]) -> Domain:
         unknown = set(extra) - set(self.schemas)
         if unknown:

@@ -23,7 +23,7 @@ from gymnasium import spaces
 
 from nesyc_cli.data import data_path
 from nesyc_cli.envs import generators as gen
-from nesyc_cli.envs import reference_planner
+from nesyc_cli.envs import reference_planner, templates_path
 from nesyc_cli.envs.observations import Renderer
 from nesyc_cli.envs.pddl_engine import Domain, GroundAction, Problem, Task, load_domain, load_problem
 from nesyc_cli.errors import EnvError
@@ -72,8 +72,9 @@ def load_world(name: str) -> World:
     root = data_path("envs", name)
     config = _yaml(root / "env.yaml")
     domain = load_domain(root / config.get("domain", "domain.pddl"))
-    raw = _yaml(root / config.get("templates", "templates.yaml"))
-    templates = TemplateSet(raw, str(root / "templates.yaml"))
+    path = templates_path(name)
+    raw = _yaml(path)
+    templates = TemplateSet(raw, str(path))
     exogenous = set(config.get("exogenous", []))
     agent = sorted(n for n in domain.schemas if n not in exogenous)
     render = raw.get("render") or {}
@@ -81,7 +82,10 @@ def load_world(name: str) -> World:
 
 
 @dataclass
-class Episode:
+class Scenario:
+    """What one episode is about: the grounded task, its goal and instruction, and the perturbations
+    drawn for it (a precondition shift, a goal change step)."""
+
     task: Task
     goal: list[str]
     instruction: str
@@ -92,7 +96,43 @@ class Episode:
 
 
 class TextEnv(gym.Env):
-    """A text world on the PDDL engine; subclasses name the world."""
+    """A text world on the PDDL engine; subclasses name the world (`envs/<env_name>/`).
+
+    ## Description
+    Each reset draws a scene and a task from the world's generator (env.yaml) for the seed and
+    plans a reference solution; the episode runs until the goal holds or `max_steps` pass.
+    Settings: `static`; `low` adds exogenous events (env.yaml `exogenous` actions); `high` adds
+    goal changes announced as "Your new task is to: ..." and a hidden precondition shift per episode.
+
+    ## Action Space
+    `Text(512)`: a command in the world's words, e.g. "take mug 1 from countertop 1"; the action
+    templates turn it into an atom. A command that matches no template, or whose action is not
+    admissible now, changes nothing and is answered "Nothing happens.".
+
+    ## Observation Space
+    `Text(65536)`: sentences written by the observation templates. The first observation
+    describes the scene and ends "Your task is to: <instruction>"; later ones say the action's
+    outcome, any event and what changed. The same templates parse every sentence back into
+    exactly the facts in `info["facts"]`.
+
+    ## Rewards
+    1.0 on the step the goal holds, else 0.0.
+
+    ## Episode End
+    Terminated when every goal atom holds; truncated after `max_steps` steps.
+
+    ## Information
+    `info` holds, for scoring and tools only (an agent must not read it): `facts` and `statics`
+    (true atoms), `goal`, `instruction`, `success` (whether the action was admissible),
+    `action_atom`, `reference_plan` (commands) and `reference_plan_atoms` from the current state,
+    `perturbations` (each {"kind": exogenous | goal_change | precondition_shift, "step", "detail"}),
+    `goal_conditions_met`, `goal_conditions_total`, `seed`, `setting`, `task_type` and `step`.
+
+    ## Arguments
+    `setting` (static, low, high), `seed` (used by the first reset that gives none), `max_steps`
+    (default from env.yaml), `render_mode` ("ansi": the last observation), `replan` (keep the
+    reference plan current after failures and events).
+    """
 
     metadata = {"render_modes": ["ansi"], "render_fps": 4}
     env_name = ""
@@ -116,7 +156,7 @@ class TextEnv(gym.Env):
         self._init_seed, self._seed_used = seed, False
         self.observation_space = spaces.Text(MAX_OBSERVATION, min_length=0, charset=CHARSET)
         self.action_space = spaces.Text(MAX_COMMAND, min_length=0, charset=CHARSET)
-        self._episode: Episode | None = None
+        self._scenario: Scenario | None = None
         self._observation = ""
 
     def _load_world(self) -> World:
@@ -130,33 +170,34 @@ class TextEnv(gym.Env):
         self._seed_used = True
         super().reset(seed=seed)
         self._seed = seed
-        self._episode = self._new_episode()
-        self.initial_goal = list(self._episode.goal)
-        task = self._episode.task
+        self._scenario = self._new_scenario()
+        self.initial_goal = list(self._scenario.goal)
+        task = self._scenario.task
         self._state = task.init
         self._statics = sorted(task.statics)
         self._static_set = set(task.statics)
         self._facts = set(task.facts(self._state))
         self._steps = 0
         self._plan = self._make_plan()
-        self._reset_plan = list(self._plan)
         render = self.world.render
         body = self.world.renderer.describe_changes(set(), set(), self._facts, self._static_set)
         sentences = ([render["intro"]] if render.get("intro") else []) + body
         sentences.append(
-            render.get("task", "Your task is to: {instruction}").format(instruction=self._episode.instruction)
+            render.get("task", "Your task is to: {instruction}").format(
+                instruction=self._scenario.instruction
+            )
         )
         self._observation = " ".join(sentences)
         return self._observation, self._info(True, None)
 
-    def _new_episode(self) -> Episode:
+    def _new_scenario(self) -> Scenario:
         for _ in range(50):
-            episode = self._try_episode()
-            if episode is not None:
-                return episode
+            scenario = self._try_scenario()
+            if scenario is not None:
+                return scenario
         raise EnvError(f"{self.env_name}: could not generate a solvable task")
 
-    def _try_episode(self) -> Episode | None:
+    def _try_scenario(self) -> Scenario | None:
         world, rng = self.world, self.np_random
         config = world.config
         scene = gen.GENERATORS[config["generator"]](config, rng)
@@ -173,13 +214,13 @@ class TextEnv(gym.Env):
         steps = self._search(task, task.init, goal)
         if steps is None:
             return None
-        episode = Episode(task, goal, self._instruction(spec, scene), spec.task_type, scene)
+        scenario = Scenario(task, goal, self._instruction(spec, scene), spec.task_type, scene)
         self._perturbations = []
-        if shift is not None and not self._apply_shift(episode, shift, steps):
+        if shift is not None and not self._apply_shift(scenario, shift, steps):
             return None
         if self.setting == "high" and rng.random() < self.settings.get("goal_change_probability", 0.0):
-            episode.goal_change_step = int(rng.integers(2, max(3, len(steps))))
-        return episode
+            scenario.goal_change_step = int(rng.integers(2, max(3, len(steps))))
+        return scenario
 
     def _choose_shift(self, scene: gen.Scene) -> str | None:
         shifts = self.world.config.get("shifts") or {}
@@ -199,21 +240,21 @@ class TextEnv(gym.Env):
             self.world.templates, spec, patterns, sorted(scene.objects), self.np_random
         )
 
-    def _apply_shift(self, episode: Episode, shift: str, steps: list[GroundAction]) -> bool:
+    def _apply_shift(self, scenario: Scenario, shift: str, steps: list[GroundAction]) -> bool:
         spec = self.world.config["shifts"][shift]
-        task = episode.task
+        task = scenario.task
         facts = set(task.facts(task.init))
         prefer = sorted({a for ga in steps for a in ga.args})
         add, remove, chosen = gen.shift_setup(
-            spec, episode.scene, facts, task.statics, prefer, episode.goal, self.np_random
+            spec, scenario.scene, facts, task.statics, prefer, scenario.goal, self.np_random
         )
         if not chosen and "setup" in spec:
             return False
         new_init = task.state_of((facts - remove) | add)
-        if self._search(task, new_init, episode.goal) is None:
+        if self._search(task, new_init, scenario.goal) is None:
             return False
         task.init = new_init
-        episode.shift = shift
+        scenario.shift = shift
         self._perturbations.append(
             {
                 "kind": "precondition_shift",
@@ -231,9 +272,9 @@ class TextEnv(gym.Env):
     # ---------------------------------------------------------------- stepping
 
     def step(self, action):
-        if self._episode is None:
+        if self._scenario is None:
             raise EnvError("call reset() before step()")
-        task, renderer = self._episode.task, self.world.renderer
+        task, renderer = self._scenario.task, self.world.renderer
         self._steps += 1
         atom = self.world.templates.parse_action(action if isinstance(action, str) else str(action))
         ga = task.actions.get(atom) if atom else None
@@ -253,12 +294,12 @@ class TextEnv(gym.Env):
         sentences += self._goal_change()
         self._advance_plan(ga if success else None)
         self._observation = " ".join(sentences)
-        met = task.goal_met(self._state, task.state_of(self._episode.goal), frozenset())
+        met = task.goal_met(self._state, task.state_of(self._scenario.goal), frozenset())
         truncated = self._steps >= self.max_steps and not met
         return self._observation, 1.0 if met else 0.0, met, truncated, self._info(success, atom)
 
     def _params(self, ga: GroundAction) -> dict[str, str]:
-        schema = self._episode.task.domain.schemas[ga.name]
+        schema = self._scenario.task.domain.schemas[ga.name]
         return {v.lstrip("?"): a for (v, _), a in zip(schema.params, ga.args, strict=True)}
 
     def _parsed_after(self, sentences: list[str], before: set[str]) -> set[str]:
@@ -268,7 +309,7 @@ class TextEnv(gym.Env):
         chance = self.settings.get("event_probability", 0.0)
         if not chance or self.np_random.random() >= chance:
             return []
-        task = self._episode.task
+        task = self._scenario.task
         events = task.applicable_events(self._state)
         if not events:
             return []
@@ -284,43 +325,43 @@ class TextEnv(gym.Env):
         return sentences
 
     def _goal_change(self) -> list[str]:
-        episode = self._episode
-        if episode.goal_change_step != self._steps:
+        scenario = self._scenario
+        if scenario.goal_change_step != self._steps:
             return []
-        task = episode.task
+        task = scenario.task
         known = self._facts | self._static_set
-        scene = episode.scene
+        scene = scenario.scene
         spec = gen.sample_task(
             self.world.config,
             scene,
             lambda c: self.world.types_of(scene.objects[c]),
             self.np_random,
             known,
-            avoid=episode.goal,
+            avoid=scenario.goal,
         )
         if spec is None or self._search(task, self._state, spec.goal) is None:
             return []
-        episode.goal, episode.task_type = sorted(spec.goal), spec.task_type
-        episode.instruction = self._instruction(spec, scene)
+        scenario.goal, scenario.task_type = sorted(spec.goal), spec.task_type
+        scenario.instruction = self._instruction(spec, scene)
         self._plan = []
         self._perturbations.append(
             {
                 "kind": "goal_change",
                 "step": self._steps,
                 "detail": {
-                    "instruction": episode.instruction,
-                    "goal": episode.goal,
+                    "instruction": scenario.instruction,
+                    "goal": scenario.goal,
                     "task_type": spec.task_type,
                 },
             }
         )
         text = self.world.render.get("new_task", "Your new task is to: {instruction}")
-        return [text.format(instruction=episode.instruction)]
+        return [text.format(instruction=scenario.instruction)]
 
     # ---------------------------------------------------------------- reference plans
 
     def _make_plan(self) -> list[GroundAction]:
-        return self._search(self._episode.task, self._state, self._episode.goal) or []
+        return self._search(self._scenario.task, self._state, self._scenario.goal) or []
 
     def _search(self, task: Task, state: frozenset[int], goal: list[str]) -> list[GroundAction] | None:
         if getattr(self, "_relaxed_task", None) is not task:
@@ -331,10 +372,10 @@ class TextEnv(gym.Env):
         )
 
     def _advance_plan(self, done: GroundAction | None) -> None:
-        task = self._episode.task
+        task = self._scenario.task
         if self._plan and done is self._plan[0]:
             self._plan = self._plan[1:]
-        goal = task.state_of(self._episode.goal)
+        goal = task.state_of(self._scenario.goal)
         if task.goal_met(self._state, goal, frozenset()):
             self._plan = []
         elif not reference_planner.valid(task, self._state, self._plan, goal, frozenset()):
@@ -342,8 +383,8 @@ class TextEnv(gym.Env):
 
     def reference_plan(self) -> list[str]:
         """The current reference plan as commands (replanned now if it no longer reaches the goal)."""
-        task = self._episode.task
-        goal = task.state_of(self._episode.goal)
+        task = self._scenario.task
+        goal = task.state_of(self._scenario.goal)
         if not reference_planner.valid(task, self._state, self._plan, goal, frozenset()):
             self._plan = self._make_plan()
         return [self.world.command(ga.atom) for ga in self._plan]
@@ -351,14 +392,14 @@ class TextEnv(gym.Env):
     # ---------------------------------------------------------------- info
 
     def _info(self, success: bool, atom: str | None) -> dict:
-        episode = self._episode
-        goal = episode.goal
+        scenario = self._scenario
+        goal = scenario.goal
         met = sum(g in self._facts for g in goal)
         return {
             "facts": sorted(self._facts),
             "statics": list(self._statics),
             "goal": list(goal),
-            "instruction": episode.instruction,
+            "instruction": scenario.instruction,
             "success": bool(success),
             "action_atom": atom,
             "reference_plan": [self.world.command(ga.atom) for ga in self._plan],
@@ -368,7 +409,7 @@ class TextEnv(gym.Env):
             "goal_conditions_total": len(goal),
             "seed": self._seed,
             "setting": self.setting,
-            "task_type": episode.task_type,
+            "task_type": scenario.task_type,
             "step": self._steps,
         }
 
@@ -379,7 +420,12 @@ class TextEnv(gym.Env):
 
     @property
     def task(self) -> Task:
-        return self._episode.task
+        return self._scenario.task
+
+    @property
+    def scene(self) -> gen.Scene | None:
+        """The generated scene of this episode (None for a user PDDL problem)."""
+        return self._scenario.scene
 
     @property
     def state(self) -> frozenset[int]:
@@ -448,7 +494,9 @@ def generic_templates(domain: Domain, problem: Problem, agent_actions: list[str]
 
 
 @lru_cache(maxsize=8)
-def _pddl_world(domain_file: str, problem_file: str, stamp: tuple) -> World:
+def _pddl_world(domain_file: str, problem_file: str, modified: tuple) -> World:
+    """`modified` (the files' mtimes) is only part of the cache key: an edited file loads anew."""
+    del modified
     domain = load_domain(domain_file)
     problem = load_problem(problem_file, domain)
     agent = sorted(domain.schemas)
@@ -478,10 +526,24 @@ def load_pddl_world(domain_file: str, problem_file: str) -> World:
 
 
 class PddlEnv(TextEnv):
-    """Any PDDL domain and problem: generic sentences, commands are action atoms such as `stack(a,b)`.
+    """Any PDDL domain and problem (`nesyc/Pddl-v0`, name pddl:DOMAIN.pddl:PROBLEM.pddl).
 
+    ## Description
     The problem is fixed, so the seed changes nothing but is recorded; low and high settings have no
     exogenous events or shifts to draw from and behave like static.
+
+    ## Action Space
+    `Text(512)`: an action atom such as "stack(a,b)"; anything else changes nothing.
+
+    ## Observation Space
+    `Text(65536)`: one generic sentence per fact ("on(a, b) is true.", "Objects of type block: a
+    and b."), per change ("on(a, b) is false.") and per action ("You do stack(a, b).").
+
+    ## Information
+    As for every text env (see `TextEnv`); `task_type` is always "goal" and `perturbations` empty.
+
+    ## Arguments
+    `domain_file`, `problem_file` (required), and those of `TextEnv`.
     """
 
     env_name = "pddl"
@@ -504,9 +566,9 @@ class PddlEnv(TextEnv):
     def _load_world(self) -> World:
         return load_pddl_world(*self._files)
 
-    def _try_episode(self) -> Episode | None:
+    def _try_scenario(self) -> Scenario | None:
         world = self.world
         task = Task(world.domain, world.problem, world.agent_actions)
         self._perturbations = []
         instruction = world.templates.instructions[0].pattern
-        return Episode(task, sorted(world.problem.goal), instruction, "goal")
+        return Scenario(task, sorted(world.problem.goal), instruction, "goal")

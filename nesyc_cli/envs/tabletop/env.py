@@ -8,14 +8,13 @@ import string
 import gymnasium as gym
 import numpy as np
 
-from nesyc_cli.data import data_path
+from nesyc_cli.envs import load_templates
 from nesyc_cli.envs.tabletop import text
 from nesyc_cli.envs.tabletop.catalog import load_catalog
 from nesyc_cli.envs.tabletop.sim import Outcome, Placement, Sim
 from nesyc_cli.envs.tabletop.tasks import TASKS, free_at, hanoi_goal, make_scenario, reference_plan
 from nesyc_cli.errors import EnvError
 from nesyc_cli.logic.terms import TermSyntaxError, parse_atom
-from nesyc_cli.templates import TemplateSet
 
 SETTINGS = ("static", "low", "high")
 CHARSET = string.ascii_letters + string.digits + " .,:;!?'()_-"
@@ -24,11 +23,35 @@ DIRECTIONS = {"left": 1, "counterclockwise": 1, "anticlockwise": 1, "right": -1,
 
 
 class TabletopEnv(gym.Env):
-    """A Franka Panda at a table. Actions are command strings equal to their atoms, e.g. grasp(red_cube_1,focus).
+    """A Franka Panda at a table (`nesyc/Tabletop-v0`); PyBullet decides whether a grasp holds.
 
+    ## Description
     Options for reset: {"task": one of pick_place, clean_up, stack, hanoi}. Without it the task is drawn
     from the seed. Settings: static; low (objects are nudged or moved by someone during the episode);
     high (new kinds of object, a very heavy block, perturbations and a goal change mid-episode).
+
+    ## Action Space
+    `Text(200)`: a command equal to its atom, e.g. "grasp(red_cube_1,focus)" (the grip is one of
+    precision, focus, standard, balance, power), or its display form read by envs/tabletop/templates.yaml.
+    Anything else changes nothing and is answered "Nothing happens.".
+
+    ## Observation Space
+    `Text(8192)`: sentences that envs/tabletop/templates.yaml parses back into `info["facts"]`; the
+    first ends "Your task is to: <instruction>".
+
+    ## Rewards
+    1.0 on the step every goal atom holds, else 0.0.
+
+    ## Episode End
+    Terminated when the goal holds; truncated after `max_steps` steps.
+
+    ## Information
+    `facts`, `statics`, `goal`, `instruction`, `success`, `action_atom`, `reference_plan` and
+    `reference_plan_atoms` (the same commands), `perturbations`, `seed`, and `task` (the task kind).
+    For scoring and tools only.
+
+    ## Arguments
+    `setting`, `task`, `max_steps` (40), `render_mode` ("rgb_array"), `width` and `height` of a frame.
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 2}
@@ -53,7 +76,7 @@ class TabletopEnv(gym.Env):
         self.observation_space = gym.spaces.Text(max_length=MAX_TEXT, min_length=0, charset=CHARSET)
         self.action_space = gym.spaces.Text(max_length=200, min_length=1, charset=CHARSET)
         self.catalog = load_catalog()
-        self.templates = TemplateSet.load(data_path("envs", "tabletop", "templates.yaml"))
+        self.templates = load_templates("tabletop")
         self.sim: Sim | None = None
         self._seed: int | None = None
 

@@ -1,0 +1,61 @@
+"""Φ_sem over a whole experience file: each episode through the chosen backend."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable
+
+from nesyc_cli.errors import UsageError
+from nesyc_cli.formats.records import Episode, Example
+from nesyc_cli.parsers.template_parser import template_reader
+from nesyc_cli.parsers.transitions import (
+    ParseContext,
+    Transition,
+    episode_examples,
+    transitions_from_facts,
+    transitions_from_text,
+)
+
+BACKENDS = ("facts", "template", "llm")
+
+
+def parse_episodes(
+    episodes: Iterable[Episode],
+    backend: str = "template",
+    env: str | None = None,
+    source_file: str = "<input>",
+    example_source: str = "T",
+    lenient: bool = False,
+    llm_client=None,
+    warn: Callable[[str], None] | None = None,
+) -> list[Example]:
+    """Turn episodes into examples with the chosen backend."""
+    if backend not in BACKENDS:
+        raise UsageError(f"unknown parser {backend!r}: choose {', '.join(BACKENDS)}")
+    examples: list[Example] = []
+    for episode in episodes:
+        ctx = ParseContext(source_file, getattr(episode, "line", 0) or None, episode.episode)
+        if backend == "facts":
+            transitions = transitions_from_facts(episode, ctx)
+        else:
+            transitions = _from_text(episode, ctx, backend, env, lenient, llm_client, warn)
+        examples.extend(episode_examples(episode, transitions, example_source))
+    return examples
+
+
+def _from_text(
+    episode: Episode, ctx: ParseContext, backend, env, lenient, llm_client, warn
+) -> list[Transition]:
+    from nesyc_cli.envs import load_templates
+
+    name = env or episode.env
+    if backend == "template":
+        if not name:
+            raise ctx.fail('no "env" field to choose templates; pass --env, or use --parser facts')
+        templates = load_templates(name)
+        return transitions_from_text(
+            episode, ctx, template_reader(templates, lenient, warn), templates.parse_action
+        )
+    from nesyc_cli.parsers.llm_parser import LLMParser
+
+    parser = LLMParser(llm_client, load_templates(name) if name else None)
+    return transitions_from_text(episode, ctx, parser.read_state, parser.read_action)
