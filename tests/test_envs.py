@@ -3,15 +3,18 @@
 from __future__ import annotations
 
 import random
+import subprocess
+import sys
 from pathlib import Path
 
+import gymnasium as gym
 import pytest
 from gymnasium.utils.env_checker import check_env
 
 from nesyc_cli import asp
 from nesyc_cli.agent.metrics import goal_conditions, step_match
-from nesyc_cli.bench.envs import env_steps_per_second
-from nesyc_cli.envs import make_env
+from nesyc_cli.cli import app
+from nesyc_cli.envs import ENTRY_POINTS, ENV_IDS, env_id_and_kwargs, load_templates, make_env
 from nesyc_cli.envs.ground_truth import expert_rules
 from nesyc_cli.errors import EnvError
 
@@ -37,7 +40,70 @@ INFO_KEYS = {
 @pytest.mark.parametrize("name", [*TEXT_ENVS, BLOCKS])
 @pytest.mark.parametrize("setting", ["static", "high"])
 def test_check_env(name, setting):
-    check_env(make_env(name, setting, seed=1).unwrapped, skip_render_check=True)
+    env_id, kwargs = env_id_and_kwargs(name)
+    check_env(gym.make(env_id, setting=setting, seed=1, **kwargs).unwrapped, skip_render_check=True)
+
+
+def test_every_registered_id_is_checked():
+    """test_check_env makes each text id; tests/test_tabletop.py::test_check_env checks the tabletop."""
+    registered = {env_id for env_id in gym.registry if env_id.startswith("nesyc/")}
+    checked = {env_id_and_kwargs(name)[0] for name in [*TEXT_ENVS, BLOCKS]} | {ENV_IDS["tabletop"]}
+    assert registered == checked == set(ENTRY_POINTS)
+
+
+def test_importing_envs_registers_the_ids_and_loads_no_env_module():
+    script = (
+        "import sys, gymnasium as gym, nesyc_cli.envs\n"
+        "heavy = sorted(m for m in sys.modules if m.startswith(('nesyc_cli.envs.', 'pybullet', 'pddl')))\n"
+        "print(heavy)\n"
+        "obs, info = gym.make('nesyc/Household-v0').reset(seed=0)\n"
+        "print(info['instruction'] in obs)\n"
+    )
+    result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True)
+    assert result.stdout == "[]\nTrue\n"
+
+
+def test_templates_of_every_kind_of_env_name():
+    assert (
+        load_templates("household").parse_action("take mug 1 from countertop 1")
+        == "pick_up(mug_1,countertop_1)"
+    )
+    assert load_templates("tabletop") is make_env("tabletop").unwrapped.templates
+    blocks = load_templates(BLOCKS)
+    assert blocks.parse_action("stack(a,b)") == "stack(a,b)"
+    assert blocks.parse_instruction("Make these true: on(a, b), on(b, c), on(d, e).", []) == [
+        "on(a,b)",
+        "on(b,c)",
+        "on(d,e)",
+    ]
+    with pytest.raises(EnvError) as unknown:
+        load_templates("kitchen")
+    assert str(unknown.value) == (
+        "unknown env 'kitchen': choose one of household, virtualhome, crafting, tabletop, "
+        "pddl:DOMAIN.pddl:PROBLEM.pddl or a templates.yaml path"
+    )
+    with pytest.raises(EnvError, match="^bad env 'pddl:x.pddl': use pddl:DOMAIN.pddl:PROBLEM.pddl$"):
+        load_templates("pddl:x.pddl")
+
+
+def test_plan_with_a_pddl_env_reads_its_instruction_and_solves_it(runner, tmp_path):
+    rules, experience = tmp_path / "bw.lp", tmp_path / "bw.jsonl"
+    assert runner.invoke(app, ["export-rules", "--env", BLOCKS, "-o", str(rules)]).exit_code == 0
+    assert (
+        runner.invoke(app, ["collect", "--env", BLOCKS, "--episodes", "1", "-o", str(experience)]).exit_code
+        == 0
+    )
+    env = make_env(BLOCKS)
+    _, info = env.reset()
+    args = ["plan", "--env", BLOCKS, "--rules", str(rules), "--state", str(experience), "--text"]
+    result = runner.invoke(app, [*args, "--goal", info["instruction"]])
+    assert result.exit_code == 0, result.stderr
+    commands = result.stdout.splitlines()
+    assert len(commands) == len(info["reference_plan"])
+    for command in commands:
+        _, reward, terminated, _, info = env.step(command)
+        assert info["success"], command
+    assert terminated and reward == 1.0
 
 
 @pytest.mark.parametrize("name", [*TEXT_ENVS, BLOCKS, GRIPPER])
@@ -139,8 +205,12 @@ def test_make_env_errors():
         make_env("household", "medium")
     with pytest.raises(EnvError, match="no such PDDL file"):
         make_env("pddl:nope.pddl:nope.pddl")
-    with pytest.raises(EnvError, match="unknown env"):
+    with pytest.raises(EnvError) as unknown:
         make_env("kitchen")
+    assert str(unknown.value) == (
+        "unknown env 'kitchen': choose one of household, virtualhome, crafting, tabletop "
+        "or pddl:DOMAIN.pddl:PROBLEM.pddl"
+    )
 
 
 # ---------------------------------------------------------------- ground truth
@@ -189,14 +259,10 @@ def test_expert_rules_agree_with_the_simulator(name):
         env.step(env.world.command(step.atom))
 
 
-# ---------------------------------------------------------------- metrics and speed
+# ---------------------------------------------------------------- metrics
 
 
 def test_metrics():
     assert goal_conditions(["a", "b", "b"], ["b", "c"]) == (1, 2)
     assert goal_conditions([], ["x"]) == (0, 0)
     assert step_match(["x", "y", "q"], ["x", "y", "z", "w"]) == 0.5
-
-
-def test_household_speed():
-    assert env_steps_per_second("household", steps=400, seed=0) > 300

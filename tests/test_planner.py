@@ -510,9 +510,11 @@ def test_cli_unknown_env_is_a_usage_error(runner):
             "on(a,b)",
         ],
     )
-    assert result.exit_code == 2
-    assert result.stderr.startswith("nesyc: error: unknown --env no_such_env: no templates at ")
-    assert result.stderr.endswith("no_such_env/templates.yaml\n")
+    assert result.exit_code == 1
+    assert result.stderr == (
+        "nesyc: error: unknown env 'no_such_env': choose one of household, virtualhome, crafting, "
+        "tabletop, pddl:DOMAIN.pddl:PROBLEM.pddl or a templates.yaml path\n"
+    )
     one = runner.invoke(
         app, ["plan", "--rules", BLOCKS, "--state", str(PLANNER / "sussman.lp"), "--goal", "holding(b)"]
     )

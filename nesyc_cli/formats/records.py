@@ -129,7 +129,7 @@ def iter_json_lines(text: str, source: str) -> Iterator[tuple[int, dict[str, Any
         raise InputError("empty file: expected one JSON object per line", source)
 
 
-class _Fields:
+class Fields:
     """Typed field access for one JSON object that names the line on every failure."""
 
     def __init__(self, obj: dict[str, Any], source: str, line: int, where: str = ""):
@@ -194,7 +194,7 @@ def _json_type(value: Any) -> str:
     }.get(type(value), type(value).__name__)
 
 
-def parse_label(value: Any, fields: _Fields, key: str) -> int:
+def parse_label(value: Any, fields: Fields, key: str) -> int:
     if value in (True, 1, "1", "true", "True") and not isinstance(value, float):
         return 1
     if value in (False, 0, "0", "false", "False") and not isinstance(value, float):
@@ -203,7 +203,7 @@ def parse_label(value: Any, fields: _Fields, key: str) -> int:
 
 
 def example_from_json(obj: dict[str, Any], source: str, line: int) -> Example:
-    f = _Fields(obj, source, line)
+    f = Fields(obj, source, line)
     if "label" not in obj:
         raise f.fail('missing field "label"')
     origin = f.get("source", str, required=False, default="T")
@@ -229,10 +229,10 @@ def read_examples(path: str) -> list[Example]:
     return [example_from_json(obj, source, n) for n, obj in iter_json_lines(read_text(path), source)]
 
 
-def _step_from_json(obj: Any, f: _Fields, index: str) -> Step:
+def _step_from_json(obj: Any, f: Fields, index: str) -> Step:
     if not isinstance(obj, dict):
         raise f.fail(f"trajectory step {index} must be an object, got {_json_type(obj)}")
-    s = _Fields(obj, f.source, f.line, where=f"trajectory step {index}: ")
+    s = Fields(obj, f.source, f.line, where=f"trajectory step {index}: ")
     if "affordance" not in obj:
         raise s.fail('missing field "affordance"')
     return Step(
@@ -251,7 +251,7 @@ _EPISODE_KEYS = {"episode", "env", "setting", "instruction", "initial_observatio
 
 
 def episode_from_json(obj: dict[str, Any], source: str, line: int) -> Episode:
-    f = _Fields(obj, source, line)
+    f = Fields(obj, source, line)
     raw = f.get("trajectory", (list, dict))
     if isinstance(raw, dict):  # the paper's layout: steps keyed "0", "1", ...
         try:

@@ -538,7 +538,7 @@ def read_state(
             )
         statics = sorted({s for st in steps for s in st.statics or ()})
         return PlanningTask(sorted(set(atoms)), statics, episode.goal, episode.instruction or None)
-    fields = records._Fields(obj, source, number)
+    fields = records.Fields(obj, source, number)
     if "state" not in obj:
         raise InputError(
             'expected a "state" field (an example line) or a "trajectory" (an experience line)',
