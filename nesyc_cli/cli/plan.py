@@ -68,7 +68,7 @@ def plan(
     \b
       nesyc plan --rules blocks.lp --state state.lp --goal "on(a,b), on(b,c)"
       nesyc plan --rules learned.lp --state episode.jsonl --text --env household
-      nesyc parse exp.jsonl | nesyc plan --rules r.lp --state - --line 3 --max-horizon 50
+      nesyc parse exp.jsonl | nesyc plan --rules r.lp --state - --line 3 --goal "holding(book_1)"
     """
     from nesyc_cli import asp
     from nesyc_cli.console import info
