@@ -201,6 +201,8 @@ def test_locked_shift_blocks_open_until_unlocked():
 
 
 def test_make_env_errors():
+    with pytest.raises(EnvError, match=r"^no episode yet: call reset\(\) first$"):
+        make_env("household").unwrapped.step("look")
     with pytest.raises(EnvError, match="unknown setting"):
         make_env("household", "medium")
     with pytest.raises(EnvError, match="no such PDDL file"):

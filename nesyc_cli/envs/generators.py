@@ -7,6 +7,8 @@ so one seed gives one episode on every machine.
 from __future__ import annotations
 
 import re
+from collections.abc import Sequence
+from collections.abc import Set as AbstractSet
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -112,7 +114,7 @@ def _can_hold(placement: dict, receptacle: str, init: set[str]) -> bool:
 
 
 def _instances(counts: dict, rng: np.random.Generator) -> list[str]:
-    out = []
+    out: list[str] = []
     for name in sorted(counts):
         out.extend(f"{name}_{i}" for i in range(1, count(rng, counts[name]) + 1))
     return out
@@ -222,8 +224,8 @@ def shift_pool(
     spec: dict,
     scene: Scene,
     facts: set[str] | None = None,
-    statics: set[str] | None = None,
-    goal: list[str] = (),
+    statics: AbstractSet[str] | None = None,
+    goal: Sequence[str] = (),
 ) -> list[str]:
     """Constants a shift's setup could change (before a task is drawn, judged on the scene alone)."""
     if "setup" not in spec:
@@ -247,7 +249,7 @@ def shift_setup(
     spec: dict,
     scene: Scene,
     facts: set[str],
-    statics: set[str],
+    statics: AbstractSet[str],
     prefer: list[str],
     goal: list[str],
     rng: np.random.Generator,

@@ -11,6 +11,8 @@ precondition too. Conditional and `forall` effects keep their conditions in the 
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 from nesyc_cli.envs.pddl_engine import ROOT_TYPE, Domain, Effect, Lit
 
 KIND_ORDER = {"precondition": 0, "add": 1, "delete": 2}
@@ -39,7 +41,7 @@ def expert_rules(name: str, setting: str = "static", seed: int | None = None) ->
 
 
 def domain_rules(
-    domain: Domain, actions: list[str], type_names: dict[str, str], header: list[str] = ()
+    domain: Domain, actions: list[str], type_names: dict[str, str], header: Sequence[str] = ()
 ) -> str:
     fluents = domain.fluent_predicates()
     rules: list[tuple[str, int, str]] = []

@@ -205,7 +205,7 @@ def load_problem(path: str | Path, domain: Domain) -> Problem:
     names.to_pddl.update(domain.pddl_names)
     name = names(raw.name)
     objects = {names(o.name): _type_of(o, names) for o in raw.objects}
-    init = set()
+    init: set[str] = set()
     for fact in raw.init:
         lits = _literals(fact, names, f"{path}: init")
         init.update(lit.ground({}) for lit in lits if lit.positive)
@@ -339,7 +339,9 @@ class Task:
             yield self._ground_action(schema, binding, values, fluent)
 
     def _ground_action(self, schema, binding, values, fluent) -> GroundAction:
-        add, delete, cond = set(), set(), []
+        add: set[int] = set()
+        delete: set[int] = set()
+        cond = []
         for eff in schema.effects:
             for b in self._forall(eff, binding):
                 if not all(self.holds_static(lit, b) for lit in eff.when if self.is_static(lit)):

@@ -100,7 +100,7 @@ def plan(
     actions = rel.actions
     tie = itertools.count()
     parents: dict[frozenset[int], tuple[frozenset[int] | None, int]] = {state: (None, -1)}
-    queue = [(0, 0, 0, next(tie), state)]
+    queue: list[tuple[float, int, int, int, frozenset[int]]] = [(0, 0, 0, next(tie), state)]
     expansions = 0
     while queue and expansions < max_expansions:
         _, _, g, _, current = heapq.heappop(queue)
@@ -125,7 +125,7 @@ def plan(
 
 
 def _trace(parents, state, actions) -> list[GroundAction]:
-    out = []
+    out: list[GroundAction] = []
     while True:
         parent, index = parents[state]
         if parent is None:

@@ -171,8 +171,8 @@ class TextEnv(gym.Env):
         super().reset(seed=seed)
         self._seed = seed
         self._scenario = self._new_scenario()
-        self.initial_goal = list(self._scenario.goal)
-        task = self._scenario.task
+        self.initial_goal = list(self.scenario.goal)
+        task = self.scenario.task
         self._state = task.init
         self._statics = sorted(task.statics)
         self._static_set = set(task.statics)
@@ -183,9 +183,7 @@ class TextEnv(gym.Env):
         body = self.world.renderer.describe_changes(set(), set(), self._facts, self._static_set)
         sentences = ([render["intro"]] if render.get("intro") else []) + body
         sentences.append(
-            render.get("task", "Your task is to: {instruction}").format(
-                instruction=self._scenario.instruction
-            )
+            render.get("task", "Your task is to: {instruction}").format(instruction=self.scenario.instruction)
         )
         self._observation = " ".join(sentences)
         return self._observation, self._info(True, None)
@@ -215,8 +213,8 @@ class TextEnv(gym.Env):
         if steps is None:
             return None
         scenario = Scenario(task, goal, self._instruction(spec, scene), spec.task_type, scene)
-        self._perturbations = []
-        if shift is not None and not self._apply_shift(scenario, shift, steps):
+        self._perturbations: list[dict] = []
+        if shift is not None and not self._apply_shift(scenario, scene, shift, steps):
             return None
         if self.setting == "high" and rng.random() < self.settings.get("goal_change_probability", 0.0):
             scenario.goal_change_step = int(rng.integers(2, max(3, len(steps))))
@@ -240,13 +238,15 @@ class TextEnv(gym.Env):
             self.world.templates, spec, patterns, sorted(scene.objects), self.np_random
         )
 
-    def _apply_shift(self, scenario: Scenario, shift: str, steps: list[GroundAction]) -> bool:
+    def _apply_shift(
+        self, scenario: Scenario, scene: gen.Scene, shift: str, steps: list[GroundAction]
+    ) -> bool:
         spec = self.world.config["shifts"][shift]
         task = scenario.task
         facts = set(task.facts(task.init))
         prefer = sorted({a for ga in steps for a in ga.args})
         add, remove, chosen = gen.shift_setup(
-            spec, scenario.scene, facts, task.statics, prefer, scenario.goal, self.np_random
+            spec, scene, facts, task.statics, prefer, scenario.goal, self.np_random
         )
         if not chosen and "setup" in spec:
             return False
@@ -272,9 +272,7 @@ class TextEnv(gym.Env):
     # ---------------------------------------------------------------- stepping
 
     def step(self, action):
-        if self._scenario is None:
-            raise EnvError("call reset() before step()")
-        task, renderer = self._scenario.task, self.world.renderer
+        task, renderer = self.scenario.task, self.world.renderer
         self._steps += 1
         atom = self.world.templates.parse_action(action if isinstance(action, str) else str(action))
         ga = task.actions.get(atom) if atom else None
@@ -294,12 +292,12 @@ class TextEnv(gym.Env):
         sentences += self._goal_change()
         self._advance_plan(ga if success else None)
         self._observation = " ".join(sentences)
-        met = task.goal_met(self._state, task.state_of(self._scenario.goal), frozenset())
+        met = task.goal_met(self._state, task.state_of(self.scenario.goal), frozenset())
         truncated = self._steps >= self.max_steps and not met
         return self._observation, 1.0 if met else 0.0, met, truncated, self._info(success, atom)
 
     def _params(self, ga: GroundAction) -> dict[str, str]:
-        schema = self._scenario.task.domain.schemas[ga.name]
+        schema = self.scenario.task.domain.schemas[ga.name]
         return {v.lstrip("?"): a for (v, _), a in zip(schema.params, ga.args, strict=True)}
 
     def _parsed_after(self, sentences: list[str], before: set[str]) -> set[str]:
@@ -309,7 +307,7 @@ class TextEnv(gym.Env):
         chance = self.settings.get("event_probability", 0.0)
         if not chance or self.np_random.random() >= chance:
             return []
-        task = self._scenario.task
+        task = self.scenario.task
         events = task.applicable_events(self._state)
         if not events:
             return []
@@ -325,12 +323,12 @@ class TextEnv(gym.Env):
         return sentences
 
     def _goal_change(self) -> list[str]:
-        scenario = self._scenario
-        if scenario.goal_change_step != self._steps:
+        scenario = self.scenario
+        scene = scenario.scene
+        if scenario.goal_change_step != self._steps or scene is None:
             return []
         task = scenario.task
         known = self._facts | self._static_set
-        scene = scenario.scene
         spec = gen.sample_task(
             self.world.config,
             scene,
@@ -361,7 +359,7 @@ class TextEnv(gym.Env):
     # ---------------------------------------------------------------- reference plans
 
     def _make_plan(self) -> list[GroundAction]:
-        return self._search(self._scenario.task, self._state, self._scenario.goal) or []
+        return self._search(self.scenario.task, self._state, self.scenario.goal) or []
 
     def _search(self, task: Task, state: frozenset[int], goal: list[str]) -> list[GroundAction] | None:
         if getattr(self, "_relaxed_task", None) is not task:
@@ -372,10 +370,10 @@ class TextEnv(gym.Env):
         )
 
     def _advance_plan(self, done: GroundAction | None) -> None:
-        task = self._scenario.task
+        task = self.scenario.task
         if self._plan and done is self._plan[0]:
             self._plan = self._plan[1:]
-        goal = task.state_of(self._scenario.goal)
+        goal = task.state_of(self.scenario.goal)
         if task.goal_met(self._state, goal, frozenset()):
             self._plan = []
         elif not reference_planner.valid(task, self._state, self._plan, goal, frozenset()):
@@ -383,8 +381,8 @@ class TextEnv(gym.Env):
 
     def reference_plan(self) -> list[str]:
         """The current reference plan as commands (replanned now if it no longer reaches the goal)."""
-        task = self._scenario.task
-        goal = task.state_of(self._scenario.goal)
+        task = self.scenario.task
+        goal = task.state_of(self.scenario.goal)
         if not reference_planner.valid(task, self._state, self._plan, goal, frozenset()):
             self._plan = self._make_plan()
         return [self.world.command(ga.atom) for ga in self._plan]
@@ -392,7 +390,7 @@ class TextEnv(gym.Env):
     # ---------------------------------------------------------------- info
 
     def _info(self, success: bool, atom: str | None) -> dict:
-        scenario = self._scenario
+        scenario = self.scenario
         goal = scenario.goal
         met = sum(g in self._facts for g in goal)
         return {
@@ -419,13 +417,20 @@ class TextEnv(gym.Env):
     # ---------------------------------------------------------------- for tools
 
     @property
+    def scenario(self) -> Scenario:
+        """What the current episode is about; there is none before the first reset."""
+        if self._scenario is None:
+            raise EnvError("no episode yet: call reset() first")
+        return self._scenario
+
+    @property
     def task(self) -> Task:
-        return self._scenario.task
+        return self.scenario.task
 
     @property
     def scene(self) -> gen.Scene | None:
         """The generated scene of this episode (None for a user PDDL problem)."""
-        return self._scenario.scene
+        return self.scenario.scene
 
     @property
     def state(self) -> frozenset[int]:
@@ -567,8 +572,9 @@ class PddlEnv(TextEnv):
         return load_pddl_world(*self._files)
 
     def _try_scenario(self) -> Scenario | None:
-        world = self.world
-        task = Task(world.domain, world.problem, world.agent_actions)
-        self._perturbations = []
+        world, problem = self.world, self.world.problem
+        assert problem is not None  # load_pddl_world always sets it
+        task = Task(world.domain, problem, world.agent_actions)
+        self._perturbations: list[dict] = []
         instruction = world.templates.instructions[0].pattern
-        return Scenario(task, sorted(world.problem.goal), instruction, "goal")
+        return Scenario(task, sorted(problem.goal), instruction, "goal")

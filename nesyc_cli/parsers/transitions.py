@@ -41,10 +41,10 @@ class ParseContext:
 def transitions_from_facts(episode: Episode, ctx: ParseContext) -> list[Transition]:
     out = []
     for index, step in enumerate(episode.trajectory):
-        missing = [k for k in ("state", "action_atom") if getattr(step, k) is None]
-        if missing:
+        if step.state is None or step.action_atom is None:
+            missing = "state" if step.state is None else "action_atom"
             raise ctx.fail(
-                f'trajectory step {index} has no "{missing[0]}"; use --parser template, '
+                f'trajectory step {index} has no "{missing}"; use --parser template, '
                 "or collect experiences with structured fields"
             )
         next_state = step.next_state
