@@ -16,18 +16,16 @@ EPISODES = 102  # per domain, split over the three settings
 STEPS = 8
 
 
-def _walk(env, rng):
-    """Commands: the reference plan, random admissible actions, and failures."""
+def _command(env, info, rng) -> str:
+    """The next command of a walk: the reference plan, random admissible actions, and failures."""
     inner = env.unwrapped
-    while True:
-        roll = rng.random()
-        if roll < 0.2:
-            yield "do a little dance"
-        elif roll < 0.5 and inner._plan:
-            yield inner.world.command(inner._plan[0].atom)
-        else:
-            actions = inner.task.applicable_actions(inner.state)
-            yield inner.world.command(actions[int(rng.integers(len(actions)))].atom) if actions else "wait"
+    roll = rng.random()
+    if roll < 0.2:
+        return "do a little dance"
+    if roll < 0.5 and info["reference_plan"]:
+        return info["reference_plan"][0]
+    actions = inner.task.applicable_actions(inner.state)
+    return inner.world.command(actions[int(rng.integers(len(actions)))].atom) if actions else "wait"
 
 
 @pytest.mark.parametrize("name", ["household", "virtualhome", "crafting"])
@@ -44,7 +42,8 @@ def test_observations_and_instructions_round_trip(name):
             assert parsed.state == set(info["facts"]) and parsed.statics == set(info["statics"]), seed
             state = parsed.state
             _check_instruction(templates, info)
-            for command, _ in zip(_walk(env, rng), range(STEPS), strict=False):
+            for _ in range(STEPS):
+                command = _command(env, info, rng)
                 obs, _, done, trunc, info = env.step(command)
                 parsed = templates.apply(obs, state, info["statics"])
                 assert not parsed.unmatched, (obs, parsed.unmatched)
