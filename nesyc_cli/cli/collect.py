@@ -5,14 +5,21 @@ from __future__ import annotations
 import typer
 
 from nesyc_cli.cli import options
+from nesyc_cli.vocabulary import Setting
 
 
 def collect(
     env: str = typer.Option(
         ..., "--env", help="household, virtualhome, crafting or pddl:DOMAIN.pddl:PROBLEM.pddl."
     ),
-    setting: str = typer.Option("static", "--setting", help="static, low or high."),
-    episodes: int = typer.Option(10, "--episodes", min=1, help="How many episodes to write."),
+    setting: Setting = options.SETTING,
+    episodes: int = typer.Option(
+        10,
+        "--episodes",
+        "-n",
+        min=1,
+        help="How many episodes to write (more than run's 5 on purpose: a seed set needs many failures).",
+    ),
     seed: int = options.SEED,
     output: str = options.OUTPUT,
     noise: float = typer.Option(
@@ -46,9 +53,11 @@ def collect(
         help="Chance per step of a detour off the plan that ends in an action of the "
         "type seen to succeed least so far (default 0.3 for pddl:..., else 0).",
     ),
+    verbose: int = options.VERBOSE,
 ) -> None:
     """Write experience episodes (JSONL, one a line) of an expert that follows the reference plan and
     sometimes tries an action that fails. The same options always give byte-identical output.
+    -v prints a line per episode.
 
     \b
       nesyc collect --env household --episodes 10 --fail-rate 0.6 --explore 0.3 -o complete.jsonl
@@ -57,13 +66,10 @@ def collect(
       nesyc collect --env pddl:tests/data/blocksworld/domain.pddl:tests/data/blocksworld/problem.pddl
     """
     from nesyc_cli.console import info, track
-    from nesyc_cli.envs import SETTINGS
     from nesyc_cli.envs.collect import collect as run_collect
     from nesyc_cli.errors import UsageError
     from nesyc_cli.formats.records import check_writable, dumps_jsonl, write_output
 
-    if setting not in SETTINGS:
-        raise UsageError(f"--setting must be one of {', '.join(SETTINGS)}, got {setting!r}")
     check_writable(output)
     omitted = tuple(a.strip() for a in omit_actions.split(",") if a.strip())
     if env == "tabletop":
@@ -88,6 +94,10 @@ def collect(
     write_output(output, dumps_jsonl(e.to_json() for e in records))
     steps = sum(len(e.trajectory) for e in records)
     failed = sum(not s.affordance for e in records for s in e.trajectory)
+    if verbose:
+        for e in records:
+            failures = sum(not s.affordance for s in e.trajectory)
+            info(f"  {e.episode}: {len(e.trajectory)} steps, {failures} failed: {e.instruction}")
     info(f"collected {len(records)} episodes, {steps} steps ({failed} labelled failed)")
 
 

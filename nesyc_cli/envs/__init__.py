@@ -15,8 +15,19 @@ from gymnasium.envs.registration import register, registry
 
 from nesyc_cli.errors import EnvError
 from nesyc_cli.templates import TemplateSet
+from nesyc_cli.vocabulary import SETTINGS, Setting, choose
 
-SETTINGS = ("static", "low", "high")
+__all__ = [
+    "ENTRY_POINTS",
+    "ENV_IDS",
+    "SETTINGS",
+    "check_setting",
+    "env_id_and_kwargs",
+    "load_templates",
+    "make_env",
+    "pddl_files",
+    "templates_path",
+]
 
 ENV_IDS = {
     "household": "nesyc/Household-v0",
@@ -63,12 +74,15 @@ def env_id_and_kwargs(name: str) -> tuple[str, dict]:
     return ENV_IDS[name], {}
 
 
+def check_setting(setting: str) -> Setting:
+    return choose(Setting, setting, "setting", EnvError)
+
+
 def make_env(name: str, setting: str = "static", **kwargs):
     """Build an environment by its user-facing name, e.g. make_env("household", "high")."""
     import gymnasium as gym
 
-    if setting not in SETTINGS:
-        raise EnvError(f"unknown setting {setting!r}: choose one of {', '.join(SETTINGS)}")
+    check_setting(setting)
     env_id, extra = env_id_and_kwargs(name)
     return gym.make(env_id, setting=setting, **extra, **kwargs)
 

@@ -6,7 +6,7 @@ the walk from episode to transitions to examples, is in transitions; episodes pi
 The templates of an env come from `nesyc_cli.envs.load_templates`.
 """
 
-from nesyc_cli.parsers.episodes import BACKENDS, parse_episodes
+from nesyc_cli.parsers.episodes import parse_episodes
 from nesyc_cli.parsers.template_parser import parse_instruction, template_reader
 from nesyc_cli.parsers.transitions import (
     ParseContext,
@@ -17,7 +17,6 @@ from nesyc_cli.parsers.transitions import (
 )
 
 __all__ = [
-    "BACKENDS",
     "ParseContext",
     "Transition",
     "episode_examples",

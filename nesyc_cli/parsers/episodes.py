@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable
 
-from nesyc_cli.errors import UsageError
 from nesyc_cli.formats.records import Episode, Example
 from nesyc_cli.parsers.template_parser import template_reader
 from nesyc_cli.parsers.transitions import (
@@ -14,8 +13,7 @@ from nesyc_cli.parsers.transitions import (
     transitions_from_facts,
     transitions_from_text,
 )
-
-BACKENDS = ("facts", "template", "llm")
+from nesyc_cli.vocabulary import Parser, choose
 
 
 def parse_episodes(
@@ -29,8 +27,7 @@ def parse_episodes(
     warn: Callable[[str], None] | None = None,
 ) -> list[Example]:
     """Turn episodes into examples with the chosen backend."""
-    if backend not in BACKENDS:
-        raise UsageError(f"unknown parser {backend!r}: choose {', '.join(BACKENDS)}")
+    choose(Parser, backend, "parser")
     examples: list[Example] = []
     for episode in episodes:
         ctx = ParseContext(source_file, getattr(episode, "line", 0) or None, episode.episode)

@@ -8,7 +8,7 @@ import string
 import gymnasium as gym
 import numpy as np
 
-from nesyc_cli.envs import load_templates
+from nesyc_cli.envs import check_setting, load_templates
 from nesyc_cli.envs.tabletop import text
 from nesyc_cli.envs.tabletop.catalog import load_catalog
 from nesyc_cli.envs.tabletop.sim import Outcome, Placement, Sim
@@ -16,7 +16,6 @@ from nesyc_cli.envs.tabletop.tasks import TASKS, free_at, hanoi_goal, make_scena
 from nesyc_cli.errors import EnvError
 from nesyc_cli.logic.terms import TermSyntaxError, parse_atom
 
-SETTINGS = ("static", "low", "high")
 CHARSET = string.ascii_letters + string.digits + " .,:;!?'()_-"
 MAX_TEXT = 8192
 DIRECTIONS = {"left": 1, "counterclockwise": 1, "anticlockwise": 1, "right": -1, "clockwise": -1}
@@ -65,8 +64,7 @@ class TabletopEnv(gym.Env):
         width: int = 320,
         height: int = 240,
     ):
-        if setting not in SETTINGS:
-            raise EnvError(f"tabletop: unknown setting {setting!r}: choose one of {', '.join(SETTINGS)}")
+        check_setting(setting)
         if task is not None and task not in TASKS:
             raise EnvError(f"tabletop: unknown task {task!r}: choose one of {', '.join(TASKS)}")
         if render_mode not in (None, "rgb_array"):
