@@ -15,7 +15,7 @@ import yaml
 from nesyc_cli.errors import LLMError
 from nesyc_cli.llm import Client, extract_code
 from nesyc_cli.logic.terms import Term, TermSyntaxError, parse_atom
-from nesyc_cli.parsers import _Unparsed
+from nesyc_cli.parsers.transitions import UnparsedText
 from nesyc_cli.templates import TemplateSet
 
 MAX_ATOMS_PER_REPLY = 500
@@ -137,7 +137,7 @@ class LLMParser:
             why = "; ".join(dropped[:MAX_DROPPED_SHOWN]) or (
                 f"prose only: {_quote(' '.join(prose))}" if prose else "an empty reply"
             )
-            raise _Unparsed(f"the model gave no usable atoms for {what} ({why})")
+            raise UnparsedText(f"the model gave no usable atoms for {what} ({why})")
         self._drop(what, dropped)
         return new_state, new_statics
 
@@ -151,7 +151,7 @@ class LLMParser:
             if problem != "not an atom":
                 dropped.append(f"{line[:80]} ({problem})")
         why = "; ".join(dropped[:MAX_DROPPED_SHOWN]) or "no atom in the reply"
-        raise _Unparsed(f"the model gave no usable action for command {_quote(command)} ({why})")
+        raise UnparsedText(f"the model gave no usable action for command {_quote(command)} ({why})")
 
 
 def _quote(text: str, limit: int = 60) -> str:
