@@ -11,26 +11,46 @@ candidates in the first place.
 
 from __future__ import annotations
 
-import re
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from functools import cached_property
 
 from nesyc_cli import asp
 from nesyc_cli.formats.records import Example
-from nesyc_cli.induction.lifting import Vocabulary, _marks_to, _mentions, _wrap, lift_fact
-from nesyc_cli.logic.terms import parse_atom, substitute, unify
+from nesyc_cli.induction.lifting import Vocabulary, existential, existential_index, lift_fact, mentions, wrap
+from nesyc_cli.induction.pool import as_record
+from nesyc_cli.logic import rules, terms
+from nesyc_cli.logic.rules import Literal, comparison, holds
+from nesyc_cli.logic.terms import Term, parse_atom, rename, substitute, unify, variables
 
 
-@dataclass(frozen=True, order=True)
+@dataclass(frozen=True)
 class EffectCandidate:
     kind: str  # asp.ADD or asp.DELETE
-    fluent: str
-    conditions: tuple[str, ...] = ()
+    fluent: Term
+    conditions: tuple[Literal, ...] = ()
     constants: int = 0  # non-argument constants kept in the fluent; fewer is more general
 
-    def text(self, head: str) -> str:
-        target = f"holds({self.fluent},T+1)" if self.kind == asp.ADD else f"-holds({self.fluent},T+1)"
-        return f"{target} :- {', '.join((head, *self.conditions))}."
+    def rule(self, action: Term) -> rules.Rule:
+        return rules.effect(action, self.fluent, self.kind == asp.DELETE, self.conditions)
+
+    @cached_property
+    def sort_key(self) -> tuple:
+        """Candidates sort as their text does, so ties break the same way in every run."""
+        return self.kind, str(self.fluent), tuple(str(c) for c in self.conditions), self.constants
+
+    def __lt__(self, other: EffectCandidate) -> bool:
+        return self.sort_key < other.sort_key
+
+    @property
+    def unconditional(self) -> bool:
+        """No condition but, for a delete, that the fluent held."""
+        return self.conditions in ((), (holds(self.fluent),))
+
+    @property
+    def existential(self) -> bool:
+        """Whether the fluent mentions an object other than the action's arguments (bound by the state)."""
+        return any(existential_index(v) is not None for v in variables(self.fluent))
 
 
 @dataclass
@@ -71,49 +91,52 @@ def propose(example: Example, vocabulary: Vocabulary) -> set[EffectCandidate]:
             out.add(EffectCandidate(kind, _ground_rest(lifted, fresh), constants=len(fresh)))
             if len(fresh) != 1:
                 continue
-            fluent = _marks_to(lifted, "Y")
             binders = (
-                [f"holds({fluent},T)"]
+                [holds(lifted)]
                 if kind == asp.DELETE
                 else _binders(fresh[0], facts, binding, vocabulary.variables)
             )
             for binder in binders:
-                out.add(EffectCandidate(kind, fluent, (binder,)))
+                out.add(EffectCandidate(kind, lifted, (binder,)))
                 for variable in vocabulary.variables:
-                    out.add(EffectCandidate(kind, fluent, (binder, f"Y1 != {variable}")))
+                    out.add(EffectCandidate(kind, lifted, (binder, _apart(variable))))
     return out
 
 
-def _ground_rest(lifted: str, fresh: list[str]) -> str:
+def _apart(variable: str) -> Literal:
+    return comparison(existential(1), "!=", Term(variable))
+
+
+def _ground_rest(lifted: Term, fresh: list[str]) -> Term:
     """Keep non-argument constants as they are (e.g. a fixed `agent` or `table`)."""
-    import re
+    grounded = rename(lifted, {str(existential(i + 1)): Term(c) for i, c in enumerate(fresh)})
+    assert isinstance(grounded, Term)
+    return grounded
 
-    return re.sub(r"@(\d+)", lambda m: fresh[int(m.group(1)) - 1], lifted)
 
-
-def _binders(constant: str, facts, binding: dict[str, str], variables: list[str]) -> list[str]:
+def _binders(constant: str, facts, binding: dict[str, str], variables: list[str]) -> list[Literal]:
     """Literals that tie a new constant to the action's arguments, e.g. holds(on(O,Y1),T)."""
-    out = []
-    local = dict(binding, **{constant: "Y1"})
+    out = set()
+    y1 = str(existential(1))
+    local = dict(binding, **{constant: y1})
     for fact, fluent in facts:
         fresh: list[str] = []
         lifted = lift_fact(fact, local, fresh)
-        if not fresh and "Y1" in lifted and _mentions(lifted, variables):
-            out.append(_wrap(lifted, fluent))
-    return sorted(set(out))[:6]
+        if not fresh and y1 in terms.variables(lifted) and mentions(lifted, variables):
+            out.add(wrap(lifted, fluent))
+    return sorted(out, key=str)[:6]
 
 
 def evaluate(
-    candidates: Sequence[EffectCandidate], head: str, facts: str, examples: Sequence[tuple[int, Example]]
+    candidates: Sequence[EffectCandidate], action: Term, facts: str, examples: Sequence[tuple[int, Example]]
 ) -> list[EffectStats]:
     """Right and wrong predicted changes of each candidate over positive transitions (one batch solve)."""
     if not candidates:
         return []
-    program = asp.load_rules("\n".join(c.text(head) for c in candidates), "<effect candidates>")
-    outcome = asp.evaluate_batch(program.rules, facts)
+    outcome = asp.evaluate_batch([as_record(c.rule(action)) for c in candidates], facts)
     stats = [EffectStats() for _ in candidates]
-    for index, (candidate, rule) in enumerate(zip(candidates, program.rules, strict=True)):
-        predictions = (outcome.adds if rule.kind == asp.ADD else outcome.deletes).get(index, {})
+    for index, candidate in enumerate(candidates):
+        predictions = (outcome.adds if candidate.kind == asp.ADD else outcome.deletes).get(index, {})
         for position, example in examples:
             state, after = set(example.state), set(example.next_state)
             if state == after:
@@ -145,7 +168,7 @@ def learn(
     for _, example in with_next:
         candidates |= propose(example, vocabulary)
     ordered = sorted(candidates)
-    stats = evaluate(ordered, vocabulary.head, facts, with_next)
+    stats = evaluate(ordered, vocabulary.action, facts, with_next)
     pool = list(zip(ordered, stats, strict=True))
     conditions = _bound_conditions(vocabulary) + _linked_conditions(with_next, vocabulary.variables)
     by_position = dict(with_next)
@@ -156,7 +179,7 @@ def learn(
             for r in _refine(c, st, conditions, by_position, vocabulary.variables, settings)
         }
     )
-    pool += list(zip(refined, evaluate(refined, vocabulary.head, facts, with_next), strict=True))
+    pool += list(zip(refined, evaluate(refined, vocabulary.action, facts, with_next), strict=True))
     return _choose(pool, with_next, settings)
 
 
@@ -172,21 +195,26 @@ def _weakest(pool, settings: EffectSettings) -> list[tuple[EffectCandidate, Effe
     return weak[:MAX_WEAK]
 
 
-def _bound_conditions(vocabulary: Vocabulary) -> list[str]:
+def _bound_conditions(vocabulary: Vocabulary) -> list[Literal]:
+    """One-literal units over the action's arguments, but for argument relations (`O != C`, `O = C`)."""
     return [
-        u.text
+        u.literals[0]
         for u in vocabulary.all_units()
-        if u.size == 1
-        and not u.existentials
-        and "!=" not in u.text
-        and not re.fullmatch(r"[A-Z]\w* = [A-Z]\w*", u.text)
+        if len(u.literals) == 1 and not u.existentials and not _relates_arguments(u.literals[0])
     ]
 
 
-def _linked_conditions(examples: Sequence[tuple[int, Example]], variables: list[str]) -> list[str]:
+def _relates_arguments(literal: Literal) -> bool:
+    if not literal.is_comparison:
+        return False
+    left, right = literal.atom.args
+    return literal.atom.name == "!=" or all(isinstance(t, Term) and t.is_variable for t in (left, right))
+
+
+def _linked_conditions(examples: Sequence[tuple[int, Example]], variables: list[str]) -> list[Literal]:
     """Literals over Y1, the object an effect is bound to through the state, and the action's arguments:
     `not holds(holding(Y1),T)`, `holds(on(Y1,O),T)`. Both signs, from the facts of the positives."""
-    out: set[str] = set()
+    out: set[Literal] = set()
     for _, example in examples:
         binding = _binding(example, variables)
         facts = [(f, True) for f in example.state] + [(f, False) for f in example.statics]
@@ -194,9 +222,8 @@ def _linked_conditions(examples: Sequence[tuple[int, Example]], variables: list[
             fresh: list[str] = []
             lifted = lift_fact(fact, binding, fresh)
             if len(fresh) == 1:
-                literal = _wrap(_marks_to(lifted, "Y"), fluent)
-                out |= {literal, f"not {literal}"}
-    return sorted(out)
+                out |= {wrap(lifted, fluent), wrap(lifted, fluent, negated=True)}
+    return sorted(out, key=str)
 
 
 def _refine(
@@ -211,7 +238,8 @@ def _refine(
     wrong ones, up to MAX_CONDITIONS of them. Each prediction is checked here against its own example, so
     only the refined rules go to clingo. The first step keeps a few alternatives."""
     predictions = [(p, f, True) for p, f in sorted(stats.hits)] + [(p, f, False) for p, f in stats.misses]
-    options = [c for c in conditions if "Y1" not in c or "Y1" in candidate.fluent]
+    bound = variables(candidate.fluent)
+    options = [c for c in conditions if _existentials(c) <= bound]
     frontier, out = [(candidate, predictions)], []
     for depth in range(MAX_CONDITIONS):
         following = []
@@ -245,26 +273,29 @@ def _rank_conditions(candidate, predictions, options, by_position, variables):
         precision = kept_right / len(survivors)
         if precision > base:
             ranked.append(((precision, kept_right), condition, survivors))
-    ranked.sort(key=lambda item: (-item[0][0], -item[0][1], item[1]))
+    ranked.sort(key=lambda item: (-item[0][0], -item[0][1], str(item[1])))
     return ranked
 
 
-def _holds(condition: str, pattern: str, prediction, by_position, variables) -> bool:
+def _existentials(literal: Literal) -> set[str]:
+    return {v for v in literal.variables if existential_index(v) is not None}
+
+
+def _holds(condition: Literal, pattern: Term, prediction, by_position, variables) -> bool:
     """Whether a condition literal is true in the example of one prediction, with the effect's variables
     bound by the action and by the predicted fluent."""
     position, fluent, _ = prediction
     example = by_position[position]
     binding = {v: c for c, v in reversed(list(_binding(example, variables).items()))}
-    if not unify(parse_atom(pattern), parse_atom(fluent), binding):
+    if not unify(pattern, parse_atom(fluent), binding):
         return False
-    negated = condition.startswith("not ")
-    literal = condition.removeprefix("not ")
-    if literal.startswith("holds("):
-        atom, facts = literal[len("holds(") : -len(",T)")], example.state
-    else:
-        atom, facts = literal, example.statics
-    ground = substitute(parse_atom(atom), binding)
-    return (ground in set(facts)) != negated
+    if condition.is_comparison:
+        left, right = (substitute(t, binding) for t in condition.atom.args)
+        equal = (left == right) == (condition.atom.name == "=")
+        return equal != condition.negated
+    fluent_atom = condition.fluent
+    atom, facts = (fluent_atom, example.state) if fluent_atom is not None else (condition.atom, example.statics)
+    return (substitute(atom, binding) in set(facts)) != condition.negated
 
 
 def _choose(pool, examples, settings: EffectSettings):
@@ -295,18 +326,14 @@ def _guard_toggles(chosen):
     would contradict each other in a successor state."""
 
     def predicate(c: EffectCandidate) -> tuple[str, int]:
-        return parse_atom(c.fluent).signature
+        return c.fluent.signature
 
     adds = {predicate(c) for c, _ in chosen if c.kind == asp.ADD}
     dels = {predicate(c) for c, _ in chosen if c.kind == asp.DELETE}
     out = []
     for candidate, stat in chosen:
         if predicate(candidate) in adds & dels:
-            guard = (
-                f"not holds({candidate.fluent},T)"
-                if candidate.kind == asp.ADD
-                else f"holds({candidate.fluent},T)"
-            )
+            guard = holds(candidate.fluent, negated=candidate.kind == asp.ADD)
             if guard not in candidate.conditions:
                 candidate = EffectCandidate(
                     candidate.kind, candidate.fluent, candidate.conditions + (guard,), candidate.constants

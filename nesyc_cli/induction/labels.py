@@ -22,7 +22,7 @@ from collections.abc import Sequence
 
 from nesyc_cli.formats.records import Example
 from nesyc_cli.induction.lifting import group_by_schema, lift_fact
-from nesyc_cli.logic.terms import parse_atom, substitute
+from nesyc_cli.logic.terms import Term, parse_atom, substitute
 
 MIN_POSITIVES = 3
 CORE_SHARE = 0.5
@@ -52,7 +52,7 @@ def contradicted(examples: Sequence[Example]) -> list[int]:
     return sorted(out)
 
 
-def _changes(example: Example) -> frozenset[tuple[str, str]]:
+def _changes(example: Example) -> frozenset[tuple[str, Term]]:
     """The changed facts that mention only the action's arguments, lifted to argument positions."""
     binding: dict[str, str] = {}
     for position, constant in enumerate(str(a) for a in parse_atom(example.action).args):
@@ -68,12 +68,12 @@ def _changes(example: Example) -> frozenset[tuple[str, str]]:
     return frozenset(out)
 
 
-def _already_so(example: Example, core: set[tuple[str, str]]) -> bool:
+def _already_so(example: Example, core: set[tuple[str, Term]]) -> bool:
     """Whether the state before already had every core change of the action in place."""
     binding = {f"A{i}": str(a) for i, a in enumerate(parse_atom(example.action).args)}
     state = set(example.state)
     for sign, lifted in core:
-        fact = substitute(parse_atom(lifted), binding)
+        fact = substitute(lifted, binding)
         if (fact in state) != (sign == "+"):
             return False
     return True

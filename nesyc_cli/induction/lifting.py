@@ -17,21 +17,29 @@ from __future__ import annotations
 import re
 from collections import Counter, defaultdict
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from nesyc_cli.formats.records import Example
-from nesyc_cli.logic.terms import Term, constant_names, parse_atom
+from nesyc_cli.logic.rules import Literal, action_literal, comparison, holds, print_body
+from nesyc_cli.logic.terms import Term, constant_names, parse_atom, parse_term, variables
 
 MAX_CATEGORY_VALUES = 6
 
 
 @dataclass(frozen=True, order=True)
 class Unit:
-    """A conjunct of a constraint body, with the number of literals it costs."""
+    """A conjunct of a constraint body, with the number of literals it costs.
+
+    Units compare, hash and sort by their printed text, so pools and ties are ordered as the files are."""
 
     text: str
     size: int
     existentials: int = 0
+    literals: tuple[Literal, ...] = field(default=(), compare=False)
+
+    @classmethod
+    def of(cls, literals: Sequence[Literal], existentials: int = 0) -> Unit:
+        return cls(print_body(literals), max(1, len(literals)), existentials, tuple(literals))
 
 
 @dataclass(frozen=True)
@@ -72,28 +80,42 @@ def variable_names(schema: Schema, examples: Sequence[Example]) -> list[str]:
     return names
 
 
-def _lift(term: Term | int, binding: dict[str, str], fresh: list[str]) -> str:
-    """Replace bound constants by their variables and others by @1, @2... (same constant, same mark)."""
+EXISTENTIAL = "Y"
+
+
+def existential(index: int) -> Term:
+    """The variable of the index-th constant that is not an action argument: Y1, Y2..."""
+    return Term(f"{EXISTENTIAL}{index}")
+
+
+def existential_index(name: str) -> int | None:
+    digits = name[len(EXISTENTIAL) :]
+    return int(digits) if name.startswith(EXISTENTIAL) and digits.isdigit() else None
+
+
+def _lift(term: Term | int, binding: dict[str, str], fresh: list[str]) -> Term | int:
     if isinstance(term, int):
-        return str(term)
+        return term
     if not term.args:
-        key = term.name
-        if key in binding:
-            return binding[key]
-        if key not in fresh:
-            fresh.append(key)
-        return f"@{fresh.index(key) + 1}"
-    return f"{term.name}({','.join(_lift(a, binding, fresh) for a in term.args)})"
+        if term.name in binding:
+            return Term(binding[term.name])
+        if term.name not in fresh:
+            fresh.append(term.name)
+        return existential(fresh.index(term.name) + 1)
+    return Term(term.name, tuple(_lift(a, binding, fresh) for a in term.args))
 
 
-def lift_fact(fact: str, binding: dict[str, str], fresh: list[str]) -> str:
-    """A fact with its constants lifted; a fact without arguments (`hand_empty`) stays as it is."""
+def lift_fact(fact: str, binding: dict[str, str], fresh: list[str]) -> Term:
+    """A fact with its bound constants replaced by their variables and the others by Y1, Y2... in order
+    (same constant, same variable), which `fresh` collects; a fact without arguments stays as it is."""
     term = parse_atom(fact)
-    return term.name if not term.args else _lift(term, binding, fresh)
+    lifted = _lift(term, binding, fresh) if term.args else term
+    assert isinstance(lifted, Term)
+    return lifted
 
 
-def _wrap(fact: str, fluent: bool) -> str:
-    return f"holds({fact},T)" if fluent else fact
+def wrap(lifted: Term, fluent: bool, negated: bool = False) -> Literal:
+    return holds(lifted, negated=negated) if fluent else Literal(lifted, negated)
 
 
 class Vocabulary:
@@ -104,11 +126,11 @@ class Vocabulary:
         self.max_existentials = max_existentials
         self.units: set[Unit] = set()
         self.categories: dict[int, Counter] = defaultdict(Counter)
+        self.action = Term(schema.name, tuple(Term(v) for v in variables))
 
     @property
-    def head(self) -> str:
-        args = ",".join(self.variables)
-        return f"action({self.schema.name}({args}),T)" if args else f"action({self.schema.name},T)"
+    def head(self) -> Literal:
+        return action_literal(self.action)
 
     def add_example(self, example: Example) -> None:
         action = parse_atom(example.action)
@@ -119,48 +141,52 @@ class Vocabulary:
         mentioned = set().union(*(constant_names(f) for f in (*example.state, *example.statics)))
         self._argument_relations(constants, mentioned)
         facts = [(f, True) for f in example.state] + [(f, False) for f in example.statics]
-        anchors: dict[str, list[str]] = defaultdict(list)
+        anchors: dict[str, list[Literal]] = defaultdict(list)
         for fact, fluent in facts:
             fresh: list[str] = []
             lifted = lift_fact(fact, binding, fresh)
             if not fresh:
-                self.units.add(Unit(_wrap(lifted, fluent), 1))
-                self.units.add(Unit("not " + _wrap(lifted, fluent), 1))
+                self.units.add(Unit.of([wrap(lifted, fluent)]))
+                self.units.add(Unit.of([wrap(lifted, fluent, negated=True)]))
             elif len(fresh) <= self.max_existentials:
                 # a static about other objects only ("some block exists") tells worlds apart, not states
-                if fluent or _mentions(lifted, self.variables):
-                    self.units.add(Unit(_wrap(_marks_to(lifted, "Y"), fluent), 1, len(fresh)))
-                if len(fresh) == 1 and _mentions(lifted, self.variables):  # joined to the action's arguments
-                    anchors[fresh[0]].append(_wrap(_marks_to(lifted, "Y"), fluent))
-        for constant, anchor_texts in anchors.items():
-            self._linked_pairs(constant, anchor_texts, facts, binding)
+                joined = mentions(lifted, self.variables)
+                if fluent or joined:
+                    self.units.add(Unit.of([wrap(lifted, fluent)], len(fresh)))
+                if len(fresh) == 1 and joined:  # joined to the action's arguments
+                    anchors[fresh[0]].append(wrap(lifted, fluent))
+        for constant, anchor_literals in anchors.items():
+            self._linked_pairs(constant, anchor_literals, facts, binding)
 
     def _argument_relations(self, constants: list[str], mentioned: set[str]) -> None:
         for i, ci in enumerate(constants):
             if ci not in mentioned:  # a parameter such as a grip or a direction, not an object of the world
                 self.categories[i][ci] += 1
             for j in range(i + 1, len(constants)):
-                a, b = self.variables[i], self.variables[j]
-                self.units.add(Unit(f"{a} = {b}" if ci == constants[j] else f"{a} != {b}", 1))
+                a, b = Term(self.variables[i]), Term(self.variables[j])
+                self.units.add(Unit.of([comparison(a, "=" if ci == constants[j] else "!=", b)]))
 
-    def _linked_pairs(self, constant: str, anchor_texts: list[str], facts, binding: dict[str, str]) -> None:
+    def _linked_pairs(
+        self, constant: str, anchors: list[Literal], facts, binding: dict[str, str]
+    ) -> None:
         """Two literals joined through one non-argument constant, e.g. at(O,Y1) and opened(Y1)."""
-        local = dict(binding, **{constant: "Y1"})
-        partners: list[str] = []
+        local = dict(binding, **{constant: str(existential(1))})
+        partners: list[tuple[Term, bool]] = []
         for fact, fluent in facts:
             if constant not in constant_names(fact):
                 continue
             fresh: list[str] = []
             lifted = lift_fact(fact, local, fresh)
             if not fresh:
-                partners.append(_wrap(lifted, fluent))
-        for anchor in anchor_texts:
+                partners.append((lifted, fluent))
+        for anchor in anchors:
             for variable in self.variables:
-                self.units.add(Unit(f"{anchor}, Y1 != {variable}", 2, 1))
-            for other in partners:
+                self.units.add(Unit.of([anchor, comparison(existential(1), "!=", Term(variable))], 1))
+            for lifted, fluent in partners:
+                other = wrap(lifted, fluent)
                 if other != anchor:
-                    self.units.add(Unit(f"{anchor}, {other}", 2, 1))
-                    self.units.add(Unit(f"{anchor}, not {other}", 2, 1))
+                    self.units.add(Unit.of([anchor, other], 1))
+                    self.units.add(Unit.of([anchor, wrap(lifted, fluent, negated=True)], 1))
 
     def category_units(self) -> list[Unit]:
         """`G = power` units for argument positions that take few distinct values."""
@@ -169,20 +195,16 @@ class Vocabulary:
             if 1 < len(counts) <= MAX_CATEGORY_VALUES and sum(counts.values()) >= 2 * len(counts):
                 for value in counts:
                     if re.fullmatch(r"[a-z][A-Za-z0-9_]*|-?\d+", value):
-                        out.append(Unit(f"{self.variables[position]} = {value}", 1))
+                        variable = Term(self.variables[position])
+                        out.append(Unit.of([comparison(variable, "=", parse_term(value))]))
         return out
 
     def all_units(self) -> list[Unit]:
         return sorted(self.units | set(self.category_units()))
 
 
-def _mentions(lifted: str, variables: Iterable[str]) -> bool:
-    names = set(re.findall(r"\b[A-Z][A-Za-z0-9_]*\b", lifted))
-    return bool(names & set(variables))
-
-
-def _marks_to(lifted: str, prefix: str) -> str:
-    return re.sub(r"@(\d+)", lambda m: f"{prefix}{m.group(1)}", lifted)
+def mentions(lifted: Term, names: Iterable[str]) -> bool:
+    return bool(variables(lifted) & set(names))
 
 
 def group_by_schema(examples: Iterable[Example]) -> dict[Schema, list[int]]:

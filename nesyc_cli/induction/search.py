@@ -17,41 +17,10 @@ import numpy as np
 
 from nesyc_cli import asp
 from nesyc_cli.formats.records import Example
-from nesyc_cli.induction.lifting import Unit
+from nesyc_cli.induction.pool import Candidate
 from nesyc_cli.scoring import SOURCES
 
 EPSILON = 1e-9
-
-
-@dataclass
-class Candidate:
-    body: tuple[Unit, ...]
-    covers: np.ndarray  # bool per example: the constraint fires (blocks the action)
-    raw: str | None = None  # the full rule text, for rules from outside (old rules, a model)
-    old: bool = False
-    typing: bool = False
-    deleted: bool = False  # added because the action deletes the fluent
-    parts: tuple = ()  # for a conjunction: the single-unit candidates it joins
-
-    @property
-    def size(self) -> int:
-        return sum(u.size for u in self.body)
-
-    def text(self, head: str) -> str:
-        return self.raw or f":- {head}, {', '.join(_renumber(self.body))}."
-
-
-def _renumber(units: Sequence[Unit]) -> list[str]:
-    """Give each unit's existential variables their own names (Y1, Y2, ...) within one body."""
-    import re
-
-    out, offset = [], 0
-    for unit in units:
-        used = sorted({int(n) for n in re.findall(r"\bY(\d+)\b", unit.text)})
-        mapping = {n: offset + i + 1 for i, n in enumerate(used)}
-        out.append(re.sub(r"\bY(\d+)\b", lambda m, table=mapping: f"Y{table[int(m.group(1))]}", unit.text))
-        offset += len(used)
-    return out
 
 
 class Objective:
@@ -89,22 +58,6 @@ class Objective:
 
     def gain(self, newly_blocked: np.ndarray) -> float:
         return float(self.value[newly_blocked].sum())
-
-
-def coverage(rules_text: list[str], facts: str, n_examples: int) -> list[np.ndarray]:
-    """Which examples each constraint blocks, from one batch solve of all of them."""
-    if not rules_text:
-        return []
-    program = asp.load_rules("\n".join(rules_text), "<candidates>")
-    outcome = asp.evaluate_batch(program.rules, facts)
-    out = []
-    for index in range(len(program.rules)):
-        covers = np.zeros(n_examples, dtype=bool)
-        hits = outcome.violations.get(index)
-        if hits:
-            covers[list(hits)] = True
-        out.append(covers)
-    return out
 
 
 @dataclass
@@ -231,11 +184,15 @@ def _kind(candidate: Candidate) -> str:
     """fluent: one fluent literal over the action's own arguments; static: one static literal; global: one
     fluent without arguments (`hand_empty`), which says nothing about the action's objects; else complex."""
     unit = candidate.body[0]
-    if len(candidate.body) == 1 and unit.size == 1 and not unit.existentials and "=" not in unit.text:
-        literal = unit.text.removeprefix("not ")
-        if not literal.startswith("holds("):
+    if len(candidate.body) == 1 and unit.size == 1 and not unit.existentials:
+        if not unit.literals:  # a rule from outside that forbids the action outright
             return "static"
-        return "fluent" if "(" in literal[len("holds(") :] else "global"
+        literal = unit.literals[0]
+        if literal.is_comparison:
+            return "complex"
+        if literal.fluent is None:
+            return "static"
+        return "fluent" if literal.fluent.args else "global"
     return "complex"
 
 

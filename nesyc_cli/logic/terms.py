@@ -11,6 +11,8 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 _TOKEN = re.compile(r'\s*(?:(-?\d+)|("(?:[^"\\]|\\.)*")|([A-Za-z_][A-Za-z0-9_\']*)|(.))')
+# arithmetic in rules (`T+1`, `-holds(F,T+1)`): the operator is the name, printed infix, by precedence
+INFIX = {"+": 1, "-": 1, "*": 2, "/": 2, "\\": 2, "**": 3}
 
 
 @dataclass(frozen=True, slots=True)
@@ -21,6 +23,8 @@ class Term:
     def __str__(self) -> str:
         if not self.args:
             return self.name
+        if self.name in INFIX:
+            return _infix(self)
         return f"{self.name}({','.join(str(a) for a in self.args)})"
 
     @property
@@ -34,6 +38,19 @@ class Term:
     @property
     def is_variable(self) -> bool:
         return not self.args and (self.name[:1].isupper() or self.name.startswith("_"))
+
+
+def _infix(term: Term) -> str:
+    if len(term.args) == 1:
+        return f"{term.name}{_operand(term.args[0], len(INFIX) + 1)}"
+    left, right = term.args
+    level = INFIX[term.name]
+    return f"{_operand(left, level)}{term.name}{_operand(right, level + 1)}"
+
+
+def _operand(term: Term | int, level: int) -> str:
+    inner = isinstance(term, Term) and term.name in INFIX and len(term.args) == 2
+    return f"({term})" if inner and INFIX[term.name] < level else str(term)
 
 
 class TermSyntaxError(ValueError):
@@ -110,11 +127,13 @@ def constant_names(atom_text: str) -> set[str]:
 
 
 def unify(pattern: Term | int, term: Term | int, binding: dict[str, str]) -> bool:
-    """Match a pattern with variables against a ground term, extending `binding` (variable -> text)."""
+    """Match a pattern with variables against a ground term, extending `binding` (variable -> text).
+
+    `_` matches anything and binds nothing. On failure `binding` may hold part of the match."""
     if isinstance(pattern, int) or isinstance(term, int):
         return str(pattern) == str(term)
     if pattern.is_variable:
-        return binding.setdefault(pattern.name, str(term)) == str(term)
+        return pattern.name == "_" or binding.setdefault(pattern.name, str(term)) == str(term)
     if pattern.name != term.name or len(pattern.args) != len(term.args):
         return False
     return all(unify(a, b, binding) for a, b in zip(pattern.args, term.args, strict=True))
@@ -129,3 +148,23 @@ def substitute(term: Term | int, binding: dict[str, str]) -> str:
     if not term.args:
         return term.name
     return f"{term.name}({','.join(substitute(a, binding) for a in term.args)})"
+
+
+def variables(term: Term | int) -> set[str]:
+    """The names of the variables in a term (`_` included)."""
+    if isinstance(term, int):
+        return set()
+    if term.is_variable:
+        return {term.name}
+    return set().union(*(variables(a) for a in term.args)) if term.args else set()
+
+
+def rename(term: Term | int, mapping: dict[str, Term | int]) -> Term | int:
+    """The term with the variables in `mapping` replaced by their terms."""
+    if isinstance(term, int):
+        return term
+    if term.is_variable:
+        return mapping.get(term.name, term)
+    if not term.args:
+        return term
+    return Term(term.name, tuple(rename(a, mapping) for a in term.args))

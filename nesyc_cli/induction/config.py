@@ -1,0 +1,36 @@
+"""The settings of one induction run."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from nesyc_cli.errors import UsageError
+
+GENERATORS = ("symbolic", "llm", "hybrid")
+BIASES = ("general", "safe")
+
+
+@dataclass
+class InductionConfig:
+    generator: str = "symbolic"
+    bias: str = "general"
+    alpha: float = 0.5
+    lam: float = 0.5
+    itermax: int = 8
+    batch_size: int = 64
+    seed: int = 0
+    min_support: int = 1
+    min_purity: float = 0.75
+    significance: float = 0.05
+    effect_precision: float = 0.9
+    max_existentials: int = 1
+    typing: bool = True
+    trust_labels: bool = False
+
+    def validate(self) -> None:
+        if self.generator not in GENERATORS:
+            raise UsageError(f"unknown generator {self.generator!r}: choose {', '.join(GENERATORS)}")
+        if self.bias not in BIASES:
+            raise UsageError(f"unknown bias {self.bias!r}: choose {', '.join(BIASES)}")
+        if self.itermax < 1 or self.batch_size < 1:
+            raise UsageError("--itermax and --batch-size must be at least 1")

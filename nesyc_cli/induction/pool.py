@@ -1,0 +1,167 @@
+"""The candidate pool: per action schema, the units of its lifted bottom clauses and the rules proposed
+from outside, each with the examples it blocks.
+
+The learner's own candidates are rules as data (`nesyc_cli.logic.rules`), handed to the scorer as
+records without being parsed again; only a model's text goes through `asp.load_rules`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from nesyc_cli import asp, scoring
+from nesyc_cli.formats.records import Example
+from nesyc_cli.induction.lifting import Schema, Unit, Vocabulary, existential, existential_index
+from nesyc_cli.logic import rules
+from nesyc_cli.logic.terms import Term, variables
+
+LEARNER = "<learner>"
+
+Proposer = Callable[[Schema, str, list[Example], str], list[str]]
+
+
+@dataclass
+class Candidate:
+    body: tuple[Unit, ...]
+    covers: np.ndarray  # bool per example: the constraint fires (blocks the action)
+    outside: asp.Rule | None = None  # the rule as read, for rules from outside (old rules, a model)
+    old: bool = False
+    typing: bool = False
+    deleted: bool = False  # added because the action deletes the fluent
+    parts: tuple = ()  # for a conjunction: the single-unit candidates it joins
+
+    @property
+    def size(self) -> int:
+        return sum(u.size for u in self.body)
+
+    def rule(self, action: Term) -> rules.Rule:
+        return rules.constraint(action, _renumber(self.body))
+
+    def text(self, action: Term) -> str:
+        return self.outside.text if self.outside else str(self.rule(action))
+
+    def record(self, action: Term) -> asp.Rule:
+        return self.outside or as_record(self.rule(action))
+
+
+def as_record(rule: rules.Rule) -> asp.Rule:
+    """One of the learner's rules as the record asp scores: its text printed, its kind from its shape."""
+    action = rule.action.name if rule.action else None
+    if rule.head is None:
+        return asp.Rule(str(rule), asp.PRECONDITION, action, origin=LEARNER)
+    target = rule.head.atom.args[0] if rule.deletes else rule.head.atom  # holds(F,T+1)
+    assert isinstance(target, Term)
+    kind = asp.DELETE if rule.deletes else asp.ADD
+    return asp.Rule(str(rule), kind, action, str(target.args[0]), origin=LEARNER)
+
+
+def _renumber(units: Sequence[Unit]) -> list[rules.Literal]:
+    """Give each unit's existential variables their own names (Y1, Y2, ...) within one body."""
+    out: list[rules.Literal] = []
+    offset = 0
+    for unit in units:
+        used = sorted({n for lit in unit.literals for v in lit.variables if (n := existential_index(v))})
+        mapping: dict[str, Term | int] = {
+            str(existential(n)): existential(offset + k + 1) for k, n in enumerate(used)
+        }
+        out += [literal.renamed(mapping) for literal in unit.literals]
+        offset += len(used)
+    return out
+
+
+def unit_of(rule: asp.Rule) -> Unit:
+    """A rule from outside as one unit: its body but the action (for the search's priors) and its size."""
+    try:
+        parsed = rules.parse_rule(rule.text)
+    except rules.RuleSyntaxError:
+        return Unit.of(())
+    bound = variables(parsed.action) if parsed.action else set()
+    conditions = parsed.conditions
+    free = set().union(*(c.variables for c in conditions)) - bound - {"T", "_"}
+    return Unit.of(conditions, len(free))
+
+
+class SchemaState:
+    """The pool of one action schema."""
+
+    def __init__(self, schema: Schema, members: list[int], variables: list[str], max_existentials: int):
+        self.schema = schema
+        self.members = members
+        self.variables = variables
+        self.vocabulary = Vocabulary(schema, variables, max_existentials)
+        self.units: dict[Unit, Candidate] = {}
+        self.proposed: dict[str, Candidate] = {}
+
+    @property
+    def action(self) -> Term:
+        return self.vocabulary.action
+
+    def candidates(self, generator: str) -> list[Candidate]:
+        if generator == "symbolic":
+            return list(self.units.values())
+        if generator == "llm":
+            return list(self.proposed.values())
+        return list(self.units.values()) + list(self.proposed.values())
+
+
+def grow(
+    states: dict[Schema, SchemaState],
+    batch: list[int],
+    examples: Sequence[Example],
+    example_set: scoring.ExampleSet,
+    generator: str,
+    bk_rules: list[asp.Rule],
+    proposer: Proposer | None,
+    feedback: str,
+) -> None:
+    """Add the batch's bottom-clause units and the model's proposals to each schema's pool."""
+    units: list[tuple[SchemaState, Unit]] = []
+    proposals: list[tuple[SchemaState, str]] = []
+    for schema, state in states.items():
+        members = set(state.members)
+        in_batch = [i for i in batch if i in members]
+        if generator in ("symbolic", "hybrid"):
+            for i in in_batch:
+                state.vocabulary.add_example(examples[i])
+            units += [(state, u) for u in state.vocabulary.all_units() if u not in state.units]
+        if generator in ("llm", "hybrid") and proposer is not None and in_batch:
+            for text in proposer(schema, str(state.vocabulary.head), [examples[i] for i in in_batch], feedback):
+                if text not in state.proposed:
+                    proposals.append((state, text))
+    outside = asp.load_rules("\n".join(t for _, t in proposals), "<model>").rules if proposals else []
+    own = [as_record(rules.constraint(state.action, _renumber([u]))) for state, u in units]
+    covers = coverage(own + outside, example_set, bk_rules)
+    for (state, unit), cover in zip(units, covers[: len(own)], strict=True):
+        state.units[unit] = Candidate((unit,), cover)
+    for (state, text), record, cover in zip(proposals, outside, covers[len(own) :], strict=True):
+        state.proposed[text] = Candidate((unit_of(record),), cover, outside=record)
+
+
+def coverage(
+    records: list[asp.Rule], example_set: scoring.ExampleSet, bk_rules: Sequence[asp.Rule] = ()
+) -> list[np.ndarray]:
+    """Which examples each constraint blocks, from one batch solve of all of them."""
+    if not records:
+        return []
+    outcome = asp.evaluate_batch([*bk_rules, *records], example_set.facts)
+    out = []
+    for index in range(len(bk_rules), len(bk_rules) + len(records)):
+        covers = np.zeros(len(example_set), dtype=bool)
+        covers[list(outcome.violations.get(index, ()))] = True
+        out.append(covers)
+    return out
+
+
+def hypothesis(states: dict[Schema, SchemaState], choice, bk_rules: list[asp.Rule]) -> asp.Program:
+    """The program of the chosen constraints and the background knowledge."""
+    records = [c.record(states[s].action) for s, chosen in choice.items() for c in chosen]
+    return asp.Program(records + bk_rules)
+
+
+def mask(indices: list[int], n: int) -> np.ndarray:
+    out = np.zeros(n, dtype=bool)
+    out[indices] = True
+    return out
