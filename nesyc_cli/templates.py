@@ -37,7 +37,7 @@ from pathlib import Path
 import yaml
 
 from nesyc_cli.errors import InputError
-from nesyc_cli.logic.terms import Term, TermSyntaxError, parse_atom
+from nesyc_cli.logic.terms import Term, TermSyntaxError, parse_atom, unify
 
 _SLOT = re.compile(r"\{([A-Za-z_][A-Za-z0-9_]*)\}")
 _SENTENCE_END = re.compile(r"(?<=[.!?])\s+")
@@ -105,18 +105,6 @@ def _fill(patterns: Iterable[str], values: dict[str, list[str]]) -> list[str]:
         for combo in combos:
             out.append(_SLOT.sub(lambda m, c=combo: c[m.group(1)], pattern))
     return out
-
-
-def _matches(pattern: Term | int, atom: Term | int) -> bool:
-    if isinstance(pattern, Term) and pattern.name == "_" and not pattern.args:
-        return True
-    if isinstance(pattern, int) or isinstance(atom, int):
-        return pattern == atom
-    return (
-        pattern.name == atom.name
-        and len(pattern.args) == len(atom.args)
-        and all(_matches(p, a) for p, a in zip(pattern.args, atom.args, strict=True))
-    )
 
 
 @dataclass
@@ -197,7 +185,7 @@ class TemplateSet:
                 state.discard(pattern)
                 continue
             lifted = parse_atom(pattern)
-            for atom in [a for a in state if _matches(lifted, parse_atom(a))]:
+            for atom in [a for a in state if unify(lifted, parse_atom(a), {})]:
                 state.discard(atom)
 
     # ------------------------------------------------------------ actions and instructions
@@ -217,8 +205,8 @@ class TemplateSet:
             return None
         for template in self.actions:
             lifted = parse_atom(_SLOT.sub(lambda m: m.group(1).upper() + "_SLOT", template.atom))
-            binding = _bind(lifted, target)
-            if binding is not None:
+            binding: dict[str, str] = {}
+            if unify(lifted, target, binding):
                 # a command written as the atom itself keeps constants as they are
                 verbatim = template.pattern.replace(" ", "") == template.atom.replace(" ", "")
                 return _SLOT.sub(
@@ -249,22 +237,6 @@ class TemplateSet:
 
 def _shown(constant: str, verbatim: bool) -> str:
     return constant if verbatim else to_display(constant)
-
-
-def _bind(pattern: Term | int, atom: Term | int) -> dict[str, str] | None:
-    if isinstance(pattern, Term) and pattern.is_variable:
-        return {pattern.name: str(atom)}
-    if isinstance(pattern, int) or isinstance(atom, int):
-        return {} if pattern == atom else None
-    if pattern.name != atom.name or len(pattern.args) != len(atom.args):
-        return None
-    out: dict[str, str] = {}
-    for p, a in zip(pattern.args, atom.args, strict=True):
-        sub = _bind(p, a)
-        if sub is None or any(out.get(k, v) != v for k, v in sub.items()):
-            return None
-        out.update(sub)
-    return out
 
 
 def resolve_name(name: str, known: Iterable[str]) -> str:

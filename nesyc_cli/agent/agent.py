@@ -23,6 +23,7 @@ from nesyc_cli.agent.metrics import goal_conditions, step_match
 from nesyc_cli.errors import EnvError, UsageError
 from nesyc_cli.formats.records import Episode, Example, Step
 from nesyc_cli.induction import InductionConfig, induce, render
+from nesyc_cli.logic.rules import comment_fields
 from nesyc_cli.parsers import load_templates, parse_episodes
 from nesyc_cli.planning import planner
 from nesyc_cli.templates import TemplateSet
@@ -125,8 +126,11 @@ def _touches(action: str, changed: set[str]) -> bool:
 
 
 def _support(rule: asp.Rule) -> int:
-    match = re.search(r"rejects=(\d+)", rule.comment)
-    return int(match.group(1)) if match else 1_000_000
+    """The failures a learned constraint rejected, from its provenance comment; unknown counts as many."""
+    try:
+        return int(float(comment_fields(rule.comment)["rejects"]))
+    except (KeyError, ValueError, OverflowError):
+        return 1_000_000
 
 
 class Agent:

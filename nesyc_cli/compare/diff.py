@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass
 
 from nesyc_cli import asp
+from nesyc_cli.logic import rules
 
 
 @dataclass
@@ -16,12 +16,15 @@ class RuleChange:
 
 
 def _body(rule: asp.Rule) -> set[str]:
-    text = rule.text.split(":-", 1)[1] if ":-" in rule.text else ""
-    return {re.sub(r"\s+", "", p) for p in re.split(r",(?![^()]*\))", text.rstrip(". \n"))}
+    """The body's literals, printed; a rule outside the plain subset counts as one literal."""
+    try:
+        return {str(literal) for literal in rules.parse_rule(rule.text).body}
+    except rules.RuleSyntaxError:
+        return {rules.canonical(rule.text)}
 
 
 def _same(a: asp.Rule, b: asp.Rule) -> bool:
-    return re.sub(r"\s+", "", a.text) == re.sub(r"\s+", "", b.text)
+    return rules.canonical(a.text) == rules.canonical(b.text)
 
 
 def diff(old: asp.Program, new: asp.Program) -> list[RuleChange]:

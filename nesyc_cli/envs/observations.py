@@ -23,7 +23,7 @@ import re
 from dataclasses import dataclass
 
 from nesyc_cli.errors import EnvError
-from nesyc_cli.logic.terms import Term, parse_atom
+from nesyc_cli.logic.terms import Term, parse_atom, unify
 from nesyc_cli.templates import Template, TemplateSet, to_display
 
 _SLOT = re.compile(r"\{([A-Za-z_][A-Za-z0-9_]*)\}")
@@ -38,19 +38,21 @@ def _slot(arg) -> str | None:
     return arg.name[len(_MARK) :] if isinstance(arg, Term) and arg.name.startswith(_MARK) else None
 
 
-def _unify(pattern: Term, atom: Term, binding: dict) -> dict | None:
-    if pattern.name != atom.name or len(pattern.args) != len(atom.args):
+def _unify(pattern: Term, atom: Term, binding: dict, extend: bool = True) -> dict | None:
+    """The binding (slot -> its values) extended by matching `atom`, or None; with `extend` False every
+    slot must be bound already."""
+    found: dict[str, str] = {}
+    if not unify(pattern, atom, found):
         return None
     out = dict(binding)
-    for p, a in zip(pattern.args, atom.args, strict=True):
-        slot, value = _slot(p), str(a)
-        if slot is not None:
-            known = out.get(slot)
-            if known is None:
-                out[slot] = [value]
-            elif value not in known:
-                return None
-        elif not (isinstance(p, Term) and p.name == "_") and str(p) != value:
+    for variable, value in found.items():
+        slot = _slot(Term(variable))
+        if slot is None:
+            continue  # not a slot: a variable the template wrote, which matches anything
+        known = out.get(slot)
+        if known is None and extend:
+            out[slot] = [value]
+        elif known is None or value not in known:
             return None
     return out
 
@@ -80,12 +82,7 @@ class Compiled:
         state = set(state)
         for pattern in self.remove:
             if any(isinstance(a, Term) and a.name == "_" for a in pattern.args):
-                for atom in [
-                    a
-                    for a in state
-                    if _unify(pattern, parse_atom(a), binding) is not None
-                    and _wild_match(pattern, parse_atom(a), binding)
-                ]:
+                for atom in [a for a in state if _unify(pattern, parse_atom(a), binding, extend=False) is not None]:
                     state.discard(atom)
             else:
                 state.difference_update(_ground(pattern, binding))
@@ -101,14 +98,6 @@ class Compiled:
             return to_display(values[0])
 
         return _SLOT.sub(fill, self.template.pattern)
-
-
-def _wild_match(pattern: Term, atom: Term, binding) -> bool:
-    for p, a in zip(pattern.args, atom.args, strict=True):
-        slot = _slot(p)
-        if slot is not None and str(a) not in binding.get(slot, []):
-            return False
-    return True
 
 
 def _with_article(constant: str, articles: bool) -> str:

@@ -21,7 +21,7 @@ from nesyc_cli.induction.lifting import Vocabulary, existential, existential_ind
 from nesyc_cli.induction.pool import as_record
 from nesyc_cli.logic import rules, terms
 from nesyc_cli.logic.rules import Literal, comparison, holds
-from nesyc_cli.logic.terms import Term, parse_atom, rename, substitute, unify, variables
+from nesyc_cli.logic.terms import Term, parse_atom, rename, substitute, unify
 
 
 @dataclass(frozen=True)
@@ -50,7 +50,7 @@ class EffectCandidate:
     @property
     def existential(self) -> bool:
         """Whether the fluent mentions an object other than the action's arguments (bound by the state)."""
-        return any(existential_index(v) is not None for v in variables(self.fluent))
+        return any(existential_index(v) is not None for v in terms.variables(self.fluent))
 
 
 @dataclass
@@ -238,7 +238,7 @@ def _refine(
     wrong ones, up to MAX_CONDITIONS of them. Each prediction is checked here against its own example, so
     only the refined rules go to clingo. The first step keeps a few alternatives."""
     predictions = [(p, f, True) for p, f in sorted(stats.hits)] + [(p, f, False) for p, f in stats.misses]
-    bound = variables(candidate.fluent)
+    bound = terms.variables(candidate.fluent)
     options = [c for c in conditions if _existentials(c) <= bound]
     frontier, out = [(candidate, predictions)], []
     for depth in range(MAX_CONDITIONS):

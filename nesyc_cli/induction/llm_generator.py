@@ -21,7 +21,9 @@ from nesyc_cli.errors import LLMError
 from nesyc_cli.formats.records import Example
 from nesyc_cli.induction.lifting import Schema
 from nesyc_cli.llm import Client, extract_code
-from nesyc_cli.logic.terms import Term, TermSyntaxError, constant_names, parse_atom, parse_term
+from nesyc_cli.logic import rules
+from nesyc_cli.logic.rules import TIME
+from nesyc_cli.logic.terms import Term, constant_names, parse_atom
 
 MAX_EXAMPLES_SHOWN = 12
 REPAIR_ATTEMPTS = 1
@@ -60,10 +62,20 @@ class Signature:
         return "\n".join(parts)
 
     def check(self, rule_text: str) -> tuple[str | None, str]:
-        """(reason the rule does not fit, or None; the rule with paper-style fluents rewritten)."""
-        rewritten = self._lift_time_arguments(rule_text)
+        """(reason the rule does not fit, or None; the rule with paper-style fluents rewritten).
+
+        A rule beyond the plain subset read here (an aggregate, a syntax error) is left to asp."""
+        try:
+            parsed = rules.parse_rule(rule_text)
+        except rules.RuleSyntaxError:
+            return None, rule_text
+        lifted = self._lift_time_arguments(parsed)
+        rewritten = str(lifted) if lifted != parsed else rule_text
         uses: dict[str, list[tuple[str, int]]] = defaultdict(list)
-        for _negated, atom in _body_atoms(rewritten):
+        for literal in lifted.body:
+            if literal.is_comparison:
+                continue
+            atom = _unsigned(literal.atom)
             if atom.name in ("holds", "action") and atom.arity == 2 and isinstance(atom.args[0], Term):
                 inner, table = atom.args[0], self.fluents if atom.name == "holds" else self.actions
             else:
@@ -86,50 +98,29 @@ class Signature:
                     ), rewritten
         return None, rewritten
 
-    def _lift_time_arguments(self, text: str) -> str:
+    def _lift_time_arguments(self, rule: rules.Rule) -> rules.Rule:
         """`at(O,L,T)` (the paper's own style) becomes `holds(at(O,L),T)` when at/2 is a known fluent."""
 
-        def fix(m: re.Match) -> str:
-            name, args = m.group(1), m.group(2)
-            parts = _split_args(args)
-            if name in self.fluents and len(parts) == self.fluents[name] + 1 and parts[-1].strip() == "T":
-                inner = ",".join(p.strip() for p in parts[:-1])
-                return f"holds({name}({inner}),T)" if inner else f"holds({name},T)"
-            return m.group(0)
+        def lift(literal: rules.Literal) -> rules.Literal:
+            if literal.is_comparison:
+                return literal
+            atom = _unsigned(literal.atom)
+            time = atom.args[-1] if atom.args else None
+            if atom.name not in self.fluents or atom.arity != self.fluents[atom.name] + 1 or time != TIME:
+                return literal
+            fluent = Term(atom.name, atom.args[:-1])
+            lifted = Term("holds", (fluent, TIME))
+            classical = literal.atom is not atom
+            return rules.Literal(Term("-", (lifted,)) if classical else lifted, literal.negated)
 
-        return re.sub(r"(?<![\w(])([a-z][A-Za-z0-9_]*)\(((?:[^()]|\([^()]*\))*)\)", fix, text)
-
-
-def _split_args(text: str) -> list[str]:
-    parts, depth, current = [], 0, ""
-    for ch in text:
-        if ch == "," and depth == 0:
-            parts.append(current)
-            current = ""
-            continue
-        depth += ch == "("
-        depth -= ch == ")"
-        current += ch
-    parts.append(current)
-    return parts
+        head = lift(rule.head) if rule.head is not None else None
+        return rules.Rule(head, tuple(lift(literal) for literal in rule.body))
 
 
-def _body_atoms(rule_text: str) -> list[tuple[bool, Term]]:
-    body = rule_text.split(":-", 1)[1].rstrip().rstrip(".") if ":-" in rule_text else ""
-    out = []
-    for literal in _split_args(body.replace(";", ",")):
-        literal = literal.strip()
-        negated = literal.startswith("not ")
-        literal = literal[4:].strip() if negated else literal
-        if not literal or re.search(r"[=<>]|#", literal):
-            continue
-        try:
-            term = parse_term(literal)
-        except TermSyntaxError:
-            continue
-        if isinstance(term, Term):
-            out.append((negated, term))
-    return out
+def _unsigned(atom: Term) -> Term:
+    """The atom under a classical negation `-a`."""
+    inner = atom.args[0] if atom.name == "-" and len(atom.args) == 1 else atom
+    return inner if isinstance(inner, Term) else atom
 
 
 def split_rules(code: str) -> list[str]:
