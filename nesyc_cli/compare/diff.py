@@ -14,6 +14,13 @@ class RuleChange:
     old: asp.Rule | None
     new: asp.Rule | None
 
+    @property
+    def rule(self) -> asp.Rule:
+        """The new rule, or the old one where it was removed."""
+        rule = self.new or self.old
+        assert rule is not None
+        return rule
+
 
 def _body(rule: asp.Rule) -> set[str]:
     """The body's literals, printed; a rule outside the plain subset counts as one literal."""
@@ -42,7 +49,7 @@ def diff(old: asp.Program, new: asp.Program) -> list[RuleChange]:
     changes += [RuleChange("removed", r, None) for r in removed] + [
         RuleChange("added", None, r) for r in added
     ]
-    return sorted(changes, key=lambda c: (c.new or c.old).sort_key)
+    return sorted(changes, key=lambda c: c.rule.sort_key)
 
 
 def _closest(rule: asp.Rule, pool: list[asp.Rule]) -> asp.Rule | None:
@@ -62,9 +69,9 @@ def render(changes: list[RuleChange]) -> str:
         return "no rule changed\n"
     lines = []
     for change in changes:
-        if change.kind in ("removed", "changed"):
+        if change.old is not None:
             lines.append(f"- {change.old.text}  {change.old.comment}".rstrip())
-        if change.kind in ("added", "changed"):
+        if change.new is not None:
             lines.append(f"+ {change.new.text}  {change.new.comment}".rstrip())
     counts = {k: sum(c.kind == k for c in changes) for k in ("added", "removed", "changed")}
     lines.append(f"{counts['added']} added, {counts['removed']} removed, {counts['changed']} changed")

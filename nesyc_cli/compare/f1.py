@@ -19,6 +19,7 @@ def _behaviour(program: asp.Program, examples: ExampleSet) -> list[tuple[str, st
     outcome = asp.evaluate_batch(rules, examples.facts)
     out = []
     for index, rule in enumerate(rules):
+        seen: frozenset
         if rule.kind == asp.PRECONDITION:
             seen = frozenset(outcome.violations.get(index, ()))
         else:

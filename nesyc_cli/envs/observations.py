@@ -82,7 +82,9 @@ class Compiled:
         state = set(state)
         for pattern in self.remove:
             if any(isinstance(a, Term) and a.name == "_" for a in pattern.args):
-                for atom in [a for a in state if _unify(pattern, parse_atom(a), binding, extend=False) is not None]:
+                for atom in [
+                    a for a in state if _unify(pattern, parse_atom(a), binding, extend=False) is not None
+                ]:
                     state.discard(atom)
             else:
                 state.difference_update(_ground(pattern, binding))

@@ -138,7 +138,7 @@ def evaluate(
     for index, candidate in enumerate(candidates):
         predictions = (outcome.adds if candidate.kind == asp.ADD else outcome.deletes).get(index, {})
         for position, example in examples:
-            state, after = set(example.state), set(example.next_state)
+            state, after = set(example.state), set(example.next_state or ())
             if state == after:
                 continue
             for fluent in predictions.get(position, ()):
@@ -229,7 +229,7 @@ def _linked_conditions(examples: Sequence[tuple[int, Example]], variables: list[
 def _refine(
     candidate: EffectCandidate,
     stats: EffectStats,
-    conditions: list[str],
+    conditions: list[Literal],
     by_position: dict,
     variables: list[str],
     settings: EffectSettings,
@@ -294,7 +294,9 @@ def _holds(condition: Literal, pattern: Term, prediction, by_position, variables
         equal = (left == right) == (condition.atom.name == "=")
         return equal != condition.negated
     fluent_atom = condition.fluent
-    atom, facts = (fluent_atom, example.state) if fluent_atom is not None else (condition.atom, example.statics)
+    atom, facts = (
+        (fluent_atom, example.state) if fluent_atom is not None else (condition.atom, example.statics)
+    )
     return (substitute(atom, binding) in set(facts)) != condition.negated
 
 
@@ -306,13 +308,14 @@ def _choose(pool, examples, settings: EffectSettings):
     chosen: list[tuple[EffectCandidate, EffectStats]] = []
     explained: set = set()
     while True:
-        best, best_key = None, None
+        best: tuple[EffectCandidate, EffectStats] | None = None
+        best_key: tuple = ()  # below every key
         for candidate, stat in good:
             new = len(stat.hits - explained)
             if new < settings.min_support:
                 continue
             key = (new, -candidate.constants, -len(candidate.conditions), stat.precision)
-            if best_key is None or key > best_key or (key == best_key and candidate < best[0]):
+            if key > best_key or (best is not None and key == best_key and candidate < best[0]):
                 best, best_key = (candidate, stat), key
         if best is None:
             return _guard_toggles(sorted(chosen, key=lambda cs: cs[0]))

@@ -166,9 +166,7 @@ class Vocabulary:
                 a, b = Term(self.variables[i]), Term(self.variables[j])
                 self.units.add(Unit.of([comparison(a, "=" if ci == constants[j] else "!=", b)]))
 
-    def _linked_pairs(
-        self, constant: str, anchors: list[Literal], facts, binding: dict[str, str]
-    ) -> None:
+    def _linked_pairs(self, constant: str, anchors: list[Literal], facts, binding: dict[str, str]) -> None:
         """Two literals joined through one non-argument constant, e.g. at(O,Y1) and opened(Y1)."""
         local = dict(binding, **{constant: str(existential(1))})
         partners: list[tuple[Term, bool]] = []

@@ -211,5 +211,7 @@ def _learn_effects(
             continue
         learned[schema] = effect_learning.learn(state.vocabulary, positives, example_set.facts, settings)
         for candidate, stat in learned[schema]:
-            out.append(LearnedRule(as_record(candidate.rule(state.action)), str(schema), effect_comment(stat)))
+            out.append(
+                LearnedRule(as_record(candidate.rule(state.action)), str(schema), effect_comment(stat))
+            )
     return out, learned

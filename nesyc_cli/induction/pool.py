@@ -128,7 +128,9 @@ def grow(
                 state.vocabulary.add_example(examples[i])
             units += [(state, u) for u in state.vocabulary.all_units() if u not in state.units]
         if generator in ("llm", "hybrid") and proposer is not None and in_batch:
-            for text in proposer(schema, str(state.vocabulary.head), [examples[i] for i in in_batch], feedback):
+            for text in proposer(
+                schema, str(state.vocabulary.head), [examples[i] for i in in_batch], feedback
+            ):
                 if text not in state.proposed:
                     proposals.append((state, text))
     outside = asp.load_rules("\n".join(t for _, t in proposals), "<model>").rules if proposals else []

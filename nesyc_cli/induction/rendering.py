@@ -53,7 +53,7 @@ def precondition_comment(
     """`% hi=... tpr=... fpr=... pos=... neg=... rejects=...`, flagged `kept`, `type` or `deleted`."""
     by_source = {s: scoring.Counts() for s in scoring.SOURCES}
     for i in np.flatnonzero(members):
-        e = examples[i]
+        e = examples[int(i)]
         by_source[e.source].add(e.label, not candidate.covers[i], e.weight)
     hi, tpr, fpr = scoring.hi_score(by_source, alpha, lam)
     fields = {
@@ -64,7 +64,9 @@ def precondition_comment(
         "neg": _count(sum(c.negatives for c in by_source.values())),
         "rejects": _count(sum(c.tn for c in by_source.values())),
     }
-    origin = "kept" if candidate.old else "type" if candidate.typing else "deleted" if candidate.deleted else ""
+    origin = (
+        "kept" if candidate.old else "type" if candidate.typing else "deleted" if candidate.deleted else ""
+    )
     if origin:
         fields[origin] = ""
     return print_comment(fields)

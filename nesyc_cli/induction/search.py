@@ -15,7 +15,6 @@ from functools import lru_cache
 
 import numpy as np
 
-from nesyc_cli import asp
 from nesyc_cli.formats.records import Example
 from nesyc_cli.induction.pool import Candidate
 from nesyc_cli.scoring import SOURCES

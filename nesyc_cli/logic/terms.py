@@ -40,17 +40,22 @@ class Term:
         return not self.args and (self.name[:1].isupper() or self.name.startswith("_"))
 
 
+_UNARY = max(INFIX.values()) + 1
+
+
 def _infix(term: Term) -> str:
     if len(term.args) == 1:
-        return f"{term.name}{_operand(term.args[0], len(INFIX) + 1)}"
+        return f"{term.name}{_operand(term.args[0], _UNARY)}"
     left, right = term.args
     level = INFIX[term.name]
     return f"{_operand(left, level)}{term.name}{_operand(right, level + 1)}"
 
 
 def _operand(term: Term | int, level: int) -> str:
-    inner = isinstance(term, Term) and term.name in INFIX and len(term.args) == 2
-    return f"({term})" if inner and INFIX[term.name] < level else str(term)
+    """An operand, in parentheses where its operator binds less tightly than `level`."""
+    if isinstance(term, Term) and len(term.args) == 2 and INFIX.get(term.name, level) < level:
+        return f"({term})"
+    return str(term)
 
 
 class TermSyntaxError(ValueError):
