@@ -37,14 +37,12 @@ class Candidate:
     def size(self) -> int:
         return sum(u.size for u in self.body)
 
-    def rule(self, action: Term) -> rules.Rule:
-        return rules.constraint(action, _renumber(self.body))
-
-    def text(self, action: Term) -> str:
-        return self.outside.text if self.outside else str(self.rule(action))
-
     def record(self, action: Term) -> asp.Rule:
-        return self.outside or as_record(self.rule(action))
+        return self.outside or _constraint_record(action, self.body)
+
+
+def _constraint_record(action: Term, body: Sequence[Unit]) -> asp.Rule:
+    return as_record(rules.constraint(action, _renumber(body)))
 
 
 def as_record(rule: rules.Rule) -> asp.Rule:
@@ -134,7 +132,7 @@ def grow(
                 if text not in state.proposed:
                     proposals.append((state, text))
     outside = asp.load_rules("\n".join(t for _, t in proposals), "<model>").rules if proposals else []
-    own = [as_record(rules.constraint(state.action, _renumber([u]))) for state, u in units]
+    own = [_constraint_record(state.action, [u]) for state, u in units]
     covers = coverage(own + outside, example_set, bk_rules)
     for (state, unit), cover in zip(units, covers[: len(own)], strict=True):
         state.units[unit] = Candidate((unit,), cover)
