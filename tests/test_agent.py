@@ -5,7 +5,7 @@ import json
 import pytest
 
 from nesyc_cli import asp
-from nesyc_cli.agent import agent
+from nesyc_cli.agent import agent, runner
 from nesyc_cli.cli import app
 from nesyc_cli.envs import make_env
 from nesyc_cli.envs.ground_truth import expert_rules
@@ -32,8 +32,13 @@ def test_plans_from_expert_rules_execute_and_reach_the_goal(env_name):
     env.close()
 
 
+def _run(env, setting, method="nesyc", episodes=1, rules=None):
+    config = runner.RunConfig(env, setting, episodes, rules=rules, agent=agent.AgentConfig(method=method))
+    return runner.run(config)
+
+
 def _first_episode(method, rules=None):
-    report = agent.run("household", "high", 1, 0, method, rules=rules)
+    report = _run("household", "high", method, rules=rules)
     return report.episodes[0], report.final_rules
 
 
@@ -55,7 +60,7 @@ def test_a_precondition_that_no_longer_holds_is_dropped(tmp_path):
     wrong = ":- action(go_to(R),T), holds(hand_empty,T).  "
     rules = tmp_path / "rules.lp"
     rules.write_text(expert_rules("household", "static", 0) + "% hi=0.10 rejects=1\n" + wrong.strip() + "\n")
-    report = agent.run("household", "static", 1, 0, "nesyc", rules=str(rules))
+    report = _run("household", "static", rules=str(rules))
     assert wrong.strip() not in report.final_rules.text
     assert report.episodes[0].success
 
@@ -77,7 +82,7 @@ def test_run_is_deterministic_under_a_seed(runner, tmp_path):
                 "--seed",
                 "3",
                 "--json",
-                "--log",
+                "-o",
                 str(log),
             ],
         )
@@ -91,14 +96,16 @@ def test_run_is_deterministic_under_a_seed(runner, tmp_path):
 
 
 def test_tabletop_high_learns_a_grip_rule_after_a_failed_grasp():
-    report = agent.run("tabletop", "high", 1, 0, "nesyc")
+    report = _run("tabletop", "high")
     episode = report.episodes[0]
     failed_grasps = [
         s for s in episode.log.trajectory if s.action_atom.startswith("grasp(") and not s.affordance
     ]
     assert failed_grasps, "the high setting brings objects that need another grip"
-    examples = agent.seed_examples("tabletop")
-    before = agent.starting_rules("tabletop", "nesyc", examples, None, 0, agent.AgentConfig())
+    examples = runner.seed_examples("tabletop")
+    before = asp.load_rules(
+        runner.starting_rules("tabletop", "nesyc", examples, None, 0, agent.AgentConfig())
+    )
     new = {r.text for r in report.final_rules.of_kind(asp.PRECONDITION) if r.action == "grasp"} - {
         r.text for r in before.of_kind(asp.PRECONDITION)
     }
@@ -113,3 +120,54 @@ def test_render_writes_a_contact_sheet_per_episode(runner, tmp_path):
     sheets = list(tmp_path.glob("*/contact_sheet.png"))
     assert len(sheets) == 1 and sheets[0].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert len(list(sheets[0].parent.glob("step_*.png"))) >= 2
+
+
+def test_rules_out_is_the_rule_file_induce_writes(runner, tmp_path):
+    from nesyc_cli.data import data_path
+
+    seed_set = str(data_path("experiences", "crafting_complete.jsonl"))
+    examples, induced = tmp_path / "examples.jsonl", tmp_path / "induced.lp"
+    assert runner.invoke(app, ["parse", seed_set, "--parser", "facts", "-o", str(examples)]).exit_code == 0
+    result = runner.invoke(app, ["induce", str(examples), "--lambda", "0.3", "-o", str(induced)])
+    assert result.exit_code == 0, result.stderr
+    run = ["run", "--env", "crafting", "-m", "norefine", "-n", "1"]
+    new, old = tmp_path / "new.lp", tmp_path / "old.lp"
+    assert (
+        runner.invoke(app, [*run, "--rules-out", str(new), "-o", str(tmp_path / "new.jsonl")]).exit_code == 0
+    )
+    assert (
+        runner.invoke(app, [*run, "--save-rules", str(old), "--log", str(tmp_path / "old.jsonl")]).exit_code
+        == 0
+    )
+    assert new.read_bytes() == old.read_bytes() == induced.read_bytes()
+    assert (tmp_path / "new.jsonl").read_bytes() == (tmp_path / "old.jsonl").read_bytes()
+    assert "\n% ---- craftplank/3\n" in new.read_text()
+
+
+def test_verbosity_levels_choose_what_the_run_says(runner):
+    run = ["run", "--env", "crafting", "-m", "clmasp", "-n", "1"]
+    quiet, verbose = runner.invoke(app, run), runner.invoke(app, [*run, "-v"])
+    assert quiet.exit_code == verbose.exit_code == 0, quiet.stderr
+    header = "crafting/static/clmasp/s0/0000: clmasp with "
+    for result in (quiet, verbose):
+        assert header in result.stderr and "\n  SUCCESS: GC 1.00" in result.stderr
+    assert "  plan: " not in quiet.stderr and "   1. " not in quiet.stderr
+    assert "  plan: " in verbose.stderr and "   1. " in verbose.stderr
+
+
+def test_run_refuses_two_writers_on_stdout(runner):
+    result = runner.invoke(app, ["run", "--env", "crafting", "--json", "-o", "-"])
+    assert result.exit_code == 2
+    assert result.stderr == "nesyc: error: --json and -o - both write to stdout; give -o a file\n"
+
+
+def test_run_log_on_stdout_is_readable_by_parse(runner, tmp_path):
+    result = runner.invoke(app, ["run", "--env", "crafting", "-m", "clmasp", "-n", "2", "-o", "-"])
+    assert result.exit_code == 0, result.stderr
+    episodes = [json.loads(line) for line in result.stdout.splitlines()]
+    assert [e["episode"] for e in episodes] == [f"crafting/static/clmasp/s0/000{i}" for i in (0, 1)]
+    log = tmp_path / "run.jsonl"
+    log.write_text(result.stdout)
+    parsed = runner.invoke(app, ["parse", str(log), "--parser", "facts"])
+    assert parsed.exit_code == 0, parsed.stderr
+    assert len(parsed.stdout.splitlines()) == sum(len(e["trajectory"]) for e in episodes)

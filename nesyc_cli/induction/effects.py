@@ -23,6 +23,9 @@ from nesyc_cli.logic import rules, terms
 from nesyc_cli.logic.rules import Literal, comparison, holds
 from nesyc_cli.logic.terms import Term, parse_atom, rename, substitute, unify
 
+# literals tying a new constant to the action's arguments kept per constant: bounds the effect search
+MAX_TIE_LITERALS = 6
+
 
 @dataclass(frozen=True)
 class EffectCandidate:
@@ -124,7 +127,7 @@ def _binders(constant: str, facts, binding: dict[str, str], variables: list[str]
         lifted = lift_fact(fact, local, fresh)
         if not fresh and y1 in terms.variables(lifted) and mentions(lifted, variables):
             out.add(wrap(lifted, fluent))
-    return sorted(out, key=str)[:6]
+    return sorted(out, key=str)[:MAX_TIE_LITERALS]
 
 
 def evaluate(
