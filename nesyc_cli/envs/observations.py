@@ -38,9 +38,9 @@ def _slot(arg) -> str | None:
     return arg.name[len(_MARK) :] if isinstance(arg, Term) and arg.name.startswith(_MARK) else None
 
 
-def _unify(pattern: Term, atom: Term, binding: dict, extend: bool = True) -> dict | None:
-    """The binding (slot -> its values) extended by matching `atom`, or None; with `extend` False every
-    slot must be bound already."""
+def _slot_binding(pattern: Term, atom: Term, binding: dict, extend: bool = True) -> dict | None:
+    """`binding` (slot -> its values) extended by what `terms.unify` matches in `atom`, or None; with
+    `extend` False every slot must be bound already."""
     found: dict[str, str] = {}
     if not unify(pattern, atom, found):
         return None
@@ -83,7 +83,9 @@ class Compiled:
         for pattern in self.remove:
             if any(isinstance(a, Term) and a.name == "_" for a in pattern.args):
                 for atom in [
-                    a for a in state if _unify(pattern, parse_atom(a), binding, extend=False) is not None
+                    a
+                    for a in state
+                    if _slot_binding(pattern, parse_atom(a), binding, extend=False) is not None
                 ]:
                     state.discard(atom)
             else:
@@ -219,7 +221,7 @@ class Renderer:
             pool = state if pattern in c.add else statics
             found = set()
             for atom in pool:
-                b = _unify(pattern, parse_atom(atom), {k: v for k, v in binding.items() if k != slot})
+                b = _slot_binding(pattern, parse_atom(atom), {k: v for k, v in binding.items() if k != slot})
                 if b is not None:
                     found.update(b[slot])
             values = found if values is None else values & found
@@ -269,7 +271,7 @@ class Renderer:
         for c in self.describe:
             patterns = c.remove if role == "del" else (c.add if role == "add" else c.static)
             for pattern in patterns:
-                seed = _unify(pattern, term, {})
+                seed = _slot_binding(pattern, term, {})
                 if seed is None:
                     continue
                 for binding in self._complete(c, seed, state, statics, target, target_statics):
@@ -314,7 +316,7 @@ class Renderer:
                 if slot not in {_slot(a) for a in pattern.args}:
                     continue
                 for atom in sorted(pool):
-                    b = _unify(pattern, parse_atom(atom), binding)
+                    b = _slot_binding(pattern, parse_atom(atom), binding)
                     if b is not None and b not in out:
                         out.append(b)
         return out
