@@ -68,6 +68,13 @@ class Template:
     goal: list[str] = field(default_factory=list)
     slot_patterns: dict[str, str] = field(default_factory=dict)
 
+    @property
+    def action_atom(self) -> str:
+        """The atom pattern of an action template (only action templates have one)."""
+        if self.atom is None:
+            raise InputError(f"template {self.pattern!r} has no atom; action templates need `atom:`")
+        return self.atom
+
     @cached_property
     def slots(self) -> list[str]:
         return _SLOT.findall(self.pattern)
@@ -102,8 +109,7 @@ def _fill(patterns: Iterable[str], values: dict[str, list[str]]) -> list[str]:
         combos: list[dict[str, str]] = [{}]
         for slot in dict.fromkeys(_SLOT.findall(pattern)):
             combos = [dict(c, **{slot: v}) for c in combos for v in values.get(slot, [])]
-        for combo in combos:
-            out.append(_SLOT.sub(lambda m, c=combo: c[m.group(1)], pattern))
+        out += [_substitute_slots(pattern, combo) for combo in combos]
     return out
 
 
@@ -194,7 +200,7 @@ class TemplateSet:
         for template in self.actions:
             values = template.match(command)
             if values is not None:
-                return _fill([template.atom], values)[0]
+                return _fill([template.action_atom], values)[0]
         return None
 
     def render_action(self, atom: str) -> str | None:
@@ -204,22 +210,20 @@ class TemplateSet:
         except TermSyntaxError:
             return None
         for template in self.actions:
-            lifted = parse_atom(_SLOT.sub(lambda m: m.group(1).upper() + "_SLOT", template.atom))
+            lifted = parse_atom(_lift_slots(template.action_atom))
             binding: dict[str, str] = {}
             if unify(lifted, target, binding):
                 # a command written as the atom itself keeps constants as they are
-                verbatim = template.pattern.replace(" ", "") == template.atom.replace(" ", "")
-                return _SLOT.sub(
-                    lambda m, b=binding, v=verbatim: _shown(b[m.group(1).upper() + "_SLOT"], v),
-                    template.pattern,
-                )
+                verbatim = template.pattern.replace(" ", "") == template.action_atom.replace(" ", "")
+                shown = {s: _shown(binding[s.upper() + "_SLOT"], verbatim) for s in template.slots}
+                return _substitute_slots(template.pattern, shown)
         return None
 
     def action_slots(self) -> dict[tuple[str, int], list[str]]:
         """For every action the templates can say, (name, arity) -> the slot name of each argument."""
         out: dict[tuple[str, int], list[str]] = {}
         for template in self.actions:
-            atom = parse_atom(_SLOT.sub(lambda m: m.group(1).upper() + "_SLOT", template.atom))
+            atom = parse_atom(_lift_slots(template.action_atom))
             slots = [str(a)[: -len("_SLOT")].lower() if str(a).endswith("_SLOT") else "" for a in atom.args]
             out.setdefault(atom.signature, slots)
         return out
@@ -235,13 +239,22 @@ class TemplateSet:
         return None
 
 
+def _substitute_slots(pattern: str, values: dict[str, str]) -> str:
+    return _SLOT.sub(lambda m: values[m.group(1)], pattern)
+
+
+def _lift_slots(pattern: str) -> str:
+    """`pick_up({object},{place})` -> `pick_up(OBJECT_SLOT,PLACE_SLOT)`, a term with one variable per slot."""
+    return _SLOT.sub(lambda m: m.group(1).upper() + "_SLOT", pattern)
+
+
 def _shown(constant: str, verbatim: bool) -> str:
     return constant if verbatim else to_display(constant)
 
 
 def resolve_name(name: str, known: Iterable[str]) -> str:
     """`tomato` -> `tomato_1` when exactly one known constant is tomato_<number>."""
-    names = set()
+    names: set[str] = set()
     for atom in known:
         try:
             names.update(str(c) for c in _constants_of(parse_atom(atom)))
