@@ -42,3 +42,14 @@ class PlanningError(NesycError):
 
 class EnvError(NesycError):
     """An environment that cannot be built or used as asked."""
+
+
+class LimitError(NesycError):
+    """A grounding or solving that went past its time or size limit (`kind` is "time" or "size")."""
+
+    def __init__(self, message: str, kind: str = "time"):
+        super().__init__(message)
+        self.kind = kind
+
+    def __reduce__(self):
+        return (type(self), (str(self), self.kind))

@@ -84,9 +84,7 @@ class ExampleSet:
 
     def __init__(self, examples: Sequence[Example]):
         self.examples = list(examples)
-        self.facts = "\n".join(
-            asp.example_facts(i, e.state, e.action, e.statics) for i, e in enumerate(self.examples)
-        )
+        self.facts = asp.batch_facts((e.state, e.action, e.statics) for e in self.examples)
 
     def __len__(self) -> int:
         return len(self.examples)

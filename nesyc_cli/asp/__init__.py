@@ -1,11 +1,13 @@
 """The only package that talks to clingo.
 
 `program` reads untrusted rule text, `solver` wraps clingo.Control, `batch` scores many rules on many
-examples in one solve, and `shape` tells the planner how a rule uses time. Clingo symbols become plain
+examples in one solve, and `shape` tells the planner how a rule uses time, and `limits` bounds every grounding and solving in time and size. Clingo symbols become plain
 Python data at this boundary.
 """
 
-from nesyc_cli.asp.batch import BatchOutcome, evaluate_batch, evaluate_one, example_facts
+from nesyc_cli.asp import limits
+from nesyc_cli.asp.batch import BatchOutcome, Facts, batch_facts, evaluate_batch, evaluate_one, example_facts
+from nesyc_cli.asp.limits import Limits
 from nesyc_cli.asp.program import (
     ADD,
     BACKGROUND,
@@ -30,16 +32,20 @@ __all__ = [
     "KIND_ORDER",
     "PRECONDITION",
     "BatchOutcome",
+    "Facts",
+    "Limits",
     "Program",
     "Rule",
     "RuleShape",
     "SolveResult",
     "Solver",
+    "batch_facts",
     "check_syntax",
     "evaluate_batch",
     "evaluate_one",
     "example_facts",
     "load_rule_file",
+    "limits",
     "load_rules",
     "rule_shape",
     "solve_text",

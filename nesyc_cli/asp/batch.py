@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import time
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
@@ -9,69 +10,171 @@ from functools import lru_cache
 import clingo
 import clingo.ast as cast
 
-from nesyc_cli.asp.program import ADD, DELETE, EXAMPLE_VAR, PRECONDITION, Rule, load_rules, parse_statements
+from nesyc_cli.asp.program import (
+    ADD,
+    BACKGROUND,
+    DELETE,
+    EXAMPLE_VAR,
+    PRECONDITION,
+    Rule,
+    function_of,
+    load_rules,
+    parse_statements,
+)
+from nesyc_cli.asp.limits import Limits, current, run_in_child
 from nesyc_cli.asp.solver import Solver, solve_text
 from nesyc_cli.errors import RuleError
 
 
 class _AddExampleArgument(cast.Transformer):
-    """Give every predicate atom an example argument, so one program evaluates all examples at once."""
+    """Give the atoms of example-dependent predicates an example argument, so one program evaluates all
+    examples at once. Atoms of the other predicates mean the same in every example and stay as they are."""
 
-    def __init__(self, variable: cast.AST):
-        self.variable = variable
+    def __init__(self, variable: cast.AST, dependent: frozenset[tuple[str, int]] | None):
+        self.variable, self.dependent = variable, dependent
 
     def visit_SymbolicAtom(self, node: cast.AST) -> cast.AST:
         term = node.symbol
         if term.ast_type == cast.ASTType.UnaryOperation:
             inner = term.argument
-            if inner.ast_type == cast.ASTType.Function:
+            if inner.ast_type == cast.ASTType.Function and self._depends(inner.name, len(inner.arguments)):
                 return node.update(symbol=term.update(argument=self._extend(inner)))
             return node
-        if term.ast_type == cast.ASTType.Function:
+        if term.ast_type == cast.ASTType.Function and self._depends(term.name, len(term.arguments)):
             return node.update(symbol=self._extend(term))
-        if term.ast_type == cast.ASTType.SymbolicTerm and term.symbol.type == clingo.SymbolType.Function:
+        if (
+            term.ast_type == cast.ASTType.SymbolicTerm
+            and term.symbol.type == clingo.SymbolType.Function
+            and self._depends(term.symbol.name, len(term.symbol.arguments))
+        ):
             return node.update(symbol=cast.Function(term.location, term.symbol.name, [self.variable], 0))
         return node
 
+    def _depends(self, name: str, arity: int) -> bool:
+        return self.dependent is None or (name, arity) in self.dependent
+
     def _extend(self, fn: cast.AST) -> cast.AST:
         return fn.update(arguments=[self.variable, *fn.arguments])
+
+
+class _Signatures(cast.Transformer):
+    """The (name, arity) of every predicate atom in a statement part."""
+
+    def __init__(self) -> None:
+        self.found: set[tuple[str, int]] = set()
+
+    def visit_SymbolicAtom(self, node: cast.AST) -> cast.AST:
+        fn, _ = function_of(node.symbol)
+        if fn is not None:
+            self.found.add((fn.name, len(fn.arguments)))
+        elif node.symbol.ast_type == cast.ASTType.SymbolicTerm:
+            symbol = node.symbol.symbol
+            if symbol.type == clingo.SymbolType.Function:
+                self.found.add((symbol.name, len(symbol.arguments)))
+        return node
+
+
+class Facts(str):
+    """The facts text of a set of examples, knowing which predicates its statics use."""
+
+    signatures: frozenset[tuple[str, int]] = frozenset()
+
+
+_EXAMPLE_PREDICATES = frozenset({("holds", 2), ("action", 2)})
+
+
+def batch_facts(examples: Iterable[tuple[Iterable[str], str | None, Iterable[str]]]) -> Facts:
+    """The facts of (state, action, statics) transitions, example i with example argument i."""
+    rows = list(examples)
+    facts = Facts("\n".join(example_facts(i, *row) for i, row in enumerate(rows)))
+    statics = {s for _, _, row_statics in rows for s in row_statics}
+    signatures = set()
+    for text in statics:
+        symbol = clingo.parse_term(text)
+        signatures.add((symbol.name, len(symbol.arguments)))
+    facts.signatures = frozenset(signatures)
+    return facts
+
+
+@lru_cache(maxsize=1024)
+def _rule_signatures(text: str, origin: str) -> tuple[frozenset, frozenset]:
+    """Predicates in the heads and in the bodies of a rule's statements."""
+    heads, bodies = _Signatures(), _Signatures()
+    for statement in parse_statements(text, origin):
+        if statement.ast_type == cast.ASTType.Rule:
+            heads(statement.head)
+            for literal in statement.body:
+                bodies(literal)
+    return frozenset(heads.found), frozenset(bodies.found)
+
+
+def dependent_predicates(rules: Sequence[Rule], facts: str) -> frozenset[tuple[str, int]] | None:
+    """Predicates whose atoms may differ between examples: holds/2, action/2, the examples' statics, and
+    whatever a rule derives from them. None when the facts do not say which statics they hold."""
+    if not isinstance(facts, Facts):
+        return None
+    dependent = set(_EXAMPLE_PREDICATES | facts.signatures)
+    # preconditions and effects only derive holds/2 or violations: only background rules define predicates
+    signatures = [_rule_signatures(rule.text, rule.origin) for rule in rules if rule.kind == BACKGROUND]
+    changed = True
+    while changed:
+        changed = False
+        for heads, bodies in signatures:
+            if not heads <= dependent and (bodies & dependent or heads & dependent):
+                dependent |= heads
+                changed = True
+    return frozenset(dependent)
 
 
 _INDEX = "__NESYC_INDEX__"
 
 
 @lru_cache(maxsize=100_000)
-def _batch_statements(text: str, origin: str, kind: str, fluent: str | None) -> tuple[str, ...]:
+def _batch_statements(
+    text: str, origin: str, kind: str, fluent: str | None, dependent: frozenset[tuple[str, int]] | None
+) -> tuple[str, ...]:
     """One rule rewritten for batch evaluation, with a placeholder for its index (cached by text)."""
     pos = cast.Position("<batch>", 1, 1)
-    transformer = _AddExampleArgument(cast.Variable(cast.Location(pos, pos), EXAMPLE_VAR))
+    transformer = _AddExampleArgument(cast.Variable(cast.Location(pos, pos), EXAMPLE_VAR), dependent)
+    example_free = False
+    if dependent is not None and kind == BACKGROUND:
+        heads, bodies = _rule_signatures(text, origin)
+        example_free = not (heads | bodies) & dependent
     out: list[str] = []
     for statement in parse_statements(text, origin):
         if statement.ast_type != cast.ASTType.Rule:
+            continue
+        head = statement.head
+        constraint = (
+            head.ast_type == cast.ASTType.Literal and head.atom.ast_type == cast.ASTType.BooleanConstant
+        )
+        if example_free:  # the same in every example: grounded once, not once per example
+            body = "; ".join(str(b) for b in statement.body)
+            out.append(f"__global_viol({_INDEX}) :- {body}." if constraint else str(statement))
             continue
         body = "; ".join([f"__ex({EXAMPLE_VAR})"] + [str(transformer(b)) for b in statement.body])
         if kind == PRECONDITION:
             out.append(f"__viol({EXAMPLE_VAR},{_INDEX}) :- {body}.")
         elif kind in (ADD, DELETE):
             out.append(f"__{kind}({EXAMPLE_VAR},{_INDEX},{fluent}) :- {body}.")
+        elif constraint:
+            out.append(f"__bgviol({EXAMPLE_VAR},{_INDEX}) :- {body}.")
         else:
-            head = statement.head
-            if head.ast_type == cast.ASTType.Literal and head.atom.ast_type == cast.ASTType.BooleanConstant:
-                out.append(f"__bgviol({EXAMPLE_VAR},{_INDEX}) :- {body}.")
-            else:
-                out.append(f"{transformer(head)} :- {body}.")
+            out.append(f"{transformer(head)} :- {body}.")
     return tuple(out)
 
 
-def _batch_text(rules: Sequence[Rule]) -> str:
-    """Rewrite rules so that violations and effects are reported per example and per rule index."""
-    out = [
-        statement.replace(_INDEX, str(index))
-        for index, rule in enumerate(rules)
-        for statement in _batch_statements(rule.text, rule.origin, rule.kind, rule.fluent)
-    ]
-    out.append("#show __viol/2. #show __bgviol/2. #show __add/3. #show __delete/3.")
-    return "\n".join(out)
+def _batch_text(rules: Sequence[Rule], dependent: frozenset[tuple[str, int]] | None) -> tuple[str, list[int]]:
+    """Rules rewritten so that violations and effects are reported per example and per rule index, and
+    for each line of the text, the index of its rule."""
+    out: list[str] = []
+    owners: list[int] = []
+    for index, rule in enumerate(rules):
+        for statement in _batch_statements(rule.text, rule.origin, rule.kind, rule.fluent, dependent):
+            out.append(statement.replace(_INDEX, str(index)))
+            owners.append(index)
+    out.append("#show __viol/2. #show __bgviol/2. #show __add/3. #show __delete/3. #show __global_viol/1.")
+    return "\n".join(out), owners
 
 
 def example_facts(index: int, state: Iterable[str], action: str | None, statics: Iterable[str]) -> str:
@@ -97,22 +200,58 @@ class BatchOutcome:
 
 
 def evaluate_batch(rules: Sequence[Rule], facts: str, options: Iterable[str] = ()) -> BatchOutcome:
-    """Ground all rules against all examples' facts in one program and solve once."""
-    solver = Solver(options)
-    solver.add(facts, origin="<examples>")
-    solver.add(_batch_text(rules), origin="<rules>")
-    solver.ground([("base", [])])
-    result = solver.solve(models=1, shown_only=True)
+    """Ground all rules against all examples' facts in one program and solve once.
+
+    The work runs in a child process that starts from the examples' facts, grounded once per fact set, and
+    that ends at the time limit or on Ctrl-C. Raises RuleError when a constraint that no example can change
+    is violated or when no answer set exists, and LimitError past the limits.
+    """
+    limits = current()
+    template = _template(facts, tuple(options))
+    text, owners = _batch_text(rules, dependent_predicates(rules, facts))
+
+    def describe(line: int) -> tuple[str, str]:
+        rule = rules[owners[line - 1]]
+        return (f"{rule.origin}:{rule.line}" if rule.line else rule.origin), rule.text
+
+    def work() -> BatchOutcome:
+        template.restart(limits)
+        template.add(text, origin="<rules>", describe=describe)
+        template.ground([("base", [])])
+        return _outcome(rules, template.symbols(models=1))
+
+    deadline = None if limits.seconds is None else time.monotonic() + limits.seconds
+    return run_in_child(work, deadline, limits)
+
+
+def _template(facts: str, options: tuple[str, ...]) -> Solver:
+    """A solver with the examples' facts grounded; kept with a Facts object, so each batch starts there."""
+    templates = facts.__dict__.setdefault("templates", {}) if isinstance(facts, Facts) else {}
+    if options not in templates:
+        solver = Solver(options, Limits(seconds=None, ground_rules=None))
+        solver.add_facts(facts, origin="<examples>")
+        templates[options] = solver
+    return templates[options]
+
+
+def _outcome(rules: Sequence[Rule], models: list[list[clingo.Symbol]]) -> BatchOutcome:
+    if not models:
+        raise RuleError("the rules have no answer set on these examples; check their constraints and choices")
     outcome = BatchOutcome({i: set() for i in range(len(rules))}, {}, {}, set())
-    if not result.models:
-        raise RuleError("the background knowledge has no answer set on these examples; check its constraints")
-    for text in result.models[0]:
-        value = clingo.parse_term(text)
+    for value in models[0]:
         args = value.arguments
         if value.name == "__viol":
             outcome.violations[args[1].number].add(args[0].number)
         elif value.name == "__bgviol":
             outcome.background_violations.add(args[0].number)
+        elif value.name == "__global_viol":
+            rule = rules[args[0].number]
+            raise RuleError(
+                f"the constraint `{rule.text}` is violated whatever the example, so the program has no "
+                "answer set; fix or remove it",
+                rule.origin,
+                rule.line or None,
+            )
         else:
             target = outcome.adds if value.name == "__add" else outcome.deletes
             target.setdefault(args[1].number, {}).setdefault(args[0].number, set()).add(str(args[2]))

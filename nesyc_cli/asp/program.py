@@ -104,7 +104,23 @@ class Log:
         return None
 
 
+def refuse_non_ascii(text: str, origin: str) -> None:
+    """Clingo's names are ASCII, and its messages about other bytes crash its logger: refuse them first."""
+    if text.isascii():
+        return
+    for number, line in enumerate(_blank_comments(text).splitlines(), start=1):
+        for column, char in enumerate(line, start=1):
+            if not char.isascii():
+                raise RuleError(
+                    f"non-ASCII character {char!r} in column {column}: clingo names are ASCII; "
+                    'rename it (e.g. cafe) or quote it as a string ("café")',
+                    origin,
+                    number,
+                )
+
+
 def parse_statements(text: str, origin: str) -> list[cast.AST]:
+    refuse_non_ascii(text, origin)
     log = Log()
     statements: list[cast.AST] = []
     try:
@@ -114,14 +130,33 @@ def parse_statements(text: str, origin: str) -> list[cast.AST]:
     return statements
 
 
-def _check_grounds(text: str, origin: str) -> None:
+def _check_safe(text: str, rule_ends: Sequence[tuple[int, int, bool]], origin: str) -> None:
+    """Clingo's safety check, without instantiating anything: every rule gets a body atom that is never true.
+
+    `rule_ends` are the (line, column just past the final '.', has a body) of the rules in `text`.
+    """
     log = Log()
     control = clingo.Control(["--warn=none"], logger=log, message_limit=5)
     try:
-        control.add("base", [], text)
+        control.add("base", [], _never_fire(text, rule_ends))
         control.ground([("base", [])])
     except RuntimeError as exc:
         raise log.first_error(origin) or RuleError(str(exc), origin) from None
+
+
+def _never_fire(text: str, rule_ends: Sequence[tuple[int, int, bool]]) -> str:
+    """The text with `__nesyc_never` added to the body of every rule, on the same lines."""
+    lines = text.encode().split(b"\n")
+    edits: dict[int, list[tuple[int, bytes]]] = {}
+    for line, column, has_body in rule_ends:
+        extra = b"; __nesyc_never" if has_body else b" :- __nesyc_never"
+        edits.setdefault(line - 1, []).append((column - 2, extra))
+    for number, inserts in edits.items():
+        line = lines[number]
+        for column, extra in sorted(inserts, reverse=True):
+            line = line[:column] + extra + line[column:]
+        lines[number] = line
+    return b"\n".join(lines).decode()
 
 
 def function_of(term: cast.AST) -> tuple[cast.AST | None, bool]:
@@ -176,14 +211,14 @@ def _classify(statement: cast.AST) -> tuple[str, str | None, str | None]:
     return BACKGROUND, None, None
 
 
-def _source_slice(lines: list[str], loc: cast.Location) -> str:
+def _source_slice(lines: list[bytes], loc: cast.Location) -> str:
     begin, end = loc.begin, loc.end
     if begin.line == end.line:
-        return lines[begin.line - 1][begin.column - 1 : end.column - 1]
+        return lines[begin.line - 1][begin.column - 1 : end.column - 1].decode()
     parts = [lines[begin.line - 1][begin.column - 1 :]]
     parts += lines[begin.line : end.line - 1]
     parts.append(lines[end.line - 1][: end.column - 1])
-    return "\n".join(parts)
+    return b"\n".join(parts).decode()
 
 
 def load_rules(text: str, origin: str = "<rules>") -> Program:
@@ -191,12 +226,13 @@ def load_rules(text: str, origin: str = "<rules>") -> Program:
 
     Raises RuleError as ORIGIN:LINE: reason for forbidden constructs, syntax errors and unsafe variables.
     """
+    text = text.removeprefix("\ufeff")  # a byte-order mark from some editors is not part of the program
     _refuse_unsafe_constructs(text, origin)
     statements = parse_statements(text, origin)
-    _check_grounds(text, origin)
-    lines = text.splitlines()
+    lines = text.encode().splitlines()  # clingo's columns count bytes
     program = Program()
     comments: dict[int, str] = {}
+    rule_ends: list[tuple[int, int, bool]] = []
     for statement in statements:
         kind = statement.ast_type
         if kind == cast.ASTType.Comment:
@@ -209,6 +245,7 @@ def load_rules(text: str, origin: str = "<rules>") -> Program:
         comment = comments.get(line - 1, "")
         if kind == cast.ASTType.Rule:
             rule_kind, action, fluent = _classify(statement)
+            rule_ends.append((loc.end.line, loc.end.column, bool(statement.body)))
         else:
             rule_kind, action, fluent = BACKGROUND, None, None
         program.rules.append(
@@ -222,6 +259,7 @@ def load_rules(text: str, origin: str = "<rules>") -> Program:
                 comment=comment,
             )
         )
+    _check_safe(text, rule_ends, origin)
     return program
 
 

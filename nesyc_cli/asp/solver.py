@@ -2,13 +2,23 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+import time
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 
 import clingo
 
-from nesyc_cli.asp.program import Log
-from nesyc_cli.errors import NesycError, RuleError
+from nesyc_cli.asp.limits import (
+    Exceeded,
+    GroundCounter,
+    Limits,
+    current,
+    heaviest_statement,
+    inside_clingo,
+    limit_error,
+)
+from nesyc_cli.asp.program import Log, refuse_non_ascii
+from nesyc_cli.errors import LimitError, NesycError, RuleError
 
 
 def symbol_value(symbol: clingo.Symbol):
@@ -36,28 +46,89 @@ class SolveResult:
 
 
 class Solver:
-    """A thin wrapper of clingo.Control for multi-shot solving with plain-data answers."""
+    """A thin wrapper of clingo.Control for multi-shot solving with plain-data answers.
 
-    def __init__(self, options: Iterable[str] = ()):
+    Every grounding and solving of one Solver shares its limits (default: those in force, see
+    `limits.use`): the time limit counts from the Solver's creation, the size limit counts all ground rules.
+    """
+
+    def __init__(self, options: Iterable[str] = (), limits: Limits | None = None):
+        self.limits = limits or current()
+        self._deadline = None if self.limits.seconds is None else time.monotonic() + self.limits.seconds
         self._log = Log()
+        self._parts: list[tuple[str, Sequence[str], str, bool]] = []
+        self._describe: list[Callable[[int], tuple[str, str]] | None] = []
+        self._grounds: list[list[tuple[str, Sequence[int]]]] = []
+        self._counter: GroundCounter | None = None
         try:
             self._control = clingo.Control(["--warn=none", *options], logger=self._log, message_limit=5)
         except RuntimeError as exc:
             raise NesycError(f"bad clingo option in {' '.join(options)}: {exc}") from None
 
+    def restart(self, limits: Limits) -> None:
+        """Count time and ground rules afresh from here, under `limits`."""
+        self.limits = limits
+        self._deadline = None if limits.seconds is None else time.monotonic() + limits.seconds
+        self._counter = None
+
     def add(
-        self, text: str, part: str = "base", params: Sequence[str] = (), origin: str = "<program>"
+        self,
+        text: str,
+        part: str = "base",
+        params: Sequence[str] = (),
+        origin: str = "<program>",
+        describe: Callable[[int], tuple[str, str]] | None = None,
     ) -> None:
+        """Add program text; `describe(line)` gives (FILE:LINE, rule text) of the rule behind a line of it."""
+        self._add(text, part, params, origin)
+        self._parts.append((part, tuple(params), text, True))
+        self._describe.append(describe or _line_describer(text, origin))
+
+    def add_facts(self, text: str, origin: str = "<facts>") -> None:
+        """Ground facts of nesyc's own making (bounded by its input) at once, before any rule is grounded.
+
+        They are not counted against the size limit, so the observer only sees the rules' output.
+        """
+        self._add(text, "__nesyc_facts", (), origin)
+        self._parts.append(("__nesyc_facts", (), text, False))
+        self._describe.append(None)
+        with inside_clingo(self._deadline, self._stuck_message()):
+            self._control.ground([("__nesyc_facts", [])])
+        self._grounds.append([("__nesyc_facts", [])])
+
+    def _add(self, text: str, part: str, params: Sequence[str], origin: str) -> None:
+        refuse_non_ascii(text, origin)
         try:
             self._control.add(part, list(params), text)
         except RuntimeError:
             raise self._log.first_error(origin) or RuleError("syntax error", origin) from None
 
     def ground(self, parts: Sequence[tuple[str, Sequence[int]]], origin: str = "<program>") -> None:
+        if self._counter is None:
+            self._counter = GroundCounter(self.limits.ground_rules, self._deadline)
+            self._control.register_observer(self._counter)
+        call = [(name, list(args)) for name, args in parts]
+        self._grounds.append(call)
         try:
-            self._control.ground([(name, [clingo.Number(a) for a in args]) for name, args in parts])
+            with inside_clingo(self._deadline, self._stuck_message()):
+                self._control.ground([(name, [clingo.Number(a) for a in args]) for name, args in call])
+        except Exceeded as exc:
+            raise self._limit_error(exc.kind) from None
         except RuntimeError:
             raise self._log.first_error(origin) or RuleError("grounding failed", origin) from None
+
+    def _stuck_message(self) -> str:
+        if self.limits.seconds is None:
+            return ""
+        return f"{limit_error(self.limits, 'time', 'grounding')} (clingo did not stop in time)"
+
+    def _limit_error(self, kind: str) -> LimitError:
+        found = heaviest_statement([p[:3] for p in self._parts], self._grounds, [p[3] for p in self._parts])
+        if found is None:
+            return limit_error(self.limits, kind, "grounding")
+        part, line = found
+        describe = self._describe[part]
+        return limit_error(self.limits, kind, "grounding", describe(line) if describe else None)
 
     def set_external(self, atom: str, value: bool | None) -> None:
         symbol = clingo.parse_term(atom)
@@ -67,19 +138,42 @@ class Solver:
             self._control.assign_external(symbol, value)
 
     def solve(self, models: int = 1, timeout: float | None = None, shown_only: bool = True) -> SolveResult:
+        """Solve; past `timeout` seconds the result says timed_out, past the time limit LimitError."""
         self._control.configuration.solve.models = models
         found: list[list[str]] = []
+        stop = None if timeout is None else time.monotonic() + timeout
 
         def on_model(model: clingo.Model) -> None:
             found.append(sorted(str(s) for s in model.symbols(shown=shown_only, atoms=not shown_only)))
 
         with self._control.solve(on_model=on_model, async_=True) as handle:
-            finished = handle.wait(timeout) if timeout is not None else (handle.wait() or True)
-            if not finished:
-                handle.cancel()
-                return SolveResult(None, found, timed_out=True)
+            # short waits return to Python, so Ctrl-C and the clock are seen while clingo searches
+            while not handle.wait(_WAIT):
+                now = time.monotonic()
+                if stop is not None and now >= stop:
+                    handle.cancel()
+                    return SolveResult(None, found, timed_out=True)
+                if self._deadline is not None and now >= self._deadline:
+                    handle.cancel()
+                    raise limit_error(self.limits, "time", "solving")
             outcome = handle.get()
         return SolveResult(bool(outcome.satisfiable), found)
+
+    def symbols(self, models: int = 1) -> list[list[clingo.Symbol]]:
+        """The shown symbols of up to `models` answer sets (for callers that read them as clingo terms)."""
+        self._control.configuration.solve.models = models
+        found: list[list[clingo.Symbol]] = []
+
+        def on_model(model: clingo.Model) -> None:
+            found.append(model.symbols(shown=True))
+
+        with self._control.solve(on_model=on_model, async_=True) as handle:
+            while not handle.wait(_WAIT):
+                if self._deadline is not None and time.monotonic() >= self._deadline:
+                    handle.cancel()
+                    raise limit_error(self.limits, "time", "solving")
+            handle.get()
+        return found
 
     def grounded_count(self) -> int:
         """How many atoms the grounding holds so far."""
@@ -98,6 +192,18 @@ class Solver:
             if args[-1].type == clingo.SymbolType.Number and args[-1].number == time:
                 out.add(str(args[0]))
         return out
+
+
+_WAIT = 0.05
+
+
+def _line_describer(text: str, origin: str) -> Callable[[int], tuple[str, str]]:
+    lines = text.splitlines()
+
+    def describe(line: int) -> tuple[str, str]:
+        return f"{origin}:{line}", lines[line - 1].strip() if 0 < line <= len(lines) else "?"
+
+    return describe
 
 
 def solve_text(text: str, options: Iterable[str] = (), models: int = 1) -> SolveResult:
