@@ -253,15 +253,38 @@ def test_negative_preconditions_and_background_rules_apply_per_step():
 
 
 def test_unreachable_goal_atoms_are_named(blocks):
-    result = planner.plan(blocks, SUSSMAN_STATE, SUSSMAN_STATICS, ["on(a,b)", "holding(x)", "on(d,a)"])
+    statics = [*SUSSMAN_STATICS, "table(t)"]  # t is known but no block, so nothing can pick it up
+    result = planner.plan(blocks, SUSSMAN_STATE, statics, ["on(a,b)", "holding(t)", "on(t,a)"])
     assert result.status == "unreachable" and result.actions == []
-    assert result.reason == "goal atoms unreachable from this state under these rules: holding(x), on(d,a)"
-    assert result.unreachable == ["holding(x)", "on(d,a)"]
+    assert result.reason == "goal atoms unreachable from this state under these rules: holding(t), on(t,a)"
+    assert result.unreachable == ["holding(t)", "on(t,a)"]
+
+
+def test_a_goal_about_unknown_objects_says_so(blocks):
+    result = planner.plan(blocks, SUSSMAN_STATE, SUSSMAN_STATICS, ["on(a,b)", "holding(x)", "on(d,a)"])
+    assert (result.status, result.actions) == ("unknown-object", [])
+    assert result.reason == (
+        "the goal names d, x, which no state or static fact mentions; "
+        "check the spelling (a plan can only use objects of the state)"
+    )
+
+
+def test_an_empty_state_or_goal_says_so(blocks):
+    result = planner.plan(blocks, [], [], ["on(a,b)"])
+    assert (result.status, result.reason) == (
+        "empty-state",
+        "the state is empty (no fluents and no statics): give the facts to plan from",
+    )
+    with pytest.raises(
+        InputError, match=r'^the goal is empty: give at least one goal atom, e.g. --goal "on\(a,b\)"$'
+    ):
+        planner.plan(blocks, SUSSMAN_STATE, SUSSMAN_STATICS, [])
 
 
 def test_unreachable_is_found_after_the_horizon_too(blocks):
-    result = planner.plan(blocks, SUSSMAN_STATE, SUSSMAN_STATICS, ["holding(x)"], max_horizon=1)
-    assert result.reason == "goal atoms unreachable from this state under these rules: holding(x)"
+    statics = [*SUSSMAN_STATICS, "table(t)"]
+    result = planner.plan(blocks, SUSSMAN_STATE, statics, ["holding(t)"], max_horizon=1)
+    assert result.reason == "goal atoms unreachable from this state under these rules: holding(t)"
 
 
 def test_horizon_limit_is_named(blocks):
@@ -278,10 +301,9 @@ def test_timeout_is_named(blocks):
     )
 
 
-def test_empty_goal_and_goal_already_true_give_the_empty_plan(blocks):
-    for goal in ([], ["on(c,a)", "handempty"]):
-        result = planner.plan(blocks, SUSSMAN_STATE, SUSSMAN_STATICS, goal)
-        assert result.found and result.actions == [] and result.horizon == 0
+def test_a_goal_already_true_gives_the_empty_plan(blocks):
+    result = planner.plan(blocks, SUSSMAN_STATE, SUSSMAN_STATICS, ["on(c,a)", "handempty"])
+    assert result.found and result.actions == [] and result.horizon == 0
 
 
 def test_bad_atoms_and_rules_the_planner_cannot_place(blocks):
@@ -422,9 +444,9 @@ def test_cli_failures_are_one_line(runner, tmp_path):
     assert (result.exit_code, result.stdout) == (1, "")
     assert result.stderr == "nesyc: error: no plan within --max-horizon 5 steps; raise it\n"
     result = runner.invoke(app, [*base, "--goal", "holding(zz)"])
-    assert (
-        result.stderr
-        == "nesyc: error: goal atoms unreachable from this state under these rules: holding(zz)\n"
+    assert result.stderr == (
+        "nesyc: error: the goal names zz, which no state or static fact mentions; "
+        "check the spelling (a plan can only use objects of the state)\n"
     )
     result = runner.invoke(app, [*base, "--goal", "on(c,a)"])
     assert (result.exit_code, result.stdout) == (0, "")
@@ -491,7 +513,7 @@ def test_a_state_that_violates_the_constraints_is_reported(blocks):
     assert planner.plan(
         rules, ["on(a,b)", "clear(a)", "ontable(b)", "handempty"], ["block(a)", "block(b)"], ["holding(a)"]
     ).actions == ["unstack(a,b)"]
-    unreachable = planner.plan(rules, ["on(a,a)", "handempty"], ["block(a)"], ["holding(zz)"])
+    unreachable = planner.plan(rules, ["on(a,a)", "handempty"], ["block(a)", "table(t)"], ["holding(t)"])
     assert unreachable.status == "inconsistent"
 
 

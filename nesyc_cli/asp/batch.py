@@ -10,6 +10,7 @@ from functools import lru_cache
 import clingo
 import clingo.ast as cast
 
+from nesyc_cli.asp.limits import Limits, current, run_in_child
 from nesyc_cli.asp.program import (
     ADD,
     BACKGROUND,
@@ -21,7 +22,6 @@ from nesyc_cli.asp.program import (
     load_rules,
     parse_statements,
 )
-from nesyc_cli.asp.limits import Limits, current, run_in_child
 from nesyc_cli.asp.solver import Solver, solve_text
 from nesyc_cli.errors import RuleError
 

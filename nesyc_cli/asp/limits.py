@@ -49,12 +49,13 @@ class Limits:
     size_option: str = "--ground-limit"
 
 
-_current: ContextVar[Limits] = ContextVar("nesyc_limits", default=Limits())
+_DEFAULTS = Limits()
+_current: ContextVar[Limits | None] = ContextVar("nesyc_limits", default=None)
 
 
 def current() -> Limits:
     """The limits in force: those of the innermost `use`, else the defaults."""
-    return _current.get()
+    return _current.get() or _DEFAULTS
 
 
 @contextmanager

@@ -32,19 +32,21 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from functools import lru_cache
 
-from nesyc_cli.errors import InputError, PlanningError, UsageError
+from nesyc_cli.errors import InputError, LimitError, PlanningError, UsageError
 from nesyc_cli.logic.terms import Term, TermSyntaxError, constants, parse_atom
 
 DEFAULT_MAX_HORIZON = 30
 _EXTRA_RELAXED_STEPS = 20  # after the horizon: grounding-only steps spent deciding unreachability
 _SOLVER_OPTIONS = ("-t", "1")
 
-FOUND, UNREACHABLE, HORIZON, TIMEOUT, INCONSISTENT = (
+FOUND, UNREACHABLE, HORIZON, TIMEOUT, INCONSISTENT, EMPTY_STATE, UNKNOWN_OBJECT = (
     "found",
     "unreachable",
     "horizon",
     "timeout",
     "inconsistent",
+    "empty-state",
+    "unknown-object",
 )
 
 
@@ -260,12 +262,16 @@ def plan(
     max_horizon: int = DEFAULT_MAX_HORIZON,
     timeout: float | None = None,
     options: Sequence[str] = (),
+    ground_limit: int | None = None,
 ) -> PlanResult:
     """The shortest plan from `state` (fluents) and `statics` to a state where every `goal` atom holds.
 
     Never raises for an unsolvable task: the result's status says which limit was hit (`reason` is the
-    message for a user). `options` go to clingo after the planner's own (`-t 1`). Raises InputError for
-    atoms that do not parse and PlanningError for rules the planner cannot place in time.
+    message for a user). `timeout` bounds grounding and solving together (default: the time limit in
+    force, see asp.limits), `ground_limit` the ground rules (default: the size limit in force). `options`
+    go to clingo after the planner's own (`-t 1`). Raises InputError for atoms that do not parse or an
+    empty goal, PlanningError for rules the planner cannot place in time, and LimitError past the
+    ground limit.
     """
     from nesyc_cli import asp
 
@@ -278,9 +284,16 @@ def plan(
         raise UsageError("--max-horizon must be 0 or more")
     if timeout is not None and timeout <= 0:
         raise UsageError("--timeout must be more than 0 seconds")
+    if not goal:
+        raise InputError('the goal is empty: give at least one goal atom, e.g. --goal "on(a,b)"')
     tr = translate(program)
     if set(goal) <= set(state):
         return PlanResult([], 0, time.perf_counter() - started)
+    unfit = _unfit_task(state, statics, goal)
+    if unfit is not None:
+        return PlanResult([], 0, time.perf_counter() - started, *unfit)
+    limits = _limits(timeout, ground_limit)
+    timeout = limits.seconds
     deadline = None if timeout is None else started + timeout
 
     def result(status: str, horizon: int, reason: str, unreachable: Sequence[str] = ()) -> PlanResult:
@@ -290,7 +303,61 @@ def plan(
                 "the state violates the rules' constraints at time 0 (no answer set even without the "
                 "goal); check the state and the background rules"
             )
+            if not _consistent(tr, (), (), options):
+                reason = (
+                    "the rules have no answer set whatever the state (a constraint such as `:- a.` always "
+                    "fires); check the rules' constraints and facts"
+                )
         return PlanResult([], horizon, time.perf_counter() - started, status, reason, list(unreachable))
+
+    try:
+        return _search(tr, state, statics, goal, max_horizon, deadline, options, limits, started, result)
+    except LimitError as exc:
+        if exc.kind != "time":
+            raise
+        return result(
+            TIMEOUT,
+            0,
+            f"no plan found within --timeout {timeout:g}s (grounding or solving was still running); "
+            "raise --timeout",
+        )
+
+
+def _limits(timeout: float | None, ground_limit: int | None):
+    from dataclasses import replace
+
+    from nesyc_cli import asp
+
+    limits = asp.limits.current()
+    if timeout is not None:
+        limits = replace(limits, seconds=timeout, time_option="--timeout")
+    if ground_limit is not None:
+        limits = replace(limits, ground_rules=ground_limit)
+    return limits
+
+
+def _unfit_task(state: Sequence[str], statics: Sequence[str], goal: Sequence[str]) -> tuple[str, str] | None:
+    """(status, reason) when no plan can start: an empty state, or a goal about objects nothing mentions."""
+    if not state and not statics:
+        return EMPTY_STATE, "the state is empty (no fluents and no statics): give the facts to plan from"
+    known = {c for atom in (*state, *statics) for c in constants(parse_atom(atom)) if not isinstance(c, int)}
+    unknown = sorted(
+        {str(c) for atom in goal for c in constants(parse_atom(atom)) if not isinstance(c, int)}
+        - {str(c) for c in known}
+    )
+    if unknown:
+        return UNKNOWN_OBJECT, (
+            f"the goal names {', '.join(unknown)}, which no state or static fact mentions; "
+            "check the spelling (a plan can only use objects of the state)"
+        )
+    return None
+
+
+def _search(tr, state, statics, goal, max_horizon, deadline, options, limits, started, result) -> PlanResult:
+    """The incremental search of plan(); `result` builds the answers that are not plans."""
+    from nesyc_cli import asp
+
+    timeout = limits.seconds
 
     def timed_out(horizon: int) -> PlanResult:
         return result(
@@ -300,7 +367,7 @@ def plan(
             f"{horizon}); raise --timeout",
         )
 
-    solver = asp.Solver((*_SOLVER_OPTIONS, *options))
+    solver = asp.Solver((*_SOLVER_OPTIONS, *options), limits)
     solver.add(tr.base + _facts(state, statics, goal), "base", origin="<planner base>")
     solver.add(tr.step, "step", ["t"], origin="<planner step>")
     solver.add(tr.check, "check", ["t"], origin="<planner check>")
