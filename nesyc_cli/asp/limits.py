@@ -28,7 +28,7 @@ import clingo.ast as cast
 from nesyc_cli.errors import LimitError
 
 DEFAULT_SECONDS = 120.0
-DEFAULT_GROUND_RULES = 5_000_000
+DEFAULT_GROUND_RULES = 2_000_000
 _STUCK_GRACE = 2.0  # seconds past the limit before the watchdog gives up on clingo returning
 _INTERRUPT_GRACE = 1.0
 _DIAGNOSIS_RULES = 100_000
@@ -56,6 +56,11 @@ _current: ContextVar[Limits | None] = ContextVar("nesyc_limits", default=None)
 def current() -> Limits:
     """The limits in force: those of the innermost `use`, else the defaults."""
     return _current.get() or _DEFAULTS
+
+
+def set_current(limits: Limits) -> None:
+    """Apply `limits` from here on (a command sets them once, before its work)."""
+    _current.set(limits)
 
 
 @contextmanager

@@ -92,8 +92,11 @@ class Solver:
         self._add(text, "__nesyc_facts", (), origin)
         self._parts.append(("__nesyc_facts", (), text, False))
         self._describe.append(None)
-        with inside_clingo(self._deadline, self._stuck_message()):
-            self._control.ground([("__nesyc_facts", [])])
+        try:
+            with inside_clingo(self._deadline, self._stuck_message()):
+                self._control.ground([("__nesyc_facts", [])])
+        except RuntimeError:
+            raise self._log.first_error(origin) or RuleError("grounding failed", origin) from None
         self._grounds.append([("__nesyc_facts", [])])
 
     def _add(self, text: str, part: str, params: Sequence[str], origin: str) -> None:

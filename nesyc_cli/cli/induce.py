@@ -53,6 +53,8 @@ def induce(
     no_cache: bool = options.NO_CACHE,
     report: bool = typer.Option(True, "--report/--no-report", help="Print kept rules and why on stderr."),
     verbose: int = options.VERBOSE,
+    time_limit: float = options.TIME_LIMIT,
+    ground_limit: int = options.GROUND_LIMIT,
 ) -> None:
     """Learn preconditions and effects as clingo rules from examples.
 
@@ -86,6 +88,7 @@ def induce(
         trust_labels=trust_labels,
     )
     config.validate()
+    options.apply_limits(time_limit, ground_limit)
     data = read_examples(examples)
     old = asp.load_rule_file(rules) if rules else None
     bk = (

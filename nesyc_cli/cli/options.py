@@ -88,3 +88,38 @@ def llm_client(model: str | None, no_cache: bool = False, timeout: float = 120.0
     from nesyc_cli.llm import Client, LLMConfig
 
     return Client(LLMConfig(model=model, use_cache=not no_cache, timeout=timeout))
+
+
+TIME_LIMIT = typer.Option(
+    120.0,
+    "--time-limit",
+    metavar="S",
+    min=0.0,
+    help="Seconds clingo may spend grounding and solving any one program; 0 for no limit.",
+)
+GROUND_LIMIT = typer.Option(
+    2_000_000,
+    "--ground-limit",
+    metavar="N",
+    min=0,
+    help="Ground rules any one program may have (each costs about 100-200 bytes); 0 for no limit.",
+)
+
+
+def apply_limits(seconds: float, ground_rules: int) -> None:
+    """Bound every grounding and solving of this command (0 means no limit)."""
+    from nesyc_cli.asp import limits
+
+    limits.set_current(limits.Limits(seconds or None, ground_rules or None))
+
+
+def warn_if_no_action_rules(program, source: str) -> None:
+    """A rule file that says nothing about actions admits every action and predicts no change: say so."""
+    from nesyc_cli import asp
+    from nesyc_cli.console import info
+
+    if not program.of_kind(asp.PRECONDITION, asp.ADD, asp.DELETE):
+        info(
+            f"warning: {source}: no rule is about an action (none has action(A,T) in its body), so every "
+            "action is admitted and none changes anything"
+        )

@@ -30,8 +30,13 @@ def plan(
         30, "--max-horizon", metavar="H", min=0, help="Longest plan searched for, in steps."
     ),
     timeout: float = typer.Option(
-        None, "--timeout", metavar="S", min=0.0, help="Give up after this many seconds (default: no limit)."
+        120.0,
+        "--timeout",
+        metavar="S",
+        min=0.0,
+        help="Give up after this many seconds of grounding and solving; 0 for no limit.",
     ),
+    ground_limit: int = options.GROUND_LIMIT,
     text: bool = typer.Option(
         False,
         "--text",
@@ -79,13 +84,17 @@ def plan(
     check_writable(output)
     if goal == "-" and state == "-":
         raise UsageError("--state and --goal cannot both read stdin")
+    if rules == "-" and "-" in (state, goal):
+        raise UsageError("only one input can be - (stdin): give --rules as a file")
+    options.apply_limits(timeout, ground_limit)
     program = asp.load_rule_file(rules)
+    options.warn_if_no_action_rules(program, "<stdin>" if rules == "-" else rules)
     fluents = planner.translate(program).fluents
     task = planner.read_state(read_text(state), source_name(state), fluents, line=line, start=not from_end)
     templates = _templates(env) if env else None
     goal_atoms = _goal(goal, task, templates, env)
     result = planner.plan(
-        program, task.state, task.statics, goal_atoms, max_horizon=max_horizon, timeout=timeout
+        program, task.state, task.statics, goal_atoms, max_horizon=max_horizon, timeout=timeout or None
     )
     if not result.found:
         raise PlanningError(result.reason)

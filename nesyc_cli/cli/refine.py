@@ -33,6 +33,8 @@ def refine(
     llm: str = options.LLM_MODEL,
     no_cache: bool = options.NO_CACHE,
     verbose: int = options.VERBOSE,
+    time_limit: float = options.TIME_LIMIT,
+    ground_limit: int = options.GROUND_LIMIT,
 ) -> None:
     """Re-learn rules over T ∪ M from a run log, and print what changed (added, removed, changed, with HI).
 
@@ -51,6 +53,7 @@ def refine(
     from nesyc_cli.parsers import parse_episodes
 
     check_writable(output)
+    options.apply_limits(time_limit, ground_limit)
     old = asp.load_rule_file(rules)
     client = options.llm_client(llm, no_cache)
     examples = []

@@ -71,6 +71,8 @@ def run(
         None, "--llm", metavar="MODEL", help="Parse observations with this model instead of the templates."
     ),
     no_cache: bool = options.NO_CACHE,
+    time_limit: float = options.TIME_LIMIT,
+    ground_limit: int = options.GROUND_LIMIT,
 ) -> None:
     """Run the NeSyC agent (or a baseline) and report SR, GC and Step (paper Table 1).
 
@@ -94,6 +96,7 @@ def run(
         raise UsageError("--render works with --env tabletop")
     for path in (output, rules_out):
         check_writable(path)
+    options.apply_limits(time_limit, ground_limit)
     config = runner.RunConfig(
         env,
         setting,

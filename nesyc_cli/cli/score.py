@@ -55,6 +55,8 @@ def score(
         help="Write here (atomically): the JSON with --json, the explanation with --explain, else the table "
         "(which otherwise goes to stderr).",
     ),
+    time_limit: float = options.TIME_LIMIT,
+    ground_limit: int = options.GROUND_LIMIT,
 ) -> None:
     """Score a rule program on examples: HI, TPR/FPR, TP/FP/TN/FN per source and action, effect quality.
 
@@ -66,10 +68,15 @@ def score(
     """
     from nesyc_cli import asp, scoring
     from nesyc_cli.console import err
+    from nesyc_cli.errors import UsageError
     from nesyc_cli.formats.records import check_writable, read_examples, write_output
 
+    if rules == "-" and examples == "-":
+        raise UsageError("only one input can be - (stdin): give RULES.lp or EXAMPLES as a file")
     check_writable(output)
+    options.apply_limits(time_limit, ground_limit)
     program = asp.load_rule_file(rules)
+    options.warn_if_no_action_rules(program, "<stdin>" if rules == "-" else rules)
     for path in background:
         program.rules.extend(asp.load_rule_file(path).rules)
     data = read_examples(examples)

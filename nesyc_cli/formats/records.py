@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from nesyc_cli.errors import InputError, OutputError
-from nesyc_cli.logic.terms import TermSyntaxError, parse_atom
+from nesyc_cli.logic.terms import Term, TermSyntaxError, constants, parse_atom
 
 STDIO = "-"
 
@@ -170,9 +170,15 @@ class _Fields:
 
     def check_atom(self, key: str, text: str) -> None:
         try:
-            parse_atom(text)
+            atom = parse_atom(text)
         except TermSyntaxError as exc:
             raise self.fail(f'field "{key}": {exc}') from None
+        variables = [str(c) for c in constants(atom) if isinstance(c, Term) and c.is_variable]
+        if variables:
+            raise self.fail(
+                f'field "{key}": atom {text!r} has the variable {variables[0]}; these atoms are ground: '
+                "write names in lowercase, without _"
+            )
 
 
 _JSON_NAMES = {list: "array", dict: "object", str: "string", int: "number", float: "number", bool: "boolean"}

@@ -273,7 +273,6 @@ def plan(
     empty goal, PlanningError for rules the planner cannot place in time, and LimitError past the
     ground limit.
     """
-    from nesyc_cli import asp
 
     started = time.perf_counter()
     state, statics, goal = sorted(set(state)), sorted(set(statics)), sorted(set(goal))
