@@ -30,7 +30,7 @@ from nesyc_cli.errors import LimitError
 DEFAULT_SECONDS = 120.0
 DEFAULT_GROUND_RULES = 2_000_000
 _STUCK_GRACE = 2.0  # seconds past the limit before the watchdog gives up on clingo returning
-_INTERRUPT_GRACE = 1.0
+_INTERRUPT_GRACE = 0.5
 _DIAGNOSIS_RULES = 100_000
 _DIAGNOSIS_SECONDS = 1.0
 T = TypeVar("T")
@@ -58,8 +58,8 @@ def current() -> Limits:
     return _current.get() or _DEFAULTS
 
 
-def set_current(limits: Limits) -> None:
-    """Apply `limits` from here on (a command sets them once, before its work)."""
+def set_current(limits: Limits | None) -> None:
+    """Apply `limits` from here on (a command sets them once, before its work); None restores the defaults."""
     _current.set(limits)
 
 

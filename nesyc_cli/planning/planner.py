@@ -89,6 +89,7 @@ class Translation:
     check: str
     fluents: frozenset[tuple[str, int]]
     actions: tuple[tuple[str, int], ...]
+    sources: dict[str, tuple[str, str]] = field(default_factory=dict, compare=False)  # -> (FILE:LINE, rule)
 
 
 _CHECK = "#external query(t).\n:- query(t), __goal(F), not holds(F,t).\n"
@@ -166,10 +167,13 @@ def _translate(rules: tuple) -> Translation:
     derived: set[tuple[str, int]] = set()
     effects: set[tuple[str, int]] = set()
     acting: set[tuple[str, int]] = set()  # actions with at least one effect rule
+    sources: dict[str, tuple[str, str]] = {}
     for rule in rules:
         shape, rule_step, rule_base = _rule_parts(rule)
         if shape.statement == "show":
             continue
+        for statement in (*rule_step, *rule_base) if shape.statement == "rule" else (rule.text,):
+            sources[statement] = (_where(rule), rule.text)
         if shape.statement == "other":
             base.append(rule.text)
             continue
@@ -210,6 +214,7 @@ def _translate(rules: tuple) -> Translation:
         check=_CHECK,
         fluents=frozenset(fluents),
         actions=tuple(sorted(signatures)),
+        sources=sources,
     )
 
 
@@ -367,8 +372,15 @@ def _search(tr, state, statics, goal, max_horizon, deadline, options, limits, st
         )
 
     solver = asp.Solver((*_SOLVER_OPTIONS, *options), limits)
-    solver.add(tr.base + _facts(state, statics, goal), "base", origin="<planner base>")
-    solver.add(tr.step, "step", ["t"], origin="<planner step>")
+    base = tr.base + _facts(state, statics, goal)
+    solver.add(base, "base", origin="<planner base>", describe=_describer(base, tr.sources, "<planner base>"))
+    solver.add(
+        tr.step,
+        "step",
+        ["t"],
+        origin="<planner step>",
+        describe=_describer(tr.step, tr.sources, "<planner step>"),
+    )
     solver.add(tr.check, "check", ["t"], origin="<planner check>")
     solver.ground([("base", []), ("check", [0])], origin="<planner base>")
     goal_atoms = [f"holds({g},{{t}})" for g in goal]
@@ -414,6 +426,17 @@ def _search(tr, state, statics, goal, max_horizon, deadline, options, limits, st
         if outcome.satisfiable:
             return PlanResult(_actions(outcome.models[0]), t, time.perf_counter() - started)
     return result(HORIZON, max_horizon, f"no plan within --max-horizon {max_horizon} steps; raise it")
+
+
+def _describer(text: str, sources: dict[str, tuple[str, str]], origin: str):
+    """(FILE:LINE, rule) of the rule behind a line of the encoding, for limit messages."""
+    lines = text.splitlines()
+
+    def describe(line: int) -> tuple[str, str]:
+        statement = lines[line - 1].strip() if 0 < line <= len(lines) else "?"
+        return sources.get(statement) or (f"{origin}:{line}", statement)
+
+    return describe
 
 
 def _consistent(
