@@ -273,7 +273,8 @@ def evaluate_one(
     if not admitted:
         effect_text = "\n".join(line for line in _strip_constraints(rules_text))
         result = solve_text(effect_text + "\n" + facts + "\n#show holds/2. #show -holds/2.", options)
-    adds, deletes = set(), set()
+    adds: set[str] = set()
+    deletes: set[str] = set()
     for text in result.models[0] if result.models else []:
         value = clingo.parse_term(text)
         if value.name == "holds" and value.arguments[1].number == 1:

@@ -24,6 +24,7 @@ from typing import TypeVar
 
 import clingo
 import clingo.ast as cast
+import clingo.backend
 
 from nesyc_cli.errors import LimitError
 
@@ -82,7 +83,7 @@ class Exceeded(Exception):
         self.kind = str(kind)
 
 
-class GroundCounter:
+class GroundCounter(clingo.backend.Observer):
     """A ground-program observer that stops the grounding at a rule count or a deadline."""
 
     __slots__ = ("count", "limit", "deadline")
@@ -132,8 +133,9 @@ class _Watchdog:
 
     def _run(self) -> None:
         while True:
-            ready = select.select([self.read_fd], [], [], 0.1)[0] if self.read_fd >= 0 else time.sleep(0.1)
-            if ready:
+            if self.read_fd < 0:
+                time.sleep(0.1)
+            elif select.select([self.read_fd], [], [], 0.1)[0]:
                 data = os.read(self.read_fd, 64)
                 if self.previous_fd >= 0:
                     os.write(self.previous_fd, data)
@@ -230,7 +232,7 @@ def _pickled_error(exc: BaseException) -> bytes:
 
 
 def _read_until(fd: int, deadline: float | None, limits: Limits) -> bytes:
-    chunks = []
+    chunks: list[bytes] = []
     stop = None if deadline is None else deadline + _STUCK_GRACE  # the child's own limit speaks first
     while True:
         wait = 0.1 if stop is None else max(0.0, min(0.1, stop - time.monotonic()))
@@ -285,10 +287,11 @@ def heaviest_statement(
         for i in range(len(statements)):
             builder.add(_choice(i))
     control.ground([("__nesyc_markers", [])])
-    literals = {
-        control.symbolic_atoms[clingo.Function(_MARKER, [clingo.Number(i)])].literal: i
-        for i in range(len(statements))
-    }
+    literals = {}
+    for i in range(len(statements)):
+        atom = control.symbolic_atoms[clingo.Function(_MARKER, [clingo.Number(i)])]
+        if atom is not None:
+            literals[atom.literal] = i
     counter = _StatementCounter(literals, time.monotonic() + _DIAGNOSIS_SECONDS)
     control.register_observer(counter)
     try:
@@ -322,7 +325,7 @@ def _choice(i: int) -> cast.AST:
     return cast.Rule(_LOCATION, cast.Aggregate(_LOCATION, None, [element], None), [])
 
 
-class _StatementCounter:
+class _StatementCounter(clingo.backend.Observer):
     def __init__(self, literals: dict[int, int], deadline: float):
         self.literals, self.deadline = literals, deadline
         self.counts: dict[int, int] = {}

@@ -152,10 +152,10 @@ def _never_fire(text: str, rule_ends: Sequence[tuple[int, int, bool]]) -> str:
         extra = b"; __nesyc_never" if has_body else b" :- __nesyc_never"
         edits.setdefault(line - 1, []).append((column - 2, extra))
     for number, inserts in edits.items():
-        line = lines[number]
+        edited = lines[number]
         for column, extra in sorted(inserts, reverse=True):
-            line = line[:column] + extra + line[column:]
-        lines[number] = line
+            edited = edited[:column] + extra + edited[column:]
+        lines[number] = edited
     return b"\n".join(lines).decode()
 
 

@@ -110,7 +110,7 @@ class Solver:
         if self._counter is None:
             self._counter = GroundCounter(self.limits.ground_rules, self._deadline)
             self._control.register_observer(self._counter)
-        call = [(name, list(args)) for name, args in parts]
+        call: list[tuple[str, Sequence[int]]] = [(name, list(args)) for name, args in parts]
         self._grounds.append(call)
         try:
             with inside_clingo(self._deadline, self._stuck_message()):
@@ -142,7 +142,7 @@ class Solver:
 
     def solve(self, models: int = 1, timeout: float | None = None, shown_only: bool = True) -> SolveResult:
         """Solve; past `timeout` seconds the result says timed_out, past the time limit LimitError."""
-        self._control.configuration.solve.models = models
+        self._models(models)
         found: list[list[str]] = []
         stop = None if timeout is None else time.monotonic() + timeout
 
@@ -164,11 +164,11 @@ class Solver:
 
     def symbols(self, models: int = 1) -> list[list[clingo.Symbol]]:
         """The shown symbols of up to `models` answer sets (for callers that read them as clingo terms)."""
-        self._control.configuration.solve.models = models
+        self._models(models)
         found: list[list[clingo.Symbol]] = []
 
         def on_model(model: clingo.Model) -> None:
-            found.append(model.symbols(shown=True))
+            found.append(list(model.symbols(shown=True)))
 
         with self._control.solve(on_model=on_model, async_=True) as handle:
             while not handle.wait(_WAIT):
@@ -177,6 +177,11 @@ class Solver:
                     raise limit_error(self.limits, "time", "solving")
             handle.get()
         return found
+
+    def _models(self, models: int) -> None:
+        solve = self._control.configuration.solve
+        assert isinstance(solve, clingo.Configuration)
+        solve.models = models
 
     def grounded_count(self) -> int:
         """How many atoms the grounding holds so far."""

@@ -636,7 +636,7 @@ def read_state(
         )
     instruction = fields.get("instruction", str, required=False)
     return PlanningTask(
-        sorted(set(fields.atoms("state"))),
+        sorted(set(fields.atoms("state") or ())),
         sorted(set(fields.atoms("statics", required=False) or ())),
         fields.atoms("goal", required=False),
         instruction,
