@@ -91,6 +91,8 @@ def induce(
     options.apply_limits(time_limit, ground_limit)
     data = read_examples(examples)
     old = asp.load_rule_file(rules) if rules else None
+    if old is not None:
+        options.warn_if_no_action_rules(old, rules)
     bk = (
         asp.Program([r for path in background for r in asp.load_rule_file(path).rules])
         if background

@@ -55,6 +55,7 @@ def refine(
     check_writable(output)
     options.apply_limits(time_limit, ground_limit)
     old = asp.load_rule_file(rules)
+    options.warn_if_no_action_rules(old, rules)
     client = options.llm_client(llm, no_cache)
     examples = []
     for path in experiences:
