@@ -1,8 +1,8 @@
 """The only package that talks to clingo.
 
 `program` reads untrusted rule text, `solver` wraps clingo.Control, `batch` scores many rules on many
-examples in one solve, and `shape` tells the planner how a rule uses time, and `limits` bounds every grounding and solving in time and size. Clingo symbols become plain
-Python data at this boundary.
+examples in one solve, `shape` tells the planner how a rule uses time, and `limits` bounds every
+grounding and solving in time and size. Clingo symbols become plain Python data at this boundary.
 """
 
 from nesyc_cli.asp import limits
