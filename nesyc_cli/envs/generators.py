@@ -193,13 +193,17 @@ def instruction_text(
     fitting = [t for t in templates.instructions if sorted(t.goal) == sorted(goal_patterns)]
     if not fitting:
         raise EnvError(f"{templates.source}: no instruction template has goal {goal_patterns}")
-    template = choice(rng, fitting)
+    return phrasing_text(choice(rng, fitting).pattern, task, objects)
+
+
+def phrasing_text(pattern: str, task: TaskSpec, objects: list[str]) -> str:
+    """A phrasing with the task's constants named as a person would: "the mug" when it is the only one."""
     kinds = [kind(o) for o in objects]
     names = {
         slot: (to_display(kind(c)) if kinds.count(kind(c)) == 1 and kind(c) != c else to_display(c))
         for slot, c in task.binding.items()
     }
-    return fill(template.pattern, names)
+    return fill(pattern, names)
 
 
 # ---------------------------------------------------------------- precondition shifts

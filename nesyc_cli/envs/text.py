@@ -27,6 +27,7 @@ from nesyc_cli.envs import generators as gen
 from nesyc_cli.envs.observations import Renderer
 from nesyc_cli.envs.pddl_engine import Domain, GroundAction, Problem, Task, load_domain, load_problem
 from nesyc_cli.errors import EnvError
+from nesyc_cli.paraphrases import load_bank
 from nesyc_cli.templates import TemplateSet
 
 CHARSET = string.ascii_letters + string.digits + " .,;:!?'\"()[]{}<>-_/=+*&%$#@|~^`\\\n\t"
@@ -232,6 +233,11 @@ class TextEnv(gym.Env):
         return Task(domain, problem, self.world.agent_actions, self.world.config.get("type_statics"))
 
     def _instruction(self, spec: gen.TaskSpec, scene: gen.Scene) -> str:
+        """static says the instruction templates; low and high the held-out paraphrases, unseen by parsers."""
+        bank = load_bank(self.env_name) if self.setting != "static" else None
+        held_out = bank.part(spec.task_type, "held_out") if bank else []
+        if held_out:
+            return gen.phrasing_text(gen.choice(self.np_random, held_out), spec, sorted(scene.objects))
         patterns = self.world.config["tasks"][spec.task_type]["goal"]
         return gen.instruction_text(
             self.world.templates, spec, patterns, sorted(scene.objects), self.np_random
