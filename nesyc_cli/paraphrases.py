@@ -57,7 +57,9 @@ def read_bank(text: str, source: str) -> PhraseBank:
     for section in ("names", "cues", "tasks"):
         for key in data.get(section) or {}:
             if not isinstance(key, str):
-                raise InputError(f"{section}: key {key!r} is not a name; quote it (YAML reads on/off/yes/no)", source)
+                raise InputError(
+                    f"{section}: key {key!r} is not a name; quote it (YAML reads on/off/yes/no)", source
+                )
     return PhraseBank(
         {str(k): [str(w) for w in v] for k, v in (data.get("names") or {}).items()},
         {str(k): [str(w) for w in v] for k, v in (data.get("cues") or {}).items()},

@@ -10,6 +10,7 @@ import pytest
 
 from nesyc_cli.envs import make_env
 from nesyc_cli.envs.generators import fill, kind
+from nesyc_cli.parsers import parse_instruction
 from nesyc_cli.templates import to_display
 
 EPISODES = 102  # per domain, split over the three settings
@@ -41,7 +42,7 @@ def test_observations_and_instructions_round_trip(name):
             assert not parsed.unmatched, parsed.unmatched
             assert parsed.state == set(info["facts"]) and parsed.statics == set(info["statics"]), seed
             state = parsed.state
-            _check_instruction(templates, info)
+            _check_instruction(name, info)
             for _ in range(STEPS):
                 command = _command(env, info, rng)
                 obs, _, done, trunc, info = env.step(command)
@@ -53,18 +54,16 @@ def test_observations_and_instructions_round_trip(name):
                 if any(
                     p["kind"] == "goal_change" and p["step"] == info["step"] for p in info["perturbations"]
                 ):
-                    _check_instruction(templates, info)
+                    _check_instruction(name, info)
                 if done or trunc:
                     break
             checked += 1
     assert checked >= 100
 
 
-def _check_instruction(templates, info):
+def _check_instruction(env, info):
     known = info["facts"] + info["statics"]
-    assert templates.parse_instruction(info["instruction"], known) == sorted(info["goal"]), info[
-        "instruction"
-    ]
+    assert parse_instruction(info["instruction"], env, known) == sorted(info["goal"]), info["instruction"]
 
 
 @pytest.mark.parametrize("name", ["household", "virtualhome", "crafting"])

@@ -213,6 +213,7 @@ class Agent:
         self.say = say or Reporter()
         self.templates: TemplateSet = load_templates(env_name)
         self.read_state = self._template_state
+        self.llm_client = llm_client
         if llm_client is not None:
             from nesyc_cli.parsers.llm_parser import LLMParser
 
@@ -496,9 +497,11 @@ class Agent:
         return out
 
     def _goal(self, instruction: str, known: set[str]) -> list[str]:
-        goal = self.templates.parse_instruction(instruction, known)
+        from nesyc_cli.parsers.goal_parser import goal_parser
+
+        goal = goal_parser(self.env_name).parse(instruction, known, self.llm_client)
         if goal is None:
-            raise EnvError(f"no instruction template of env {self.env_name} matches {instruction!r}")
+            raise EnvError(f"no task of env {self.env_name} fits the instruction {instruction!r}")
         return goal
 
 

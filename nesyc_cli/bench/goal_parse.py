@@ -13,7 +13,7 @@ import numpy as np
 
 from nesyc_cli.paraphrases import PARTS
 
-SCENES = 12  # generated scenes per env; each gives one task per task type
+SCENES = 20  # generated scenes per env; each gives one task per task type
 
 
 def cases(env: str, scenes: int = SCENES, seed: int = 0) -> Iterator[tuple[str, str, list[str], list[str]]]:

@@ -23,22 +23,35 @@ def run_table(
     `verbosity` (1: a line per episode, 2: every step)."""
     from nesyc_cli.agent.agent import AgentConfig, Reporter
     from nesyc_cli.agent.runner import RunConfig, run
+    from nesyc_cli.bench.goal_parse import accuracy
 
     say = say or (lambda _m: None)
     agent_says = Reporter(say, verbosity)
     rows = []
     for env in envs:
+        goal_parse = {part: {k: r[k] for k in ("accuracy", "total")} for part, r in accuracy(env).items()}
+        say(f"== {env}: goal parse {describe_goal_parse(goal_parse)}")
         for setting in settings:
             for method in methods:
                 say(f"== {env} / {setting} / {method}")
                 config = RunConfig(env, setting, episodes, seed, seeds, agent=AgentConfig(method=method))
-                rows.append(run(config, agent_says).summary())
+                rows.append({**run(config, agent_says).summary(), "goal_parse": goal_parse})
                 r = rows[-1]
                 say(
                     f"   SR {r['sr']['mean']:.1f}±{r['sr']['std']:.1f}  GC {r['gc']['mean']:.1f}  "
                     f"Step {r['step']['mean']:.1f}  refinements {r['refinements']}"
                 )
     return rows
+
+
+def describe_goal_parse(goal_parse: dict) -> str:
+    """`held-out 1.000 (574), train 1.000 (328)`, or that the env has no paraphrase bank."""
+    parts = [
+        f"{part.replace('_', '-')} {r['accuracy']:.3f} ({r['total']})"
+        for part, r in goal_parse.items()
+        if r["total"]
+    ]
+    return ", ".join(reversed(parts)) or "(no paraphrase bank)"
 
 
 def markdown(rows: list[dict]) -> str:
@@ -58,6 +71,9 @@ def markdown(rows: list[dict]) -> str:
                 )
                 cells += [f"{row[k]['mean']:.1f} ± {row[k]['std']:.1f}" if row else "-" for k, _ in METRICS]
             out.append(f"| {method} | " + " | ".join(cells) + " |")
+        goal_parse = next((r["goal_parse"] for r in rows if r["env"] == env and "goal_parse" in r), None)
+        if goal_parse:
+            out.append(f"\nGoal-parse accuracy (offline, exact goal): {describe_goal_parse(goal_parse)}")
         out.append("")
     return "\n".join(out)
 

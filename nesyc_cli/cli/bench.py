@@ -118,5 +118,44 @@ def tasks(
     write_output(output, dumps_jsonl(rows))
 
 
+@app.command("goals")
+def goals(
+    env: list[str] = typer.Option(TEXT_ENVS, "--env", help="Environment (repeatable)."),
+    scenes: int = typer.Option(
+        20, "--scenes", min=1, help="Generated scenes per env (a task per task type)."
+    ),
+    seed: int = options.SEED,
+    llm: str = options.LLM_MODEL,
+    no_cache: bool = options.NO_CACHE,
+    output: str = options.OUTPUT,
+    verbose: int = options.VERBOSE,
+) -> None:
+    """Goal-parse accuracy on the paraphrase bank: held-out and train phrasings, exact goal match.
+
+    A JSON line per env on stdout; -v adds the first misreadings on stderr.
+
+    \b
+      nesyc bench goals
+      nesyc bench goals --env household --scenes 50 -v
+    """
+    from nesyc_cli.bench.goal_parse import accuracy
+    from nesyc_cli.bench.tasks import describe_goal_parse
+    from nesyc_cli.console import info
+    from nesyc_cli.formats.records import check_writable, write_output
+
+    check_writable(output)
+    client = options.llm_client(llm, no_cache)
+    lines = []
+    for name in env:
+        result = accuracy(name, scenes, seed, client)
+        info(f"{name}: goal parse {describe_goal_parse(result)}")
+        for miss in [m for r in result.values() for m in r["misread"]] if verbose else []:
+            info(f"  misread {miss['instruction']!r}: {miss['parsed']} (goal {miss['goal']})")
+        lines.append(
+            json.dumps({"env": name, "scenes": scenes, "seed": seed, "parser": llm or "offline", **result})
+        )
+    write_output(output, "\n".join(lines) + "\n")
+
+
 def _split(text: str) -> list[str]:
     return [t.strip() for t in text.split(",") if t.strip()]

@@ -61,7 +61,7 @@ def parse(
     if instruction is not None:
         if env is None:
             raise UsageError("--instruction needs --env to know the templates")
-        goal = parse_instruction(instruction, env)
+        goal = parse_instruction(instruction, env, client=options.llm_client(llm, no_cache))
         write_output(output, json.dumps({"instruction": instruction, "env": env, "goal": goal}) + "\n")
         return
     if experiences is None:

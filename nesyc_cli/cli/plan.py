@@ -119,12 +119,18 @@ def _goal(goal: str | None, task, templates, env: str | None) -> list[str]:
     else:
         source = "--goal"
     if templates is not None:
-        parsed = templates.parse_instruction(goal.strip(), [*task.state, *task.statics])
+        known = [*task.state, *task.statics]
+        parsed = templates.parse_instruction(goal.strip(), known)
         if parsed is not None:
             return parsed
         try:
             return planner.read_goal(goal, source)
         except InputError:
+            from nesyc_cli.parsers.goal_parser import goal_parser
+
+            filled = goal_parser(env).fill_slots(goal.strip(), known) if env else None
+            if filled is not None:
+                return filled
             raise InputError(f"no instruction template of --env {env} matches {goal.strip()!r}") from None
     return planner.read_goal(goal, source)
 

@@ -120,7 +120,7 @@ class GoalParser:
         tokens = _tokens(text)
         mentions = self._mentions(tokens, sorted(constants_of(facts)) or self.kinds)
         best: _Fit | None = None
-        for order, (name, task) in enumerate(self.tasks.items()):
+        for order, task in enumerate(self.tasks.values()):
             predicates = {_predicate(g) for g in task["goal"]}
             for binding, used, disorder in self._bindings(task.get("slots") or {}, mentions, facts):
                 # a name that fills no slot may still be a cue ("microwave the apple")
@@ -129,10 +129,9 @@ class GoalParser:
                 missing = sum(1 for p in predicates if p in self.bank.cues and p not in said)
                 unexplained = sum(1 for h in hits if not h & predicates)
                 unused = len(mentions) - len(used)
-                key = (missing + unexplained, -len(predicates & said), unused, disorder, order)
+                key = (missing + unexplained, unused, -len(predicates & said), disorder, order)
                 if best is None or key < best.key:
-                    goal = sorted({_SLOT.sub(lambda m, b=binding: b[m.group(1)], g) for g in task["goal"]})
-                    best = _Fit(key, goal)
+                    best = _Fit(key, sorted(set(_filled(task["goal"], binding))))
         return best.goal if best else None
 
     def _forms(self, constants: list[str]) -> dict[tuple[str, ...], set[str]]:
@@ -199,7 +198,9 @@ class GoalParser:
             other = spec.get("same_kind")
             return not other or other not in binding or _kind(binding[other]) == _kind(constant)
 
-        def walk(k: int, binding: dict[str, str], used: list[int]) -> Iterator[tuple[dict[str, str], list[int]]]:
+        def walk(
+            k: int, binding: dict[str, str], used: list[int]
+        ) -> Iterator[tuple[dict[str, str], list[int]]]:
             if k == len(names):
                 yield dict(binding), list(used)
                 return

@@ -25,14 +25,19 @@ def template_reader(
     return read
 
 
-def parse_instruction(text: str, env: str, known: Iterable[str] = ()) -> list[str]:
-    """The goal atoms of an instruction, by the instruction templates of `env`."""
-    from nesyc_cli.envs import load_templates
+def parse_instruction(text: str, env: str, known: Iterable[str] = (), client=None) -> list[str]:
+    """The goal atoms of an instruction: by the model when a client is given, else by the instruction
+    templates of `env` and, for a phrasing they do not state, by slot filling over the env's words."""
+    from nesyc_cli.parsers.goal_parser import goal_parser
 
-    goal = load_templates(env).parse_instruction(text, known)
+    parser = goal_parser(env)
+    goal = parser.parse(text, known, client)
     if goal is None:
-        raise InputError(
-            f"no instruction template of env {env} matches {text!r}; rephrase it or add a "
-            "template to the env's templates.yaml"
+        hint = (
+            ", nor does a task of the env fit its words; name the objects as the env does, or add words "
+            "to the env's paraphrases.yaml"
+            if parser.tasks
+            else "; rephrase it or add a template to the env's templates.yaml"
         )
+        raise InputError(f"no instruction template of env {env} matches {text!r}{hint}")
     return goal
