@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass
 
 from nesyc_cli import asp
+from nesyc_cli.logic import rules
 
 
 @dataclass
@@ -14,14 +14,24 @@ class RuleChange:
     old: asp.Rule | None
     new: asp.Rule | None
 
+    @property
+    def rule(self) -> asp.Rule:
+        """The new rule, or the old one where it was removed."""
+        rule = self.new or self.old
+        assert rule is not None
+        return rule
+
 
 def _body(rule: asp.Rule) -> set[str]:
-    text = rule.text.split(":-", 1)[1] if ":-" in rule.text else ""
-    return {re.sub(r"\s+", "", p) for p in re.split(r",(?![^()]*\))", text.rstrip(". \n"))}
+    """The body's literals, printed; a rule outside the plain subset counts as one literal."""
+    try:
+        return {str(literal) for literal in rules.parse_rule(rule.text).body}
+    except rules.RuleSyntaxError:
+        return {rules.canonical(rule.text)}
 
 
 def _same(a: asp.Rule, b: asp.Rule) -> bool:
-    return re.sub(r"\s+", "", a.text) == re.sub(r"\s+", "", b.text)
+    return rules.canonical(a.text) == rules.canonical(b.text)
 
 
 def diff(old: asp.Program, new: asp.Program) -> list[RuleChange]:
@@ -39,7 +49,7 @@ def diff(old: asp.Program, new: asp.Program) -> list[RuleChange]:
     changes += [RuleChange("removed", r, None) for r in removed] + [
         RuleChange("added", None, r) for r in added
     ]
-    return sorted(changes, key=lambda c: (c.new or c.old).sort_key)
+    return sorted(changes, key=lambda c: c.rule.sort_key)
 
 
 def _closest(rule: asp.Rule, pool: list[asp.Rule]) -> asp.Rule | None:
@@ -59,9 +69,9 @@ def render(changes: list[RuleChange]) -> str:
         return "no rule changed\n"
     lines = []
     for change in changes:
-        if change.kind in ("removed", "changed"):
+        if change.old is not None:
             lines.append(f"- {change.old.text}  {change.old.comment}".rstrip())
-        if change.kind in ("added", "changed"):
+        if change.new is not None:
             lines.append(f"+ {change.new.text}  {change.new.comment}".rstrip())
     counts = {k: sum(c.kind == k for c in changes) for k in ("added", "removed", "changed")}
     lines.append(f"{counts['added']} added, {counts['removed']} removed, {counts['changed']} changed")
