@@ -9,7 +9,7 @@
 holds(inventory(O),T+1) :- action(craftplank(A,O,LOG),T).
 holds(isplanks(O),T+1) :- action(craftplank(A,O,LOG),T).
 -holds(hypothetical(O),T+1) :- action(craftplank(A,O,LOG),T).
--holds(inventory(LOG),T+1) :- action(craftplank(A,O,LOG),T).
+-holds(inventory(LOG),T+1) :- action(craftplank(A,O,LOG),T), LOG != O.
 -holds(islog(LOG),T+1) :- action(craftplank(A,O,LOG),T).
 :- action(equip(A,O),T), not agent(A).
 :- action(equip(A,O),T), not holds(handsfree(A),T).

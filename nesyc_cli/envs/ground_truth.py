@@ -7,13 +7,23 @@
 
 PDDL types become statics (`item(mug_1)`, renamed by env.yaml's type_statics), so typing is a
 precondition too. Conditional and `forall` effects keep their conditions in the body.
+
+PDDL applies an action's deletes before its adds, so an atom that the action both deletes and adds
+stays true (`move(rooma,rooma)`). A delete rule therefore fires only when no add of the same action
+makes the same atom: one rule per way the two can differ (an argument, a condition of the add).
 """
 
 from __future__ import annotations
 
-from nesyc_cli.envs.pddl_engine import ROOT_TYPE, Domain, Effect, Lit
+import itertools
+
+from nesyc_cli.asp.program import EXAMPLE_VAR
+from nesyc_cli.envs.pddl_engine import ROOT_TYPE, Domain, Effect, Lit, Schema
+from nesyc_cli.errors import EnvError
 
 KIND_ORDER = {"precondition": 0, "add": 1, "delete": 2}
+# variable names the rules and their evaluation use themselves: time, and the example in batch scoring
+RESERVED_VARIABLES = frozenset({"T", EXAMPLE_VAR})
 
 
 def expert_rules(name: str, setting: str = "static", seed: int | None = None) -> str:
@@ -47,18 +57,17 @@ def domain_rules(
     rules: list[tuple[str, int, str]] = []
     for name in sorted(actions):
         schema = domain.schemas[name]
-        names = _variables([v for v, _ in schema.params])
+        names = _variables([v for v, _ in schema.params], RESERVED_VARIABLES)
         head = _term(name, [names[v] for v, _ in schema.params])
         trigger = f"action({head},T)"
-        for var, type_name in schema.params:
-            if type_name != ROOT_TYPE:
-                rules.append(
-                    (name, 0, f":- {trigger}, not {type_names.get(type_name, type_name)}({names[var]}).")
-                )
+        typing = [(names[v], type_names.get(t, t)) for v, t in schema.params if t != ROOT_TYPE]
+        for var, type_static in typing:
+            rules.append((name, 0, f":- {trigger}, not {type_static}({var})."))
         for lit in schema.pre:
             rules.append((name, 0, f":- {trigger}, {_negated(lit, names, fluents)}."))
+        known = {f"{t}({v})" for v, t in typing} | {_holds(lit, names, fluents) for lit in schema.pre}
         for effect in schema.effects:
-            rules.append(_effect_rule(name, trigger, effect, names, fluents, type_names))
+            rules += _effect_rules(schema, trigger, effect, names, fluents, type_names, known)
     body = [f"{text}" for _, _, text in sorted(set(rules), key=lambda r: (r[0], r[1], r[2]))]
     lines = list(header) + ([""] if header else []) + body
     return "\n".join(lines) + "\n"
@@ -102,20 +111,119 @@ def _negated(lit: Lit, names: dict[str, str], fluents: set[str]) -> str:
     return _holds(Lit(lit.pred, lit.args, not lit.positive), names, fluents)
 
 
-def _effect_rule(
-    action: str,
+def _effect_rules(
+    schema: Schema,
     trigger: str,
     effect: Effect,
     names: dict[str, str],
     fluents: set[str],
     type_names: dict[str, str],
-) -> tuple[str, int, str]:
+    known: set[str],
+) -> list[tuple[str, int, str]]:
     local = dict(names)
-    local.update(_variables([v for v, _ in effect.forall], set(names.values())))
+    local.update(_variables([v for v, _ in effect.forall], set(names.values()) | RESERVED_VARIABLES))
     body = [trigger]
     body += [f"{type_names.get(t, t)}({local[v]})" for v, t in effect.forall if t != ROOT_TYPE]
     body += [_holds(c, local, fluents) for c in effect.when]
     atom = _atom(effect.lit, local)
     if effect.lit.positive:
-        return action, KIND_ORDER["add"], f"holds({atom},T+1) :- {', '.join(body)}."
-    return action, KIND_ORDER["delete"], f"-holds({atom},T+1) :- {', '.join(body)}."
+        return [(schema.name, KIND_ORDER["add"], f"holds({atom},T+1) :- {', '.join(body)}.")]
+    guards = _add_guards(schema, effect, local, fluents, type_names, known | set(body))
+    return [
+        (schema.name, KIND_ORDER["delete"], f"-holds({atom},T+1) :- {', '.join(body + guard)}.")
+        for guard in guards
+    ]
+
+
+def _add_guards(
+    schema: Schema,
+    delete: Effect,
+    local: dict[str, str],
+    fluents: set[str],
+    type_names: dict[str, str],
+    known: set[str],
+) -> list[list[str]]:
+    """The conjunctions, one per rule, under which no add effect of `schema` makes the atom that `delete`
+    deletes; `[[]]` when no add can, `[]` when one always does. `known` holds whenever the delete fires."""
+    per_add = []
+    for add in schema.effects:
+        if not add.lit.positive or (add.lit.pred, len(add.lit.args)) != (
+            delete.lit.pred,
+            len(delete.lit.args),
+        ):
+            continue
+        ways = _ways_to_differ(schema, add, delete, local, fluents, type_names)
+        if ways is None or any(_variants(w) & known for w in ways) or _known_apart(add, delete, local, fluents, known):
+            continue
+        ways = [w for w in ways if not (_complements(w) & known)]
+        if not ways:
+            return []
+        per_add.append(ways)
+    return [list(combination) for combination in itertools.product(*per_add)]
+
+
+def _ways_to_differ(
+    schema: Schema,
+    add: Effect,
+    delete: Effect,
+    local: dict[str, str],
+    fluents: set[str],
+    type_names: dict[str, str],
+) -> list[str] | None:
+    """Body literals each of which keeps `add` from making the deleted atom; None when it never can."""
+    bound = {v: t for v, t in add.forall}
+    mapping = {k: v for k, v in local.items() if k not in bound}
+    ways = []
+    for add_arg, delete_arg in zip(add.lit.args, delete.lit.args, strict=True):
+        theirs = local.get(delete_arg, delete_arg)
+        if add_arg in bound and add_arg not in mapping:
+            mapping[add_arg] = theirs
+            continue
+        ours = mapping.get(add_arg, add_arg)
+        if ours == theirs:
+            continue
+        if not (ours[0].isupper() or theirs[0].isupper()):
+            return None  # two different constants
+        ways.append(f"{theirs} != {ours}")
+    unbound = [v for v in bound if v not in mapping]
+    if unbound:
+        raise EnvError(
+            f"action {schema.name}: a conditional add over {', '.join(unbound)} may undo a delete of "
+            f"{delete.lit.pred}; such domains cannot be exported as rules"
+        )
+    ways += [f"not {type_names.get(t, t)}({mapping[v]})" for v, t in add.forall if t != ROOT_TYPE]
+    ways += [_holds(Lit(c.pred, c.args, not c.positive), mapping, fluents) for c in add.when]
+    return ways
+
+
+def _known_apart(
+    add: Effect, delete: Effect, local: dict[str, str], fluents: set[str], known: set[str]
+) -> bool:
+    """Whether the deleted atom is known to hold and the added one known not to (or the reverse)."""
+    if add.forall:
+        return False
+    deleted = Lit(delete.lit.pred, delete.lit.args)
+    added = Lit(add.lit.pred, add.lit.args)
+    return any(
+        {
+            _holds(Lit(deleted.pred, deleted.args, sign), local, fluents),
+            _holds(Lit(added.pred, added.args, not sign), local, fluents),
+        }
+        <= known
+        for sign in (True, False)
+    )
+
+
+def _variants(literal: str) -> set[str]:
+    """The literal and, for an inequality, its mirror image."""
+    if " != " in literal:
+        a, b = literal.split(" != ")
+        return {literal, f"{b} != {a}"}
+    return {literal}
+
+
+def _complements(literal: str) -> set[str]:
+    if " != " in literal:
+        a, b = literal.split(" != ")
+        return {f"{a} = {b}", f"{b} = {a}"}
+    return {literal[4:]} if literal.startswith("not ") else {f"not {literal}"}

@@ -1,6 +1,9 @@
 """A grounded STRIPS simulator for PDDL domains parsed by the `pddl` library.
 
 Supported: typing, negative preconditions, equality, and effects with `forall`/`when` over literals.
+Action costs are ignored (with a note); derived predicates, numeric fluents, `oneof` and `either` are refused.
+PDDL is case-insensitive, so names are read in lower case; sections in another order than the `pddl`
+grammar's (`:goal` before `:init`) are put in its order first.
 Names are mapped to ASP constants (lower case, `-` to `_`), so atoms read like `at(mug_1,countertop_1)`.
 Predicates that no action changes are statics: they carry no time and are checked once, at grounding.
 A state is a frozenset of fluent ids; every ground action is precomputed as id sets.
@@ -9,6 +12,7 @@ A state is a frozenset of fluent ids; every ground action is precomputed as id s
 from __future__ import annotations
 
 import itertools
+import re
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -17,6 +21,20 @@ from nesyc_cli.logic.terms import TermSyntaxError, parse_atom
 from nesyc_cli.templates import to_constant
 
 ROOT_TYPE = "object"
+# the order of a define's sections that the `pddl` grammar expects; others keep their place after these
+SECTION_ORDER = {
+    "domain": ("domain", ":requirements", ":types", ":constants", ":predicates", ":functions"),
+    "problem": (
+        "problem",
+        ":domain",
+        ":requirements",
+        ":objects",
+        ":init",
+        ":goal",
+        ":constraints",
+        ":metric",
+    ),
+}
 
 
 @dataclass(frozen=True)
@@ -108,6 +126,7 @@ def split_atom(atom: str) -> tuple[str, tuple[str, ...]]:
 class _Names:
     def __init__(self):
         self.to_pddl: dict[str, str] = {}
+        self.notes: set[str] = set()
 
     def __call__(self, name) -> str:
         raw = str(name)
@@ -128,7 +147,8 @@ def _term(t, names: _Names) -> str:
 
 
 def _literals(formula, names: _Names, where: str) -> list[Lit]:
-    from pddl.logic.base import And, Not
+    from pddl.logic.base import And, Not, OneOf
+    from pddl.logic.functions import FunctionExpression
     from pddl.logic.predicates import EqualTo, Predicate
 
     if formula is None:
@@ -142,17 +162,25 @@ def _literals(formula, names: _Names, where: str) -> list[Lit]:
         return [Lit(names(formula.name), tuple(_term(t, names) for t in formula.terms), positive)]
     if isinstance(formula, EqualTo):
         return [Lit("=", (_term(formula.left, names), _term(formula.right, names)), positive)]
+    if isinstance(formula, FunctionExpression):
+        raise EnvError(f"{where}: numeric fluents are not supported ({formula}); use predicates")
+    if isinstance(formula, OneOf):
+        raise EnvError(f"{where}: non-deterministic effects are not supported ({formula}); pick one outcome")
     raise EnvError(f"{where}: unsupported PDDL construct {formula}; use conjunctions of literals")
 
 
 def _effects(effect, names: _Names, where: str, forall=(), when=()) -> list[Effect]:
     from pddl.logic.base import And
     from pddl.logic.effects import Forall, When
+    from pddl.logic.functions import Decrease, Increase
 
     if isinstance(effect, And):
         return [e for op in effect.operands for e in _effects(op, names, where, forall, when)]
+    if isinstance(effect, Increase | Decrease) and _is_cost(effect):
+        names.notes.add("action costs are ignored")
+        return []
     if isinstance(effect, Forall):
-        new = tuple(sorted((_var(v), _type_of(v, names)) for v in effect.variables))
+        new = tuple(sorted((_var(v), _type_of(v, names, where)) for v in effect.variables))
         return _effects(effect.effect, names, where, forall + new, when)
     if isinstance(effect, When):
         return _effects(
@@ -161,22 +189,76 @@ def _effects(effect, names: _Names, where: str, forall=(), when=()) -> list[Effe
     return [Effect(lit, forall, when) for lit in _literals(effect, names, where)]
 
 
-def _type_of(thing, names: _Names) -> str:
+def _is_cost(effect) -> bool:
+    from pddl.logic.functions import NumericFunction
+
+    target = effect.operands[0] if getattr(effect, "operands", None) else None
+    return isinstance(target, NumericFunction) and str(target.name) == "total-cost"
+
+
+def _type_of(thing, names: _Names, where: str) -> str:
     tags = sorted(getattr(thing, "type_tags", ()) or ())
     if len(tags) > 1:
-        raise EnvError(f"'either' types are not supported ({thing})")
+        raise EnvError(f"{where}: 'either' types are not supported ({thing}); declare a common supertype")
     return names(tags[0]) if tags else ROOT_TYPE
 
 
+def _blank_comments(text: str) -> str:
+    return re.sub(r";[^\n]*", lambda m: " " * len(m.group()), text)
+
+
+def _sections(text: str) -> tuple[int, list[tuple[int, int]]] | None:
+    """The span of the `(define ...)` body's top-level parenthesised sections, or None when unbalanced."""
+    start = text.find("(")
+    depth, spans, opened = 0, [], 0
+    for i in range(start, len(text)):
+        if text[i] == "(":
+            depth += 1
+            if depth == 2:
+                opened = i
+        elif text[i] == ")":
+            depth -= 1
+            if depth == 1:
+                spans.append((opened, i + 1))
+            elif depth == 0:
+                return i, spans
+    return None
+
+
+def _section_key(section: str) -> str:
+    return section[1:].split(None, 1)[0] if section[1:].strip() else ""
+
+
+def normalized_pddl(text: str, what: str) -> str:
+    """PDDL text as the `pddl` grammar wants it: no comments, lower case (PDDL is case-insensitive),
+    sections in the grammar's order and a problem name that starts with a letter. Line numbers are kept
+    unless sections had to move."""
+    text = _blank_comments(text).lower()
+    if what == "problem":
+        text = re.sub(r"(\(\s*problem\s+)(?=[0-9_-])", r"\1p", text, count=1)
+    found = _sections(text)
+    if found is None:
+        return text
+    end, spans = found
+    sections = [text[a:b] for a, b in spans]
+    order = SECTION_ORDER[what]
+    rank = {k: i for i, k in enumerate(order)}
+    ranked = sorted(range(len(sections)), key=lambda i: (rank.get(_section_key(sections[i]), len(order)), i))
+    if ranked == list(range(len(sections))):
+        return text
+    return text[: spans[0][0]] + "\n".join(sections[i] for i in ranked) + text[end:]
+
+
 def _read(path: str | Path, what: str):
-    import pddl
+    from pddl.parser.domain import DomainParser
+    from pddl.parser.problem import ProblemParser
 
     path = Path(path)
     if not path.is_file():
         raise EnvError(f"{path}: no such {what} file")
-    parse = pddl.parse_domain if what == "domain" else pddl.parse_problem
+    parse = DomainParser() if what == "domain" else ProblemParser()
     try:
-        return parse(str(path))
+        return parse(normalized_pddl(path.read_text(encoding="utf-8"), what))
     except Exception as exc:  # the library raises lark and its own errors alike
         first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
         raise EnvError(f"{path}: cannot parse PDDL {what}: {first}") from None
@@ -184,22 +266,49 @@ def _read(path: str | Path, what: str):
 
 def load_domain(path: str | Path) -> Domain:
     raw = _read(path, "domain")
+    if raw.derived_predicates:
+        derived = sorted(str(d.predicate.name) for d in raw.derived_predicates)
+        raise EnvError(
+            f"{path}: derived predicates (:derived {', '.join(derived)}) are not supported; "
+            "write their definitions into the preconditions and goals that use them"
+        )
     names = _Names()
+    where = f"{path}: domain"
     types = {names(t): (names(p) if p else ROOT_TYPE) for t, p in raw.types.items()}
-    constants = {names(c.name): _type_of(c, names) for c in raw.constants}
-    predicates = {names(p.name): tuple(_type_of(t, names) for t in p.terms) for p in raw.predicates}
+    constants = {names(c.name): _type_of(c, names, where) for c in raw.constants}
+    predicates = {
+        names(p.name): tuple(_type_of(t, names, f"{path}: predicate {p.name}") for t in p.terms)
+        for p in raw.predicates
+    }
     schemas = {}
     for action in sorted(raw.actions, key=lambda a: str(a.name)):
         name = names(action.name)
         where = f"{path}: action {action.name}"
-        params = tuple((_var(v), _type_of(v, names)) for v in action.parameters)
+        params = tuple((_var(v), _type_of(v, names, where)) for v in action.parameters)
         schemas[name] = Schema(
             name,
             params,
             tuple(_literals(action.precondition, names, where)),
             tuple(_effects(action.effect, names, where)),
         )
+    for note in sorted(names.notes):
+        from nesyc_cli.console import info
+
+        info(f"{path}: note: {note}")
     return Domain(names(raw.name), types, constants, predicates, schemas, names.to_pddl)
+
+
+def _initial_facts(raw, names: _Names, where: str) -> set[str]:
+    from pddl.logic.functions import EqualTo, NumericFunction
+
+    init = set()
+    for fact in raw.init:
+        if isinstance(fact, EqualTo) and isinstance(fact.operands[0], NumericFunction):
+            if str(fact.operands[0].name) == "total-cost":
+                continue  # action costs are ignored
+        lits = _literals(fact, names, where)
+        init.update(lit.ground({}) for lit in lits if lit.positive)
+    return init
 
 
 def load_problem(path: str | Path, domain: Domain) -> Problem:
@@ -207,11 +316,8 @@ def load_problem(path: str | Path, domain: Domain) -> Problem:
     names = _Names()
     names.to_pddl.update(domain.pddl_names)
     name = names(raw.name)
-    objects = {names(o.name): _type_of(o, names) for o in raw.objects}
-    init = set()
-    for fact in raw.init:
-        lits = _literals(fact, names, f"{path}: init")
-        init.update(lit.ground({}) for lit in lits if lit.positive)
+    objects = {names(o.name): _type_of(o, names, f"{path}: objects") for o in raw.objects}
+    init = _initial_facts(raw, names, f"{path}: init")
     goal = _literals(raw.goal, names, f"{path}: goal")
     domain.pddl_names.update(names.to_pddl)
     return Problem(
