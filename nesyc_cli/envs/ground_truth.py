@@ -153,7 +153,11 @@ def _add_guards(
         ):
             continue
         ways = _ways_to_differ(schema, add, delete, local, fluents, type_names)
-        if ways is None or any(_variants(w) & known for w in ways) or _known_apart(add, delete, local, fluents, known):
+        if (
+            ways is None
+            or any(_variants(w) & known for w in ways)
+            or _known_apart(add, delete, local, fluents, known)
+        ):
             continue
         ways = [w for w in ways if not (_complements(w) & known)]
         if not ways:

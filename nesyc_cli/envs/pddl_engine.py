@@ -231,14 +231,22 @@ def _section_key(section: str) -> str:
 
 def normalized_pddl(text: str, what: str) -> str:
     """PDDL text as the `pddl` grammar wants it: no comments, lower case (PDDL is case-insensitive),
-    sections in the grammar's order and a problem name that starts with a letter. Line numbers are kept
-    unless sections had to move."""
+    sections in the grammar's order, a problem name that starts with a letter, and a precondition in
+    every action. Line numbers are kept unless sections had to move."""
     text = _blank_comments(text).lower()
     if what == "problem":
         text = re.sub(r"(\(\s*problem\s+)(?=[0-9_-])", r"\1p", text, count=1)
     found = _sections(text)
     if found is None:
         return text
+    if what == "domain":
+        for a, b in reversed(found[1]):
+            section = text[a:b]
+            if _section_key(section) == ":action" and ":precondition" not in section:
+                # the `pddl` parser fails on an action without one; an empty conjunction means the same
+                text = text[:a] + section.replace(":effect", ":precondition (and) :effect", 1) + text[b:]
+        found = _sections(text)
+        assert found is not None
     end, spans = found
     sections = [text[a:b] for a, b in spans]
     order = SECTION_ORDER[what]
