@@ -16,6 +16,9 @@ from nesyc_cli.vocabulary import Method
 
 # episode seeds of consecutive run seeds never overlap while a run has fewer episodes than this
 EPISODE_SEEDS_PER_RUN_SEED = 1000
+# a pddl:DOMAIN:PROBLEM env ships no seed set; run collects one like the shipped complete sets
+PDDL_SEED_EPISODES = 5
+PDDL_SEED_FAIL_RATE = 0.6
 
 
 @dataclass
@@ -50,12 +53,27 @@ def seed_examples(env_name: str, path: str | None = None) -> list[Example]:
     from nesyc_cli.data import data_path
     from nesyc_cli.formats.records import read_episodes, source_name
 
+    if path is None and env_name.startswith("pddl:"):
+        return collected_seed_examples(env_name)
     if path is None:
         candidate = data_path("experiences", f"{env_name}_complete.jsonl")
         if not candidate.is_file():
             raise UsageError(f"no seed experience set for env {env_name!r}; pass --experiences FILE")
         path = str(candidate)
     return parse_episodes(read_episodes(path), "facts", None, source_name(path))
+
+
+def collected_seed_examples(env_name: str) -> list[Example]:
+    """A small complete seed set collected now, for a PDDL env that ships none."""
+    from nesyc_cli.console import info
+    from nesyc_cli.envs.collect import collect
+
+    info(
+        f"{env_name}: no --experiences given; collecting a seed set of {PDDL_SEED_EPISODES} episodes "
+        f"(nesyc collect --env {env_name} -n {PDDL_SEED_EPISODES} --fail-rate {PDDL_SEED_FAIL_RATE})"
+    )
+    episodes = collect(env_name, "static", PDDL_SEED_EPISODES, 0, fail_rate=PDDL_SEED_FAIL_RATE)
+    return parse_episodes(episodes, "facts", None, f"<seed set collected from {env_name}>")
 
 
 def starting_rules(

@@ -98,7 +98,9 @@ def collect(
         for e in records:
             failures = sum(not s.affordance for s in e.trajectory)
             info(f"  {e.episode}: {len(e.trajectory)} steps, {failures} failed: {e.instruction}")
-    info(f"collected {len(records)} episodes, {steps} steps ({failed} labelled failed)")
+    unplanned = sum("reference_plan_missing" in e.extra for e in records)
+    note = f", {unplanned} without a reference plan" if unplanned else ""
+    info(f"collected {len(records)} episodes, {steps} steps ({failed} labelled failed{note})")
 
 
 def register(app: typer.Typer) -> None:

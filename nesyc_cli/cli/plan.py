@@ -12,12 +12,24 @@ from nesyc_cli.cli import options
 def plan(
     rules: str = typer.Option(..., "--rules", metavar="R.lp", help="Rule program (DESIGN.md conventions)."),
     state: str = typer.Option(
-        ...,
+        None,
         "--state",
         metavar="STATE",
         help="Facts file (holds(F,0). are fluents; other atoms are fluents when the rules "
         "use them inside holds/2, else statics), or a JSONL example/experience line, "
         "or - for stdin.",
+    ),
+    problem: str = typer.Option(
+        None,
+        "--problem",
+        metavar="P.pddl",
+        help="Plan from a PDDL problem instead of --state: its init is the state, its goal the goal.",
+    ),
+    domain: str = typer.Option(
+        None,
+        "--domain",
+        metavar="D.pddl",
+        help="The domain of --problem (default: domain.pddl beside the problem); it gives the types.",
     ),
     goal: str = typer.Option(
         None,
@@ -69,6 +81,7 @@ def plan(
       nesyc plan --rules blocks.lp --state state.lp --goal "on(a,b), on(b,c)"
       nesyc plan --rules learned.lp --state episode.jsonl --text --env household
       nesyc parse exp.jsonl | nesyc plan --rules r.lp --state - --line 3 --max-horizon 50
+      nesyc plan --rules gripper.lp --problem tests/data/gripper/problem.pddl
     """
     from nesyc_cli import asp
     from nesyc_cli.console import info
@@ -77,11 +90,20 @@ def plan(
     from nesyc_cli.planning import planner
 
     check_writable(output)
+    if (state is None) == (problem is None):
+        raise UsageError("give either --state or --problem")
+    if domain is not None and problem is None:
+        raise UsageError("--domain goes with --problem")
     if goal == "-" and state == "-":
         raise UsageError("--state and --goal cannot both read stdin")
     program = asp.load_rule_file(rules)
     fluents = planner.translate(program).fluents
-    task = planner.read_state(read_text(state), source_name(state), fluents, line=line, start=not from_end)
+    if problem is not None:
+        task = _problem_task(problem, domain)
+    else:
+        task = planner.read_state(
+            read_text(state), source_name(state), fluents, line=line, start=not from_end
+        )
     templates = _templates(env) if env else None
     goal_atoms = _goal(goal, task, templates, env)
     result = planner.plan(
@@ -99,6 +121,28 @@ def plan(
     else:
         n = len(result.actions)
         info(f"plan: {n} step{'s' if n != 1 else ''} (shortest), {result.seconds:.3f}s")
+
+
+def _problem_task(problem: str, domain: str | None):
+    """The init of a PDDL problem as fluents and statics (types included), and its goal."""
+    from nesyc_cli.envs.pddl_engine import Task, load_domain, load_problem
+    from nesyc_cli.errors import UsageError
+    from nesyc_cli.planning import planner
+
+    if domain is None:
+        beside = Path(problem).parent / "domain.pddl"
+        if not beside.is_file():
+            raise UsageError(f"no {beside} beside the problem; give its domain with --domain D.pddl")
+        domain = str(beside)
+    pddl_domain = load_domain(domain)
+    pddl_problem = load_problem(problem, pddl_domain)
+    if pddl_problem.goal_negative:
+        raise UsageError(
+            f"{problem}: negative goals ({', '.join(pddl_problem.goal_negative)}) are not supported by plan; "
+            "give the goal with --goal"
+        )
+    task = Task(pddl_domain, pddl_problem)
+    return planner.PlanningTask(task.facts(task.init), sorted(task.statics), sorted(pddl_problem.goal))
 
 
 def _templates(env: str):

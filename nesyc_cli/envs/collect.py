@@ -16,7 +16,7 @@ import numpy as np
 
 from nesyc_cli.envs import reference_planner
 from nesyc_cli.envs.generators import choice
-from nesyc_cli.errors import UsageError
+from nesyc_cli.errors import EnvError, UsageError
 from nesyc_cli.formats.records import Episode, Step
 
 # episode seeds tried per episode wanted before --omit-actions is given up as too strict
@@ -86,9 +86,38 @@ def collect(
             if record is not None:
                 out.append(record)
                 break
+    _check_collected(name, out)
     if noise:
         _flip(out, noise, rng)
     return out
+
+
+def _check_collected(name: str, episodes: list[Episode]) -> None:
+    """Warn about episodes without a reference plan; fail when no episode has a step."""
+    from nesyc_cli.console import info
+
+    missing = Counter(
+        e.extra["reference_plan_missing"] for e in episodes if "reference_plan_missing" in e.extra
+    )
+    for reason, count in sorted(missing.items()):
+        info(f"warning: {name}: {count} of {len(episodes)} episodes have no reference plan ({reason})")
+    if not any(e.trajectory for e in episodes):
+        why = f": {', '.join(sorted(missing))}" if missing else ""
+        raise EnvError(f"{name}: nothing was collected, every episode has 0 steps{why}")
+
+
+def _missing_plan(inner) -> str | None:
+    """Why the episode starts without a reference plan, or None when it has one or needs none."""
+    from nesyc_cli.envs.text import PLAN_EXPANSIONS
+
+    task = inner.task
+    goal = task.state_of(inner.initial_goal)
+    if inner._reset_plan or task.goal_met(task.init, goal, frozenset()):
+        return None
+    _, exhausted = reference_planner.search(task, task.init, goal, max_expansions=PLAN_EXPANSIONS)
+    if exhausted:
+        return "the goal is unreachable from the initial state"
+    return f"the reference planner stopped at its limit of {PLAN_EXPANSIONS} expansions"
 
 
 def _episode(
@@ -148,12 +177,15 @@ def _episode(
         if terminated or truncated:
             break
     env_name = name.split(":")[0] if name.startswith("pddl:") else name
-    extra = {
+    extra = _pddl_files(name) | {
         "seed": episode_seed,
         "task_type": info["task_type"],
         "success": bool(info["goal_conditions_met"] == info["goal_conditions_total"]),
         "reference_plan": _first_plan(inner),
     }
+    missing = _missing_plan(inner)
+    if missing:
+        extra["reference_plan_missing"] = missing
     if info["perturbations"]:
         extra["perturbations"] = info["perturbations"]
     if info["instruction"] != instruction:
@@ -168,6 +200,16 @@ def _episode(
         goal=sorted(inner.initial_goal),
         extra=extra,
     )
+
+
+def _pddl_files(name: str) -> dict[str, str]:
+    """For a pddl:DOMAIN:PROBLEM env, the two files, so that readers of the experiences need no --env."""
+    if not name.startswith("pddl:"):
+        return {}
+    from nesyc_cli.envs import env_id_and_kwargs
+
+    kwargs = env_id_and_kwargs(name)[1]
+    return {"pddl_domain": kwargs["domain_file"], "pddl_problem": kwargs["problem_file"]}
 
 
 def _first_plan(inner) -> list[str]:

@@ -94,6 +94,19 @@ def plan(
     relaxation: Relaxation | None = None,
 ) -> list[GroundAction] | None:
     """A plan from `state` to the goal, or None when none is found within the limit."""
+    return search(task, state, goal, goal_neg, max_expansions, relaxation)[0]
+
+
+def search(
+    task: Task,
+    state: frozenset[int],
+    goal: frozenset[int] | None = None,
+    goal_neg: frozenset[int] | None = None,
+    max_expansions: int = 20000,
+    relaxation: Relaxation | None = None,
+) -> tuple[list[GroundAction] | None, bool]:
+    """(plan or None, whether the search ran out of states rather than of expansions). A None plan with
+    True means the goal is unreachable; with False, that the limit was hit."""
     goal = task.goal_ids if goal is None else goal
     goal_neg = frozenset() if goal_neg is None else goal_neg
     rel = relaxation or Relaxation(task.action_list)
@@ -105,7 +118,7 @@ def plan(
     while queue and expansions < max_expansions:
         _, _, g, _, current = heapq.heappop(queue)
         if task.goal_met(current, goal, goal_neg):
-            return shorten(task, state, _trace(parents, current, actions), goal, goal_neg)
+            return shorten(task, state, _trace(parents, current, actions), goal, goal_neg), True
         h, helpful = rel.evaluate(current, goal)
         expansions += 1
         if h == INFINITY:
@@ -121,7 +134,7 @@ def plan(
             heapq.heappush(
                 queue, (g + 1 + WEIGHT * h, 0 if index in preferred else 1, g + 1, next(tie), child)
             )
-    return None
+    return None, not queue
 
 
 def _trace(parents, state, actions) -> list[GroundAction]:

@@ -154,7 +154,7 @@ def parse_episodes(
         if backend == "facts":
             transitions = transitions_from_facts(episode, ctx)
         elif backend == "template":
-            name = env or episode.env
+            name = env or episode_env(episode)
             if not name:
                 raise ctx.fail('no "env" field to choose templates; pass --env, or use --parser facts')
             templates = load_templates(name)
@@ -164,12 +164,19 @@ def parse_episodes(
         else:
             from nesyc_cli.parsers.llm_parser import LLMParser
 
-            parser = LLMParser(
-                llm_client, load_templates(env or episode.env) if (env or episode.env) else None
-            )
+            name = env or episode_env(episode)
+            parser = LLMParser(llm_client, load_templates(name) if name else None)
             transitions = transitions_from_text(episode, ctx, parser.read_state, parser.read_action)
         examples.extend(episode_examples(episode, transitions, example_source))
     return examples
+
+
+def episode_env(episode: Episode) -> str | None:
+    """The env an episode names; a pddl episode names its domain and problem files."""
+    files = episode.extra.get("pddl_domain"), episode.extra.get("pddl_problem")
+    if episode.env == "pddl" and all(isinstance(f, str) and f for f in files):
+        return f"pddl:{files[0]}:{files[1]}"
+    return episode.env
 
 
 def parse_instruction(text: str, env: str, known: Iterable[str] = ()) -> list[str]:
