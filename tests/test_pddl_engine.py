@@ -109,6 +109,7 @@ def _up_view(simulator, problem, state):
 def _problems(tmp_path):
     yield "blocksworld", DATA / "blocksworld" / "domain.pddl", DATA / "blocksworld" / "problem.pddl"
     yield "gripper", DATA / "gripper" / "domain.pddl", DATA / "gripper" / "problem.pddl"
+    yield "snacks", DATA / "snacks" / "domain.pddl", DATA / "snacks" / "problem.pddl"  # move_tray(t,p,p)
     root = Path(__file__).parents[1] / "envs"
     for name in ("household", "virtualhome", "crafting"):
         env = make_env(name, seed=4).unwrapped

@@ -3,17 +3,19 @@ actions that succeed and predict exactly the next state. And PDDL that nesyc can
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
 import pytest
+from typer.testing import CliRunner
 
 from nesyc_cli import asp
 from nesyc_cli.envs import make_env
 from nesyc_cli.envs.ground_truth import domain_rules, expert_rules
 from nesyc_cli.envs.pddl_engine import Task, load_domain, load_problem
 from nesyc_cli.errors import EnvError
-from nesyc_cli.formats.records import Example
+from nesyc_cli.formats.records import Example, read_episodes
 from nesyc_cli.scoring import ExampleSet, evaluate, predicted_next_state
 
 DATA = Path(__file__).parent / "data"
@@ -143,3 +145,115 @@ def test_derived_predicates_are_refused_with_a_fix():
         f"{DATA / 'derived' / 'domain.pddl'}: derived predicates (:derived busy) are not supported; "
         "write their definitions into the preconditions and goals that use them"
     )
+
+
+# ---------------------------------------------------------------- no silent failures in the commands
+
+
+def _blocks_problem(tmp_path, blocks: int, goal: str) -> str:
+    names = [f"b{i}" for i in range(blocks)]
+    init = " ".join(f"(ontable {b}) (clear {b})" for b in names)
+    path = tmp_path / f"blocks{blocks}.pddl"
+    path.write_text(
+        f"(define (problem p) (:domain blocksworld) (:objects {' '.join(names)} - block)"
+        f" (:init (handempty) {init}) (:goal (and {goal})))"
+    )
+    return f"pddl:{DATA / 'blocksworld' / 'domain.pddl'}:{path}"
+
+
+def test_collect_fails_when_the_goal_is_unreachable_and_nothing_was_collected(tmp_path):
+    from nesyc_cli.envs.collect import collect
+
+    env = _blocks_problem(tmp_path, 2, "(on b0 b1) (on b1 b0)")
+    with pytest.raises(EnvError) as caught:
+        collect(env, episodes=2, fail_rate=0.0, explore=0.0)
+    assert str(caught.value) == (
+        f"{env}: nothing was collected, every episode has 0 steps: "
+        "the goal is unreachable from the initial state"
+    )
+
+
+def test_collect_warns_and_counts_episodes_that_hit_the_planner_limit(tmp_path):
+    from nesyc_cli.cli import app
+    from nesyc_cli.envs.text import PLAN_EXPANSIONS
+
+    env = _blocks_problem(tmp_path, 7, "(on b0 b1) (on b1 b0)")
+    out = tmp_path / "exp.jsonl"
+    result = CliRunner().invoke(
+        app, ["collect", "--env", env, "-n", "2", "--max-steps", "2", "--fail-rate", "1", "-o", str(out)]
+    )
+    assert result.exit_code == 0, result.output
+    reason = f"the reference planner stopped at its limit of {PLAN_EXPANSIONS} expansions"
+    assert f"warning: {env}: 2 of 2 episodes have no reference plan ({reason})" in result.stderr
+    assert "2 without a reference plan" in result.stderr
+    episodes = read_episodes(str(out))
+    assert [e.extra["reference_plan_missing"] for e in episodes] == [reason, reason]
+
+
+def test_pddl_experiences_name_their_files_so_parse_needs_no_env(tmp_path):
+    from nesyc_cli.cli import app
+
+    domain, problem = DATA / "snacks" / "domain.pddl", DATA / "snacks" / "problem.pddl"
+    out = tmp_path / "exp.jsonl"
+    runner = CliRunner()
+    result = runner.invoke(app, ["collect", "--env", f"pddl:{domain}:{problem}", "-n", "1", "-o", str(out)])
+    assert result.exit_code == 0, result.output
+    episode = read_episodes(str(out))[0]
+    assert (episode.env, episode.extra["pddl_domain"], episode.extra["pddl_problem"]) == (
+        "pddl",
+        str(domain),
+        str(problem),
+    )
+    parsed = runner.invoke(app, ["parse", str(out)])
+    assert parsed.exit_code == 0, parsed.output
+    examples = [json.loads(line) for line in parsed.stdout.splitlines()]
+    steps = episode.trajectory
+    assert [(e["action"], e["state"]) for e in examples] == [(s.action_atom, s.state) for s in steps]
+
+
+def test_run_on_a_pddl_env_collects_its_own_seed_set(tmp_path):
+    from nesyc_cli.cli import app
+
+    env = f"pddl:{DATA / 'gripper' / 'domain.pddl'}:{DATA / 'gripper' / 'problem.pddl'}"
+    result = CliRunner().invoke(app, ["run", "--env", env, "-n", "1", "--json"])
+    assert result.exit_code == 0, result.output
+    assert f"{env}: no --experiences given; collecting a seed set of 5 episodes" in result.stderr
+    summary = json.loads(result.stdout)["summary"]
+    assert summary["episodes"] == 1 and summary["rules_before"] > 0
+
+
+def test_plan_from_a_pddl_problem_reaches_its_goal_in_the_simulator(tmp_path):
+    from nesyc_cli.cli import app
+
+    task = _pddl_task("snacks")
+    rules = tmp_path / "snacks.lp"
+    rules.write_text(domain_rules(task.domain, task.agent_actions, {}))
+    result = CliRunner().invoke(
+        app, ["plan", "--rules", str(rules), "--problem", str(DATA / "snacks" / "problem.pddl")]
+    )
+    assert result.exit_code == 0, result.output
+    state = task.init
+    for line in result.stdout.splitlines():
+        ga = task.actions[json.loads(line)["action"]]
+        assert task.applicable(ga, state)
+        state = task.apply(ga, state)
+    assert task.goal_met(state)
+
+
+def test_plan_problem_needs_a_domain(tmp_path):
+    from nesyc_cli.cli import app
+
+    problem = tmp_path / "problem.pddl"
+    problem.write_text((DATA / "snacks" / "problem.pddl").read_text())
+    rules = tmp_path / "r.lp"
+    rules.write_text("")
+    result = CliRunner().invoke(app, ["plan", "--rules", str(rules), "--problem", str(problem)])
+    assert result.exit_code != 0
+    assert f"no {tmp_path / 'domain.pddl'} beside the problem; give its domain with --domain D.pddl" in (
+        result.stderr
+    )
+
+
+def test_an_action_without_a_precondition_loads(tmp_path):
+    path = _domain(tmp_path, "", ":parameters (?x - a) :effect (p ?x)")
+    assert load_domain(path).schemas["act"].pre == ()
