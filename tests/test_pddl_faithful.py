@@ -257,3 +257,11 @@ def test_plan_problem_needs_a_domain(tmp_path):
 def test_an_action_without_a_precondition_loads(tmp_path):
     path = _domain(tmp_path, "", ":parameters (?x - a) :effect (p ?x)")
     assert load_domain(path).schemas["act"].pre == ()
+
+
+def test_variables_named_like_the_encodings_own_are_renamed(tmp_path):
+    path = _domain(
+        tmp_path, "", ":parameters (?t ?nesyc_e ?nesyc_a0) :precondition (p ?t) :effect (q ?nesyc_e)"
+    )
+    rules = domain_rules(load_domain(path), ["act"], {})
+    assert "holds(q(VNESYC_E),T+1) :- action(act(T2,VNESYC_E,VNESYC_A0),T)." in rules.splitlines()

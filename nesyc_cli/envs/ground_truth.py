@@ -16,14 +16,17 @@ makes the same atom: one rule per way the two can differ (an argument, a conditi
 from __future__ import annotations
 
 import itertools
+from collections.abc import Sequence, Set
 
 from nesyc_cli.asp.program import EXAMPLE_VAR
 from nesyc_cli.envs.pddl_engine import ROOT_TYPE, Domain, Effect, Lit, Schema
 from nesyc_cli.errors import EnvError
 
 KIND_ORDER = {"precondition": 0, "add": 1, "delete": 2}
-# variable names the rules and their evaluation use themselves: time, and the example in batch scoring
+# variable names the rules and their evaluation use themselves: time, and the example in batch scoring;
+# the planner's own variables all start with RESERVED_PREFIX
 RESERVED_VARIABLES = frozenset({"T", EXAMPLE_VAR})
+RESERVED_PREFIX = "NESYC_"
 
 
 def expert_rules(name: str, setting: str = "static", seed: int | None = None) -> str:
@@ -51,7 +54,7 @@ def expert_rules(name: str, setting: str = "static", seed: int | None = None) ->
 
 
 def domain_rules(
-    domain: Domain, actions: list[str], type_names: dict[str, str], header: list[str] = ()
+    domain: Domain, actions: list[str], type_names: dict[str, str], header: Sequence[str] = ()
 ) -> str:
     fluents = domain.fluent_predicates()
     rules: list[tuple[str, int, str]] = []
@@ -73,11 +76,11 @@ def domain_rules(
     return "\n".join(lines) + "\n"
 
 
-def _variables(params: list[str], taken: set[str] | None = None) -> dict[str, str]:
-    out, used = {}, set(taken or ())
+def _variables(params: list[str], taken: Set[str] = frozenset()) -> dict[str, str]:
+    out, used = {}, set(taken)
     for var in params:
         base = "".join(ch for ch in var.lstrip("?").upper() if ch.isalnum() or ch == "_") or "V"
-        if not base[0].isalpha():
+        if not base[0].isalpha() or base.startswith(RESERVED_PREFIX):
             base = "V" + base
         name, n = base, 1
         while name in used:

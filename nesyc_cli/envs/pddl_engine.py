@@ -309,7 +309,7 @@ def load_domain(path: str | Path) -> Domain:
 def _initial_facts(raw, names: _Names, where: str) -> set[str]:
     from pddl.logic.functions import EqualTo, NumericFunction
 
-    init = set()
+    init: set[str] = set()
     for fact in raw.init:
         if isinstance(fact, EqualTo) and isinstance(fact.operands[0], NumericFunction):
             if str(fact.operands[0].name) == "total-cost":
@@ -456,7 +456,9 @@ class Task:
             yield self._ground_action(schema, binding, values, fluent)
 
     def _ground_action(self, schema, binding, values, fluent) -> GroundAction:
-        add, delete, cond = set(), set(), []
+        add: set[int] = set()
+        delete: set[int] = set()
+        cond: list[CondEffect] = []
         for eff in schema.effects:
             for b in self._forall(eff, binding):
                 if not all(self.holds_static(lit, b) for lit in eff.when if self.is_static(lit)):

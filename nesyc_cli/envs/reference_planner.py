@@ -113,7 +113,7 @@ def search(
     actions = rel.actions
     tie = itertools.count()
     parents: dict[frozenset[int], tuple[frozenset[int] | None, int]] = {state: (None, -1)}
-    queue = [(0, 0, 0, next(tie), state)]
+    queue: list[tuple[float, int, int, int, frozenset[int]]] = [(0, 0, 0, next(tie), state)]
     expansions = 0
     while queue and expansions < max_expansions:
         _, _, g, _, current = heapq.heappop(queue)
@@ -138,7 +138,7 @@ def search(
 
 
 def _trace(parents, state, actions) -> list[GroundAction]:
-    out = []
+    out: list[GroundAction] = []
     while True:
         parent, index = parents[state]
         if parent is None:
