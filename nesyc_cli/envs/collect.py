@@ -10,7 +10,6 @@ from __future__ import annotations
 import itertools
 import math
 from collections import Counter
-from collections.abc import Iterator
 
 import numpy as np
 
@@ -106,13 +105,13 @@ def _check_collected(name: str, episodes: list[Episode]) -> None:
         raise EnvError(f"{name}: nothing was collected, every episode has 0 steps{why}")
 
 
-def _missing_plan(inner) -> str | None:
+def _missing_plan(inner, first_plan: list[str]) -> str | None:
     """Why the episode starts without a reference plan, or None when it has one or needs none."""
     from nesyc_cli.envs.text import PLAN_EXPANSIONS
 
     task = inner.task
     goal = task.state_of(inner.initial_goal)
-    if inner._reset_plan or task.goal_met(task.init, goal, frozenset()):
+    if first_plan or task.goal_met(task.init, goal, frozenset()):
         return None
     _, exhausted = reference_planner.search(task, task.init, goal, max_expansions=PLAN_EXPANSIONS)
     if exhausted:
@@ -135,6 +134,7 @@ def _episode(
     succeeded: Counter,
 ):
     observation, info = env.reset(seed=episode_seed)
+    first_plan = list(info["reference_plan"])
     if any(a.split("(")[0] in omit for a in info["reference_plan_atoms"]):
         return None
     initial, steps = observation, []
@@ -181,9 +181,9 @@ def _episode(
         "seed": episode_seed,
         "task_type": info["task_type"],
         "success": bool(info["goal_conditions_met"] == info["goal_conditions_total"]),
-        "reference_plan": _first_plan(inner),
+        "reference_plan": first_plan,
     }
-    missing = _missing_plan(inner)
+    missing = _missing_plan(inner, first_plan)
     if missing:
         extra["reference_plan_missing"] = missing
     if info["perturbations"]:
@@ -210,10 +210,6 @@ def _pddl_files(name: str) -> dict[str, str]:
 
     kwargs = env_id_and_kwargs(name)[1]
     return {"pddl_domain": kwargs["domain_file"], "pddl_problem": kwargs["problem_file"]}
-
-
-def _first_plan(inner) -> list[str]:
-    return [inner.world.command(ga.atom) for ga in inner._reset_plan]
 
 
 def _label(inner, env_name: str) -> str:
@@ -323,8 +319,3 @@ def _flip(episodes: list[Episode], share: float, rng) -> None:
     for e, episode in enumerate(episodes):
         episode.extra["label_noise"] = share
         episode.extra["flipped_steps"] = flipped.get(e, [])
-
-
-def iter_records(episodes: list[Episode]) -> Iterator[dict]:
-    for episode in episodes:
-        yield episode.to_json()
