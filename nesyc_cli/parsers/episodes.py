@@ -44,7 +44,7 @@ def _from_text(
 ) -> list[Transition]:
     from nesyc_cli.envs import load_templates
 
-    name = env or episode.env
+    name = env or episode_env(episode)
     if backend == "template":
         if not name:
             raise ctx.fail('no "env" field to choose templates; pass --env, or use --parser facts')
@@ -56,3 +56,11 @@ def _from_text(
 
     parser = LLMParser(llm_client, load_templates(name) if name else None)
     return transitions_from_text(episode, ctx, parser.read_state, parser.read_action)
+
+
+def episode_env(episode: Episode) -> str | None:
+    """The env an episode names; a pddl episode names its domain and problem files."""
+    files = episode.extra.get("pddl_domain"), episode.extra.get("pddl_problem")
+    if episode.env == "pddl" and all(isinstance(f, str) and f for f in files):
+        return f"pddl:{files[0]}:{files[1]}"
+    return episode.env
