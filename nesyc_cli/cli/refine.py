@@ -38,6 +38,8 @@ def refine(
     llm_max_calls: int = options.LLM_MAX_CALLS,
     llm_max_seconds: float = options.LLM_MAX_SECONDS,
     verbose: int = options.VERBOSE,
+    time_limit: float = options.TIME_LIMIT,
+    ground_limit: int = options.GROUND_LIMIT,
 ) -> None:
     """Re-learn rules over T ∪ M from a run log, and print what changed (added, removed, changed, with HI).
 
@@ -56,7 +58,9 @@ def refine(
     from nesyc_cli.parsers import parse_episodes
 
     check_writable(output)
+    options.apply_limits(time_limit, ground_limit)
     old = asp.load_rule_file(rules)
+    options.warn_if_no_action_rules(old, rules)
     client = options.llm_client(
         llm, no_cache, llm_timeout, api_base, llm_option, llm_max_calls, llm_max_seconds
     )

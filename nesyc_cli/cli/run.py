@@ -76,6 +76,8 @@ def run(
     llm_option: list[str] = options.LLM_OPTIONS,
     llm_max_calls: int = options.LLM_MAX_CALLS,
     llm_max_seconds: float = options.LLM_MAX_SECONDS,
+    time_limit: float = options.TIME_LIMIT,
+    ground_limit: int = options.GROUND_LIMIT,
 ) -> None:
     """Run the NeSyC agent (or a baseline) and report SR, GC and Step (paper Table 1).
 
@@ -99,6 +101,7 @@ def run(
         raise UsageError("--render works with --env tabletop")
     for path in (output, rules_out):
         check_writable(path)
+    options.apply_limits(time_limit, ground_limit)
     config = runner.RunConfig(
         env,
         setting,
