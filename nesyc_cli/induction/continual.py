@@ -82,13 +82,9 @@ def old_effects(old: asp.Program | None, schema: Schema) -> list[LearnedRule]:
     ]
 
 
-def old_changes(old: asp.Program | None, learned: list[LearnedRule]) -> tuple[list[str], list[str]]:
-    """The texts of the old rules kept, and of those dropped."""
+def dropped_old_rules(old: asp.Program | None, learned: list[LearnedRule]) -> list[str]:
+    """The texts of the old rules that the new hypothesis no longer contains."""
     if old is None:
-        return [], []
+        return []
     new = {rules.canonical(r.text) for r in learned}
-    old_rules = [r for r in old.rules if r.kind != asp.BACKGROUND]
-    return (
-        [r.text for r in old_rules if rules.canonical(r.text) in new],
-        [r.text for r in old_rules if rules.canonical(r.text) not in new],
-    )
+    return [r.text for r in old.rules if r.kind != asp.BACKGROUND and rules.canonical(r.text) not in new]

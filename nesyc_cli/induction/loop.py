@@ -135,13 +135,11 @@ def induce(
     final = asp.Program([r.record for r in learned] + bk_rules)
     results = scoring.evaluate(final, example_set)
     summary = scoring.summarize(examples, results, config.alpha, config.lam)
-    kept, dropped = continual.old_changes(old, learned)
     return InductionResult(
         sorted(learned, key=lambda r: r.sort_key),
         rounds,
         summary,
-        kept,
-        dropped,
+        continual.dropped_old_rules(old, learned),
         header(config, examples, summary, len(rounds), len(set_aside)),
         set_aside,
     )

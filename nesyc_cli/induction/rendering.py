@@ -39,7 +39,6 @@ class InductionResult:
     rules: list[LearnedRule]
     rounds: list[dict]
     summary: dict
-    kept_old: list[str] = field(default_factory=list)
     dropped_old: list[str] = field(default_factory=list)
     header: str = ""
     set_aside: list[str] = field(

@@ -223,15 +223,6 @@ def translate(program) -> Translation:
     return _translate(tuple(sorted(program.rules, key=lambda r: (r.text, r.origin, r.line))))
 
 
-def encoding_text(program, state: Iterable[str], statics: Iterable[str], goal: Iterable[str]) -> str:
-    """The whole encoding as one readable clingo program (for inspection; plan() does not use it)."""
-    tr = translate(program)
-    return (
-        f"#program base.\n{tr.base}{_facts(state, statics, goal)}\n#program step(t).\n{tr.step}"
-        f"#program check(t).\n{tr.check}"
-    )
-
-
 # ---------------------------------------------------------------- atoms
 
 
