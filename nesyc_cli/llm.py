@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from nesyc_cli.errors import InputError, LLMError
+from nesyc_cli.formats.records import read_text
 
 Message = dict[str, str]
 
@@ -125,10 +126,7 @@ class _Script:
 
     def __init__(self, path: str):
         self.path = path
-        try:
-            lines = Path(path).read_text(encoding="utf-8").splitlines()
-        except OSError as exc:
-            raise InputError(f"cannot read scripted replies: {exc.strerror}", path) from None
+        lines = read_text(path).splitlines()
         self.replies: list[Any] = []
         for number, line in enumerate(lines, start=1):
             if not line.strip():

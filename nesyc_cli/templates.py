@@ -37,6 +37,7 @@ from pathlib import Path
 import yaml
 
 from nesyc_cli.errors import InputError
+from nesyc_cli.formats.records import read_text
 from nesyc_cli.logic.terms import Term, TermSyntaxError, parse_atom
 
 _SLOT = re.compile(r"\{([A-Za-z_][A-Za-z0-9_]*)\}")
@@ -46,6 +47,10 @@ _LIST_SPLIT = re.compile(r"\s*,\s*(?:and\s+)?|\s+and\s+")
 
 
 def to_constant(text: str) -> str:
+    if any(c.isalnum() and not c.isascii() for c in text):  # else they would vanish: "café 1" -> caf_1
+        raise InputError(
+            f"object name {_ARTICLE.sub('', text.strip())!r} is not ASCII; clingo names must be, so write it in ASCII"
+        )
     if re.fullmatch(r"\s*-?\d+\s*", text):
         return text.strip()  # a number stays a number: rotate(left,90)
     words = re.sub(r"[^a-z0-9]+", " ", _ARTICLE.sub("", text.strip()).lower()).split()
@@ -151,10 +156,9 @@ class TemplateSet:
     @classmethod
     def load(cls, path: str | Path) -> TemplateSet:
         path = Path(path)
+        text = read_text(str(path))
         try:
-            data = yaml.safe_load(path.read_text(encoding="utf-8"))
-        except FileNotFoundError:
-            raise InputError("no such template file", str(path)) from None
+            data = yaml.safe_load(text)
         except yaml.YAMLError as exc:
             mark = getattr(exc, "problem_mark", None)
             raise InputError(

@@ -48,7 +48,7 @@ def test_examples_round_trip():
             '{"id": "a", "label": 1, "action": "p(a)", "state": [], "source": "X"}',
             'bad.jsonl:2: field "source" must be "T" or "M", got "X"',
         ),
-        ("[1, 2]", "bad.jsonl:2: expected a JSON object, got list"),
+        ("[1, 2]", "bad.jsonl:2: expected a JSON object, got array"),
     ],
 )
 def test_bad_example_lines_name_file_and_line(tmp_path, line, message):

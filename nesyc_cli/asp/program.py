@@ -8,12 +8,12 @@ from __future__ import annotations
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import clingo
 import clingo.ast as cast
 
-from nesyc_cli.errors import InputError, RuleError
+from nesyc_cli.errors import RuleError
+from nesyc_cli.formats.records import read_text, source_name
 
 PRECONDITION, ADD, DELETE, BACKGROUND = "precondition", "add", "delete", "background"
 KIND_ORDER = {PRECONDITION: 0, ADD: 1, DELETE: 2, BACKGROUND: 3}
@@ -226,17 +226,7 @@ def load_rules(text: str, origin: str = "<rules>") -> Program:
 
 
 def load_rule_file(path: str) -> Program:
-    if path == "-":
-        import sys
-
-        return load_rules(sys.stdin.read(), "<stdin>")
-    try:
-        text = Path(path).read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputError("no such rule file; check the path", path) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(f"cannot read rule file: {exc}", path) from None
-    return load_rules(text, path)
+    return load_rules(read_text(path), source_name(path))
 
 
 def check_syntax(text: str, origin: str = "<rule>") -> str | None:

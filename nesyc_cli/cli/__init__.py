@@ -69,8 +69,34 @@ def main() -> None:
         typer.echo("nesyc: interrupted", err=True)
         raise SystemExit(130) from None
     except BrokenPipeError:  # the reader of a pipe went away (e.g. `| head`): not an error of ours
-        import os
-        import sys
-
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        _drop_stdout()
         raise SystemExit(0) from None
+    except SystemExit as done:
+        _flush_stdout(report=not done.code)
+        raise
+
+
+def _flush_stdout(report: bool) -> None:
+    """Flush before Python exits, so a write error is one line of ours (or none, if already reported)."""
+    import sys
+
+    from nesyc_cli.formats.records import cannot_write
+
+    if sys.stdout is None:
+        return
+    try:
+        sys.stdout.flush()
+    except BrokenPipeError:
+        _drop_stdout()
+    except OSError as exc:
+        _drop_stdout()
+        if report:
+            typer.echo(f"nesyc: error: {cannot_write('<stdout>', exc)}", err=True)
+            raise SystemExit(1) from None
+
+
+def _drop_stdout() -> None:
+    import os
+    import sys
+
+    os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())

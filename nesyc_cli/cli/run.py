@@ -76,17 +76,21 @@ def run(
     """
     from nesyc_cli.agent import agent
     from nesyc_cli.console import info
-    from nesyc_cli.envs import SETTINGS
+    from nesyc_cli.envs import SETTINGS, env_id_and_kwargs
     from nesyc_cli.errors import UsageError
-    from nesyc_cli.formats.records import check_writable, dumps_jsonl, write_output
+    from nesyc_cli.formats.records import check_readable, check_writable, dumps_jsonl, write_output
 
     if setting not in SETTINGS:
         raise UsageError(f"unknown setting {setting!r}: choose {', '.join(SETTINGS)}")
+    _, env_files = env_id_and_kwargs(env)
+    for path in [*env_files.values(), *(p for p in (experiences, rules) if p)]:
+        check_readable(path)
     for path in (log, save_rules):
         check_writable(path)
     config = agent.AgentConfig(
         method=method, alpha=alpha, lam=lam, max_steps=max_steps, max_horizon=max_horizon
     )
+    config.validate()
     if render_dir and env != "tabletop":
         raise UsageError("--render works with --env tabletop")
     say = (

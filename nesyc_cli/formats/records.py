@@ -5,8 +5,12 @@ Every reader reports a bad line as FILE:LINE: reason; nothing is skipped silentl
 
 from __future__ import annotations
 
+import errno
 import json
+import math
 import os
+import re
+import stat
 import sys
 import tempfile
 from collections.abc import Iterable, Iterator
@@ -92,23 +96,70 @@ class Episode:
 
 
 def read_text(path: str) -> str:
-    """Read a whole input (a path or '-' for stdin) with a clear error when it is missing."""
-    if path == STDIO:
-        return sys.stdin.read()
+    """Read a whole input (a path or '-' for stdin) as UTF-8 text, with newlines as `open` gives them."""
+    source = source_name(path)
+    data = _read_bytes(path, source)
     try:
-        return Path(path).read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputError("no such file; check the path", path) from None
-    except IsADirectoryError:
-        raise InputError("is a directory, expected a file", path) from None
+        text = data.decode("utf-8")
     except UnicodeDecodeError as exc:
-        raise InputError(f"not UTF-8 text ({exc.reason})", path) from None
+        line_start = data.rfind(b"\n", 0, exc.start) + 1
+        raise InputError(
+            f"not UTF-8: byte 0x{data[exc.start]:02x} at column {exc.start - line_start + 1}; "
+            "save the file as UTF-8",
+            source,
+            data.count(b"\n", 0, exc.start) + 1,
+        ) from None
+    return text.replace("\r\n", "\n").replace("\r", "\n")
+
+
+def cannot_read(source: str, reason: str) -> InputError:
+    """The one wording of every failure to read an input."""
+    return InputError(f"cannot read: {reason}", source)
+
+
+def check_readable(path: str) -> None:
+    """Fail before any work is done when an input path cannot be read."""
+    if path == STDIO:
+        if sys.stdin is None:
+            raise cannot_read(source_name(path), _STDIN_CLOSED)
+        return
+    try:
+        with open(path, "rb"):
+            pass
     except OSError as exc:
-        raise InputError(f"cannot read: {exc.strerror}", path) from None
+        raise cannot_read(path, _os_reason(exc)) from None
+
+
+_STDIN_CLOSED = "stdin is closed; pipe data in or give a file"
+
+
+def _read_bytes(path: str, source: str) -> bytes:
+    try:
+        if path != STDIO:
+            return Path(path).read_bytes()
+        if sys.stdin is None:
+            raise cannot_read(source, _STDIN_CLOSED)
+        buffer = getattr(sys.stdin, "buffer", None)
+        return buffer.read() if buffer is not None else sys.stdin.read().encode("utf-8", "surrogateescape")
+    except OSError as exc:
+        raise cannot_read(source, _os_reason(exc)) from None
+
+
+def _os_reason(exc: OSError) -> str:
+    if isinstance(exc, FileNotFoundError):
+        return "no such file; check the path"
+    if isinstance(exc, IsADirectoryError):
+        return "is a directory; give a file"
+    if isinstance(exc, PermissionError):
+        return "permission denied"
+    return (exc.strerror or str(exc)).lower()
 
 
 def source_name(path: str) -> str:
     return "<stdin>" if path == STDIO else path
+
+
+MAX_JSON_DEPTH = 100
 
 
 def iter_json_lines(text: str, source: str) -> Iterator[tuple[int, dict[str, Any]]]:
@@ -118,15 +169,61 @@ def iter_json_lines(text: str, source: str) -> Iterator[tuple[int, dict[str, Any
         if not line.strip():
             continue
         seen = True
-        try:
-            obj = json.loads(line)
-        except json.JSONDecodeError as exc:
-            raise InputError(f"invalid JSON: {exc.msg} (column {exc.colno})", source, number) from None
-        if not isinstance(obj, dict):
-            raise InputError(f"expected a JSON object, got {type(obj).__name__}", source, number)
+        obj = _json_object(line, source, number)
         yield number, obj
     if not seen:
         raise InputError("empty file: expected one JSON object per line", source)
+
+
+def _json_object(line: str, source: str, number: int) -> dict[str, Any]:
+    too_deep = InputError(f"JSON nested deeper than {MAX_JSON_DEPTH} levels", source, number)
+    try:
+        obj = json.loads(line)
+    except json.JSONDecodeError as exc:
+        raise InputError(f"invalid JSON: {exc.msg} (column {exc.colno})", source, number) from None
+    except RecursionError:
+        raise too_deep from None
+    except ValueError as exc:  # e.g. an integer of more digits than Python converts
+        raise InputError(f"invalid JSON: {exc}", source, number) from None
+    if not isinstance(obj, dict):
+        raise InputError(f"expected a JSON object, got {_json_type(obj)}", source, number)
+    if _deeper_than(obj, MAX_JSON_DEPTH):
+        raise too_deep
+    if "\\u" in line and _has_lone_surrogate(obj):
+        raise InputError(
+            "a string holds a lone surrogate escape (\\ud800-\\udfff), which is not text", source, number
+        )
+    return obj
+
+
+def _containers(value: Any) -> Iterable[Any]:
+    items = value.values() if isinstance(value, dict) else value if isinstance(value, list) else ()
+    return [v for v in items if isinstance(v, (dict, list))]
+
+
+def _deeper_than(value: Any, limit: int) -> bool:
+    level, depth = [value], 1
+    while level:
+        if depth > limit:
+            return True
+        level = [child for item in level for child in _containers(item)]
+        depth += 1
+    return False
+
+
+def _has_lone_surrogate(value: Any) -> bool:
+    stack = [value]
+    while stack:
+        item = stack.pop()
+        if isinstance(item, str):
+            if any("\ud800" <= c <= "\udfff" for c in item):
+                return True
+        elif isinstance(item, dict):
+            stack.extend(item.keys())
+            stack.extend(item.values())
+        elif isinstance(item, list):
+            stack.extend(item)
+    return False
 
 
 class _Fields:
@@ -210,8 +307,8 @@ def example_from_json(obj: dict[str, Any], source: str, line: int) -> Example:
     if origin not in ("T", "M"):
         raise f.fail(f'field "source" must be "T" or "M", got {json.dumps(origin)}')
     weight = f.get("weight", float, required=False, default=1.0)
-    if weight < 0:
-        raise f.fail('field "weight" must not be negative')
+    if not math.isfinite(weight) or weight < 0:
+        raise f.fail('field "weight" must be a finite number, not negative')
     return Example(
         id=f.get("id", str),
         label=parse_label(obj["label"], f, "label"),
@@ -289,28 +386,121 @@ def read_episodes(path: str) -> list[Episode]:
 
 
 def check_writable(path: str | None) -> None:
-    """Fail before any work is done when an output path cannot be written."""
+    """Fail before any work is done when an output cannot be written: probe it as far as is harmless."""
     if path in (None, STDIO):
+        _probe_stdout()
         return
     target = Path(path)
     if target.is_dir():
         raise OutputError(f"{path}: is a directory; give a file name with -o")
-    parent = target.parent if str(target.parent) else Path(".")
-    if not parent.is_dir():
-        raise OutputError(f"{path}: directory {parent} does not exist; create it first")
-    if not os.access(parent, os.W_OK) or (target.exists() and not os.access(target, os.W_OK)):
-        raise OutputError(f"{path}: permission denied; choose a writable path with -o")
+    if _writes_in_place(path):
+        _probe_in_place(path)
+        return
+    real = Path(os.path.realpath(path))
+    if not real.parent.is_dir():
+        raise OutputError(f"{path}: directory {real.parent} does not exist; create it first")
+    if real.exists() and not os.access(real, os.W_OK):
+        raise cannot_write(path, PermissionError(errno.EACCES, os.strerror(errno.EACCES)))
+    try:
+        fd, probe = tempfile.mkstemp(prefix=f".{real.name}.", dir=real.parent)
+    except OSError as exc:
+        raise cannot_write(path, exc) from None
+    os.close(fd)
+    os.unlink(probe)
 
 
 def write_output(path: str | None, text: str) -> None:
-    """Write all of `text` to a file atomically, or to stdout for None or '-'."""
+    """Write all of `text` to stdout for None or '-', through to a device, FIFO or fd link, or else
+    atomically to a regular file (through a symlink to its target, which keeps the link)."""
     if path in (None, STDIO):
-        sys.stdout.write(text)
-        sys.stdout.flush()
+        _write_stdout(text)
         return
     check_writable(path)
-    target = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", dir=target.parent if str(target.parent) else ".")
+    try:
+        if _writes_in_place(path):
+            with open(path, "a", encoding="utf-8") as handle:
+                handle.write(text)
+        else:
+            _replace_atomically(Path(os.path.realpath(path)), text)
+    except OSError as exc:
+        raise cannot_write(path, exc) from None
+
+
+def _write_stdout(text: str) -> None:
+    if sys.stdout is None:
+        raise OutputError(_STDOUT_CLOSED)
+    try:
+        sys.stdout.write(text)
+        sys.stdout.flush()
+    except BrokenPipeError:
+        raise
+    except OSError as exc:
+        raise cannot_write("<stdout>", exc) from None
+
+
+_STDOUT_CLOSED = "<stdout>: cannot write: stdout is closed; give -o FILE or redirect it"
+
+
+def _probe_stdout() -> None:
+    if sys.stdout is None:
+        raise OutputError(_STDOUT_CLOSED)
+    try:
+        fd = sys.stdout.fileno()
+    except (OSError, ValueError):  # not a real file (a test runner's buffer): nothing to probe
+        return
+    try:
+        os.write(fd, b"")  # writes nothing, but fails as a real write would on /dev/full or a read-only fd
+    except BrokenPipeError:
+        return
+    except OSError as exc:
+        raise cannot_write("<stdout>", exc) from None
+
+
+_FD_DIRECTORY = re.compile(r"/proc/[^/]+(?:/task/[^/]+)?/fd|/dev/fd")
+
+
+def _writes_in_place(path: str) -> bool:
+    """Devices, FIFOs and fd links (/proc/self/fd/N, /dev/stdout) are written through, never replaced."""
+    try:
+        mode = os.stat(path).st_mode
+    except OSError:
+        return False
+    return not stat.S_ISREG(mode) or _through_fd_link(path)
+
+
+def _through_fd_link(path: str) -> bool:
+    current = os.path.abspath(path)
+    for _ in range(40):  # the kernel's own limit on links followed
+        if _FD_DIRECTORY.fullmatch(os.path.realpath(os.path.dirname(current))):
+            return True
+        if not os.path.islink(current):
+            return False
+        current = os.path.join(os.path.dirname(current), os.readlink(current))
+    return False
+
+
+def _probe_in_place(path: str) -> None:
+    mode = os.stat(path).st_mode
+    if stat.S_ISSOCK(mode):
+        raise OutputError(f"{path}: cannot write: is a socket; give a file, device or FIFO")
+    if not os.access(path, os.W_OK):
+        raise cannot_write(path, PermissionError(errno.EACCES, os.strerror(errno.EACCES)))
+    if not stat.S_ISCHR(mode):
+        return  # opening a FIFO to probe it would hand its reader an early end of file
+    try:
+        fd = os.open(path, os.O_WRONLY | os.O_NONBLOCK)
+    except OSError as exc:
+        raise cannot_write(path, exc) from None
+    try:
+        os.write(fd, b"")
+    except OSError as exc:
+        raise cannot_write(path, exc) from None
+    finally:
+        os.close(fd)
+
+
+def _replace_atomically(target: Path, text: str) -> None:
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", dir=target.parent)
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as handle:
             handle.write(text)
@@ -319,9 +509,19 @@ def write_output(path: str | None, text: str) -> None:
         else:
             os.chmod(tmp, 0o666 & ~_umask())
         os.replace(tmp, target)
-    except OSError as exc:
+    except BaseException:
         Path(tmp).unlink(missing_ok=True)
-        raise OutputError(f"{path}: cannot write: {exc.strerror}") from None
+        raise
+
+
+def cannot_write(path: str, exc: OSError) -> OutputError:
+    reason = {
+        errno.ENOSPC: "no space left on device; free some or write elsewhere",
+        errno.EACCES: "permission denied; choose a writable path with -o",
+        errno.EPERM: "permission denied; choose a writable path with -o",
+        errno.EROFS: "read-only file system; choose a writable path with -o",
+    }.get(exc.errno or 0, (exc.strerror or str(exc)).lower())
+    return OutputError(f"{path}: cannot write: {reason}")
 
 
 def _umask() -> int:

@@ -40,6 +40,14 @@ class TermSyntaxError(ValueError):
     pass
 
 
+MAX_DEPTH = 100
+
+
+def shown(text: str, limit: int = 80) -> str:
+    """An atom's text for a message: quoted, and cut short when long."""
+    return repr(text if len(text) <= limit else text[: limit - 3] + "...")
+
+
 @lru_cache(maxsize=200_000)
 def parse_term(text: str) -> Term | int:
     """Parse one term; raise TermSyntaxError with a short reason."""
@@ -49,34 +57,46 @@ def parse_term(text: str) -> Term | int:
     def take() -> re.Match:
         nonlocal pos
         if pos >= len(tokens):
-            raise TermSyntaxError(f"unexpected end of atom {text!r}")
+            raise TermSyntaxError(f"unexpected end of atom {shown(text)}")
         pos += 1
         return tokens[pos - 1]
 
-    def term() -> Term | int:
+    def term(depth: int) -> Term | int:
+        if depth > MAX_DEPTH:
+            raise TermSyntaxError(f"atom nested deeper than {MAX_DEPTH} levels: {shown(text)}")
         tok = take()
         number, string, name, other = tok.groups()
         if number is not None:
+            if len(number.lstrip("-")) > 10 or not -(2**31) <= int(number) < 2**31:
+                raise TermSyntaxError(
+                    f"number {shown(number, 20)} is out of clingo's range in atom {shown(text)}"
+                )
             return int(number)
         if string is not None:
             return Term(string)
         if name is None:
-            raise TermSyntaxError(f"unexpected {other!r} in atom {text!r}")
+            raise TermSyntaxError(f"unexpected {other!r} in atom {shown(text)}")
         if pos < len(tokens) and tokens[pos].group(4) == "(":
             take()
-            args = [term()]
+            args = [term(depth + 1)]
             while (sep := take().group(4)) == ",":
-                args.append(term())
+                args.append(term(depth + 1))
             if sep != ")":
-                raise TermSyntaxError(f"expected ',' or ')' in atom {text!r}")
+                raise TermSyntaxError(f"expected ',' or ')' in atom {shown(text)}")
             return Term(name, tuple(args))
         return Term(name)
 
     if not text.strip():
         raise TermSyntaxError("empty atom")
-    result = term()
+    foreign = next((t.group(4) for t in tokens if t.group(4) and not t.group(4).isascii()), None)
+    if foreign is not None:
+        raise TermSyntaxError(
+            f"non-ASCII character {foreign!r} in atom {shown(text)}: names must be ASCII letters, "
+            "digits and _ (as clingo's are); write it in ASCII"
+        )
+    result = term(1)
     if pos != len(tokens):
-        raise TermSyntaxError(f"unexpected {tokens[pos].group(0).strip()!r} after atom {text!r}")
+        raise TermSyntaxError(f"unexpected {shown(tokens[pos].group(0).strip())} after atom {shown(text)}")
     return result
 
 
@@ -84,7 +104,7 @@ def parse_atom(text: str) -> Term:
     """Parse a predicate atom (not a bare number or variable)."""
     result = parse_term(text)
     if isinstance(result, int) or result.is_variable or result.name.startswith('"'):
-        raise TermSyntaxError(f"{text!r} is not an atom")
+        raise TermSyntaxError(f"{shown(text)} is not an atom")
     return result
 
 

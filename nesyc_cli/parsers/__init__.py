@@ -160,9 +160,14 @@ def parse_episodes(
             if not name:
                 raise ctx.fail('no "env" field to choose templates; pass --env, or use --parser facts')
             templates = load_templates(name)
-            transitions = transitions_from_text(
-                episode, ctx, template_reader(templates, lenient, warn), templates.parse_action
-            )
+            try:
+                transitions = transitions_from_text(
+                    episode, ctx, template_reader(templates, lenient, warn), templates.parse_action
+                )
+            except InputError as exc:
+                if exc.source is not None:
+                    raise
+                raise ctx.fail(exc.reason) from None
         else:
             from nesyc_cli.parsers.llm_parser import LLMParser
 
