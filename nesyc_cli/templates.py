@@ -29,10 +29,11 @@ Sentences are split at '.', '!' or '?' followed by a space; each must match one 
 from __future__ import annotations
 
 import re
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
+from typing import Any
 
 import yaml
 
@@ -164,7 +165,13 @@ class TemplateSet:
             raise InputError(
                 f"bad YAML: {getattr(exc, 'problem', exc)}", str(path), mark.line + 1 if mark else None
             ) from None
-        return cls(data or {}, str(path))
+        except RecursionError:
+            raise InputError("YAML nested too deeply", str(path)) from None
+        _check_layout(data or {}, str(path))
+        templates = cls(data or {}, str(path))
+        for template in [*templates.observations, *templates.actions, *templates.instructions]:
+            _compiles(lambda t=template: t.regex, f"template {template.pattern!r}", str(path))
+        return templates
 
     # ------------------------------------------------------------ observations
 
@@ -249,6 +256,59 @@ class TemplateSet:
                 resolved = {k: [resolve_name(v, known) for v in vs] for k, vs in values.items()}
                 return sorted(set(_fill(template.goal, resolved)))
         return None
+
+
+_TEMPLATE_KINDS = ("observations", "actions", "instructions")
+_ATOM_LISTS = ("add", "remove", "static", "goal")
+
+
+def _check_layout(data: Any, source: str) -> None:
+    """Refuse a templates file the loader would trip over, saying which key is wrong."""
+    if not isinstance(data, dict):
+        raise InputError(
+            f"expected a mapping (slots, observations, actions, ...), got {type(data).__name__}", source
+        )
+    slots = data.get("slots") or {}
+    if not isinstance(slots, dict) or not all(isinstance(v, str) for v in slots.values()):
+        raise InputError("slots must map each slot name to a regular expression", source)
+    for key in ("failure", "ignore"):
+        _strings(data.get(key) or [], key, source)
+    for pattern in [*slots.values(), *(data.get("ignore") or [])]:
+        _compiles(lambda p=pattern: re.compile(p), f"regular expression {pattern!r}", source)
+    for kind in _TEMPLATE_KINDS:
+        if not isinstance(data.get(kind) or [], list):
+            raise InputError(f"{kind} must be a list of templates", source)
+        for raw in data.get(kind) or []:
+            _check_template(raw, source)
+
+
+def _check_template(raw: Any, source: str) -> None:
+    if not isinstance(raw, dict) or not isinstance(raw.get("pattern"), str):
+        raise InputError(f"each template needs a 'pattern' string, got {str(raw)[:60]!r}", source)
+    where = f"template {raw['pattern']!r}"
+    _strings(raw.get("lists") or [], f"{where}: lists", source)
+    atoms = raw.get("atom")
+    if atoms is not None and not isinstance(atoms, str):
+        raise InputError(f"{where}: atom must be a string", source)
+    for key in _ATOM_LISTS:
+        _strings(raw.get(key) or [], f"{where}: {key}", source)
+    for atom in [a for k in _ATOM_LISTS for a in raw.get(k) or []] + ([atoms] if atoms else []):
+        try:
+            parse_atom(_SLOT.sub("x", atom))
+        except TermSyntaxError as exc:
+            raise InputError(f"{where}: {exc}", source) from None
+
+
+def _strings(value: Any, what: str, source: str) -> None:
+    if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+        raise InputError(f"{what} must be a list of strings", source)
+
+
+def _compiles(compile_it: Callable[[], Any], what: str, source: str) -> None:
+    try:
+        compile_it()
+    except (re.error, RecursionError, OverflowError) as exc:
+        raise InputError(f"{what} is not a valid regular expression: {exc}", source) from None
 
 
 def _shown(constant: str, verbatim: bool) -> str:

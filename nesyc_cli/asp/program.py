@@ -14,6 +14,7 @@ import clingo.ast as cast
 
 from nesyc_cli.errors import RuleError
 from nesyc_cli.formats.records import read_text, source_name
+from nesyc_cli.logic.terms import MAX_DEPTH, too_deep_line
 
 PRECONDITION, ADD, DELETE, BACKGROUND = "precondition", "add", "delete", "background"
 KIND_ORDER = {PRECONDITION: 0, ADD: 1, DELETE: 2, BACKGROUND: 3}
@@ -192,6 +193,9 @@ def load_rules(text: str, origin: str = "<rules>") -> Program:
     Raises RuleError as ORIGIN:LINE: reason for forbidden constructs, syntax errors and unsafe variables.
     """
     _refuse_unsafe_constructs(text, origin)
+    deep = too_deep_line(text)
+    if deep is not None:
+        raise RuleError(f"terms nested deeper than {MAX_DEPTH} levels", origin, deep)
     statements = parse_statements(text, origin)
     _check_grounds(text, origin)
     lines = text.splitlines()

@@ -100,6 +100,28 @@ def parse_term(text: str) -> Term | int:
     return result
 
 
+_BRACKETS = re.compile(r'"(?:[^"\\\n]|\\.)*"|%\*.*?\*%|%[^\n]*|[(\[{]|[)\]}]', re.S)
+
+
+def too_deep_line(text: str, limit: int = MAX_DEPTH) -> int | None:
+    """The line where rule text first nests brackets deeper than `limit` (strings and comments aside).
+
+    Deep enough nesting overflows the C stack of clingo's parser, so it is refused before clingo sees it.
+    """
+    if sum(text.count(c) for c in "([{") <= limit:
+        return None
+    depth = 0
+    for match in _BRACKETS.finditer(text):
+        token = match.group()
+        if token in ("(", "[", "{"):
+            depth += 1
+            if depth > limit:
+                return text.count("\n", 0, match.start()) + 1
+        elif token in (")", "]", "}"):
+            depth = max(depth - 1, 0)
+    return None
+
+
 def parse_atom(text: str) -> Term:
     """Parse a predicate atom (not a bare number or variable)."""
     result = parse_term(text)
