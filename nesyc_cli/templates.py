@@ -161,10 +161,7 @@ class TemplateSet:
         try:
             data = yaml.safe_load(text)
         except yaml.YAMLError as exc:
-            mark = getattr(exc, "problem_mark", None)
-            raise InputError(
-                f"bad YAML: {getattr(exc, 'problem', exc)}", str(path), mark.line + 1 if mark else None
-            ) from None
+            raise _yaml_error(exc, text, str(path)) from None
         except RecursionError:
             raise InputError("YAML nested too deeply", str(path)) from None
         _check_layout(data or {}, str(path))
@@ -256,6 +253,14 @@ class TemplateSet:
                 resolved = {k: [resolve_name(v, known) for v in vs] for k, vs in values.items()}
                 return sorted(set(_fill(template.goal, resolved)))
         return None
+
+
+def _yaml_error(exc: yaml.YAMLError, text: str, source: str) -> InputError:
+    if isinstance(exc, yaml.reader.ReaderError):  # a character YAML does not allow
+        return InputError(f"bad YAML: {exc.reason}", source, text.count("\n", 0, exc.position) + 1)
+    mark = getattr(exc, "problem_mark", None)
+    reason = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+    return InputError(f"bad YAML: {reason}", source, mark.line + 1 if mark else None)
 
 
 _TEMPLATE_KINDS = ("observations", "actions", "instructions")

@@ -19,8 +19,12 @@ class NesycGroup(TyperGroup):
         try:
             return super().invoke(ctx)
         except NesycError as error:
-            typer.echo(f"nesyc: error: {error}", err=True)
+            typer.echo(f"nesyc: error: {_one_line(str(error))}", err=True)
             raise typer.Exit(error.exit_code) from None
+
+
+def _one_line(message: str) -> str:
+    return " ".join(part.strip() for part in message.splitlines() if part.strip())
 
 
 app = typer.Typer(

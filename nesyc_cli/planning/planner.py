@@ -433,7 +433,7 @@ def split_atoms(text: str, source: str) -> list[tuple[int, str]]:
         elif depth == 0 and ch in ".,;":
             flush()
         else:
-            if not current or not "".join(current).strip():
+            if not current:  # the line cannot change inside an item, so its first character dates it
                 start_line = line
             current.append(ch)
         i += 1
