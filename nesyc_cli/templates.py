@@ -31,7 +31,7 @@ from __future__ import annotations
 import re
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
-from functools import cached_property
+from functools import cached_property, partial
 from pathlib import Path
 from typing import Any
 
@@ -167,7 +167,7 @@ class TemplateSet:
         _check_layout(data or {}, str(path))
         templates = cls(data or {}, str(path))
         for template in [*templates.observations, *templates.actions, *templates.instructions]:
-            _compiles(lambda t=template: t.regex, f"template {template.pattern!r}", str(path))
+            _compiles(partial(getattr, template, "regex"), f"template {template.pattern!r}", str(path))
         return templates
 
     # ------------------------------------------------------------ observations
@@ -279,7 +279,7 @@ def _check_layout(data: Any, source: str) -> None:
     for key in ("failure", "ignore"):
         _strings(data.get(key) or [], key, source)
     for pattern in [*slots.values(), *(data.get("ignore") or [])]:
-        _compiles(lambda p=pattern: re.compile(p), f"regular expression {pattern!r}", source)
+        _compiles(partial(re.compile, pattern), f"regular expression {pattern!r}", source)
     for kind in _TEMPLATE_KINDS:
         if not isinstance(data.get(kind) or [], list):
             raise InputError(f"{kind} must be a list of templates", source)

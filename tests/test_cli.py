@@ -92,7 +92,9 @@ def test_read_only_output_is_refused(runner, tmp_path):
 
 def test_missing_input_file(runner, tmp_path):
     result = runner.invoke(app, ["score", str(GOLDEN / "pickup.lp"), str(tmp_path / "nope.jsonl")])
-    assert result.stderr == f"nesyc: error: {tmp_path}/nope.jsonl: cannot read: no such file; check the path\n"
+    assert (
+        result.stderr == f"nesyc: error: {tmp_path}/nope.jsonl: cannot read: no such file; check the path\n"
+    )
 
 
 def test_real_pipe_parse_into_score():
