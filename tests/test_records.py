@@ -325,3 +325,15 @@ def test_run_checks_the_env_before_any_work(runner):
         "nesyc: error: unknown env 'bogus': choose one of household, virtualhome, crafting, tabletop "
         "or pddl:DOMAIN:PROBLEM\n"
     )
+
+
+def test_a_goal_too_long_to_be_a_file_name_is_read_as_atoms(runner, tmp_path):
+    state = tmp_path / "state.lp"
+    state.write_text("holds(robot_at(countertop_1),0).\n")
+    goal = "f(" * 5000 + "a" + ")" * 5000
+    result = runner.invoke(
+        app, ["plan", "--rules", str(GOLDEN / "pickup.lp"), "--state", str(state), "--goal", goal]
+    )
+    assert result.exit_code == 1
+    assert result.stderr.startswith("nesyc: error: --goal:1: atom nested deeper than 100 levels: 'f(f(f(")
+    assert result.stderr.count("\n") == 1

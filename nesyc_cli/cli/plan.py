@@ -117,7 +117,7 @@ def _templates(env: str):
 
 def _goal(goal: str | None, task, templates, env: str | None) -> list[str]:
     from nesyc_cli.errors import InputError, UsageError
-    from nesyc_cli.formats.records import read_text
+    from nesyc_cli.formats.records import is_file, read_text
     from nesyc_cli.planning import planner
 
     if goal is None:
@@ -127,7 +127,7 @@ def _goal(goal: str | None, task, templates, env: str | None) -> list[str]:
             goal, source = task.instruction, "<instruction>"
         else:
             raise UsageError('give --goal (the state has no "goal" field)')
-    elif goal == "-" or Path(goal).is_file():
+    elif goal == "-" or is_file(goal):
         source, goal = ("<stdin>" if goal == "-" else goal), read_text(goal)
     else:
         source = "--goal"

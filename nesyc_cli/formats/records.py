@@ -155,6 +155,14 @@ def _os_reason(exc: OSError) -> str:
     return (exc.strerror or str(exc)).lower()
 
 
+def is_file(path: str) -> bool:
+    """Path.is_file, but False too for a name the system refuses (an atom too long to be a file name)."""
+    try:
+        return Path(path).is_file()
+    except OSError:
+        return False
+
+
 def source_name(path: str) -> str:
     return "<stdin>" if path == STDIO else path
 
