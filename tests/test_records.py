@@ -323,7 +323,7 @@ def test_run_checks_the_env_before_any_work(runner):
     assert result.exit_code == 1
     assert result.stderr == (
         "nesyc: error: unknown env 'bogus': choose one of household, virtualhome, crafting, tabletop "
-        "or pddl:DOMAIN:PROBLEM\n"
+        "or pddl:DOMAIN.pddl:PROBLEM.pddl\n"
     )
 
 

@@ -10,7 +10,6 @@ from __future__ import annotations
 import itertools
 import math
 from collections import Counter
-from collections.abc import Iterator
 
 import numpy as np
 
@@ -18,6 +17,11 @@ from nesyc_cli.envs import reference_planner
 from nesyc_cli.envs.generators import choice
 from nesyc_cli.errors import UsageError
 from nesyc_cli.formats.records import Episode, Step
+
+# episode seeds tried per episode wanted before --omit-actions is given up as too strict
+SEEDS_TRIED_PER_EPISODE = 50
+# a schema with more typed bindings than this is too big to enumerate for static near misses
+MAX_TYPED_BINDINGS = 20_000
 
 DETOUR_EXPANSIONS = 2000
 
@@ -62,7 +66,7 @@ def collect(
         while True:
             episode_seed = seed + tries
             tries += 1
-            if tries > 50 * episodes + 50:
+            if tries > SEEDS_TRIED_PER_EPISODE * (episodes + 1):
                 raise UsageError("could not find episodes without the omitted actions; omit fewer")
             record = _episode(
                 env,
@@ -101,6 +105,7 @@ def _episode(
     succeeded: Counter,
 ):
     observation, info = env.reset(seed=episode_seed)
+    first_plan = list(info["reference_plan"])
     if any(a.split("(")[0] in omit for a in info["reference_plan_atoms"]):
         return None
     initial, steps = observation, []
@@ -147,7 +152,7 @@ def _episode(
         "seed": episode_seed,
         "task_type": info["task_type"],
         "success": bool(info["goal_conditions_met"] == info["goal_conditions_total"]),
-        "reference_plan": _first_plan(inner),
+        "reference_plan": first_plan,
     }
     if info["perturbations"]:
         extra["perturbations"] = info["perturbations"]
@@ -163,10 +168,6 @@ def _episode(
         goal=sorted(inner.initial_goal),
         extra=extra,
     )
-
-
-def _first_plan(inner) -> list[str]:
-    return [inner.world.command(ga.atom) for ga in inner._reset_plan]
 
 
 def _label(inner, env_name: str) -> str:
@@ -224,7 +225,7 @@ def _inadmissible(inner, rng, omit: set[str], exercised: Counter, static_misses:
     return inner.world.command(atom)
 
 
-def _static_near_misses(task, omit: set[str], limit: int = 20_000) -> list:
+def _static_near_misses(task, omit: set[str], limit: int = MAX_TYPED_BINDINGS) -> list:
     """Typed actions that fail exactly one static precondition: (atom, key, fluent must-hold ids,
     fluent must-not-hold ids). Schemas with more than `limit` typed bindings are left out."""
     out = []
@@ -276,8 +277,3 @@ def _flip(episodes: list[Episode], share: float, rng) -> None:
     for e, episode in enumerate(episodes):
         episode.extra["label_noise"] = share
         episode.extra["flipped_steps"] = flipped.get(e, [])
-
-
-def iter_records(episodes: list[Episode]) -> Iterator[dict]:
-    for episode in episodes:
-        yield episode.to_json()
