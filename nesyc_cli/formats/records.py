@@ -16,7 +16,7 @@ import tempfile
 from collections.abc import Iterable, Iterator
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal, overload
 
 from nesyc_cli.errors import InputError, OutputError
 from nesyc_cli.logic.terms import TermSyntaxError, parse_atom
@@ -257,6 +257,11 @@ class Fields:
             raise self.fail(f'field "{key}" must be {_article(names)}, got {_json_type(value)}')
         return value
 
+    @overload
+    def atoms(self, key: str, required: Literal[True] = True) -> list[str]: ...
+    @overload
+    def atoms(self, key: str, required: bool) -> list[str] | None: ...
+
     def atoms(self, key: str, required: bool = True) -> list[str] | None:
         value = self.get(key, list, required=required)
         if value is None:
@@ -266,6 +271,11 @@ class Fields:
                 raise self.fail(f'field "{key}" must list atoms as strings, got {_json_type(item)}')
             self.check_atom(key, item)
         return list(value)
+
+    @overload
+    def atom(self, key: str, required: Literal[True] = True) -> str: ...
+    @overload
+    def atom(self, key: str, required: bool) -> str | None: ...
 
     def atom(self, key: str, required: bool = True) -> str | None:
         value = self.get(key, str, required=required)
