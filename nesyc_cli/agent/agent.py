@@ -23,6 +23,7 @@ from nesyc_cli.envs import load_templates
 from nesyc_cli.errors import EnvError
 from nesyc_cli.formats.records import Episode, Example, Step
 from nesyc_cli.induction import InductionConfig, induce, render
+from nesyc_cli.logic.rules import comment_fields
 from nesyc_cli.planning import planner
 from nesyc_cli.templates import TemplateSet
 from nesyc_cli.vocabulary import Method, choose
@@ -136,8 +137,11 @@ def _touches(action: str, changed: set[str]) -> bool:
 
 
 def _support(rule: asp.Rule) -> int:
-    match = re.search(r"rejects=(\d+)", rule.comment)
-    return int(match.group(1)) if match else 1_000_000
+    """The failures a learned constraint rejected, from its provenance comment; unknown counts as many."""
+    try:
+        return int(float(comment_fields(rule.comment)["rejects"]))
+    except (KeyError, ValueError, OverflowError):
+        return 1_000_000
 
 
 @dataclass
@@ -213,6 +217,7 @@ class Agent:
         self.say = say or Reporter()
         self.templates: TemplateSet = load_templates(env_name)
         self.read_state = self._template_state
+        self.llm_client = llm_client
         if llm_client is not None:
             from nesyc_cli.parsers.llm_parser import LLMParser
 
@@ -496,9 +501,11 @@ class Agent:
         return out
 
     def _goal(self, instruction: str, known: set[str]) -> list[str]:
-        goal = self.templates.parse_instruction(instruction, known)
+        from nesyc_cli.parsers.goal_parser import goal_parser
+
+        goal = goal_parser(self.env_name).parse(instruction, known, self.llm_client)
         if goal is None:
-            raise EnvError(f"no instruction template of env {self.env_name} matches {instruction!r}")
+            raise EnvError(f"no task of env {self.env_name} fits the instruction {instruction!r}")
         return goal
 
 
