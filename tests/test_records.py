@@ -159,7 +159,10 @@ def test_an_output_where_no_file_can_be_made_fails_before_any_work(runner):
     result = runner.invoke(app, ["induce", str(GOLDEN / "examples.jsonl"), "-o", "/proc/x.lp"])
     # induce reports each round on stderr, so one line means it never started
     assert result.exit_code == 1
-    assert result.stderr == "nesyc: error: /proc/x.lp: cannot write: no such file or directory\n"
+    assert (
+        result.stderr
+        == "nesyc: error: /proc/x.lp: cannot write: no file can be made there; choose another path with -o\n"
+    )
 
 
 def _nesyc(command: str) -> subprocess.CompletedProcess:

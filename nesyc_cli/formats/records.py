@@ -535,6 +535,7 @@ def _replace_atomically(target: Path, text: str) -> None:
 def cannot_write(path: str, exc: OSError) -> OutputError:
     reason = {
         errno.ENOSPC: "no space left on device; free some or write elsewhere",
+        errno.ENOENT: "no file can be made there; choose another path with -o",
         errno.EACCES: "permission denied; choose a writable path with -o",
         errno.EPERM: "permission denied; choose a writable path with -o",
         errno.EROFS: "read-only file system; choose a writable path with -o",
