@@ -123,11 +123,14 @@ def check_readable(path: str) -> None:
         if sys.stdin is None:
             raise cannot_read(source_name(path), _STDIN_CLOSED)
         return
-    try:
-        with open(path, "rb"):
-            pass
+    try:  # stat, not open: opening a FIFO to try it would take its data's end of file away
+        mode = os.stat(path).st_mode
     except OSError as exc:
         raise cannot_read(path, _os_reason(exc)) from None
+    if stat.S_ISDIR(mode):
+        raise cannot_read(path, _os_reason(IsADirectoryError()))
+    if not os.access(path, os.R_OK):
+        raise cannot_read(path, _os_reason(PermissionError()))
 
 
 _STDIN_CLOSED = "stdin is closed; pipe data in or give a file"
@@ -416,7 +419,8 @@ def check_writable(path: str | None) -> None:
         return
     real = Path(os.path.realpath(path))
     if not real.parent.is_dir():
-        raise OutputError(f"{path}: directory {real.parent} does not exist; create it first")
+        parent = real.parent if target.is_symlink() else (target.parent if str(target.parent) else Path("."))
+        raise OutputError(f"{path}: directory {parent} does not exist; create it first")
     if real.exists() and not os.access(real, os.W_OK):
         raise cannot_write(path, PermissionError(errno.EACCES, os.strerror(errno.EACCES)))
     try:
