@@ -230,17 +230,7 @@ def test_random_ascii_text_never_crashes(reader):
     check()
 
 
-CLINGO_LOGGER = pytest.mark.xfail(
-    reason="H5: non-ASCII text in a rule file kills clingo's logger (PANIC: exception in nothrow scope)",
-    strict=True,
-)
-
-
-@pytest.mark.parametrize(
-    "reader",
-    [pytest.param(r, marks=CLINGO_LOGGER) if r.name == "rules" else r for r in READERS],
-    ids=lambda r: r.name,
-)
+@pytest.mark.parametrize("reader", READERS, ids=lambda r: r.name)
 def test_random_unicode_text_never_crashes(reader):
     @FUZZ
     @given(data=unicode_noise(reader))
