@@ -32,6 +32,11 @@ def refine(
     trust_labels: bool = options.TRUST_LABELS,
     llm: str = options.LLM_MODEL,
     no_cache: bool = options.NO_CACHE,
+    llm_timeout: float = options.LLM_TIMEOUT,
+    api_base: str = options.API_BASE,
+    llm_option: list[str] = options.LLM_OPTIONS,
+    llm_max_calls: int = options.LLM_MAX_CALLS,
+    llm_max_seconds: float = options.LLM_MAX_SECONDS,
     verbose: int = options.VERBOSE,
     time_limit: float = options.TIME_LIMIT,
     ground_limit: int = options.GROUND_LIMIT,
@@ -56,7 +61,9 @@ def refine(
     options.apply_limits(time_limit, ground_limit)
     old = asp.load_rule_file(rules)
     options.warn_if_no_action_rules(old, rules)
-    client = options.llm_client(llm, no_cache)
+    client = options.llm_client(
+        llm, no_cache, llm_timeout, api_base, llm_option, llm_max_calls, llm_max_seconds
+    )
     examples = []
     for path in experiences:
         examples += parse_episodes(
