@@ -29,14 +29,16 @@ Sentences are split at '.', '!' or '?' followed by a space; each must match one 
 from __future__ import annotations
 
 import re
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
-from functools import cached_property
+from functools import cached_property, partial
 from pathlib import Path
+from typing import Any
 
 import yaml
 
 from nesyc_cli.errors import InputError
+from nesyc_cli.formats.records import read_text
 from nesyc_cli.logic.terms import Term, TermSyntaxError, parse_atom, unify
 
 _SLOT = re.compile(r"\{([A-Za-z_][A-Za-z0-9_]*)\}")
@@ -46,6 +48,10 @@ _LIST_SPLIT = re.compile(r"\s*,\s*(?:and\s+)?|\s+and\s+")
 
 
 def to_constant(text: str) -> str:
+    if any(c.isalnum() and not c.isascii() for c in text):  # else they would vanish: "café 1" -> caf_1
+        raise InputError(
+            f"object name {_ARTICLE.sub('', text.strip())!r} is not ASCII; clingo names must be, so write it in ASCII"
+        )
     if re.fullmatch(r"\s*-?\d+\s*", text):
         return text.strip()  # a number stays a number: rotate(left,90)
     words = re.sub(r"[^a-z0-9]+", " ", _ARTICLE.sub("", text.strip()).lower()).split()
@@ -145,16 +151,18 @@ class TemplateSet:
     @classmethod
     def load(cls, path: str | Path) -> TemplateSet:
         path = Path(path)
+        text = read_text(str(path))
         try:
-            data = yaml.safe_load(path.read_text(encoding="utf-8"))
-        except FileNotFoundError:
-            raise InputError("no such template file", str(path)) from None
+            data = yaml.safe_load(text)
         except yaml.YAMLError as exc:
-            mark = getattr(exc, "problem_mark", None)
-            raise InputError(
-                f"bad YAML: {getattr(exc, 'problem', exc)}", str(path), mark.line + 1 if mark else None
-            ) from None
-        return cls(data or {}, str(path))
+            raise _yaml_error(exc, text, str(path)) from None
+        except RecursionError:
+            raise InputError("YAML nested too deeply", str(path)) from None
+        _check_layout(data or {}, str(path))
+        templates = cls(data or {}, str(path))
+        for template in [*templates.observations, *templates.actions, *templates.instructions]:
+            _compiles(partial(getattr, template, "regex"), f"template {template.pattern!r}", str(path))
+        return templates
 
     # ------------------------------------------------------------ observations
 
@@ -246,6 +254,67 @@ def _substitute_slots(pattern: str, values: dict[str, str]) -> str:
 def _lift_slots(pattern: str) -> str:
     """`pick_up({object},{place})` -> `pick_up(OBJECT_SLOT,PLACE_SLOT)`, a term with one variable per slot."""
     return _SLOT.sub(lambda m: m.group(1).upper() + "_SLOT", pattern)
+
+
+def _yaml_error(exc: yaml.YAMLError, text: str, source: str) -> InputError:
+    if isinstance(exc, yaml.reader.ReaderError):  # a character YAML does not allow
+        return InputError(f"bad YAML: {exc.reason}", source, text.count("\n", 0, exc.position) + 1)
+    mark = getattr(exc, "problem_mark", None)
+    reason = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+    return InputError(f"bad YAML: {reason}", source, mark.line + 1 if mark else None)
+
+
+_TEMPLATE_KINDS = ("observations", "actions", "instructions")
+_ATOM_LISTS = ("add", "remove", "static", "goal")
+
+
+def _check_layout(data: Any, source: str) -> None:
+    """Refuse a templates file the loader would trip over, saying which key is wrong."""
+    if not isinstance(data, dict):
+        raise InputError(
+            f"expected a mapping (slots, observations, actions, ...), got {type(data).__name__}", source
+        )
+    slots = data.get("slots") or {}
+    if not isinstance(slots, dict) or not all(isinstance(v, str) for v in slots.values()):
+        raise InputError("slots must map each slot name to a regular expression", source)
+    for key in ("failure", "ignore"):
+        _strings(data.get(key) or [], key, source)
+    for pattern in [*slots.values(), *(data.get("ignore") or [])]:
+        _compiles(partial(re.compile, pattern), f"regular expression {pattern!r}", source)
+    for kind in _TEMPLATE_KINDS:
+        if not isinstance(data.get(kind) or [], list):
+            raise InputError(f"{kind} must be a list of templates", source)
+        for raw in data.get(kind) or []:
+            _check_template(raw, source)
+
+
+def _check_template(raw: Any, source: str) -> None:
+    if not isinstance(raw, dict) or not isinstance(raw.get("pattern"), str):
+        raise InputError(f"each template needs a 'pattern' string, got {str(raw)[:60]!r}", source)
+    where = f"template {raw['pattern']!r}"
+    _strings(raw.get("lists") or [], f"{where}: lists", source)
+    atoms = raw.get("atom")
+    if atoms is not None and not isinstance(atoms, str):
+        raise InputError(f"{where}: atom must be a string", source)
+    for key in _ATOM_LISTS:
+        _strings(raw.get(key) or [], f"{where}: {key}", source)
+    for atom in [a for k in _ATOM_LISTS for a in raw.get(k) or []] + ([atoms] if atoms else []):
+        try:
+            parse_atom(_SLOT.sub("x", atom))
+        except TermSyntaxError as exc:
+            raise InputError(f"{where}: {exc}", source) from None
+
+
+def _strings(value: Any, what: str, source: str) -> None:
+    if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+        raise InputError(f"{what} must be a list of strings", source)
+
+
+def _compiles(compile_it: Callable[[], Any], what: str, source: str) -> None:
+    try:
+        compile_it()
+    except (re.error, RecursionError, OverflowError) as exc:
+        raise InputError(f"{what} is not a valid regular expression: {exc}", source) from None
 
 
 def _shown(constant: str, verbatim: bool) -> str:

@@ -91,9 +91,13 @@ def run(
     """
     from nesyc_cli.agent import agent, runner
     from nesyc_cli.console import info
+    from nesyc_cli.envs import env_id_and_kwargs
     from nesyc_cli.errors import UsageError
-    from nesyc_cli.formats.records import STDIO, check_writable, dumps_jsonl, write_output
+    from nesyc_cli.formats.records import STDIO, check_readable, check_writable, dumps_jsonl, write_output
 
+    _, env_files = env_id_and_kwargs(env)
+    for path in [*env_files.values(), *(p for p in (experiences, rules) if p)]:
+        check_readable(path)
     output, rules_out = output or log, rules_out or save_rules
     if as_json and output == STDIO:
         raise UsageError("--json and -o - both write to stdout; give -o a file")

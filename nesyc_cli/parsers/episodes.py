@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable
 
+from nesyc_cli.errors import InputError
 from nesyc_cli.formats.records import Episode, Example
 from nesyc_cli.parsers.template_parser import template_reader
 from nesyc_cli.parsers.transitions import (
@@ -49,9 +50,14 @@ def _from_text(
         if not name:
             raise ctx.fail('no "env" field to choose templates; pass --env, or use --parser facts')
         templates = load_templates(name)
-        return transitions_from_text(
-            episode, ctx, template_reader(templates, lenient, warn), templates.parse_action
-        )
+        try:
+            return transitions_from_text(
+                episode, ctx, template_reader(templates, lenient, warn), templates.parse_action
+            )
+        except InputError as exc:  # a name the templates refuse (to_constant) has no place of its own
+            if exc.source is not None:
+                raise
+            raise ctx.fail(exc.reason) from None
     from nesyc_cli.parsers.llm_parser import LLMParser
 
     parser = LLMParser(llm_client, load_templates(name) if name else None)
