@@ -112,8 +112,7 @@ def evaluate(
             results[e].deletes |= fluents
     for r in results:
         r.blocked_by.sort()
-        if r.adds & r.deletes:  # no successor state exists, as with one solve of the rule text
-            r.admitted, r.adds, r.deletes = False, set(), set()
+        r.deletes -= r.adds  # PDDL applies deletes before adds: a fluent both deleted and added stays
     return results
 
 

@@ -5,7 +5,14 @@ examples in one solve, and `shape` tells the planner how a rule uses time. Cling
 Python data at this boundary.
 """
 
-from nesyc_cli.asp.batch import BatchOutcome, evaluate_batch, evaluate_one, example_facts
+from nesyc_cli.asp.batch import (
+    BatchOutcome,
+    add_wins_text,
+    delete_to_aux,
+    evaluate_batch,
+    evaluate_one,
+    example_facts,
+)
 from nesyc_cli.asp.program import (
     ADD,
     BACKGROUND,
@@ -35,7 +42,9 @@ __all__ = [
     "RuleShape",
     "SolveResult",
     "Solver",
+    "add_wins_text",
     "check_syntax",
+    "delete_to_aux",
     "evaluate_batch",
     "evaluate_one",
     "example_facts",

@@ -119,21 +119,47 @@ def evaluate_batch(rules: Sequence[Rule], facts: str, options: Iterable[str] = (
     return outcome
 
 
+ADD_WINS = "-holds(F,T) :- __del(F,T), not holds(F,T)."
+
+
+def delete_to_aux(text: str, origin: str = "<rules>") -> str:
+    """A delete rule with its head `-holds(F,T+1)` sent to `__del(F,T+1)`, for ADD_WINS to resolve."""
+    out = []
+    for statement in parse_statements(text, origin):
+        if statement.ast_type != cast.ASTType.Rule:
+            continue
+        head = statement.head
+        negated = head.atom.symbol
+        fn = negated.argument.update(name="__del")
+        out.append(str(statement.update(head=head.update(atom=head.atom.update(symbol=fn)))))
+    return "\n".join(out)
+
+
+def add_wins_text(rules_text: str) -> str:
+    """Rule text under PDDL semantics: deletes apply before adds, so a fluent both deleted and added
+    stays true."""
+    program = load_rules(rules_text)
+    lines = [delete_to_aux(r.text, r.origin) if r.kind == DELETE else r.text for r in program.rules]
+    return "\n".join([*lines, ADD_WINS])
+
+
 def evaluate_one(
     rules_text: str, state: Iterable[str], action: str, statics: Iterable[str], options: Iterable[str] = ()
 ) -> tuple[bool, set[str], set[str]]:
     """Reference semantics: one solve of the rule text on one transition's interpretation.
 
-    Returns (admitted, fluents added at time 1, fluents deleted at time 1).
+    Returns (admitted, fluents added at time 1, fluents deleted at time 1); a fluent both added and
+    deleted is added (PDDL applies deletes first).
     """
     facts = " ".join(
         [f"holds({f},0)." for f in state] + [f"action({action},0)."] + [f"{s}." for s in statics]
     )
-    result = solve_text(rules_text + "\n" + facts + "\n#show holds/2. #show -holds/2.", options)
+    shown = "\n#show holds/2. #show -holds/2."
+    result = solve_text(add_wins_text(rules_text) + "\n" + facts + shown, options)
     admitted = bool(result.satisfiable)
     if not admitted:
-        effect_text = "\n".join(line for line in _strip_constraints(rules_text))
-        result = solve_text(effect_text + "\n" + facts + "\n#show holds/2. #show -holds/2.", options)
+        effect_text = add_wins_text("\n".join(_strip_constraints(rules_text)))
+        result = solve_text(effect_text + "\n" + facts + shown, options)
     adds, deletes = set(), set()
     for text in result.models[0] if result.models else []:
         value = clingo.parse_term(text)

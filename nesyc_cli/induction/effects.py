@@ -61,6 +61,7 @@ class EffectStats:
     hits: set = field(default_factory=set)  # (example position, fluent) changes predicted rightly
     wrong: int = 0
     misses: list = field(default_factory=list)  # (example position, fluent) changes predicted wrongly
+    on_held: set = field(default_factory=set)  # (example position, fluent) predicted for a fluent that held
 
     @property
     def correct(self) -> int:
@@ -142,6 +143,7 @@ def evaluate(
         predictions = (outcome.adds if candidate.kind == asp.ADD else outcome.deletes).get(index, {})
         for position, example in examples:
             state, after = set(example.state), set(example.next_state or ())
+            stats[index].on_held |= {(position, f) for f in predictions.get(position, ()) if f in state}
             if state == after:
                 continue
             for fluent in predictions.get(position, ()):
@@ -183,7 +185,7 @@ def learn(
         }
     )
     pool += list(zip(refined, evaluate(refined, vocabulary.action, facts, with_next), strict=True))
-    return _choose(pool, with_next, settings)
+    return _guard_toggles(_choose(pool, with_next, settings), by_position)
 
 
 MAX_CONDITIONS = 3  # condition literals an effect may gain
@@ -321,24 +323,30 @@ def _choose(pool, examples, settings: EffectSettings):
             if key > best_key or (best is not None and key == best_key and candidate < best[0]):
                 best, best_key = (candidate, stat), key
         if best is None:
-            return _guard_toggles(sorted(chosen, key=lambda cs: cs[0]))
+            return sorted(chosen, key=lambda cs: cs[0])
         chosen.append(best)
         explained |= best[1].hits
 
 
-def _guard_toggles(chosen):
-    """Where an action both adds and deletes a fluent of one predicate (a toggle), condition the add on the
-    fluent being false and the delete on it being true: each is a no-op otherwise, and together they
-    would contradict each other in a successor state."""
+def _guard_toggles(chosen, by_position: dict):
+    """Where an action both adds and deletes a fluent of one predicate (a toggle), condition the delete on
+    the fluent being true, and the add on it being false unless the examples say the add wins.
+
+    Deletes apply before adds (PDDL), so where both fire on a fluent that held, an unguarded add keeps
+    it (`move(a,a)`) and a guarded one lets the delete remove it (a switch that flips). The examples
+    where both fire decide; without any, the add is guarded."""
 
     def predicate(c: EffectCandidate) -> tuple[str, int]:
         return c.fluent.signature
 
     adds = {predicate(c) for c, _ in chosen if c.kind == asp.ADD}
     dels = {predicate(c) for c, _ in chosen if c.kind == asp.DELETE}
+    deleted = {hit for c, s in chosen if c.kind == asp.DELETE for hit in s.on_held}
     out = []
     for candidate, stat in chosen:
-        if predicate(candidate) in adds & dels:
+        if predicate(candidate) in adds & dels and not (
+            candidate.kind == asp.ADD and _add_wins(stat.on_held & deleted, by_position)
+        ):
             guard = holds(candidate.fluent, negated=candidate.kind == asp.ADD)
             if guard not in candidate.conditions:
                 candidate = EffectCandidate(
@@ -346,3 +354,9 @@ def _guard_toggles(chosen):
                 )
         out.append((candidate, stat))
     return out
+
+
+def _add_wins(clashes: set, by_position: dict) -> bool:
+    """Whether the fluents that an add and a delete both hit mostly stay true in the next state."""
+    stays = sum(fluent in by_position[position].next_state for position, fluent in clashes)
+    return stays > len(clashes) - stays

@@ -72,8 +72,10 @@ def _already_so(example: Example, core: set[tuple[str, Term]]) -> bool:
     """Whether the state before already had every core change of the action in place."""
     binding = {f"A{i}": str(a) for i, a in enumerate(parse_atom(example.action).args)}
     state = set(example.state)
+    added = {substitute(lifted, binding) for sign, lifted in core if sign == "+"}
     for sign, lifted in core:
         fact = substitute(lifted, binding)
-        if (fact in state) != (sign == "+"):
+        # deletes apply before adds (PDDL): a fact both deleted and added stays (`move(a,a)`)
+        if (fact in state) != (sign == "+" or fact in added):
             return False
     return True

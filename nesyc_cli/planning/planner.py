@@ -7,8 +7,10 @@ The encoding (DESIGN.md, "ASP conventions"):
 - `#program step(t).`  every rule that mentions time, with its time variable bound so that its
   `action(_,T)` is `action(_,t-1)` (so `holds(F,T+1)` is `holds(F,t)`); rules without an action are
   bound so that their latest time is t (and, when they speak of one time only, also at time 0 in base).
-  The planner adds inertia `holds(F,t) :- holds(F,t-1), not -holds(F,t).` and the choice of exactly one
-  action per step among the candidates `__cand(A,t-1)`.
+  A delete's head `-holds(F,t)` becomes `__del(F,t)`, and `-holds(F,t) :- __del(F,t), not holds(F,t).`
+  lets an add of the same fluent win, as PDDL applies deletes before adds. The planner adds inertia
+  `holds(F,t) :- holds(F,t-1), not -holds(F,t), not __del(F,t).` and the choice of exactly one action
+  per step among the candidates `__cand(A,t-1)`.
 - `#program check(t).`  `#external query(t).` and `:- query(t), __goal(F), not holds(F,t).`
 
 Action candidates are generated per action signature found in the rules. A precondition
@@ -90,7 +92,9 @@ class Translation:
 
 
 _CHECK = "#external query(t).\n:- query(t), __goal(F), not holds(F,t).\n"
-_INERTIA = "holds(F,t) :- holds(F,t-1), not -holds(F,t), not __derived(F,t)."
+# delete heads go to __del (asp.delete_to_aux): an add of the same fluent wins, as in PDDL
+_INERTIA = "holds(F,t) :- holds(F,t-1), not -holds(F,t), not __del(F,t), not __derived(F,t)."
+_ADD_WINS = "-holds(F,t) :- __del(F,t), not holds(F,t)."
 _CHOICE = "1 { action(A,t-1) : __cand(A,t-1) } 1."
 
 
@@ -148,6 +152,8 @@ def _rule_parts(rule):
     if shape.statement != "rule":
         return shape, (), ()
     step, base = _time_bound(rule, shape)
+    if rule.kind == asp.DELETE:
+        step = [asp.delete_to_aux(text, rule.origin) for text in step]
     return shape, tuple(step), tuple(base)
 
 
@@ -201,7 +207,7 @@ def _translate(rules: tuple) -> Translation:
     for name, arity in sorted(derived - effects):
         fluent = f"{name}({','.join(f'NESYC_A{i}' for i in range(arity))})" if arity else name
         step.append(f"__derived({fluent},t) :- holds({fluent},t-1).")
-    step += [_INERTIA, _CHOICE]
+    step += [_INERTIA, _ADD_WINS, _CHOICE]
     return Translation(
         base="\n".join(sorted(base)) + "\n#show action/2.\n",
         step="\n".join(sorted(step)) + "\n",
