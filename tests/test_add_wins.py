@@ -140,3 +140,17 @@ def test_the_planner_plans_through_an_action_that_deletes_and_adds_one_atom(tmp_
     assert result.actions == ["visit(a,a)"]
     after = task.apply(task.actions["visit(a,a)"], task.init)
     assert task.goal_met(after)
+
+
+def test_a_switch_that_flips_keeps_its_add_guarded():
+    """Where the examples show the delete winning (a fluent that held is gone), the add stays guarded."""
+    examples, lamps = [], ["a", "b", "c", "d"]
+    for i, lamp in enumerate(lamps * 2):
+        others = [f"on({x})" for x in lamps[: i % 3] if x != lamp]
+        lit = i % 2 == 0
+        before = sorted(others + ([f"on({lamp})"] if lit else []))
+        after = sorted(others + ([] if lit else [f"on({lamp})"]))
+        examples.append(Example(f"e{i}", 1, f"flip({lamp})", before, [f"lamp({x})" for x in lamps], after))
+    rules = _learned(examples)
+    assert "holds(on(L),T+1) :- action(flip(L),T), not holds(on(L),T)." in rules.splitlines()
+    _assert_exact(rules, examples, "flip")

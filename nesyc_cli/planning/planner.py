@@ -99,6 +99,13 @@ _CHECK = "#external query(t).\n:- query(t), __goal(F), not holds(F,t).\n"
 _INERTIA = "holds(F,t) :- holds(F,t-1), not -holds(F,t), not __del(F,t), not __derived(F,t)."
 _ADD_WINS = "-holds(F,t) :- __del(F,t), not holds(F,t)."
 _CHOICE = "1 { action(A,t-1) : __cand(A,t-1) } 1."
+# a step that leaves the state as it was (`move(a,a)`) is never part of a shortest plan; without this, a
+# no-op could stall a plan until an action forbidden at the first step is allowed again
+_PROGRESS = (
+    "__changed(t) :- holds(F,t), not holds(F,t-1).",
+    "__changed(t) :- holds(F,t-1), not holds(F,t).",
+    ":- not __changed(t).",
+)
 
 
 def _where(rule) -> str:
@@ -213,7 +220,7 @@ def _translate(rules: tuple) -> Translation:
     for name, arity in sorted(derived - effects):
         fluent = f"{name}({','.join(f'NESYC_A{i}' for i in range(arity))})" if arity else name
         step.append(f"__derived({fluent},t) :- holds({fluent},t-1).")
-    step += [_INERTIA, _ADD_WINS, _CHOICE]
+    step += [_INERTIA, _ADD_WINS, _CHOICE, *_PROGRESS]
     return Translation(
         base="\n".join(sorted(base)) + "\n#show action/2.\n",
         step="\n".join(sorted(step)) + "\n",
