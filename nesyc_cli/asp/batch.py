@@ -274,6 +274,7 @@ def delete_to_aux(text: str, origin: str = "<rules>") -> str:
     return "\n".join(out)
 
 
+@lru_cache(maxsize=256)
 def add_wins_text(rules_text: str) -> str:
     """Rule text under PDDL semantics: deletes apply before adds, so a fluent both deleted and added
     stays true."""
