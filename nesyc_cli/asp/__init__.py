@@ -6,7 +6,16 @@ grounding and solving in time and size. Clingo symbols become plain Python data 
 """
 
 from nesyc_cli.asp import limits
-from nesyc_cli.asp.batch import BatchOutcome, Facts, batch_facts, evaluate_batch, evaluate_one, example_facts
+from nesyc_cli.asp.batch import (
+    BatchOutcome,
+    Facts,
+    add_wins_text,
+    batch_facts,
+    delete_to_aux,
+    evaluate_batch,
+    evaluate_one,
+    example_facts,
+)
 from nesyc_cli.asp.limits import Limits
 from nesyc_cli.asp.program import (
     ADD,
@@ -40,9 +49,11 @@ __all__ = [
     "RuleShape",
     "SolveResult",
     "Solver",
+    "add_wins_text",
     "check_constraint",
     "batch_facts",
     "check_syntax",
+    "delete_to_aux",
     "evaluate_batch",
     "evaluate_one",
     "example_facts",
