@@ -14,7 +14,7 @@ items:                   # kind: PDDL type, how many, fluents at start ({o} the 
 settings:
   static: {}
   low: {event_probability: 0.15}
-  high: {event_probability: 0.15, goal_change_probability: 0.6, shift_probability: 1.0}
+  high: {event_probability: 0.15, goal_change_probability: 0.6, shift_probability: 1.0, shifts: [1, 3]}
 
 tasks:
   move_and_equip:
@@ -46,10 +46,24 @@ tasks:
     slots:
       n: {type: moveable, where: ["hypothetical({n})"]}
 
-shifts:                  # no setup: the shift changes the rules only, and bites when a plan equips first
+shifts:                  # high: 1-3 per episode, each accepted only where it breaks the plan the unshifted
+                         # rules would follow from its step; setup changes fluents so that it can
   hands_free_to_pick:
     description: "picking an item up needs free hands: nothing may be equipped"
     preconditions: {pick: ["handsfree(?a)"]}
   hands_free_to_craft:
     description: "crafting planks needs free hands: nothing may be equipped"
     preconditions: {craftplank: ["handsfree(?a)"]}
+  hands_free_to_move:
+    description: "moving needs free hands: nothing may be equipped"
+    preconditions: {move: ["handsfree(?a)"]}
+  tool_to_craft:         # a tool held
+    description: "crafting planks needs a tool in hand: something must be equipped"
+    preconditions: {craftplank: ["not handsfree(?a)"]}
+  picked_into_hand:      # a changed effect
+    description: "a picked item goes straight into the hand as well"
+    effects: {pick: ["equipped(?o,?a)", "not handsfree(?a)"]}
+  craft_in_place:        # a removed precondition: the old rules are over-cautious
+    description: "logs are too heavy to pick up, and planks are crafted from a log that is not carried"
+    remove_preconditions: {craftplank: ["inventory(?log)"]}
+    preconditions: {pick: ["not islog(?o)"]}

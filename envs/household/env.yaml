@@ -10,7 +10,7 @@ max_steps: 60
 settings:
   static: {}
   low: {event_probability: 0.15}
-  high: {event_probability: 0.15, goal_change_probability: 0.6, shift_probability: 1.0}
+  high: {event_probability: 0.15, goal_change_probability: 0.6, shift_probability: 1.0, shifts: [1, 3]}
 
 receptacles:             # type: statics of each instance, and fluents with the chance each holds at start
   countertop:     {statics: []}
@@ -157,7 +157,8 @@ tasks:                   # goal patterns; each slot is drawn from constants of i
       o: {type: item, where: ["pickupable({o})"]}
       l: {type: item, where: ["toggleable({l})"]}
 
-shifts:                  # high setting: one per episode; extra preconditions over observable fluents
+shifts:                  # high: 1-3 per episode, each accepted only where it breaks the plan the unshifted
+                         # rules would follow from its step; setup changes fluents so that it can
   locked_receptacles:
     description: "openable receptacles can be locked; a locked one must be unlocked before it opens"
     preconditions: {open: ["not is_locked(?r)"]}
@@ -167,6 +168,28 @@ shifts:                  # high setting: one per episode; extra preconditions ov
     preconditions: {heat: ["is_plugged_in(?r)"], cool: ["is_plugged_in(?r)"]}
     setup: {remove: "is_plugged_in({x})", where: ["pluggable({x})"], count: [1, 3]}
   hot_objects:
-    description: "a hot object must cool down before it can be picked up"
-    preconditions: {pick_up: ["not is_hot(?o)"]}
-    setup: {add: "is_hot({x})", where: ["heatable({x})", "pickupable({x})"], count: [1, 2], avoid_goal: true}
+    description: "a hot object must cool down before it can be put down"
+    preconditions: {put: ["not is_hot(?o)"]}
+    setup: {add: "is_hot({x})", where: ["heatable({x})", "coolable({x})", "pickupable({x})"], count: [1, 2]}
+  dark_livingroom:       # a precondition on a named thing: the light
+    description: "it is dark: things can be picked up only while the floor lamp is on"
+    preconditions: {pick_up: ["is_on(floor_lamp_1)"]}
+    setup: {remove: "is_on({x})", kinds: [floor_lamp], optional: true}
+  dark_bedroom:
+    description: "it is dark: things can be picked up only while the desk lamp is on"
+    preconditions: {pick_up: ["is_on(desk_lamp_1)"]}
+    setup: {remove: "is_on({x})", kinds: [desk_lamp], optional: true}
+  doorless_heating:      # an affordance over statics
+    description: "appliances with a door (the microwave) no longer heat; a stove burner still does"
+    preconditions: {heat: ["not openable(?r)"]}
+  heated_stays_inside:   # a changed effect
+    description: "heating leaves the item in the appliance: it must be taken out again"
+    effects: {heat: ["at(?o,?r)", "hand_empty", "not holding(?o)"]}
+  cooled_stays_inside:
+    description: "cooling leaves the item in the fridge: it must be taken out again"
+    effects: {cool: ["at(?o,?r)", "hand_empty", "not holding(?o)"]}
+  reach_into_closed:     # removed preconditions: the old rules are over-cautious
+    description: "things can be taken from and put into closed receptacles; locked ones no longer open"
+    remove_preconditions: {pick_up: ["not is_closed(?r)"], put: ["not is_closed(?r)"]}
+    preconditions: {open: ["not is_locked(?r)"]}
+    setup: {add: "is_locked({x})", where: ["openable({x})", "is_closed({x})"], count: [1, 3]}

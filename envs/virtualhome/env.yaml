@@ -18,7 +18,7 @@ placement:
 settings:
   static: {}
   low: {event_probability: 0.15}
-  high: {event_probability: 0.15, goal_change_probability: 0.6, shift_probability: 1.0}
+  high: {event_probability: 0.15, goal_change_probability: 0.6, shift_probability: 1.0, shifts: [1, 3]}
 
 receptacles:             # furniture and appliances (never grabbable)
   kitchen_table:   {statics: [surface]}
@@ -112,7 +112,8 @@ tasks:
     slots:
       x: {type: thing, where: ["has_switch({x})"], not_holding: ["switched_on({x})"]}
 
-shifts:
+shifts:                  # high: 1-3 per episode, each accepted only where it breaks the plan the unshifted
+                         # rules would follow from its step; setup changes fluents so that it can
   locked_doors:
     description: "things that open can be locked; a locked one must be unlocked before it opens"
     preconditions: {open: ["not locked(?x)"]}
@@ -122,6 +123,21 @@ shifts:
     preconditions: {switch_on: ["plugged_in(?x)"]}
     setup: {remove: "plugged_in({x})", where: ["has_switch({x})", "has_plug({x})"], count: [1, 2]}
   running_appliances:
-    description: "nothing can be put into an appliance while it is switched on"
-    preconditions: {put_in: ["not switched_on(?c)"]}
-    setup: {add: "switched_on({x})", where: ["container({x})", "has_switch({x})"], count: [1, 1]}
+    description: "nothing can be put onto or into an appliance while it is switched on"
+    preconditions: {put_back: ["not switched_on(?s)"], put_in: ["not switched_on(?c)"]}
+    setup: {add: "switched_on({x})", where: ["has_switch({x})", "surface({x})"], count: [1, 1]}
+  dark_rooms:            # a precondition on a named thing: the light
+    description: "it is dark: things can be grabbed only while the light is on"
+    preconditions: {grab: ["switched_on(light_1)"]}
+    setup: {remove: "switched_on({x})", kinds: [light], optional: true}
+  soft_seats:            # an affordance over statics
+    description: "beds and sofas (seats that are surfaces) can no longer be sat on; chairs still can"
+    preconditions: {sit: ["not surface(?s)"]}
+  remote_needed:         # a tool held
+    description: "a device switches on only while the remote control is held"
+    preconditions: {switch_on: ["holding(remote_control_1)"]}
+  hatch_doors:           # removed preconditions: the old rules are over-cautious
+    description: "things can be put into closed containers; locked ones no longer open"
+    remove_preconditions: {put_in: ["not closed(?c)"]}
+    preconditions: {open: ["not locked(?x)"]}
+    setup: {add: "locked({x})", where: ["can_open({x})", "closed({x})"], count: [1, 2]}

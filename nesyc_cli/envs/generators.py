@@ -9,11 +9,11 @@ from __future__ import annotations
 import re
 from collections.abc import Sequence
 from collections.abc import Set as AbstractSet
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from nesyc_cli.envs.pddl_engine import Lit, Problem, split_atom
+from nesyc_cli.envs.pddl_engine import Domain, Effect, Lit, Problem, split_atom
 from nesyc_cli.errors import EnvError
 from nesyc_cli.templates import to_display
 
@@ -202,7 +202,7 @@ def instruction_text(
     return fill(template.pattern, names)
 
 
-# ---------------------------------------------------------------- precondition shifts
+# ---------------------------------------------------------------- rule shifts
 
 
 def parse_literal(text: str) -> Lit:
@@ -214,16 +214,48 @@ def parse_literal(text: str) -> Lit:
     return Lit(pred, tuple("?" + a[3:] if a.startswith("V__") else a for a in args), positive)
 
 
-def shift_preconditions(spec: dict) -> dict[str, list[Lit]]:
+def _literals(spec: dict, key: str) -> dict[str, list[Lit]]:
     return {
-        action: [parse_literal(p) for p in pres] for action, pres in sorted(spec["preconditions"].items())
+        action: [parse_literal(p) for p in items] for action, items in sorted((spec.get(key) or {}).items())
     }
+
+
+def shift_preconditions(spec: dict) -> dict[str, list[Lit]]:
+    return _literals(spec, "preconditions")
+
+
+def shifted_domain(domain: Domain, spec: dict) -> Domain:
+    """The domain with a shift's rules: added preconditions (over fluents or statics), removed
+    preconditions (the old rules become over-cautious) and added effects."""
+    added, removed, effects = (
+        _literals(spec, k) for k in ("preconditions", "remove_preconditions", "effects")
+    )
+    unknown = (set(added) | set(removed) | set(effects)) - set(domain.schemas)
+    if unknown:
+        raise EnvError(f"a rule shift names unknown actions: {', '.join(sorted(unknown))}")
+    schemas = {}
+    for name, schema in domain.schemas.items():
+        pre = tuple(lit for lit in schema.pre if lit not in removed.get(name, ()))
+        pre += tuple(lit for lit in added.get(name, ()) if lit not in pre)
+        extra = tuple(Effect(lit) for lit in effects.get(name, ()) if Effect(lit) not in schema.effects)
+        schemas[name] = replace(schema, pre=pre, effects=schema.effects + extra)
+    return replace(domain, schemas=schemas)
+
+
+def _matches(pattern: str, constant: str, facts: AbstractSet[str]) -> set[str]:
+    """Facts of `pattern` with {x} = constant; any other slot matches any argument."""
+    parts = _SLOT.split(pattern)  # text, slot name, text, ...
+    regex = "".join(
+        re.escape(part) if i % 2 == 0 else (re.escape(constant) if part == "x" else "[^,()]+")
+        for i, part in enumerate(parts)
+    )
+    return {f for f in facts if re.fullmatch(regex, f)}
 
 
 def shift_pool(
     spec: dict,
     scene: Scene,
-    facts: set[str] | None = None,
+    facts: AbstractSet[str] | None = None,
     statics: AbstractSet[str] | None = None,
     goal: Sequence[str] = (),
 ) -> list[str]:
@@ -234,21 +266,24 @@ def shift_pool(
     pattern = setup.get("add") or setup.get("remove")
     adding = "add" in setup
     facts = scene.init if facts is None else facts
-    known = facts | (statics or set())
-    goal_constants = {a for g in goal for a in split_atom(g)[1]} if setup.get("avoid_goal") else set()
+    known = set(facts) | set(statics or ())
+    goal_constants = {a for g in goal for a in split_atom(g)[1]}
     return [
         c
         for c in sorted(scene.objects)
-        if c not in goal_constants
+        if not (setup.get("avoid_goal") and c in goal_constants)
+        and not (setup.get("goal_only") and c not in goal_constants)
         and all(fill(w, {"x": c}) in known for w in setup.get("where", []))
-        and (fill(pattern, {"x": c}) in facts) != adding
+        and not any(fill(w, {"x": c}) in known for w in setup.get("unless", []))
+        and ("kinds" not in setup or kind(c) in setup["kinds"])
+        and bool(_matches(pattern, c, facts)) != adding
     ]
 
 
 def shift_setup(
     spec: dict,
     scene: Scene,
-    facts: set[str],
+    facts: AbstractSet[str],
     statics: AbstractSet[str],
     prefer: list[str],
     goal: list[str],
@@ -259,15 +294,15 @@ def shift_setup(
         return set(), set(), []
     setup = spec["setup"]
     pattern = setup.get("add") or setup.get("remove")
-    adding = "add" in setup
     pool = shift_pool(spec, scene, facts, statics, goal)
     if not pool:
         return set(), set(), []
     shuffled = [pool[i] for i in rng.permutation(len(pool))]
     ranked = [c for c in shuffled if c in prefer] + [c for c in shuffled if c not in prefer]
     chosen = sorted(ranked[: count(rng, setup.get("count", 1))])
-    atoms = {fill(pattern, {"x": c}) for c in chosen}
-    return (atoms, set(), chosen) if adding else (set(), atoms, chosen)
+    if "add" in setup:
+        return {fill(pattern, {"x": c}) for c in chosen}, set(), chosen
+    return set(), set().union(*(_matches(pattern, c, facts) for c in chosen)), chosen
 
 
 def problem_of(scene: Scene, goal: list[str], name: str) -> Problem:

@@ -33,6 +33,7 @@ CHARSET = string.ascii_letters + string.digits + " .,;:!?'\"()[]{}<>-_/=+*&%$#@|
 MAX_OBSERVATION = 1 << 16
 MAX_COMMAND = 512
 PLAN_EXPANSIONS = 3000
+RELAXATIONS_KEPT = 8  # planning heuristics kept: the true and the fixed-rule tasks, and shift trials
 TASK_DRAWS = 50  # random tasks drawn before a generator is called unable to make a solvable one
 
 
@@ -83,15 +84,18 @@ def load_world(name: str) -> World:
 
 @dataclass
 class Scenario:
-    """What one episode is about: the grounded task, its goal and instruction, and the perturbations
-    drawn for it (a precondition shift, a goal change step)."""
+    """What one episode is about: the grounded task (under the true rules of the moment), its goal and
+    instruction, and the perturbations drawn for it (rule shift steps, a goal change step)."""
 
     task: Task
     goal: list[str]
     instruction: str
     task_type: str
     scene: gen.Scene | None = None
-    shift: str | None = None
+    shifts: list[str] = field(default_factory=list)  # the rule shifts in force, in order
+    shift_steps: list[int] = field(default_factory=list)  # steps at which the next shifts are due
+    fixed_task: Task | None = None  # the task under the unshifted rules, which a fixed-rule planner keeps
+    bitten: bool = False  # some shift made the fixed-rule plan from its step invalid under the true rules
     goal_change_step: int | None = None
 
 
@@ -177,6 +181,7 @@ class TextEnv(gym.Env):
         self._static_set = set(task.statics)
         self._facts = set(task.facts(self._state))
         self._steps = 0
+        self._shift_due()
         self._plan = self._make_plan()
         render = self.world.render
         body = self.world.renderer.describe_changes(set(), set(), self._facts, self._static_set)
@@ -198,11 +203,7 @@ class TextEnv(gym.Env):
         world, rng = self.world, self.np_random
         config = world.config
         scene = gen.GENERATORS[config["generator"]](config, rng)
-        shift = self._choose_shift(scene)
-        domain = world.domain
-        if shift is not None:
-            domain = domain.with_preconditions(gen.shift_preconditions(config["shifts"][shift]))
-        task = self._ground(domain, gen.problem_of(scene, [], f"{self.env_name}_{self._seed}"))
+        task = self._ground(world.domain, gen.problem_of(scene, [], f"{self.env_name}_{self._seed}"))
         known = set(task.facts(task.init)) | task.statics
         spec = gen.sample_task(config, scene, lambda c: world.types_of(scene.objects[c]), rng, known)
         if spec is None:
@@ -213,20 +214,24 @@ class TextEnv(gym.Env):
             return None
         scenario = Scenario(task, goal, self._instruction(spec, scene), spec.task_type, scene)
         self._perturbations: list[dict] = []
-        if shift is not None and not self._apply_shift(scenario, scene, shift, steps):
-            return None
+        scenario.shift_steps = self._shift_schedule(len(steps))
+        if scenario.shift_steps:
+            scenario.fixed_task = task
         if self.setting == "high" and rng.random() < self.settings.get("goal_change_probability", 0.0):
             scenario.goal_change_step = int(rng.integers(2, max(3, len(steps))))
         return scenario
 
-    def _choose_shift(self, scene: gen.Scene) -> str | None:
-        shifts = self.world.config.get("shifts") or {}
-        if self.setting != "high" or not shifts:
-            return None
-        if self.np_random.random() >= self.settings.get("shift_probability", 1.0):
-            return None
-        usable = [name for name in sorted(shifts) if gen.shift_pool(shifts[name], scene)]
-        return gen.choice(self.np_random, usable) if usable else None
+    def _shift_schedule(self, plan_length: int) -> list[int]:
+        """The steps at which rule shifts are due: env.yaml settings `shifts` ([min, max] per episode)
+        with `shift_probability`, at steps before the last action of the reference plan."""
+        specs = self.world.config.get("shifts") or {}
+        rng = self.np_random
+        if not specs or "shifts" not in self.settings:
+            return []
+        if rng.random() >= self.settings.get("shift_probability", 1.0):
+            return []
+        wanted = min(gen.count(rng, self.settings["shifts"]), len(specs))
+        return sorted(int(k) for k in rng.integers(0, max(1, plan_length - 1), wanted))
 
     def _ground(self, domain: Domain, problem: Problem) -> Task:
         return Task(domain, problem, self.world.agent_actions, self.world.config.get("type_statics"))
@@ -237,36 +242,84 @@ class TextEnv(gym.Env):
             self.world.templates, spec, patterns, sorted(scene.objects), self.np_random
         )
 
-    def _apply_shift(
-        self, scenario: Scenario, scene: gen.Scene, shift: str, steps: list[GroundAction]
-    ) -> bool:
-        spec = self.world.config["shifts"][shift]
+    # ---------------------------------------------------------------- rule shifts
+
+    def _shift_due(self) -> None:
+        """Apply the next rule shift if it is due; one that finds nothing to bite waits for the next step."""
+        scenario = self.scenario
+        if not scenario.shift_steps or scenario.shift_steps[0] > self._steps:
+            return
         task = scenario.task
-        facts = set(task.facts(task.init))
-        prefer = sorted({a for ga in steps for a in ga.args})
-        add, remove, chosen = gen.shift_setup(
-            spec, scene, facts, task.statics, prefer, scenario.goal, self.np_random
+        if task.goal_met(self._state, task.state_of(scenario.goal), frozenset()):
+            scenario.shift_steps = []
+            return
+        if self._try_shift():
+            scenario.shift_steps.pop(0)
+        else:
+            scenario.shift_steps[0] = self._steps + 1
+        later = [max(k, self._steps + 1) for k in scenario.shift_steps[1:]]
+        scenario.shift_steps[1:] = later
+
+    def _try_shift(self) -> bool:
+        """The first shift (in a seeded order) whose setup and rules break the plan the fixed rules would
+        follow from here, and under which the goal stays reachable; it becomes the true rules now."""
+        scenario, rng = self.scenario, self.np_random
+        specs = self.world.config["shifts"]
+        names = [n for n in sorted(specs) if n not in scenario.shifts]
+        task, fixed = scenario.task, scenario.fixed_task
+        assert fixed is not None and scenario.scene is not None  # set with the schedule
+        facts = set(task.facts(self._state))
+        prefer = sorted({a for ga in self._make_plan() for a in ga.args})
+        for name in [names[i] for i in rng.permutation(len(names))]:
+            spec = specs[name]
+            add, remove, chosen = gen.shift_setup(
+                spec, scenario.scene, facts, task.statics, prefer, scenario.goal, rng
+            )
+            if not chosen and "setup" in spec and not spec["setup"].get("optional"):
+                continue
+            shifted = (facts - remove) | add
+            true_task = self._ground(gen.shifted_domain(task.domain, spec), task.problem)
+            state = true_task.state_of(shifted)
+            if not self._bites(true_task, state, fixed.state_of(shifted)):
+                continue
+            if self._search(true_task, state, scenario.goal) is None:
+                continue
+            scenario.task, self._state, self._facts = true_task, state, set(true_task.facts(state))
+            self._plan = self._make_plan()
+            scenario.shifts.append(name)
+            scenario.bitten = True
+            self._perturbations.append(self._shift_record(name, spec, chosen, add, remove))
+            return True
+        return False
+
+    def _bites(self, true_task: Task, state: frozenset[int], fixed_state: frozenset[int]) -> bool:
+        """Whether the plan of the fixed rules from here fails under the true rules (or they find none)."""
+        fixed, goal = self.scenario.fixed_task, self.scenario.goal
+        assert fixed is not None
+        steps = self._search(fixed, fixed_state, goal)
+        if steps is None:
+            return True
+        mapped = [true_task.actions.get(ga.atom) for ga in steps]
+        if any(ga is None for ga in mapped):
+            return True
+        return not reference_planner.valid(
+            true_task, state, [ga for ga in mapped if ga is not None], true_task.state_of(goal), frozenset()
         )
-        if not chosen and "setup" in spec:
-            return False
-        new_init = task.state_of((facts - remove) | add)
-        if self._search(task, new_init, scenario.goal) is None:
-            return False
-        task.init = new_init
-        scenario.shift = shift
-        self._perturbations.append(
-            {
-                "kind": "precondition_shift",
-                "step": 0,
-                "detail": {
-                    "shift": shift,
-                    "description": spec.get("description", ""),
-                    "preconditions": spec["preconditions"],
-                    "constants": chosen,
-                },
-            }
-        )
-        return True
+
+    def _shift_record(
+        self, name: str, spec: dict, chosen: list[str], add: set[str], remove: set[str]
+    ) -> dict:
+        detail = {
+            "shift": name,
+            "description": spec.get("description", ""),
+            "preconditions": spec.get("preconditions") or {},
+            "constants": chosen,
+        }
+        for key in ("remove_preconditions", "effects"):
+            if spec.get(key):
+                detail[key] = spec[key]
+        detail["changed"] = {"add": sorted(add), "remove": sorted(remove)}
+        return {"kind": "precondition_shift", "step": self._steps, "detail": detail}
 
     # ---------------------------------------------------------------- stepping
 
@@ -286,11 +339,13 @@ class TextEnv(gym.Env):
         else:
             sentences, parsed = [self.world.templates.failure[0]], set(before)
         sentences += self._exogenous(parsed)
+        self._shift_due()
         parsed = self._parsed_after(sentences, before)
         sentences += renderer.describe_changes(parsed, self._static_set, self._facts, self._static_set)
         sentences += self._goal_change()
         self._advance_plan(ga if success else None)
         self._observation = " ".join(sentences)
+        task = self.scenario.task  # a rule shift during the step grounds the task anew
         met = task.goal_met(self._state, task.state_of(self.scenario.goal), frozenset())
         truncated = self._steps >= self.max_steps and not met
         return self._observation, 1.0 if met else 0.0, met, truncated, self._info(success, atom)
@@ -361,11 +416,14 @@ class TextEnv(gym.Env):
         return self._search(self.scenario.task, self._state, self.scenario.goal) or []
 
     def _search(self, task: Task, state: frozenset[int], goal: list[str]) -> list[GroundAction] | None:
-        if getattr(self, "_relaxed_task", None) is not task:
-            self._relaxation = reference_planner.Relaxation(task.action_list)
-            self._relaxed_task = task
+        relaxed = getattr(self, "_relaxations", {})
+        if relaxed.get(id(task), (None,))[0] is not task:
+            if len(relaxed) > RELAXATIONS_KEPT:
+                relaxed.clear()
+            relaxed[id(task)] = (task, reference_planner.Relaxation(task.action_list))
+            self._relaxations = relaxed
         return reference_planner.plan(
-            task, state, task.state_of(goal), relaxation=self._relaxation, max_expansions=PLAN_EXPANSIONS
+            task, state, task.state_of(goal), relaxation=relaxed[id(task)][1], max_expansions=PLAN_EXPANSIONS
         )
 
     def _advance_plan(self, done: GroundAction | None) -> None:
@@ -402,6 +460,7 @@ class TextEnv(gym.Env):
             "reference_plan": [self.world.command(ga.atom) for ga in self._plan],
             "reference_plan_atoms": [ga.atom for ga in self._plan],
             "perturbations": [dict(p) for p in self._perturbations],
+            "bitten": scenario.bitten,
             "goal_conditions_met": met,
             "goal_conditions_total": len(goal),
             "seed": self._seed,
