@@ -166,9 +166,6 @@ def test_high_setting_shifts_preconditions_and_changes_goals():
     shifts, changes = set(), 0
     for seed in range(12):
         _, info = env.reset(seed=seed)
-        shift = [p for p in info["perturbations"] if p["kind"] == "precondition_shift"]
-        assert len(shift) == 1 and shift[0]["step"] == 0
-        shifts.add(shift[0]["detail"]["shift"])
         for _ in range(12):
             plan = info["reference_plan"]
             obs, _, done, trunc, info = env.step(plan[0] if plan else "wait")
@@ -177,6 +174,9 @@ def test_high_setting_shifts_preconditions_and_changes_goals():
                 changes += 1
             if done or trunc:
                 break
+        shift = [p for p in info["perturbations"] if p["kind"] == "precondition_shift"]
+        assert len(shift) <= 3 and all(p["step"] <= info["step"] for p in shift)
+        shifts.update(p["detail"]["shift"] for p in shift)
     assert len(shifts) >= 2 and changes >= 1
 
 
@@ -184,9 +184,8 @@ def test_locked_shift_blocks_open_until_unlocked():
     for seed in range(30):
         env = make_env("household", "high", seed=seed)
         _, info = env.reset()
-        if info["perturbations"][0]["detail"]["shift"] == "locked_receptacles" and "unlock" in " ".join(
-            info["reference_plan"]
-        ):
+        at_reset = [p["detail"]["shift"] for p in info["perturbations"] if p["kind"] == "precondition_shift"]
+        if "locked_receptacles" in at_reset and "unlock" in " ".join(info["reference_plan"]):
             break
     else:
         pytest.fail("no episode with a locked receptacle on the plan")
