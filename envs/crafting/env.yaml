@@ -13,8 +13,8 @@ items:                   # kind: PDDL type, how many, fluents at start ({o} the 
 
 settings:
   static: {}
-  low: {event_probability: 0.15}
-  high: {event_probability: 0.15, goal_change_probability: 0.6, shift_probability: 1.0, shifts: [1, 3]}
+  low: {event_probability: 0.15, events_touch_plan: true, shifts: [1, 1], shift_probability: 0.25}
+  high: {event_probability: 0.15, events_touch_plan: true, goal_change_probability: 0.6, shift_probability: 1.0, shifts: [1, 3]}
 
 tasks:
   move_and_equip:

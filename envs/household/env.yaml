@@ -9,8 +9,8 @@ max_steps: 60
 
 settings:
   static: {}
-  low: {event_probability: 0.15}
-  high: {event_probability: 0.15, goal_change_probability: 0.6, shift_probability: 1.0, shifts: [1, 3]}
+  low: {event_probability: 0.15, events_touch_plan: true, shifts: [1, 1], shift_probability: 0.25}
+  high: {event_probability: 0.15, events_touch_plan: true, goal_change_probability: 0.6, shift_probability: 1.0, shifts: [1, 3]}
 
 receptacles:             # type: statics of each instance, and fluents with the chance each holds at start
   countertop:     {statics: []}
@@ -171,14 +171,11 @@ shifts:                  # high: 1-3 per episode, each accepted only where it br
     description: "a hot object must cool down before it can be put down"
     preconditions: {put: ["not is_hot(?o)"]}
     setup: {add: "is_hot({x})", where: ["heatable({x})", "coolable({x})", "pickupable({x})"], count: [1, 2]}
-  dark_livingroom:       # a precondition on a named thing: the light
-    description: "it is dark: things can be picked up only while the floor lamp is on"
-    preconditions: {pick_up: ["is_on(floor_lamp_1)"]}
-    setup: {remove: "is_on({x})", kinds: [floor_lamp], optional: true}
-  dark_bedroom:
-    description: "it is dark: things can be picked up only while the desk lamp is on"
-    preconditions: {pick_up: ["is_on(desk_lamp_1)"]}
-    setup: {remove: "is_on({x})", kinds: [desk_lamp], optional: true}
+  latched_receptacles:   # a new precondition, and an affordance over statics removed (unlock needs no door)
+    description: "any receptacle can be latched: nothing is taken from or put on a latched one until it is unlocked"
+    preconditions: {pick_up: ["not is_locked(?r)"], put: ["not is_locked(?r)"]}
+    remove_preconditions: {unlock: ["openable(?r)"]}
+    setup: {add: "is_locked({x})", where: ["receptacle({x})"], count: [1, 2]}
   doorless_heating:      # an affordance over statics
     description: "appliances with a door (the microwave) no longer heat; a stove burner still does"
     preconditions: {heat: ["not openable(?r)"]}

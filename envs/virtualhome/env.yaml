@@ -17,8 +17,8 @@ placement:
 
 settings:
   static: {}
-  low: {event_probability: 0.15}
-  high: {event_probability: 0.15, goal_change_probability: 0.6, shift_probability: 1.0, shifts: [1, 3]}
+  low: {event_probability: 0.15, events_touch_plan: true, shifts: [1, 1], shift_probability: 0.25}
+  high: {event_probability: 0.15, events_touch_plan: true, goal_change_probability: 0.6, shift_probability: 1.0, shifts: [1, 3]}
 
 receptacles:             # furniture and appliances (never grabbable)
   kitchen_table:   {statics: [surface]}
@@ -126,16 +126,17 @@ shifts:                  # high: 1-3 per episode, each accepted only where it br
     description: "nothing can be put onto or into an appliance while it is switched on"
     preconditions: {put_back: ["not switched_on(?s)"], put_in: ["not switched_on(?c)"]}
     setup: {add: "switched_on({x})", where: ["has_switch({x})", "surface({x})"], count: [1, 1]}
-  dark_rooms:            # a precondition on a named thing: the light
-    description: "it is dark: things can be grabbed only while the light is on"
-    preconditions: {grab: ["switched_on(light_1)"]}
-    setup: {remove: "switched_on({x})", kinds: [light], optional: true}
+  latched_surfaces:      # a new precondition, and an affordance over statics removed (unlock needs no door)
+    description: "a surface can be latched: nothing is put on a latched one until it is unlocked"
+    preconditions: {put_back: ["not locked(?s)"]}
+    remove_preconditions: {unlock: ["can_open(?x)"]}
+    setup: {add: "locked({x})", where: ["surface({x})"], count: [1, 2]}
   soft_seats:            # an affordance over statics
     description: "beds and sofas (seats that are surfaces) can no longer be sat on; chairs still can"
     preconditions: {sit: ["not surface(?s)"]}
-  remote_needed:         # a tool held
-    description: "a device switches on only while the remote control is held"
-    preconditions: {switch_on: ["holding(remote_control_1)"]}
+  hands_free_to_switch:
+    description: "a device switches on only with free hands"
+    preconditions: {switch_on: ["hand_empty"]}
   hatch_doors:           # removed preconditions: the old rules are over-cautious
     description: "things can be put into closed containers; locked ones no longer open"
     remove_preconditions: {put_in: ["not closed(?c)"]}

@@ -80,6 +80,7 @@ class EpisodeResult:
     log: Episode  # the episode as an experience line
     note: str = ""
     seed_group: int = 0
+    bitten: bool = False  # a rule shift broke the plan the fixed rules would follow (the env's info)
 
     def to_json(self) -> dict:
         return {
@@ -96,6 +97,7 @@ class EpisodeResult:
             "rules_after": self.rules_after,
             "seconds": round(self.seconds, 3),
             "note": self.note,
+            "bitten": self.bitten,
         }
 
 
@@ -407,6 +409,7 @@ class Agent:
             rules_after=rule_count(self.rules),
             seconds=time.perf_counter() - episode.started,
             note=episode.note,
+            bitten=bool(info.get("bitten", False)),
             log=Episode(
                 episode=episode.id,
                 instruction=episode.instruction,

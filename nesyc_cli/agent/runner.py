@@ -119,6 +119,7 @@ class RunReport:
             **metrics,
             "refinements": sum(r.refinements for r in self.episodes),
             "failed_actions": sum(r.failed_actions for r in self.episodes),
+            "bite_rate": round(statistics.mean(r.bitten for r in self.episodes), 2) if self.episodes else 0.0,
             "rules_before": first.rules_before if first else 0,
             "rules_after": self.episodes[-1].rules_after if first else 0,
         }

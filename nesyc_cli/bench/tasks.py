@@ -36,7 +36,7 @@ def run_table(
                 r = rows[-1]
                 say(
                     f"   SR {r['sr']['mean']:.1f}±{r['sr']['std']:.1f}  GC {r['gc']['mean']:.1f}  "
-                    f"Step {r['step']['mean']:.1f}  refinements {r['refinements']}"
+                    f"Step {r['step']['mean']:.1f}  refinements {r['refinements']}  bite rate {r['bite_rate']:.2f}"
                 )
     return rows
 
@@ -59,6 +59,17 @@ def markdown(rows: list[dict]) -> str:
                 cells += [f"{row[k]['mean']:.1f} ± {row[k]['std']:.1f}" if row else "-" for k, _ in METRICS]
             out.append(f"| {method} | " + " | ".join(cells) + " |")
         out.append("")
+        bites = [
+            f"{r['setting']} {r['method']} {r['bite_rate']:.2f}"
+            for r in rows
+            if r["env"] == env and "bite_rate" in r
+        ]
+        if bites:
+            out.append(
+                "Bite rate (share of episodes where a rule shift broke the fixed-rule plan): "
+                + ", ".join(bites)
+            )
+            out.append("")
     return "\n".join(out)
 
 

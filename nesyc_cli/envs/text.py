@@ -25,7 +25,15 @@ from nesyc_cli.data import data_path
 from nesyc_cli.envs import check_setting, reference_planner, templates_path
 from nesyc_cli.envs import generators as gen
 from nesyc_cli.envs.observations import Renderer
-from nesyc_cli.envs.pddl_engine import Domain, GroundAction, Problem, Task, load_domain, load_problem
+from nesyc_cli.envs.pddl_engine import (
+    Domain,
+    GroundAction,
+    Problem,
+    Task,
+    load_domain,
+    load_problem,
+    split_atom,
+)
 from nesyc_cli.errors import EnvError
 from nesyc_cli.templates import TemplateSet
 
@@ -339,10 +347,11 @@ class TextEnv(gym.Env):
         else:
             sentences, parsed = [self.world.templates.failure[0]], set(before)
         sentences += self._exogenous(parsed)
-        self._shift_due()
+        announced = self._goal_change()
+        self._shift_due()  # after a goal change, so that a shift bites the plan for the goal now
         parsed = self._parsed_after(sentences, before)
         sentences += renderer.describe_changes(parsed, self._static_set, self._facts, self._static_set)
-        sentences += self._goal_change()
+        sentences += announced
         self._advance_plan(ga if success else None)
         self._observation = " ".join(sentences)
         task = self.scenario.task  # a rule shift during the step grounds the task anew
@@ -362,7 +371,7 @@ class TextEnv(gym.Env):
         if not chance or self.np_random.random() >= chance:
             return []
         task = self.scenario.task
-        events = task.applicable_events(self._state)
+        events = self._plan_events(task.applicable_events(self._state))
         if not events:
             return []
         kinds = sorted({ev.name for ev in events})
@@ -375,6 +384,16 @@ class TextEnv(gym.Env):
             event.name, self._params(event), parsed, self._static_set, self._facts
         )
         return sentences
+
+    def _plan_events(self, events: list[GroundAction]) -> list[GroundAction]:
+        """With settings `events_touch_plan`, the events on the things the plan needs (the goal's objects,
+        the receptacles and devices it uses) when there are any; else all."""
+        if not self.settings.get("events_touch_plan"):
+            return events
+        needed = {a for ga in self._plan for a in ga.args}
+        needed |= {a for g in self.scenario.goal for a in split_atom(g)[1]}
+        touching = [ev for ev in events if needed & set(ev.args)]
+        return touching or events
 
     def _goal_change(self) -> list[str]:
         scenario = self.scenario

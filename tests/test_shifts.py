@@ -1,0 +1,140 @@
+"""Rule shifts (issue 12): mid-episode in high, accepted only where they bite, and solvable; low events on the plan."""
+
+from __future__ import annotations
+
+import pytest
+
+from nesyc_cli.envs import make_env, reference_planner
+from nesyc_cli.envs.generators import parse_literal
+from nesyc_cli.envs.pddl_engine import Task
+from nesyc_cli.envs.text import load_world
+
+TEXT_ENVS = ["household", "virtualhome", "crafting"]
+SEEDS = range(20)
+
+
+def _shifts(info: dict) -> list[dict]:
+    return [p for p in info["perturbations"] if p["kind"] == "precondition_shift"]
+
+
+def _follow(env, seed: int, on_step=None):
+    """Run one episode by the env's reference plan; yields nothing, returns the last info and reward."""
+    _, info = env.reset(seed=seed)
+    reward = 0.0
+    for _ in range(env.unwrapped.max_steps):
+        before = info
+        plan = info["reference_plan"]
+        _, reward, done, trunc, info = env.step(plan[0] if plan else "wait")
+        if on_step is not None:
+            on_step(before, info)
+        if done or trunc:
+            break
+    return info, reward
+
+
+def _fixed_rules_task(env) -> Task:
+    """The episode's task under the env's unshifted rules, grounded independently of the env."""
+    world = env.unwrapped.world
+    return Task(
+        world.domain, env.unwrapped.task.problem, world.agent_actions, world.config.get("type_statics")
+    )
+
+
+@pytest.mark.parametrize("name", TEXT_ENVS)
+def test_high_bite_rate_is_at_least_0_8_and_every_shifted_task_stays_solvable(name):
+    env = make_env(name, "high")
+    bitten, solved = 0, 0
+    for seed in SEEDS:
+        info, reward = _follow(env, seed)
+        assert info["bitten"] == bool(_shifts(info))
+        assert 1 <= len(_shifts(info)) <= 3 or not info["bitten"]
+        bitten += info["bitten"]
+        solved += reward == 1.0
+    assert bitten / len(SEEDS) >= 0.8
+    assert solved == len(SEEDS)  # the reference planner under the shifted rules reaches every goal
+
+
+@pytest.mark.parametrize("name", TEXT_ENVS)
+def test_a_shift_breaks_the_fixed_rule_plan_and_changes_the_true_rules_at_its_step(name):
+    env = make_env(name, "high")
+    checked = 0
+    for seed in SEEDS:
+
+        def check(before: dict, after: dict) -> None:
+            nonlocal checked
+            new = [p for p in _shifts(after) if p not in _shifts(before)]
+            if not new:
+                return
+            (shift,) = new
+            assert shift["step"] == after["step"]
+            schemas = env.unwrapped.task.domain.schemas
+            for action, literals in shift["detail"]["preconditions"].items():
+                assert all(parse_literal(text) in schemas[action].pre for text in literals)
+            fixed = _fixed_rules_task(env)
+            true = env.unwrapped.task
+            goal = after["goal"]  # a goal change in the same step comes before the shift
+            steps = reference_planner.plan(fixed, fixed.state_of(after["facts"]), fixed.state_of(goal))
+            if steps is not None:
+                mapped = [true.actions.get(ga.atom) for ga in steps]
+                assert None in mapped or not reference_planner.valid(
+                    true, env.unwrapped.state, mapped, true.state_of(goal), frozenset()
+                )
+            checked += 1
+
+        _follow(env, seed, check)
+    assert checked >= 5  # enough shifts came after the first observation
+
+
+def test_a_mid_episode_shift_is_reported_in_the_observation():
+    env = make_env("household", "high")
+    for seed in SEEDS:
+        _, info = env.reset(seed=seed)
+        for _ in range(30):
+            plan = info["reference_plan"]
+            obs, _, done, trunc, info = env.step(plan[0] if plan else "wait")
+            new = [p for p in _shifts(info) if p["step"] == info["step"] and p["detail"]["changed"]["add"]]
+            if new and "locked" in new[0]["detail"]["changed"]["add"][0]:
+                assert "locked" in obs
+                return
+            if done or trunc:
+                break
+    pytest.fail("no seed locked a receptacle mid-episode")
+
+
+@pytest.mark.parametrize("name", TEXT_ENVS)
+def test_low_events_touch_the_plan_when_they_can(name):
+    env = make_env(name, "low")
+    touched = 0
+    for seed in SEEDS:
+        _, info = env.reset(seed=seed)
+        for _ in range(env.unwrapped.max_steps):
+            task, state = env.unwrapped.task, env.unwrapped.state
+            plan = info["reference_plan"]
+            command = plan[0] if plan else "wait"
+            needed = {c for atom in info["reference_plan_atoms"] + info["goal"] for c in _args(atom)}
+            ga = task.actions.get(info["reference_plan_atoms"][0]) if plan else None
+            after = task.apply(ga, state) if ga is not None and task.applicable(ga, state) else state
+            could = any(needed & set(ev.args) for ev in task.applicable_events(after))
+            _, _, done, trunc, info = env.step(command)
+            events = [
+                p for p in info["perturbations"] if p["kind"] == "exogenous" and p["step"] == info["step"]
+            ]
+            for event in events:
+                assert bool(needed & set(_args(event["detail"]))) == could
+                touched += could
+            if done or trunc:
+                break
+    assert touched > 0
+
+
+def _args(atom: str) -> list[str]:
+    inside = atom.partition("(")[2].rstrip(")")
+    return [a for a in inside.split(",") if a]
+
+
+def test_static_worlds_draw_no_shift():
+    for name in TEXT_ENVS:
+        assert "shifts" not in load_world(name).config["settings"]["static"]
+        env = make_env(name, "static")
+        info, _ = _follow(env, 0)
+        assert not _shifts(info) and not info["bitten"]
