@@ -31,19 +31,31 @@ def test_plans_from_expert_rules_execute_and_reach_the_goal(env_name):
     env.close()
 
 
-def _run(env, setting, method="nesyc", episodes=1, rules=None):
-    config = runner.RunConfig(env, setting, episodes, rules=rules, agent=agent.AgentConfig(method=method))
+def _run(env, setting, method="nesyc", episodes=1, rules=None, env_kwargs=None, seed=0):
+    config = runner.RunConfig(
+        env,
+        setting,
+        episodes,
+        seed,
+        rules=rules,
+        agent=agent.AgentConfig(method=method),
+        env_kwargs=env_kwargs or {},
+    )
     return runner.run(config)
 
 
+LOCKED = {"shifts": ["locked_receptacles"]}
+LOCKED_SEED = 10  # its first episode locks the drawer the task puts things in, at reset
+
+
 def _first_episode(method, rules=None):
-    report = _run("household", "high", method, rules=rules)
+    report = _run("household", "high", method, rules=rules, env_kwargs=LOCKED, seed=LOCKED_SEED)
     return report.episodes[0], report.final_rules
 
 
 def test_agent_learns_an_injected_precondition_that_the_baseline_misses():
-    env = make_env("household", "high")
-    _, info = env.reset(seed=0)
+    env = make_env("household", "high", **LOCKED)
+    _, info = env.reset(seed=runner.episode_seed(LOCKED_SEED, 0))
     shift = [p for p in info["perturbations"] if p["kind"] == "precondition_shift"]
     assert shift and "locked" in json.dumps(shift)
     ours, rules = _first_episode("nesyc")

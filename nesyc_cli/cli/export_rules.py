@@ -18,7 +18,7 @@ def export_rules(
 ) -> None:
     """Write the ground-truth rules (expert knowledge for CLMASP, reference for rule F1), sorted by
     action, then kind (precondition, add, delete), then text. With --setting high, the rules include the
-    precondition shift that the high setting draws for --seed.
+    rule shifts in force at reset of the episode --seed draws (later shifts come mid-episode).
 
     \b
       nesyc export-rules --env household -o rules/household.lp

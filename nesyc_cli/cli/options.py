@@ -47,7 +47,7 @@ ENV_HELP = "household, virtualhome, crafting, tabletop or pddl:DOMAIN.pddl:PROBL
 SETTING = typer.Option(
     Setting.STATIC,
     "--setting",
-    help="static; low: objects move during the episode; high: also precondition shifts and new tasks.",
+    help="static; low: objects move during the episode; high: also rule shifts and new tasks.",
 )
 METHOD = typer.Option(
     Method.NESYC,

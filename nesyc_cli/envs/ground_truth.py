@@ -34,7 +34,7 @@ def expert_rules(name: str, setting: str = "static", seed: int | None = None) ->
     _, info = env.reset(seed=seed)
     header = [f"% ground truth of {name} ({setting} setting, seed {seed})"]
     for shift in (p["detail"] for p in info["perturbations"] if p["kind"] == "precondition_shift"):
-        header.append(f"% hidden precondition shift: {shift['shift']}: {shift['description']}")
+        header.append(f"% hidden rule shift: {shift['shift']}: {shift['description']}")
     return domain_rules(
         env.task.domain, env.world.agent_actions, env.world.config.get("type_statics") or {}, header
     )

@@ -13,6 +13,7 @@ and parse them, so the facts a parser rebuilds from the text equal `info["facts"
 from __future__ import annotations
 
 import string
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
@@ -113,8 +114,10 @@ class TextEnv(gym.Env):
     ## Description
     Each reset draws a scene and a task from the world's generator (env.yaml) for the seed and
     plans a reference solution; the episode runs until the goal holds or `max_steps` pass.
-    Settings: `static`; `low` adds exogenous events (env.yaml `exogenous` actions); `high` adds
-    goal changes announced as "Your new task is to: ..." and a hidden precondition shift per episode.
+    Settings: `static`; `low` adds exogenous events on what the plan needs (env.yaml `exogenous`
+    actions) and, in some episodes, one rule shift; `high` adds goal changes announced as "Your new
+    task is to: ..." and 1-3 hidden rule shifts per episode (env.yaml `shifts`), at reset or
+    mid-episode, each accepted only where it breaks the plan the unshifted rules would follow.
 
     ## Action Space
     `Text(512)`: a command in the world's words, e.g. "take mug 1 from countertop 1"; the action
@@ -143,7 +146,8 @@ class TextEnv(gym.Env):
     ## Arguments
     `setting` (static, low, high), `seed` (used by the first reset that gives none), `max_steps`
     (default from env.yaml), `render_mode` ("ansi": the last observation), `replan` (keep the
-    reference plan current after failures and events).
+    reference plan current after failures and events), `shifts` (the env.yaml rule shifts to draw
+    from; default all).
     """
 
     metadata = {"render_modes": ["ansi"], "render_fps": 4}
@@ -156,6 +160,7 @@ class TextEnv(gym.Env):
         max_steps: int | None = None,
         render_mode: str | None = None,
         replan: bool = True,
+        shifts: Sequence[str] | None = None,
     ):
         check_setting(setting)
         self.world = self._load_world()
@@ -164,6 +169,7 @@ class TextEnv(gym.Env):
         self.max_steps = max_steps or int(self.world.config.get("max_steps", 50))
         self.render_mode = render_mode
         self.replan = replan
+        self.shift_names = self._shift_names(shifts)
         self._init_seed, self._seed_used = seed, False
         self.observation_space = spaces.Text(MAX_OBSERVATION, min_length=0, charset=CHARSET)
         self.action_space = spaces.Text(MAX_COMMAND, min_length=0, charset=CHARSET)
@@ -172,6 +178,15 @@ class TextEnv(gym.Env):
 
     def _load_world(self) -> World:
         return load_world(self.env_name)
+
+    def _shift_names(self, chosen: Sequence[str] | None) -> list[str]:
+        known = sorted(self.world.config.get("shifts") or {})
+        unknown = sorted(set(chosen or ()) - set(known))
+        if unknown:
+            raise EnvError(
+                f"{self.env_name} has no rule shift {', '.join(unknown)}: choose from {', '.join(known) or 'none'}"
+            )
+        return sorted(chosen) if chosen is not None else known
 
     # ---------------------------------------------------------------- episodes
 
@@ -232,7 +247,7 @@ class TextEnv(gym.Env):
     def _shift_schedule(self, plan_length: int) -> list[int]:
         """The steps at which rule shifts are due: env.yaml settings `shifts` ([min, max] per episode)
         with `shift_probability`, at steps before the last action of the reference plan."""
-        specs = self.world.config.get("shifts") or {}
+        specs = self.shift_names
         rng = self.np_random
         if not specs or "shifts" not in self.settings:
             return []
@@ -273,7 +288,7 @@ class TextEnv(gym.Env):
         follow from here, and under which the goal stays reachable; it becomes the true rules now."""
         scenario, rng = self.scenario, self.np_random
         specs = self.world.config["shifts"]
-        names = [n for n in sorted(specs) if n not in scenario.shifts]
+        names = [n for n in self.shift_names if n not in scenario.shifts]
         task, fixed = scenario.task, scenario.fixed_task
         assert fixed is not None and scenario.scene is not None  # set with the schedule
         facts = set(task.facts(self._state))
