@@ -31,6 +31,8 @@ from nesyc_cli.vocabulary import Method, choose
 _NEW_TASK = re.compile(r"\s*Your (?:new )?task is to:?\s*(.+?[.!?])(?=\s|$)", re.I)
 
 
+STALE_TRIES_PER_TRY = 3  # constraints that explain no failure of this episode tried per weak one
+
 # verbosity levels of what the agent says: a line per episode; every plan, action and refinement
 EPISODES, STEPS = 1, 2
 
@@ -136,6 +138,15 @@ def _touches(action: str, changed: set[str]) -> bool:
 
     names = constant_names(action)
     return any(names & constant_names(f) for f in changed)
+
+
+def _explains(rule: asp.Rule, failures: list[Example]) -> bool:
+    """Whether the constraint rejects one of these failed actions."""
+    from nesyc_cli.scoring import ExampleSet, evaluate
+
+    if not failures:
+        return False
+    return not all(r.admitted for r in evaluate(asp.Program([rule]), ExampleSet(failures)))
 
 
 def _support(rule: asp.Rule) -> int:
@@ -292,7 +303,8 @@ class Agent:
         )
         episode.replans += 1
         if not result.found and self.learns:
-            result = self._explore(episode.state, episode.statics, episode.goal, tabu) or result
+            failures = [m for m in episode.memory if not m.label]
+            result = self._explore(episode.state, episode.statics, episode.goal, tabu, failures) or result
         if not result.found and self.learns and episode.experiments < self.config.experiments:
             trial = self._experiment(
                 episode.state,
@@ -425,13 +437,22 @@ class Agent:
             ),
         )
 
-    def _explore(self, state: set[str], statics: set[str], goal: list[str], tabu: set[str]):
+    def _explore(
+        self, state: set[str], statics: set[str], goal: list[str], tabu: set[str], failures: list[Example]
+    ):
         """No plan under the rules: try without one weakly supported constraint that stands in the way.
 
-        Constraints learned from one or two failures are the likeliest to be too general. If the
-        action they forbid then succeeds, the refinement that follows drops them for good."""
-        suspects = sorted(self.rules.of_kind(asp.PRECONDITION), key=lambda r: (_support(r), r.sort_key))
-        for rule in suspects[: self.config.explore_tries]:
+        Constraints learned from one or two failures are the likeliest to be too general, and so are
+        those that explain none of this episode's failures: the world may have changed since they were
+        learned. If the action they forbid then succeeds, the refinement that follows drops them."""
+        # a constraint that rejected nothing (a type, say) is no obstacle worth a try
+        ranked = sorted(
+            (r for r in self.rules.of_kind(asp.PRECONDITION) if _support(r) > 0),
+            key=lambda r: (_support(r), r.sort_key),
+        )
+        weak = ranked[: self.config.explore_tries]
+        stale = [r for r in ranked if r not in weak and not _explains(r, failures)]
+        for rule in weak + stale[: STALE_TRIES_PER_TRY * self.config.explore_tries]:
             relaxed = _without(asp.Program([r for r in self.rules.rules if r is not rule]), tabu)
             result = planner.plan(
                 relaxed, state, statics, goal, self.config.max_horizon, self.config.plan_timeout
