@@ -35,6 +35,37 @@ LLM_MODEL = typer.Option(
     None, "--llm", metavar="MODEL", help="litellm model string (gpt-4o, ollama/llama3, ...) or scripted:FILE."
 )
 NO_CACHE = typer.Option(False, "--no-cache", help="Call the model even when the same request is cached.")
+LLM_TIMEOUT = typer.Option(
+    60.0, "--llm-timeout", min=0.1, metavar="SECONDS", help="Seconds to wait for one model reply."
+)
+API_BASE = typer.Option(
+    None,
+    "--api-base",
+    metavar="URL",
+    help="Base URL of the model's API, e.g. http://127.0.0.1:8000/v1 for a local OpenAI-compatible "
+    "server (use a model string like openai/NAME); part of the cache key.",
+)
+LLM_OPTIONS = typer.Option(
+    [],
+    "--llm-option",
+    metavar="KEY=VALUE",
+    help="Extra litellm/provider argument (repeatable; VALUE is read as JSON when it is JSON), "
+    "e.g. top_p=0.9 or max_tokens=4096; part of the cache key.",
+)
+LLM_MAX_CALLS = typer.Option(
+    1000,
+    "--llm-max-calls",
+    min=1,
+    metavar="N",
+    help="Most model requests this command makes, retries included.",
+)
+LLM_MAX_SECONDS = typer.Option(
+    600.0,
+    "--llm-max-seconds",
+    min=1.0,
+    metavar="SECONDS",
+    help="Most seconds this command spends on model requests, waits before retries included.",
+)
 TRUST_LABELS = typer.Option(
     False,
     "--trust-labels",
@@ -82,9 +113,62 @@ def parser_option(default: Parser, why: str) -> Parser:
     )
 
 
-def llm_client(model: str | None, no_cache: bool = False, timeout: float = 120.0):
+def llm_client(
+    model: str | None,
+    no_cache: bool = False,
+    timeout: float | None = None,
+    api_base: str | None = None,
+    llm_options: list[str] | None = None,
+    max_calls: int | None = None,
+    max_seconds: float | None = None,
+):
+    """The model client for --llm and its options; limits left as None keep LLMConfig's defaults."""
     if model is None:
         return None
-    from nesyc_cli.llm import Client, LLMConfig
+    from nesyc_cli.llm import Client, LLMConfig, provider_options
 
-    return Client(LLMConfig(model=model, use_cache=not no_cache, timeout=timeout))
+    config = LLMConfig(
+        model=model, use_cache=not no_cache, api_base=api_base, extra=provider_options(llm_options or [])
+    )
+    if timeout is not None:
+        config.timeout = timeout
+    if max_calls is not None:
+        config.max_calls = max_calls
+    if max_seconds is not None:
+        config.max_seconds = max_seconds
+    return Client(config)
+
+
+TIME_LIMIT = typer.Option(
+    120.0,
+    "--time-limit",
+    metavar="S",
+    min=0.0,
+    help="Seconds clingo may spend grounding and solving any one program; 0 for no limit.",
+)
+GROUND_LIMIT = typer.Option(
+    2_000_000,
+    "--ground-limit",
+    metavar="N",
+    min=0,
+    help="Ground rules any one program may have (each costs about 100-200 bytes); 0 for no limit.",
+)
+
+
+def apply_limits(seconds: float, ground_rules: int) -> None:
+    """Bound every grounding and solving of this command (0 means no limit)."""
+    from nesyc_cli.asp import limits
+
+    limits.set_current(limits.Limits(seconds or None, ground_rules or None))
+
+
+def warn_if_no_action_rules(program, source: str) -> None:
+    """A rule file that says nothing about actions admits every action and predicts no change: say so."""
+    from nesyc_cli import asp
+    from nesyc_cli.console import info
+
+    if not program.of_kind(asp.PRECONDITION, asp.ADD, asp.DELETE):
+        info(
+            f"warning: {source}: no rule is about an action (none has action(A,T) in its body), so every "
+            "action is admitted and none changes anything"
+        )

@@ -12,12 +12,24 @@ from nesyc_cli.cli import options
 def plan(
     rules: str = typer.Option(..., "--rules", metavar="R.lp", help="Rule program (DESIGN.md conventions)."),
     state: str = typer.Option(
-        ...,
+        None,
         "--state",
         metavar="STATE",
         help="Facts file (holds(F,0). are fluents; other atoms are fluents when the rules "
         "use them inside holds/2, else statics), or a JSONL example/experience line, "
         "or - for stdin.",
+    ),
+    problem: str = typer.Option(
+        None,
+        "--problem",
+        metavar="P.pddl",
+        help="Plan from a PDDL problem instead of --state: its init is the state, its goal the goal.",
+    ),
+    domain: str = typer.Option(
+        None,
+        "--domain",
+        metavar="D.pddl",
+        help="The domain of --problem (default: domain.pddl beside the problem); it gives the types.",
     ),
     goal: str = typer.Option(
         None,
@@ -30,8 +42,13 @@ def plan(
         30, "--max-horizon", metavar="H", min=0, help="Longest plan searched for, in steps."
     ),
     timeout: float = typer.Option(
-        None, "--timeout", metavar="S", min=0.0, help="Give up after this many seconds (default: no limit)."
+        120.0,
+        "--timeout",
+        metavar="S",
+        min=0.0,
+        help="Give up after this many seconds of grounding and solving; 0 for no limit.",
     ),
+    ground_limit: int = options.GROUND_LIMIT,
     text: bool = typer.Option(
         False,
         "--text",
@@ -69,6 +86,7 @@ def plan(
       nesyc plan --rules blocks.lp --state state.lp --goal "on(a,b), on(b,c)"
       nesyc plan --rules learned.lp --state episode.jsonl --text --env household
       nesyc parse exp.jsonl | nesyc plan --rules r.lp --state - --line 3 --goal "holding(book_1)"
+      nesyc plan --rules gripper.lp --problem tests/data/gripper/problem.pddl
     """
     from nesyc_cli import asp
     from nesyc_cli.console import info
@@ -78,15 +96,28 @@ def plan(
     from nesyc_cli.planning import planner
 
     check_writable(output)
+    if (state is None) == (problem is None):
+        raise UsageError("give either --state or --problem")
+    if domain is not None and problem is None:
+        raise UsageError("--domain goes with --problem")
     if goal == "-" and state == "-":
         raise UsageError("--state and --goal cannot both read stdin")
+    if rules == "-" and "-" in (state, goal):
+        raise UsageError("only one input can be - (stdin): give --rules as a file")
+    options.apply_limits(timeout, ground_limit)
     program = asp.load_rule_file(rules)
+    options.warn_if_no_action_rules(program, "<stdin>" if rules == "-" else rules)
     fluents = planner.translate(program).fluents
-    task = planner.read_state(read_text(state), source_name(state), fluents, line=line, start=not from_end)
+    if problem is not None:
+        task = _problem_task(problem, domain)
+    else:
+        task = planner.read_state(
+            read_text(state), source_name(state), fluents, line=line, start=not from_end
+        )
     templates = load_templates(env) if env else None
     goal_atoms = _goal(goal, task, templates, env)
     result = planner.plan(
-        program, task.state, task.statics, goal_atoms, max_horizon=max_horizon, timeout=timeout
+        program, task.state, task.statics, goal_atoms, max_horizon=max_horizon, timeout=timeout or None
     )
     if not result.found:
         raise PlanningError(result.reason)
@@ -100,6 +131,28 @@ def plan(
     else:
         n = len(result.actions)
         info(f"plan: {n} step{'s' if n != 1 else ''} (shortest), {result.seconds:.3f}s")
+
+
+def _problem_task(problem: str, domain: str | None):
+    """The init of a PDDL problem as fluents and statics (types included), and its goal."""
+    from nesyc_cli.envs.pddl_engine import Task, load_domain, load_problem
+    from nesyc_cli.errors import UsageError
+    from nesyc_cli.planning import planner
+
+    if domain is None:
+        beside = Path(problem).parent / "domain.pddl"
+        if not beside.is_file():
+            raise UsageError(f"no {beside} beside the problem; give its domain with --domain D.pddl")
+        domain = str(beside)
+    pddl_domain = load_domain(domain)
+    pddl_problem = load_problem(problem, pddl_domain)
+    if pddl_problem.goal_negative:
+        raise UsageError(
+            f"{problem}: negative goals ({', '.join(pddl_problem.goal_negative)}) are not supported by plan; "
+            "give the goal with --goal"
+        )
+    task = Task(pddl_domain, pddl_problem)
+    return planner.PlanningTask(task.facts(task.init), sorted(task.statics), sorted(pddl_problem.goal))
 
 
 def _goal(goal: str | None, task, templates, env: str | None) -> list[str]:
@@ -119,12 +172,18 @@ def _goal(goal: str | None, task, templates, env: str | None) -> list[str]:
     else:
         source = "--goal"
     if templates is not None:
-        parsed = templates.parse_instruction(goal.strip(), [*task.state, *task.statics])
+        known = [*task.state, *task.statics]
+        parsed = templates.parse_instruction(goal.strip(), known)
         if parsed is not None:
             return parsed
         try:
             return planner.read_goal(goal, source)
         except InputError:
+            from nesyc_cli.parsers.goal_parser import goal_parser
+
+            filled = goal_parser(env).fill_slots(goal.strip(), known) if env else None
+            if filled is not None:
+                return filled
             raise InputError(f"no instruction template of --env {env} matches {goal.strip()!r}") from None
     return planner.read_goal(goal, source)
 

@@ -32,7 +32,14 @@ def refine(
     trust_labels: bool = options.TRUST_LABELS,
     llm: str = options.LLM_MODEL,
     no_cache: bool = options.NO_CACHE,
+    llm_timeout: float = options.LLM_TIMEOUT,
+    api_base: str = options.API_BASE,
+    llm_option: list[str] = options.LLM_OPTIONS,
+    llm_max_calls: int = options.LLM_MAX_CALLS,
+    llm_max_seconds: float = options.LLM_MAX_SECONDS,
     verbose: int = options.VERBOSE,
+    time_limit: float = options.TIME_LIMIT,
+    ground_limit: int = options.GROUND_LIMIT,
 ) -> None:
     """Re-learn rules over T ∪ M from a run log, and print what changed (added, removed, changed, with HI).
 
@@ -51,8 +58,12 @@ def refine(
     from nesyc_cli.parsers import parse_episodes
 
     check_writable(output)
+    options.apply_limits(time_limit, ground_limit)
     old = asp.load_rule_file(rules)
-    client = options.llm_client(llm, no_cache)
+    options.warn_if_no_action_rules(old, rules)
+    client = options.llm_client(
+        llm, no_cache, llm_timeout, api_base, llm_option, llm_max_calls, llm_max_seconds
+    )
     examples = []
     for path in experiences:
         examples += parse_episodes(

@@ -71,6 +71,13 @@ def run(
         None, "--llm", metavar="MODEL", help="Parse observations with this model instead of the templates."
     ),
     no_cache: bool = options.NO_CACHE,
+    llm_timeout: float = options.LLM_TIMEOUT,
+    api_base: str = options.API_BASE,
+    llm_option: list[str] = options.LLM_OPTIONS,
+    llm_max_calls: int = options.LLM_MAX_CALLS,
+    llm_max_seconds: float = options.LLM_MAX_SECONDS,
+    time_limit: float = options.TIME_LIMIT,
+    ground_limit: int = options.GROUND_LIMIT,
 ) -> None:
     """Run the NeSyC agent (or a baseline) and report SR, GC and Step (paper Table 1).
 
@@ -94,6 +101,7 @@ def run(
         raise UsageError("--render works with --env tabletop")
     for path in (output, rules_out):
         check_writable(path)
+    options.apply_limits(time_limit, ground_limit)
     config = runner.RunConfig(
         env,
         setting,
@@ -105,7 +113,10 @@ def run(
         agent.AgentConfig(method=method, alpha=alpha, lam=lam, max_steps=max_steps, max_horizon=max_horizon),
     )
     say = agent.Reporter(info, agent.EPISODES + verbose)
-    report = runner.run(config, say, options.llm_client(llm, no_cache))
+    client = options.llm_client(
+        llm, no_cache, llm_timeout, api_base, llm_option, llm_max_calls, llm_max_seconds
+    )
+    report = runner.run(config, say, client)
     if render_dir:
         _render(report, render_dir, setting)
     if output:
