@@ -223,15 +223,6 @@ def translate(program) -> Translation:
     return _translate(tuple(sorted(program.rules, key=lambda r: (r.text, r.origin, r.line))))
 
 
-def encoding_text(program, state: Iterable[str], statics: Iterable[str], goal: Iterable[str]) -> str:
-    """The whole encoding as one readable clingo program (for inspection; plan() does not use it)."""
-    tr = translate(program)
-    return (
-        f"#program base.\n{tr.base}{_facts(state, statics, goal)}\n#program step(t).\n{tr.step}"
-        f"#program check(t).\n{tr.check}"
-    )
-
-
 # ---------------------------------------------------------------- atoms
 
 
@@ -522,7 +513,7 @@ def split_atoms(text: str, source: str) -> list[tuple[int, str]]:
         elif depth == 0 and ch in ".,;":
             flush()
         else:
-            if not current or not "".join(current).strip():
+            if not current:  # the line cannot change inside an item, so its first character dates it
                 start_line = line
             current.append(ch)
         i += 1
