@@ -9,8 +9,8 @@ max_steps: 60
 
 settings:
   static: {}
-  low: {event_probability: 0.15}
-  high: {event_probability: 0.15, goal_change_probability: 0.6, shift_probability: 1.0}
+  low: {event_probability: 0.15, events_touch_plan: true, shifts: [1, 1], shift_probability: 0.25}
+  high: {event_probability: 0.15, events_touch_plan: true, goal_change_probability: 0.6, shift_probability: 1.0, shifts: [1, 3]}
 
 receptacles:             # type: statics of each instance, and fluents with the chance each holds at start
   countertop:     {statics: []}
@@ -157,7 +157,8 @@ tasks:                   # goal patterns; each slot is drawn from constants of i
       o: {type: item, where: ["pickupable({o})"]}
       l: {type: item, where: ["toggleable({l})"]}
 
-shifts:                  # high setting: one per episode; extra preconditions over observable fluents
+shifts:                  # high: 1-3 per episode, each accepted only where it breaks the plan the unshifted
+                         # rules would follow from its step; setup changes fluents so that it can
   locked_receptacles:
     description: "openable receptacles can be locked; a locked one must be unlocked before it opens"
     preconditions: {open: ["not is_locked(?r)"]}
@@ -167,6 +168,25 @@ shifts:                  # high setting: one per episode; extra preconditions ov
     preconditions: {heat: ["is_plugged_in(?r)"], cool: ["is_plugged_in(?r)"]}
     setup: {remove: "is_plugged_in({x})", where: ["pluggable({x})"], count: [1, 3]}
   hot_objects:
-    description: "a hot object must cool down before it can be picked up"
-    preconditions: {pick_up: ["not is_hot(?o)"]}
-    setup: {add: "is_hot({x})", where: ["heatable({x})", "pickupable({x})"], count: [1, 2], avoid_goal: true}
+    description: "a hot object must cool down before it can be put down"
+    preconditions: {put: ["not is_hot(?o)"]}
+    setup: {add: "is_hot({x})", where: ["heatable({x})", "coolable({x})", "pickupable({x})"], count: [1, 2]}
+  latched_receptacles:   # a new precondition, and an affordance over statics removed (unlock needs no door)
+    description: "any receptacle can be latched: nothing is taken from or put on a latched one until it is unlocked"
+    preconditions: {pick_up: ["not is_locked(?r)"], put: ["not is_locked(?r)"]}
+    remove_preconditions: {unlock: ["openable(?r)"]}
+    setup: {add: "is_locked({x})", where: ["receptacle({x})"], count: [1, 2]}
+  doorless_heating:      # an affordance over statics
+    description: "appliances with a door (the microwave) no longer heat; a stove burner still does"
+    preconditions: {heat: ["not openable(?r)"]}
+  heated_stays_inside:   # a changed effect
+    description: "heating leaves the item in the appliance: it must be taken out again"
+    effects: {heat: ["at(?o,?r)", "hand_empty", "not holding(?o)"]}
+  cooled_stays_inside:
+    description: "cooling leaves the item in the fridge: it must be taken out again"
+    effects: {cool: ["at(?o,?r)", "hand_empty", "not holding(?o)"]}
+  reach_into_closed:     # removed preconditions: the old rules are over-cautious
+    description: "things can be taken from and put into closed receptacles; locked ones no longer open"
+    remove_preconditions: {pick_up: ["not is_closed(?r)"], put: ["not is_closed(?r)"]}
+    preconditions: {open: ["not is_locked(?r)"]}
+    setup: {add: "is_locked({x})", where: ["openable({x})", "is_closed({x})"], count: [1, 3]}
