@@ -194,7 +194,7 @@ def test_ctrl_c_stops_score_and_plan_within_two_seconds(tmp_path, program):
         ["plan", "--rules", rules, "--state", SUSSMAN, "--goal", "on(a,b)", "--timeout", "0", *unbounded],
     ):
         code, err, seconds = _interrupt(argv, tmp_path)
-        assert code == 130 and "Traceback" not in err, err
+        assert (code, err) == (130, "nesyc: interrupted\n"), argv
         assert seconds < 2.0, argv
 
 

@@ -21,6 +21,9 @@ class NesycGroup(TyperGroup):
         except NesycError as error:
             typer.echo(f"nesyc: error: {_one_line(str(error))}", err=True)
             raise typer.Exit(error.exit_code) from None
+        except KeyboardInterrupt:  # caught here, since click would turn it into its own "Aborted!"
+            typer.echo("nesyc: interrupted", err=True)
+            raise typer.Exit(130) from None
 
 
 def _one_line(message: str) -> str:
