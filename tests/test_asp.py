@@ -88,3 +88,26 @@ def test_symbol_value_is_plain_data():
     import clingo
 
     assert asp.symbol_value(clingo.parse_term('at(mug_1,c(2),"x")')) == ("at", ("mug_1", ("c", (2,)), "x"))
+
+
+def test_a_batch_restricted_to_some_examples_answers_for_exactly_those():
+    program = asp.load_rule_file(str(GOLDEN / "pickup.lp"))
+    rows = [
+        (["at(mug,table)"], "pick_up(mug,table)", []),
+        ([], "pick_up(cup,table)", []),
+        (["at(pen,desk)"], "pick_up(pen,desk)", []),
+        ([], "open(box)", []),
+    ]
+    facts = asp.batch_facts(rows)
+    whole = asp.evaluate_batch(program.rules, facts)
+    part = asp.evaluate_batch(program.rules, facts, only=[0, 1])
+
+    def restricted(by_rule, keep):
+        return {rule: {e: v for e, v in per.items() if e in keep} for rule, per in by_rule.items()}
+
+    assert part.violations == {rule: hits & {0, 1} for rule, hits in whole.violations.items()}
+    assert {r: p for r, p in part.adds.items() if p} == {
+        r: p for r, p in restricted(whole.adds, {0, 1}).items() if p
+    }
+    assert part.adds[3] == {0: {"holding(mug)"}, 1: {"holding(cup)"}}
+    assert whole.violations[0] == {1} and 2 in whole.adds[3]

@@ -199,8 +199,11 @@ class BatchOutcome:
     background_violations: set[int]
 
 
-def evaluate_batch(rules: Sequence[Rule], facts: str, options: Iterable[str] = ()) -> BatchOutcome:
-    """Ground all rules against all examples' facts in one program and solve once.
+def evaluate_batch(
+    rules: Sequence[Rule], facts: str, options: Iterable[str] = (), only: Iterable[int] | None = None
+) -> BatchOutcome:
+    """Ground all rules against all examples' facts (or only the examples numbered in `only`) in one
+    program and solve once.
 
     The work runs in a child process that starts from the examples' facts, grounded once per fact set, and
     that ends at the time limit or on Ctrl-C. Raises RuleError when a constraint that no example can change
@@ -209,6 +212,9 @@ def evaluate_batch(rules: Sequence[Rule], facts: str, options: Iterable[str] = (
     limits = current()
     template = _template(facts, tuple(options))
     text, owners = _batch_text(rules, dependent_predicates(rules, facts))
+    if only is not None:  # the other examples' atoms are grounded but no rule is instantiated for them
+        text = text.replace(f"__ex({EXAMPLE_VAR})", f"__only({EXAMPLE_VAR})")
+        text += "\n" + " ".join(f"__only({i})." for i in sorted(set(only)))
 
     def describe(line: int) -> tuple[str, str]:
         rule = rules[owners[line - 1]]

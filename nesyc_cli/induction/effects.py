@@ -137,7 +137,8 @@ def evaluate(
     """Right and wrong predicted changes of each candidate over positive transitions (one batch solve)."""
     if not candidates:
         return []
-    outcome = asp.evaluate_batch([as_record(c.rule(action)) for c in candidates], facts)
+    records = [as_record(c.rule(action)) for c in candidates]
+    outcome = asp.evaluate_batch(records, facts, only=[position for position, _ in examples])
     stats = [EffectStats() for _ in candidates]
     for index, candidate in enumerate(candidates):
         predictions = (outcome.adds if candidate.kind == asp.ADD else outcome.deletes).get(index, {})
