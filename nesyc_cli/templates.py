@@ -39,9 +39,9 @@ import yaml
 
 from nesyc_cli.errors import InputError
 from nesyc_cli.formats.records import read_text
-from nesyc_cli.logic.terms import Term, TermSyntaxError, parse_atom, unify
+from nesyc_cli.logic.terms import TermSyntaxError, named_constants, parse_atom, unify
 
-_SLOT = re.compile(r"\{([A-Za-z_][A-Za-z0-9_]*)\}")
+SLOT = re.compile(r"\{([A-Za-z_][A-Za-z0-9_]*)\}")  # `{name}`, the one slot syntax of every pattern
 _SENTENCE_END = re.compile(r"(?<=[.!?])\s+")
 _ARTICLE = re.compile(r"^(?:a|an|the|some)\s+", re.I)
 _LIST_SPLIT = re.compile(r"\s*,\s*(?:and\s+)?|\s+and\s+")
@@ -83,12 +83,12 @@ class Template:
 
     @cached_property
     def slots(self) -> list[str]:
-        return _SLOT.findall(self.pattern)
+        return SLOT.findall(self.pattern)
 
     @cached_property
     def regex(self) -> re.Pattern:
         parts, last = [], 0
-        for m in _SLOT.finditer(self.pattern):
+        for m in SLOT.finditer(self.pattern):
             parts.append(re.escape(self.pattern[last : m.start()]))
             parts.append(f"(?P<{m.group(1)}>{self.slot_patterns.get(m.group(1), '.+?')})")
             last = m.end()
@@ -113,9 +113,9 @@ def _fill(patterns: Iterable[str], values: dict[str, list[str]]) -> list[str]:
     out: list[str] = []
     for pattern in patterns:
         combos: list[dict[str, str]] = [{}]
-        for slot in dict.fromkeys(_SLOT.findall(pattern)):
+        for slot in dict.fromkeys(SLOT.findall(pattern)):
             combos = [dict(c, **{slot: v}) for c in combos for v in values.get(slot, [])]
-        out += [_substitute_slots(pattern, combo) for combo in combos]
+        out += [fill_slots(pattern, combo) for combo in combos]
     return out
 
 
@@ -223,8 +223,8 @@ class TemplateSet:
             if unify(lifted, target, binding):
                 # a command written as the atom itself keeps constants as they are
                 verbatim = template.pattern.replace(" ", "") == template.action_atom.replace(" ", "")
-                shown = {s: _shown(binding[s.upper() + "_SLOT"], verbatim) for s in template.slots}
-                return _substitute_slots(template.pattern, shown)
+                shown = {s: _shown(binding[s.upper() + "SLOT"], verbatim) for s in template.slots}
+                return fill_slots(template.pattern, shown)
         return None
 
     def action_slots(self) -> dict[tuple[str, int], list[str]]:
@@ -232,7 +232,7 @@ class TemplateSet:
         out: dict[tuple[str, int], list[str]] = {}
         for template in self.actions:
             atom = parse_atom(_lift_slots(template.action_atom))
-            slots = [str(a)[: -len("_SLOT")].lower() if str(a).endswith("_SLOT") else "" for a in atom.args]
+            slots = [str(a)[: -len("SLOT")].lower() if str(a).endswith("SLOT") else "" for a in atom.args]
             out.setdefault(atom.signature, slots)
         return out
 
@@ -247,13 +247,14 @@ class TemplateSet:
         return None
 
 
-def _substitute_slots(pattern: str, values: dict[str, str]) -> str:
-    return _SLOT.sub(lambda m: values[m.group(1)], pattern)
+def fill_slots(pattern: str, values: dict[str, str]) -> str:
+    """`at({o},{r})` with values {"o": "mug_1", "r": "sink_1"} -> `at(mug_1,sink_1)`."""
+    return SLOT.sub(lambda m: values[m.group(1)], pattern)
 
 
 def _lift_slots(pattern: str) -> str:
     """`pick_up({object},{place})` -> `pick_up(OBJECT_SLOT,PLACE_SLOT)`, a term with one variable per slot."""
-    return _SLOT.sub(lambda m: m.group(1).upper() + "_SLOT", pattern)
+    return SLOT.sub(lambda m: m.group(1).upper() + "SLOT", pattern)
 
 
 def _yaml_error(exc: yaml.YAMLError, text: str, source: str) -> InputError:
@@ -300,7 +301,7 @@ def _check_template(raw: Any, source: str) -> None:
         _strings(raw.get(key) or [], f"{where}: {key}", source)
     for atom in [a for k in _ATOM_LISTS for a in raw.get(k) or []] + ([atoms] if atoms else []):
         try:
-            parse_atom(_SLOT.sub("x", atom))
+            parse_atom(SLOT.sub("x", atom))
         except TermSyntaxError as exc:
             raise InputError(f"{where}: {exc}", source) from None
 
@@ -323,21 +324,8 @@ def _shown(constant: str, verbatim: bool) -> str:
 
 def resolve_name(name: str, known: Iterable[str]) -> str:
     """`tomato` -> `tomato_1` when exactly one known constant is tomato_<number>."""
-    names: set[str] = set()
-    for atom in known:
-        try:
-            names.update(str(c) for c in _constants_of(parse_atom(atom)))
-        except TermSyntaxError:
-            continue
+    names = named_constants(known)
     if name in names:
         return name
     candidates = sorted(n for n in names if re.fullmatch(re.escape(name) + r"_\d+", n))
     return candidates[0] if len(candidates) == 1 else name
-
-
-def _constants_of(term: Term) -> list[Term]:
-    out = []
-    for a in term.args:
-        if isinstance(a, Term):
-            out.extend([a] if not a.args else _constants_of(a))
-    return out

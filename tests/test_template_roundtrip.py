@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 from nesyc_cli.envs import make_env
-from nesyc_cli.envs.generators import fill, kind
+from nesyc_cli.envs.generators import kind
 from nesyc_cli.parsers import parse_instruction
-from nesyc_cli.templates import to_display
+from nesyc_cli.templates import fill_slots, to_display
 
 EPISODES = 102  # per domain, split over the three settings
 STEPS = 8
@@ -96,7 +96,7 @@ def test_every_paraphrase_parses_back_to_its_goal(name):
                     s: to_display(kind(c) if bare and kinds.count(kind(c)) == 1 else c)
                     for s, c in spec.binding.items()
                 }
-                text = fill(template.pattern, names)
+                text = fill_slots(template.pattern, names)
                 assert templates.parse_instruction(text, known) == sorted(spec.goal), text
             covered.add(template.pattern)
     assert len(covered) >= len(templates.instructions) * 0.8

@@ -15,13 +15,7 @@ import numpy as np
 
 from nesyc_cli.envs.pddl_engine import Domain, Effect, Lit, Problem, split_atom
 from nesyc_cli.errors import EnvError
-from nesyc_cli.templates import to_display
-
-_SLOT = re.compile(r"\{([A-Za-z_][A-Za-z0-9_]*)\}")
-
-
-def fill(pattern: str, binding: dict[str, str]) -> str:
-    return _SLOT.sub(lambda m: binding[m.group(1)], pattern)
+from nesyc_cli.templates import SLOT, fill_slots, to_display
 
 
 def kind(constant: str) -> str:
@@ -88,11 +82,11 @@ def scene_generator(config: dict, rng: np.random.Generator) -> Scene:
         where = [r for r in receptacles if kind(r) in own] if own else []
         where = where or [r for r in places if _can_hold(placement, r, init)] or places
         target = choice(rng, where)
-        init.add(fill(_place_predicate(placement, target, init), {"o": name, "r": target}))
+        init.add(fill_slots(_place_predicate(placement, target, init), {"o": name, "r": target}))
     if config.get("room_type"):
         objects[room_name] = config["room_type"]
         for name in receptacles + sorted(items):
-            init.add(fill(config["room_relation"], {"x": name, "room": room_name}))
+            init.add(fill_slots(config["room_relation"], {"x": name, "room": room_name}))
     for rel in config.get("relations", []):
         targets = [r for r in receptacles if kind(r) == rel["b"]]
         for a in [r for r in receptacles if kind(r) == rel["a"]]:
@@ -103,14 +97,14 @@ def scene_generator(config: dict, rng: np.random.Generator) -> Scene:
 
 def _place_predicate(placement: dict, receptacle: str, init: set[str]) -> str:
     for rule in placement.get("rules", []):
-        if fill(rule["if"], {"r": receptacle}) in init:
+        if fill_slots(rule["if"], {"r": receptacle}) in init:
             return rule["atom"]
     return placement.get("default", "at({o},{r})")
 
 
 def _can_hold(placement: dict, receptacle: str, init: set[str]) -> bool:
     needs = placement.get("requires_any")
-    return not needs or any(fill(n, {"r": receptacle}) in init for n in needs)
+    return not needs or any(fill_slots(n, {"r": receptacle}) in init for n in needs)
 
 
 def _instances(counts: dict, rng: np.random.Generator) -> list[str]:
@@ -126,13 +120,13 @@ def grid_generator(config: dict, rng: np.random.Generator) -> Scene:
     cells = [f"loc_{r}_{c}" for r in range(rows) for c in range(cols)]
     objects = {cell: config["grid"]["type"] for cell in cells}
     init = set(config.get("agent_init", []))
-    init.add(fill(config["grid"]["agent_at"], {"l": choice(rng, cells)}))
+    init.add(fill_slots(config["grid"]["agent_at"], {"l": choice(rng, cells)}))
     for item_kind, spec in sorted(config["items"].items()):
         for i in range(count(rng, spec["count"])):
             name = f"{item_kind}_{i}"
             objects[name] = spec["type"]
             binding = {"o": name, "l": choice(rng, cells)}
-            init.update(fill(p, binding) for p in spec.get("init", []))
+            init.update(fill_slots(p, binding) for p in spec.get("init", []))
     return Scene(objects, init)
 
 
@@ -158,7 +152,7 @@ def sample_task(
             binding = _bind_slots(tasks[name]["slots"], scene, types_of, known, rng)
             if binding is None:
                 break
-            goal = [fill(g, binding) for g in tasks[name]["goal"]]
+            goal = [fill_slots(g, binding) for g in tasks[name]["goal"]]
             if all(g in known for g in goal) or sorted(goal) == sorted(avoid or []):
                 continue
             return TaskSpec(name, binding, goal, list(tasks[name]["slots"]))
@@ -173,9 +167,11 @@ def _bind_slots(slots: dict, scene: Scene, types_of, known: set[str], rng) -> di
             if spec.get("type") and spec["type"] not in types_of(c) or c in binding.values():
                 continue
             trial = binding | {slot: c}
-            if not all(fill(w, trial) in known for w in spec.get("where", [])):
+            if not all(fill_slots(w, trial) in known for w in spec.get("where", [])):
                 continue
-            if any(fill(w, trial) in known for w in spec.get("unless", []) + spec.get("not_holding", [])):
+            if any(
+                fill_slots(w, trial) in known for w in spec.get("unless", []) + spec.get("not_holding", [])
+            ):
                 continue
             if "same_kind" in spec and kind(c) != kind(binding[spec["same_kind"]]):
                 continue
@@ -203,7 +199,7 @@ def phrasing_text(pattern: str, task: TaskSpec, objects: list[str]) -> str:
         slot: (to_display(kind(c)) if kinds.count(kind(c)) == 1 and kind(c) != c else to_display(c))
         for slot, c in task.binding.items()
     }
-    return fill(pattern, names)
+    return fill_slots(pattern, names)
 
 
 # ---------------------------------------------------------------- rule shifts
@@ -248,7 +244,7 @@ def shifted_domain(domain: Domain, spec: dict) -> Domain:
 
 def _matches(pattern: str, constant: str, facts: AbstractSet[str]) -> set[str]:
     """Facts of `pattern` with {x} = constant; any other slot matches any argument."""
-    parts = _SLOT.split(pattern)  # text, slot name, text, ...
+    parts = SLOT.split(pattern)  # text, slot name, text, ...
     regex = "".join(
         re.escape(part) if i % 2 == 0 else (re.escape(constant) if part == "x" else "[^,()]+")
         for i, part in enumerate(parts)
@@ -277,8 +273,8 @@ def shift_pool(
         for c in sorted(scene.objects)
         if not (setup.get("avoid_goal") and c in goal_constants)
         and not (setup.get("goal_only") and c not in goal_constants)
-        and all(fill(w, {"x": c}) in known for w in setup.get("where", []))
-        and not any(fill(w, {"x": c}) in known for w in setup.get("unless", []))
+        and all(fill_slots(w, {"x": c}) in known for w in setup.get("where", []))
+        and not any(fill_slots(w, {"x": c}) in known for w in setup.get("unless", []))
         and ("kinds" not in setup or kind(c) in setup["kinds"])
         and bool(_matches(pattern, c, facts)) != adding
     ]
@@ -305,7 +301,7 @@ def shift_setup(
     ranked = [c for c in shuffled if c in prefer] + [c for c in shuffled if c not in prefer]
     chosen = sorted(ranked[: count(rng, setup.get("count", 1))])
     if "add" in setup:
-        return {fill(pattern, {"x": c}) for c in chosen}, set(), chosen
+        return {fill_slots(pattern, {"x": c}) for c in chosen}, set(), chosen
     return set(), set().union(*(_matches(pattern, c, facts) for c in chosen)), chosen
 
 

@@ -24,14 +24,13 @@ from dataclasses import dataclass
 
 from nesyc_cli.errors import EnvError
 from nesyc_cli.logic.terms import Term, parse_atom, unify
-from nesyc_cli.templates import Template, TemplateSet, to_display
+from nesyc_cli.templates import SLOT, Template, TemplateSet, to_display
 
-_SLOT = re.compile(r"\{([A-Za-z_][A-Za-z0-9_]*)\}")
 _MARK = "SLOT__"
 
 
 def _lift(pattern: str) -> Term:
-    return parse_atom(_SLOT.sub(lambda m: _MARK + m.group(1), pattern))
+    return parse_atom(SLOT.sub(lambda m: _MARK + m.group(1), pattern))
 
 
 def _slot(arg) -> str | None:
@@ -101,7 +100,7 @@ class Compiled:
                 return _join([_with_article(v, articles) for v in values])
             return to_display(values[0])
 
-        return _SLOT.sub(fill, self.template.pattern)
+        return SLOT.sub(fill, self.template.pattern)
 
 
 def _with_article(constant: str, articles: bool) -> str:

@@ -7,6 +7,7 @@ Numbers become ints; quoted strings and variables keep their text as the name.
 from __future__ import annotations
 
 import re
+from collections.abc import Iterable
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -171,6 +172,17 @@ def constants(term: Term | int) -> list[Term | int]:
 def constant_names(atom_text: str) -> set[str]:
     """The names of the constants in an atom's arguments: `at(mug_1,c(2))` -> {"mug_1", "2"}."""
     return {str(c) for c in constants(parse_atom(atom_text))}
+
+
+def named_constants(atoms: Iterable[str]) -> set[str]:
+    """The names of the non-numeric constants in the atoms' arguments; atoms that do not parse are skipped."""
+    out: set[str] = set()
+    for atom in atoms:
+        try:
+            out.update(c.name for c in constants(parse_atom(atom)) if isinstance(c, Term))
+        except TermSyntaxError:
+            continue
+    return out
 
 
 def unify(pattern: Term | int, term: Term | int, binding: dict[str, str]) -> bool:

@@ -18,11 +18,10 @@ from functools import lru_cache
 import yaml
 
 from nesyc_cli.errors import InputError
-from nesyc_cli.logic.terms import Term, TermSyntaxError, parse_atom
+from nesyc_cli.logic.terms import TermSyntaxError, named_constants, parse_atom
 from nesyc_cli.paraphrases import PhraseBank, load_bank
-from nesyc_cli.templates import TemplateSet
+from nesyc_cli.templates import SLOT, TemplateSet, fill_slots
 
-_SLOT = re.compile(r"\{([A-Za-z_][A-Za-z0-9_]*)\}")
 _FILLER = frozenset("a an the some it them this that these those its their your my please".split())
 
 
@@ -43,24 +42,6 @@ def _stem(word: str) -> str:
 
 def _kind(constant: str) -> str:
     return re.sub(r"_\d+$", "", constant)
-
-
-def constants_of(atoms: Iterable[str]) -> set[str]:
-    out: set[str] = set()
-    for atom in atoms:
-        try:
-            out.update(_args(parse_atom(atom)))
-        except TermSyntaxError:
-            continue
-    return out
-
-
-def _args(term: Term) -> list[str]:
-    out = []
-    for a in term.args:
-        if isinstance(a, Term):
-            out.extend([a.name] if not a.args else _args(a))
-    return out
 
 
 def _predicate(pattern: str) -> str:
@@ -107,8 +88,8 @@ class GoalParser:
         if client is not None:
             return self.ask_model(client, text, known)
         goal = self.templates.parse_instruction(text, known)
-        constants = constants_of(known)
-        if goal is not None and (not constants or constants_of(goal) <= constants):
+        constants = named_constants(known)
+        if goal is not None and (not constants or named_constants(goal) <= constants):
             return goal
         filled = self.fill_slots(text, known)
         return filled if filled is not None else goal
@@ -118,7 +99,7 @@ class GoalParser:
     def fill_slots(self, text: str, known: Iterable[str]) -> list[str] | None:
         facts = set(known)
         tokens = _tokens(text)
-        mentions = self._mentions(tokens, sorted(constants_of(facts)) or self.kinds)
+        mentions = self._mentions(tokens, sorted(named_constants(facts)) or self.kinds)
         best: _Fit | None = None
         for order, task in enumerate(self.tasks.values()):
             predicates = {_predicate(g) for g in task["goal"]}
@@ -224,7 +205,7 @@ class GoalParser:
         prompt = yaml.safe_load(data_path("prompts", "goal.yaml").read_text(encoding="utf-8"))
         user = prompt["user"].format(
             predicates=", ".join(self._goal_signatures()) or "(not given; infer them)",
-            constants=", ".join(sorted(constants_of(known))) or "(none seen yet)",
+            constants=", ".join(sorted(named_constants(known))) or "(none seen yet)",
             examples="\n".join(self._examples()) or "(none)",
             instruction=text,
         )
@@ -251,7 +232,7 @@ class GoalParser:
         out = set()
         for pattern in patterns:
             try:
-                atom = parse_atom(_SLOT.sub("x", pattern))
+                atom = parse_atom(SLOT.sub("x", pattern))
             except TermSyntaxError:
                 continue
             out.add(f"{atom.name}/{atom.arity}")
@@ -270,9 +251,9 @@ class GoalParser:
 def _filled(patterns: Iterable[str], binding: dict[str, str]) -> list[str]:
     out = []
     for pattern in patterns:
-        slots = _SLOT.findall(pattern)
+        slots = SLOT.findall(pattern)
         if all(s in binding for s in slots):
-            out.append(_SLOT.sub(lambda m: binding[m.group(1)], pattern))
+            out.append(fill_slots(pattern, binding))
     return out
 
 
