@@ -75,9 +75,11 @@ class _Signatures(cast.Transformer):
 
 
 class Facts(str):
-    """The facts text of a set of examples, knowing which predicates its statics use."""
+    """The facts text of a set of examples, knowing which predicates its statics use, and keeping the
+    solvers that have grounded it (one per clingo option set), so each batch starts from them."""
 
     signatures: frozenset[tuple[str, int]] = frozenset()
+    solvers: dict[tuple[str, ...], Solver]
 
 
 _EXAMPLE_PREDICATES = frozenset({("holds", 2), ("action", 2)})
@@ -93,6 +95,7 @@ def batch_facts(examples: Iterable[tuple[Iterable[str], str | None, Iterable[str
         symbol = clingo.parse_term(text)
         signatures.add((symbol.name, len(symbol.arguments)))
     facts.signatures = frozenset(signatures)
+    facts.solvers = {}
     return facts
 
 
@@ -232,7 +235,7 @@ def evaluate_batch(
 
 def _template(facts: str, options: tuple[str, ...]) -> Solver:
     """A solver with the examples' facts grounded; kept with a Facts object, so each batch starts there."""
-    templates = facts.__dict__.setdefault("templates", {}) if isinstance(facts, Facts) else {}
+    templates = facts.solvers if isinstance(facts, Facts) else {}
     if options not in templates:
         solver = Solver(options, Limits(seconds=None, ground_rules=None))
         solver.add_facts(facts, origin="<examples>")
