@@ -27,7 +27,6 @@ from nesyc_cli.asp.program import (
     Program,
     Rule,
     check_constraint,
-    check_syntax,
     load_rule_file,
     load_rules,
 )
@@ -52,7 +51,6 @@ __all__ = [
     "add_wins_text",
     "check_constraint",
     "batch_facts",
-    "check_syntax",
     "delete_to_aux",
     "evaluate_batch",
     "evaluate_one",

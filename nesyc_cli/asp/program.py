@@ -337,12 +337,3 @@ def check_constraint(text: str, action: str, origin: str = "<rule>") -> str | No
     except RuleError as exc:
         return exc.reason
     return None
-
-
-def check_syntax(text: str, origin: str = "<rule>") -> str | None:
-    """The reason why `text` is not a valid, safe rule program, or None."""
-    try:
-        load_rules(text, origin)
-    except RuleError as exc:
-        return str(exc)
-    return None

@@ -220,10 +220,6 @@ def _literals(spec: dict, key: str) -> dict[str, list[Lit]]:
     }
 
 
-def shift_preconditions(spec: dict) -> dict[str, list[Lit]]:
-    return _literals(spec, "preconditions")
-
-
 def shifted_domain(domain: Domain, spec: dict) -> Domain:
     """The domain with a shift's rules: added preconditions (over fluents or statics), removed
     preconditions (the old rules become over-cautious) and added effects."""

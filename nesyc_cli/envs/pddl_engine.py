@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import itertools
 import re
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from nesyc_cli.errors import EnvError
@@ -63,9 +63,6 @@ class Schema:
     pre: tuple[Lit, ...]
     effects: tuple[Effect, ...]
 
-    def with_pre(self, extra: tuple[Lit, ...]) -> Schema:
-        return replace(self, pre=self.pre + tuple(e for e in extra if e not in self.pre))
-
 
 @dataclass
 class Domain:
@@ -87,13 +84,6 @@ class Domain:
             out.append(type_name)
             type_name = self.types.get(type_name, ROOT_TYPE)
         return out
-
-    def with_preconditions(self, extra: dict[str, list[Lit]]) -> Domain:
-        unknown = set(extra) - set(self.schemas)
-        if unknown:
-            raise EnvError(f"precondition shift names unknown actions: {', '.join(sorted(unknown))}")
-        schemas = {n: s.with_pre(tuple(extra.get(n, ()))) for n, s in self.schemas.items()}
-        return replace(self, schemas=schemas)
 
 
 @dataclass
