@@ -215,16 +215,21 @@ def test_translation_is_cached_per_rule_set(blocks):
 
 
 def test_candidates_use_necessary_preconditions_and_fall_back_to_the_domain(gripper):
-    step = planner.translate(gripper).step
+    tr = planner.translate(gripper)
     assert (
-        "__cand(move(NESYC_A0,NESYC_A1),t-1) :- holds(at_robby(NESYC_A0),(t-1)), room(NESYC_A1)."
-        in step.splitlines()
+        "__ra(move(NESYC_A0,NESYC_A1)) :- __rh(at_robby(NESYC_A0)), room(NESYC_A1)." in tr.base.splitlines()
+    )
+    assert (
+        "__cand(move(NESYC_A0,NESYC_A1),t-1) :- __rela(move(NESYC_A0,NESYC_A1)), holds(at_robby(NESYC_A0),(t-1))."
+        in tr.step.splitlines()
     )
     program = asp.load_rules("holds(p(X),T+1) :- action(a(X,Y),T).\n:- action(a(X,Y),T), holds(q(X),T).")
     assert (
-        "__cand(a(NESYC_A0,NESYC_A1),t-1) :- __dom(NESYC_A0), __dom(NESYC_A1)."
-        in planner.translate(program).step.splitlines()
+        "__ra(a(NESYC_A0,NESYC_A1)) :- __dom(NESYC_A0), __dom(NESYC_A1)." in planner.translate(program).base
     )
+    # a rule the relaxation cannot read (time inside another predicate): candidates range over the domain
+    program = asp.load_rules("holds(p(X),T+1) :- action(a(X),T), tick(T).\ntick(T) :- holds(q,T).")
+    assert "__cand(a(NESYC_A0),t-1) :- __dom(NESYC_A0)." in planner.translate(program).step.splitlines()
     # the constraint that is not a single negated literal still holds: never move into the same room
     result = planner.plan(
         gripper,

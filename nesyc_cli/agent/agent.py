@@ -301,6 +301,7 @@ class Agent:
             episode.goal,
             self.config.max_horizon,
             self.config.plan_timeout,
+            timeout_option="--plan-timeout",
         )
         episode.replans += 1
         if not result.found and self.learns:
@@ -456,7 +457,13 @@ class Agent:
         for rule in weak + stale[: STALE_TRIES_PER_TRY * self.config.explore_tries]:
             relaxed = _without(asp.Program([r for r in self.rules.rules if r is not rule]), tabu)
             result = planner.plan(
-                relaxed, state, statics, goal, self.config.max_horizon, self.config.plan_timeout
+                relaxed,
+                state,
+                statics,
+                goal,
+                self.config.max_horizon,
+                self.config.plan_timeout,
+                timeout_option="--plan-timeout",
             )
             if result.found:
                 self.say(STEPS, f"  exploring without: {rule.text}")

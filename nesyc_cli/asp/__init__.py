@@ -30,7 +30,7 @@ from nesyc_cli.asp.program import (
     load_rule_file,
     load_rules,
 )
-from nesyc_cli.asp.shape import RuleShape, rule_shape, substitute, substitute_literal
+from nesyc_cli.asp.shape import Relaxed, RuleShape, relax, rule_shape, substitute, substitute_literal
 from nesyc_cli.asp.solver import Solver, SolveResult, solve_text, symbol_value
 
 __all__ = [
@@ -44,6 +44,7 @@ __all__ = [
     "Facts",
     "Limits",
     "Program",
+    "Relaxed",
     "Rule",
     "RuleShape",
     "SolveResult",
@@ -58,6 +59,7 @@ __all__ = [
     "load_rule_file",
     "limits",
     "load_rules",
+    "relax",
     "rule_shape",
     "solve_text",
     "substitute",

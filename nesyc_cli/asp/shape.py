@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -195,3 +196,73 @@ def substitute_literal(text: str, mapping: dict[str, str]) -> str:
     ]
     transformer = _Substitute({k: _term_ast(v) for k, v in mapping.items()})
     return str(transformer(statement.body[0]))
+
+
+# ---- the delete relaxation of a rule (the planner's reachability and relevance analysis)
+
+
+@dataclass(frozen=True)
+class Relaxed:
+    """A rule read without time and without its negative fluent literals.
+
+    `action` is the action term of `action(A,T)` in the body, `head` the fluent of a `holds`/`-holds` head
+    (`deletes` for `-holds`), `body` the positive literals with `holds(F,_)` written `<atom>(F)`, every other
+    literal kept except those on fluents, `positive` and `negative` the fluents of the body's `holds` and
+    `not holds` literals.
+    """
+
+    action: str | None
+    head: str | None
+    deletes: bool
+    body: tuple[str, ...]
+    positive: tuple[str, ...]
+    negative: tuple[str, ...]
+
+
+def relax(rule: Rule, atom: str) -> Relaxed | None:
+    """The relaxation of one rule, with `atom(F)` for `holds(F,_)`; None when a literal does not fit it."""
+    statements = [s for s in parse_statements(rule.text, rule.origin) if s.ast_type == cast.ASTType.Rule]
+    if len(statements) != 1:
+        return None
+    statement = statements[0]
+    head, deletes = None, False
+    if (
+        statement.head.ast_type == cast.ASTType.Literal
+        and statement.head.atom.ast_type == cast.ASTType.SymbolicAtom
+    ):
+        fn, deletes = function_of(statement.head.atom.symbol)
+        if fn is None or fn.name != "holds" or len(fn.arguments) != 2:
+            return None
+        head = str(fn.arguments[0])
+    elif not (
+        statement.head.ast_type == cast.ASTType.Literal
+        and statement.head.atom.ast_type == cast.ASTType.BooleanConstant
+    ):
+        return None
+    action, body, positive, negative = None, [], [], []
+    times: set[str] = set()
+    for literal in statement.body:
+        if literal.ast_type != cast.ASTType.Literal:
+            return None
+        fn = None
+        if literal.atom.ast_type == cast.ASTType.SymbolicAtom:
+            fn, negated = function_of(literal.atom.symbol)
+        if fn is None or fn.name not in ("holds", "action") or len(fn.arguments) != 2:
+            body.append(str(literal))
+            continue
+        times.update(v for v, _ in [_time_ref(fn.arguments[1]) or (None, 0)] if v)
+        if fn.name == "action":
+            if literal.sign != cast.Sign.NoSign or negated or action is not None:
+                return None
+            action = str(fn.arguments[0])
+            continue
+        if negated:  # -holds: a positive one may be all that binds a variable; none fits the relaxation
+            return None
+        if literal.sign == cast.Sign.NoSign:
+            positive.append(str(fn.arguments[0]))
+            body.append(f"{atom}({fn.arguments[0]})")
+        else:
+            negative.append(str(fn.arguments[0]))
+    if any(re.search(rf"\b{v}\b", text) for v in times for text in body if not text.startswith(f"{atom}(")):
+        return None  # time reaches into another predicate: its relaxation is not this rule's
+    return Relaxed(action, head, deletes, tuple(body), tuple(positive), tuple(negative))

@@ -192,6 +192,14 @@ class Solver:
         symbolic = self._control.symbolic_atoms
         return [clingo.parse_term(a) in symbolic for a in atoms]
 
+    def grounded_numbers(self, name: str) -> list[int]:
+        """The numbers N of the ground atoms name(N) (for the planner's bounds)."""
+        return [
+            atom.symbol.arguments[0].number
+            for atom in self._control.symbolic_atoms.by_signature(name, 1)
+            if atom.symbol.arguments[0].type == clingo.SymbolType.Number
+        ]
+
     def grounded_at(self, name: str, arity: int, time: int, positive: bool = True) -> set[str]:
         """First arguments of the ground atoms name(X,...,time) (classically negated with positive=False)."""
         out = set()

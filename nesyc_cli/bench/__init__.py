@@ -81,6 +81,34 @@ def _describe_planning(r: dict, verbose: int) -> list[str]:
     ]
 
 
+def _planning_scale(options: SpeedOptions) -> dict:
+    from nesyc_cli.bench.planning import bench_scale
+
+    return bench_scale(seed=options.seed)
+
+
+def _cell(row: dict, planner: str) -> str:
+    cell = row.get(planner)
+    if cell is None:
+        return f"{planner}: -"
+    if cell["status"] != "found":
+        return f"{planner}: {cell['status']} ({cell['cpu_s']:.2f} s)"
+    label = "" if cell["optimal"] else ", not proved shortest"
+    return f"{planner}: {cell['length']} steps{label} in {cell['cpu_s']:.2f} s"
+
+
+def _describe_planning_scale(r: dict, verbose: int) -> list[str]:
+    from nesyc_cli.bench.planning import PLANNERS
+
+    lines = [f"planning at scale (CPU seconds, limit {r['timeout_s']:g} s wall, nesyc {r['mode']}):"]
+    for name, s in r["summary"].items():
+        lines.append(f"  {name}: solved {s['solved']}/{s['ran']}, median {s['median_cpu_s']:.3f} s")
+    for row in r["problems"]:
+        cells = "; ".join(_cell(row, p) for p in PLANNERS)
+        lines.append(f"  {row['domain']} {row['size']} ({row['objects']} objects): {cells}")
+    return lines
+
+
 def _tabletop(options: SpeedOptions) -> dict:
     from nesyc_cli.bench.tabletop import bench
 
@@ -99,5 +127,6 @@ SPEED_ENTRIES: dict[str, SpeedEntry] = {
     "induction": SpeedEntry(_induction, _describe_induction),
     "envs": SpeedEntry(_envs, _describe_envs),
     "planning": SpeedEntry(_planning, _describe_planning),
+    "planning-scale": SpeedEntry(_planning_scale, _describe_planning_scale),
     "tabletop": SpeedEntry(_tabletop, _describe_tabletop),
 }

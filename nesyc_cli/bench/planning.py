@@ -197,3 +197,195 @@ def bench_planning(
         out["same_length"] = sum(r["length"] == r["reference_length"] for r in rows)
     out["per_task"] = rows
     return out
+
+
+# ---------------------------------------------------------------- scaled problems, three planners
+
+PLANNERS = ("nesyc", "pyperplan", "fast-downward")
+# pyperplan reads typed STRIPS only: no negative preconditions, conditional effects or forall
+_PYPERPLAN_DOMAINS = ("blocksworld", "gripper", "logistics", "miconic", "sokoban")
+
+
+def scale_domain(name: str):
+    """(Domain, agent actions, type statics, PDDL text without exogenous actions) of a suite domain."""
+    from nesyc_cli.envs.pddl_engine import load_domain
+
+    if name == "household":
+        from nesyc_cli.data import data_path
+        from nesyc_cli.envs import text
+
+        world = text.load_world("household")
+        path = data_path("envs", "household", world.config.get("domain", "domain.pddl"))
+        pddl = _without_actions(
+            path.read_text(encoding="utf-8"), set(world.domain.schemas) - set(world.agent_actions)
+        )
+        return world.domain, sorted(world.agent_actions), world.config.get("type_statics") or {}, pddl
+    path = domain_file(name)
+    domain = load_domain(path)
+    return domain, sorted(domain.schemas), {}, path.read_text(encoding="utf-8")
+
+
+def _without_actions(pddl: str, names: set[str]) -> str:
+    """PDDL domain text with the named actions cut out (matched by their balanced parentheses)."""
+    out: list[str] = []
+    i = 0
+    lowered = pddl.lower()
+    while True:
+        start = lowered.find("(:action", i)
+        if start < 0:
+            return "".join(out) + pddl[i:]
+        depth, end = 0, start
+        while True:
+            depth += {"(": 1, ")": -1}.get(pddl[end], 0)
+            end += 1
+            if depth == 0:
+                break
+        action = lowered[start + len("(:action") : end].split()[0].replace("-", "_")
+        out.append(pddl[i:start] if action in names else pddl[i:end])
+        i = end
+
+
+def task_of(domain, problem, type_names: dict[str, str]) -> tuple[list[str], list[str]]:
+    """(fluents, statics) of a problem's init, types included as statics (as `nesyc plan --problem`)."""
+    from nesyc_cli.envs.pddl_engine import split_atom
+
+    fluents = domain.fluent_predicates()
+    state = sorted(a for a in problem.init if split_atom(a)[0] in fluents)
+    statics = {a for a in problem.init if split_atom(a)[0] not in fluents}
+    for obj, type_name in problem.objects.items():
+        statics.update(f"{type_names.get(t, t)}({obj})" for t in domain.ancestors(type_name))
+    return state, sorted(statics)
+
+
+def _child_cpu() -> float:
+    import resource
+
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
+def _external(command: list[str], timeout: float, plan_file: Path) -> dict:
+    """Run an external planner; its plan is read from `plan_file` (one `(action args)` a line)."""
+    import subprocess
+
+    plan_file.unlink(missing_ok=True)
+    cpu, wall = _child_cpu(), time.perf_counter()
+    try:
+        subprocess.run(command, capture_output=True, timeout=timeout, check=False)
+        status = "found" if plan_file.exists() else "no plan"
+    except subprocess.TimeoutExpired:
+        status = "timeout"
+    row = {
+        "status": status,
+        "cpu_s": round(_child_cpu() - cpu, 3),
+        "wall_s": round(time.perf_counter() - wall, 3),
+    }
+    if status == "found":
+        lines = plan_file.read_text(encoding="utf-8").splitlines()
+        row["length"] = sum(1 for line in lines if line.startswith("("))
+        row["optimal"] = True  # A* with LM-cut (admissible) in both external planners
+    return row
+
+
+def _fast_downward() -> str | None:
+    import importlib.util
+
+    spec = importlib.util.find_spec("up_fast_downward")
+    if spec is None or not spec.submodule_search_locations:
+        return None
+    driver = Path(next(iter(spec.submodule_search_locations)), "downward", "fast-downward.py")
+    return str(driver) if driver.is_file() else None
+
+
+def _ours(program, state, statics, goal, timeout: float, max_horizon: int, mode: str) -> dict:
+    from nesyc_cli.planning import planner
+
+    cpu, wall = time.process_time(), time.perf_counter()
+    result = planner.plan(program, state, statics, goal, max_horizon=max_horizon, timeout=timeout, mode=mode)
+    row = {
+        "status": result.status if result.status != planner.FOUND else "found",
+        "cpu_s": round(time.process_time() - cpu, 3),
+        "wall_s": round(time.perf_counter() - wall, 3),
+    }
+    if result.found:
+        row |= {"length": len(result.actions), "optimal": result.optimal}
+    return row
+
+
+def bench_scale(
+    seed: int = 0,
+    timeout: float = 20.0,
+    domains: tuple[str, ...] | None = None,
+    planners: tuple[str, ...] = PLANNERS,
+    mode: str = "optimal",
+    max_horizon: int = 60,
+) -> dict:
+    """nesyc against pyperplan and Fast Downward (both A* with LM-cut) on the generated suite.
+
+    Times are CPU seconds of each planner (pyperplan and Fast Downward run as child processes, so they
+    include their start-up and PDDL translation; nesyc's include its grounding) and wall seconds.
+    """
+    import sys
+
+    from nesyc_cli import asp
+    from nesyc_cli.bench import problems
+    from nesyc_cli.envs import ground_truth
+    from nesyc_cli.envs.pddl_engine import problem_to_pddl
+
+    driver = _fast_downward()
+    rows = []
+    with tempfile.TemporaryDirectory(prefix="nesyc-bench-") as tmp:
+        loaded: dict[str, tuple] = {}
+        for generated in problems.suite(seed, domains or tuple(problems.SUITE)):
+            name = generated.domain
+            if name not in loaded:
+                domain, actions, types, pddl = scale_domain(name)
+                Path(tmp, f"{name}.pddl").write_text(pddl, encoding="utf-8")
+                rules = ground_truth.domain_rules(domain, actions, types)
+                loaded[name] = (domain, types, asp.load_rules(rules, f"<{name}>"))
+            domain, types, program = loaded[name]
+            problem = generated.problem
+            state, statics = task_of(domain, problem, types)
+            domain_path, problem_path = Path(tmp, f"{name}.pddl"), Path(tmp, f"{problem.name}.pddl")
+            problem_path.write_text(problem_to_pddl(domain, problem), encoding="utf-8")
+            row: dict = {"domain": name, "size": generated.size, "objects": len(problem.objects)}
+            if "nesyc" in planners:
+                row["nesyc"] = _ours(program, state, statics, problem.goal, timeout, max_horizon, mode)
+            if "pyperplan" in planners and name in _PYPERPLAN_DOMAINS:
+                command = [sys.executable, "-m", "pyperplan", "-l", "error", "-H", "lmcut", "-s", "astar"]
+                plan_file = Path(f"{problem_path}.soln")
+                row["pyperplan"] = _external(
+                    [*command, str(domain_path), str(problem_path)], timeout, plan_file
+                )
+            if "fast-downward" in planners and driver is not None:
+                plan_file = Path(tmp, "sas_plan")
+                command = [
+                    sys.executable,
+                    driver,
+                    "--plan-file",
+                    str(plan_file),
+                    str(domain_path),
+                    str(problem_path),
+                ]
+                row["fast-downward"] = _external([*command, "--search", "astar(lmcut())"], timeout, plan_file)
+            rows.append(row)
+    return {"timeout_s": timeout, "mode": mode, "problems": rows, "summary": _scale_summary(rows)}
+
+
+def _scale_summary(rows: list[dict]) -> dict:
+    """Per planner: problems solved, median CPU seconds (a timeout counts as the limit), curves."""
+    out = {}
+    for name in PLANNERS:
+        ran = [r for r in rows if name in r]
+        if not ran:
+            continue
+        times = [r[name]["cpu_s"] for r in ran]
+        solved = [r for r in ran if r[name]["status"] == "found"]
+        out[name] = {
+            "solved": len(solved),
+            "ran": len(ran),
+            "median_cpu_s": round(statistics.median(times), 3),
+            "time_vs_objects": [(r["domain"], r["objects"], r[name]["cpu_s"]) for r in ran],
+            "time_vs_length": [(r["domain"], r[name]["length"], r[name]["cpu_s"]) for r in solved],
+        }
+    return out

@@ -49,6 +49,12 @@ def plan(
         help="Give up after this many seconds of grounding and solving; 0 for no limit.",
     ),
     ground_limit: int = options.GROUND_LIMIT,
+    anytime: bool = typer.Option(
+        False,
+        "--anytime",
+        help="Trade the proof of optimality for speed: take the first plan of a growing horizon, then "
+        "shorten it until --timeout; the stderr line says whether it was proved shortest.",
+    ),
     text: bool = typer.Option(
         False,
         "--text",
@@ -87,6 +93,7 @@ def plan(
       nesyc plan --rules learned.lp --state episode.jsonl --text --env household
       nesyc parse exp.jsonl | nesyc plan --rules r.lp --state - --line 3 --goal "holding(book_1)"
       nesyc plan --rules gripper.lp --problem tests/data/gripper/problem.pddl
+      nesyc plan --rules gripper.lp --problem p.pddl --anytime --timeout 10
     """
     from nesyc_cli import asp
     from nesyc_cli.console import info
@@ -117,7 +124,13 @@ def plan(
     templates = load_templates(env) if env else None
     goal_atoms = _goal(goal, task, templates, env)
     result = planner.plan(
-        program, task.state, task.statics, goal_atoms, max_horizon=max_horizon, timeout=timeout or None
+        program,
+        task.state,
+        task.statics,
+        goal_atoms,
+        max_horizon=max_horizon,
+        timeout=timeout or None,
+        mode=planner.ANYTIME if anytime else planner.OPTIMAL,
     )
     if not result.found:
         raise PlanningError(result.reason)
@@ -130,7 +143,8 @@ def plan(
         info("the goal already holds in this state: empty plan")
     else:
         n = len(result.actions)
-        info(f"plan: {n} step{'s' if n != 1 else ''} (shortest), {result.seconds:.3f}s")
+        proof = "shortest" if result.optimal else "not proved shortest: --timeout ran out while shortening"
+        info(f"plan: {n} step{'s' if n != 1 else ''} ({proof}), {result.seconds:.3f}s")
 
 
 def _problem_task(problem: str, domain: str | None):

@@ -60,6 +60,13 @@ def run(
         help="Longest plan the planner searches. Below plan's 30 on purpose: the agent replans after "
         "every surprise, and each search that fails costs up to its timeout.",
     ),
+    plan_timeout: float = typer.Option(
+        10.0,
+        "--plan-timeout",
+        metavar="S",
+        min=0.001,
+        help="Seconds each plan search may take (grounding and solving) before the agent gives up on it.",
+    ),
     render_dir: str = typer.Option(
         None,
         "--render",
@@ -87,6 +94,7 @@ def run(
       nesyc run --env household --setting high --episodes 5 --seed 0 -v
       nesyc run --env crafting --method clmasp --seeds 3 --json > clmasp.json
       nesyc run --env household --setting low -o run.jsonl --rules-out rules.lp
+      nesyc run --env pddl:ferry.pddl:p1.pddl --plan-timeout 30 --max-horizon 40
       nesyc refine rules.lp run.jsonl -o rules2.lp
     """
     from nesyc_cli.agent import agent, runner
@@ -114,7 +122,14 @@ def run(
         seeds,
         experiences,
         rules,
-        agent.AgentConfig(method=method, alpha=alpha, lam=lam, max_steps=max_steps, max_horizon=max_horizon),
+        agent.AgentConfig(
+            method=method,
+            alpha=alpha,
+            lam=lam,
+            max_steps=max_steps,
+            max_horizon=max_horizon,
+            plan_timeout=plan_timeout,
+        ),
     )
     say = agent.Reporter(info, agent.EPISODES + verbose)
     client = options.llm_client(

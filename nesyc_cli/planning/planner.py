@@ -30,16 +30,24 @@ from __future__ import annotations
 
 import re
 import time
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from functools import lru_cache
+from typing import TYPE_CHECKING
 
 from nesyc_cli.errors import InputError, LimitError, PlanningError, UsageError
 from nesyc_cli.logic.terms import Term, TermSyntaxError, constants, parse_atom
 
+if TYPE_CHECKING:
+    from nesyc_cli.asp.limits import Limits
+
 DEFAULT_MAX_HORIZON = 30
+OPTIMAL, ANYTIME = "optimal", "anytime"
+MODES = (OPTIMAL, ANYTIME)
+_JUMP = 1.5  # anytime mode: the next horizon tried is this many times the last
 _EXTRA_RELAXED_STEPS = 20  # after the horizon: grounding-only steps spent deciding unreachability
-_SOLVER_OPTIONS = ("-t", "1")
+# jumpy restarts measured 0.23x (miconic 6/5), 0.72x (blocks 8), 0.87x (household k2 m3) of clingo's default
+_SOLVER_OPTIONS = ("-t", "1", "--configuration=jumpy")
 
 FOUND, UNREACHABLE, HORIZON, TIMEOUT, INCONSISTENT, EMPTY_STATE, UNKNOWN_OBJECT = (
     "found",
@@ -65,6 +73,7 @@ class PlanResult:
     status: str = FOUND
     reason: str = ""
     unreachable: list[str] = field(default_factory=list)
+    optimal: bool = True  # False for an anytime plan whose improvement ran out of time
 
     @property
     def found(self) -> bool:
@@ -78,6 +87,7 @@ class PlanResult:
             "seconds": round(self.seconds, 6),
             "reason": self.reason,
             "unreachable": self.unreachable,
+            "optimal": self.optimal,
         }
 
 
@@ -93,12 +103,24 @@ class Translation:
     actions: tuple[tuple[str, int], ...]
     sources: dict[str, tuple[str, str]] = field(default_factory=dict, compare=False)  # -> (FILE:LINE, rule)
 
+    def step_text(self, mode: str) -> str:
+        if mode == OPTIMAL:
+            return self.step
+        return self.step.replace(_CHOICE, _IDLE_CHOICE).replace(_MUST_CHANGE, _IDLE_MAY_KEEP)
+
 
 _CHECK = "#external query(t).\n:- query(t), __goal(F), not holds(F,t).\n"
 # delete heads go to __del (asp.delete_to_aux): an add of the same fluent wins, as in PDDL
 _INERTIA = "holds(F,t) :- holds(F,t-1), not -holds(F,t), not __del(F,t), not __derived(F,t)."
 _ADD_WINS = "-holds(F,t) :- __del(F,t), not holds(F,t)."
 _CHOICE = "1 { action(A,t-1) : __cand(A,t-1) } 1."
+# anytime mode: a step may be idle, idle steps come last, and every action costs 1
+_IDLE_CHOICE = (
+    "0 { action(A,t-1) : __cand(A,t-1) } 1.\n__acted(t-1) :- action(A,t-1).\n"
+    ":- __acted(t-1), not __acted(t-2), t > 1.\n:~ __acted(t-1). [1@0,t]"
+)
+_MUST_CHANGE = ":- not __changed(t)."
+_IDLE_MAY_KEEP = ":- __acted(t-1), not __changed(t)."
 # a step that leaves the state as it was (`move(a,a)`) is never part of a shortest plan; without this, a
 # no-op could stall a plan until an action forbidden at the first step is allowed again
 _PROGRESS = (
@@ -181,10 +203,16 @@ def _translate(rules: tuple) -> Translation:
     effects: set[tuple[str, int]] = set()
     acting: set[tuple[str, int]] = set()  # actions with at least one effect rule
     sources: dict[str, tuple[str, str]] = {}
+    relaxed: list[str] | None = []  # None once a rule does not fit the relaxation
+    free_heads = False  # fluents made true without an action (derived or by a timed rule)
     for rule in rules:
         shape, rule_step, rule_base = _rule_parts(rule)
         if shape.statement == "show":
             continue
+        if shape.statement == "rule" and relaxed is not None:
+            relaxed_rule = _relaxed_rules(rule)
+            relaxed = None if relaxed_rule is None else relaxed + relaxed_rule
+            free_heads |= relaxed_rule is not None and _makes_true_freely(rule)
         for statement in (*rule_step, *rule_base) if shape.statement == "rule" else (rule.text,):
             sources[statement] = (_where(rule), rule.text)
         if shape.statement == "other":
@@ -213,22 +241,98 @@ def _translate(rules: tuple) -> Translation:
     # an action that changes nothing can never shorten a plan, so it is not even a candidate
     for name, arity in sorted(signatures & acting):
         variables = [f"NESYC_A{i}" for i in range(arity)]
-        head = f"__cand({name}({','.join(variables)}),t-1)" if arity else f"__cand({name},t-1)"
+        term = f"{name}({','.join(variables)})" if arity else name
         body = sorted(necessary.get((name, arity), ()))
-        body += [f"__dom({v})" for i, v in enumerate(variables) if i not in bound.get((name, arity), ())]
-        step.append(f"{head} :- {', '.join(body)}." if body else f"{head}.")
+        domain = [f"__dom({v})" for i, v in enumerate(variables) if i not in bound.get((name, arity), ())]
+        if relaxed is None:
+            step.append(
+                f"__cand({term},t-1) :- {', '.join(body + domain)}."
+                if body + domain
+                else f"__cand({term},t-1)."
+            )
+            continue
+        relaxed_body = [_RELAXED_HOLDS.sub(r"__rh(\1)", literal) for literal in body]
+        relaxed_body = [literal for literal in relaxed_body if "holds(" not in literal] + domain
+        relaxed.append(f"__ra({term}) :- {', '.join(relaxed_body)}." if relaxed_body else f"__ra({term}).")
+        fluent_body = [literal for literal in body if "holds(" in literal]  # __rela binds the rest
+        step.append(f"__cand({term},t-1) :- {', '.join([f'__rela({term})', *fluent_body])}.")
+    if relaxed is not None:
+        relaxed += _RELEVANCE
+        if not free_heads and not derived:
+            relaxed += _GOAL_COUNT
     for name, arity in sorted(derived - effects):
         fluent = f"{name}({','.join(f'NESYC_A{i}' for i in range(arity))})" if arity else name
         step.append(f"__derived({fluent},t) :- holds({fluent},t-1).")
     step += [_INERTIA, _ADD_WINS, _CHOICE, *_PROGRESS]
     return Translation(
-        base="\n".join(sorted(base)) + "\n#show action/2.\n",
+        base="\n".join(sorted(base + (relaxed or []))) + "\n#show action/2.\n",
         step="\n".join(sorted(step)) + "\n",
         check=_CHECK,
         fluents=frozenset(fluents),
         actions=tuple(sorted(signatures)),
         sources=sources,
     )
+
+
+_RELAXED_HOLDS = re.compile(r"^holds\((.*),\(?t-1\)?\)$")
+# the delete relaxation over all times at once: __rh reachable fluents, __ra reachable actions with their
+# adds and deletes; __rela the actions that touch a fluent that the goal, or a relevant action, depends on.
+# A shortest plan uses relevant actions only: without the others, the relevant ones meet the same
+# conditions and have the same effects on every fluent that matters.
+_RELEVANCE = [
+    "__rh(F) :- holds(F,0).",
+    "__relp(F) :- __goal(F).",
+    "__rela(A) :- __radd(A,F), __relp(F).",
+    "__rela(A) :- __rdel(A,F), __reln(F).",
+]
+# a lower bound on the horizon: a step makes at most __gk goal atoms true (actions are the only way), so a
+# plan has at least (false goal atoms) / __gk steps; horizons below it are not solved
+_GOAL_COUNT = [
+    "__gadd(A,N) :- __rela(A), N = #count { F : __radd(A,F), __goal(F) }.",
+    "__gk(K) :- K = #max { N,A : __gadd(A,N) }, K > 0.",
+]
+
+
+def _relaxed_rules(rule) -> list[str] | None:
+    """The rule's part of the relaxed program (reachability and relevance), None when it does not fit.
+
+    Relevance has a sign: __relp(F) when a relevant action or the goal needs F true, __reln(F) when one
+    needs F false. A precondition's `not holds(F)` needs F true and its `holds(F)` needs F false; the
+    fluents of an effect's condition, and of rules without an action, must keep their exact value, so
+    they count both ways (an effect's test of its own fluent, `-holds(F)` when `holds(F)`, changes nothing).
+    """
+    from nesyc_cli import asp
+
+    r = asp.relax(rule, "__rh")
+    if r is None:
+        return None
+    needs: list[tuple[str, str]] = []
+    if r.action and r.head is None:
+        needs = [("__relp", f) for f in r.negative] + [("__reln", f) for f in r.positive]
+    else:
+        own = r.head if r.action else None
+        exact = [
+            f for f in (*r.positive, *r.negative, *([r.head] if r.head and not r.action else [])) if f != own
+        ]
+        exact += [own] if own is not None and own in (r.negative if r.deletes else r.positive) else []
+        needs = [(sign, f) for f in exact for sign in ("__relp", "__reln")]
+    condition = f"__rela({r.action})" if r.action else None
+    out = [f"{sign}({f}) :- {', '.join(c for c in (condition, f'__rh({f})') if c)}." for sign, f in needs]
+    if r.head is None or (r.deletes and not r.action):
+        return out
+    body = ", ".join([f"__ra({r.action})", *r.body] if r.action else r.body)
+    if r.action:
+        out.append(f"__r{'del' if r.deletes else 'add'}({r.action},{r.head}) :- {body}.")
+    if not r.deletes:
+        out.append(f"__rh({r.head}) :- {body}." if body else f"__rh({r.head}).")
+    return out
+
+
+def _makes_true_freely(rule) -> bool:
+    from nesyc_cli import asp
+
+    r = asp.relax(rule, "__rh")
+    return r is not None and r.head is not None and not r.deletes and r.action is None
 
 
 def translate(program) -> Translation:
@@ -272,8 +376,14 @@ def plan(
     timeout: float | None = None,
     options: Sequence[str] = (),
     ground_limit: int | None = None,
+    mode: str = OPTIMAL,
+    timeout_option: str = "--timeout",
 ) -> PlanResult:
     """The shortest plan from `state` (fluents) and `statics` to a state where every `goal` atom holds.
+
+    `timeout_option` is the caller's name for `timeout`, for the hints in messages. `mode` "anytime" trades the proof of optimality for speed: it tries horizons that grow by half each
+    time (a plan may end early, with idle steps), then shortens the first plan found by optimization until
+    the time limit; the result says `optimal` only when the optimization finished.
 
     Never raises for an unsolvable task: the result's status says which limit was hit (`reason` is the
     message for a user). `timeout` bounds grounding and solving together (default: the time limit in
@@ -291,16 +401,18 @@ def plan(
     if max_horizon < 0:
         raise UsageError("--max-horizon must be 0 or more")
     if timeout is not None and timeout <= 0:
-        raise UsageError("--timeout must be more than 0 seconds")
+        raise UsageError(f"{timeout_option} must be more than 0 seconds")
     if not goal:
         raise InputError('the goal is empty: give at least one goal atom, e.g. --goal "on(a,b)"')
+    if mode not in MODES:
+        raise UsageError(f"unknown planning mode {mode!r}: choose {' or '.join(MODES)}")
     tr = translate(program)
     if set(goal) <= set(state):
         return PlanResult([], 0, time.perf_counter() - started)
     unfit = _unfit_task(state, statics, goal)
     if unfit is not None:
         return PlanResult([], 0, time.perf_counter() - started, *unfit)
-    limits = _limits(timeout, ground_limit)
+    limits = _limits(timeout, ground_limit, timeout_option)
     timeout = limits.seconds
     deadline = None if timeout is None else started + timeout
 
@@ -319,26 +431,27 @@ def plan(
         return PlanResult([], horizon, time.perf_counter() - started, status, reason, list(unreachable))
 
     try:
-        return _search(tr, state, statics, goal, max_horizon, deadline, options, limits, started, result)
+        search = _Search(tr, mode, deadline, limits, started, result)
+        return search.run(state, statics, goal, max_horizon, options)
     except LimitError as exc:
         if exc.kind != "time":
             raise
         return result(
             TIMEOUT,
             0,
-            f"no plan found within --timeout {timeout:g}s (grounding or solving was still running); "
-            "raise --timeout",
+            f"no plan found within {timeout_option} {timeout:g}s (grounding or solving was still running); "
+            f"raise {timeout_option}",
         )
 
 
-def _limits(timeout: float | None, ground_limit: int | None):
+def _limits(timeout: float | None, ground_limit: int | None, timeout_option: str):
     from dataclasses import replace
 
     from nesyc_cli import asp
 
     limits = asp.limits.current()
     if timeout is not None:
-        limits = replace(limits, seconds=timeout, time_option="--timeout")
+        limits = replace(limits, seconds=timeout, time_option=timeout_option)
     if ground_limit is not None:
         limits = replace(limits, ground_rules=ground_limit)
     return limits
@@ -361,75 +474,101 @@ def _unfit_task(state: Sequence[str], statics: Sequence[str], goal: Sequence[str
     return None
 
 
-def _search(tr, state, statics, goal, max_horizon, deadline, options, limits, started, result) -> PlanResult:
+@dataclass
+class _Search:
     """The incremental search of plan(); `result` builds the answers that are not plans."""
-    from nesyc_cli import asp
 
-    timeout = limits.seconds
+    tr: Translation
+    mode: str
+    deadline: float | None
+    limits: Limits
+    started: float
+    result: Callable[..., PlanResult]
 
-    def timed_out(horizon: int) -> PlanResult:
-        return result(
+    def timed_out(self, horizon: int) -> PlanResult:
+        return self.result(
             TIMEOUT,
             horizon,
-            f"no plan found within --timeout {timeout:g}s (searched up to horizon "
-            f"{horizon}); raise --timeout",
+            f"no plan found within {self.limits.time_option} {self.limits.seconds:g}s (searched up to "
+            f"horizon {horizon}); raise {self.limits.time_option}",
         )
 
-    solver = asp.Solver((*_SOLVER_OPTIONS, *options), limits)
-    base = tr.base + _facts(state, statics, goal)
-    solver.add(base, "base", origin="<planner base>", describe=_describer(base, tr.sources, "<planner base>"))
-    solver.add(
-        tr.step,
-        "step",
-        ["t"],
-        origin="<planner step>",
-        describe=_describer(tr.step, tr.sources, "<planner step>"),
-    )
-    solver.add(tr.check, "check", ["t"], origin="<planner check>")
-    solver.ground([("base", []), ("check", [0])], origin="<planner base>")
-    goal_atoms = [f"holds({g},{{t}})" for g in goal]
-    if all(solver.grounded_atoms([a.format(t=0) for a in goal_atoms])):
-        solver.set_external("query(0)", True)
-        if solver.solve(models=1).satisfiable:
-            return PlanResult([], 0, time.perf_counter() - started)
-    count, growth = solver.grounded_count(), None
-    t = 0
-    missing: list[str] = list(goal)
-    limit = max_horizon
-    while t < limit + (_EXTRA_RELAXED_STEPS if missing else 0):
-        if deadline is not None and time.perf_counter() >= deadline:
-            if t >= max_horizon:
-                break
-            return timed_out(t)
-        t += 1
-        solver.ground([("step", [t]), ("check", [t])], origin="<planner step>")
-        solver.set_external(f"query({t - 1})", None)
-        present = solver.grounded_atoms([a.format(t=t) for a in goal_atoms])
-        missing = [g for g, ok in zip(goal, present, strict=True) if not ok]
-        new_count = solver.grounded_count()
-        new_growth, count = new_count - count, new_count
-        if missing and new_growth == growth and _settled(solver, t):
-            return result(
-                UNREACHABLE,
-                min(t, max_horizon),
-                f"goal atoms unreachable from this state under these rules: {', '.join(missing)}",
-                missing,
-            )
-        growth = new_growth
-        if t > max_horizon:
-            if not missing:
-                break
-            continue
-        if missing:
-            continue
-        solver.set_external(f"query({t})", True)
-        remaining = None if deadline is None else max(deadline - time.perf_counter(), 0.001)
-        outcome = solver.solve(models=1, timeout=remaining)
-        if outcome.timed_out:
-            return timed_out(t - 1)
-        if outcome.satisfiable:
-            return PlanResult(_actions(outcome.models[0]), t, time.perf_counter() - started)
-    return result(HORIZON, max_horizon, f"no plan within --max-horizon {max_horizon} steps; raise it")
+    def remaining(self) -> float | None:
+        return None if self.deadline is None else max(self.deadline - time.perf_counter(), 0.001)
+
+    def run(self, state, statics, goal, max_horizon, options) -> PlanResult:
+        from nesyc_cli import asp
+
+        tr = self.tr
+        solver = asp.Solver((*_SOLVER_OPTIONS, *options), self.limits)
+        base = tr.base + _facts(state, statics, goal)
+        solver.add(
+            base, "base", origin="<planner base>", describe=_describer(base, tr.sources, "<planner base>")
+        )
+        step = tr.step_text(self.mode)
+        solver.add(
+            step,
+            "step",
+            ["t"],
+            origin="<planner step>",
+            describe=_describer(step, tr.sources, "<planner step>"),
+        )
+        solver.add(tr.check, "check", ["t"], origin="<planner check>")
+        solver.ground([("base", []), ("check", [0])], origin="<planner base>")
+        goal_atoms = [f"holds({g},{{t}})" for g in goal]
+        if all(solver.grounded_atoms([a.format(t=0) for a in goal_atoms])):
+            solver.set_external("query(0)", True)
+            if solver.solve(models=1).satisfiable:
+                return PlanResult([], 0, time.perf_counter() - self.started)
+        count, growth = solver.grounded_count(), None
+        per_step = max(solver.grounded_numbers("__gk"), default=0)
+        false_goals = len(set(goal) - set(state))
+        t, target = 0, -(-false_goals // per_step) if per_step else 0
+        missing: list[str] = list(goal)
+        while t < max_horizon + (_EXTRA_RELAXED_STEPS if missing else 0):
+            if self.deadline is not None and time.perf_counter() >= self.deadline:
+                if t >= max_horizon:
+                    break
+                return self.timed_out(t)
+            t += 1
+            solver.ground([("step", [t]), ("check", [t])], origin="<planner step>")
+            solver.set_external(f"query({t - 1})", None)
+            present = solver.grounded_atoms([a.format(t=t) for a in goal_atoms])
+            missing = [g for g, ok in zip(goal, present, strict=True) if not ok]
+            new_count = solver.grounded_count()
+            new_growth, count = new_count - count, new_count
+            if missing and new_growth == growth and _settled(solver, t):
+                return self.result(
+                    UNREACHABLE,
+                    min(t, max_horizon),
+                    f"goal atoms unreachable from this state under these rules: {', '.join(missing)}",
+                    missing,
+                )
+            growth = new_growth
+            if t > max_horizon:
+                if not missing:
+                    break
+                continue
+            if missing or (t < target and t < max_horizon):
+                continue
+            solver.set_external(f"query({t})", True)
+            outcome = solver.solve(models=1, timeout=self.remaining())
+            if outcome.timed_out:
+                return self.timed_out(t - 1)
+            if outcome.satisfiable:
+                if self.mode == ANYTIME:
+                    return self.improve(solver, outcome.models[0], t)
+                return PlanResult(_actions(outcome.models[0]), t, time.perf_counter() - self.started)
+            target = max(t + 1, int(t * _JUMP + 0.5)) if self.mode == ANYTIME else 0
+        return self.result(
+            HORIZON, max_horizon, f"no plan within --max-horizon {max_horizon} steps; raise it"
+        )
+
+    def improve(self, solver, first: Sequence[str], horizon: int) -> PlanResult:
+        """Anytime mode: shorten the plan by optimization (one cost per action) until the time runs out."""
+        outcome = solver.solve(models=0, timeout=self.remaining())
+        best = _actions(outcome.models[-1] if outcome.models else first)
+        return PlanResult(best, len(best), time.perf_counter() - self.started, optimal=not outcome.timed_out)
 
 
 def _describer(text: str, sources: dict[str, tuple[str, str]], origin: str):
