@@ -266,14 +266,21 @@ def _child_cpu() -> float:
 
 def _external(command: list[str], timeout: float, plan_file: Path) -> dict:
     """Run an external planner; its plan is read from `plan_file` (one `(action args)` a line)."""
+    import os
+    import signal
     import subprocess
 
     plan_file.unlink(missing_ok=True)
     cpu, wall = _child_cpu(), time.perf_counter()
+    process = subprocess.Popen(
+        command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True
+    )
     try:
-        subprocess.run(command, capture_output=True, timeout=timeout, check=False)
+        process.wait(timeout=timeout)
         status = "found" if plan_file.exists() else "no plan"
     except subprocess.TimeoutExpired:
+        os.killpg(process.pid, signal.SIGKILL)  # the planner's own children (translator, search) too
+        process.wait()
         status = "timeout"
     row = {
         "status": status,
@@ -298,16 +305,27 @@ def _fast_downward() -> str | None:
 
 
 def _ours(program, state, statics, goal, timeout: float, max_horizon: int, mode: str) -> dict:
+    """nesyc's planner in a child process (as the others), so a grounding that overruns ends only it."""
+    from nesyc_cli.asp.limits import current, run_in_child
+    from nesyc_cli.errors import LimitError
     from nesyc_cli.planning import planner
 
-    cpu, wall = time.process_time(), time.perf_counter()
-    result = planner.plan(program, state, statics, goal, max_horizon=max_horizon, timeout=timeout, mode=mode)
+    def work() -> planner.PlanResult:
+        return planner.plan(
+            program, state, statics, goal, max_horizon=max_horizon, timeout=timeout, mode=mode
+        )
+
+    cpu, wall = _child_cpu(), time.perf_counter()
+    try:
+        result: planner.PlanResult | None = run_in_child(work, time.monotonic() + timeout, current())
+    except LimitError:
+        result = None
     row = {
-        "status": result.status if result.status != planner.FOUND else "found",
-        "cpu_s": round(time.process_time() - cpu, 3),
+        "status": "timeout" if result is None else result.status,
+        "cpu_s": round(_child_cpu() - cpu, 3),
         "wall_s": round(time.perf_counter() - wall, 3),
     }
-    if result.found:
+    if result is not None and result.found:
         row |= {"length": len(result.actions), "optimal": result.optimal}
     return row
 
@@ -319,6 +337,7 @@ def bench_scale(
     planners: tuple[str, ...] = PLANNERS,
     mode: str = "optimal",
     max_horizon: int = 60,
+    sizes: dict[str, list[tuple[int, ...]]] | None = None,
 ) -> dict:
     """nesyc against pyperplan and Fast Downward (both A* with LM-cut) on the generated suite.
 
@@ -336,7 +355,7 @@ def bench_scale(
     rows = []
     with tempfile.TemporaryDirectory(prefix="nesyc-bench-") as tmp:
         loaded: dict[str, tuple] = {}
-        for generated in problems.suite(seed, domains or tuple(problems.SUITE)):
+        for generated in problems.suite(seed, domains or tuple(problems.SUITE), sizes):
             name = generated.domain
             if name not in loaded:
                 domain, actions, types, pddl = scale_domain(name)

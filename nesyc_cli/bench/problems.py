@@ -190,11 +190,15 @@ SUITE: dict[str, tuple[Callable[..., Generated], list[tuple[int, ...]]]] = {
 }
 
 
-def suite(seed: int = 0, domains: tuple[str, ...] = tuple(SUITE)) -> list[Generated]:
-    """The benchmark's problems, in growing size per domain."""
+def suite(
+    seed: int = 0,
+    domains: tuple[str, ...] = tuple(SUITE),
+    sizes: dict[str, list[tuple[int, ...]]] | None = None,
+) -> list[Generated]:
+    """The benchmark's problems, in growing size per domain (`sizes` replaces a domain's sizes)."""
     out = []
     for name in domains:
-        generate, sizes = SUITE[name]
+        generate, default = SUITE[name]
         rng = random.Random(f"{seed}:{name}")
-        out += [generate(*size, rng) for size in sizes]
+        out += [generate(*size, rng) for size in (sizes or {}).get(name, default)]
     return out

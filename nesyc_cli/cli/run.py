@@ -64,7 +64,6 @@ def run(
         10.0,
         "--plan-timeout",
         metavar="S",
-        min=0.001,
         help="Seconds each plan search may take (grounding and solving) before the agent gives up on it.",
     ),
     render_dir: str = typer.Option(
@@ -109,6 +108,8 @@ def run(
     output, rules_out = output or log, rules_out or save_rules
     if as_json and output == STDIO:
         raise UsageError("--json and -o - both write to stdout; give -o a file")
+    if plan_timeout <= 0:
+        raise UsageError("--plan-timeout must be more than 0 seconds")
     if render_dir and env != "tabletop":
         raise UsageError("--render works with --env tabletop")
     for path in (output, rules_out):

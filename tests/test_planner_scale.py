@@ -1,0 +1,224 @@
+"""The planner on the benchmark's generated problems: valid in the simulator, shortest (against pyperplan's
+A* with LM-cut, or breadth-first search), relevant actions only, the anytime mode labelled, hints that
+name the caller's options."""
+
+from __future__ import annotations
+
+import random
+from collections import deque
+
+import pytest
+
+from nesyc_cli import asp
+from nesyc_cli.bench import problems
+from nesyc_cli.bench.planning import reference_plan, scale_domain, task_of
+from nesyc_cli.cli import app
+from nesyc_cli.envs import ground_truth
+from nesyc_cli.envs.pddl_engine import Problem, Task, problem_to_pddl
+from nesyc_cli.planning import planner
+
+SMALL = [
+    ("blocksworld", (4,)),
+    ("blocksworld", (5,)),
+    ("gripper", (2,)),
+    ("gripper", (3,)),
+    ("logistics", (2, 1)),
+    ("logistics", (2, 2)),
+    ("miconic", (3, 2)),
+    ("miconic", (4, 3)),
+    ("sokoban", (4, 1, 4)),
+    ("sokoban", (5, 1, 8)),
+]
+
+
+def _setup(name: str):
+    domain, actions, types, pddl = scale_domain(name)
+    program = asp.load_rules(ground_truth.domain_rules(domain, actions, types), f"<{name}>")
+    return domain, actions, types, pddl, program
+
+
+def _simulate(domain, actions, problem: Problem, plan: list[str]) -> None:
+    task = Task(domain, problem, actions)
+    state = task.init
+    for atom in plan:
+        ga = task.actions[atom]
+        assert Task.applicable(ga, state), f"{atom} is not applicable"
+        state = Task.apply(ga, state)
+    assert task.goal_met(state, task.goal_ids, task.goal_neg_ids)
+
+
+@pytest.mark.parametrize("name, size", SMALL)
+@pytest.mark.parametrize("mode", [planner.OPTIMAL, planner.ANYTIME])
+def test_generated_problems_plan_valid_and_as_short_as_pyperplan(name, size, mode, tmp_path):
+    generate, _ = problems.SUITE[name]
+    problem = generate(*size, random.Random(f"test:{name}:{size}")).problem
+    domain, actions, types, pddl, program = _setup(name)
+    state, statics = task_of(domain, problem, types)
+    result = planner.plan(program, state, statics, problem.goal, max_horizon=40, mode=mode)
+    assert result.found and result.optimal, result.reason
+    _simulate(domain, actions, problem, result.actions)
+    (tmp_path / "d.pddl").write_text(pddl)
+    (tmp_path / "p.pddl").write_text(problem_to_pddl(domain, problem))
+    reference = reference_plan(str(tmp_path / "d.pddl"), str(tmp_path / "p.pddl"))
+    assert reference is not None and len(result.actions) == len(reference)
+
+
+def _breadth_first(task: Task) -> int:
+    seen, queue = {task.init}, deque([(task.init, 0)])
+    while queue:
+        state, depth = queue.popleft()
+        if task.goal_met(state, task.goal_ids, task.goal_neg_ids):
+            return depth
+        for ga in task.applicable_actions(state):
+            child = Task.apply(ga, state)
+            if child not in seen:
+                seen.add(child)
+                queue.append((child, depth + 1))
+    raise AssertionError("no plan")
+
+
+HOUSE = Problem(
+    "tiny",
+    {"countertop_1": "receptacle", "cabinet_1": "receptacle", "fridge_1": "receptacle", "apple_1": "item"}
+    | {"mug_1": "item", "book_1": "item"},
+    {"hand_empty", "robot_at(countertop_1)", "openable(cabinet_1)", "openable(fridge_1)"}
+    | {"container(cabinet_1)", "container(fridge_1)", "is_closed(cabinet_1)", "is_closed(fridge_1)"}
+    | {"pickupable(apple_1)", "pickupable(mug_1)", "pickupable(book_1)", "at(apple_1,countertop_1)"}
+    | {"at(mug_1,cabinet_1)", "at(book_1,countertop_1)", "can_cool(fridge_1)", "coolable(apple_1)"},
+    ["at(apple_1,fridge_1)", "at(mug_1,countertop_1)"],
+)
+
+
+def test_household_plans_are_shortest_by_breadth_first_search():
+    domain, actions, types, _, program = _setup("household")
+    state, statics = task_of(domain, HOUSE, types)
+    result = planner.plan(program, state, statics, HOUSE.goal)
+    assert result.found
+    _simulate(domain, actions, HOUSE, result.actions)
+    assert len(result.actions) == _breadth_first(Task(domain, HOUSE, actions, types)) == 9
+
+
+def _relevant(program, state, statics, goal) -> set[str]:
+    tr = planner.translate(program)
+    solver = asp.Solver()
+    solver.add(tr.base + planner._facts(state, statics, goal))
+    solver.ground([("base", [])])
+    candidates = ["pick_up(book_1,countertop_1)", "pick_up(apple_1,countertop_1)", "cool(apple_1,fridge_1)"]
+    candidates += ["open(fridge_1)", "put(book_1,cabinet_1)", "go_to(cabinet_1)"]
+    present = solver.grounded_atoms([f"__rela({a})" for a in candidates])
+    return {a for a, ok in zip(candidates, present, strict=True) if ok}
+
+
+def test_only_actions_that_can_serve_the_goal_are_candidates():
+    domain, _, types, _, program = _setup("household")
+    state, statics = task_of(domain, HOUSE, types)
+    # cooling changes nothing the goal needs; moving the apple and the mug needs the robot at the cabinet,
+    # the fridge open, and the hand free, which a put of any object gives (so the book's moves count too)
+    assert _relevant(program, state, statics, HOUSE.goal) == {
+        "pick_up(apple_1,countertop_1)",
+        "pick_up(book_1,countertop_1)",
+        "open(fridge_1)",
+        "put(book_1,cabinet_1)",
+        "go_to(cabinet_1)",
+    }
+
+
+def test_relevance_follows_negative_preconditions_and_effect_conditions():
+    program = asp.load_rules(
+        "\n".join(
+            [
+                ":- action(go(X),T), holds(blocked,T).",  # blocked must be false: its deleter matters
+                ":- action(go(X),T), not place(X).",
+                "holds(at(X),T+1) :- action(go(X),T).",
+                "-holds(blocked,T+1) :- action(unblock,T).",
+                "holds(blocked,T+1) :- action(block,T).",
+                "holds(done,T+1) :- action(finish,T), holds(at(b),T).",  # a condition: its fluent matters
+                "holds(noise,T+1) :- action(shout,T).",
+            ]
+        )
+    )
+    state, statics = ["blocked"], ["place(a)", "place(b)"]
+    result = planner.plan(program, state, statics, ["done"])
+    assert result.actions == ["unblock", "go(b)", "finish"]
+    tr = planner.translate(program)
+    solver = asp.Solver()
+    solver.add(tr.base + planner._facts(state, statics, ["done"]))
+    solver.ground([("base", [])])
+    atoms = ["__rela(unblock)", "__rela(go(b))", "__rela(finish)", "__rela(shout)", "__rela(block)"]
+    assert solver.grounded_atoms(atoms) == [True, True, True, False, False]
+
+
+def test_the_horizon_lower_bound_counts_goal_atoms_per_step():
+    domain, _, types, _, program = _setup("gripper")
+    problem = problems.gripper(2, random.Random(0)).problem
+    state, statics = task_of(domain, problem, types)
+    tr = planner.translate(program)
+    solver = asp.Solver()
+    solver.add(tr.base + planner._facts(state, statics, problem.goal))
+    solver.ground([("base", [])])
+    assert solver.grounded_numbers("__gk") == [1]  # a drop delivers one ball
+
+
+def test_an_anytime_plan_is_labelled_when_its_improvement_runs_out():
+    class Stopped:
+        def solve(self, models, timeout):
+            return asp.SolveResult(None, [["action(b,0)"]], timed_out=True)
+
+    search = planner._Search(None, planner.ANYTIME, None, None, 0.0, None)  # type: ignore[arg-type]
+    result = search.improve(Stopped(), ["action(a,0)", "action(b,1)"], 2)
+    assert result.found and not result.optimal and result.actions == ["b"]
+    assert result.to_json()["optimal"] is False
+
+
+def test_unknown_mode_is_refused():
+    program = asp.load_rules("holds(p,T+1) :- action(a,T).")
+    with pytest.raises(Exception, match="unknown planning mode 'fast': choose optimal or anytime"):
+        planner.plan(program, ["q"], [], ["p"], mode="fast")
+
+
+def test_hints_name_the_callers_timeout_option():
+    program = asp.load_rules("holds(p(X),T+1) :- action(a(X),T).\n:- action(a(X),T), not o(X).")
+    result = planner.plan(program, ["q"], ["o(x)"], ["p(x)"], timeout=1e-9, timeout_option="--plan-timeout")
+    assert result.status == "timeout"
+    assert "--plan-timeout 1e-09s" in result.reason and result.reason.endswith("raise --plan-timeout")
+    assert "--timeout" not in result.reason.replace("--plan-timeout", "")
+
+
+def test_run_takes_plan_timeout_and_max_horizon(runner):
+    run = ["run", "--env", "crafting", "-m", "clmasp", "-n", "1", "-v", "--max-horizon", "1"]
+    result = runner.invoke(app, [*run, "--plan-timeout", "1e-9"])
+    assert result.exit_code == 0, result.stderr
+    assert "raise --plan-timeout" in result.stderr and "raise --timeout" not in result.stderr
+    result = runner.invoke(app, run)
+    assert result.exit_code == 0, result.stderr
+    assert "no plan within --max-horizon 1 steps; raise it" in result.stderr
+
+
+def test_plan_anytime_says_whether_the_plan_is_proved_shortest(runner, tmp_path):
+    rules = tmp_path / "g.lp"
+    domain, actions, types, _, _ = _setup("gripper")
+    rules.write_text(ground_truth.domain_rules(domain, actions, types))
+    problem = tmp_path / "p.pddl"
+    problem.write_text(problem_to_pddl(domain, problems.gripper(2, random.Random(0)).problem))
+    (tmp_path / "domain.pddl").write_text(scale_domain("gripper")[3])
+    result = runner.invoke(app, ["plan", "--rules", str(rules), "--problem", str(problem), "--anytime"])
+    assert result.exit_code == 0, result.stderr
+    assert len(result.stdout.splitlines()) == 5 and "plan: 5 steps (shortest)" in result.stderr
+
+
+def test_bench_scale_puts_the_three_planners_side_by_side():
+    from nesyc_cli.bench import SPEED_ENTRIES
+    from nesyc_cli.bench.planning import _fast_downward, bench_scale
+
+    sizes = {"gripper": [(2,)], "household": [(1, 1)]}
+    result = bench_scale(domains=("gripper", "household"), sizes=sizes, timeout=120)
+    gripper, house = result["problems"]
+    assert (gripper["domain"], gripper["size"], house["size"]) == ("gripper", "balls=2", "k=1,m=1")
+    assert "pyperplan" not in house  # conditional effects: pyperplan reads typed STRIPS only
+    planners = ["nesyc", "pyperplan"] + (["fast-downward"] if _fast_downward() else [])
+    assert {gripper[p]["length"] for p in planners} == {5}
+    assert all(gripper[p]["optimal"] and gripper[p]["status"] == "found" for p in planners)
+    assert result["summary"]["nesyc"]["solved"] == 2
+    assert result["summary"]["nesyc"]["time_vs_objects"][0][:2] == ("gripper", 6)
+    lines = SPEED_ENTRIES["planning-scale"].describe(result, 0)
+    assert lines[-2].startswith("  gripper balls=2 (6 objects): nesyc: 5 steps in ")
