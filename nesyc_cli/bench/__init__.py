@@ -15,6 +15,8 @@ class SpeedOptions:
     examples: int = 2000  # generated examples for the scoring entry
     rules: int = 40  # generated rules for the scoring entry
     seed: int = 0
+    plan_timeout: float = 20.0  # seconds per problem and planner for the planning-scale entry
+    anytime: bool = False  # nesyc's anytime mode in the planning-scale entry
 
 
 @dataclass(frozen=True)
@@ -84,7 +86,8 @@ def _describe_planning(r: dict, verbose: int) -> list[str]:
 def _planning_scale(options: SpeedOptions) -> dict:
     from nesyc_cli.bench.planning import bench_scale
 
-    return bench_scale(seed=options.seed)
+    mode = "anytime" if options.anytime else "optimal"
+    return bench_scale(seed=options.seed, timeout=options.plan_timeout, mode=mode)
 
 
 def _cell(row: dict, planner: str) -> str:

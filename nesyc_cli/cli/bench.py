@@ -30,6 +30,18 @@ def speed(
     rules: int = typer.Option(
         SpeedOptions.rules, "--rules", min=1, help="Generated rules for the scoring entry."
     ),
+    plan_timeout: float = typer.Option(
+        SpeedOptions.plan_timeout,
+        "--plan-timeout",
+        metavar="S",
+        min=0.1,
+        help="Wall seconds per problem and planner in the planning-scale entry.",
+    ),
+    anytime: bool = typer.Option(
+        False,
+        "--anytime",
+        help="planning-scale: nesyc in its anytime mode (plans labelled when not proved shortest).",
+    ),
     seed: int = options.SEED,
     output: str = options.OUTPUT,
     verbose: int = options.VERBOSE,
@@ -40,12 +52,13 @@ def speed(
       nesyc bench speed
       nesyc bench speed --only scoring --examples 5000 -o speed.jsonl
       nesyc bench speed --only planning -v
+      nesyc bench speed --only planning-scale --plan-timeout 20 -o scale.jsonl
     """
     from nesyc_cli.console import info, status
     from nesyc_cli.formats.records import check_writable, write_output
 
     check_writable(output)
-    settings = SpeedOptions(examples, rules, seed)
+    settings = SpeedOptions(examples, rules, seed, plan_timeout, anytime)
     lines = []
     for name, entry in SPEED_ENTRIES.items():
         if only and name not in only:
