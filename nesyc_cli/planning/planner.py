@@ -18,6 +18,11 @@ Action candidates are generated per action signature found in the rules. A preco
 the generator's body; only the argument positions no such literal binds range over the constant domain.
 Every precondition stays a constraint as well; the generator only keeps the grounding small.
 
+Before the steps, the base program computes the delete relaxation of the rules once, over all times
+(`__rh` reachable fluents, `__ra` reachable actions with their adds and deletes), and the relevant actions
+`__rela`; only those are candidates. A goal count gives the first horizon solved: a step makes at most
+`__gk` goal atoms true.
+
 Horizons grow one step at a time until the goal holds, so the first plan found is a shortest one. The grounder
 computes the delete-relaxed reachable atoms on the way (the atoms it instantiates at step t are those that an
 action sequence may make true ignoring deletes and non-necessary preconditions); when a goal atom is missing
