@@ -35,7 +35,8 @@ def speed(
         "--plan-timeout",
         metavar="S",
         min=0.1,
-        help="Wall seconds per problem and planner in the planning-scale entry.",
+        help="Wall seconds per problem and planner in the planning-scale entry. Above run's 10 on purpose: "
+        "the benchmark measures how far each planner gets, the agent must move on.",
     ),
     anytime: bool = typer.Option(
         False,
