@@ -15,7 +15,7 @@ class SpeedOptions:
     examples: int = 2000  # generated examples for the scoring entry
     rules: int = 40  # generated rules for the scoring entry
     seed: int = 0
-    plan_timeout: float = 20.0  # seconds per problem and planner for the planning-scale entry
+    plan_timeout: float = 10.0  # CPU seconds per problem and planner for the planning-scale entry
     anytime: bool = False  # nesyc's anytime mode in the planning-scale entry
 
 
@@ -103,7 +103,7 @@ def _cell(row: dict, planner: str) -> str:
 def _describe_planning_scale(r: dict, verbose: int) -> list[str]:
     from nesyc_cli.bench.planning import PLANNERS
 
-    lines = [f"planning at scale (CPU seconds, limit {r['timeout_s']:g} s wall, nesyc {r['mode']}):"]
+    lines = [f"planning at scale (CPU seconds, limit {r['timeout_s']:g} s CPU, nesyc {r['mode']}):"]
     for name, s in r["summary"].items():
         lines.append(f"  {name}: solved {s['solved']}/{s['ran']}, median {s['median_cpu_s']:.3f} s")
     for row in r["problems"]:

@@ -264,6 +264,19 @@ def _child_cpu() -> float:
     return usage.ru_utime + usage.ru_stime
 
 
+# the limit is on CPU seconds (RLIMIT_CPU in each planner's processes), so the machine's load does not
+# decide what finishes; wall time gets this many times more, as a safety net
+_WALL_PER_CPU = 20
+
+
+def _cpu_limit(seconds: float) -> None:
+    import math
+    import resource
+
+    limit = max(1, math.ceil(seconds))
+    resource.setrlimit(resource.RLIMIT_CPU, (limit, limit))
+
+
 def _external(command: list[str], timeout: float, plan_file: Path) -> dict:
     """Run an external planner; its plan is read from `plan_file` (one `(action args)` a line)."""
     import os
@@ -273,11 +286,16 @@ def _external(command: list[str], timeout: float, plan_file: Path) -> dict:
     plan_file.unlink(missing_ok=True)
     cpu, wall = _child_cpu(), time.perf_counter()
     process = subprocess.Popen(
-        command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True
+        command,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+        preexec_fn=lambda: _cpu_limit(timeout),
     )
     try:
-        process.wait(timeout=timeout)
-        status = "found" if plan_file.exists() else "no plan"
+        process.wait(timeout=timeout * _WALL_PER_CPU)
+        ended = process.returncode < 0 or _child_cpu() - cpu >= 0.95 * timeout  # by its CPU limit
+        status = "found" if plan_file.exists() else "timeout" if ended else "no plan"
     except subprocess.TimeoutExpired:
         os.killpg(process.pid, signal.SIGKILL)  # the planner's own children (translator, search) too
         process.wait()
@@ -310,18 +328,22 @@ def _ours(program, state, statics, goal, timeout: float, max_horizon: int, mode:
     from nesyc_cli.errors import LimitError
     from nesyc_cli.planning import planner
 
+    wall_limit = timeout * _WALL_PER_CPU
+
     def work() -> planner.PlanResult:
+        _cpu_limit(timeout)
         return planner.plan(
-            program, state, statics, goal, max_horizon=max_horizon, timeout=timeout, mode=mode
+            program, state, statics, goal, max_horizon=max_horizon, timeout=wall_limit, mode=mode
         )
 
     cpu, wall = _child_cpu(), time.perf_counter()
     try:
-        result: planner.PlanResult | None = run_in_child(work, time.monotonic() + timeout, current())
-    except LimitError:
+        result: planner.PlanResult | None = run_in_child(work, time.monotonic() + wall_limit, current())
+    except LimitError:  # the CPU limit ended the child
         result = None
+    status = "timeout" if result is None else result.status
     row = {
-        "status": "timeout" if result is None else result.status,
+        "status": status,
         "cpu_s": round(_child_cpu() - cpu, 3),
         "wall_s": round(time.perf_counter() - wall, 3),
     }
@@ -332,7 +354,7 @@ def _ours(program, state, statics, goal, timeout: float, max_horizon: int, mode:
 
 def bench_scale(
     seed: int = 0,
-    timeout: float = 20.0,
+    timeout: float = 10.0,
     domains: tuple[str, ...] | None = None,
     planners: tuple[str, ...] = PLANNERS,
     mode: str = "optimal",
@@ -341,8 +363,9 @@ def bench_scale(
 ) -> dict:
     """nesyc against pyperplan and Fast Downward (both A* with LM-cut) on the generated suite.
 
-    Times are CPU seconds of each planner (pyperplan and Fast Downward run as child processes, so they
-    include their start-up and PDDL translation; nesyc's include its grounding) and wall seconds.
+    Each planner runs in child processes under a limit of `timeout` CPU seconds. Times are their CPU
+    seconds (pyperplan's and Fast Downward's include start-up and PDDL translation, nesyc's its grounding)
+    and wall seconds.
     """
     import sys
 

@@ -35,8 +35,8 @@ def speed(
         "--plan-timeout",
         metavar="S",
         min=0.1,
-        help="Wall seconds per problem and planner in the planning-scale entry. Above run's 10 on purpose: "
-        "the benchmark measures how far each planner gets, the agent must move on.",
+        help="CPU seconds per problem and planner in the planning-scale entry (a CPU limit, so the "
+        "machine's load does not decide what finishes).",
     ),
     anytime: bool = typer.Option(
         False,
@@ -53,7 +53,7 @@ def speed(
       nesyc bench speed
       nesyc bench speed --only scoring --examples 5000 -o speed.jsonl
       nesyc bench speed --only planning -v
-      nesyc bench speed --only planning-scale --plan-timeout 20 -o scale.jsonl
+      nesyc bench speed --only planning-scale --plan-timeout 10 -o scale.jsonl
     """
     from nesyc_cli.console import info, status
     from nesyc_cli.formats.records import check_writable, write_output
