@@ -85,6 +85,20 @@ class EpisodeResult:
     seed_group: int = 0
     bitten: bool = False  # a rule shift broke the plan the fixed rules would follow (the env's info)
 
+    def metrics(self) -> dict:
+        """What a run's summary needs, unrounded (SR, GC and Step in percent), as plain JSON data."""
+        return {
+            "seed_group": self.seed_group,
+            "sr": 100.0 * self.success,
+            "gc": 100.0 * self.goal_conditions,
+            "step": 100.0 * self.step_score,
+            "refinements": self.refinements,
+            "failed_actions": self.failed_actions,
+            "bitten": self.bitten,
+            "rules_before": self.rules_before,
+            "rules_after": self.rules_after,
+        }
+
     def to_json(self) -> dict:
         return {
             "episode": self.episode,

@@ -107,40 +107,43 @@ class RunReport:
     final_rule_file: str = ""  # the same, as a rule file with provenance comments and section headers
 
     def summary(self) -> dict:
-        groups: dict[int, list[EpisodeResult]] = {}
-        for r in self.episodes:
-            groups.setdefault(r.seed_group, []).append(r)
-        metrics = {}
-        for key, get in (
-            ("sr", lambda r: 100.0 * r.success),
-            ("gc", lambda r: 100.0 * r.goal_conditions),
-            ("step", lambda r: 100.0 * r.step_score),
-        ):
-            if len(groups) > 1:
-                values = [statistics.mean(get(r) for r in g) for g in groups.values()]
-                over = "seeds"
-            else:
-                values = [get(r) for r in self.episodes]
-                over = "episodes"
-            metrics[key] = {
-                "mean": round(statistics.mean(values), 2) if values else 0.0,
-                "std": round(statistics.pstdev(values), 2) if len(values) > 1 else 0.0,
-            }
-        first = self.episodes[0] if self.episodes else None
-        return {
-            "env": self.env,
-            "setting": self.setting,
-            "method": self.method,
-            "seeds": self.seeds,
-            "episodes": len(self.episodes),
-            "std_over": over if self.episodes else "episodes",
-            **metrics,
-            "refinements": sum(r.refinements for r in self.episodes),
-            "failed_actions": sum(r.failed_actions for r in self.episodes),
-            "bite_rate": round(statistics.mean(r.bitten for r in self.episodes), 2) if self.episodes else 0.0,
-            "rules_before": first.rules_before if first else 0,
-            "rules_after": self.episodes[-1].rules_after if first else 0,
+        return summarise(
+            self.env, self.setting, self.method, self.seeds, [r.metrics() for r in self.episodes]
+        )
+
+
+def summarise(env: str, setting: str, method: str, seeds: list[int], episodes: Sequence[dict]) -> dict:
+    """The run's summary from its episodes' `EpisodeResult.metrics()`: SR, GC and Step as mean ± std over
+    seeds (over episodes for one seed), and the counts; a sweep merges per-seed cells with it."""
+    groups: dict[int, list[dict]] = {}
+    for r in episodes:
+        groups.setdefault(r["seed_group"], []).append(r)
+    metrics = {}
+    for key in ("sr", "gc", "step"):
+        if len(groups) > 1:
+            values = [statistics.mean(r[key] for r in g) for g in groups.values()]
+            over = "seeds"
+        else:
+            values = [r[key] for r in episodes]
+            over = "episodes"
+        metrics[key] = {
+            "mean": round(statistics.mean(values), 2) if values else 0.0,
+            "std": round(statistics.pstdev(values), 2) if len(values) > 1 else 0.0,
         }
+    return {
+        "env": env,
+        "setting": setting,
+        "method": method,
+        "seeds": seeds,
+        "episodes": len(episodes),
+        "std_over": over if episodes else "episodes",
+        **metrics,
+        "refinements": sum(r["refinements"] for r in episodes),
+        "failed_actions": sum(r["failed_actions"] for r in episodes),
+        "bite_rate": round(statistics.mean(r["bitten"] for r in episodes), 2) if episodes else 0.0,
+        "rules_before": episodes[0]["rules_before"] if episodes else 0,
+        "rules_after": episodes[-1]["rules_after"] if episodes else 0,
+    }
 
 
 def run(config: RunConfig, say: Reporter | None = None, llm_client=None) -> RunReport:

@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+import functools
 import json
+import tempfile
 from collections.abc import Callable, Sequence
 from pathlib import Path
+
+from nesyc_cli.bench.sweep import Cell, Executor, SweepStats, run_sweep
 
 METRICS = (("sr", "SR"), ("gc", "GC"), ("step", "Step"))
 
@@ -18,30 +22,85 @@ def run_table(
     seed: int = 0,
     say: Callable[[str], None] | None = None,
     verbosity: int = 0,
+    experiences: str = "complete",
+    results: Path | None = None,
+    executor: Executor | None = None,
+    stats: SweepStats | None = None,
 ) -> list[dict]:
-    """One run per env, setting and method; `say` gets a line per cell, and the agent's lines up to
-    `verbosity` (1: a line per episode, 2: every step)."""
-    from nesyc_cli.agent.agent import AgentConfig, Reporter
-    from nesyc_cli.agent.runner import RunConfig, run
+    """One row per env, setting and method, from a sweep cell per run seed (kept under `results`, so a
+    rerun resumes); `say` gets a line per row, and the agent's lines up to `verbosity` (1: a line per
+    episode, 2: every step) when the cells run in this process."""
+    from nesyc_cli.agent.runner import summarise
     from nesyc_cli.bench.goal_parse import accuracy
 
     say = say or (lambda _m: None)
-    agent_says = Reporter(say, verbosity)
+    grid = [(env, setting, method) for env in envs for setting in settings for method in methods]
+    cells = [
+        Cell("tasks", cell_params(env, setting, method, episodes, s, experiences))
+        for env, setting, method in grid
+        for s in range(seed, seed + seeds)
+    ]
+    function = functools.partial(task_cell, verbosity=verbosity) if verbosity else task_cell
+    with tempfile.TemporaryDirectory() as scratch:
+        done = run_sweep(cells, function, results or Path(scratch), executor or Executor(), stats)
     rows = []
     for env in envs:
         goal_parse = {part: {k: r[k] for k in ("accuracy", "total")} for part, r in accuracy(env).items()}
         say(f"== {env}: goal parse {describe_goal_parse(goal_parse)}")
-        for setting in settings:
-            for method in methods:
-                say(f"== {env} / {setting} / {method}")
-                config = RunConfig(env, setting, episodes, seed, seeds, agent=AgentConfig(method=method))
-                rows.append({**run(config, agent_says).summary(), "goal_parse": goal_parse})
-                r = rows[-1]
-                say(
-                    f"   SR {r['sr']['mean']:.1f}±{r['sr']['std']:.1f}  GC {r['gc']['mean']:.1f}  "
-                    f"Step {r['step']['mean']:.1f}  refinements {r['refinements']}  bite rate {r['bite_rate']:.2f}"
-                )
+        for setting, method in [(s, m) for e, s, m in grid if e == env]:
+            mine = [r for c, r in zip(cells, done, strict=True) if _in_row(c.params, env, setting, method)]
+            merged = [{**m, "seed_group": g} for g, r in enumerate(mine) for m in r["episodes"]]
+            row = summarise(env, setting, method, list(range(seed, seed + seeds)), merged)
+            rows.append({**row, "experiences": experiences, "goal_parse": goal_parse})
+            say(
+                f"== {env} / {setting} / {method}: SR {row['sr']['mean']:.1f}±{row['sr']['std']:.1f}  "
+                f"GC {row['gc']['mean']:.1f}  Step {row['step']['mean']:.1f}  refinements "
+                f"{row['refinements']}  bite rate {row['bite_rate']:.2f}"
+            )
     return rows
+
+
+def cell_params(env: str, setting: str, method: str, episodes: int, seed: int, experiences: str) -> dict:
+    return {
+        "env": env,
+        "setting": str(setting),
+        "method": str(method),
+        "experiences": experiences,
+        "episodes": episodes,
+        "seed": seed,
+    }
+
+
+def _in_row(params: dict, env: str, setting: str, method: str) -> bool:
+    return (params["env"], params["setting"], params["method"]) == (env, str(setting), str(method))
+
+
+def task_cell(params: dict, verbosity: int = 0) -> dict:
+    """One method's run under one seed: its episodes' metrics and the rule file it ended with."""
+    from nesyc_cli.agent.agent import AgentConfig, Reporter
+    from nesyc_cli.agent.runner import RunConfig, run
+    from nesyc_cli.bench.robustness import experience_file, expert_rules_of_quality
+    from nesyc_cli.console import info
+    from nesyc_cli.vocabulary import Method
+
+    env, quality, seed = params["env"], params["experiences"], params["seed"]
+    with tempfile.TemporaryDirectory() as scratch:
+        rules = None
+        if params["method"] == Method.CLMASP and quality != "complete":
+            rules = str(Path(scratch) / "expert.lp")
+            Path(rules).write_text(expert_rules_of_quality(env, quality, seed), encoding="utf-8")
+        config = RunConfig(
+            env,
+            params["setting"],
+            params["episodes"],
+            seed,
+            1,
+            experiences=experience_file(env, quality),
+            rules=rules,
+            agent=AgentConfig(method=params["method"]),
+        )
+        report = run(config, Reporter(info, verbosity) if verbosity else Reporter())
+    return {"episodes": [r.metrics() for r in report.episodes], "final_rules": report.final_rule_file}
 
 
 def describe_goal_parse(goal_parse: dict) -> str:

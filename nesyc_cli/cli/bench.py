@@ -60,6 +60,23 @@ def speed(
 
 TEXT_ENVS = ["household", "virtualhome", "crafting"]
 
+EXECUTOR = typer.Option(
+    "local",
+    "--executor",
+    help="Where sweep cells run: local (processes on this machine) or ray (pip install 'nesyc[ray]').",
+)
+ADDRESS = typer.Option(
+    None, "--address", metavar="ADDR", help="Ray cluster address (ray://HOST:10001 or auto); default: start Ray here."
+)
+WORKERS = typer.Option(1, "--workers", "-j", min=1, help="Cells run at once (processes, or Ray CPUs when local).")
+EXPERIENCES = typer.Option(
+    "complete",
+    "--experiences",
+    metavar="SET",
+    help="Seed experience set: complete, noisy or imperfect (experiences/ENV_SET.jsonl); "
+    "CLMASP gets expert rules of matching quality.",
+)
+
 
 @app.command("tasks")
 def tasks(
@@ -78,12 +95,19 @@ def tasks(
         help="Seeds per cell (more than run's 1 on purpose: the table's std is over seeds).",
     ),
     seed: int = options.SEED,
+    experiences: str = EXPERIENCES,
     output: str = typer.Option(
         None, "-o", "--output", metavar="FILE", help="Write the table rows (JSONL) here instead of stdout."
     ),
     tables: str = typer.Option(
-        "bench-tasks", "--tables", metavar="DIR", help="Folder for table1.json, table1.md and table1.png."
+        "bench-tasks",
+        "--tables",
+        metavar="DIR",
+        help="Results folder: table1.json, .md, .png, and cells/ (one JSON per finished run; reruns skip them).",
     ),
+    executor: str = EXECUTOR,
+    address: str = ADDRESS,
+    workers: int = WORKERS,
     verbose: int = options.VERBOSE,
     envs: str = typer.Option(None, "--envs", hidden=True, help="Old form: comma-separated --env."),
     settings: str = typer.Option(
@@ -94,15 +118,20 @@ def tasks(
 ) -> None:
     """Lay out the paper's Table 1 (SR/GC/Step ± std over seeds) and save JSON, markdown and a PNG chart.
 
-    A line per cell on stderr; -v adds a line per episode, -vv every step.
+    A line per table row on stderr; -v adds a line per episode, -vv every step (with --workers 1).
+    Each run seed of each row is a sweep cell kept in DIR/cells/: an interrupted sweep resumes.
 
     \b
       nesyc bench tasks --episodes 5 --seeds 3
       nesyc bench tasks --env household --setting high -m nesyc -m clmasp --tables results/ -o rows.jsonl
+      nesyc bench tasks --experiences noisy --workers 2 --tables results/
+      nesyc bench tasks --executor ray --address auto --tables results/
     """
     from pathlib import Path
 
     from nesyc_cli.bench import tasks
+    from nesyc_cli.bench.robustness import experience_file
+    from nesyc_cli.bench.sweep import Executor, SweepStats, record_invocation
     from nesyc_cli.console import info
     from nesyc_cli.formats.records import check_writable, dumps_jsonl, write_output
     from nesyc_cli.vocabulary import choose
@@ -111,10 +140,72 @@ def tasks(
     env = _split(envs) if envs else env
     setting = [choose(Setting, s, "setting") for s in _split(settings)] if settings else setting
     method = [choose(Method, m, "method") for m in _split(methods)] if methods else method
-    rows = tasks.run_table(env, setting, method, episodes, seeds, seed, say=info, verbosity=verbose)
-    for path in tasks.save(rows, Path(out or tables)):
+    for name in env:
+        experience_file(name, experiences)
+    run_on, stats, results = Executor(executor, workers, address), SweepStats(), Path(out or tables)
+    rows = tasks.run_table(
+        env, setting, method, episodes, seeds, seed, info, verbose, experiences, results, run_on, stats
+    )
+    for path in tasks.save(rows, results):
         info(f"wrote {path}")
+    record_invocation(results, "tasks", seed, stats, run_on)
+    info(f"cells: {stats.computed} run, {stats.skipped} kept from before; {stats.cpu_seconds:.1f} s CPU")
     info(tasks.markdown(rows))
+    write_output(output, dumps_jsonl(rows))
+
+
+@app.command("robustness")
+def robustness(
+    env: list[str] = typer.Option(TEXT_ENVS, "--env", help="Environment (repeatable)."),
+    setting: Setting = typer.Option(Setting.STATIC, "--setting", help="Setting of the runs."),
+    method: list[Method] = typer.Option(
+        list(Method), "--method", "-m", help="Method (repeatable; default all)."
+    ),
+    experiences: list[str] = typer.Option(
+        ["complete", "noisy", "imperfect"], "--experiences", metavar="SET", help="Seed sets (repeatable)."
+    ),
+    episodes: int = typer.Option(5, "--episodes", "-n", min=1, help="Episodes per seed and cell."),
+    seeds: int = typer.Option(3, "--seeds", min=1, help="Seeds per cell (the std is over seeds)."),
+    seed: int = options.SEED,
+    results: str = typer.Option(
+        "bench-results", "--results", metavar="DIR", help="Results folder: table2.*, cells/, runs.jsonl."
+    ),
+    executor: str = EXECUTOR,
+    address: str = ADDRESS,
+    workers: int = WORKERS,
+    output: str = typer.Option(
+        None, "-o", "--output", metavar="FILE", help="Write the table rows (JSONL) here instead of stdout."
+    ),
+) -> None:
+    """The paper's Table 2: SR/GC/Step on the complete, noisy and imperfect seed sets.
+
+    CLMASP gets the expert rules degraded the same way (see nesyc_cli/bench/robustness.py).
+
+    \b
+      nesyc bench robustness --episodes 5 --seeds 3 --results results/
+      nesyc bench robustness --env crafting -m nesyc -m clmasp -n 2 --seeds 1 --workers 2
+    """
+    from pathlib import Path
+
+    from nesyc_cli.bench import robustness, tasks
+    from nesyc_cli.bench.sweep import Executor, SweepStats, record_invocation
+    from nesyc_cli.console import info
+    from nesyc_cli.formats.records import check_writable, dumps_jsonl, write_output
+
+    check_writable(output)
+    for name in env:
+        for quality in experiences:
+            robustness.experience_file(name, quality)
+    run_on, stats, folder = Executor(executor, workers, address), SweepStats(), Path(results)
+    rows = []
+    for quality in experiences:
+        rows += tasks.run_table(
+            env, [setting], method, episodes, seeds, seed, info, 0, quality, folder, run_on, stats
+        )
+    for path in robustness.save(rows, folder):
+        info(f"wrote {path}")
+    record_invocation(folder, "robustness", seed, stats, run_on)
+    info(robustness.markdown(rows))
     write_output(output, dumps_jsonl(rows))
 
 
