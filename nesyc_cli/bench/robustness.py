@@ -49,7 +49,9 @@ def expert_rules_of_quality(env: str, quality: str, seed: int) -> str:
     program = asp.load_rules(text, f"<expert rules of {env}>")
     episodes = read_episodes(path)
     if quality == "imperfect":
-        seen = {_action_name(s.action_atom or s.action) for e in episodes for s in e.trajectory if s.affordance}
+        seen = {
+            _action_name(s.action_atom or s.action) for e in episodes for s in e.trajectory if s.affordance
+        }
         kept = [r for r in program.rules if r.action is None or r.action in seen]
         note = f"without the rules of actions the seed set never shows: {_absent(program, seen)}"
     else:
@@ -87,8 +89,13 @@ def markdown(rows: list[dict]) -> str:
         for method in dict.fromkeys(r["method"] for r in rows if r["env"] == env):
             cells = []
             for q in sets:
-                row = next((r for r in rows if (r["env"], r["method"], r["experiences"]) == (env, method, q)), None)
-                cells += [f"{row[k]['mean']:.1f} ± {row[k]['std']:.1f}" if row else "-" for k in ("sr", "gc", "step")]
+                row = next(
+                    (r for r in rows if (r["env"], r["method"], r["experiences"]) == (env, method, q)), None
+                )
+                cells += [
+                    f"{row[k]['mean']:.1f} ± {row[k]['std']:.1f}" if row else "-"
+                    for k in ("sr", "gc", "step")
+                ]
             out.append(f"| {method} | " + " | ".join(cells) + " |")
         out.append("")
     return "\n".join(out)
@@ -108,7 +115,10 @@ def chart(rows: list[dict], path) -> None:
         methods = list(dict.fromkeys(r["method"] for r in subset))
         width = 0.8 / max(len(methods), 1)
         for i, method in enumerate(methods):
-            found = [next((r for r in subset if (r["experiences"], r["method"]) == (q, method)), None) for q in sets]
+            found = [
+                next((r for r in subset if (r["experiences"], r["method"]) == (q, method)), None)
+                for q in sets
+            ]
             ax.bar(
                 [x + i * width for x in range(len(sets))],
                 [r["sr"]["mean"] if r else 0 for r in found],

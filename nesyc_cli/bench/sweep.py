@@ -19,6 +19,7 @@ import time
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from nesyc_cli.errors import UsageError
 
@@ -33,7 +34,8 @@ class Cell:
     @property
     def key(self) -> str:
         canonical = json.dumps(self.params, sort_keys=True)
-        slug = "-".join(str(v) for v in self.params.values() if isinstance(v, str | int | float))
+        values = [self.params[k] for k in sorted(self.params)]  # equal parameters, one file
+        slug = "-".join(str(v) for v in values if isinstance(v, str | int | float))
         slug = re.sub(r"[^A-Za-z0-9_.]+", "_", slug)[:80]
         return f"{slug}-{hashlib.sha256(canonical.encode()).hexdigest()[:10]}"
 
@@ -102,7 +104,9 @@ def run_sweep(
             done[todo[index]] = record["result"]
             stats.computed += 1
             stats.cpu_seconds += record["cpu_seconds"]
-            stats.per_cell.append({"key": cell.key, **{k: record[k] for k in ("cpu_seconds", "wall_seconds")}})
+            stats.per_cell.append(
+                {"key": cell.key, **{k: record[k] for k in ("cpu_seconds", "wall_seconds")}}
+            )
             advance()
     stats.wall_seconds += time.perf_counter() - start
     return [done[i] for i in range(len(cells))]
@@ -192,7 +196,7 @@ class _progress:
 
     def __init__(self, total: int, done: int, name: str):
         self.total, self.done, self.name = total, done, name
-        self.bar = None
+        self.bar: Any = None
 
     def __enter__(self) -> Callable[[], None]:
         from nesyc_cli.console import err, show_progress
@@ -231,7 +235,9 @@ class _progress:
             self.bar.stop()
 
 
-def record_invocation(results: Path, experiment: str, seed: int, stats: SweepStats, executor: Executor) -> None:
+def record_invocation(
+    results: Path, experiment: str, seed: int, stats: SweepStats, executor: Executor
+) -> None:
     """Append what ran to RESULTS/runs.jsonl: the command line, commit, seed, cells and CPU time."""
     results.mkdir(parents=True, exist_ok=True)
     line = {

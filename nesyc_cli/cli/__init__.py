@@ -59,9 +59,9 @@ def _root(
 
 
 def _register() -> None:
-    from nesyc_cli.cli import bench, collect, export_rules, induce, parse, plan, refine, run, score
+    from nesyc_cli.cli import bench, collect, export_rules, induce, parse, plan, refine, report, run, score
 
-    for module in (parse, induce, plan, refine, run, score, collect, export_rules):
+    for module in (parse, induce, plan, refine, run, score, collect, export_rules, report):
         module.register(app)
     app.add_typer(bench.app, name="bench")
 

@@ -66,9 +66,14 @@ EXECUTOR = typer.Option(
     help="Where sweep cells run: local (processes on this machine) or ray (pip install 'nesyc[ray]').",
 )
 ADDRESS = typer.Option(
-    None, "--address", metavar="ADDR", help="Ray cluster address (ray://HOST:10001 or auto); default: start Ray here."
+    None,
+    "--address",
+    metavar="ADDR",
+    help="Ray cluster address (ray://HOST:10001 or auto); default: start Ray here.",
 )
-WORKERS = typer.Option(1, "--workers", "-j", min=1, help="Cells run at once (processes, or Ray CPUs when local).")
+WORKERS = typer.Option(
+    1, "--workers", "-j", min=1, help="Cells run at once (processes, or Ray CPUs when local)."
+)
 EXPERIENCES = typer.Option(
     "complete",
     "--experiences",

@@ -1,0 +1,124 @@
+"""The paper's experiments as `nesyc bench NAME` at small size, and the report page in a real browser."""
+
+import json
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from nesyc_cli import asp
+from nesyc_cli.bench.robustness import expert_rules_of_quality
+from nesyc_cli.cli import app
+from nesyc_cli.envs.ground_truth import expert_rules
+from nesyc_cli.formats.records import read_episodes
+
+
+@pytest.fixture(scope="module")
+def results(tmp_path_factory):
+    """One results folder that the experiments below fill, as a researcher's would be."""
+    return tmp_path_factory.mktemp("results")
+
+
+def _invoke(*args):
+    result = CliRunner().invoke(app, list(args))
+    assert result.exit_code == 0, result.stderr
+    return result
+
+
+def _texts(program_text):
+    return {r.text for r in asp.load_rules(program_text).rules}
+
+
+def test_imperfect_expert_knows_only_the_actions_its_seed_set_shows():
+    true = asp.load_rules(expert_rules("crafting", "static", 0)).rules
+    imperfect = asp.load_rules(expert_rules_of_quality("crafting", "imperfect", 0)).rules
+    shown = {
+        s.action_atom.split("(")[0]
+        for e in read_episodes("experiences/crafting_imperfect.jsonl")
+        for s in e.trajectory
+        if s.affordance
+    }
+    assert {r.action for r in imperfect} == shown == {"equip", "move", "pick"}
+    assert {r.text for r in imperfect} == {r.text for r in true if r.action in shown}
+    assert len(imperfect) < len(true)
+
+
+def test_noisy_expert_misses_the_share_of_rules_its_seed_set_has_wrong_labels():
+    true = _texts(expert_rules("crafting", "static", 0))
+    noisy = [_texts(expert_rules_of_quality("crafting", "noisy", s)) for s in (0, 0, 1)]
+    assert noisy[0] == noisy[1] != noisy[2]
+    for rules in noisy:
+        assert rules < true and len(true) - len(rules) == round(0.1 * len(true))
+
+
+def test_bench_robustness_lays_out_table_2_and_resumes(results):
+    args = ["bench", "robustness", "--env", "crafting", "-m", "clmasp", "-n", "1", "--seeds", "1"]
+    first = _invoke(*args, "--results", str(results), "-o", str(results / "rows.jsonl"))
+    table = json.loads((results / "table2.json").read_text())
+    assert table["paper"].startswith("Table 2")
+    assert [(r["experiences"], r["method"], r["episodes"]) for r in table["rows"]] == [
+        ("complete", "clmasp", 1),
+        ("noisy", "clmasp", 1),
+        ("imperfect", "clmasp", 1),
+    ]
+    assert "| clmasp |" in (results / "table2.md").read_text()
+    assert (results / "table2.png").read_bytes()[:4] == b"\x89PNG"
+    again = _invoke(*args, "--results", str(results))
+    assert json.loads((results / "table2.json").read_text()) == table
+    runs = [json.loads(line) for line in (results / "runs.jsonl").read_text().splitlines()]
+    assert [(r["computed"], r["skipped"]) for r in runs] == [(3, 0), (0, 3)]
+    assert first.stdout == "" and again.stdout.count("\n") == 3
+
+
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+
+
+def _chromium(*args, profile):
+    return subprocess.run(
+        [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
+         f"--user-data-dir={profile}", "--enable-logging=stderr", "--v=0", *args],
+        capture_output=True, text=True, timeout=180, check=True,
+    )  # fmt: skip
+
+
+def _render_folder(tmp_path):
+    from nesyc_cli.envs.tabletop.render import contact_sheet
+
+    folder = tmp_path / "renders" / "episode_0000"
+    folder.mkdir(parents=True)
+    frames = [np.full((40, 60, 3), shade, dtype=np.uint8) for shade in (40, 160)]
+    for i, frame in enumerate(frames, 1):
+        import matplotlib.image
+
+        matplotlib.image.imsave(folder / f"step_{i:03d}.png", frame)
+    contact_sheet(frames, ["start", "pick"], folder / "contact_sheet.png")
+    return tmp_path / "renders"
+
+
+def test_the_report_opens_offline_in_chromium(results, tmp_path):
+    if not list(results.glob("*.md")):
+        test_bench_robustness_lays_out_table_2_and_resumes(results)
+    (results / "phases").mkdir(exist_ok=True)
+    (results / "phases" / "crafting_2.diff").write_text(
+        "- :- action(pick(A,O,L),T), not holds(at(O,L),T).  % old\n+ holds(x(O),T+1) :- action(pick(A,O,L),T).\n"
+    )
+    page = tmp_path / "report.html"
+    _invoke("report", str(results), "--render", str(_render_folder(tmp_path)), "-o", str(page))
+    text = page.read_text()
+    assert "http://" not in text and "https://" not in text  # nothing fetched: it opens offline
+    assert '<span class="del">- <span class="k">:-</span> <span class="p">action</span>' in text
+    assert text.count("data:image/gif;base64,") == 1 and text.count("data:image/png;base64,") == 2
+    if CHROMIUM is None:
+        pytest.skip("chromium is not installed (apt-get install -y chromium); the page was not opened")
+    shot = tmp_path / "shot.png"
+    loaded = _chromium(
+        f"--screenshot={shot}", "--window-size=1200,2400", page.as_uri(), profile=tmp_path / "p"
+    )
+    assert "CONSOLE" not in loaded.stderr, loaded.stderr  # no error, nor any message, in the console
+    pixels = __import__("matplotlib.image").image.imread(shot)[..., :3]
+    assert (pixels < 0.5).mean() > 0.01  # text, tables and plots were drawn: not a blank page
+    dom = _chromium("--dump-dom", page.as_uri(), profile=tmp_path / "p").stdout
+    assert 'data-rendered="tables=2 images=3 broken=0"' in dom
+    assert dom.count("<table>") == 2 and "crafting_2.diff" in dom

@@ -1,0 +1,71 @@
+"""Sweeps keep one file a cell, resume, and give the same results on every executor."""
+
+import json
+
+import pytest
+
+from nesyc_cli.bench import tasks
+from nesyc_cli.bench.sweep import Cell, Executor, SweepStats, run_sweep
+from nesyc_cli.errors import UsageError
+
+
+def test_a_rerun_computes_only_the_cells_not_yet_kept(tmp_path):
+    calls = []
+
+    def square(params):
+        calls.append(params["x"])
+        return {"y": params["x"] ** 2}
+
+    cells = [Cell("toy", {"x": x}) for x in (1, 2, 3)]
+    assert run_sweep(cells, square, tmp_path) == [{"y": 1}, {"y": 4}, {"y": 9}]
+    assert sorted(p.name.split("-")[0] for p in (tmp_path / "cells" / "toy").iterdir()) == ["1", "2", "3"]
+    cells[1].path(tmp_path).write_text('{"params": {"x": 2}, "res')  # a file cut short by an interruption
+    stats = SweepStats()
+    more = [*cells, Cell("toy", {"x": 4})]
+    assert run_sweep(more, square, tmp_path, stats=stats) == [{"y": 1}, {"y": 4}, {"y": 9}, {"y": 16}]
+    assert calls == [1, 2, 3, 2, 4]
+    assert (stats.cells, stats.computed, stats.skipped) == (4, 2, 2)
+    record = json.loads(cells[0].path(tmp_path).read_text())
+    assert record["params"] == {"x": 1} and record["executor"] == "local" and record["cpu_seconds"] >= 0
+
+
+def test_cells_with_other_parameters_are_other_cells():
+    assert Cell("t", {"x": 1, "n": 2}).key != Cell("t", {"x": 1, "n": 3}).key
+    assert Cell("t", {"x": 1, "n": 2}).key == Cell("t", {"n": 2, "x": 1}).key
+
+
+def test_an_unknown_executor_names_the_choices():
+    with pytest.raises(UsageError, match="unknown executor 'slurm': choose one of local, ray"):
+        Executor("slurm")
+
+
+def _table(tmp_path, name, executor):
+    # CLMASP needs no induction: the cheapest real runs, two seeds so that two cells run at once
+    return tasks.run_table(
+        ["crafting"], ["static"], ["clmasp"], 1, 2, 0, results=tmp_path / name, executor=executor
+    )
+
+
+def _results(folder):
+    out = {}
+    for path in sorted((folder / "cells" / "tasks").iterdir()):
+        record = json.loads(path.read_text())
+        out[path.name] = (record["params"], record["result"])
+    return out
+
+
+def test_processes_give_the_results_of_one_process(tmp_path):
+    one = _table(tmp_path, "one", Executor("local", 1))
+    two = _table(tmp_path, "two", Executor("local", 2))
+    assert one == two and one[0]["episodes"] == 2 and one[0]["seeds"] == [0, 1]
+    assert _results(tmp_path / "one") == _results(tmp_path / "two")
+
+
+def test_ray_gives_the_results_of_local_processes(tmp_path):
+    pytest.importorskip("ray", reason="Ray is not installed: pip install 'nesyc[ray]' to run this test")
+    local = _table(tmp_path, "local", Executor("local", 1))
+    on_ray = _table(tmp_path, "ray", Executor("ray", 2))
+    assert local == on_ray
+    assert _results(tmp_path / "local") == _results(tmp_path / "ray")
+    record = json.loads(next((tmp_path / "ray" / "cells" / "tasks").iterdir()).read_text())
+    assert record["executor"] == "ray"
