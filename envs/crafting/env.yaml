@@ -5,6 +5,11 @@ generator: grid
 exogenous: [ev_drift, ev_unequip]
 agent_init: ["handsfree(steve)"]
 max_steps: 40
+# the paper's dynamics-predicate categories (tab:ana:cat), for per-category rule F1 (nesyc bench categories)
+predicate_categories:
+  attribute: [isgrass, islog, isplanks, agent, moveable, static]
+  status: [inventory, equipped, handsfree, hypothetical]
+  spatiality: [at, agentat]
 grid: {rows: [3, 4], cols: [3, 4], type: static, agent_at: "agentat({l})"}
 items:                   # kind: PDDL type, how many, fluents at start ({o} the item, {l} a random cell)
   grass: {type: moveable, count: [1, 3], init: ["isgrass({o})", "at({o},{l})"]}

@@ -6,6 +6,12 @@ exogenous: [drift_move, drift_close, drift_switch_off]
 type_statics: {item: object}      # PDDL type -> static predicate (PDDL reserves the name "object")
 agent_init: [hand_empty]
 max_steps: 60
+# the paper's dynamics-predicate categories (tab:ana:cat), for per-category rule F1 (nesyc bench categories)
+predicate_categories:
+  attribute: [openable, container, pluggable, can_heat, can_cool, can_clean, pickupable, heatable, coolable,
+              cleanable, sliceable, toggleable, sharp, receptacle, object]
+  status: [holding, hand_empty, is_closed, is_locked, is_plugged_in, is_hot, is_cool, is_clean, is_sliced, is_on]
+  spatiality: [robot_at, at, above, next_to]
 
 settings:
   static: {}

@@ -10,6 +10,12 @@ exogenous: [ev_switch_off, ev_close, ev_move]
 type_statics: {thing: object}
 agent_init: [hand_empty]
 max_steps: 50
+# the paper's dynamics-predicate categories (tab:ana:cat), for per-category rule F1 (nesyc bench categories)
+predicate_categories:
+  attribute: [grabbable, can_open, has_switch, sittable, surface, container, drinkable, has_plug, lookable,
+              washer, object, room]
+  status: [holding, hand_empty, closed, switched_on, plugged_in, sitting, dirty, locked]
+  spatiality: [in_room, close_to, on, inside, sitting_on]
 placement:
   requires_any: ["surface({r})", "container({r})"]
   rules: [{if: "container({r})", atom: "inside({o},{r})"}]

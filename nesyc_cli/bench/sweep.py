@@ -4,7 +4,7 @@ A cell is a function of plain JSON parameters. Its file is `RESULTS/cells/EXPERI
 being a readable slug plus a hash of the parameters, so a rerun finds what is finished and computes
 only the rest (resume), and a changed parameter is a new cell. The function must depend on nothing
 but its parameters (seeded): then the local and the Ray executor give the same results, and only the
-timings, kept beside the result, differ.
+timings, kept beside the result (a cell's `timings` too), differ.
 """
 
 from __future__ import annotations
@@ -67,11 +67,14 @@ class SweepStats:
 
 
 def timed(function: Callable[[dict], dict], params: dict) -> dict:
-    """Run one cell; the worker's own CPU time is measured there, so load from others does not count."""
+    """Run one cell; the worker's own CPU time is measured there, so load from others does not count.
+    A result's `timings` (measurements that differ run to run) are kept beside it, not in it."""
     cpu, wall = time.process_time(), time.perf_counter()
     result = function(params)
+    timings = result.pop("timings", None)
     return {
         "result": result,
+        **({"timings": timings} if timings is not None else {}),
         "cpu_seconds": round(time.process_time() - cpu, 3),
         "wall_seconds": round(time.perf_counter() - wall, 3),
     }
@@ -94,14 +97,14 @@ def run_sweep(
         if kept is None:
             todo.append(index)
         else:
-            done[index] = kept["result"]
+            done[index] = _with_timings(kept)
     stats.skipped += len(done)
     start = time.perf_counter()
     with _progress(len(cells), len(done), cells[0].experiment if cells else "") as advance:
         for index, record in _execute(executor, function, [cells[i].params for i in todo]):
             cell = cells[todo[index]]
             _save(cell, record, executor, results)
-            done[todo[index]] = record["result"]
+            done[todo[index]] = _with_timings(record)
             stats.computed += 1
             stats.cpu_seconds += record["cpu_seconds"]
             stats.per_cell.append(
@@ -110,6 +113,10 @@ def run_sweep(
             advance()
     stats.wall_seconds += time.perf_counter() - start
     return [done[i] for i in range(len(cells))]
+
+
+def _with_timings(record: dict) -> dict:
+    return {**record["result"], "timings": record["timings"]} if "timings" in record else record["result"]
 
 
 def _kept(cell: Cell, results: Path) -> dict | None:

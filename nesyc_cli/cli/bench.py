@@ -255,3 +255,154 @@ def goals(
 
 def _split(text: str) -> list[str]:
     return [t.strip() for t in text.split(",") if t.strip()]
+
+
+RESULTS = typer.Option(
+    "bench-results",
+    "--results",
+    metavar="DIR",
+    help="Results folder: NAME.json, .md, .png, cells/ (one JSON per finished cell; reruns skip them), runs.jsonl.",
+)
+HELD_OUT_HELP = "Static episodes to run the learned rules on, kept fixed (SR/GC); 0 skips the runs."
+
+
+def _finish(name: str, rows: list[dict], folder, seed: int, stats, run_on, output: str | None) -> None:
+    from nesyc_cli.bench.experiments import save_experiment
+    from nesyc_cli.bench.sweep import record_invocation
+    from nesyc_cli.console import info
+    from nesyc_cli.formats.records import dumps_jsonl, write_output
+
+    for path in save_experiment(name, rows, folder):
+        info(f"wrote {path}")
+    record_invocation(folder, name, seed, stats, run_on)
+    info(f"cells: {stats.computed} run, {stats.skipped} kept from before; {stats.cpu_seconds:.1f} s CPU")
+    info((folder / f"{name}.md").read_text(encoding="utf-8"))
+    write_output(output, dumps_jsonl(rows))
+
+
+def _setup(output: str | None, results: str, executor: str, workers: int, address: str | None):
+    from pathlib import Path
+
+    from nesyc_cli.bench.sweep import Executor, SweepStats
+    from nesyc_cli.formats.records import check_writable
+
+    check_writable(output)
+    return Path(results), Executor(executor, workers, address), SweepStats()
+
+
+@app.command("rule-quality")
+def rule_quality(
+    env: list[str] = typer.Option(TEXT_ENVS, "--env", help="Environment (repeatable)."),
+    llm: str = typer.Option(
+        None, "--llm", metavar="MODEL", help="Also the llm and hybrid generators with this litellm model."
+    ),
+    episodes: int = typer.Option(3, "--episodes", "-n", min=0, help=HELD_OUT_HELP),
+    seed: int = options.SEED,
+    results: str = RESULTS,
+    executor: str = EXECUTOR,
+    address: str = ADDRESS,
+    workers: int = WORKERS,
+    output: str = typer.Option(None, "-o", "--output", metavar="FILE", help="Write the rows (JSONL) here."),
+) -> None:
+    """Rule quality per generator (paper Table 3 and its appendix table): TP/FP/TN/FN, precision,
+    recall, F1, specificity, accuracy and HI on held-out examples, rule F1 against the true rules and
+    SR/GC, after the first interpretation step and after the last.
+
+    \b
+      nesyc bench rule-quality --results results/
+      nesyc bench rule-quality --env household --llm ollama/llama3 --workers 2
+    """
+    from nesyc_cli.bench import experiments
+
+    folder, run_on, stats = _setup(output, results, executor, workers, address)
+    rows = experiments.run_rule_quality(env, llm, episodes, seed, folder, run_on, stats)
+    _finish("rule_quality", rows, folder, seed, stats, run_on, output)
+
+
+@app.command("categories")
+def categories(
+    env: list[str] = typer.Option(TEXT_ENVS, "--env", help="Environment (repeatable)."),
+    llm: str = typer.Option(
+        None, "--llm", metavar="MODEL", help="Also the llm and hybrid generators with this litellm model."
+    ),
+    episodes: int = typer.Option(3, "--episodes", "-n", min=0, help=HELD_OUT_HELP),
+    seed: int = options.SEED,
+    results: str = RESULTS,
+    executor: str = EXECUTOR,
+    address: str = ADDRESS,
+    workers: int = WORKERS,
+    output: str = typer.Option(None, "-o", "--output", metavar="FILE", help="Write the rows (JSONL) here."),
+) -> None:
+    """Rule F1 per dynamics-predicate category (Attribute, Status, Spatiality; the paper's
+    tab:ana:cat and fig:ana:cat), initial (first step) against updated (last step). Shares its cells
+    with rule-quality.
+
+    \b
+      nesyc bench categories --results results/
+    """
+    from nesyc_cli.bench import experiments
+
+    folder, run_on, stats = _setup(output, results, executor, workers, address)
+    rows = experiments.run_rule_quality(env, llm, episodes, seed, folder, run_on, stats)
+    _finish("categories", rows, folder, seed, stats, run_on, output)
+
+
+@app.command("ablations")
+def ablations(
+    env: list[str] = typer.Option(TEXT_ENVS, "--env", help="Environment (repeatable)."),
+    experiences: list[str] = typer.Option(
+        ["complete", "noisy"], "--experiences", metavar="SET", help="Seed sets (repeatable)."
+    ),
+    episodes: int = typer.Option(3, "--episodes", "-n", min=0, help=HELD_OUT_HELP),
+    seed: int = options.SEED,
+    results: str = RESULTS,
+    executor: str = EXECUTOR,
+    address: str = ADDRESS,
+    workers: int = WORKERS,
+    output: str = typer.Option(None, "-o", "--output", metavar="FILE", help="Write the rows (JSONL) here."),
+) -> None:
+    """Ablations of the learner (paper Table 5's layout): without label repair, without the STRIPS
+    typing prior, the safe bias against the general one; rule quality and SR/GC of the fixed rules.
+
+    \b
+      nesyc bench ablations --results results/
+      nesyc bench ablations --env household --experiences noisy -n 5
+    """
+    from nesyc_cli.bench import experiments
+    from nesyc_cli.bench.robustness import experience_file
+
+    for name in env:
+        for quality in experiences:
+            experience_file(name, quality)
+    folder, run_on, stats = _setup(output, results, executor, workers, address)
+    rows = experiments.run_ablations(env, experiences, episodes, seed, folder, run_on, stats)
+    _finish("ablations", rows, folder, seed, stats, run_on, output)
+
+
+@app.command("scaling")
+def scaling(
+    env: list[str] = typer.Option(TEXT_ENVS, "--env", help="Environment (repeatable)."),
+    sizes: list[int] = typer.Option(
+        [25, 50, 100, 200, 400],
+        "--examples",
+        min=1,
+        help="Numbers of seed-set examples to learn from (repeatable).",
+    ),
+    seed: int = options.SEED,
+    results: str = RESULTS,
+    executor: str = EXECUTOR,
+    address: str = ADDRESS,
+    workers: int = WORKERS,
+    output: str = typer.Option(None, "-o", "--output", metavar="FILE", help="Write the rows (JSONL) here."),
+) -> None:
+    """Induction CPU time and rule quality against the number of examples (a table and a plot).
+
+    \b
+      nesyc bench scaling --results results/
+      nesyc bench scaling --env household --examples 50 --examples 200
+    """
+    from nesyc_cli.bench import experiments
+
+    folder, run_on, stats = _setup(output, results, executor, workers, address)
+    rows = experiments.run_scaling(env, sizes, seed, folder, run_on, stats)
+    _finish("scaling", rows, folder, seed, stats, run_on, output)

@@ -1,0 +1,237 @@
+"""The induction experiments as sweeps of `rule_quality.quality_cell`: rule quality per generator
+(first against final interpretation step), per-category F1, ablations and scaling.
+
+Each `run_NAME` returns the table rows; `save_NAME` writes NAME.json, NAME.md and NAME.png citing the
+paper's table. Cells are shared: the categories reuse the rule-quality cells, so after one the other
+costs nothing.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+from nesyc_cli.bench.rule_quality import CATEGORIES, default_params, quality_cell, save
+from nesyc_cli.bench.sweep import Cell, Executor, SweepStats, run_sweep
+
+FIRST, FINAL = 1, 8  # rounds of generate-and-interpret: the first interpretation step, and the default
+
+PAPERS = {
+    "rule_quality": "Table 3 (tab:ana:llm) and appendix tab:model-performance: rule quality per model, "
+    "first interpretation step (B) against the final one (A)",
+    "categories": "Figure fig:ana:cat and appendix tab:comprehensive-scores: rule F1 per dynamics-predicate "
+    "category (tab:ana:cat), initial against updated",
+    "ablations": "Table 5 (tab:ana:ab): ablations (here: the learner's own switches; the LLM ablations need "
+    "--llm and the baselines' planners)",
+    "scaling": "no paper table: induction CPU time and rule quality against the number of examples",
+}
+
+# ablation name -> the induction settings it changes
+ABLATIONS: dict[str, dict] = {
+    "nesyc": {},
+    "w/o label repair": {"trust_labels": True},
+    "w/o STRIPS typing prior": {"typing": False},
+    "safe bias": {"bias": "safe"},
+}
+
+
+def _sweep(params: list[dict], results: Path, executor: Executor, stats: SweepStats):
+    # every induction experiment shares one cell folder, so equal parameters are computed once
+    cells = [Cell("induction", p) for p in params]
+    return run_sweep(cells, quality_cell, results, executor, stats)
+
+
+def _row(params: dict, result: dict, **labels) -> dict:
+    keep = ("examples", "rounds", "rules", "held_out", "f1", "f1_by_category", "run")
+    row = {**labels, "env": params["env"], "seed": params["seed"], **{k: result[k] for k in keep}}
+    return {**row, "induction_cpu_seconds": result["timings"]["induction_cpu_seconds"]}
+
+
+def generators(llm: str | None) -> list[tuple[str, str | None]]:
+    """(generator, model): the symbolic one, and the model-driven ones when a model is given."""
+    return [("symbolic", None)] + ([("llm", llm), ("hybrid", llm)] if llm else [])
+
+
+def run_rule_quality(
+    envs: Sequence[str], llm: str | None, episodes: int, seed: int, results: Path, executor, stats
+) -> list[dict]:
+    grid = [(env, g, m, step) for env in envs for g, m in generators(llm) for step in (FIRST, FINAL)]
+    params = [
+        default_params(env, generator=g, llm=m, itermax=step, episodes=episodes, seed=seed)
+        for env, g, m, step in grid
+    ]
+    done = _sweep(params, results, executor, stats)
+    return [
+        _row(p, r, generator=g if m is None else f"{g}:{m}", step="first" if step == FIRST else "final")
+        for (env, g, m, step), p, r in zip(grid, params, done, strict=True)
+    ]
+
+
+def rule_quality_markdown(rows: list[dict]) -> str:
+    head = "| Env | Generator | Step | TP | FP | TN | FN | Prec | Rec | F1 | Spec | Acc | HI | rule F1 | SR | GC |"
+    out = [head, "|" + "---|" * (head.count("|") - 1)]
+    for r in rows:
+        h, run = r["held_out"], r["run"]
+        out.append(
+            f"| {r['env']} | {r['generator']} | {r['step']} | {h['tp']} | {h['fp']} | {h['tn']} | {h['fn']} | "
+            f"{h['precision']} | {h['recall']} | {h['f1']} | {h['specificity']} | {h['accuracy']} | "
+            f"{h['hi']:.3f} | {100 * r['f1']['f1']:.1f} | {run.get('sr', '-')} | {run.get('gc', '-')} |"
+        )
+    out.append(
+        "\nHeld-out: preconditions on episodes the exploring expert collected under other seeds (admit = "
+        "predict success). rule F1: behavioural match against the env's true rules. SR/GC: the learned "
+        "rules kept fixed (norefine) on static episodes. Paper (ALFWorld, GPT-4, B → A): precision 66.5 → "
+        "65.7, recall 91.7 → 95.5, F1 77.1 → 77.8, specificity 53.7 → 50.0, accuracy 72.7 → 72.7, "
+        "HI 0.78 → 0.80."
+    )
+    return "\n".join(out) + "\n"
+
+
+def rule_quality_chart(rows: list[dict], path: Path) -> None:
+    labels = [f"{r['env']}\n{r['generator']}\n{r['step']}" for r in rows]
+    _bars(path, labels, {"held-out F1": [r["held_out"]["f1"] for r in rows],
+                         "rule F1": [100 * r["f1"]["f1"] for r in rows]}, "%")  # fmt: skip
+
+
+def categories_markdown(rows: list[dict]) -> str:
+    out = ["| Env | Generator | Step | " + " | ".join(c.title() for c in CATEGORIES) + " | all |"]
+    out.append("|" + "---|" * (4 + len(CATEGORIES)))
+    for r in rows:
+        cells = [_f1_cell(r["f1_by_category"][c]) for c in CATEGORIES]
+        out.append(
+            f"| {r['env']} | {r['generator']} | {r['step']} | "
+            + " | ".join(cells)
+            + f" | {_f1_cell(r['f1'])} |"
+        )
+    out.append(
+        "\nRule F1 (%) against the true rules of the rules that test (preconditions) or change (effects) a "
+        "predicate of the category; (matched/reference). Categories: `predicate_categories` in each env.yaml. "
+        "Paper (GPT-4, after): Attribute near 100, Status 97.4-100, Spatiality the most variable."
+    )
+    return "\n".join(out) + "\n"
+
+
+def _f1_cell(f1: dict) -> str:
+    return f"{100 * f1['f1']:.1f} ({f1['matched']}/{f1['reference']})" if f1["reference"] else "-"
+
+
+def categories_chart(rows: list[dict], path: Path) -> None:
+    labels = [f"{r['env']}\n{r['generator']}\n{r['step']}" for r in rows]
+    series = {c.title(): [100 * r["f1_by_category"][c]["f1"] for r in rows] for c in CATEGORIES}
+    _bars(path, labels, series, "rule F1 (%)")
+
+
+def run_ablations(
+    envs: Sequence[str], qualities: Sequence[str], episodes: int, seed: int, results: Path, executor, stats
+) -> list[dict]:
+    grid = [(env, q, name) for env in envs for q in qualities for name in ABLATIONS]
+    params = [
+        default_params(env, experiences=q, episodes=episodes, seed=seed, **ABLATIONS[name])
+        for env, q, name in grid
+    ]
+    done = _sweep(params, results, executor, stats)
+    return [
+        _row(p, r, ablation=n, experiences=q) for (env, q, n), p, r in zip(grid, params, done, strict=True)
+    ]
+
+
+def ablations_markdown(rows: list[dict]) -> str:
+    out = [
+        "| Env | Experiences | Variant | SR | GC | held-out F1 | HI | rule F1 | rules | CPU s |",
+        "|" + "---|" * 10,
+    ]
+    for r in rows:
+        run, h = r["run"], r["held_out"]
+        out.append(
+            f"| {r['env']} | {r['experiences']} | {r['ablation']} | {run.get('sr', '-')} | {run.get('gc', '-')} | "
+            f"{h['f1']} | {h['hi']:.3f} | {100 * r['f1']['f1']:.1f} | {r['rules']} | {r['induction_cpu_seconds']} |"
+        )
+    out.append(
+        "\nVariants: without label repair = `--trust-labels` (no example set aside as mislabelled); without "
+        "the STRIPS typing prior = `typing=False` (the deleted-precondition prior has no switch and stays); "
+        "safe bias = `--bias safe`. SR/GC: the learned rules kept fixed on static episodes. The paper's "
+        "Table 5 ablates l_sub and the ASP planner with LLM prompting, which needs a model."
+    )
+    return "\n".join(out) + "\n"
+
+
+def ablations_chart(rows: list[dict], path: Path) -> None:
+    labels = [f"{r['env']} {r['experiences']}\n{r['ablation']}" for r in rows]
+    _bars(path, labels, {"held-out F1": [r["held_out"]["f1"] for r in rows],
+                         "rule F1": [100 * r["f1"]["f1"] for r in rows]}, "%")  # fmt: skip
+
+
+def run_scaling(
+    envs: Sequence[str], sizes: Sequence[int], seed: int, results: Path, executor, stats
+) -> list[dict]:
+    grid = [(env, n) for env in envs for n in sizes]
+    params = [default_params(env, examples=n, episodes=0, seed=seed) for env, n in grid]
+    done = _sweep(params, results, executor, stats)
+    return [_row(p, r) for p, r in zip(params, done, strict=True)]
+
+
+def scaling_markdown(rows: list[dict]) -> str:
+    out = [
+        "| Env | examples | induction CPU s | rounds | rules | held-out F1 | HI | rule F1 |",
+        "|" + "---|" * 8,
+    ]
+    for r in rows:
+        h = r["held_out"]
+        out.append(
+            f"| {r['env']} | {r['examples']} | {r['induction_cpu_seconds']} | {r['rounds']} | {r['rules']} | "
+            f"{h['f1']} | {h['hi']:.3f} | {100 * r['f1']['f1']:.1f} |"
+        )
+    out.append("\nThe first N examples of each env's complete seed set; CPU time of the induction alone.")
+    return "\n".join(out) + "\n"
+
+
+def scaling_chart(rows: list[dict], path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (left, right) = plt.subplots(1, 2, figsize=(10, 3.6))
+    for env in dict.fromkeys(r["env"] for r in rows):
+        mine = [r for r in rows if r["env"] == env]
+        xs = [r["examples"] for r in mine]
+        left.plot(xs, [r["induction_cpu_seconds"] for r in mine], marker="o", label=env)
+        right.plot(xs, [100 * r["f1"]["f1"] for r in mine], marker="o", label=env)
+    left.set(xlabel="examples", ylabel="induction CPU s", title="time")
+    right.set(xlabel="examples", ylabel="rule F1 (%)", title="quality", ylim=(0, 100))
+    left.legend(frameon=False)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110, metadata={"Software": None})
+    plt.close(fig)
+
+
+def _bars(path: Path, labels: list[str], series: dict[str, list[float]], ylabel: str) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(max(5.0, 0.9 * len(labels) + 2), 3.8))
+    width = 0.8 / max(len(series), 1)
+    for i, (name, values) in enumerate(series.items()):
+        ax.bar([x + i * width for x in range(len(labels))], values, width, label=name)
+    ax.set_xticks([x + width * (len(series) - 1) / 2 for x in range(len(labels))], labels, fontsize=7)
+    ax.set_ylim(0, 105)
+    ax.set_ylabel(ylabel)
+    ax.legend(frameon=False, ncol=len(series), loc="upper center", bbox_to_anchor=(0.5, 1.15))
+    fig.tight_layout()
+    fig.savefig(path, dpi=110, metadata={"Software": None})
+    plt.close(fig)
+
+
+SAVERS = {
+    "rule_quality": (rule_quality_markdown, rule_quality_chart),
+    "categories": (categories_markdown, categories_chart),
+    "ablations": (ablations_markdown, ablations_chart),
+    "scaling": (scaling_markdown, scaling_chart),
+}
+
+
+def save_experiment(name: str, rows: list[dict], directory: Path) -> list[Path]:
+    markdown, chart = SAVERS[name]
+    return save(name, PAPERS[name], rows, markdown(rows), chart, directory)
