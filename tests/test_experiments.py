@@ -72,6 +72,65 @@ def test_bench_robustness_lays_out_table_2_and_resumes(results):
     assert first.stdout == "" and again.stdout.count("\n") == 3
 
 
+def _rows(results, name):
+    table = json.loads((results / f"{name}.json").read_text())
+    assert table["paper"] and (results / f"{name}.png").read_bytes()[:4] == b"\x89PNG"
+    assert table["paper"] in (results / f"{name}.md").read_text()
+    return table["rows"]
+
+
+def test_bench_rule_quality_measures_the_first_and_the_final_step(results):
+    _invoke("bench", "rule-quality", "--env", "crafting", "-n", "1", "--results", str(results))
+    first, final = _rows(results, "rule_quality")
+    assert (first["step"], first["rounds"], final["step"]) == ("first", 1, "final")
+    for row in (first, final):
+        h = row["held_out"]
+        assert h["tp"] + h["fn"] > 0 and h["tn"] + h["fp"] > 0
+        assert h["f1"] == round(100 * 2 * h["tp"] / (2 * h["tp"] + h["fp"] + h["fn"]), 1)
+        assert 0 < row["f1"]["matched"] <= row["f1"]["reference"]
+        assert row["run"]["episodes"] == 1 and 0 <= row["run"]["sr"] <= 100
+
+
+def test_bench_categories_reuses_the_rule_quality_cells(results):
+    result = _invoke("bench", "categories", "--env", "crafting", "-n", "1", "--results", str(results))
+    assert "cells: 0 run, 2 kept from before" in result.stderr
+    for row in _rows(results, "categories"):
+        per = row["f1_by_category"]
+        assert set(per) == {"attribute", "status", "spatiality"}
+        assert all(0 <= c["matched"] <= c["reference"] for c in per.values())
+    assert "| Attribute | Status | Spatiality |" in (results / "categories.md").read_text()
+
+
+def test_every_true_rule_but_pure_comparisons_has_a_category():
+    from nesyc_cli.bench.rule_quality import predicate_categories, rule_categories
+    from nesyc_cli.logic.rules import parse_rule
+
+    for env in ("household", "virtualhome", "crafting"):
+        categories = predicate_categories(env)
+        for rule in asp.load_rules(expert_rules(env, "static", 0)).rules:
+            if not rule_categories(rule, categories):
+                assert all(literal.is_comparison for literal in parse_rule(rule.text).conditions), rule.text
+
+
+def test_bench_ablations_label_repair_helps_on_noisy_labels(results):
+    args = ["bench", "ablations", "--env", "crafting", "-n", "0", "--results", str(results)]
+    _invoke(*args, "--experiences", "complete", "--experiences", "noisy")
+    rows = {(r["experiences"], r["ablation"]): r for r in _rows(results, "ablations")}
+    assert len(rows) == 8
+    repaired, trusted = rows[("noisy", "nesyc")], rows[("noisy", "w/o label repair")]
+    assert repaired["held_out"]["f1"] > trusted["held_out"]["f1"]
+    assert repaired["f1"]["f1"] > trusted["f1"]["f1"]
+    assert rows[("complete", "safe bias")]["rules"] > rows[("complete", "nesyc")]["rules"]
+
+
+def test_bench_scaling_learns_better_rules_from_more_examples(results):
+    args = ["bench", "scaling", "--env", "crafting", "--examples", "20", "--examples", "80"]
+    _invoke(*args, "--results", str(results))
+    small, large = _rows(results, "scaling")
+    assert (small["examples"], large["examples"]) == (20, 80)
+    assert large["f1"]["f1"] > small["f1"]["f1"] and small["induction_cpu_seconds"] > 0
+
+
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 
 
@@ -109,7 +168,8 @@ def test_the_report_opens_offline_in_chromium(results, tmp_path):
     text = page.read_text()
     assert "http://" not in text and "https://" not in text  # nothing fetched: it opens offline
     assert '<span class="del">- <span class="k">:-</span> <span class="p">action</span>' in text
-    assert text.count("data:image/gif;base64,") == 1 and text.count("data:image/png;base64,") == 2
+    assert text.count("data:image/gif;base64,") == 1  # made from the step pictures
+    assert text.count("data:image/png;base64,") == 1 + len(list(results.glob("*.png")))
     if CHROMIUM is None:
         pytest.skip("chromium is not installed (apt-get install -y chromium); the page was not opened")
     shot = tmp_path / "shot.png"
@@ -120,5 +180,7 @@ def test_the_report_opens_offline_in_chromium(results, tmp_path):
     pixels = __import__("matplotlib.image").image.imread(shot)[..., :3]
     assert (pixels < 0.5).mean() > 0.01  # text, tables and plots were drawn: not a blank page
     dom = _chromium("--dump-dom", page.as_uri(), profile=tmp_path / "p").stdout
-    assert 'data-rendered="tables=2 images=3 broken=0"' in dom
-    assert dom.count("<table>") == 2 and "crafting_2.diff" in dom
+    tables, images = text.count("<table>"), text.count("<img ")
+    assert tables >= 2 and images >= 3
+    assert f'data-rendered="tables={tables} images={images} broken=0"' in dom
+    assert dom.count("<table>") == tables and "crafting_2.diff" in dom

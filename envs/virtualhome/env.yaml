@@ -15,7 +15,7 @@ predicate_categories:
   attribute: [grabbable, can_open, has_switch, sittable, surface, container, drinkable, has_plug, lookable,
               washer, object, room]
   status: [holding, hand_empty, closed, switched_on, plugged_in, sitting, dirty, locked]
-  spatiality: [in_room, close_to, on, inside, sitting_on]
+  spatiality: [in_room, close_to, "on", inside, sitting_on]  # "on" quoted: YAML reads a bare on as true
 placement:
   requires_any: ["surface({r})", "container({r})"]
   rules: [{if: "container({r})", atom: "inside({o},{r})"}]
