@@ -131,6 +131,23 @@ def test_bench_scaling_learns_better_rules_from_more_examples(results):
     assert large["f1"]["f1"] > small["f1"]["f1"] and small["induction_cpu_seconds"] > 0
 
 
+def test_bench_phases_carries_rules_across_drifting_phases(results):
+    from nesyc_cli.bench.phases import phase_shifts
+
+    args = ["bench", "phases", "--env", "crafting", "--phases", "2", "-n", "1", "--zero-shot", "1"]
+    _invoke(*args, "--held-out", "2", "--results", str(results))
+    first, second = _rows(results, "phases")
+    assert (first["shift"], second["shift"]) == tuple(phase_shifts("crafting", 2)) and first["shift"] is None
+    assert first["delta"] is None and second["delta"] is not None
+    folder = results / "phases" / "crafting"
+    old, new = (asp.load_rule_file(str(folder / f"phase_{k}.lp")) for k in (1, 2))
+    from nesyc_cli.compare.diff import diff, render
+
+    assert (folder / "phase_2.diff").read_text() == render(diff(old, new))
+    assert second["rules"] == len(new.of_kind(asp.PRECONDITION, asp.ADD, asp.DELETE))
+    assert 0 < second["f1"]["matched"] <= second["f1"]["reference"]
+
+
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 
 
@@ -162,7 +179,7 @@ def test_the_report_opens_offline_in_chromium(results, tmp_path):
     (results / "phases").mkdir(exist_ok=True)
     (results / "phases" / "crafting_2.diff").write_text(
         "- :- action(pick(A,O,L),T), not holds(at(O,L),T).  % old\n+ holds(x(O),T+1) :- action(pick(A,O,L),T).\n"
-    )
+    )  # a diff of known text, to check its highlighting
     page = tmp_path / "report.html"
     _invoke("report", str(results), "--render", str(_render_folder(tmp_path)), "-o", str(page))
     text = page.read_text()

@@ -406,3 +406,56 @@ def scaling(
     folder, run_on, stats = _setup(output, results, executor, workers, address)
     rows = experiments.run_scaling(env, sizes, seed, folder, run_on, stats)
     _finish("scaling", rows, folder, seed, stats, run_on, output)
+
+
+@app.command("phases")
+def phases(
+    env: list[str] = typer.Option(TEXT_ENVS, "--env", help="Environment (repeatable)."),
+    count: int = typer.Option(8, "--phases", min=1, help="Phases per scenario (the paper has 8)."),
+    episodes: int = typer.Option(2, "--episodes", "-n", min=1, help="Episodes per phase."),
+    zero_shot: int = typer.Option(
+        3, "--zero-shot", min=0, help="Held-out static tasks for each phase's fixed rules; 0 skips them."
+    ),
+    held_out: int = typer.Option(
+        4, "--held-out", min=1, help="Held-out episodes whose examples the rule F1 is measured on."
+    ),
+    seed: int = options.SEED,
+    results: str = RESULTS,
+    executor: str = EXECUTOR,
+    address: str = ADDRESS,
+    workers: int = WORKERS,
+    output: str = typer.Option(None, "-o", "--output", metavar="FILE", help="Write the rows (JSONL) here."),
+) -> None:
+    """Continual phases: per phase SR/GC, zero-shot SR/GC on held-out tasks, rule F1 against the
+    phase's true rules and Δ; each phase's rules and diff as phases/ENV/phase_K.lp and .diff.
+
+    \b
+      nesyc bench phases --results results/
+      nesyc bench phases --env crafting --phases 4 -n 1 --workers 2
+    """
+    from nesyc_cli.bench import phases as scenario
+    from nesyc_cli.bench.sweep import Cell, record_invocation, run_sweep
+    from nesyc_cli.console import info
+    from nesyc_cli.formats.records import dumps_jsonl, write_output
+
+    folder, run_on, stats = _setup(output, results, executor, workers, address)
+    cells = [
+        Cell(
+            "phases",
+            {
+                "env": name,
+                "phases": count,
+                "episodes": episodes,
+                "zero_shot": zero_shot,
+                "held_out_examples": held_out,
+                "seed": seed,
+            },
+        )  # fmt: skip
+        for name in env
+    ]
+    rows = scenario.rows_of(run_sweep(cells, scenario.phases_cell, folder, run_on, stats), env)
+    for path in scenario.save(rows, folder):
+        info(f"wrote {path}")
+    record_invocation(folder, "phases", seed, stats, run_on)
+    info(scenario.markdown(rows))
+    write_output(output, dumps_jsonl({k: v for k, v in r.items() if k != "rule_file"} for r in rows))
