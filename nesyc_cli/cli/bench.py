@@ -170,7 +170,9 @@ def robustness(
         ["complete", "noisy", "imperfect"], "--experiences", metavar="SET", help="Seed sets (repeatable)."
     ),
     episodes: int = typer.Option(5, "--episodes", "-n", min=1, help="Episodes per seed and cell."),
-    seeds: int = typer.Option(3, "--seeds", min=1, help="Seeds per cell (the std is over seeds)."),
+    seeds: int = typer.Option(
+        3, "--seeds", min=1, help="Seeds per row (more than run's 1 on purpose: the std is over seeds)."
+    ),
     seed: int = options.SEED,
     results: str = typer.Option(
         "bench-results", "--results", metavar="DIR", help="Results folder: table2.*, cells/, runs.jsonl."
@@ -263,7 +265,10 @@ RESULTS = typer.Option(
     metavar="DIR",
     help="Results folder: NAME.json, .md, .png, cells/ (one JSON per finished cell; reruns skip them), runs.jsonl.",
 )
-HELD_OUT_HELP = "Static episodes to run the learned rules on, kept fixed (SR/GC); 0 skips the runs."
+HELD_OUT_HELP = (
+    "Static episodes to run the learned rules on, kept fixed (SR/GC); 0 skips the runs. Fewer than "
+    "run's 5 on purpose: each cell's point is its rules, the runs only check them."
+)
 
 
 def _finish(name: str, rows: list[dict], folder, seed: int, stats, run_on, output: str | None) -> None:
@@ -412,7 +417,9 @@ def scaling(
 def phases(
     env: list[str] = typer.Option(TEXT_ENVS, "--env", help="Environment (repeatable)."),
     count: int = typer.Option(8, "--phases", min=1, help="Phases per scenario (the paper has 8)."),
-    episodes: int = typer.Option(2, "--episodes", "-n", min=1, help="Episodes per phase."),
+    episodes: int = typer.Option(
+        2, "--episodes", "-n", min=1, help="Episodes per phase (fewer than run's 5 on purpose: 8 phases)."
+    ),
     zero_shot: int = typer.Option(
         3, "--zero-shot", min=0, help="Held-out static tasks for each phase's fixed rules; 0 skips them."
     ),
