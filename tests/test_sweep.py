@@ -5,6 +5,7 @@ import json
 import pytest
 
 from nesyc_cli.bench import tasks
+from nesyc_cli.bench.rule_quality import default_params, quality_cell
 from nesyc_cli.bench.sweep import Cell, Executor, SweepStats, run_sweep
 from nesyc_cli.errors import UsageError
 
@@ -69,3 +70,9 @@ def test_ray_gives_the_results_of_local_processes(tmp_path):
     assert _results(tmp_path / "local") == _results(tmp_path / "ray")
     record = json.loads(next((tmp_path / "ray" / "cells" / "tasks").iterdir()).read_text())
     assert record["executor"] == "ray"
+    # inductions too: their CPU times differ run to run, so they are kept beside the results
+    cells = [Cell("induction", default_params("crafting", examples=n, episodes=0)) for n in (20, 40)]
+    here = run_sweep(cells, quality_cell, tmp_path / "local", Executor("local", 1))
+    there = run_sweep(cells, quality_cell, tmp_path / "ray", Executor("ray", 2))
+    assert [r.pop("timings") and r for r in here] == [r.pop("timings") and r for r in there]
+    assert here[0]["rule_file"] != here[1]["rule_file"]
