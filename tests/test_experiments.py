@@ -125,9 +125,9 @@ def test_bench_ablations_label_repair_helps_on_noisy_labels(results):
 
 def test_bench_scaling_learns_better_rules_from_more_examples(results):
     args = ["bench", "scaling", "--env", "crafting", "--examples", "20", "--examples", "80"]
-    _invoke(*args, "--results", str(results))
-    small, large = _rows(results, "scaling")
-    assert (small["examples"], large["examples"]) == (20, 80)
+    _invoke(*args, "--examples", "1000", "--examples", "2000", "--results", str(results))
+    small, large, whole = _rows(results, "scaling")  # past the set's 87 examples, one row of them all
+    assert (small["examples"], large["examples"], whole["examples"]) == (20, 80, 87)
     assert large["f1"]["f1"] > small["f1"]["f1"] and small["induction_cpu_seconds"] > 0
 
 

@@ -167,7 +167,8 @@ def run_scaling(
     grid = [(env, n) for env in envs for n in sizes]
     params = [default_params(env, examples=n, episodes=0, seed=seed) for env, n in grid]
     done = _sweep(params, results, executor, stats)
-    return [_row(p, r) for p, r in zip(params, done, strict=True)]
+    rows = {(p["env"], r["examples"]): _row(p, r) for p, r in zip(params, done, strict=True)}
+    return list(rows.values())  # sizes past a seed set's end all learn from the whole set: one row
 
 
 def scaling_markdown(rows: list[dict]) -> str:
