@@ -98,6 +98,11 @@ def markdown(rows: list[dict]) -> str:
                 ]
             out.append(f"| {method} | " + " | ".join(cells) + " |")
         out.append("")
+    out.append(
+        "Paper (ALFWorld, SR complete / noisy / imperfect): NeSyC 90.9 / 90.9 / 84.9, CLMASP 97.0 / 69.7 / "
+        "54.6, ProgPrompt 72.7 / 48.5 / 48.5, AutoGen 54.6 / 54.6 / 57.6. CLMASP's rules here are degraded "
+        "to match each set (docs/experiments.md).\n"
+    )
     return "\n".join(out)
 
 
