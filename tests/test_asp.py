@@ -111,3 +111,35 @@ def test_a_batch_restricted_to_some_examples_answers_for_exactly_those():
     }
     assert part.adds[3] == {0: {"holding(mug)"}, 1: {"holding(cup)"}}
     assert whole.violations[0] == {1} and 2 in whole.adds[3]
+
+
+SCENE_RULES = """
+receptacle(X) :- container(X).
+:- action(put(O,R),T), not receptacle(R).
+:- action(put(O,R),T), not holds(holding(O),T), not lit.
+:- action(put(O,R),T), -fragile(O), #count { Y : container(Y) } < 2.
+holds(at(O,R),T+1) :- action(put(O,R),T), receptacle(R).
+"""
+
+
+def test_statics_stored_once_per_scene_give_the_same_answers_as_one_solve_per_example():
+    program = asp.load_rules(SCENE_RULES, "scene.lp")
+    kitchen = ["container(box)", "receptacle(shelf)", "-fragile(cup)", "lit"]
+    shed = ["container(box)", "container(bin)", "-fragile(cup)"]
+    rows = [
+        (["holding(cup)"], "put(cup,box)", kitchen),
+        ([], "put(cup,shelf)", kitchen),
+        (["holding(cup)"], "put(cup,bin)", kitchen),
+        (["holding(cup)"], "put(cup,bin)", shed),
+        ([], "put(cup,box)", shed),
+        (["holding(cup)"], "put(cup,shelf)", []),
+    ]
+    facts = asp.batch_facts(rows)
+    assert str(facts).count("container(") == 3  # two scenes with statics, each written once
+    outcome = asp.evaluate_batch(program.rules, facts)
+    blocked = {e for hits in outcome.violations.values() for e in hits}
+    added = {e: fluents for per in outcome.adds.values() for e, fluents in per.items()}
+    for i, (state, action, statics) in enumerate(rows):
+        admitted, adds, _ = asp.evaluate_one(program.text, state, action, statics)
+        assert (i not in blocked, added.get(i, set())) == (admitted, adds), i
+    assert outcome.violations == {0: set(), 1: {2, 5}, 2: {4}, 3: {0, 1, 2}, 4: set()}

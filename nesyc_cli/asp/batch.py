@@ -28,10 +28,19 @@ from nesyc_cli.errors import RuleError
 
 class _AddExampleArgument(cast.Transformer):
     """Give the atoms of example-dependent predicates an example argument, so one program evaluates all
-    examples at once. Atoms of the other predicates mean the same in every example and stay as they are."""
+    examples at once. Atoms of the other predicates mean the same in every example and stay as they are.
+    Atoms of `scene` predicates (statics, stored once per scene) get the scene variable instead, under
+    their scene name; `used_scene` says whether the statement needs the example's scene link."""
 
-    def __init__(self, variable: cast.AST, dependent: frozenset[tuple[str, int]] | None):
-        self.variable, self.dependent = variable, dependent
+    def __init__(
+        self,
+        variable: cast.AST,
+        dependent: frozenset[tuple[str, int]] | None,
+        scene: frozenset[tuple[str, int]] = frozenset(),
+    ):
+        self.variable, self.dependent, self.scene = variable, dependent, scene
+        self.scene_variable = variable.update(name=SCENE_VAR)
+        self.used_scene = False
 
     def visit_SymbolicAtom(self, node: cast.AST) -> cast.AST:
         term = node.symbol
@@ -47,13 +56,17 @@ class _AddExampleArgument(cast.Transformer):
             and term.symbol.type == clingo.SymbolType.Function
             and self._depends(term.symbol.name, len(term.symbol.arguments))
         ):
-            return node.update(symbol=cast.Function(term.location, term.symbol.name, [self.variable], 0))
+            fn = cast.Function(term.location, term.symbol.name, [], 0)
+            return node.update(symbol=self._extend(fn))
         return node
 
     def _depends(self, name: str, arity: int) -> bool:
         return self.dependent is None or (name, arity) in self.dependent
 
     def _extend(self, fn: cast.AST) -> cast.AST:
+        if (fn.name, len(fn.arguments)) in self.scene:
+            self.used_scene = True
+            return fn.update(name=SCENE_PREFIX + fn.name, arguments=[self.scene_variable, *fn.arguments])
         return fn.update(arguments=[self.variable, *fn.arguments])
 
 
@@ -76,27 +89,51 @@ class _Signatures(cast.Transformer):
 
 class Facts(str):
     """The facts text of a set of examples, knowing which predicates its statics use, and keeping the
-    solvers that have grounded it (one per clingo option set), so each batch starts from them."""
+    solvers that have grounded it (one per clingo option set), so each batch starts from them.
+
+    Statics are stored once per scene (a distinct set of statics), as `__s_NAME(SCENE,...)`, and each
+    example links to its scene with `__scene(EXAMPLE,SCENE)`."""
 
     signatures: frozenset[tuple[str, int]] = frozenset()
     solvers: dict[tuple[str, ...], Solver]
 
 
 _EXAMPLE_PREDICATES = frozenset({("holds", 2), ("action", 2)})
+SCENE_VAR = "NESYC_S"
+SCENE_PREFIX = "__s_"
 
 
 def batch_facts(examples: Iterable[tuple[Iterable[str], str | None, Iterable[str]]]) -> Facts:
-    """The facts of (state, action, statics) transitions, example i with example argument i."""
-    rows = list(examples)
-    facts = Facts("\n".join(example_facts(i, *row) for i, row in enumerate(rows)))
-    statics = {s for _, _, row_statics in rows for s in row_statics}
+    """The facts of (state, action, statics) transitions, example i with example argument i and a link to
+    the scene of its statics."""
+    scenes: dict[frozenset[str], int] = {}
+    parts = []
+    for i, (state, action, statics) in enumerate(examples):
+        key = frozenset(statics)
+        if key not in scenes:
+            scenes[key] = len(scenes)
+            parts.append(scene_facts(scenes[key], sorted(key)))
+        parts.append(example_facts(i, state, action, scene=scenes[key]))
+    facts = Facts("\n".join(parts))
     signatures = set()
-    for text in statics:
+    for text in set().union(*scenes):
         symbol = clingo.parse_term(text)
         signatures.add((symbol.name, len(symbol.arguments)))
     facts.signatures = frozenset(signatures)
     facts.solvers = {}
     return facts
+
+
+def scene_facts(scene: int, statics: Iterable[str]) -> str:
+    """The statics of one scene, with the scene argument added."""
+    parts = []
+    for s in statics:
+        sign, name = ("-", s[1:]) if s.startswith("-") else ("", s)
+        name, _, rest = name.partition("(")
+        parts.append(
+            f"{sign}{SCENE_PREFIX}{name}({scene},{rest}." if rest else f"{sign}{SCENE_PREFIX}{name}({scene})."
+        )
+    return " ".join(parts)
 
 
 @lru_cache(maxsize=1024)
@@ -132,13 +169,46 @@ def dependent_predicates(rules: Sequence[Rule], facts: str) -> frozenset[tuple[s
 _INDEX = "__NESYC_INDEX__"
 
 
+def _scene_layout(
+    rules: Sequence[Rule], facts: str
+) -> tuple[frozenset[tuple[str, int]], list[tuple[str, int, int]]]:
+    """The static predicates read from the scene facts, and (name, arity, rule index) of those that
+    background rules also derive: they stay per example, copied from the scene by a bridge rule."""
+    if not isinstance(facts, Facts):
+        return frozenset(), []
+    derived: dict[tuple[str, int], int] = {}
+    for index, rule in enumerate(rules):
+        if rule.kind == BACKGROUND:
+            for signature in _rule_signatures(rule.text, rule.origin)[0] & facts.signatures:
+                derived.setdefault(signature, index)
+    bridges = [(name, arity, index) for (name, arity), index in sorted(derived.items())]
+    return frozenset(facts.signatures - derived.keys()), bridges
+
+
+def _bridge(name: str, arity: int) -> str:
+    """The rule that copies a scene's static into each of its examples."""
+    args = "".join(f",NESYC_X{i}" for i in range(arity))
+    return (
+        f"{name}({EXAMPLE_VAR}{args}) :- __ex({EXAMPLE_VAR}); __scene({EXAMPLE_VAR},{SCENE_VAR}); "
+        f"{SCENE_PREFIX}{name}({SCENE_VAR}{args})."
+    )
+
+
+_INDEX = "__NESYC_INDEX__"
+
+
 @lru_cache(maxsize=100_000)
 def _batch_statements(
-    text: str, origin: str, kind: str, fluent: str | None, dependent: frozenset[tuple[str, int]] | None
+    text: str,
+    origin: str,
+    kind: str,
+    fluent: str | None,
+    dependent: frozenset[tuple[str, int]] | None,
+    scene: frozenset[tuple[str, int]],
 ) -> tuple[str, ...]:
     """One rule rewritten for batch evaluation, with a placeholder for its index (cached by text)."""
     pos = cast.Position("<batch>", 1, 1)
-    transformer = _AddExampleArgument(cast.Variable(cast.Location(pos, pos), EXAMPLE_VAR), dependent)
+    variable = cast.Variable(cast.Location(pos, pos), EXAMPLE_VAR)
     example_free = False
     if dependent is not None and kind == BACKGROUND:
         heads, bodies = _rule_signatures(text, origin)
@@ -155,7 +225,11 @@ def _batch_statements(
             body = "; ".join(str(b) for b in statement.body)
             out.append(f"__global_viol({_INDEX}) :- {body}." if constraint else str(statement))
             continue
-        body = "; ".join([f"__ex({EXAMPLE_VAR})"] + [str(transformer(b)) for b in statement.body])
+        transformer = _AddExampleArgument(variable, dependent, scene)
+        literals = [str(transformer(b)) for b in statement.body]
+        new_head = None if constraint or kind != BACKGROUND else str(transformer(head))
+        link = [f"__scene({EXAMPLE_VAR},{SCENE_VAR})"] if transformer.used_scene else []
+        body = "; ".join([f"__ex({EXAMPLE_VAR})", *link, *literals])
         if kind == PRECONDITION:
             out.append(f"__viol({EXAMPLE_VAR},{_INDEX}) :- {body}.")
         elif kind in (ADD, DELETE):
@@ -163,26 +237,40 @@ def _batch_statements(
         elif constraint:
             out.append(f"__bgviol({EXAMPLE_VAR},{_INDEX}) :- {body}.")
         else:
-            out.append(f"{transformer(head)} :- {body}.")
+            out.append(f"{new_head} :- {body}.")
     return tuple(out)
 
 
-def _batch_text(rules: Sequence[Rule], dependent: frozenset[tuple[str, int]] | None) -> tuple[str, list[int]]:
+def _batch_text(rules: Sequence[Rule], facts: str) -> tuple[str, list[int]]:
     """Rules rewritten so that violations and effects are reported per example and per rule index, and
     for each line of the text, the index of its rule."""
+    dependent = dependent_predicates(rules, facts)
+    scene, bridges = _scene_layout(rules, facts)
     out: list[str] = []
     owners: list[int] = []
     for index, rule in enumerate(rules):
-        for statement in _batch_statements(rule.text, rule.origin, rule.kind, rule.fluent, dependent):
+        for statement in _batch_statements(rule.text, rule.origin, rule.kind, rule.fluent, dependent, scene):
             out.append(statement.replace(_INDEX, str(index)))
             owners.append(index)
+    for name, arity, index in bridges:
+        out.append(_bridge(name, arity))
+        owners.append(index)
     out.append("#show __viol/2. #show __bgviol/2. #show __add/3. #show __delete/3. #show __global_viol/1.")
     return "\n".join(out), owners
 
 
-def example_facts(index: int, state: Iterable[str], action: str | None, statics: Iterable[str]) -> str:
-    """The interpretation of one transition, with the example argument added."""
+def example_facts(
+    index: int,
+    state: Iterable[str],
+    action: str | None,
+    statics: Iterable[str] = (),
+    scene: int | None = None,
+) -> str:
+    """The interpretation of one transition, with the example argument added: its statics inline, or a
+    link to its scene."""
     parts = [f"__ex({index})."]
+    if scene is not None:
+        parts.append(f"__scene({index},{scene}).")
     parts += [f"holds({index},{f},0)." for f in state]
     if action is not None:
         parts.append(f"action({index},{action},0).")
@@ -214,7 +302,7 @@ def evaluate_batch(
     """
     limits = current()
     template = _template(facts, tuple(options))
-    text, owners = _batch_text(rules, dependent_predicates(rules, facts))
+    text, owners = _batch_text(rules, facts)
     if only is not None:  # the other examples' atoms are grounded but no rule is instantiated for them
         text = text.replace(f"__ex({EXAMPLE_VAR})", f"__only({EXAMPLE_VAR})")
         text += "\n" + " ".join(f"__only({i})." for i in sorted(set(only)))
@@ -239,6 +327,7 @@ def _template(facts: str, options: tuple[str, ...]) -> Solver:
     if options not in templates:
         solver = Solver(options, Limits(seconds=None, ground_rules=None))
         solver.add_facts(facts, origin="<examples>")
+        solver.symbols(models=1)
         templates[options] = solver
     return templates[options]
 
