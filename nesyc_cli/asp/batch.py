@@ -96,6 +96,7 @@ class Facts(str):
 
     signatures: frozenset[tuple[str, int]] = frozenset()
     solvers: dict[tuple[str, ...], Solver]
+    size: int = 0  # examples
 
 
 _EXAMPLE_PREDICATES = frozenset({("holds", 2), ("action", 2)})
@@ -115,6 +116,7 @@ def batch_facts(examples: Iterable[tuple[Iterable[str], str | None, Iterable[str
             parts.append(scene_facts(scenes[key], sorted(key)))
         parts.append(example_facts(i, state, action, scene=scenes[key]))
     facts = Facts("\n".join(parts))
+    facts.size = len(parts) - len(scenes)
     signatures = set()
     for text in set().union(*scenes):
         symbol = clingo.parse_term(text)
@@ -255,8 +257,18 @@ def _batch_text(rules: Sequence[Rule], facts: str) -> tuple[str, list[int]]:
     for name, arity, index in bridges:
         out.append(_bridge(name, arity))
         owners.append(index)
-    out.append("#show __viol/2. #show __bgviol/2. #show __add/3. #show __delete/3. #show __global_viol/1.")
+    out.append(f"{_show_violations(len(rules), facts)} #show __bgviol/2. #show __add/3. #show __delete/3.")
+    out.append("#show __global_viol/1.")
     return "\n".join(out), owners
+
+
+def _show_violations(rules: int, facts: str) -> str:
+    """Violations shown as one number, rule index x examples + example, where it fits in clingo's
+    integers: reading a number costs a third of reading a function's name and arguments."""
+    stride = facts.size if isinstance(facts, Facts) else 0
+    if not stride or rules * stride >= 2**31:
+        return "#show __viol/2."
+    return f"#show NESYC_I*{stride}+{EXAMPLE_VAR} : __viol({EXAMPLE_VAR},NESYC_I)."
 
 
 def example_facts(
@@ -315,7 +327,7 @@ def evaluate_batch(
         template.restart(limits)
         template.add(text, origin="<rules>", describe=describe)
         template.ground([("base", [])])
-        return _outcome(rules, template.symbols(models=1))
+        return _outcome(rules, template.symbols(models=1), facts.size if isinstance(facts, Facts) else 0)
 
     deadline = None if limits.seconds is None else time.monotonic() + limits.seconds
     return run_in_child(work, deadline, limits)
@@ -332,11 +344,16 @@ def _template(facts: str, options: tuple[str, ...]) -> Solver:
     return templates[options]
 
 
-def _outcome(rules: Sequence[Rule], models: list[list[clingo.Symbol]]) -> BatchOutcome:
+def _outcome(rules: Sequence[Rule], models: list[list[clingo.Symbol]], stride: int) -> BatchOutcome:
     if not models:
         raise RuleError("the rules have no answer set on these examples; check their constraints and choices")
     outcome = BatchOutcome({i: set() for i in range(len(rules))}, {}, {}, set())
+    violations = outcome.violations
     for value in models[0]:
+        if value.type == _NUMBER:  # a violation, see _show_violations
+            rule, example = divmod(value.number, stride)
+            violations[rule].add(example)
+            continue
         args = value.arguments
         if value.name == "__viol":
             outcome.violations[args[1].number].add(args[0].number)
@@ -356,6 +373,7 @@ def _outcome(rules: Sequence[Rule], models: list[list[clingo.Symbol]]) -> BatchO
     return outcome
 
 
+_NUMBER = clingo.SymbolType.Number
 ADD_WINS = "-holds(F,T) :- __del(F,T), not holds(F,T)."
 
 

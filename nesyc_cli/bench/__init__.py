@@ -32,8 +32,9 @@ def _scoring(options: SpeedOptions) -> dict:
 def _describe_scoring(r: dict, verbose: int) -> list[str]:
     return [
         f"scoring: {r['rules']} rules x {r['examples']} examples: batch {r['batch_pairs_per_s']:,} pairs/s, "
-        f"one solve per example {r['exact_pairs_per_s']:,} pairs/s, ratio {r['ratio']}x "
-        f"(agreement {r['agreement']:.3f})"
+        f"one solve per example {r['exact_pairs_per_s']:,} pairs/s (CPU), ratio {r['ratio']}x CPU, "
+        f"{r['ratio_wall']}x wall (median of {r['rounds']} alternating rounds; batch "
+        f"{r['batch_cpu_seconds']:.3f} s CPU {r['batch_seconds']:.3f} s wall; agreement {r['agreement']:.3f})"
     ]
 
 
@@ -45,9 +46,27 @@ def _induction(options: SpeedOptions) -> dict:
 
 def _describe_induction(r: dict, verbose: int) -> list[str]:
     return [
-        f"induction: {name}: {row['examples']} examples -> {row['rules']} rules in {row['seconds']:.2f} s"
+        f"induction: {name}: {row['examples']} examples -> {row['rules']} rules in {row['cpu_seconds']:.2f} s "
+        f"CPU, {row['seconds']:.2f} s wall"
         for name, row in r["seed_sets"].items()
     ]
+
+
+def _scale(options: SpeedOptions) -> dict:
+    from nesyc_cli.bench import speed
+
+    return speed.induction_scale(seed=options.seed)
+
+
+def _describe_scale(r: dict, verbose: int) -> list[str]:
+    lines = []
+    for env, curve in r["envs"].items():
+        points = ", ".join(
+            f"{p['episodes']} ep/{p['examples']} ex {p['cpu_seconds']:.2f} s {p['peak_mb']:.0f} MB"
+            for p in curve["points"]
+        )
+        lines.append(f"induction scale: {env}: {points}; CPU grows as examples^{curve['exponent']}")
+    return lines
 
 
 def _envs(options: SpeedOptions) -> dict:
@@ -97,6 +116,7 @@ def _describe_tabletop(r: dict, verbose: int) -> list[str]:
 SPEED_ENTRIES: dict[str, SpeedEntry] = {
     "scoring": SpeedEntry(_scoring, _describe_scoring),
     "induction": SpeedEntry(_induction, _describe_induction),
+    "scale": SpeedEntry(_scale, _describe_scale),
     "envs": SpeedEntry(_envs, _describe_envs),
     "planning": SpeedEntry(_planning, _describe_planning),
     "tabletop": SpeedEntry(_tabletop, _describe_tabletop),

@@ -2,10 +2,24 @@
 
 from __future__ import annotations
 
+import math
+import os
 import random
+import resource
+import statistics
+import subprocess
+import sys
+import tempfile
 import time
+from collections.abc import Callable, Sequence
+from functools import partial
+from pathlib import Path
+from typing import TypeVar
 
+from nesyc_cli.errors import NesycError
 from nesyc_cli.formats.records import Example
+
+T = TypeVar("T")
 
 
 def synthetic_domain(n_examples: int, n_rules: int, seed: int = 0) -> tuple[str, list[Example]]:
@@ -55,40 +69,70 @@ def synthetic_domain(n_examples: int, n_rules: int, seed: int = 0) -> tuple[str,
     return "\n".join(rules[:n_rules]) + "\n", examples
 
 
+def cpu_seconds() -> float:
+    """CPU time of this process and of its finished children (batch solving runs in forked children)."""
+    own, children = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
+
+
+def _timed(work: Callable[[], T]) -> tuple[T, float, float]:
+    """work's result, wall seconds and CPU seconds."""
+    wall, cpu = time.perf_counter(), cpu_seconds()
+    result = work()
+    return result, time.perf_counter() - wall, cpu_seconds() - cpu
+
+
 def scoring_speed(
-    n_examples: int = 2000, n_rules: int = 40, exact_examples: int | None = None, seed: int = 0
+    n_examples: int = 2000,
+    n_rules: int = 40,
+    exact_examples: int | None = None,
+    seed: int = 0,
+    rounds: int = 2,
 ) -> dict:
-    """Batch scoring (one ground and solve) against one clingo solve per example, on the same data."""
+    """Batch scoring (one ground and solve) against one clingo solve per example, on the same data.
+
+    The two sides alternate (batch, exact, batch, exact, ...) so that a change in the machine's load
+    falls on both; each side reports the median of its rounds, in wall and CPU seconds."""
     from nesyc_cli import asp, scoring
 
     text, examples = synthetic_domain(n_examples, n_rules, seed)
     program = asp.load_rules(text, "<synthetic>")
-    started = time.perf_counter()
-    batch = scoring.evaluate(program, scoring.ExampleSet(examples))
-    batch_seconds = time.perf_counter() - started
     sample = examples[: exact_examples or n_examples]
-    started = time.perf_counter()
-    exact = scoring.evaluate(program, scoring.ExampleSet(sample), exact=True)
-    exact_seconds = time.perf_counter() - started
-    agree = sum(a.admitted == b.admitted for a, b in zip(batch, exact, strict=False))
+    sides: dict[str, Callable[[], list]] = {
+        "batch": lambda: scoring.evaluate(program, scoring.ExampleSet(examples)),
+        "exact": lambda: scoring.evaluate(program, scoring.ExampleSet(sample), exact=True),
+    }
+    runs: dict[str, list[tuple[float, float]]] = {"batch": [], "exact": []}
+    answers = {}
+    for _ in range(rounds):
+        for side, work in sides.items():
+            answers[side], wall, cpu = _timed(work)
+            runs[side].append((wall, cpu))
+    agree = sum(a.admitted == b.admitted for a, b in zip(answers["batch"], answers["exact"], strict=False))
     rules = len(program.rules)
-    batch_rate = rules * len(examples) / batch_seconds
-    exact_rate = rules * len(sample) / exact_seconds
+    wall = {side: statistics.median(w for w, _ in runs[side]) for side in runs}
+    cpu = {side: statistics.median(c for _, c in runs[side]) for side in runs}
+    pairs = {"batch": rules * len(examples), "exact": rules * len(sample)}
     return {
         "examples": len(examples),
         "rules": rules,
-        "batch_seconds": round(batch_seconds, 4),
+        "rounds": rounds,
+        "batch_seconds": round(wall["batch"], 4),
+        "batch_cpu_seconds": round(cpu["batch"], 4),
         "exact_examples": len(sample),
-        "exact_seconds": round(exact_seconds, 4),
-        "batch_pairs_per_s": round(batch_rate),
-        "exact_pairs_per_s": round(exact_rate),
-        "ratio": round(batch_rate / exact_rate, 1),
+        "exact_seconds": round(wall["exact"], 4),
+        "exact_cpu_seconds": round(cpu["exact"], 4),
+        "batch_pairs_per_s": round(pairs["batch"] / cpu["batch"]),
+        "exact_pairs_per_s": round(pairs["exact"] / cpu["exact"]),
+        "ratio": round(pairs["batch"] / cpu["batch"] / (pairs["exact"] / cpu["exact"]), 1),
+        "ratio_wall": round(pairs["batch"] / wall["batch"] / (pairs["exact"] / wall["exact"]), 1),
         "agreement": agree / len(sample),
     }
 
 
 def induction_speed(seed: int = 0) -> dict:
-    """Seconds to induce rules from each shipped seed set (parse with the facts backend, then induce)."""
+    """Wall and CPU seconds to induce rules from each shipped seed set (parse with the facts backend,
+    then induce)."""
     from nesyc_cli.data import data_path
     from nesyc_cli.formats.records import read_episodes
     from nesyc_cli.induction import InductionConfig, induce
@@ -97,14 +141,71 @@ def induction_speed(seed: int = 0) -> dict:
     out = {}
     for path in sorted(data_path("experiences").glob("*.jsonl")):
         examples = parse_episodes(read_episodes(str(path)), "facts", source_file=str(path))
-        started = time.perf_counter()
-        result = induce(examples, InductionConfig(seed=seed))
+        result, wall, cpu = _timed(partial(induce, examples, InductionConfig(seed=seed)))
         out[path.stem] = {
             "examples": len(examples),
             "rules": len(result.rules),
-            "seconds": round(time.perf_counter() - started, 3),
+            "seconds": round(wall, 3),
+            "cpu_seconds": round(cpu, 3),
         }
     return out
+
+
+SCALE_ENVS = ("household", "virtualhome")
+SCALE_EPISODES = (5, 10, 20, 40, 80)
+SCALE_COLLECT = {"fail_rate": 0.6, "explore": 0.3}  # as the shipped complete seed sets
+
+
+def induction_scale(
+    envs: Sequence[str] = SCALE_ENVS, episodes: Sequence[int] = SCALE_EPISODES, seed: int = 0
+) -> dict:
+    """`nesyc induce` on growing collected sets: CPU seconds, wall seconds and peak MB per point, each in a
+    fresh process, and the exponent of CPU time against examples (log-log least squares)."""
+    from nesyc_cli.envs.collect import collect
+    from nesyc_cli.formats.records import dumps_jsonl
+    from nesyc_cli.parsers import parse_episodes
+
+    out: dict = {"collect": {**SCALE_COLLECT, "seed": seed}, "envs": {}}
+    with tempfile.TemporaryDirectory(prefix="nesyc-scale-") as folder:
+        for env in envs:
+            points = []
+            for n in episodes:
+                collected = collect(env, episodes=n, seed=seed, **SCALE_COLLECT)  # type: ignore[arg-type]
+                examples = parse_episodes(collected, "facts", None, f"<{env}, {n} episodes>")
+                path = Path(folder) / f"{env}-{n}.jsonl"
+                path.write_text(dumps_jsonl(e.to_json() for e in examples))
+                points.append({"episodes": n, "examples": len(examples), **_induce_process(path, seed)})
+            out["envs"][env] = {"points": points, "exponent": growth_exponent(points)}
+    return out
+
+
+def _induce_process(path: Path, seed: int) -> dict:
+    """CPU seconds (with its forked children), wall seconds and peak MB of one `nesyc induce`."""
+    argv = [sys.executable, "-m", "nesyc_cli", "induce", str(path), "--seed", str(seed), "-o", os.devnull]
+    started = time.perf_counter()
+    process = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    assert process.stderr is not None
+    error = process.stderr.read()
+    _, status, usage = os.wait4(process.pid, 0)
+    process.returncode = os.waitstatus_to_exitcode(status)
+    if process.returncode:
+        raise NesycError(f"nesyc induce {path.name} failed: {error.decode().strip()}")
+    return {
+        "cpu_seconds": round(usage.ru_utime + usage.ru_stime, 3),
+        "seconds": round(time.perf_counter() - started, 3),
+        "peak_mb": round(usage.ru_maxrss / 1024, 1),
+    }
+
+
+def growth_exponent(points: Sequence[dict], x: str = "examples", y: str = "cpu_seconds") -> float | None:
+    """The slope of log y against log x: 1 is linear growth, below 1 slower."""
+    pairs = [(math.log(p[x]), math.log(p[y])) for p in points if p[x] > 0 and p[y] > 0]
+    if len(pairs) < 2 or len({a for a, _ in pairs}) < 2:
+        return None
+    mean_x = sum(a for a, _ in pairs) / len(pairs)
+    mean_y = sum(b for _, b in pairs) / len(pairs)
+    slope = sum((a - mean_x) * (b - mean_y) for a, b in pairs) / sum((a - mean_x) ** 2 for a, _ in pairs)
+    return round(slope, 2)
 
 
 def env_speed(seed: int = 0, steps: int = 2000) -> dict:

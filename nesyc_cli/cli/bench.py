@@ -40,6 +40,7 @@ def speed(
       nesyc bench speed
       nesyc bench speed --only scoring --examples 5000 -o speed.jsonl
       nesyc bench speed --only planning -v
+      nesyc bench speed --only scale  # induce on 5..80 collected episodes: CPU, peak MB, growth
     """
     from nesyc_cli.console import info, status
     from nesyc_cli.formats.records import check_writable, write_output
