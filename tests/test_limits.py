@@ -135,6 +135,13 @@ def test_plan_stops_at_the_ground_limit_and_names_the_rule(tmp_path):
     )
 
 
+def test_a_rule_without_example_atoms_is_grounded_once_not_once_per_example(runner, tmp_path):
+    path = _lp(tmp_path, "many.lp", "p(1..100000).\n:- action(pick_up(O,L),T), not holds(at(O,L),T).\n")
+    result = runner.invoke(app, ["score", path, EXAMPLES, "--ground-limit", "150000", "--json"])
+    assert result.exit_code == 0, result.stderr  # six examples: 600,000 ground rules if once per example
+    assert json.loads(result.stdout)["examples"] == 6
+
+
 def test_loading_a_rule_file_grounds_nothing(tmp_path):
     program = asp.load_rules("p(1..100000000).\nq(X,Y) :- p(X), p(Y).\n", "big.lp")  # a safety check only
     assert [r.text for r in program.rules] == ["p(1..100000000).", "q(X,Y) :- p(X), p(Y)."]
