@@ -186,7 +186,11 @@ def test_every_long_command_takes_v(path):
         (["parse", "x.jsonl", "--parser"], "'--parser' / '-p'", "'facts', 'template', 'llm'"),
         (["refine", "r.lp", "x.jsonl", "--parser"], "'--parser' / '-p'", "'facts', 'template', 'llm'"),
         (["parse", "x.jsonl", "--source"], "'--source'", "'T', 'M'"),
-        (["bench", "speed", "--only"], "'--only'", "'scoring', 'induction', 'scale', 'envs', 'planning', 'tabletop'"),
+        (
+            ["bench", "speed", "--only"],
+            "'--only'",
+            "'scoring', 'induction', 'scale', 'envs', 'planning', 'tabletop'",
+        ),
     ],
 )
 def test_choices_reject_other_values_with_one_message(runner, args, label, choices):

@@ -351,8 +351,8 @@ def _outcome(rules: Sequence[Rule], models: list[list[clingo.Symbol]], stride: i
     violations = outcome.violations
     for value in models[0]:
         if value.type == _NUMBER:  # a violation, see _show_violations
-            rule, example = divmod(value.number, stride)
-            violations[rule].add(example)
+            index, example = divmod(value.number, stride)
+            violations[index].add(example)
             continue
         args = value.arguments
         if value.name == "__viol":

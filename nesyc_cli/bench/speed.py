@@ -106,8 +106,8 @@ def scoring_speed(
     answers = {}
     for _ in range(rounds):
         for side, work in sides.items():
-            answers[side], wall, cpu = _timed(work)
-            runs[side].append((wall, cpu))
+            answers[side], wall_seconds, spent = _timed(work)
+            runs[side].append((wall_seconds, spent))
     agree = sum(a.admitted == b.admitted for a, b in zip(answers["batch"], answers["exact"], strict=False))
     rules = len(program.rules)
     wall = {side: statistics.median(w for w, _ in runs[side]) for side in runs}
