@@ -12,12 +12,14 @@ def test_growth_exponent_is_the_log_log_slope():
 
 
 def test_the_induction_scale_curve_runs_nesyc_induce_on_growing_collected_sets():
+    ballast = b"x" * (200 * 2**20)  # resident here: the measured process's peak must not count it
     result = speed.induction_scale(envs=("crafting",), episodes=(1, 3))
+    del ballast
     assert result["collect"] == {"fail_rate": 0.6, "explore": 0.3, "seed": 0}
     points = result["envs"]["crafting"]["points"]
     assert [p["episodes"] for p in points] == [1, 3]
     assert points[0]["examples"] < points[1]["examples"]
-    assert all(p["cpu_seconds"] > 0 and p["peak_mb"] > 10 for p in points)
+    assert all(p["cpu_seconds"] > 0 and 10 < p["peak_mb"] < 150 for p in points)
     assert isinstance(result["envs"]["crafting"]["exponent"], float)
 
 

@@ -24,6 +24,8 @@ from nesyc_cli.asp.program import (
 )
 from nesyc_cli.asp.solver import Solver, solve_text
 from nesyc_cli.errors import RuleError
+from nesyc_cli.logic.rules import Literal, parse_rule
+from nesyc_cli.logic.terms import Term, TermSyntaxError
 
 
 class _AddExampleArgument(cast.Transformer):
@@ -209,6 +211,11 @@ def _batch_statements(
     scene: frozenset[tuple[str, int]],
 ) -> tuple[str, ...]:
     """One rule rewritten for batch evaluation, with a placeholder for its index (cached by text)."""
+    if kind != BACKGROUND:
+        body = _plain_body(text, dependent, scene)
+        if body is not None:
+            head = f"__viol({EXAMPLE_VAR},{_INDEX})" if kind == PRECONDITION else _effect_head(kind, fluent)
+            return (f"{head} :- {body}.",)
     pos = cast.Position("<batch>", 1, 1)
     variable = cast.Variable(cast.Location(pos, pos), EXAMPLE_VAR)
     example_free = False
@@ -235,12 +242,53 @@ def _batch_statements(
         if kind == PRECONDITION:
             out.append(f"__viol({EXAMPLE_VAR},{_INDEX}) :- {body}.")
         elif kind in (ADD, DELETE):
-            out.append(f"__{kind}({EXAMPLE_VAR},{_INDEX},{fluent}) :- {body}.")
+            out.append(f"{_effect_head(kind, fluent)} :- {body}.")
         elif constraint:
             out.append(f"__bgviol({EXAMPLE_VAR},{_INDEX}) :- {body}.")
         else:
             out.append(f"{new_head} :- {body}.")
     return tuple(out)
+
+
+def _effect_head(kind: str, fluent: str | None) -> str:
+    return f"__{kind}({EXAMPLE_VAR},{_INDEX},{fluent})"
+
+
+def _plain_body(
+    text: str, dependent: frozenset[tuple[str, int]] | None, scene: frozenset[tuple[str, int]]
+) -> str | None:
+    """The batch body of a rule in the plain subset (the learner's rules: atoms, `not`, comparisons),
+    rewritten as data, ten times faster than through clingo's AST; None for any other rule."""
+    try:
+        rule = parse_rule(text)
+    except TermSyntaxError:
+        return None
+    linked = False
+    literals = []
+    for literal in rule.body:
+        if not literal.is_comparison:
+            atom, in_scene = _with_example(literal.atom, dependent, scene)
+            literal = Literal(atom, literal.negated)
+            linked |= in_scene
+        literals.append(str(literal))
+    link = [f"__scene({EXAMPLE_VAR},{SCENE_VAR})"] if linked else []
+    return "; ".join([f"__ex({EXAMPLE_VAR})", *link, *literals])
+
+
+def _with_example(
+    atom: Term, dependent: frozenset[tuple[str, int]] | None, scene: frozenset[tuple[str, int]]
+) -> tuple[Term, bool]:
+    """The atom as _AddExampleArgument rewrites it, and whether it reads a scene."""
+    negated = atom.name == "-" and len(atom.args) == 1 and isinstance(atom.args[0], Term)
+    fn = atom.args[0] if negated else atom
+    if dependent is not None and fn.signature not in dependent:
+        return atom, False
+    in_scene = fn.signature in scene
+    if in_scene:
+        fn = Term(SCENE_PREFIX + fn.name, (Term(SCENE_VAR), *fn.args))
+    else:
+        fn = Term(fn.name, (Term(EXAMPLE_VAR), *fn.args))
+    return (Term("-", (fn,)) if negated else fn), in_scene
 
 
 def _batch_text(rules: Sequence[Rule], facts: str) -> tuple[str, list[int]]:

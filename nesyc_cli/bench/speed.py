@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import atexit
 import math
 import os
 import random
@@ -181,20 +182,55 @@ def induction_scale(
 
 def _induce_process(path: Path, seed: int) -> dict:
     """CPU seconds (with its forked children), wall seconds and peak MB of one `nesyc induce`."""
-    argv = [sys.executable, "-m", "nesyc_cli", "induce", str(path), "--seed", str(seed), "-o", os.devnull]
-    started = time.perf_counter()
-    process = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-    assert process.stderr is not None
-    error = process.stderr.read()
-    _, status, usage = os.wait4(process.pid, 0)
-    process.returncode = os.waitstatus_to_exitcode(status)
-    if process.returncode:
-        raise NesycError(f"nesyc induce {path.name} failed: {error.decode().strip()}")
+    with tempfile.NamedTemporaryFile("r", suffix=".peak") as peak:
+        run = "from nesyc_cli.bench.speed import measured_main; measured_main()"
+        argv = [
+            sys.executable,
+            "-c",
+            run,
+            peak.name,
+            "induce",
+            str(path),
+            "--seed",
+            str(seed),
+            "-o",
+            os.devnull,
+        ]
+        started = time.perf_counter()
+        process = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+        assert process.stderr is not None
+        error = process.stderr.read()
+        _, status, usage = os.wait4(process.pid, 0)
+        process.returncode = os.waitstatus_to_exitcode(status)
+        if process.returncode:
+            raise NesycError(f"nesyc induce {path.name} failed: {error.decode().strip()}")
+        peak_kb = int(peak.read() or 0)
     return {
         "cpu_seconds": round(usage.ru_utime + usage.ru_stime, 3),
         "seconds": round(time.perf_counter() - started, 3),
-        "peak_mb": round(usage.ru_maxrss / 1024, 1),
+        "peak_mb": round(peak_kb / 1024, 1),
     }
+
+
+def measured_main() -> None:
+    """`nesyc ARGS` (sys.argv[2:]) that writes its peak resident KB, its own or a forked child's, to the
+    file sys.argv[1]. The process's own high-water mark is read from /proc where it exists: ru_maxrss
+    would also count the memory of the process that spawned it."""
+    out, sys.argv = sys.argv[1], ["nesyc", *sys.argv[2:]]
+
+    def report() -> None:
+        peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+        try:
+            with open("/proc/self/status") as status:
+                own = next(int(line.split()[1]) for line in status if line.startswith("VmHWM:"))
+        except (OSError, StopIteration):
+            own = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+        Path(out).write_text(str(max(peak, own)))
+
+    atexit.register(report)
+    from nesyc_cli.cli import main
+
+    main()
 
 
 def growth_exponent(points: Sequence[dict], x: str = "examples", y: str = "cpu_seconds") -> float | None:
