@@ -189,7 +189,7 @@ def test_every_long_command_takes_v(path):
         (
             ["bench", "speed", "--only"],
             "'--only'",
-            "'scoring', 'induction', 'envs', 'planning', 'planning-scale', 'tabletop'",
+            "'scoring', 'induction', 'scale', 'envs', 'planning', 'planning-scale', 'tabletop'",
         ),
     ],
 )

@@ -53,6 +53,7 @@ def speed(
       nesyc bench speed
       nesyc bench speed --only scoring --examples 5000 -o speed.jsonl
       nesyc bench speed --only planning -v
+      nesyc bench speed --only scale  # induce on 5..80 collected episodes: CPU, peak MB, growth
       nesyc bench speed --only planning-scale --plan-timeout 10 -o scale.jsonl
     """
     from nesyc_cli.console import info, status
