@@ -22,6 +22,14 @@ class Method(StrEnum):
     NESYC = "nesyc"
     CLMASP = "clmasp"
     NOREFINE = "norefine"
+    LLM_PLANNER = "llm-planner"
+    REACT = "react"
+    REFLEXION = "reflexion"
+    AUTOGEN = "autogen"
+    PROGPROMPT = "progprompt"
+    NESYC_NAIVE = "nesyc-naive"
+    NESYC_COT = "nesyc-cot"
+    NESYC_SYMBCOT = "nesyc-symbcot"
 
 
 class Generator(StrEnum):
@@ -47,6 +55,7 @@ class Source(StrEnum):
 
 
 SETTINGS = tuple(s.value for s in Setting)
+OFFLINE_METHODS = (Method.NESYC, Method.CLMASP, Method.NOREFINE)  # the methods that need no model
 
 
 Choice = TypeVar("Choice", bound=StrEnum)

@@ -97,6 +97,135 @@ class LLMServer:
         return [r["messages"][-1]["content"] for r in self.requests if r.get("messages")]
 
 
+# ---------------------------------------------------------------- scripted models for the baselines
+
+
+def _split_top(text: str) -> list[str]:
+    """Atoms of a comma-separated list, commas inside parentheses kept."""
+    out, depth, current = [], 0, ""
+    for char in text:
+        depth += (char == "(") - (char == ")")
+        if char == "," and depth == 0:
+            out.append(current.strip())
+            current = ""
+        else:
+            current += char
+    return [a for a in [*out, current.strip()] if a and not a.startswith("(")]
+
+
+class Competent:
+    """A model that reads the state from the prompt and answers correctly: it replays the observations of
+    the episode's trace through the env's templates, reads the goal from the task, plans with the env's
+    expert rules (or the rules in the prompt) and answers in the format the prompt asks for."""
+
+    def __init__(self, env_name: str):
+        from nesyc_cli import asp
+        from nesyc_cli.envs import load_templates
+        from nesyc_cli.envs.ground_truth import expert_rules
+        from nesyc_cli.parsers.goal_parser import goal_parser
+
+        self.templates = load_templates(env_name)
+        self.expert = asp.load_rules(expert_rules(env_name, "static", 0), "<competent model>")
+        self.goals = goal_parser(env_name)
+
+    def __call__(self, request: dict) -> Play:
+        return reply(self.answer(request["messages"][-1]["content"]))
+
+    def answer(self, user: str) -> str:
+        if "Action rules (ASP" in user:
+            return self._model_plan(user)
+        if "Complete the program" in user:
+            return self._program(user)
+        if '"Reflection:' in user:
+            return "Reflection: I should check each command's preconditions before I act."
+        if '"Verdict: ok"' in user:
+            return "Verdict: ok"
+        trace = user.split("## Current task\n")[-1].split("\n\n")[0]  # the trace has no blank line
+        plan = self._commands(*self._replay(trace))
+        if "numbered plan" in user:
+            return "\n".join(f"{n}. {c}" for n, c in enumerate(plan, start=1))
+        first = plan[0] if plan else "look around"
+        if '"Thought:' in user:
+            return f"Thought: the next step towards the task is {first}.\nAction: {first}"
+        return f"Action: {first}"
+
+    def _replay(self, trace: str) -> tuple[set[str], set[str], str]:
+        from nesyc_cli.agent.agent import _split_task
+
+        state: set[str] = set()
+        statics: set[str] = set()
+        task = ""
+        for line in trace.strip().splitlines():
+            if line.startswith("Your task is to: "):
+                task = line[len("Your task is to: ") :]
+                continue
+            if line.startswith(("> ", "!")) or not line.strip():
+                continue
+            text, announced = _split_task(line.removeprefix("Observation: "))
+            parsed = self.templates.apply(text, state, statics)
+            state, statics = parsed.state, parsed.statics
+            task = announced or task
+        return state, statics, task
+
+    def _plan(self, program, state: set[str], statics: set[str], goal: list[str]) -> list[str]:
+        from nesyc_cli.planning import planner
+
+        return list(planner.plan(program, state, statics, goal, 30, 20.0).actions) if goal else []
+
+    def _commands(self, state: set[str], statics: set[str], task: str) -> list[str]:
+        goal = self.goals.parse(task, state | statics) or []
+        actions = self._plan(self.expert, state, statics, goal)
+        return [self.templates.render_action(a) or a for a in actions]
+
+    def _program(self, user: str) -> str:
+        observation = user.split("What the robot sees now:\n")[1].split("\n\nTask: ")[0]
+        task = user.split("\n\nTask: ")[1].split("\n")[0]
+        parsed = self.templates.apply(observation, set(), set())
+        goal = self.goals.parse(task, parsed.state | parsed.statics) or []
+        actions = self._plan(self.expert, parsed.state, parsed.statics, goal)
+        if not actions:
+            return "    pass"
+        # the first call behind an assertion that does not hold yet, so its recovery runs it
+        lines = [f"    assert({goal[0]}) else: {actions[0]}", *(f"    {a}" for a in actions[1:])]
+        return "```python\n" + "\n".join(lines) + "\n```"
+
+    def _model_plan(self, user: str) -> str:
+        from nesyc_cli import asp
+
+        def field(name: str) -> list[str]:
+            line = next((x for x in user.splitlines() if x.startswith(name + ": ")), "")
+            return _split_top(line[len(name) + 2 :])
+
+        rules_text = user.split("\n", 1)[1].split("\nState: ")[0]
+        rules_text = "\n".join(x for x in rules_text.splitlines() if x.startswith((":-", "holds", "-holds")))
+        state, statics, goal = set(field("State")), set(field("Static facts")), field("Goal")
+        actions = self._plan(asp.load_rules(rules_text, "<prompt>"), state, statics, goal) if rules_text else []
+        actions = actions or self._plan(self.expert, state, statics, goal)
+        return "Let me work through the rules.\nPlan:\n" + "\n".join(actions)
+
+
+CONFUSED_REPLIES = (
+    "I am not sure what to do here.",
+    "Thought: maybe fly.\nAction: fly to the moon",
+    "1. dance\n2. sing a song",
+    "Plan:\nteleport(me)\nfly",
+    "```python\n    assert(happy(me)) else: jump(high)\n    wave(hands)\n```",
+    "Verdict: revise\nAdvice: do something else",
+    "",
+)
+
+
+class Confused:
+    """A model that answers wrongly or in a bad format, in turn."""
+
+    def __init__(self) -> None:
+        self.count = 0
+
+    def __call__(self, request: dict) -> Play:
+        self.count += 1
+        return reply(CONFUSED_REPLIES[(self.count - 1) % len(CONFUSED_REPLIES)])
+
+
 def _handler_for(server: LLMServer) -> type[BaseHTTPRequestHandler]:
     class Handler(BaseHTTPRequestHandler):
         protocol_version = "HTTP/1.1"

@@ -84,6 +84,9 @@ class EpisodeResult:
     note: str = ""
     seed_group: int = 0
     bitten: bool = False  # a rule shift broke the plan the fixed rules would follow (the env's info)
+    requests: int = 0  # model requests and tokens the episode cost (the runner counts them)
+    prompt_tokens: int = 0
+    completion_tokens: int = 0
 
     def to_json(self) -> dict:
         return {
@@ -101,6 +104,9 @@ class EpisodeResult:
             "seconds": round(self.seconds, 3),
             "note": self.note,
             "bitten": self.bitten,
+            "requests": self.requests,
+            "prompt_tokens": self.prompt_tokens,
+            "completion_tokens": self.completion_tokens,
         }
 
 

@@ -138,6 +138,9 @@ class RunReport:
             "refinements": sum(r.refinements for r in self.episodes),
             "failed_actions": sum(r.failed_actions for r in self.episodes),
             "bite_rate": round(statistics.mean(r.bitten for r in self.episodes), 2) if self.episodes else 0.0,
+            "requests": sum(r.requests for r in self.episodes),
+            "prompt_tokens": sum(r.prompt_tokens for r in self.episodes),
+            "completion_tokens": sum(r.completion_tokens for r in self.episodes),
             "rules_before": first.rules_before if first else 0,
             "rules_after": self.episodes[-1].rules_after if first else 0,
         }
@@ -147,21 +150,28 @@ def run(config: RunConfig, say: Reporter | None = None, llm_client=None) -> RunR
     """Run one method for `episodes` episodes under each of `seeds` consecutive seeds."""
     from nesyc_cli.envs import make_env
 
+    from nesyc_cli import baselines
+
     config.agent.validate()
     say = say or Reporter()
     method, env_name, setting = config.method, config.env, config.setting
+    baselines.check_model(method, llm_client)
     report = RunReport(env_name, setting, method, config.run_seeds)
-    examples = [] if method == Method.CLMASP else seed_examples(env_name, config.experiences)
+    acts_on_text = method in baselines.TEXT_METHODS
+    no_examples = method == Method.CLMASP or acts_on_text
+    examples = [] if no_examples else seed_examples(env_name, config.experiences)
     for group, run_seed in enumerate(report.seeds):
-        text = starting_rules(env_name, method, examples, config.rules, run_seed, config.agent)
-        origin = config.rules or f"<starting rules of {env_name}>"
-        agent = Agent(env_name, text, examples, config.agent, run_seed, say, llm_client, origin)
+        agent = _agent(config, examples, run_seed, say, llm_client)
         env = make_env(env_name, setting, **config.env_kwargs)
         try:
             for index in range(config.episodes):
                 episode_id = f"{env_name}/{setting}/{method}/s{run_seed}/{index:04d}"
                 say(EPISODES, f"{episode_id}: {method} with {rule_count(agent.rules)} rules")
+                before = _usage(llm_client)
                 result = agent.run_episode(env, episode_seed(run_seed, index), episode_id)
+                result.requests, result.prompt_tokens, result.completion_tokens = (
+                    now - then for now, then in zip(_usage(llm_client), before, strict=True)
+                )
                 result.seed_group = group
                 report.episodes.append(result)
                 say(EPISODES, _outcome(result))
@@ -169,6 +179,27 @@ def run(config: RunConfig, say: Reporter | None = None, llm_client=None) -> RunR
             env.close()
         report.final_rules, report.final_rule_file = agent.rules, agent.rules_text
     return report
+
+
+def _agent(config: RunConfig, examples: list[Example], run_seed: int, say: Reporter, llm_client):
+    """NeSyC's agent, a text baseline, or NeSyC with a model planner (paper Table 5)."""
+    from nesyc_cli import baselines
+
+    env_name, method = config.env, config.method
+    if method in baselines.TEXT_METHODS:
+        return baselines.make_text_agent(env_name, method, config.agent, llm_client, say, run_seed, config.experiences)
+    text = starting_rules(env_name, method, examples, config.rules, run_seed, config.agent)
+    origin = config.rules or f"<starting rules of {env_name}>"
+    if method in baselines.PLANNER_METHODS:
+        return baselines.make_planner_agent(env_name, text, examples, config.agent, run_seed, say, llm_client, origin)
+    return Agent(env_name, text, examples, config.agent, run_seed, say, llm_client, origin)
+
+
+def _usage(client) -> tuple[int, int, int]:
+    """Model requests and tokens spent so far (zeros without a model)."""
+    if client is None:
+        return 0, 0, 0
+    return client.requests, client.tokens_in, client.tokens_out
 
 
 def _outcome(result: EpisodeResult) -> str:

@@ -18,15 +18,20 @@ def run_table(
     seed: int = 0,
     say: Callable[[str], None] | None = None,
     verbosity: int = 0,
+    llm_client=None,
 ) -> list[dict]:
     """One run per env, setting and method; `say` gets a line per cell, and the agent's lines up to
-    `verbosity` (1: a line per episode, 2: every step)."""
+    `verbosity` (1: a line per episode, 2: every step). `llm_client` is the model of the methods that act
+    with one; the others run offline."""
+    from nesyc_cli.baselines import check_model, needs_model
     from nesyc_cli.agent.agent import AgentConfig, Reporter
     from nesyc_cli.agent.runner import RunConfig, run
     from nesyc_cli.bench.goal_parse import accuracy
 
     say = say or (lambda _m: None)
     agent_says = Reporter(say, verbosity)
+    for method in methods:
+        check_model(method, llm_client)
     rows = []
     for env in envs:
         goal_parse = {part: {k: r[k] for k in ("accuracy", "total")} for part, r in accuracy(env).items()}
@@ -35,7 +40,8 @@ def run_table(
             for method in methods:
                 say(f"== {env} / {setting} / {method}")
                 config = RunConfig(env, setting, episodes, seed, seeds, agent=AgentConfig(method=method))
-                rows.append({**run(config, agent_says).summary(), "goal_parse": goal_parse})
+                client = llm_client if needs_model(method) else None
+                rows.append({**run(config, agent_says, client).summary(), "goal_parse": goal_parse})
                 r = rows[-1]
                 say(
                     f"   SR {r['sr']['mean']:.1f}±{r['sr']['std']:.1f}  GC {r['gc']['mean']:.1f}  "

@@ -68,7 +68,10 @@ def tasks(
         list(Setting), "--setting", help="Setting (repeatable; default all)."
     ),
     method: list[Method] = typer.Option(
-        list(Method), "--method", "-m", help="Method (repeatable; default all)."
+        [],
+        "--method",
+        "-m",
+        help="Method (repeatable; default nesyc, clmasp and norefine, and with --llm every method).",
     ),
     episodes: int = typer.Option(5, "--episodes", "-n", min=1, help="Episodes per seed and cell."),
     seeds: int = typer.Option(
@@ -91,6 +94,15 @@ def tasks(
     ),
     methods: str = typer.Option(None, "--methods", hidden=True, help="Old form: comma-separated --method."),
     out: str = typer.Option(None, "--out", hidden=True, help="Old name of --tables."),
+    llm: str = typer.Option(
+        None,
+        "--llm",
+        metavar="MODEL",
+        help="The model the LLM baselines and the Table 5 planners act with (litellm model string).",
+    ),
+    api_base: str = options.API_BASE,
+    no_cache: bool = options.NO_CACHE,
+    llm_max_calls: int = options.LLM_MAX_CALLS,
 ) -> None:
     """Lay out the paper's Table 1 (SR/GC/Step ± std over seeds) and save JSON, markdown and a PNG chart.
 
@@ -99,6 +111,7 @@ def tasks(
     \b
       nesyc bench tasks --episodes 5 --seeds 3
       nesyc bench tasks --env household --setting high -m nesyc -m clmasp --tables results/ -o rows.jsonl
+      nesyc bench tasks --env household --setting static --methods react,autogen,nesyc --llm openai/gpt-4o
     """
     from pathlib import Path
 
@@ -110,8 +123,14 @@ def tasks(
     check_writable(output)
     env = _split(envs) if envs else env
     setting = [choose(Setting, s, "setting") for s in _split(settings)] if settings else setting
+    from nesyc_cli.vocabulary import OFFLINE_METHODS
+
     method = [choose(Method, m, "method") for m in _split(methods)] if methods else method
-    rows = tasks.run_table(env, setting, method, episodes, seeds, seed, say=info, verbosity=verbose)
+    method = method or (list(Method) if llm else list(OFFLINE_METHODS))
+    client = options.llm_client(llm, no_cache, api_base=api_base, max_calls=llm_max_calls)
+    rows = tasks.run_table(
+        env, setting, method, episodes, seeds, seed, say=info, verbosity=verbose, llm_client=client
+    )
     for path in tasks.save(rows, Path(out or tables)):
         info(f"wrote {path}")
     info(tasks.markdown(rows))

@@ -85,7 +85,9 @@ METHOD = typer.Option(
     "--method",
     "-m",
     help="nesyc: learn and refine; clmasp: the env's expert static rules, never "
-    "refined; norefine: rules learned once from the seed set.",
+    "refined; norefine: rules learned once from the seed set. With --llm: the paper's baselines "
+    "llm-planner, react, reflexion, autogen (expert knowledge), progprompt (expert knowledge), and "
+    "nesyc-naive, nesyc-cot, nesyc-symbcot (Table 5: a model plans in place of the ASP solver).",
 )
 GENERATOR = typer.Option(
     Generator.SYMBOLIC,

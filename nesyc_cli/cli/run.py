@@ -68,7 +68,11 @@ def run(
     ),
     verbose: int = options.VERBOSE,
     llm: str = typer.Option(
-        None, "--llm", metavar="MODEL", help="Parse observations with this model instead of the templates."
+        None,
+        "--llm",
+        metavar="MODEL",
+        help="The model: the LLM baselines and nesyc-naive/cot/symbcot act with it (required for them); "
+        "for nesyc, clmasp and norefine it parses observations instead of the templates.",
     ),
     no_cache: bool = options.NO_CACHE,
     llm_timeout: float = options.LLM_TIMEOUT,
@@ -88,6 +92,7 @@ def run(
       nesyc run --env crafting --method clmasp --seeds 3 --json > clmasp.json
       nesyc run --env household --setting low -o run.jsonl --rules-out rules.lp
       nesyc refine rules.lp run.jsonl -o rules2.lp
+      nesyc run --env virtualhome --method react --llm openai/gpt-4o-2024-08-06 --json
     """
     from nesyc_cli.agent import agent, runner
     from nesyc_cli.console import info
