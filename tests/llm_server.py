@@ -186,7 +186,8 @@ class Competent:
         if not actions:
             return "    pass"
         # the first call behind an assertion that does not hold yet, so its recovery runs it
-        lines = [f"    assert({goal[0]}) else: {actions[0]}", *(f"    {a}" for a in actions[1:])]
+        pending = next(g for g in goal if g not in parsed.state)
+        lines = [f"    assert({pending}) else: {actions[0]}", *(f"    {a}" for a in actions[1:])]
         return "```python\n" + "\n".join(lines) + "\n```"
 
     def _model_plan(self, user: str) -> str:
@@ -199,7 +200,9 @@ class Competent:
         rules_text = user.split("\n", 1)[1].split("\nState: ")[0]
         rules_text = "\n".join(x for x in rules_text.splitlines() if x.startswith((":-", "holds", "-holds")))
         state, statics, goal = set(field("State")), set(field("Static facts")), field("Goal")
-        actions = self._plan(asp.load_rules(rules_text, "<prompt>"), state, statics, goal) if rules_text else []
+        actions = (
+            self._plan(asp.load_rules(rules_text, "<prompt>"), state, statics, goal) if rules_text else []
+        )
         actions = actions or self._plan(self.expert, state, statics, goal)
         return "Let me work through the rules.\nPlan:\n" + "\n".join(actions)
 

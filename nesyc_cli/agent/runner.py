@@ -148,9 +148,8 @@ class RunReport:
 
 def run(config: RunConfig, say: Reporter | None = None, llm_client=None) -> RunReport:
     """Run one method for `episodes` episodes under each of `seeds` consecutive seeds."""
-    from nesyc_cli.envs import make_env
-
     from nesyc_cli import baselines
+    from nesyc_cli.envs import make_env
 
     config.agent.validate()
     say = say or Reporter()
@@ -187,11 +186,15 @@ def _agent(config: RunConfig, examples: list[Example], run_seed: int, say: Repor
 
     env_name, method = config.env, config.method
     if method in baselines.TEXT_METHODS:
-        return baselines.make_text_agent(env_name, method, config.agent, llm_client, say, run_seed, config.experiences)
+        return baselines.make_text_agent(
+            env_name, method, config.agent, llm_client, say, run_seed, config.experiences
+        )
     text = starting_rules(env_name, method, examples, config.rules, run_seed, config.agent)
     origin = config.rules or f"<starting rules of {env_name}>"
     if method in baselines.PLANNER_METHODS:
-        return baselines.make_planner_agent(env_name, text, examples, config.agent, run_seed, say, llm_client, origin)
+        return baselines.make_planner_agent(
+            env_name, text, examples, config.agent, run_seed, say, llm_client, origin
+        )
     return Agent(env_name, text, examples, config.agent, run_seed, say, llm_client, origin)
 
 

@@ -133,6 +133,7 @@ class ProgPrompt(TextAgent):
     method = "progprompt"
     calls_per_step = 0
     extra_calls = 1
+    ended_note = "the program ended before the goal"
 
     def __init__(self, *args, skills: str = "", **kwargs):
         super().__init__(*args, **kwargs)

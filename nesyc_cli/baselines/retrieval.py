@@ -47,9 +47,7 @@ class BM25:
             norm = BM25_K1 * (1 - BM25_B + BM25_B * length / (self.average or 1.0))
             out.append(
                 sum(
-                    self.idf.get(t, 0.0) * doc[t] * (BM25_K1 + 1) / (doc[t] + norm)
-                    for t in terms
-                    if t in doc
+                    self.idf.get(t, 0.0) * doc[t] * (BM25_K1 + 1) / (doc[t] + norm) for t in terms if t in doc
                 )
             )
         return out

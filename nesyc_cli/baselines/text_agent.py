@@ -32,9 +32,9 @@ class OutOfCalls(Exception):
 
 
 def clean_command(text: str) -> str:
-    text = text.strip().strip("`'\"*").strip()
-    text = text[1:].strip() if text.startswith(">") else text
-    return text.rstrip(".").strip()
+    """A command as a model may dress it: `> "go to shelf 1".` is go to shelf 1."""
+    text = text.strip().rstrip(".").strip("`'\"* ").removeprefix(">").strip()
+    return text.rstrip(".").strip("`'\"* ")
 
 
 def action_line(reply: str) -> str | None:
@@ -125,6 +125,7 @@ class TextAgent:
     method = ""
     calls_per_step = 1  # model calls one step costs; the episode's budget is this times max_steps, plus slack
     extra_calls = 2
+    ended_note = "the model stopped"  # why an episode that neither succeeded nor ran out ended
 
     def __init__(
         self,
@@ -161,7 +162,7 @@ class TextAgent:
                 raise
             note = str(error)
         if not run.succeeded and not note:
-            note = "the step budget ran out" if len(run.steps) >= run.max_steps else "the model stopped"
+            note = "the step budget ran out" if len(run.steps) >= run.max_steps else self.ended_note
         return self._result(run, episode_id, seed, started, note)
 
     def attempt(self, env, seed: int, run: EpisodeRun) -> EpisodeRun:
@@ -176,7 +177,9 @@ class TextAgent:
     def experiences(self, run: EpisodeRun) -> str:
         return self.retriever.render(f"{run.task} {run.trace.last_observation}")
 
-    def _result(self, run: EpisodeRun, episode_id: str, seed: int, started: float, note: str) -> EpisodeResult:
+    def _result(
+        self, run: EpisodeRun, episode_id: str, seed: int, started: float, note: str
+    ) -> EpisodeResult:
         info = run.info
         met, total = goal_conditions(info.get("goal", []), info.get("facts", []))
         executed = [s.action_atom or s.action for s in run.steps]

@@ -23,9 +23,9 @@ def run_table(
     """One run per env, setting and method; `say` gets a line per cell, and the agent's lines up to
     `verbosity` (1: a line per episode, 2: every step). `llm_client` is the model of the methods that act
     with one; the others run offline."""
-    from nesyc_cli.baselines import check_model, needs_model
     from nesyc_cli.agent.agent import AgentConfig, Reporter
     from nesyc_cli.agent.runner import RunConfig, run
+    from nesyc_cli.baselines import check_model, needs_model
     from nesyc_cli.bench.goal_parse import accuracy
 
     say = say or (lambda _m: None)
