@@ -5,6 +5,7 @@ is threaded and bounded: a hung request waits at most `hang_limit` seconds and i
 server stops, at most `max_requests` requests are served, and it stops itself after `lifetime` seconds.
 
     python tests/llm_server.py rate_limit      # serve one kind of play to every request, for manual runs
+    python tests/llm_server.py competent crafting   # the competent model of an env (or: confused)
 """
 
 from __future__ import annotations
@@ -297,8 +298,13 @@ def _handler_for(server: LLMServer) -> type[BaseHTTPRequestHandler]:
 def main(argv: list[str]) -> None:
     kind = argv[0] if argv else "reply"
     text = argv[1] if len(argv) > 1 else ""
-    server = LLMServer(lifetime=3600.0, hang_limit=3600.0)
-    server.responder = lambda _request: Play(kind, text)
+    server = LLMServer(lifetime=3600.0, hang_limit=3600.0, max_requests=100_000)
+    if kind == "competent":
+        server.responder = Competent(text or "household")
+    elif kind == "confused":
+        server.responder = Confused()
+    else:
+        server.responder = lambda _request: Play(kind, text)
     server.start()
     print(server.url, flush=True)
     server._thread.join()
