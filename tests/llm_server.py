@@ -151,7 +151,7 @@ class Competent:
         return f"Action: {first}"
 
     def _replay(self, trace: str) -> tuple[set[str], set[str], str]:
-        from nesyc_cli.agent.agent import _split_task
+        from nesyc_cli.agent.agent import split_task
 
         state: set[str] = set()
         statics: set[str] = set()
@@ -162,7 +162,7 @@ class Competent:
                 continue
             if line.startswith(("> ", "!")) or not line.strip():
                 continue
-            text, announced = _split_task(line.removeprefix("Observation: "))
+            text, announced = split_task(line.removeprefix("Observation: "))
             parsed = self.templates.apply(text, state, statics)
             state, statics = parsed.state, parsed.statics
             task = announced or task

@@ -110,7 +110,7 @@ class EpisodeResult:
         }
 
 
-def _split_task(text: str) -> tuple[str, str | None]:
+def split_task(text: str) -> tuple[str, str | None]:
     """Take an announced task ("Your new task is to: ...") out of an observation."""
     match = _NEW_TASK.search(text)
     if not match:
@@ -279,7 +279,7 @@ class Agent:
         """Φ_sem on the first observation: the state, and the goal of the instruction."""
         started = time.perf_counter()
         observation, info = env.reset(seed=seed)
-        observation, announced = _split_task(observation)
+        observation, announced = split_task(observation)
         instruction = announced or info.get("instruction", "")
         state, statics = self.read_state(observation, set(), set())
         return EpisodeState(
@@ -340,7 +340,7 @@ class Agent:
         command = self.templates.render_action(action) or action
         admitted, expected = _predict(self.rules, episode.state, episode.statics, action)
         observation, _reward, terminated, truncated, episode.info = env.step(command)
-        text, announced = _split_task(observation)
+        text, announced = split_task(observation)
         next_state, episode.statics = self.read_state(text, episode.state, episode.statics)
         return Transition(
             action,

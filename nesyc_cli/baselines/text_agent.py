@@ -13,7 +13,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 from nesyc_cli import asp
-from nesyc_cli.agent.agent import AgentConfig, EpisodeResult, Reporter, _split_task
+from nesyc_cli.agent.agent import AgentConfig, EpisodeResult, Reporter, split_task
 from nesyc_cli.agent.metrics import goal_conditions, step_match
 from nesyc_cli.baselines import prompts
 from nesyc_cli.baselines.retrieval import Retriever, top_k
@@ -81,7 +81,7 @@ class EpisodeRun:
     def __init__(self, env, seed: int, templates: TemplateSet, max_steps: int):
         self.env, self.templates, self.max_steps = env, templates, max_steps
         observation, self.info = env.reset(seed=seed)
-        observation, announced = _split_task(observation)
+        observation, announced = split_task(observation)
         self.trace = Trace(announced or self.info.get("instruction", ""), observation)
         self.task = self.trace.instruction  # the task now: a goal change announces a new one
         self.initial_observation = observation
@@ -100,7 +100,7 @@ class EpisodeRun:
         before = self.trace.last_observation
         observation, _reward, terminated, truncated, self.info = self.env.step(command)
         success = bool(self.info.get("success", True))
-        _text, announced = _split_task(observation)
+        _text, announced = split_task(observation)
         atom = self.templates.parse_action(command)
         self.steps.append(Step(before, command, success, observation, action_atom=atom))
         self.trace.turns.append((command, observation))
