@@ -172,6 +172,12 @@ def test_every_long_command_takes_v(path):
     assert any("-v" in getattr(param, "opts", ()) for param in command.params), path
 
 
+METHODS = (
+    "'nesyc', 'clmasp', 'norefine', 'llm-planner', 'react', 'reflexion', 'autogen', 'progprompt', "
+    "'nesyc-naive', 'nesyc-cot', 'nesyc-symbcot'"
+)
+
+
 @pytest.mark.parametrize(
     "args, label, choices",
     [
@@ -179,8 +185,8 @@ def test_every_long_command_takes_v(path):
         (["collect", "--env", "household", "--setting"], "'--setting'", "'static', 'low', 'high'"),
         (["export-rules", "--env", "household", "--setting"], "'--setting'", "'static', 'low', 'high'"),
         (["bench", "tasks", "--setting"], "'--setting'", "'static', 'low', 'high'"),
-        (["run", "--method"], "'--method' / '-m'", "'nesyc', 'clmasp', 'norefine'"),
-        (["bench", "tasks", "-m"], "'--method' / '-m'", "'nesyc', 'clmasp', 'norefine'"),
+        (["run", "--method"], "'--method' / '-m'", METHODS),
+        (["bench", "tasks", "-m"], "'--method' / '-m'", METHODS),
         (["induce", "x.jsonl", "--generator"], "'--generator' / '-g'", "'symbolic', 'llm', 'hybrid'"),
         (["induce", "x.jsonl", "--bias"], "'--bias'", "'general', 'safe'"),
         (["parse", "x.jsonl", "--parser"], "'--parser' / '-p'", "'facts', 'template', 'llm'"),
