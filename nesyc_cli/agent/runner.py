@@ -209,5 +209,6 @@ def _outcome(result: EpisodeResult) -> str:
     return (
         f"  {'SUCCESS' if result.success else 'fail'}: GC {result.goal_conditions:.2f}, "
         f"{result.steps} steps, {result.failed_actions} failed, {result.refinements} refinements"
+        + (f", {result.requests} model requests" if result.requests else "")
         + (f" ({result.note})" if result.note else "")
     )
