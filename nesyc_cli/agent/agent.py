@@ -88,6 +88,23 @@ class EpisodeResult:
     prompt_tokens: int = 0
     completion_tokens: int = 0
 
+    def metrics(self) -> dict:
+        """What a run's summary needs, unrounded (SR, GC and Step in percent), as plain JSON data."""
+        return {
+            "seed_group": self.seed_group,
+            "sr": 100.0 * self.success,
+            "gc": 100.0 * self.goal_conditions,
+            "step": 100.0 * self.step_score,
+            "refinements": self.refinements,
+            "failed_actions": self.failed_actions,
+            "bitten": self.bitten,
+            "rules_before": self.rules_before,
+            "rules_after": self.rules_after,
+            "requests": self.requests,
+            "prompt_tokens": self.prompt_tokens,
+            "completion_tokens": self.completion_tokens,
+        }
+
     def to_json(self) -> dict:
         return {
             "episode": self.episode,
