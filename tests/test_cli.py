@@ -214,7 +214,7 @@ def test_the_library_names_the_same_choices():
     assert str(setting.value) == "unknown setting 'nope': choose one of static, low, high"
     with pytest.raises(UsageError) as method:
         AgentConfig(method="nope").validate()
-    assert str(method.value) == "unknown method 'nope': choose one of nesyc, clmasp, norefine"
+    assert str(method.value) == "unknown method 'nope': choose one of " + METHODS.replace("'", "")
     with pytest.raises(UsageError) as bias:
         InductionConfig(bias="nope").validate()
     assert str(bias.value) == "unknown bias 'nope': choose one of general, safe"
