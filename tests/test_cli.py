@@ -172,6 +172,12 @@ def test_every_long_command_takes_v(path):
     assert any("-v" in getattr(param, "opts", ()) for param in command.params), path
 
 
+METHODS = (
+    "'nesyc', 'clmasp', 'norefine', 'llm-planner', 'react', 'reflexion', 'autogen', 'progprompt', "
+    "'nesyc-naive', 'nesyc-cot', 'nesyc-symbcot'"
+)
+
+
 @pytest.mark.parametrize(
     "args, label, choices",
     [
@@ -179,8 +185,8 @@ def test_every_long_command_takes_v(path):
         (["collect", "--env", "household", "--setting"], "'--setting'", "'static', 'low', 'high'"),
         (["export-rules", "--env", "household", "--setting"], "'--setting'", "'static', 'low', 'high'"),
         (["bench", "tasks", "--setting"], "'--setting'", "'static', 'low', 'high'"),
-        (["run", "--method"], "'--method' / '-m'", "'nesyc', 'clmasp', 'norefine'"),
-        (["bench", "tasks", "-m"], "'--method' / '-m'", "'nesyc', 'clmasp', 'norefine'"),
+        (["run", "--method"], "'--method' / '-m'", METHODS),
+        (["bench", "tasks", "-m"], "'--method' / '-m'", METHODS),
         (["induce", "x.jsonl", "--generator"], "'--generator' / '-g'", "'symbolic', 'llm', 'hybrid'"),
         (["induce", "x.jsonl", "--bias"], "'--bias'", "'general', 'safe'"),
         (["parse", "x.jsonl", "--parser"], "'--parser' / '-p'", "'facts', 'template', 'llm'"),
@@ -212,7 +218,7 @@ def test_the_library_names_the_same_choices():
     assert str(setting.value) == "unknown setting 'nope': choose one of static, low, high"
     with pytest.raises(UsageError) as method:
         AgentConfig(method="nope").validate()
-    assert str(method.value) == "unknown method 'nope': choose one of nesyc, clmasp, norefine"
+    assert str(method.value) == "unknown method 'nope': choose one of " + METHODS.replace("'", "")
     with pytest.raises(UsageError) as bias:
         InductionConfig(bias="nope").validate()
     assert str(bias.value) == "unknown bias 'nope': choose one of general, safe"

@@ -84,6 +84,9 @@ class EpisodeResult:
     note: str = ""
     seed_group: int = 0
     bitten: bool = False  # a rule shift broke the plan the fixed rules would follow (the env's info)
+    requests: int = 0  # model requests and tokens the episode cost (the runner counts them)
+    prompt_tokens: int = 0
+    completion_tokens: int = 0
 
     def metrics(self) -> dict:
         """What a run's summary needs, unrounded (SR, GC and Step in percent), as plain JSON data."""
@@ -97,6 +100,9 @@ class EpisodeResult:
             "bitten": self.bitten,
             "rules_before": self.rules_before,
             "rules_after": self.rules_after,
+            "requests": self.requests,
+            "prompt_tokens": self.prompt_tokens,
+            "completion_tokens": self.completion_tokens,
         }
 
     def to_json(self) -> dict:
@@ -115,10 +121,13 @@ class EpisodeResult:
             "seconds": round(self.seconds, 3),
             "note": self.note,
             "bitten": self.bitten,
+            "requests": self.requests,
+            "prompt_tokens": self.prompt_tokens,
+            "completion_tokens": self.completion_tokens,
         }
 
 
-def _split_task(text: str) -> tuple[str, str | None]:
+def split_task(text: str) -> tuple[str, str | None]:
     """Take an announced task ("Your new task is to: ...") out of an observation."""
     match = _NEW_TASK.search(text)
     if not match:
@@ -287,7 +296,7 @@ class Agent:
         """Φ_sem on the first observation: the state, and the goal of the instruction."""
         started = time.perf_counter()
         observation, info = env.reset(seed=seed)
-        observation, announced = _split_task(observation)
+        observation, announced = split_task(observation)
         instruction = announced or info.get("instruction", "")
         state, statics = self.read_state(observation, set(), set())
         return EpisodeState(
@@ -349,7 +358,7 @@ class Agent:
         command = self.templates.render_action(action) or action
         admitted, expected = _predict(self.rules, episode.state, episode.statics, action)
         observation, _reward, terminated, truncated, episode.info = env.step(command)
-        text, announced = _split_task(observation)
+        text, announced = split_task(observation)
         next_state, episode.statics = self.read_state(text, episode.state, episode.statics)
         return Transition(
             action,

@@ -26,17 +26,27 @@ def run_table(
     results: Path | None = None,
     executor: Executor | None = None,
     stats: SweepStats | None = None,
+    llm: dict | None = None,
 ) -> list[dict]:
     """One row per env, setting and method, from a sweep cell per run seed (kept under `results`, so a
     rerun resumes); `say` gets a line per row, and the agent's lines up to `verbosity` (1: a line per
-    episode, 2: every step) when the cells run in this process."""
+    episode, 2: every step) when the cells run in this process. `llm` (the `LLMConfig` fields model,
+    api_base, use_cache, max_calls) is the model of the methods that act with one; only their cells
+    carry it, so the others' cells stay as they were."""
     from nesyc_cli.agent.runner import summarise
+    from nesyc_cli.baselines import check_model, needs_model
     from nesyc_cli.bench.goal_parse import accuracy
 
     say = say or (lambda _m: None)
+    for method in methods:
+        check_model(method, llm)
     grid = [(env, setting, method) for env in envs for setting in settings for method in methods]
     cells = [
-        Cell("tasks", cell_params(env, setting, method, episodes, s, experiences))
+        Cell(
+            "tasks",
+            cell_params(env, setting, method, episodes, s, experiences)
+            | ({"llm": llm} if llm and needs_model(method) else {}),
+        )
         for env, setting, method in grid
         for s in range(seed, seed + seeds)
     ]
@@ -99,7 +109,12 @@ def task_cell(params: dict, verbosity: int = 0) -> dict:
             rules=rules,
             agent=AgentConfig(method=params["method"]),
         )
-        report = run(config, Reporter(info, verbosity) if verbosity else Reporter())
+        client = None
+        if "llm" in params:
+            from nesyc_cli.llm import Client, LLMConfig
+
+            client = Client(LLMConfig(**params["llm"]))
+        report = run(config, Reporter(info, verbosity) if verbosity else Reporter(), client)
     return {"episodes": [r.metrics() for r in report.episodes], "final_rules": report.final_rule_file}
 
 

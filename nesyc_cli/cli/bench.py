@@ -9,7 +9,7 @@ import typer
 
 from nesyc_cli.bench import SPEED_ENTRIES, SpeedOptions
 from nesyc_cli.cli import options
-from nesyc_cli.vocabulary import Method, Setting
+from nesyc_cli.vocabulary import OFFLINE_METHODS, Method, Setting
 
 app = typer.Typer(no_args_is_help=True, help="Benchmarks: speed ratios from one run, and task tables.")
 
@@ -105,7 +105,10 @@ def tasks(
         list(Setting), "--setting", help="Setting (repeatable; default all)."
     ),
     method: list[Method] = typer.Option(
-        list(Method), "--method", "-m", help="Method (repeatable; default all)."
+        [],
+        "--method",
+        "-m",
+        help="Method (repeatable; default nesyc, clmasp and norefine, and with --llm every method).",
     ),
     episodes: int = typer.Option(5, "--episodes", "-n", min=1, help="Episodes per seed and cell."),
     seeds: int = typer.Option(
@@ -135,6 +138,15 @@ def tasks(
     ),
     methods: str = typer.Option(None, "--methods", hidden=True, help="Old form: comma-separated --method."),
     out: str = typer.Option(None, "--out", hidden=True, help="Old name of --tables."),
+    llm: str = typer.Option(
+        None,
+        "--llm",
+        metavar="MODEL",
+        help="The model the LLM baselines and the Table 5 planners act with (litellm model string).",
+    ),
+    api_base: str = options.API_BASE,
+    no_cache: bool = options.NO_CACHE,
+    llm_max_calls: int = options.LLM_MAX_CALLS,
 ) -> None:
     """Lay out the paper's Table 1 (SR/GC/Step ± std over seeds) and save JSON, markdown and a PNG chart.
 
@@ -144,6 +156,7 @@ def tasks(
     \b
       nesyc bench tasks --episodes 5 --seeds 3
       nesyc bench tasks --env household --setting high -m nesyc -m clmasp --tables results/ -o rows.jsonl
+      nesyc bench tasks --env household --setting static --methods react,autogen,nesyc --llm openai/gpt-4o
       nesyc bench tasks --experiences noisy --workers 2 --tables results/
       nesyc bench tasks --executor ray --address auto --tables results/
     """
@@ -159,12 +172,27 @@ def tasks(
     check_writable(output)
     env = _split(envs) if envs else env
     setting = [choose(Setting, s, "setting") for s in _split(settings)] if settings else setting
+
     method = [choose(Method, m, "method") for m in _split(methods)] if methods else method
+    method = method or (list(Method) if llm else list(OFFLINE_METHODS))
     for name in env:
         experience_file(name, experiences)
     run_on, stats, results = Executor(executor, workers, address), SweepStats(), Path(out or tables)
+    model = {"model": llm, "api_base": api_base, "use_cache": not no_cache, "max_calls": llm_max_calls}
     rows = tasks.run_table(
-        env, setting, method, episodes, seeds, seed, info, verbose, experiences, results, run_on, stats
+        env,
+        setting,
+        method,
+        episodes,
+        seeds,
+        seed,
+        info,
+        verbose,
+        experiences,
+        results,
+        run_on,
+        stats,
+        llm=model if llm else None,
     )
     for path in tasks.save(rows, results):
         info(f"wrote {path}")
@@ -179,7 +207,10 @@ def robustness(
     env: list[str] = typer.Option(TEXT_ENVS, "--env", help="Environment (repeatable)."),
     setting: Setting = typer.Option(Setting.STATIC, "--setting", help="Setting of the runs."),
     method: list[Method] = typer.Option(
-        list(Method), "--method", "-m", help="Method (repeatable; default all)."
+        list(OFFLINE_METHODS),
+        "--method",
+        "-m",
+        help="Method (repeatable; default nesyc, clmasp and norefine, the ones that need no model).",
     ),
     experiences: list[str] = typer.Option(
         ["complete", "noisy", "imperfect"], "--experiences", metavar="SET", help="Seed sets (repeatable)."
