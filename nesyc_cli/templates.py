@@ -39,11 +39,12 @@ import yaml
 
 from nesyc_cli.errors import InputError
 from nesyc_cli.formats.records import read_text
-from nesyc_cli.logic.terms import TermSyntaxError, named_constants, parse_atom, unify
+from nesyc_cli.logic.terms import Term, TermSyntaxError, named_constants, parse_atom, unify
 
 SLOT = re.compile(r"\{([A-Za-z_][A-Za-z0-9_]*)\}")  # `{name}`, the one slot syntax of every pattern
 _SENTENCE_END = re.compile(r"(?<=[.!?])\s+")
 _ARTICLE = re.compile(r"^(?:a|an|the|some)\s+", re.I)
+_WILDCARD = Term("_")
 _LIST_SPLIT = re.compile(r"\s*,\s*(?:and\s+)?|\s+and\s+")
 
 
@@ -191,6 +192,18 @@ class TemplateSet:
             else:
                 unmatched.append(sentence)
         return ParsedObservation(state, statics, unmatched, failed)
+
+    def closures(self, text: str) -> set[str]:
+        """The wildcard facts an observation states in full, e.g. `at(_,drawer_1)` for "In the drawer 1,
+        you see nothing.": every sentence that retracts a pattern with `_` says all that fits it."""
+        out: set[str] = set()
+        for sentence in self.sentences(text):
+            for template in self.observations:
+                values = template.match(sentence)
+                if values is not None:
+                    out.update(p for p in _fill(template.remove, values) if _WILDCARD in parse_atom(p).args)
+                    break
+        return out
 
     @staticmethod
     def _retract(state: set[str], patterns: list[str]) -> None:

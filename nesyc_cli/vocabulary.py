@@ -18,6 +18,11 @@ class Setting(StrEnum):
     HIGH = "high"
 
 
+class Observability(StrEnum):
+    FULL = "full"
+    PARTIAL = "partial"
+
+
 class Method(StrEnum):
     NESYC = "nesyc"
     CLMASP = "clmasp"

@@ -11,6 +11,11 @@ items:                   # kind: PDDL type, how many, fluents at start ({o} the 
   log:   {type: moveable, count: [1, 3], init: ["islog({o})", "at({o},{l})"]}
   new:   {type: moveable, count: [1, 2], init: ["hypothetical({o})"]}
 
+observability:          # partial (env kwarg observability="partial"): what the agent sees
+  located: ["at({o},{r})"]
+  carried: ["inventory({o})", "equipped({o},steve)"]
+  in_view: ["agentat({r})"]
+
 settings:
   static: {}
   low: {event_probability: 0.15, events_touch_plan: true, shifts: [1, 1], shift_probability: 0.25}

@@ -7,6 +7,11 @@ type_statics: {item: object}      # PDDL type -> static predicate (PDDL reserves
 agent_init: [hand_empty]
 max_steps: 60
 
+observability:          # partial (env kwarg observability="partial"): what the agent sees
+  located: ["at({o},{r})"]
+  carried: ["holding({o})"]
+  in_view: ["robot_at({r})", "not is_closed({r})"]
+
 settings:
   static: {}
   low: {event_probability: 0.15, events_touch_plan: true, shifts: [1, 1], shift_probability: 0.25}

@@ -56,6 +56,7 @@ observations:
   - {pattern: "The {l} is on.", add: ["is_on({l})"]}
   - {pattern: "The {l} is off.", remove: ["is_on({l})"]}
   # visible properties
+  - {pattern: "These are objects: {xs}.", lists: [xs], static: ["object({xs})"]}
   - {pattern: "These can be picked up: {xs}.", lists: [xs], static: ["pickupable({xs})"]}
   - {pattern: "These can be heated: {xs}.", lists: [xs], static: ["heatable({xs})"]}
   - {pattern: "These can be cooled: {xs}.", lists: [xs], static: ["coolable({xs})"]}
@@ -166,6 +167,7 @@ render:
     - "These can wash things: {xs}."
     - "The {a} is above the {b}."
     - "The {a} is next to the {b}."
+    - "These are objects: {xs}."   # partial observability: a thing in sight that is nowhere (held)
   conditions:
     "In the {r}, you see {items}.": ["container({r})"]
     "In the {r}, you see nothing.": ["container({r})"]

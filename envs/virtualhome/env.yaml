@@ -15,6 +15,11 @@ placement:
   rules: [{if: "container({r})", atom: "inside({o},{r})"}]
   default: "on({o},{r})"
 
+observability:          # partial (env kwarg observability="partial"): what the agent sees
+  located: ["on({o},{r})", "inside({o},{r})"]
+  carried: ["holding({o})"]
+  in_view: ["close_to({r})", "not closed({r})"]
+
 settings:
   static: {}
   low: {event_probability: 0.15, events_touch_plan: true, shifts: [1, 1], shift_probability: 0.25}

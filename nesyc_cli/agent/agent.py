@@ -19,11 +19,13 @@ from dataclasses import dataclass, field
 
 from nesyc_cli import asp
 from nesyc_cli.agent.metrics import goal_conditions, step_match
+from nesyc_cli.agent.search import Priors, Search, Senses, revealed
 from nesyc_cli.envs import load_templates
 from nesyc_cli.errors import EnvError
 from nesyc_cli.formats.records import Episode, Example, Step
 from nesyc_cli.induction import InductionConfig, induce, render
 from nesyc_cli.logic.rules import comment_fields
+from nesyc_cli.logic.terms import named_constants
 from nesyc_cli.planning import planner
 from nesyc_cli.templates import TemplateSet
 from nesyc_cli.vocabulary import Method, choose
@@ -31,6 +33,7 @@ from nesyc_cli.vocabulary import Method, choose
 _NEW_TASK = re.compile(r"\s*Your (?:new )?task is to:?\s*(.+?[.!?])(?=\s|$)", re.I)
 
 
+ASSUMPTION_ROUNDS = 4  # places given up (the thing not seen there) before planning falls back to search
 STALE_TRIES_PER_TRY = 3  # constraints that explain no failure of this episode tried per weak one
 
 # verbosity levels of what the agent says: a line per episode; every plan, action and refinement
@@ -61,6 +64,8 @@ class AgentConfig:
     max_refinements: int = 20
     explore_tries: int = 4
     experiments: int = 5
+    partial: bool = False  # observations show only what is in view: plan over assumptions, search
+    search_steps: int = 6  # plans to an unsearched place when nothing is lost but no plan is found
 
     def validate(self) -> None:
         choose(Method, self.method, "method")
@@ -170,6 +175,8 @@ class Transition:
     next_state: set[str]
     announced: str | None
     ended: bool
+    revealed: set[str] = field(default_factory=set)  # changes the observation showed, not the action made
+    closures: set[str] = field(default_factory=set)  # wildcard facts the observation stated in full
 
 
 @dataclass
@@ -197,6 +204,8 @@ class EpisodeState:
     refinements: int = 0
     replans: int = 0
     experiments: int = 0
+    searches: int = 0
+    search: Search | None = None  # partial observability: the places searched, the things lost
     note: str = ""
 
     @property
@@ -229,6 +238,8 @@ class Agent:
         self.seed = seed
         self.say = say or Reporter()
         self.templates: TemplateSet = load_templates(env_name)
+        self.senses = Senses.of(self.templates)
+        self._priors: tuple[int, Priors] | None = None
         self.read_state = self._template_state
         self.llm_client = llm_client
         if llm_client is not None:
@@ -276,6 +287,10 @@ class Agent:
         observation, announced = _split_task(observation)
         instruction = announced or info.get("instruction", "")
         state, statics = self.read_state(observation, set(), set())
+        search = None
+        if self.config.partial:
+            search = Search(self.senses, self._kind_priors())
+            search.observe(self.templates.closures(observation), set(), state)
         return EpisodeState(
             id=episode_id,
             seed=seed,
@@ -289,20 +304,34 @@ class Agent:
             started=started,
             rules_before=rule_count(self.rules),
             visited={frozenset(state)},
+            search=search,
         )
+
+    def _kind_priors(self) -> Priors:
+        if self._priors is None or self._priors[0] != len(self.experience):
+            self._priors = (len(self.experience), Priors.of(self.senses, self.experience))
+        return self._priors[1]
 
     def plan(self, episode: EpisodeState) -> bool:
         """Ψ_plan with the current rules; failing that, explore or experiment. False when nothing is left."""
         tabu = set(episode.tried)
-        result = planner.plan(
-            _without(self.rules, tabu),
-            episode.state,
-            episode.statics,
-            episode.goal,
-            self.config.max_horizon,
-            self.config.plan_timeout,
-        )
+        search = episode.search
+        lost = search.lost(episode.goal, episode.state, episode.statics) if search else []
+        if lost:
+            result = self._plan_assuming(episode, tabu) or self._plan_search(episode, tabu)
+        else:
+            result = planner.plan(
+                _without(self.rules, tabu),
+                episode.state,
+                episode.statics,
+                episode.goal,
+                self.config.max_horizon,
+                self.config.plan_timeout,
+            )
         episode.replans += 1
+        if not result.found and search and not lost and episode.searches < self.config.search_steps:
+            result = self._plan_search(episode, tabu)
+            episode.searches += result.found
         if not result.found and self.learns:
             failures = [m for m in episode.memory if not m.label]
             result = self._explore(episode.state, episode.statics, episode.goal, tabu, failures) or result
@@ -328,6 +357,52 @@ class Agent:
         self.say(STEPS, f"  plan: {' '.join(episode.plan)}")
         return True
 
+    def _plan_assuming(self, episode: EpisodeState, tabu: set[str]) -> planner.PlanResult | None:
+        """A plan under the first assumption about where the lost goal things are that admits one, cut
+        before its first action on a lost thing: only what is seen may be acted on. A plan that starts
+        with such an action means the agent is where it assumed the thing but cannot see it: that place
+        is given up for now and the next assumption tried."""
+        search = episode.search
+        assert search is not None
+        program = _without(self.rules, tabu)
+        for _ in range(ASSUMPTION_ROUNDS):
+            lost = set(search.lost(episode.goal, episode.state, episode.statics))
+            for assumption in search.assumptions(episode.goal, episode.state, episode.statics):
+                result = planner.plan(
+                    program,
+                    episode.state | assumption.fluents,
+                    episode.statics | assumption.statics,
+                    episode.goal,
+                    self.config.max_horizon,
+                    self.config.plan_timeout,
+                )
+                if not result.found:
+                    continue
+                blind = next((i for i, a in enumerate(result.actions) if named_constants([a]) & lost), None)
+                if blind == 0:
+                    search.give_up(assumption)
+                    break
+                self.say(STEPS, f"  searching, assuming {assumption.text}")
+                result.actions = result.actions[:blind]
+                return result
+            else:
+                return None
+        return None
+
+    def _plan_search(self, episode: EpisodeState, tabu: set[str]) -> planner.PlanResult:
+        """A plan to the best unsearched place: what the agent needs may be there."""
+        assert episode.search is not None
+        program = _without(self.rules, tabu)
+        result = planner.PlanResult([], 0, 0.0, planner.UNREACHABLE, "no unsearched place is reachable")
+        for goal in episode.search.search_goals(episode.goal, episode.state, episode.statics):
+            result = planner.plan(
+                program, episode.state, episode.statics, goal, self.config.max_horizon, self.config.plan_timeout
+            )
+            if result.found:
+                self.say(STEPS, f"  searching: {' '.join(goal)}")
+                return result
+        return result
+
     def act(self, env, episode: EpisodeState) -> Transition:
         """Φ_exe: execute the plan's next action; Φ_err: read its affordance and the next state."""
         action = episode.plan.pop(0)
@@ -335,7 +410,12 @@ class Agent:
         admitted, expected = _predict(self.rules, episode.state, episode.statics, action)
         observation, _reward, terminated, truncated, episode.info = env.step(command)
         text, announced = _split_task(observation)
+        known = named_constants(episode.state | episode.statics)
         next_state, episode.statics = self.read_state(text, episode.state, episode.statics)
+        closures, shown = set(), set()
+        if episode.search is not None:
+            closures = self.templates.closures(text)
+            shown = revealed(closures, self.senses, episode.state, next_state, expected, known)
         return Transition(
             action,
             command,
@@ -346,11 +426,17 @@ class Agent:
             next_state,
             announced,
             terminated or truncated,
+            shown,
+            closures,
         )
 
     def observe(self, episode: EpisodeState, t: Transition) -> bool:
         """Store the transition in M and the log; whether the world disagreed with the rules."""
         state, next_state = episode.state, t.next_state
+        if episode.search is not None:
+            episode.search.observe(t.closures, state, next_state)
+            # what the observation revealed held before the action too: the example says so
+            state = (state | (t.revealed & next_state)) - (t.revealed - next_state)
         episode.memory.append(
             Example(
                 f"{episode.id}#{len(episode.steps)}",
@@ -383,7 +469,9 @@ class Agent:
             self.say(STEPS, f"  new task: {t.announced}")
         # a failure, a success the rules forbade, or effects they got wrong on the action's own objects
         # (other changes may be exogenous events)
-        surprised = not t.success or not t.admitted or _touches(t.action, t.expected ^ next_state)
+        surprised = (
+            not t.success or not t.admitted or _touches(t.action, (t.expected ^ next_state) - t.revealed)
+        )
         # back in a state already left, by plan: the rules' picture of the world is off somewhere
         revisited = t.success and frozenset(next_state) in episode.visited and next_state != state
         episode.visited.add(frozenset(next_state))

@@ -12,7 +12,7 @@ from nesyc_cli.errors import UsageError
 from nesyc_cli.formats.records import Example
 from nesyc_cli.induction import InductionConfig, induce, render
 from nesyc_cli.parsers import parse_episodes
-from nesyc_cli.vocabulary import Method
+from nesyc_cli.vocabulary import Method, Observability, choose
 
 # episode seeds of consecutive run seeds never overlap while a run has fewer episodes than this
 EPISODE_SEEDS_PER_RUN_SEED = 1000
@@ -34,6 +34,7 @@ class RunConfig:
     rules: str | None = None  # a rule file to start from instead of learning one
     agent: AgentConfig = field(default_factory=AgentConfig)
     env_kwargs: dict = field(default_factory=dict)
+    observability: str = Observability.FULL  # partial: the env shows what is in view, the agent searches
 
     @property
     def method(self) -> str:
@@ -156,7 +157,7 @@ def run(config: RunConfig, say: Reporter | None = None, llm_client=None) -> RunR
         text = starting_rules(env_name, method, examples, config.rules, run_seed, config.agent)
         origin = config.rules or f"<starting rules of {env_name}>"
         agent = Agent(env_name, text, examples, config.agent, run_seed, say, llm_client, origin)
-        env = make_env(env_name, setting, **config.env_kwargs)
+        env = make_env(env_name, setting, **config.env_kwargs, **_observability(config))
         try:
             for index in range(config.episodes):
                 episode_id = f"{env_name}/{setting}/{method}/s{run_seed}/{index:04d}"
@@ -169,6 +170,15 @@ def run(config: RunConfig, say: Reporter | None = None, llm_client=None) -> RunR
             env.close()
         report.final_rules, report.final_rule_file = agent.rules, agent.rules_text
     return report
+
+
+def _observability(config: RunConfig) -> dict:
+    """The env's kwarg; partial observability is the agent's to know too (it then plans its search)."""
+    choose(Observability, config.observability, "observability")
+    if config.observability == Observability.PARTIAL and (config.env == "tabletop" or config.env.startswith("pddl:")):
+        raise UsageError(f"--observability partial works with household, virtualhome and crafting, not {config.env}")
+    config.agent.partial = config.observability == Observability.PARTIAL
+    return {"observability": config.observability} if config.agent.partial else {}
 
 
 def _outcome(result: EpisodeResult) -> str:

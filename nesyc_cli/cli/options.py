@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import typer
 
-from nesyc_cli.vocabulary import Bias, Generator, Method, Parser, Setting
+from nesyc_cli.vocabulary import Bias, Generator, Method, Observability, Parser, Setting
 
 OUTPUT = typer.Option(
     None, "-o", "--output", metavar="FILE", help="Write here (atomically) instead of stdout."
@@ -79,6 +79,12 @@ SETTING = typer.Option(
     Setting.STATIC,
     "--setting",
     help="static; low: objects move during the episode; high: also rule shifts and new tasks.",
+)
+OBSERVABILITY = typer.Option(
+    Observability.FULL,
+    "--observability",
+    help="full: every observation says the whole state; partial: only what is in view (household, "
+    "virtualhome, crafting), so the agent searches.",
 )
 METHOD = typer.Option(
     Method.NESYC,

@@ -7,12 +7,13 @@ import json
 import typer
 
 from nesyc_cli.cli import options
-from nesyc_cli.vocabulary import Method, Setting
+from nesyc_cli.vocabulary import Method, Observability, Setting
 
 
 def run(
     env: str = typer.Option("household", "--env", help=options.ENV_HELP),
     setting: Setting = options.SETTING,
+    observability: Observability = options.OBSERVABILITY,
     episodes: int = typer.Option(5, "--episodes", "-n", min=1, help="Episodes per seed."),
     seed: int = options.SEED,
     seeds: int = typer.Option(
@@ -87,6 +88,7 @@ def run(
       nesyc run --env household --setting high --episodes 5 --seed 0 -v
       nesyc run --env crafting --method clmasp --seeds 3 --json > clmasp.json
       nesyc run --env household --setting low -o run.jsonl --rules-out rules.lp
+      nesyc run --env household --observability partial -v
       nesyc refine rules.lp run.jsonl -o rules2.lp
     """
     from nesyc_cli.agent import agent, runner
@@ -115,6 +117,7 @@ def run(
         experiences,
         rules,
         agent.AgentConfig(method=method, alpha=alpha, lam=lam, max_steps=max_steps, max_horizon=max_horizon),
+        observability=observability,
     )
     say = agent.Reporter(info, agent.EPISODES + verbose)
     client = options.llm_client(

@@ -226,6 +226,23 @@ class Renderer:
             values = found if values is None else values & found
         return sorted(values or ())
 
+    def contents(self, place: str, state: set[str], statics: set[str]) -> list[str]:
+        """Sentences that state all there is at `place` ("In the drawer 1, you see nothing."): per
+        predicate, the first `describe` template that retracts `pred(_,{slot})` and restates `state`."""
+        sentences, said = [], set()
+        for c in self.describe:
+            for pattern in c.remove:
+                slots = [_slot(a) for a in pattern.args]
+                if pattern.name in said or len(slots) != 2 or slots[0] is not None:
+                    continue
+                if str(pattern.args[0]) != "_" or slots[1] is None or slots[1] in c.template.lists:
+                    continue
+                binding = self._restating(c, {slots[1]: place}, state, statics)
+                if binding is not None:
+                    sentences.append(c.text(binding, self.articles))
+                    said.add(pattern.name)
+        return sentences
+
     # ---------------------------------------------------------------- describing differences
 
     def describe_changes(

@@ -26,6 +26,7 @@ from nesyc_cli.data import data_path
 from nesyc_cli.envs import check_setting, reference_planner, templates_path
 from nesyc_cli.envs import generators as gen
 from nesyc_cli.envs.observations import Renderer
+from nesyc_cli.envs.visibility import Sensor
 from nesyc_cli.envs.pddl_engine import (
     Domain,
     GroundAction,
@@ -38,6 +39,7 @@ from nesyc_cli.envs.pddl_engine import (
 from nesyc_cli.errors import EnvError
 from nesyc_cli.paraphrases import load_bank
 from nesyc_cli.templates import TemplateSet
+from nesyc_cli.vocabulary import Observability, choose
 
 CHARSET = string.ascii_letters + string.digits + " .,;:!?'\"()[]{}<>-_/=+*&%$#@|~^`\\\n\t"
 MAX_OBSERVATION = 1 << 16
@@ -162,9 +164,14 @@ class TextEnv(gym.Env):
         render_mode: str | None = None,
         replan: bool = True,
         shifts: Sequence[str] | None = None,
+        observability: str = Observability.FULL,
     ):
         check_setting(setting)
         self.world = self._load_world()
+        self.observability = choose(Observability, observability, "observability", EnvError)
+        self.sensor = None
+        if self.observability == Observability.PARTIAL:
+            self.sensor = Sensor.from_config(self.world.config.get("observability"), f"{self.env_name} env.yaml")
         self.setting = setting
         self.settings = (self.world.config.get("settings") or {}).get(setting) or {}
         self.max_steps = max_steps or int(self.world.config.get("max_steps", 50))
@@ -208,7 +215,13 @@ class TextEnv(gym.Env):
         self._shift_due()
         self._plan = self._make_plan()
         render = self.world.render
-        body = self.world.renderer.describe_changes(set(), set(), self._facts, self._static_set)
+        if self.sensor is None:
+            body = self.world.renderer.describe_changes(set(), set(), self._facts, self._static_set)
+        else:
+            self._view, self._view_statics, self._places = set(), set(), set()
+            self._handled = ()
+            self._hideable = self.sensor.things(self._facts)
+            body = self._in_sight([], set(), set())
         sentences = ([render["intro"]] if render.get("intro") else []) + body
         sentences.append(
             render.get("task", "Your task is to: {instruction}").format(instruction=self.scenario.instruction)
@@ -264,12 +277,12 @@ class TextEnv(gym.Env):
         """static says the instruction templates; low and high the held-out paraphrases, unseen by parsers."""
         bank = load_bank(self.env_name) if self.setting != "static" else None
         held_out = bank.part(spec.task_type, "held_out") if bank else []
+        # out of sight, "the mug" could be any mug: partial observability names each thing in full
+        objects = sorted(scene.objects) if self.sensor is None else []
         if held_out:
-            return gen.phrasing_text(gen.choice(self.np_random, held_out), spec, sorted(scene.objects))
+            return gen.phrasing_text(gen.choice(self.np_random, held_out), spec, objects)
         patterns = self.world.config["tasks"][spec.task_type]["goal"]
-        return gen.instruction_text(
-            self.world.templates, spec, patterns, sorted(scene.objects), self.np_random
-        )
+        return gen.instruction_text(self.world.templates, spec, patterns, objects, self.np_random)
 
     # ---------------------------------------------------------------- rule shifts
 
@@ -355,23 +368,30 @@ class TextEnv(gym.Env):
     def step(self, action):
         task, renderer = self.scenario.task, self.world.renderer
         self._steps += 1
+        self._handled: tuple[str, ...] = ()
         atom = self.world.templates.parse_action(action if isinstance(action, str) else str(action))
         ga = task.actions.get(atom) if atom else None
         success = ga is not None and task.applicable(ga, self._state)
         before = self._facts
+        partial = self.sensor is not None
+        base, base_statics = (self._view, self._view_statics) if partial else (before, self._static_set)
         if success:
             self._state = task.apply(ga, self._state)
             self._facts = set(task.facts(self._state))
-            sentences, parsed = renderer.outcome(
-                ga.name, self._params(ga), before, self._static_set, self._facts
-            )
+            self._handled = ga.args
+            after, after_statics = self._sight() if partial else (self._facts, self._static_set)
+            sentences, parsed = renderer.outcome(ga.name, self._params(ga), base, after_statics, after)
         else:
-            sentences, parsed = [self.world.templates.failure[0]], set(before)
-        sentences += self._exogenous(parsed)
+            sentences, parsed = [self.world.templates.failure[0]], set(base)
+        events = self._exogenous(parsed)
+        sentences += [] if partial else events  # partial: the agent sees only what the view shows
         announced = self._goal_change()
         self._shift_due()  # after a goal change, so that a shift bites the plan for the goal now
-        parsed = self._parsed_after(sentences, before)
-        sentences += renderer.describe_changes(parsed, self._static_set, self._facts, self._static_set)
+        if partial:
+            sentences = self._in_sight(sentences, base, base_statics)
+        else:
+            parsed = self._parsed_after(sentences, before)
+            sentences += renderer.describe_changes(parsed, self._static_set, self._facts, self._static_set)
         sentences += announced
         self._advance_plan(ga if success else None)
         self._observation = " ".join(sentences)
@@ -379,6 +399,37 @@ class TextEnv(gym.Env):
         met = task.goal_met(self._state, task.state_of(self.scenario.goal), frozenset())
         truncated = self._steps >= self.max_steps and not met
         return self._observation, 1.0 if met else 0.0, met, truncated, self._info(success, atom)
+
+    # ---------------------------------------------------------------- partial observability
+
+    def _sight(self) -> tuple[set[str], set[str]]:
+        """What the agent would know now (fluents, statics), under partial observability."""
+        assert self.sensor is not None
+        self._hideable |= self.sensor.things(self._facts)
+        return self.sensor.view(
+            self._facts, self._static_set, self._view, self._view_statics, self._hideable, self._handled
+        )
+
+    def _in_sight(self, sentences: list[str], base: set[str], base_statics: set[str]) -> list[str]:
+        """`sentences` without contents of places out of view, then the contents of the places that
+        came into view and whatever else changed in sight; the agent's view becomes the new one."""
+        assert self.sensor is not None
+        templates, renderer = self.world.templates, self.world.renderer
+        target, target_statics = self._sight()
+        places = self.sensor.places_in_view(self._facts)
+
+        def out_of_view(closure: str) -> bool:
+            pred, args = split_atom(closure)
+            return pred in self.sensor.located and args[0] == "_" and args[1] not in places
+
+        kept = [s for s in sentences if not any(map(out_of_view, templates.closures(s)))]
+        stated = {split_atom(c)[1][-1] for c in templates.closures(" ".join(kept))}
+        for place in sorted(places - self._places - stated):
+            kept += renderer.contents(place, target, target_statics)
+        parsed = templates.apply(" ".join(kept), base, base_statics)
+        kept += renderer.describe_changes(parsed.state, parsed.statics, target, target_statics)
+        self._view, self._view_statics, self._places = target, target_statics, places
+        return kept
 
     def _params(self, ga: GroundAction) -> dict[str, str]:
         schema = self.scenario.task.domain.schemas[ga.name]
