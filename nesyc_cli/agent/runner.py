@@ -152,7 +152,9 @@ def run(config: RunConfig, say: Reporter | None = None, llm_client=None) -> RunR
     say = say or Reporter()
     method, env_name, setting = config.method, config.env, config.setting
     report = RunReport(env_name, setting, method, config.run_seeds)
-    examples = [] if method == Method.CLMASP else seed_examples(env_name, config.experiences)
+    # CLMASP learns nothing from T; under partial observability its search reads T for where things lie
+    wants_t = method != Method.CLMASP or config.observability == Observability.PARTIAL
+    examples = seed_examples(env_name, config.experiences) if wants_t else []
     for group, run_seed in enumerate(report.seeds):
         text = starting_rules(env_name, method, examples, config.rules, run_seed, config.agent)
         origin = config.rules or f"<starting rules of {env_name}>"

@@ -133,11 +133,12 @@ class Search:
     def candidates(self, thing: str, state: set[str], statics: set[str]) -> list[tuple[str, str]]:
         """(predicate, place) where `thing` may be, best first; searched places are left out."""
         counts = self.priors.places.get(kind(thing), Counter())
+        things = self.senses.located_things(state)
         places = {
             (pred, p)
-            for p in named_constants(statics | state)
+            for p in named_constants(statics | state) - things
             for pred in self.senses.located
-            if self.priors.place_kinds[(pred, kind(p))]
+            if self.priors.place_kinds[(pred, kind(p))] or not self.priors.place_kinds
         }
         fresh = [pp for pp in places if pp not in self.searched]
         if not fresh:  # all searched: events may have moved it since, so look again

@@ -10,6 +10,7 @@ With an LLM client the model reads the instruction instead (prompts/goal.yaml).
 
 from __future__ import annotations
 
+import itertools
 import re
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass
@@ -99,7 +100,9 @@ class GoalParser:
     def fill_slots(self, text: str, known: Iterable[str]) -> list[str] | None:
         facts = set(known)
         tokens = _tokens(text)
-        mentions = self._mentions(tokens, sorted(named_constants(facts)) or self.kinds)
+        named = named_constants(facts)
+        # a thing not seen yet (partial observability) counts when the text spells it in full: "mug 1"
+        mentions = self._mentions(tokens, sorted(named | self._spelled(tokens)) or self.kinds)
         best: _Fit | None = None
         for order, task in enumerate(self.tasks.values()):
             predicates = {_predicate(g) for g in task["goal"]}
@@ -114,6 +117,19 @@ class GoalParser:
                 if best is None or key < best.key:
                     best = _Fit(key, sorted(set(_filled(task["goal"], binding))))
         return best.goal if best else None
+
+    def _spelled(self, tokens: list[str]) -> set[str]:
+        """Constants the text names by a known kind and its number ("mug 1" -> mug_1)."""
+        out = set()
+        for k in self.kinds:
+            words = k.split("_")
+            for i in range(len(tokens) - len(words)):
+                if tokens[i : i + len(words)] != words:
+                    continue
+                digits = list(itertools.takewhile(str.isdigit, tokens[i + len(words) :]))
+                if digits:
+                    out.add("_".join([*words, *digits]))
+        return out
 
     def _forms(self, constants: list[str]) -> dict[tuple[str, ...], set[str]]:
         """Each way the text may name a constant -> the constants it may mean."""
@@ -165,12 +181,15 @@ class GoalParser:
     ) -> Iterator[tuple[dict[str, str], list[Mention], int]]:
         names = list(slots)
         predicates = {_predicate(f) for f in facts}
+        known = named_constants(facts)
 
         def fits(slot: str, constant: str, binding: dict[str, str]) -> bool:
             spec = slots[slot] or {}
             trial = {**binding, slot: constant}
+            if constant not in known:  # nothing known of it (not seen yet) rules it out
+                trial = {k: v for k, v in trial.items() if v in known}
             type_static = self.type_statics.get(spec.get("type", ""), spec.get("type", ""))
-            if type_static in predicates and f"{type_static}({constant})" not in facts:
+            if type_static in predicates and constant in known and f"{type_static}({constant})" not in facts:
                 return False
             if facts and not all(a in facts for a in _filled(spec.get("where", []), trial)):
                 return False
