@@ -396,7 +396,12 @@ class Agent:
         result = planner.PlanResult([], 0, 0.0, planner.UNREACHABLE, "no unsearched place is reachable")
         for goal in episode.search.search_goals(episode.goal, episode.state, episode.statics):
             result = planner.plan(
-                program, episode.state, episode.statics, goal, self.config.max_horizon, self.config.plan_timeout
+                program,
+                episode.state,
+                episode.statics,
+                goal,
+                self.config.max_horizon,
+                self.config.plan_timeout,
             )
             if result.found:
                 self.say(STEPS, f"  searching: {' '.join(goal)}")

@@ -177,8 +177,12 @@ def run(config: RunConfig, say: Reporter | None = None, llm_client=None) -> RunR
 def _observability(config: RunConfig) -> dict:
     """The env's kwarg; partial observability is the agent's to know too (it then plans its search)."""
     choose(Observability, config.observability, "observability")
-    if config.observability == Observability.PARTIAL and (config.env == "tabletop" or config.env.startswith("pddl:")):
-        raise UsageError(f"--observability partial works with household, virtualhome and crafting, not {config.env}")
+    if config.observability == Observability.PARTIAL and (
+        config.env == "tabletop" or config.env.startswith("pddl:")
+    ):
+        raise UsageError(
+            f"--observability partial works with household, virtualhome and crafting, not {config.env}"
+        )
     config.agent.partial = config.observability == Observability.PARTIAL
     return {"observability": config.observability} if config.agent.partial else {}
 

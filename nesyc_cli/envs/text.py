@@ -26,7 +26,6 @@ from nesyc_cli.data import data_path
 from nesyc_cli.envs import check_setting, reference_planner, templates_path
 from nesyc_cli.envs import generators as gen
 from nesyc_cli.envs.observations import Renderer
-from nesyc_cli.envs.visibility import Sensor
 from nesyc_cli.envs.pddl_engine import (
     Domain,
     GroundAction,
@@ -36,6 +35,7 @@ from nesyc_cli.envs.pddl_engine import (
     load_problem,
     split_atom,
 )
+from nesyc_cli.envs.visibility import Sensor
 from nesyc_cli.errors import EnvError
 from nesyc_cli.paraphrases import load_bank
 from nesyc_cli.templates import TemplateSet
@@ -131,7 +131,9 @@ class TextEnv(gym.Env):
     `Text(65536)`: sentences written by the observation templates. The first observation
     describes the scene and ends "Your task is to: <instruction>"; later ones say the action's
     outcome, any event and what changed. The same templates parse every sentence back into
-    exactly the facts in `info["facts"]`.
+    exactly the facts in `info["facts"]`. Under partial observability they say only what is in view
+    (the rooms and receptacles; the things at the receptacle the agent is at, if it is open, and those
+    it holds) and parse back into `view`; events out of sight go unreported.
 
     ## Rewards
     1.0 on the step the goal holds, else 0.0.
@@ -150,7 +152,8 @@ class TextEnv(gym.Env):
     `setting` (static, low, high), `seed` (used by the first reset that gives none), `max_steps`
     (default from env.yaml), `render_mode` ("ansi": the last observation), `replan` (keep the
     reference plan current after failures and events), `shifts` (the env.yaml rule shifts to draw
-    from; default all).
+    from; default all), `observability` ("full", or "partial": observations state only what is in
+    view, see `envs/visibility.py`; instructions then name things in full, "the mug 1").
     """
 
     metadata = {"render_modes": ["ansi"], "render_fps": 4}
@@ -171,7 +174,9 @@ class TextEnv(gym.Env):
         self.observability = choose(Observability, observability, "observability", EnvError)
         self.sensor = None
         if self.observability == Observability.PARTIAL:
-            self.sensor = Sensor.from_config(self.world.config.get("observability"), f"{self.env_name} env.yaml")
+            self.sensor = Sensor.from_config(
+                self.world.config.get("observability"), f"{self.env_name} env.yaml"
+            )
         self.setting = setting
         self.settings = (self.world.config.get("settings") or {}).get(setting) or {}
         self.max_steps = max_steps or int(self.world.config.get("max_steps", 50))
@@ -218,7 +223,9 @@ class TextEnv(gym.Env):
         if self.sensor is None:
             body = self.world.renderer.describe_changes(set(), set(), self._facts, self._static_set)
         else:
-            self._view, self._view_statics, self._places = set(), set(), set()
+            self._view: set[str] = set()
+            self._view_statics: set[str] = set()
+            self._places: set[str] = set()
             self._handled = ()
             self._hideable = self.sensor.things(self._facts)
             body = self._in_sight([], set(), set())
@@ -413,14 +420,15 @@ class TextEnv(gym.Env):
     def _in_sight(self, sentences: list[str], base: set[str], base_statics: set[str]) -> list[str]:
         """`sentences` without contents of places out of view, then the contents of the places that
         came into view and whatever else changed in sight; the agent's view becomes the new one."""
-        assert self.sensor is not None
+        sensor = self.sensor
+        assert sensor is not None
         templates, renderer = self.world.templates, self.world.renderer
         target, target_statics = self._sight()
-        places = self.sensor.places_in_view(self._facts)
+        places = sensor.places_in_view(self._facts)
 
         def out_of_view(closure: str) -> bool:
             pred, args = split_atom(closure)
-            return pred in self.sensor.located and args[0] == "_" and args[1] not in places
+            return pred in sensor.located and args[0] == "_" and args[1] not in places
 
         kept = [s for s in sentences if not any(map(out_of_view, templates.closures(s)))]
         stated = {split_atom(c)[1][-1] for c in templates.closures(" ".join(kept))}
@@ -584,6 +592,14 @@ class TextEnv(gym.Env):
     @property
     def state(self) -> frozenset[int]:
         return self._state
+
+    @property
+    def view(self) -> tuple[set[str], set[str]]:
+        """Partial observability: the fluents and statics the observations so far state (what parsing
+        them rebuilds); full: the true facts."""
+        if self.sensor is None:
+            return set(self._facts), set(self._static_set)
+        return set(self._view), set(self._view_statics)
 
 
 class HouseholdEnv(TextEnv):

@@ -1,0 +1,176 @@
+"""Partial observability: the envs show only what is in view; the agent searches for what it has not seen."""
+
+from __future__ import annotations
+
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+from nesyc_cli.agent.agent import AgentConfig
+from nesyc_cli.agent.runner import RunConfig, run
+from nesyc_cli.agent.search import Senses
+from nesyc_cli.envs import load_templates, make_env
+from nesyc_cli.envs.visibility import Sensor
+from nesyc_cli.errors import EnvError, UsageError
+from nesyc_cli.logic.terms import named_constants, parse_atom
+from nesyc_cli.parsers.goal_parser import goal_parser
+
+TEXT_ENVS = ("household", "virtualhome", "crafting")
+LOCATED = {"household": {"at"}, "virtualhome": {"on", "inside"}, "crafting": {"at"}}
+
+
+def _walk(name: str, setting: str, seed: int, steps: int = 30):
+    """(observation, parsed state, env) after reset and after each reference-plan step."""
+    templates = load_templates(name)
+    env = make_env(name, setting, observability="partial")
+    obs, info = env.reset(seed=seed)
+    parsed = templates.apply(obs, set(), set())
+    state, statics = parsed.state, parsed.statics
+    yield obs, state, statics, info, env.unwrapped
+    for _ in range(steps):
+        if not info["reference_plan"]:
+            return
+        obs, _r, terminated, _t, info = env.step(info["reference_plan"][0])
+        parsed = templates.apply(obs, state, statics)
+        assert not parsed.unmatched, parsed.unmatched
+        state, statics = parsed.state, parsed.statics
+        yield obs, state, statics, info, env.unwrapped
+        if terminated:
+            return
+
+
+def _contents(facts, place: str) -> set[str]:
+    return {f for f in facts if f.startswith("at(") and f.endswith(f",{place})")}
+
+
+@pytest.mark.parametrize("name", TEXT_ENVS)
+@pytest.mark.parametrize("setting", ["static", "high"])
+def test_parsing_the_observations_rebuilds_the_view_and_the_truth_stays_in_info(name, setting):
+    for seed in range(6):
+        full = make_env(name, setting)
+        _obs, full_info = full.reset(seed=seed)
+        for k, (_obs, state, statics, info, env) in enumerate(_walk(name, setting, seed)):
+            assert (state, statics) == env.view
+            truth = set(info["facts"])
+            in_sight = env.sensor.in_sight(truth, env.sensor.places_in_view(truth))
+            stale = state - truth  # what the agent saw last of things now out of sight
+            assert not any(named_constants([f]) & in_sight for f in stale)
+            if k == 0:  # the same world as under full observability: only the telling differs
+                assert info["facts"] == full_info["facts"]
+                assert info["reference_plan_atoms"] == full_info["reference_plan_atoms"]
+
+
+@pytest.mark.parametrize("name", TEXT_ENVS)
+def test_the_first_observation_places_only_what_is_in_view(name):
+    for seed in range(6):
+        _obs, state, _statics, info, env = next(_walk(name, "static", seed))
+        in_view = env.sensor.places_in_view(set(info["facts"]))
+        located = [parse_atom(f) for f in state if parse_atom(f).name in LOCATED[name]]
+        assert all(str(a.args[1]) in in_view for a in located)
+        hidden = [f for f in info["facts"] if parse_atom(f).name in LOCATED[name] and f not in state]
+        assert hidden  # something is out of sight in every scene
+
+
+def test_contents_of_a_closed_receptacle_show_once_it_is_opened_there():
+    templates = load_templates("household")
+    for seed in range(40):
+        env = make_env("household", "static", observability="partial")
+        obs, info = env.reset(seed=seed)
+        facts = set(info["facts"])
+        inside = sorted(
+            (str(a.args[0]), str(a.args[1]))
+            for a in map(parse_atom, facts)
+            if a.name == "at" and f"is_closed({a.args[1]})" in facts
+        )
+        if inside:
+            break
+    thing, place = inside[0]
+    state = templates.apply(obs, set(), set()).state
+    assert f"at({thing},{place})" not in state and f"is_closed({place})" in state
+    for command in (f"go to {place}", f"open {place}"):
+        obs, *_ = env.step(command.replace("_", " "))
+        state = templates.apply(obs, state, set()).state
+        assert (f"at({thing},{place})" in state) == command.startswith("open")
+
+
+def test_things_moved_out_of_sight_stay_where_they_were_seen():
+    seen_moves = 0
+    for seed in range(30):
+        for _obs, state, _statics, info, _env in _walk("household", "low", seed):
+            for p in info["perturbations"]:
+                if p["kind"] != "exogenous" or p["step"] != info["step"]:
+                    continue
+                event = parse_atom(p["detail"])
+                if event.name != "drift_move":
+                    continue
+                thing, source, target = (str(a) for a in event.args)
+                assert f"at({thing},{target})" not in state  # not reported: the agent is elsewhere
+                seen_moves += 1
+        if seen_moves >= 3:
+            break
+    assert seen_moves >= 3
+
+
+@pytest.mark.parametrize("name", TEXT_ENVS)
+def test_check_env_partial(name):
+    check_env(make_env(name, "high", seed=1, observability="partial").unwrapped, skip_render_check=True)
+
+
+def test_partial_observability_needs_a_sensor_model():
+    with pytest.raises(EnvError, match=r"partial observability needs an `observability` section"):
+        Sensor.from_config({}, "x env.yaml")
+    with pytest.raises(EnvError, match=r"unknown observability 'some': choose one of full, partial"):
+        make_env("household", observability="some")
+    with pytest.raises(
+        UsageError, match="--observability partial works with household, virtualhome and crafting"
+    ):
+        run(RunConfig("tabletop", observability="partial"))
+
+
+@pytest.mark.parametrize(
+    "name,located,position",
+    [
+        ("household", {"at"}, {"robot_at"}),
+        ("virtualhome", {"on", "inside"}, {"close_to"}),
+        ("crafting", {"at"}, {"agentat"}),
+    ],
+)
+def test_the_senses_come_from_the_templates(name, located, position):
+    senses = Senses.of(load_templates(name))
+    assert (set(senses.located), set(senses.position)) == (located, position)
+
+
+def test_goal_parser_reads_things_not_seen_yet_when_named_in_full():
+    known = {"receptacle(shelf_1)", "receptacle(tv_stand_1)"}
+    parsed = goal_parser("household").parse("Go get the book 1 and drop it off at the shelf 1.", known)
+    assert parsed == ["at(book_1,shelf_1)"]
+
+
+@pytest.mark.parametrize("method", ["clmasp", "nesyc"])
+def test_the_agent_finds_hidden_things_and_acts_only_on_what_it_has_seen(method):
+    config = RunConfig("household", "static", 3, observability="partial", agent=AgentConfig(method=method))
+    report = run(config)
+    assert [r.success for r in report.episodes] == [True, True, True]
+    searched = 0
+    for result in report.episodes:
+        first = result.log.trajectory[0]
+        hidden = named_constants(result.log.goal) - named_constants(first.state + first.statics)
+        searched += bool(hidden)
+        for step in result.log.trajectory:
+            assert named_constants([step.action_atom]) <= named_constants(step.state + step.statics)
+    assert searched == 3  # every goal started out of sight
+
+
+def test_what_an_observation_reveals_is_no_effect_of_the_action():
+    config = RunConfig("household", "static", 2, observability="partial", agent=AgentConfig(method="nesyc"))
+    report = run(config)
+    opened = 0
+    for result in report.episodes:
+        for step in result.log.trajectory:
+            action = parse_atom(step.action_atom)
+            if step.affordance and action.name in {"open", "go_to"}:
+                before, after = (
+                    _contents(facts, str(action.args[0])) for facts in (step.state, step.next_state)
+                )
+                assert before == after
+                opened += bool(after)
+    assert opened
