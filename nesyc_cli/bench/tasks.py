@@ -18,9 +18,11 @@ def run_table(
     seed: int = 0,
     say: Callable[[str], None] | None = None,
     verbosity: int = 0,
+    observability: str = "partial",
 ) -> list[dict]:
     """One run per env, setting and method; `say` gets a line per cell, and the agent's lines up to
-    `verbosity` (1: a line per episode, 2: every step)."""
+    `verbosity` (1: a line per episode, 2: every step). Table 1 runs under partial observability, as
+    the paper's POMDP; `observability="full"` shows the agent every fact."""
     from nesyc_cli.agent.agent import AgentConfig, Reporter
     from nesyc_cli.agent.runner import RunConfig, run
     from nesyc_cli.bench.goal_parse import accuracy
@@ -34,8 +36,17 @@ def run_table(
         for setting in settings:
             for method in methods:
                 say(f"== {env} / {setting} / {method}")
-                config = RunConfig(env, setting, episodes, seed, seeds, agent=AgentConfig(method=method))
-                rows.append({**run(config, agent_says).summary(), "goal_parse": goal_parse})
+                config = RunConfig(
+                    env,
+                    setting,
+                    episodes,
+                    seed,
+                    seeds,
+                    agent=AgentConfig(method=method),
+                    observability=observability,
+                )
+                summary = run(config, agent_says).summary()
+                rows.append({**summary, "observability": observability, "goal_parse": goal_parse})
                 r = rows[-1]
                 say(
                     f"   SR {r['sr']['mean']:.1f}±{r['sr']['std']:.1f}  GC {r['gc']['mean']:.1f}  "
@@ -58,7 +69,8 @@ def markdown(rows: list[dict]) -> str:
     out = []
     for env in dict.fromkeys(r["env"] for r in rows):
         settings = list(dict.fromkeys(r["setting"] for r in rows if r["env"] == env))
-        out.append(f"### {env}\n")
+        observed = next((r.get("observability") for r in rows if r["env"] == env), None)
+        out.append(f"### {env}" + (f" ({observed} observability)" if observed else "") + "\n")
         out.append(
             "| Method | " + " | ".join(f"{s} {label}" for s in settings for _, label in METRICS) + " |"
         )
@@ -71,6 +83,11 @@ def markdown(rows: list[dict]) -> str:
                 )
                 cells += [f"{row[k]['mean']:.1f} ± {row[k]['std']:.1f}" if row else "-" for k, _ in METRICS]
             out.append(f"| {method} | " + " | ".join(cells) + " |")
+        out.append(
+            "\nSR: episodes with every goal condition met; GC: the share of goal conditions met; Step: the "
+            "share of the reference action sequence matched from the start (the paper's definition; the "
+            "reference plan is the omniscient expert's, so searching lowers Step under partial observability)."
+        )
         goal_parse = next((r["goal_parse"] for r in rows if r["env"] == env and "goal_parse" in r), None)
         if goal_parse:
             out.append(f"\nGoal-parse accuracy (offline, exact goal): {describe_goal_parse(goal_parse)}")

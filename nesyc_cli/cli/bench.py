@@ -9,7 +9,7 @@ import typer
 
 from nesyc_cli.bench import SPEED_ENTRIES, SpeedOptions
 from nesyc_cli.cli import options
-from nesyc_cli.vocabulary import Method, Setting
+from nesyc_cli.vocabulary import Method, Observability, Setting
 
 app = typer.Typer(no_args_is_help=True, help="Benchmarks: speed ratios from one run, and task tables.")
 
@@ -71,6 +71,11 @@ def tasks(
         list(Method), "--method", "-m", help="Method (repeatable; default all)."
     ),
     episodes: int = typer.Option(5, "--episodes", "-n", min=1, help="Episodes per seed and cell."),
+    observability: Observability = typer.Option(
+        Observability.PARTIAL,
+        "--observability",
+        help="partial (Table 1's default): the agent sees what is in view and searches; full: every fact.",
+    ),
     seeds: int = typer.Option(
         3,
         "--seeds",
@@ -98,6 +103,7 @@ def tasks(
 
     \b
       nesyc bench tasks --episodes 5 --seeds 3
+      nesyc bench tasks --env crafting --observability full -n 10
       nesyc bench tasks --env household --setting high -m nesyc -m clmasp --tables results/ -o rows.jsonl
     """
     from pathlib import Path
@@ -111,7 +117,9 @@ def tasks(
     env = _split(envs) if envs else env
     setting = [choose(Setting, s, "setting") for s in _split(settings)] if settings else setting
     method = [choose(Method, m, "method") for m in _split(methods)] if methods else method
-    rows = tasks.run_table(env, setting, method, episodes, seeds, seed, say=info, verbosity=verbose)
+    rows = tasks.run_table(
+        env, setting, method, episodes, seeds, seed, say=info, verbosity=verbose, observability=observability
+    )
     for path in tasks.save(rows, Path(out or tables)):
         info(f"wrote {path}")
     info(tasks.markdown(rows))
