@@ -329,9 +329,6 @@ class Agent:
                 self.config.plan_timeout,
             )
         episode.replans += 1
-        if not result.found and search and not lost and episode.searches < self.config.search_steps:
-            result = self._plan_search(episode, tabu)
-            episode.searches += result.found
         if not result.found and self.learns:
             failures = [m for m in episode.memory if not m.label]
             result = self._explore(episode.state, episode.statics, episode.goal, tabu, failures) or result
@@ -349,6 +346,10 @@ class Agent:
                 episode.experiments += 1
                 self.say(STEPS, f"  no plan; trying an action whose effects are unknown: {trial}")
                 result = planner.PlanResult([trial], 1, 0.0)
+        if not result.found and search and not lost and episode.searches < self.config.search_steps:
+            searched = self._plan_search(episode, tabu)
+            episode.searches += searched.found
+            result = searched if searched.found else result
         if not result.found:
             episode.note = result.reason
             self.say(STEPS, f"  no plan: {result.reason}")
@@ -360,8 +361,9 @@ class Agent:
     def _plan_assuming(self, episode: EpisodeState, tabu: set[str]) -> planner.PlanResult | None:
         """A plan under the first assumption about where the lost goal things are that admits one, cut
         before its first action on a lost thing: only what is seen may be acted on. A plan that starts
-        with such an action means the agent is where it assumed the thing but cannot see it: that place
-        is given up for now and the next assumption tried."""
+        with such an action where the thing is assumed means the agent cannot see it there: it tries to
+        uncover the place, else gives it up for now and tries the next assumption. One that starts
+        with it elsewhere tests rules that let the agent act from afar: that one action is taken."""
         search = episode.search
         assert search is not None
         program = _without(self.rules, tabu)
@@ -379,7 +381,13 @@ class Agent:
                 if not result.found:
                     continue
                 blind = next((i for i, a in enumerate(result.actions) if named_constants([a]) & lost), None)
+                if blind == 0 and not search.at_any(assumption.places, episode.state):
+                    blind = 1  # acting on it from afar: the rules allow what the world may not; test them
                 if blind == 0:
+                    uncover = self._uncover(episode, assumption.places, tabu)
+                    if uncover is not None:
+                        self.say(STEPS, f"  cannot see in there; uncovering it: {uncover}")
+                        return planner.PlanResult([uncover], 1, 0.0)
                     search.give_up(assumption)
                     break
                 self.say(STEPS, f"  searching, assuming {assumption.text}")
@@ -389,12 +397,32 @@ class Agent:
                 return None
         return None
 
+    def _uncover(self, episode: EpisodeState, places: set[str], tabu: set[str]) -> str | None:
+        """At a place whose inside it cannot see: an action on the place alone that the rules admit and
+        that they say ends one of its states (opens it), tried once per place."""
+        assert episode.search is not None
+        for place in sorted(places - episode.search.uncovered):
+            episode.search.uncovered.add(place)
+            for (name, arity), _slots in self.templates.action_slots().items():
+                atom = f"{name}({place})"
+                if arity != 1 or atom in tabu:
+                    continue
+                admitted, after = _predict(self.rules, episode.state, episode.statics, atom)
+                if admitted and any(place in named_constants([f]) for f in episode.state - after):
+                    return atom
+        return None
+
     def _plan_search(self, episode: EpisodeState, tabu: set[str]) -> planner.PlanResult:
         """A plan to the best unsearched place: what the agent needs may be there."""
-        assert episode.search is not None
+        search = episode.search
+        assert search is not None
+        uncover = self._uncover(episode, search.unseen_here(episode.state), tabu)
+        if uncover is not None:
+            self.say(STEPS, f"  searching: cannot see in here; uncovering it: {uncover}")
+            return planner.PlanResult([uncover], 1, 0.0)
         program = _without(self.rules, tabu)
         result = planner.PlanResult([], 0, 0.0, planner.UNREACHABLE, "no unsearched place is reachable")
-        for goal in episode.search.search_goals(episode.goal, episode.state, episode.statics):
+        for goal in search.search_goals(episode.goal, episode.state, episode.statics):
             result = planner.plan(
                 program,
                 episode.state,

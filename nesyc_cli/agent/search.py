@@ -112,6 +112,7 @@ class Search:
     priors: Priors
     searched: set[tuple[str, str]] = field(default_factory=set)
     refuted: set[str] = field(default_factory=set)  # things whose known place was found without them
+    uncovered: set[str] = field(default_factory=set)  # places the agent tried to see into (opened)
 
     def observe(self, closures: Iterable[str], before: set[str], after: set[str]) -> None:
         places = self.senses.places(closures)
@@ -172,6 +173,11 @@ class Search:
             tries.append(Assumption(frozenset(fluents), frozenset(assumed_statics - statics)))
         return tries
 
+    def unseen_here(self, state: set[str]) -> set[str]:
+        """Places the agent is at whose inside it has not seen."""
+        here = {p for f in state for q in self.senses.position if (p := _inside(q, f))}
+        return {p for p in here if not any((pred, p) in self.searched for pred in self.senses.located)}
+
     def give_up(self, assumption: Assumption) -> None:
         """The agent stands where it assumed things and does not see them there: count those searched."""
         for fact in assumption.fluents:
@@ -184,6 +190,8 @@ class Search:
         out: list[list[str]] = []
         for thing in things:
             for _pred, place in self.candidates(thing, state, statics):
+                if place in self.uncovered:
+                    continue  # been there, opened it or tried to, and saw nothing it needs
                 for position in sorted(self.senses.position):
                     wanted = [f"{position}({place})"]
                     if wanted[0] not in state and wanted not in out:
@@ -192,6 +200,9 @@ class Search:
 
     def _here(self, place: str, state: set[str]) -> bool:
         return any(f"{q}({place})" in state for q in self.senses.position)
+
+    def at_any(self, places: Iterable[str], state: set[str]) -> bool:
+        return any(self._here(p, state) for p in places)
 
 
 @dataclass(frozen=True)
@@ -202,6 +213,15 @@ class Assumption:
     @cached_property
     def text(self) -> str:
         return ", ".join(sorted(self.fluents))
+
+    @property
+    def places(self) -> set[str]:
+        return {_split(f)[1][1] for f in self.fluents}
+
+
+def _inside(predicate: str, fact: str) -> str | None:
+    name, args = _split(fact)
+    return args[0] if name == predicate and len(args) == 1 else None
 
 
 def revealed(
