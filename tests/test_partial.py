@@ -175,3 +175,37 @@ def test_what_an_observation_reveals_is_no_effect_of_the_action():
                 assert before == after
                 opened += bool(after)
     assert opened
+
+
+def test_search_assumes_the_likeliest_unsearched_place_and_looks_again_when_all_are_searched():
+    from nesyc_cli.agent.search import Priors, Search
+    from nesyc_cli.formats.records import Example
+
+    senses = Senses.of(load_templates("household"))
+    seen = [
+        Example("t", 1, "inspect(drawer_9)", ["at(mug_7,drawer_9)"], ["object(mug_7)", "pickupable(mug_7)"]),
+        Example("u", 1, "inspect(shelf_9)", ["at(book_7,shelf_9)"], ["object(book_7)"]),
+    ]
+    search = Search(senses, Priors.of(senses, seen))
+    statics = {"receptacle(drawer_1)", "receptacle(shelf_1)"}
+    state = {"robot_at(shelf_1)"}
+    assert search.lost(["at(mug_1,shelf_1)"], state, statics) == ["mug_1"]
+    first = search.assumptions(["at(mug_1,shelf_1)"], state, statics)[0]
+    assert first.fluents == {"at(mug_1,drawer_1)"}  # where T saw mugs, before any other place
+    assert first.statics == {"object(mug_1)", "pickupable(mug_1)"}  # what every mug in T was
+    search.observe({"at(_,drawer_1)"}, state, state)  # "In the drawer 1, you see nothing."
+    assert [p for _, p in search.candidates("mug_1", state, statics)] == ["shelf_1"]
+    search.observe({"at(_,shelf_1)"}, state, state)
+    assert [p for _, p in search.candidates("mug_1", state, statics)] == ["drawer_1"]  # look again
+
+
+def test_what_a_closure_shows_is_revealed_and_what_the_rules_predict_is_an_effect():
+    from nesyc_cli.agent.search import revealed
+
+    senses = Senses.of(load_templates("household"))
+    before = {"robot_at(drawer_1)", "is_closed(drawer_1)"}
+    after = {"robot_at(drawer_1)", "at(mug_1,drawer_1)"}
+    expected = {"robot_at(drawer_1)"}
+    known = named_constants(before)
+    assert revealed({"at(_,drawer_1)"}, senses, before, after, expected, known) == {"at(mug_1,drawer_1)"}
+    assert revealed(set(), senses, before, after, after, known) == set()
