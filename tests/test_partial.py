@@ -209,3 +209,9 @@ def test_what_a_closure_shows_is_revealed_and_what_the_rules_predict_is_an_effec
     known = named_constants(before)
     assert revealed({"at(_,drawer_1)"}, senses, before, after, expected, known) == {"at(mug_1,drawer_1)"}
     assert revealed(set(), senses, before, after, after, known) == set()
+
+
+@pytest.mark.parametrize("name", ["virtualhome", "crafting"])
+def test_the_agent_searches_in_every_text_env(name):
+    report = run(RunConfig(name, "static", 5, observability="partial"))
+    assert [r.success for r in report.episodes] == [True] * 5

@@ -378,8 +378,8 @@ class Agent:
                     self.config.max_horizon,
                     self.config.plan_timeout,
                 )
-                if not result.found:
-                    continue
+                if not result.found or not result.actions:
+                    continue  # no plan, or the assumption alone meets the goal: nothing to go and see
                 blind = next((i for i, a in enumerate(result.actions) if named_constants([a]) & lost), None)
                 if blind == 0 and not search.at_any(assumption.places, episode.state):
                     blind = 1  # acting on it from afar: the rules allow what the world may not; test them
