@@ -74,7 +74,8 @@ def tasks(
     observability: Observability = typer.Option(
         Observability.PARTIAL,
         "--observability",
-        help="partial (Table 1's default): the agent sees what is in view and searches; full: every fact.",
+        help="partial (on purpose unlike run's full: Table 1 is the paper's POMDP): the agent sees what is "
+        "in view and searches; full: every fact.",
     ),
     seeds: int = typer.Option(
         3,
