@@ -363,7 +363,7 @@ class Agent:
         before its first action on a lost thing: only what is seen may be acted on. A plan that starts
         with such an action where the thing is assumed means the agent cannot see it there: it tries to
         uncover the place, else gives it up for now and tries the next assumption. One that starts
-        with it elsewhere tests rules that let the agent act from afar: that one action is taken."""
+        with it elsewhere (the rules let the agent act from afar) is replaced by a plan to go there."""
         search = episode.search
         assert search is not None
         program = _without(self.rules, tabu)
@@ -382,7 +382,12 @@ class Agent:
                     continue  # no plan, or the assumption alone meets the goal: nothing to go and see
                 blind = next((i for i, a in enumerate(result.actions) if named_constants([a]) & lost), None)
                 if blind == 0 and not search.at_any(assumption.places, episode.state):
-                    blind = 1  # acting on it from afar: the rules allow what the world may not; test them
+                    # the rules let it act on the thing from afar: go where it is assumed, and look
+                    there = self._plan_to(episode, tabu, search.goals_at(assumption.places, episode.state))
+                    if there is not None:
+                        self.say(STEPS, f"  searching, assuming {assumption.text}")
+                        return there
+                    blind = 1  # nowhere to go: test the rules that allow it
                 if blind == 0:
                     uncover = self._uncover(episode, assumption.places, tabu)
                     if uncover is not None:
@@ -420,9 +425,18 @@ class Agent:
         if uncover is not None:
             self.say(STEPS, f"  searching: cannot see in here; uncovering it: {uncover}")
             return planner.PlanResult([uncover], 1, 0.0)
+        goals = search.search_goals(episode.goal, episode.state, episode.statics)
+        found = self._plan_to(episode, tabu, goals)
+        if found is not None:
+            return found
+        return planner.PlanResult([], 0, 0.0, planner.UNREACHABLE, "no unsearched place is reachable")
+
+    def _plan_to(
+        self, episode: EpisodeState, tabu: set[str], goals: list[list[str]]
+    ) -> planner.PlanResult | None:
+        """A plan to the first of these goals (places to look at) that the rules reach."""
         program = _without(self.rules, tabu)
-        result = planner.PlanResult([], 0, 0.0, planner.UNREACHABLE, "no unsearched place is reachable")
-        for goal in search.search_goals(episode.goal, episode.state, episode.statics):
+        for goal in goals:
             result = planner.plan(
                 program,
                 episode.state,
@@ -431,10 +445,10 @@ class Agent:
                 self.config.max_horizon,
                 self.config.plan_timeout,
             )
-            if result.found:
+            if result.found and result.actions:
                 self.say(STEPS, f"  searching: {' '.join(goal)}")
                 return result
-        return result
+        return None
 
     def act(self, env, episode: EpisodeState) -> Transition:
         """Φ_exe: execute the plan's next action; Φ_err: read its affordance and the next state."""

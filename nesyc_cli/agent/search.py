@@ -184,6 +184,15 @@ class Search:
             name, args = _split(fact)
             self.searched.add((name, args[1]))
 
+    def goals_at(self, places: Iterable[str], state: set[str]) -> list[list[str]]:
+        """Goals that put the agent at one of these places."""
+        return [
+            [f"{q}({p})"]
+            for p in sorted(places)
+            for q in sorted(self.senses.position)
+            if f"{q}({p})" not in state
+        ]
+
     def search_goals(self, goal: Iterable[str], state: set[str], statics: set[str]) -> list[list[str]]:
         """Goals that take the agent to an unsearched place, best first (for things no plan reaches)."""
         things = self.lost(goal, state, statics) or [""]
