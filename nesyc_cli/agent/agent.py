@@ -90,6 +90,20 @@ class EpisodeResult:
     seed_group: int = 0
     bitten: bool = False  # a rule shift broke the plan the fixed rules would follow (the env's info)
 
+    def metrics(self) -> dict:
+        """What a run's summary needs, unrounded (SR, GC and Step in percent), as plain JSON data."""
+        return {
+            "seed_group": self.seed_group,
+            "sr": 100.0 * self.success,
+            "gc": 100.0 * self.goal_conditions,
+            "step": 100.0 * self.step_score,
+            "refinements": self.refinements,
+            "failed_actions": self.failed_actions,
+            "bitten": self.bitten,
+            "rules_before": self.rules_before,
+            "rules_after": self.rules_after,
+        }
+
     def to_json(self) -> dict:
         return {
             "episode": self.episode,
@@ -327,6 +341,7 @@ class Agent:
                 episode.goal,
                 self.config.max_horizon,
                 self.config.plan_timeout,
+                timeout_option="--plan-timeout",
             )
         episode.replans += 1
         if not result.found and self.learns:
@@ -591,7 +606,13 @@ class Agent:
         for rule in weak + stale[: STALE_TRIES_PER_TRY * self.config.explore_tries]:
             relaxed = _without(asp.Program([r for r in self.rules.rules if r is not rule]), tabu)
             result = planner.plan(
-                relaxed, state, statics, goal, self.config.max_horizon, self.config.plan_timeout
+                relaxed,
+                state,
+                statics,
+                goal,
+                self.config.max_horizon,
+                self.config.plan_timeout,
+                timeout_option="--plan-timeout",
             )
             if result.found:
                 self.say(STEPS, f"  exploring without: {rule.text}")

@@ -15,6 +15,8 @@ class SpeedOptions:
     examples: int = 2000  # generated examples for the scoring entry
     rules: int = 40  # generated rules for the scoring entry
     seed: int = 0
+    plan_timeout: float = 10.0  # CPU seconds per problem and planner for the planning-scale entry
+    anytime: bool = False  # nesyc's anytime mode in the planning-scale entry
 
 
 @dataclass(frozen=True)
@@ -81,6 +83,35 @@ def _describe_planning(r: dict, verbose: int) -> list[str]:
     ]
 
 
+def _planning_scale(options: SpeedOptions) -> dict:
+    from nesyc_cli.bench.planning import bench_scale
+
+    mode = "anytime" if options.anytime else "optimal"
+    return bench_scale(seed=options.seed, timeout=options.plan_timeout, mode=mode)
+
+
+def _cell(row: dict, planner: str) -> str:
+    cell = row.get(planner)
+    if cell is None:
+        return f"{planner}: -"
+    if cell["status"] != "found":
+        return f"{planner}: {cell['status']} ({cell['cpu_s']:.2f} s)"
+    label = "" if cell["optimal"] else ", not proved shortest"
+    return f"{planner}: {cell['length']} steps{label} in {cell['cpu_s']:.2f} s"
+
+
+def _describe_planning_scale(r: dict, verbose: int) -> list[str]:
+    from nesyc_cli.bench.planning import PLANNERS
+
+    lines = [f"planning at scale (CPU seconds, limit {r['timeout_s']:g} s CPU, nesyc {r['mode']}):"]
+    for name, s in r["summary"].items():
+        lines.append(f"  {name}: solved {s['solved']}/{s['ran']}, median {s['median_cpu_s']:.3f} s")
+    for row in r["problems"]:
+        cells = "; ".join(_cell(row, p) for p in PLANNERS)
+        lines.append(f"  {row['domain']} {row['size']} ({row['objects']} objects): {cells}")
+    return lines
+
+
 def _tabletop(options: SpeedOptions) -> dict:
     from nesyc_cli.bench.tabletop import bench
 
@@ -99,5 +130,6 @@ SPEED_ENTRIES: dict[str, SpeedEntry] = {
     "induction": SpeedEntry(_induction, _describe_induction),
     "envs": SpeedEntry(_envs, _describe_envs),
     "planning": SpeedEntry(_planning, _describe_planning),
+    "planning-scale": SpeedEntry(_planning_scale, _describe_planning_scale),
     "tabletop": SpeedEntry(_tabletop, _describe_tabletop),
 }
