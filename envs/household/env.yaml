@@ -13,6 +13,11 @@ predicate_categories:
   status: [holding, hand_empty, is_closed, is_locked, is_plugged_in, is_hot, is_cool, is_clean, is_sliced, is_on]
   spatiality: [robot_at, at, above, next_to]
 
+observability:          # partial (env kwarg observability="partial"): what the agent sees
+  located: ["at({o},{r})"]
+  carried: ["holding({o})"]
+  in_view: ["robot_at({r})", "not is_closed({r})"]
+
 settings:
   static: {}
   low: {event_probability: 0.15, events_touch_plan: true, shifts: [1, 1], shift_probability: 0.25}

@@ -12,7 +12,7 @@ from nesyc_cli.errors import UsageError
 from nesyc_cli.formats.records import Example
 from nesyc_cli.induction import InductionConfig, induce, render
 from nesyc_cli.parsers import parse_episodes
-from nesyc_cli.vocabulary import Method
+from nesyc_cli.vocabulary import Method, Observability, choose
 
 # episode seeds of consecutive run seeds never overlap while a run has fewer episodes than this
 EPISODE_SEEDS_PER_RUN_SEED = 1000
@@ -34,6 +34,7 @@ class RunConfig:
     rules: str | None = None  # a rule file to start from instead of learning one
     agent: AgentConfig = field(default_factory=AgentConfig)
     env_kwargs: dict = field(default_factory=dict)
+    observability: str = Observability.FULL  # partial: the env shows what is in view, the agent searches
 
     @property
     def method(self) -> str:
@@ -160,11 +161,15 @@ def run(config: RunConfig, say: Reporter | None = None, llm_client=None) -> RunR
     method, env_name, setting = config.method, config.env, config.setting
     baselines.check_model(method, llm_client)
     report = RunReport(env_name, setting, method, config.run_seeds)
-    no_examples = method == Method.CLMASP or method in baselines.TEXT_METHODS
-    examples = [] if no_examples else seed_examples(env_name, config.experiences)
+    # CLMASP learns nothing from T; under partial observability its search reads T for where things lie
+    wants_t = method not in baselines.TEXT_METHODS and (
+        method != Method.CLMASP or config.observability == Observability.PARTIAL
+    )
+    examples = seed_examples(env_name, config.experiences) if wants_t else []
     for group, run_seed in enumerate(report.seeds):
+        env_kwargs = {**config.env_kwargs, **_observability(config)}
         agent = _agent(config, examples, run_seed, say, llm_client)
-        env = make_env(env_name, setting, **config.env_kwargs)
+        env = make_env(env_name, setting, **env_kwargs)
         try:
             for index in range(config.episodes):
                 episode_id = f"{env_name}/{setting}/{method}/s{run_seed}/{index:04d}"
@@ -206,6 +211,19 @@ def _usage(client) -> tuple[int, int, int]:
     if client is None:
         return 0, 0, 0
     return client.requests, client.tokens_in, client.tokens_out
+
+
+def _observability(config: RunConfig) -> dict:
+    """The env's kwarg; partial observability is the agent's to know too (it then plans its search)."""
+    choose(Observability, config.observability, "observability")
+    if config.observability == Observability.PARTIAL and (
+        config.env == "tabletop" or config.env.startswith("pddl:")
+    ):
+        raise UsageError(
+            f"--observability partial works with household, virtualhome and crafting, not {config.env}"
+        )
+    config.agent.partial = config.observability == Observability.PARTIAL
+    return {"observability": config.observability} if config.agent.partial else {}
 
 
 def _outcome(result: EpisodeResult) -> str:

@@ -7,12 +7,13 @@ import json
 import typer
 
 from nesyc_cli.cli import options
-from nesyc_cli.vocabulary import Method, Setting
+from nesyc_cli.vocabulary import Method, Observability, Setting
 
 
 def run(
     env: str = typer.Option("household", "--env", help=options.ENV_HELP),
     setting: Setting = options.SETTING,
+    observability: Observability = options.OBSERVABILITY,
     episodes: int = typer.Option(5, "--episodes", "-n", min=1, help="Episodes per seed."),
     seed: int = options.SEED,
     seeds: int = typer.Option(
@@ -97,6 +98,7 @@ def run(
       nesyc run --env household --setting high --episodes 5 --seed 0 -v
       nesyc run --env crafting --method clmasp --seeds 3 --json > clmasp.json
       nesyc run --env household --setting low -o run.jsonl --rules-out rules.lp
+      nesyc run --env household --observability partial -v
       nesyc run --env pddl:ferry.pddl:p1.pddl --plan-timeout 30 --max-horizon 40
       nesyc refine rules.lp run.jsonl -o rules2.lp
       nesyc run --env virtualhome --method react --llm openai/gpt-4o-2024-08-06 --json
@@ -136,6 +138,7 @@ def run(
             max_horizon=max_horizon,
             plan_timeout=plan_timeout,
         ),
+        observability=observability,
     )
     say = agent.Reporter(info, agent.EPISODES + verbose)
     client = options.llm_client(
