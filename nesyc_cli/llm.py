@@ -97,6 +97,64 @@ def request_key(
     return hashlib.sha256(blob.encode()).hexdigest()
 
 
+@dataclass
+class Usage:
+    """What a command's model calls cost: requests sent, replies from the cache, tokens and, where
+    litellm knows the model's price, dollars (None when it does not)."""
+
+    model: str = ""
+    calls: int = 0
+    cache_hits: int = 0
+    requests: int = 0
+    prompt_tokens: int = 0
+    completion_tokens: int = 0
+    cost: float | None = None
+
+    def __add__(self, other: Usage) -> Usage:
+        costs = [c for c in (self.cost, other.cost) if c is not None]
+        return Usage(
+            self.model or other.model,
+            self.calls + other.calls,
+            self.cache_hits + other.cache_hits,
+            self.requests + other.requests,
+            self.prompt_tokens + other.prompt_tokens,
+            self.completion_tokens + other.completion_tokens,
+            sum(costs) if costs else None,
+        )
+
+    def to_json(self) -> dict[str, Any]:
+        """The `"llm"` object of a command's --json output."""
+        return {
+            "model": self.model,
+            "calls": self.calls,
+            "cache_hits": self.cache_hits,
+            "requests": self.requests,
+            "prompt_tokens": self.prompt_tokens,
+            "completion_tokens": self.completion_tokens,
+            "cost_usd": None if self.cost is None else round(self.cost, 6),
+        }
+
+    def line(self) -> str:
+        """One line for stderr: `model M: 3 calls (1 from cache), 2 requests, 900 prompt + 40 completion
+        tokens, $0.0012` (or `cost unknown` when litellm has no price for the model)."""
+        price = "cost unknown" if self.cost is None else f"${self.cost:.4f}"
+        return (
+            f"model {self.model}: {self.calls} calls ({self.cache_hits} from cache), {self.requests} "
+            f"requests, {self.prompt_tokens} prompt + {self.completion_tokens} completion tokens, {price}"
+        )
+
+
+def report_usage(client: Client | None) -> dict[str, Any] | None:
+    """Say what the client's calls cost on stderr; the same as JSON (None without a model)."""
+    if client is None:
+        return None
+    from nesyc_cli.console import info
+
+    usage = client.usage()
+    info(usage.line())
+    return usage.to_json()
+
+
 class _Failure(Exception):
     """One failed request: its one-line description and whether trying again may help."""
 
@@ -115,6 +173,7 @@ class Client:
         self.requests = 0
         self.tokens_in = 0
         self.tokens_out = 0
+        self.cost: float | None = None
         self.seconds = 0.0
         self.failed_in_a_row = 0
         self.stopped: str | None = None
@@ -140,11 +199,17 @@ class Client:
             self._store(cached, messages, params, reply)
         return reply
 
-    def summary(self) -> str:
-        text = f"{self.calls} calls, {self.cache_hits} from cache"
-        if self.requests:
-            text += f", {self.requests} requests, {self.tokens_in} tokens in, {self.tokens_out} out"
-        return text
+    def usage(self) -> Usage:
+        """Requests, tokens and cost so far (see Usage)."""
+        return Usage(
+            self.config.model,
+            self.calls + self.cache_hits,
+            self.cache_hits,
+            self.requests,
+            self.tokens_in,
+            self.tokens_out,
+            self.cost,
+        )
 
     def _store(self, path: Path, messages: list[Message], params: dict[str, Any], reply: str) -> None:
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -247,6 +312,7 @@ class Client:
         usage = getattr(response, "usage", None)
         self.tokens_in += int(getattr(usage, "prompt_tokens", 0) or 0)
         self.tokens_out += int(getattr(usage, "completion_tokens", 0) or 0)
+        self._add_cost(response)
         choices = getattr(response, "choices", None) or []
         if not choices:
             raise _Failure(
@@ -262,6 +328,15 @@ class Client:
                 transient=False,
             )
         return content
+
+    def _add_cost(self, response: Any) -> None:
+        import litellm
+
+        try:
+            cost = float(litellm.completion_cost(completion_response=response))
+        except Exception:  # litellm raises for any model it has no price for; the cost stays unknown
+            return
+        self.cost = (self.cost or 0.0) + cost
 
 
 def _chain(exc: BaseException) -> list[BaseException]:

@@ -166,6 +166,32 @@ def test_a_good_reply_over_http_is_counted_and_cached(llm_server, tmp_path):
     assert (again.cache_hits, len(llm_server.requests)) == (1, 1)
 
 
+def test_usage_counts_requests_tokens_and_a_known_price(llm_server, tmp_path):
+    llm_server.script(reply("x" * 400), reply("y" * 40))
+    client, _ = _client(llm_server, tmp_path)
+    client.complete([{"role": "user", "content": "z" * 4000}])
+    client.complete([{"role": "user", "content": "z" * 4000}])  # from the cache: no request, no tokens
+    assert client.usage().to_json() == {
+        "model": "openai/test",
+        "calls": 2,
+        "cache_hits": 1,
+        "requests": 1,
+        "prompt_tokens": 1000,
+        "completion_tokens": 100,
+        "cost_usd": None,
+    }
+    assert client.usage().line() == (
+        "model openai/test: 2 calls (1 from cache), 1 requests, 1000 prompt + 100 completion tokens, "
+        "cost unknown"
+    )
+    priced, _ = _client(llm_server, tmp_path, use_cache=False)
+    priced.config.model = "openai/gpt-4o-mini"
+    priced.complete([{"role": "user", "content": "z" * 4000}])
+    both = client.usage() + priced.usage()
+    assert (both.requests, both.prompt_tokens, both.completion_tokens) == (2, 2000, 110)
+    assert both.cost is not None and both.cost > 0  # litellm's price list knows gpt-4o-mini
+
+
 def test_the_api_base_is_part_of_the_cache_key(llm_server, tmp_path):
     llm_server.script(reply("from here"), reply("from elsewhere"))
     client, _ = _client(llm_server, tmp_path)
@@ -330,7 +356,9 @@ def test_induce_with_a_model_over_http(runner, llm_server, tmp_path):
     result = runner.invoke(app, args + _llm_args(llm_server))
     assert result.exit_code == 0, result.stderr
     assert PICK_UP_RULE in out.read_text()
-    assert "requests, " in result.stderr and " tokens in, " in result.stderr
+    # per schema (pick_up, open) prompt 1 and prompt 2, and the repair of open's misdirected rule
+    assert "model openai/test: 5 calls (0 from cache), 5 requests, " in result.stderr
+    assert " completion tokens, cost unknown\n" in result.stderr
 
 
 def test_hybrid_induce_keeps_stdout_pure_when_the_model_fails(llm_server, tmp_path):

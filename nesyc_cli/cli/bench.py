@@ -142,6 +142,7 @@ def goals(
     from nesyc_cli.bench.tasks import describe_goal_parse
     from nesyc_cli.console import info
     from nesyc_cli.formats.records import check_writable, write_output
+    from nesyc_cli.llm import report_usage
 
     check_writable(output)
     client = options.llm_client(llm, no_cache)
@@ -154,6 +155,7 @@ def goals(
         lines.append(
             json.dumps({"env": name, "scenes": scenes, "seed": seed, "parser": llm or "offline", **result})
         )
+    report_usage(client)
     write_output(output, "\n".join(lines) + "\n")
 
 

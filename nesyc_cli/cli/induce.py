@@ -135,8 +135,10 @@ def _shown(items: list[str], verbose: int) -> list[str]:
 def _check_model_output(model, generator: str, verbose: int) -> None:
     from nesyc_cli.console import info
     from nesyc_cli.errors import LLMError
+    from nesyc_cli.llm import report_usage
 
-    info(f"model: {model.accepted} rules accepted, {len(model.rejected)} rejected, {model.client.summary()}")
+    info(f"model: {model.accepted} rules accepted, {len(model.rejected)} rejected")
+    report_usage(model.client)
     for reason in _shown(model.rejected, verbose):
         info(f"  rejected {reason}")
     if model.accepted == 0:

@@ -60,13 +60,16 @@ def parse(
         source_name,
         write_output,
     )
+    from nesyc_cli.llm import report_usage
     from nesyc_cli.parsers import parse_episodes, parse_instruction
 
     check_writable(output)
     if instruction is not None:
         if env is None:
             raise UsageError("--instruction needs --env to know the templates")
-        goal = parse_instruction(instruction, env, client=options.llm_client(llm, no_cache))
+        client = options.llm_client(llm, no_cache)
+        goal = parse_instruction(instruction, env, client=client)
+        report_usage(client)
         write_output(output, json.dumps({"instruction": instruction, "env": env, "goal": goal}) + "\n")
         return
     if experiences is None:
@@ -91,6 +94,7 @@ def parse(
         f"parsed {len(episodes)} episodes into {len(examples)} examples "
         f"({positives} admissible, {len(examples) - positives} failed)"
     )
+    report_usage(client)
 
 
 def register(app: typer.Typer) -> None:

@@ -55,6 +55,7 @@ def refine(
     from nesyc_cli.console import info
     from nesyc_cli.formats.records import check_writable, read_episodes, source_name, write_output
     from nesyc_cli.induction import InductionConfig, induce, render
+    from nesyc_cli.llm import report_usage
     from nesyc_cli.parsers import parse_episodes
 
     check_writable(output)
@@ -82,6 +83,7 @@ def refine(
 
         report_rules(result, verbose)
     info(rulediff.render(rulediff.diff(old, new)).rstrip("\n"))
+    report_usage(client)
 
 
 def register(app: typer.Typer) -> None:

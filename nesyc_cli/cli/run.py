@@ -94,6 +94,7 @@ def run(
     from nesyc_cli.envs import env_id_and_kwargs
     from nesyc_cli.errors import UsageError
     from nesyc_cli.formats.records import STDIO, check_readable, check_writable, dumps_jsonl, write_output
+    from nesyc_cli.llm import report_usage
 
     _, env_files = env_id_and_kwargs(env)
     for path in [*env_files.values(), *(p for p in (experiences, rules) if p)]:
@@ -129,10 +130,10 @@ def run(
         write_output(rules_out, report.final_rule_file)
     summary = report.summary()
     _table([summary])
+    usage = report_usage(client)
     if as_json:
-        write_output(
-            None, json.dumps({"summary": summary, "episodes": [e.to_json() for e in report.episodes]}) + "\n"
-        )
+        payload = {"summary": summary, "episodes": [e.to_json() for e in report.episodes]}
+        write_output(None, json.dumps({**payload, "llm": usage} if usage else payload) + "\n")
 
 
 def _render(report, directory: str, setting: str) -> None:
