@@ -236,6 +236,24 @@ class TemplateSet:
             out.setdefault(atom.signature, slots)
         return out
 
+    def signatures(self) -> dict[str, dict[str, int]]:
+        """The env's vocabulary: name -> arity of every fluent, static and action the templates write."""
+        kinds: dict[str, list[str]] = {
+            "fluent": [f for t in self.observations for f in (*t.add, *t.remove)],
+            "static": [f for t in self.observations for f in t.static],
+            "action": [t.action_atom for t in self.actions],
+        }
+        out: dict[str, dict[str, int]] = {}
+        for kind, patterns in kinds.items():
+            out[kind] = {}
+            for pattern in patterns:
+                try:
+                    atom = parse_atom(_lift_slots(pattern))
+                except TermSyntaxError:
+                    continue
+                out[kind].setdefault(atom.name, atom.arity)
+        return out
+
     def parse_instruction(self, text: str, known: Iterable[str] = ()) -> list[str] | None:
         """Goal atoms of an instruction, resolving bare names against known constants."""
         text = text.strip()

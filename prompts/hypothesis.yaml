@@ -1,5 +1,6 @@
-# Prompts of the LLM hypothesis generator (paper appendix C.3, Prompt 1 and Prompt 2).
-# Placeholders: {predicates}, {examples}, {feedback}, {background_knowledge}, {target}, {errors}.
+# Prompts of the LLM hypothesis generator (paper appendix C.3, Prompt 1 and Prompt 2; the repair turn
+# follows Prompt 2 in the same conversation). Placeholders: {predicates}, {examples}, {max_rules},
+# {previous}, {score}, {feedback}, {background_knowledge}, {target}, {errors}.
 system: |
   You are an inductive logic programming agent using Answer Set Programming (clingo).
 lfi_concept: |
@@ -31,6 +32,9 @@ background: |
   2. Use only the predicates and parameter descriptions provided.
   3. Write the background knowledge that a hypothesis about these positive/negative examples can use,
      as short numbered statements.
+  4. Where a statement defines a new property of objects from the static predicates, also write it as
+     an ASP rule, at most {max_rules} rules in one ```asp code block, e.g. `portable(X) :- pickupable(X).`
+     Such rules use only static predicates (no holds, no action, no time) and define new names only.
 
   Positive/Negative examples:
   {examples}
@@ -44,6 +48,9 @@ hypothesis: |
   - A precondition is an integrity constraint that forbids the action when its body holds:
       :- action(pick_up(O,L),T), not holds(at(O,L),T).
       :- action(pick_up(O,L),T), holds(holding(X),T).
+  - An effect rule says what the action makes true (add) or false (delete) at T+1:
+      holds(holding(O),T+1) :- action(pick_up(O,L),T).
+      -holds(at(O,L),T+1) :- action(pick_up(O,L),T).
   - Fluents are written holds(F,T); static facts carry no time, e.g. openable(L).
   - Every variable must also occur in a positive body literal. `not` marks a condition that must hold.
 
@@ -51,16 +58,23 @@ hypothesis: |
   Predicates:
   {predicates}
 
-  Feedback:
+  Previous hypothesis for the target action:
+  {previous}
+
+  Its score: {score}
+
+  Feedback on the previous hypothesis:
   {feedback}
 
   Instructions:
-  1. Carefully read the ASP and LFI descriptions. Write rules in the constraint format only.
+  1. Carefully read the ASP and LFI descriptions. Write preconditions in the constraint format and
+     effects in the effect format.
   2. Use only the predicates and parameter descriptions provided.
   3. Apply θ-subsumption to order the rules from general to specific.
   4. Think of generalized rules that admit the positive examples, using the background knowledge,
      while excluding the negative ones; incorporate the feedback.
-  5. Generate the most general rules. Put all rules in one ```asp code block.
+  5. Generate the most general rules, keeping the good rules of the previous hypothesis. Put all rules
+     in one ```asp code block.
 
   Positive/Negative examples:
   {examples}
@@ -75,5 +89,5 @@ hypothesis: |
 repair: |
   Some of your rules cannot be used:
   {errors}
-  Rewrite all rules for {target} so that clingo accepts them and they use only the predicates listed.
-  Put all rules in one ```asp code block.
+  Rewrite all rules for {target} so that clingo accepts them and they use only the predicates listed
+  above, with their arities. Put all rules in one ```asp code block.

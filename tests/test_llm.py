@@ -16,6 +16,7 @@ from nesyc_cli.errors import LLMError, UsageError
 from nesyc_cli.formats.records import read_examples
 from nesyc_cli.induction.lifting import Schema
 from nesyc_cli.induction.llm_generator import MAX_BACKGROUND_CHARS, LLMGenerator
+from nesyc_cli.induction.pool import Guidance
 from nesyc_cli.llm import MAX_REPLY_CHARS, Client, LLMConfig, extract_code, provider_options
 
 ROOT = Path(__file__).parents[1]
@@ -335,12 +336,12 @@ def test_the_generator_checks_replies_unground_and_caps_what_it_carries(llm_serv
     client, _ = _client(llm_server, tmp_path)
     examples = read_examples(EXAMPLES)
     generator = LLMGenerator(client, examples)
-    generator.propose(Schema("pick_up", 2), "action(pick_up(O,L),T)", examples, "")
+    generator.propose(Schema("pick_up", 2), "action(pick_up(O,L),T)", examples, Guidance())
     assert generator.rejected[:3] == [
         "the reply had 32 rules; only the first 20 were checked",
-        "`p(1..30000000).`: not a precondition constraint of pick_up",
+        "`p(1..30000000).`: not a precondition or effect rule of pick_up",
         "`:- action(pick_up(O,L),T), #count{ X: X=1..30000000 } > 0.`: intervals over 30000000 values; "
-        "a constraint may range over at most 10000 values with constant bounds",
+        "a rule may range over at most 10000 values with constant bounds",
     ]
     assert generator.accepted == 18
     hypothesis_prompt = llm_server.prompts()[1]

@@ -303,13 +303,53 @@ def _interval_elements(node: object) -> int:
     return 1
 
 
-def check_constraint(text: str, action: str, origin: str = "<rule>") -> str | None:
-    """Why untrusted `text` is not one safe precondition constraint of `action`, or None.
+def check_constraint(
+    text: str, action: str, origin: str = "<rule>", kinds: tuple[str, ...] = (PRECONDITION,)
+) -> str | None:
+    """Why untrusted `text` is not one safe rule of `action` of one of `kinds` (by default a precondition
+    constraint; pass (PRECONDITION, ADD, DELETE) to take effect rules too), or None.
 
     The statement is classified from clingo's parser before anything is grounded, so a fact such as
     `p(1..30000000).` is refused unseen, and safety is checked without instantiating anything.
     Intervals are capped too: a kept constraint is grounded with every example when it is scored.
     """
+    statement, reason = _one_rule(text, origin)
+    if statement is None or _classify(statement)[0] not in kinds or _classify(statement)[1] != action:
+        return reason or (
+            f"not a precondition constraint of {action}"
+            if kinds == (PRECONDITION,)
+            else f"not a precondition or effect rule of {action}"
+        )
+    return _bounded_and_safe(text, statement, origin)
+
+
+def check_background(text: str, reserved: set[str], origin: str = "<rule>") -> str | None:
+    """Why untrusted `text` is not one safe background rule, or None. A background rule may only define
+    a new static predicate (its head's name is not in `reserved`, nor holds or action) from statics,
+    with no time, so adding it can change no fact the examples or the planner already have."""
+    statement, reason = _one_rule(text, origin)
+    if statement is None:
+        return reason or "not one rule"
+    head = statement.head
+    fn = None
+    if head.ast_type == cast.ASTType.Literal and head.sign == cast.Sign.NoSign:
+        if head.atom.ast_type == cast.ASTType.SymbolicAtom:
+            fn, negated = function_of(head.atom.symbol)
+            fn = None if negated else fn
+    if fn is None:
+        return "not a rule with one plain head atom"
+    if fn.name in reserved | {"holds", "action"}:
+        return f"redefines {fn.name}, which the examples already give; define a new predicate instead"
+    for literal in statement.body:
+        atom = getattr(literal, "atom", None)
+        symbol = getattr(atom, "symbol", None) if atom is not None else None
+        inner, _ = function_of(symbol) if symbol is not None else (None, False)
+        if inner is not None and inner.name in ("holds", "action"):
+            return f"uses {inner.name}/2: background rules may only use static predicates"
+    return _bounded_and_safe(text, statement, origin)
+
+
+def _one_rule(text: str, origin: str) -> tuple[cast.AST | None, str | None]:
     try:
         _refuse_unsafe_constructs(text, origin)
         statements = [
@@ -318,22 +358,20 @@ def check_constraint(text: str, action: str, origin: str = "<rule>") -> str | No
             if s.ast_type not in (cast.ASTType.Comment, cast.ASTType.Program)
         ]
     except RuleError as exc:
-        return exc.reason
-    if (
-        len(statements) != 1
-        or statements[0].ast_type != cast.ASTType.Rule
-        or _classify(statements[0])[:2] != (PRECONDITION, action)
-    ):
-        return f"not a precondition constraint of {action}"
-    elements = _interval_elements(statements[0])
+        return None, exc.reason
+    if len(statements) != 1 or statements[0].ast_type != cast.ASTType.Rule:
+        return None, None
+    return statements[0], None
+
+
+def _bounded_and_safe(text: str, statement: cast.AST, origin: str) -> str | None:
+    elements = _interval_elements(statement)
     if elements < 0 or elements > MAX_INTERVAL_ELEMENTS:
         size = "unbounded intervals" if elements < 0 else f"intervals over {elements} values"
-        return (
-            f"{size}; a constraint may range over at most {MAX_INTERVAL_ELEMENTS} values with constant bounds"
-        )
-    end = statements[0].location.end
+        return f"{size}; a rule may range over at most {MAX_INTERVAL_ELEMENTS} values with constant bounds"
+    end = statement.location.end
     try:
-        _check_safe(text, [(end.line, end.column, bool(statements[0].body))], origin)
+        _check_safe(text, [(end.line, end.column, bool(statement.body))], origin)
     except RuleError as exc:
         return exc.reason
     return None

@@ -49,6 +49,12 @@ def induce(
         help="Share of right predicted changes an effect rule needs.",
     ),
     trust_labels: bool = options.TRUST_LABELS,
+    env: str = typer.Option(
+        None,
+        "--env",
+        help="With a model: the env whose templates name every fluent, static and action the model's "
+        "rules may use (default: only the predicates the examples show).",
+    ),
     llm: str = options.LLM_MODEL,
     no_cache: bool = options.NO_CACHE,
     llm_timeout: float = options.LLM_TIMEOUT,
@@ -105,6 +111,7 @@ def induce(
     )
     model = None
     if generator != "symbolic":
+        from nesyc_cli.envs import load_templates
         from nesyc_cli.induction.llm_generator import LLMGenerator
 
         model = LLMGenerator(
@@ -113,9 +120,10 @@ def induce(
             ),
             data,
             bk,
+            load_templates(env).signatures() if env else None,
         )
     result = run_induction(
-        data, config, old=old, background=bk, proposer=model.propose if model else None, progress=info
+        data, config, old=old, background=bk, proposer=model, progress=info
     )
     if model is not None:
         _check_model_output(model, generator, verbose)

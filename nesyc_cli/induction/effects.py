@@ -135,22 +135,28 @@ def evaluate(
     candidates: Sequence[EffectCandidate], action: Term, facts: str, examples: Sequence[tuple[int, Example]]
 ) -> list[EffectStats]:
     """Right and wrong predicted changes of each candidate over positive transitions (one batch solve)."""
-    if not candidates:
+    return evaluate_rules([as_record(c.rule(action)) for c in candidates], facts, examples)
+
+
+def evaluate_rules(
+    records: Sequence[asp.Rule], facts: str, examples: Sequence[tuple[int, Example]]
+) -> list[EffectStats]:
+    """The same for add and delete rules as records (the learner's own or a model's)."""
+    if not records:
         return []
-    records = [as_record(c.rule(action)) for c in candidates]
-    outcome = asp.evaluate_batch(records, facts, only=[position for position, _ in examples])
-    stats = [EffectStats() for _ in candidates]
-    for index, candidate in enumerate(candidates):
-        predictions = (outcome.adds if candidate.kind == asp.ADD else outcome.deletes).get(index, {})
+    outcome = asp.evaluate_batch(list(records), facts, only=[position for position, _ in examples])
+    stats = [EffectStats() for _ in records]
+    for index, record in enumerate(records):
+        predictions = (outcome.adds if record.kind == asp.ADD else outcome.deletes).get(index, {})
         for position, example in examples:
             state, after = set(example.state), set(example.next_state or ())
             stats[index].on_held |= {(position, f) for f in predictions.get(position, ()) if f in state}
             if state == after:
                 continue
             for fluent in predictions.get(position, ()):
-                if (candidate.kind == asp.ADD) == (fluent in state):
+                if (record.kind == asp.ADD) == (fluent in state):
                     continue  # no change predicted
-                truly = fluent in after if candidate.kind == asp.ADD else fluent not in after
+                truly = fluent in after if record.kind == asp.ADD else fluent not in after
                 if truly:
                     stats[index].hits.add((position, fluent))
                 else:

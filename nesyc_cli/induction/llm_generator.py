@@ -1,10 +1,14 @@
 """The paper's LLM hypothesis generator Φ_hyp: prompt 1 derives background knowledge, prompt 2 proposes
-constraints from a batch of examples, the predicates and the interpreter's feedback.
+constraints and effect rules from a batch of examples, the predicates, the previous hypothesis H_{b-1},
+its HI and the interpreter's feedback.
 
 Every rule the model returns is checked before it is scored: clingo must accept it (syntax, safety,
-nothing executable) and it must fit the predicate signature seen in the examples (known predicates,
-right arity, argument types that the examples allow). Rules that fail go back to the model once more
-as feedback; what is still broken is reported and dropped, never written.
+nothing executable) and it must fit the vocabulary (the env's templates when known, and the predicates
+seen in the examples: known predicates, right arity, argument types that the examples allow, judged on
+positive literals only). Rules that fail go back to the model once more, as a follow-up turn of the same
+conversation; what is still broken is reported and dropped, never written. Background knowledge comes
+back as text for later prompts and as ASP rules: those that only define new static predicates (so they
+change nothing the examples already say) are kept, up to a budget, and reach the scorer and the planner.
 """
 
 from __future__ import annotations
@@ -20,7 +24,8 @@ from nesyc_cli.console import info
 from nesyc_cli.errors import LLMError
 from nesyc_cli.formats.records import Example
 from nesyc_cli.induction.lifting import Schema
-from nesyc_cli.llm import Client, extract_code
+from nesyc_cli.induction.pool import Guidance
+from nesyc_cli.llm import Client, Message, extract_code
 from nesyc_cli.logic import rules
 from nesyc_cli.logic.rules import TIME
 from nesyc_cli.logic.terms import Term, constant_names, parse_atom
@@ -31,6 +36,9 @@ MAX_RULES_PER_REPLY = 20
 MAX_BACKGROUND_CHARS = 4_000  # background text carried into each hypothesis prompt
 MAX_FEEDBACK_CHARS = 2_000
 MAX_RULE_SHOWN = 200  # characters of a rejected rule quoted in reports and repair prompts
+MAX_BACKGROUND_RULES = 8  # background rules kept per schema's prompt 1
+MAX_BACKGROUND_RULE_CHARS = 300
+RULE_KINDS = (asp.PRECONDITION, asp.ADD, asp.DELETE)
 
 
 def _load_prompts() -> dict:
@@ -40,12 +48,14 @@ def _load_prompts() -> dict:
 
 
 class Signature:
-    """Predicates seen in the examples, their arities, and the constants seen at each argument."""
+    """Predicates of the env's vocabulary (`vocabulary`, from its templates: kind -> name -> arity) and
+    seen in the examples, their arities, and the constants seen at each argument."""
 
-    def __init__(self, examples: Sequence[Example]):
-        self.fluents: dict[str, int] = {}
-        self.statics: dict[str, int] = {}
-        self.actions: dict[str, int] = {}
+    def __init__(self, examples: Sequence[Example], vocabulary: dict[str, dict[str, int]] | None = None):
+        vocabulary = vocabulary or {}
+        self.fluents: dict[str, int] = dict(vocabulary.get("fluent", {}))
+        self.statics: dict[str, int] = dict(vocabulary.get("static", {}))
+        self.actions: dict[str, int] = dict(vocabulary.get("action", {}))
         self.values: dict[tuple[str, int], set[str]] = defaultdict(set)
         for e in examples:
             for table, atoms in (
@@ -76,7 +86,7 @@ class Signature:
         lifted = self._lift_time_arguments(parsed)
         rewritten = str(lifted) if lifted != parsed else rule_text
         uses: dict[str, list[tuple[str, int]]] = defaultdict(list)
-        for literal in lifted.body:
+        for literal in (*lifted.body, *([lifted.head] if lifted.head is not None else [])):
             if literal.is_comparison:
                 continue
             atom = _unsigned(literal.atom)
@@ -89,6 +99,8 @@ class Signature:
                 return f"unknown {kind} {inner.name}/{inner.arity}", rewritten
             if table[inner.name] != inner.arity:
                 return (f"{inner.name} takes {table[inner.name]} arguments, not {inner.arity}"), rewritten
+            if literal.negated:
+                continue  # `not p(X)` says nothing about the type of X: it holds for every other value
             for i, arg in enumerate(inner.args):
                 if isinstance(arg, Term) and arg.is_variable and arg.name != "_":
                     uses[arg.name].append((inner.name, i))
@@ -155,26 +167,52 @@ def format_examples(examples: Sequence[Example], limit: int = MAX_EXAMPLES_SHOWN
     return "\n".join(lines)
 
 
-class LLMGenerator:
-    """Proposes constraints for one action schema per call; the interpreter decides what stays."""
+def _own_feedback(schema: Schema, guidance: Guidance, with_effects: bool) -> str:
+    """The feedback lines about this schema's rules and examples, and about its effects only when the
+    hypothesis had effect rules of the model's to judge."""
+    name = schema.name
+    lines = []
+    for line in guidance.feedback.splitlines():
+        if line.startswith("Effects of "):
+            if with_effects and line.startswith(f"Effects of {name}("):
+                lines.append(line)
+        elif f"`{name}`" in line or f"action({name}(" in line:
+            lines.append(line)
+    return clip("\n".join(lines) or "none: the hypothesis fits every example of this action", MAX_FEEDBACK_CHARS)
 
-    def __init__(self, client: Client, examples: Sequence[Example], background: asp.Program | None = None):
+
+class LLMGenerator:
+    """Proposes constraints and effect rules for one action schema per call; the interpreter decides what
+    stays."""
+
+    def __init__(
+        self,
+        client: Client,
+        examples: Sequence[Example],
+        background: asp.Program | None = None,
+        vocabulary: dict[str, dict[str, int]] | None = None,
+    ):
         if client is None:
             raise LLMError("the llm generator needs a model: pass --llm MODEL")
         self.client = client
         self.prompts = _load_prompts()
-        self.signature = Signature(examples)
+        self.signature = Signature(examples, vocabulary)
         self.background: dict[str, str] = {}
         self.rejected: list[str] = []
         self.failures: list[str] = []
         self.accepted = 0
         self.bk_rules = background.text if background else ""
+        self.bk_learned: list[str] = []
 
-    def _ask(self, user: str, wants_code: bool = True) -> str:
+    def _ask(self, messages: list[Message], wants_code: bool = True) -> str:
         return self.client.complete(
-            [{"role": "system", "content": self.prompts["system"]}, {"role": "user", "content": user}],
+            [{"role": "system", "content": self.prompts["system"]}, *messages],
             usable=(lambda reply: bool(extract_code(reply).strip())) if wants_code else None,
         )
+
+    def background_rules(self) -> list[str]:
+        """The model's background rules that passed the checks, in the order it gave them."""
+        return list(self.bk_learned)
 
     def _background(self, schema: Schema, examples: Sequence[Example]) -> str:
         if schema.name not in self.background:
@@ -182,45 +220,64 @@ class LLMGenerator:
                 lfi_concept=self.prompts["lfi_concept"],
                 predicates=self.signature.describe(),
                 examples=format_examples(examples),
+                max_rules=MAX_BACKGROUND_RULES,
             )
-            reply = self._ask(prompt, wants_code=False)
+            reply = self._ask([{"role": "user", "content": prompt}], wants_code=False)
+            self._keep_background(reply)
             self.background[schema.name] = clip((self.bk_rules + "\n" + reply).strip(), MAX_BACKGROUND_CHARS)
         return self.background[schema.name]
 
-    def propose(self, schema: Schema, head: str, examples: list[Example], feedback: str) -> list[str]:
+    def _keep_background(self, reply: str) -> None:
+        """Keep the reply's background rules that define new static predicates, up to the budget."""
+        if "```" not in reply:
+            return
+        reserved = set(self.signature.fluents) | set(self.signature.statics) | set(self.signature.actions)
+        for statement in split_rules(extract_code(reply))[:MAX_BACKGROUND_RULES]:
+            if len(statement) > MAX_BACKGROUND_RULE_CHARS or statement in self.bk_learned:
+                continue
+            reason = asp.check_background(statement, reserved - _defined(self.bk_learned))
+            if reason is not None:
+                self.rejected.append(f"background `{_shown(statement)}`: {reason}")
+                continue
+            self.bk_learned.append(statement)
+            head = parse_atom(statement.split(":-")[0].strip().rstrip("."))
+            self.signature.statics.setdefault(head.name, head.arity)
+
+    def propose(self, schema: Schema, head: str, examples: list[Example], guidance: Guidance) -> list[str]:
         try:
-            return self._propose(schema, head, examples, feedback)
+            return self._propose(schema, head, examples, guidance)
         except LLMError as exc:
             self.failures.append(str(exc))
             info(f"warning: {exc}; going on without proposals for {schema} this round")
             return []
 
-    def _propose(self, schema: Schema, head: str, examples: list[Example], feedback: str) -> list[str]:
+    def _propose(self, schema: Schema, head: str, examples: list[Example], guidance: Guidance) -> list[str]:
         target = head.replace("action(", "", 1).rsplit(",T)", 1)[0]
-        own_feedback = (
-            "\n".join(
-                line
-                for line in feedback.splitlines()
-                if f"`{schema.name}`" in line or f" {schema.name}(" in line
-            )
-            or "none yet"
-        )
-        own_feedback = clip(own_feedback, MAX_FEEDBACK_CHARS)
+        previous = guidance.previous.get(schema, [])
+        with_effects = any(":-" in r and not r.lstrip().startswith(":-") for r in previous)
+        score = "none yet" if guidance.hi is None else f"HI {guidance.hi:.4f} over all examples (at most 1)"
         prompt = self.prompts["hypothesis"].format(
             lfi_concept=self.prompts["lfi_concept"],
             predicates=self.signature.describe(),
-            feedback=own_feedback,
+            previous="\n".join(previous) or "none yet",
+            score=score,
+            feedback=_own_feedback(schema, guidance, with_effects) if guidance.hi is not None else "none yet",
             examples=format_examples(examples),
             background_knowledge=self._background(schema, examples),
             target=target,
         )
-        reply = self._ask(prompt)
+        turns: list[Message] = [{"role": "user", "content": prompt}]
+        reply = self._ask(turns)
         good, bad = self._validate(reply, schema)
         self.rejected += bad
         for _ in range(REPAIR_ATTEMPTS):
             if not bad:
                 break
-            reply = self._ask(self.prompts["repair"].format(errors="\n".join(bad), target=target))
+            turns += [
+                {"role": "assistant", "content": reply},
+                {"role": "user", "content": self.prompts["repair"].format(errors="\n".join(bad), target=target)},
+            ]
+            reply = self._ask(turns)
             more, bad = self._validate(reply, schema)
             self.rejected += bad
             good += [r for r in more if r not in good]
@@ -230,7 +287,7 @@ class LLMGenerator:
     def _validate(self, reply: str, schema: Schema) -> tuple[list[str], list[str]]:
         code = extract_code(reply)
         if not code.strip():
-            return [], ["the reply had no rules; answer with constraints in one ```asp code block"]
+            return [], ["the reply had no rules; answer with rules in one ```asp code block"]
         good, bad = [], []
         statements = split_rules(code)
         if len(statements) > MAX_RULES_PER_REPLY:
@@ -240,9 +297,13 @@ class LLMGenerator:
         for statement in statements[:MAX_RULES_PER_REPLY]:
             reason, rule = self.signature.check(statement)
             if reason is None:
-                reason = asp.check_constraint(rule, schema.name, "rule")
+                reason = asp.check_constraint(rule, schema.name, "rule", RULE_KINDS)
             if reason is None:
                 good.append(rule)
             else:
                 bad.append(f"`{_shown(statement)}`: {reason}")
         return good, bad
+
+
+def _defined(statements: list[str]) -> set[str]:
+    return {parse_atom(s.split(":-")[0].strip().rstrip(".")).name for s in statements}

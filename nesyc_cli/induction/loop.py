@@ -2,8 +2,17 @@
 
 Each round samples a batch of k examples (preferring those the last hypothesis got wrong: the
 interpreter's feedback), adds their lifted bottom clauses to the candidate pool (symbolic generator)
-and/or asks the model for rules (llm generator), picks constraints by HI over all examples, and stops
-when HI stops improving or after itermax rounds. Effects are learned from all positive transitions.
+and/or asks the model for rules (llm generator), and picks constraints by HI over all examples.
+The model sees the best hypothesis so far (H_{b-1}), its HI, and the feedback about what it asked for.
+
+Stopping rule: the symbolic generator stops at the first round that does not raise HI (its pool only
+grows with the examples it has seen, and a round without gain rarely brings one later); a model-backed
+generator goes on until every example has been in a batch, since each batch is new evidence in its
+prompt, and then stops at the first round without gain. Both stop when nothing is misclassified and
+every example was seen, and after itermax rounds. With `hybrid`, each schema keeps the best of the
+union, the symbolic pool alone and the model's pool alone (HI is a sum over schemas, so this is the
+best of the three overall). Effects are learned from all positive transitions; the model's add and
+delete rules join them where they predict changes the learned ones miss, precisely enough.
 """
 
 from __future__ import annotations
@@ -21,7 +30,17 @@ from nesyc_cli.induction import effects as effect_learning
 from nesyc_cli.induction.config import InductionConfig
 from nesyc_cli.induction.labels import contradicted
 from nesyc_cli.induction.lifting import Schema, group_by_schema, variable_names
-from nesyc_cli.induction.pool import Candidate, Proposer, SchemaState, as_record, grow, hypothesis, mask
+from nesyc_cli.induction.pool import (
+    MODEL_BACKGROUND,
+    Candidate,
+    Guidance,
+    Proposer,
+    SchemaState,
+    as_record,
+    grow,
+    hypothesis,
+    mask,
+)
 from nesyc_cli.induction.rendering import (
     InductionResult,
     LearnedRule,
@@ -29,7 +48,7 @@ from nesyc_cli.induction.rendering import (
     header,
     precondition_comment,
 )
-from nesyc_cli.induction.search import EPSILON, Objective, SearchSettings, select
+from nesyc_cli.induction.search import EPSILON, Objective, SearchSettings, rule_set_value, select
 
 Progress = Callable[[str], None]
 
@@ -78,20 +97,14 @@ def induce(
     extension = priors.static_extension(examples)
     seen: set[int] = set()
     rounds: list[dict] = []
-    best_hi, best_choice, feedback = -np.inf, None, ""
+    best_hi, best_choice, guidance = -np.inf, None, Guidance()
     wrong: list[int] = []
     for round_index in range(config.itermax):
         batch = _next_batch(order, seen, wrong, config.batch_size, rng)
         seen.update(batch)
-        grow(states, batch, examples, example_set, config.generator, bk_rules, proposer, feedback)
+        grow(states, batch, examples, example_set, config.generator, bk_rules, proposer, guidance)
         choice = {
-            s: select(
-                st.candidates(config.generator),
-                objective,
-                mask(st.members, len(examples)),
-                settings,
-                start=old_rules.get(s),
-            )
+            s: _select(st, config.generator, objective, mask(st.members, len(examples)), settings, old_rules)
             for s, st in states.items()
         }
         if config.typing and config.bias == "general":
@@ -121,10 +134,14 @@ def induce(
         improved = summary["hi"] > best_hi + EPSILON
         if improved:
             best_hi, best_choice = summary["hi"], choice
-            feedback = scoring.explain(program, examples, results)
-        if (not improved and round_index > 0) or (not wrong and len(seen) == len(examples)):
+            if proposer is not None:
+                guidance = _guidance(states, choice, bk_rules, example_set, summary["hi"])
+        all_seen = len(seen) == len(examples)
+        patient = config.generator != "symbolic" and not all_seen
+        if (not improved and round_index > 0 and not patient) or (not wrong and all_seen):
             break
     effect_rules, effects = _learn_effects(states, examples, example_set, config, old)
+    effect_rules += _model_effects(states, examples, example_set, config, effects)
     if config.bias == "general" and best_choice:
         best_choice = {
             sch: priors.with_deleted(chosen, states[sch], effects.get(sch, []), objective)
@@ -132,7 +149,8 @@ def induce(
         }
     learned = _precondition_rules(states, best_choice, examples, config) + effect_rules
     learned += continual.untouched_old_rules(old, states)
-    final = asp.Program([r.record for r in learned] + bk_rules)
+    learned += [LearnedRule(r, "background", "% model") for r in bk_rules if r.origin == MODEL_BACKGROUND]
+    final = asp.Program([r.record for r in learned] + [r for r in bk_rules if r.origin != MODEL_BACKGROUND])
     results = scoring.evaluate(final, example_set)
     summary = scoring.summarize(examples, results, config.alpha, config.lam)
     return InductionResult(
@@ -143,6 +161,42 @@ def induce(
         header(config, examples, summary, len(rounds), len(set_aside)),
         set_aside,
     )
+
+
+def _select(
+    state: SchemaState,
+    generator: str,
+    objective: Objective,
+    members: np.ndarray,
+    settings: SearchSettings,
+    old_rules: dict,
+) -> list[Candidate]:
+    """The constraints of one schema; for hybrid the best of the union and of each pool alone."""
+    pools = [state.candidates(generator)]
+    if generator == "hybrid":
+        pools += [state.candidates("symbolic"), state.candidates("llm")]
+    options = [select(pool, objective, members, settings, start=old_rules.get(state.schema)) for pool in pools]
+    return max(options, key=lambda chosen: rule_set_value(chosen, objective, members))  # the union on ties
+
+
+def _guidance(
+    states: dict[Schema, SchemaState],
+    choice: dict[Schema, list[Candidate]],
+    bk_rules: list[asp.Rule],
+    example_set: scoring.ExampleSet,
+    hi: float,
+) -> Guidance:
+    """H_b for the next prompt: its constraints per schema with the model's effect rules so far, its HI,
+    and the feedback about exactly that program (effect lines only where the model proposed effects)."""
+    effects = [r for st in states.values() for r in st.proposed_effects.values()]
+    program = asp.Program(list(hypothesis(states, choice, bk_rules).rules) + effects)
+    results = scoring.evaluate(program, example_set)
+    previous = {
+        s: [c.record(states[s].action).text for c in chosen]
+        + [r.text for r in states[s].proposed_effects.values()]
+        for s, chosen in choice.items()
+    }
+    return Guidance(hi, scoring.explain(program, example_set.examples, results), previous)
 
 
 def _stratified_order(examples: Sequence[Example], rng: random.Random) -> list[int]:
@@ -213,3 +267,26 @@ def _learn_effects(
                 LearnedRule(as_record(candidate.rule(state.action)), str(schema), effect_comment(stat))
             )
     return out, learned
+
+
+def _model_effects(
+    states: dict[Schema, SchemaState],
+    examples: Sequence[Example],
+    example_set: scoring.ExampleSet,
+    config: InductionConfig,
+    learned: dict,
+) -> list[LearnedRule]:
+    """The model's add and delete rules that predict right changes the learned effects miss, each with
+    the precision learned effects need."""
+    out = []
+    for schema, state in states.items():
+        records = list(state.proposed_effects.values())
+        positives = [(i, examples[i]) for i in state.members if examples[i].label and examples[i].next_state]
+        explained = {hit for _, stat in learned.get(schema, []) for hit in stat.hits}
+        for record, stat in zip(
+            records, effect_learning.evaluate_rules(records, example_set.facts, positives), strict=True
+        ):
+            if stat.precision >= config.effect_precision and stat.hits - explained:
+                explained |= stat.hits
+                out.append(LearnedRule(record, str(schema), effect_comment(stat) + " model"))
+    return out

@@ -7,8 +7,9 @@ records without being parsed again; only a model's text goes through `asp.load_r
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Protocol
 
 import numpy as np
 
@@ -19,8 +20,26 @@ from nesyc_cli.logic import rules
 from nesyc_cli.logic.terms import Term, variables
 
 LEARNER = "<learner>"
+MODEL_BACKGROUND = "<model background>"  # the origin of background rules the model wrote (prompt 1)
 
-Proposer = Callable[[Schema, str, list[Example], str], list[str]]
+
+
+@dataclass
+class Guidance:
+    """What the interpreter hands the generator for round b (paper Algorithm 1): the hypothesis
+    H_{b-1} per schema, its HI, and the feedback about it (scoring.explain)."""
+
+    hi: float | None = None
+    feedback: str = ""
+    previous: dict[Schema, list[str]] = field(default_factory=dict)
+
+
+class Proposer(Protocol):
+    """A model-backed generator: constraints and effect rules for a schema, and background rules."""
+
+    def propose(self, schema: Schema, head: str, examples: list[Example], guidance: Guidance) -> list[str]: ...
+
+    def background_rules(self) -> list[str]: ...
 
 
 @dataclass
@@ -92,6 +111,7 @@ class SchemaState:
         self.vocabulary = Vocabulary(schema, variables, max_existentials)
         self.units: dict[Unit, Candidate] = {}
         self.proposed: dict[str, Candidate] = {}
+        self.proposed_effects: dict[str, asp.Rule] = {}  # the model's add and delete rules, by text
 
     @property
     def action(self) -> Term:
@@ -113,9 +133,10 @@ def grow(
     generator: str,
     bk_rules: list[asp.Rule],
     proposer: Proposer | None,
-    feedback: str,
+    guidance: Guidance,
 ) -> None:
-    """Add the batch's bottom-clause units and the model's proposals to each schema's pool."""
+    """Add the batch's bottom-clause units and the model's proposals to each schema's pool; the model's
+    background rules join `bk_rules` (in place) before anything is scored."""
     units: list[tuple[SchemaState, Unit]] = []
     proposals: list[tuple[SchemaState, str]] = []
     for schema, state in states.items():
@@ -126,12 +147,21 @@ def grow(
                 state.vocabulary.add_example(examples[i])
             units += [(state, u) for u in state.vocabulary.all_units() if u not in state.units]
         if generator in ("llm", "hybrid") and proposer is not None and in_batch:
-            for text in proposer(
-                schema, str(state.vocabulary.head), [examples[i] for i in in_batch], feedback
+            for text in proposer.propose(
+                schema, str(state.vocabulary.head), [examples[i] for i in in_batch], guidance
             ):
-                if text not in state.proposed:
+                if text not in state.proposed and text not in state.proposed_effects:
                     proposals.append((state, text))
-    outside = asp.load_rules("\n".join(t for _, t in proposals), "<model>").rules if proposals else []
+    if proposer is not None:
+        known = {r.text for r in bk_rules}
+        new_bk = [t for t in proposer.background_rules() if t not in known]
+        bk_rules += asp.load_rules("\n".join(new_bk), MODEL_BACKGROUND).rules if new_bk else []
+    loaded = asp.load_rules("\n".join(t for _, t in proposals), "<model>").rules if proposals else []
+    for (state, text), record in zip(proposals, loaded, strict=True):
+        if record.kind != asp.PRECONDITION:
+            state.proposed_effects[text] = record
+    proposals = [(st, t) for (st, t), r in zip(proposals, loaded, strict=True) if r.kind == asp.PRECONDITION]
+    outside = [r for r in loaded if r.kind == asp.PRECONDITION]
     own = [_constraint_record(state.action, [u]) for state, u in units]
     covers = coverage(own + outside, example_set, bk_rules)
     for (state, unit), cover in zip(units, covers[: len(own)], strict=True):

@@ -90,7 +90,7 @@ def select(
     return _improve(chosen, pool, objective, members, settings, list(start or []))
 
 
-def _value(chosen: list[Candidate], objective: Objective, members: np.ndarray) -> tuple[float, int]:
+def rule_set_value(chosen: list[Candidate], objective: Objective, members: np.ndarray) -> tuple[float, int]:
     """HI gain of a rule set, then (on ties) fewer admissible examples blocked."""
     blocked = np.zeros_like(members)
     for rule in chosen:
@@ -100,7 +100,7 @@ def _value(chosen: list[Candidate], objective: Objective, members: np.ndarray) -
 
 def _improve(chosen, pool, objective, members, settings, start, rounds: int = 3) -> list[Candidate]:
     """Local search: drop one chosen rule from the pool and re-run the greedy; keep what scores higher."""
-    best, best_value = chosen, _value(chosen, objective, members)
+    best, best_value = chosen, rule_set_value(chosen, objective, members)
     for _ in range(rounds):
         improved = False
         for rule in list(best):
@@ -109,7 +109,7 @@ def _improve(chosen, pool, objective, members, settings, start, rounds: int = 3)
             same = rule.covers & members
             rest = [c for c in pool if not np.array_equal(c.covers & members, same)]
             alternative = _greedy(rest, objective, members, settings, list(start))
-            value = _value(alternative, objective, members)
+            value = rule_set_value(alternative, objective, members)
             if value > best_value:
                 best, best_value, pool, improved = alternative, value, rest, True
                 break
