@@ -20,13 +20,14 @@ from dataclasses import dataclass, field
 from nesyc_cli import asp
 from nesyc_cli.agent.metrics import goal_conditions, step_match
 from nesyc_cli.envs import load_templates
-from nesyc_cli.errors import EnvError
+from nesyc_cli.errors import EnvError, UsageError
 from nesyc_cli.formats.records import Episode, Example, Step
 from nesyc_cli.induction import InductionConfig, induce, render
+from nesyc_cli.induction.llm_generator import model_generator
 from nesyc_cli.logic.rules import comment_fields
 from nesyc_cli.planning import planner
 from nesyc_cli.templates import TemplateSet
-from nesyc_cli.vocabulary import Method, choose
+from nesyc_cli.vocabulary import Generator, Method, Parser, choose
 
 _NEW_TASK = re.compile(r"\s*Your (?:new )?task is to:?\s*(.+?[.!?])(?=\s|$)", re.I)
 
@@ -61,9 +62,16 @@ class AgentConfig:
     max_refinements: int = 20
     explore_tries: int = 4
     experiments: int = 5
+    generator: str = (
+        Generator.SYMBOLIC
+    )  # who proposes rules when the agent re-learns (needs a model but symbolic)
+    parser: str = Parser.TEMPLATE  # how the agent reads observations and instructions: template or llm
 
     def validate(self) -> None:
         choose(Method, self.method, "method")
+        choose(Generator, self.generator, "generator")
+        if self.parser not in (Parser.TEMPLATE, Parser.LLM):
+            raise UsageError("the agent reads text: --parser template or --parser llm")
 
 
 @dataclass
@@ -231,7 +239,7 @@ class Agent:
         self.templates: TemplateSet = load_templates(env_name)
         self.read_state = self._template_state
         self.llm_client = llm_client
-        if llm_client is not None:
+        if config.parser == Parser.LLM:
             from nesyc_cli.parsers.llm_parser import LLMParser
 
             self.read_state = LLMParser(llm_client, self.templates).read_state
@@ -249,9 +257,16 @@ class Agent:
         """Rule reformulation over T ∪ M, starting from the current rules."""
         examples = [_as_source(e, "T") for e in self.experience] + [_as_source(e, "M") for e in memory]
         induction = InductionConfig(
-            alpha=self.config.alpha, lam=self.config.lam, itermax=self.config.itermax, seed=self.seed
+            self.config.generator,
+            alpha=self.config.alpha,
+            lam=self.config.lam,
+            itermax=self.config.itermax,
+            seed=self.seed,
         )
-        result = induce(examples, induction, old=self.rules)
+        proposer = model_generator(
+            self.config.generator, self.llm_client, examples, self.templates.signatures()
+        )
+        result = induce(examples, induction, old=self.rules, proposer=proposer)
         self.rules_text = render(result)
         self.rules = asp.load_rules(self.rules_text, "<refined>")
 
@@ -527,7 +542,8 @@ class Agent:
     def _goal(self, instruction: str, known: set[str]) -> list[str]:
         from nesyc_cli.parsers.goal_parser import goal_parser
 
-        goal = goal_parser(self.env_name).parse(instruction, known, self.llm_client)
+        client = self.llm_client if self.config.parser == Parser.LLM else None
+        goal = goal_parser(self.env_name).parse(instruction, known, client)
         if goal is None:
             raise EnvError(f"no task of env {self.env_name} fits the instruction {instruction!r}")
         return goal

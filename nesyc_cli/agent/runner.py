@@ -8,9 +8,11 @@ from dataclasses import dataclass, field
 
 from nesyc_cli import asp
 from nesyc_cli.agent.agent import EPISODES, Agent, AgentConfig, EpisodeResult, Reporter, rule_count
+from nesyc_cli.envs import load_templates
 from nesyc_cli.errors import UsageError
 from nesyc_cli.formats.records import Example
 from nesyc_cli.induction import InductionConfig, induce, render
+from nesyc_cli.induction.llm_generator import model_generator
 from nesyc_cli.parsers import parse_episodes
 from nesyc_cli.vocabulary import Method
 
@@ -83,6 +85,7 @@ def starting_rules(
     rules_path: str | None,
     seed: int,
     config: AgentConfig,
+    llm_client=None,
 ) -> str:
     """The rule file the agent starts from: the given one, the expert's (CLMASP), or one learned from T."""
     if rules_path:
@@ -93,7 +96,10 @@ def starting_rules(
         from nesyc_cli.envs.ground_truth import expert_rules
 
         return expert_rules(env_name, "static", seed)
-    return render(induce(examples, InductionConfig(alpha=config.alpha, lam=config.lam, seed=seed)))
+    induction = InductionConfig(config.generator, alpha=config.alpha, lam=config.lam, seed=seed)
+    vocabulary = load_templates(env_name).signatures() if config.generator != "symbolic" else None
+    proposer = model_generator(config.generator, llm_client, examples, vocabulary)
+    return render(induce(examples, induction, proposer=proposer))
 
 
 @dataclass
@@ -153,7 +159,7 @@ def run(config: RunConfig, say: Reporter | None = None, llm_client=None) -> RunR
     report = RunReport(env_name, setting, method, config.run_seeds)
     examples = [] if method == Method.CLMASP else seed_examples(env_name, config.experiences)
     for group, run_seed in enumerate(report.seeds):
-        text = starting_rules(env_name, method, examples, config.rules, run_seed, config.agent)
+        text = starting_rules(env_name, method, examples, config.rules, run_seed, config.agent, llm_client)
         origin = config.rules or f"<starting rules of {env_name}>"
         agent = Agent(env_name, text, examples, config.agent, run_seed, say, llm_client, origin)
         env = make_env(env_name, setting, **config.env_kwargs)

@@ -112,19 +112,15 @@ def induce(
     model = None
     if generator != "symbolic":
         from nesyc_cli.envs import load_templates
-        from nesyc_cli.induction.llm_generator import LLMGenerator
+        from nesyc_cli.induction.llm_generator import model_generator
 
-        model = LLMGenerator(
-            options.llm_client(
-                llm, no_cache, llm_timeout, api_base, llm_option, llm_max_calls, llm_max_seconds
-            ),
-            data,
-            bk,
-            load_templates(env).signatures() if env else None,
+        client = options.llm_client(
+            llm, no_cache, llm_timeout, api_base, llm_option, llm_max_calls, llm_max_seconds
         )
-    result = run_induction(
-        data, config, old=old, background=bk, proposer=model, progress=info
-    )
+        model = model_generator(
+            generator, client, data, load_templates(env).signatures() if env else None, bk
+        )
+    result = run_induction(data, config, old=old, background=bk, proposer=model, progress=info)
     if model is not None:
         _check_model_output(model, generator, verbose)
     write_output(output, render(result))

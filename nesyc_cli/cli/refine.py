@@ -5,7 +5,7 @@ from __future__ import annotations
 import typer
 
 from nesyc_cli.cli import options
-from nesyc_cli.vocabulary import Parser
+from nesyc_cli.vocabulary import Generator, Parser
 
 
 def refine(
@@ -28,6 +28,7 @@ def refine(
     alpha: float = options.ALPHA,
     lam: float = options.LAMBDA,
     itermax: int = options.ITERMAX,
+    generator: Generator = options.GENERATOR,
     seed: int = options.SEED,
     trust_labels: bool = options.TRUST_LABELS,
     llm: str = options.LLM_MODEL,
@@ -49,12 +50,15 @@ def refine(
       nesyc refine rules.lp run.jsonl -o rules2.lp
       nesyc refine rules.lp run.jsonl -e experiences/household_complete.jsonl --lambda 0.3 -o rules2.lp
       git diff --no-index rules.lp rules2.lp
+      nesyc refine rules.lp run.jsonl --generator llm --llm gpt-4o --env household -o rules2.lp
     """
     from nesyc_cli import asp
     from nesyc_cli.compare import diff as rulediff
     from nesyc_cli.console import info
+    from nesyc_cli.envs import load_templates
     from nesyc_cli.formats.records import check_writable, read_episodes, source_name, write_output
     from nesyc_cli.induction import InductionConfig, induce, render
+    from nesyc_cli.induction.llm_generator import model_generator
     from nesyc_cli.llm import report_usage
     from nesyc_cli.parsers import parse_episodes
 
@@ -73,8 +77,12 @@ def refine(
     examples += parse_episodes(
         read_episodes(run_log), parser, env, source_name(run_log), "M", llm_client=client
     )
-    config = InductionConfig(alpha=alpha, lam=lam, itermax=itermax, seed=seed, trust_labels=trust_labels)
-    result = induce(examples, config, old=old, progress=info)
+    config = InductionConfig(
+        generator, alpha=alpha, lam=lam, itermax=itermax, seed=seed, trust_labels=trust_labels
+    )
+    vocabulary = load_templates(env).signatures() if env and generator != Generator.SYMBOLIC else None
+    proposer = model_generator(generator, client, examples, vocabulary)
+    result = induce(examples, config, old=old, proposer=proposer, progress=info)
     text = render(result)
     write_output(output, text)
     new = asp.load_rules(text, output or "<stdout>")

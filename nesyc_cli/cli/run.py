@@ -7,7 +7,7 @@ import json
 import typer
 
 from nesyc_cli.cli import options
-from nesyc_cli.vocabulary import Method, Setting
+from nesyc_cli.vocabulary import Generator, Method, Parser, Setting
 
 
 def run(
@@ -67,8 +67,20 @@ def run(
         help="tabletop: save a PNG per step and a contact sheet per episode here.",
     ),
     verbose: int = options.VERBOSE,
+    generator: Generator = options.GENERATOR,
+    parser: Parser = typer.Option(
+        Parser.TEMPLATE,
+        "--parser",
+        "-p",
+        help="How the agent reads observations and instructions: template (the env's templates) or llm "
+        "(the model given by --llm).",
+    ),
     llm: str = typer.Option(
-        None, "--llm", metavar="MODEL", help="Parse observations with this model instead of the templates."
+        None,
+        "--llm",
+        metavar="MODEL",
+        help="litellm model string for --generator llm|hybrid (starting rules and every refinement) "
+        "and --parser llm.",
     ),
     no_cache: bool = options.NO_CACHE,
     llm_timeout: float = options.LLM_TIMEOUT,
@@ -88,6 +100,7 @@ def run(
       nesyc run --env crafting --method clmasp --seeds 3 --json > clmasp.json
       nesyc run --env household --setting low -o run.jsonl --rules-out rules.lp
       nesyc refine rules.lp run.jsonl -o rules2.lp
+      nesyc run --env household --generator hybrid --llm gpt-4o --json > hybrid.json
     """
     from nesyc_cli.agent import agent, runner
     from nesyc_cli.console import info
@@ -106,6 +119,8 @@ def run(
         raise UsageError("--render works with --env tabletop")
     for path in (output, rules_out):
         check_writable(path)
+    if llm and generator == Generator.SYMBOLIC and parser != Parser.LLM:
+        raise UsageError("--llm is used by --generator llm|hybrid and --parser llm; add one of them")
     options.apply_limits(time_limit, ground_limit)
     config = runner.RunConfig(
         env,
@@ -115,7 +130,15 @@ def run(
         seeds,
         experiences,
         rules,
-        agent.AgentConfig(method=method, alpha=alpha, lam=lam, max_steps=max_steps, max_horizon=max_horizon),
+        agent.AgentConfig(
+            method=method,
+            alpha=alpha,
+            lam=lam,
+            max_steps=max_steps,
+            max_horizon=max_horizon,
+            generator=generator,
+            parser=parser,
+        ),
     )
     say = agent.Reporter(info, agent.EPISODES + verbose)
     client = options.llm_client(

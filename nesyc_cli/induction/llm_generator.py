@@ -21,7 +21,7 @@ import yaml
 
 from nesyc_cli import asp
 from nesyc_cli.console import info
-from nesyc_cli.errors import LLMError
+from nesyc_cli.errors import LLMError, UsageError
 from nesyc_cli.formats.records import Example
 from nesyc_cli.induction.lifting import Schema
 from nesyc_cli.induction.pool import Guidance
@@ -99,8 +99,8 @@ class Signature:
                 return f"unknown {kind} {inner.name}/{inner.arity}", rewritten
             if table[inner.name] != inner.arity:
                 return (f"{inner.name} takes {table[inner.name]} arguments, not {inner.arity}"), rewritten
-            if literal.negated:
-                continue  # `not p(X)` says nothing about the type of X: it holds for every other value
+            if literal is lifted.head or literal.negated:
+                continue  # `not p(X)` says nothing about the type of X, nor an effect the examples never show
             for i, arg in enumerate(inner.args):
                 if isinstance(arg, Term) and arg.is_variable and arg.name != "_":
                     uses[arg.name].append((inner.name, i))
@@ -178,7 +178,9 @@ def _own_feedback(schema: Schema, guidance: Guidance, with_effects: bool) -> str
                 lines.append(line)
         elif f"`{name}`" in line or f"action({name}(" in line:
             lines.append(line)
-    return clip("\n".join(lines) or "none: the hypothesis fits every example of this action", MAX_FEEDBACK_CHARS)
+    return clip(
+        "\n".join(lines) or "none: the hypothesis fits every example of this action", MAX_FEEDBACK_CHARS
+    )
 
 
 class LLMGenerator:
@@ -275,7 +277,10 @@ class LLMGenerator:
                 break
             turns += [
                 {"role": "assistant", "content": reply},
-                {"role": "user", "content": self.prompts["repair"].format(errors="\n".join(bad), target=target)},
+                {
+                    "role": "user",
+                    "content": self.prompts["repair"].format(errors="\n".join(bad), target=target),
+                },
             ]
             reply = self._ask(turns)
             more, bad = self._validate(reply, schema)
@@ -303,6 +308,21 @@ class LLMGenerator:
             else:
                 bad.append(f"`{_shown(statement)}`: {reason}")
         return good, bad
+
+
+def model_generator(
+    generator: str,
+    client: Client | None,
+    examples: Sequence[Example],
+    vocabulary: dict[str, dict[str, int]] | None = None,
+    background: asp.Program | None = None,
+) -> LLMGenerator | None:
+    """The model-backed generator that `--generator` asks for (None for symbolic)."""
+    if generator == "symbolic":
+        return None
+    if client is None:
+        raise UsageError(f"--generator {generator} needs a model: pass --llm MODEL")
+    return LLMGenerator(client, examples, background, vocabulary)
 
 
 def _defined(statements: list[str]) -> set[str]:

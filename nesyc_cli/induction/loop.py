@@ -175,7 +175,9 @@ def _select(
     pools = [state.candidates(generator)]
     if generator == "hybrid":
         pools += [state.candidates("symbolic"), state.candidates("llm")]
-    options = [select(pool, objective, members, settings, start=old_rules.get(state.schema)) for pool in pools]
+    options = [
+        select(pool, objective, members, settings, start=old_rules.get(state.schema)) for pool in pools
+    ]
     return max(options, key=lambda chosen: rule_set_value(chosen, objective, members))  # the union on ties
 
 

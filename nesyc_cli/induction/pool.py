@@ -23,7 +23,6 @@ LEARNER = "<learner>"
 MODEL_BACKGROUND = "<model background>"  # the origin of background rules the model wrote (prompt 1)
 
 
-
 @dataclass
 class Guidance:
     """What the interpreter hands the generator for round b (paper Algorithm 1): the hypothesis
@@ -37,7 +36,9 @@ class Guidance:
 class Proposer(Protocol):
     """A model-backed generator: constraints and effect rules for a schema, and background rules."""
 
-    def propose(self, schema: Schema, head: str, examples: list[Example], guidance: Guidance) -> list[str]: ...
+    def propose(
+        self, schema: Schema, head: str, examples: list[Example], guidance: Guidance
+    ) -> list[str]: ...
 
     def background_rules(self) -> list[str]: ...
 

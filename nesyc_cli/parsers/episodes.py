@@ -60,8 +60,7 @@ def _from_text(
             raise ctx.fail(exc.reason) from None
     from nesyc_cli.parsers.llm_parser import LLMParser
 
-    parser = LLMParser(llm_client, load_templates(name) if name else None)
-    return transitions_from_text(episode, ctx, parser.read_state, parser.read_action)
+    return LLMParser(llm_client, load_templates(name) if name else None, warn).transitions(episode, ctx)
 
 
 def episode_env(episode: Episode) -> str | None:

@@ -1,4 +1,6 @@
-"""The LLM backend of the semantic parser: one model call per observation and per command.
+"""The LLM backend of the semantic parser: one model call per episode (per MAX_STEPS_PER_REQUEST steps
+for long ones) reads every observation and command of it; the agent, which sees one observation at a
+time, asks once per observation.
 
 What the model says is checked before it becomes an example: atoms must be ground, bare (no
 `holds(..., T)`), and use the env's predicates and actions with the right arity when the env is known.
@@ -8,17 +10,20 @@ Whatever fails is dropped and reported; a reply with nothing usable is an error,
 from __future__ import annotations
 
 import re
-from collections.abc import Callable, Iterable
+from collections.abc import Callable
 
 import yaml
 
 from nesyc_cli.errors import LLMError
+from nesyc_cli.formats.records import Episode
 from nesyc_cli.llm import Client, extract_code
 from nesyc_cli.logic.terms import Term, TermSyntaxError, parse_atom
-from nesyc_cli.parsers.transitions import UnparsedText
+from nesyc_cli.parsers.transitions import ParseContext, Transition, UnparsedText
 from nesyc_cli.templates import TemplateSet
 
-MAX_ATOMS_PER_REPLY = 500
+MAX_ATOMS_PER_REPLY = 500  # per observation
+MAX_STEPS_PER_REQUEST = 10  # commands (and the observations after them) read in one request
+_HEADER = re.compile(r"^%\s*(observation|action)\s+(\d+)\s*:?\s*$")
 MAX_DROPPED_SHOWN = 3
 _WRAPPERS = {"holds", "action", "occurs", "does"}
 
@@ -27,17 +32,6 @@ def load_prompt(name: str) -> dict:
     from nesyc_cli.data import data_path
 
     return yaml.safe_load(data_path("prompts", f"{name}.yaml").read_text(encoding="utf-8"))
-
-
-def _signatures(patterns: Iterable[str]) -> set[tuple[str, int]]:
-    sigs = set()
-    for p in patterns:
-        try:
-            atom = parse_atom(re.sub(r"\{[^}]*\}", "x", p))
-        except TermSyntaxError:
-            continue
-        sigs.add((atom.name, atom.arity))
-    return sigs
 
 
 def _describe(signatures: set[tuple[str, int]]) -> str:
@@ -59,9 +53,11 @@ class LLMParser:
             raise LLMError("the llm parser needs a model: pass --llm MODEL")
         self.client = client
         self.prompt = load_prompt("parse")
-        obs = [f for t in (templates.observations if templates else []) for f in t.add + t.static]
-        acts = [t.atom for t in (templates.actions if templates else []) if t.atom]
-        self.predicate_signatures, self.action_signatures = _signatures(obs), _signatures(acts)
+        vocabulary = templates.signatures() if templates else {}
+        self.predicate_signatures = {
+            (name, arity) for kind in ("fluent", "static") for name, arity in vocabulary.get(kind, {}).items()
+        }
+        self.action_signatures = set(vocabulary.get("action", {}).items())
         self.predicates, self.actions = (
             _describe(self.predicate_signatures),
             _describe(self.action_signatures),
@@ -113,11 +109,15 @@ class LLMParser:
             info(message)
 
     def read_state(self, text: str, state: set[str], statics: set[str]) -> tuple[set[str], set[str]]:
-        shown = "\n".join(sorted(state) + [f"static {s}" for s in sorted(statics)]) or "(nothing yet)"
-        user = self.prompt["state"].format(predicates=self.predicates, state=shown, observation=text)
+        """The state after one observation (one request)."""
+        user = self.prompt["state"].format(
+            predicates=self.predicates, state=_shown_state(state, statics), observation=text
+        )
+        return self._state_from(self._ask(user), text, statics)
+
+    def _state_from(self, lines: list[str], text: str, statics: set[str]) -> tuple[set[str], set[str]]:
         new_state: set[str] = set()
         new_statics = set(statics)
-        lines = self._ask(user)
         dropped: list[str] = []
         prose: list[str] = []
         for line in lines[:MAX_ATOMS_PER_REPLY]:
@@ -141,10 +141,9 @@ class LLMParser:
         self._drop(what, dropped)
         return new_state, new_statics
 
-    def read_action(self, command: str) -> str | None:
-        user = self.prompt["action"].format(actions=self.actions, command=command)
+    def _action_from(self, lines: list[str], command: str) -> str:
         dropped = []
-        for line in self._ask(user):
+        for line in lines:
             problem = self._problem(line, self.action_signatures, "action")
             if problem is None:
                 return line
@@ -152,6 +151,71 @@ class LLMParser:
                 dropped.append(f"{line[:80]} ({problem})")
         why = "; ".join(dropped[:MAX_DROPPED_SHOWN]) or "no atom in the reply"
         raise UnparsedText(f"the model gave no usable action for command {_quote(command)} ({why})")
+
+    def transitions(self, episode: Episode, ctx: ParseContext) -> list[Transition]:
+        """Every transition of an episode, from one request per MAX_STEPS_PER_REQUEST steps."""
+        steps = episode.trajectory
+        state: set[str] = set()
+        statics: set[str] = set()
+        out: list[Transition] = []
+        for start in range(0, max(len(steps), 1), MAX_STEPS_PER_REQUEST):
+            chunk = steps[start : start + MAX_STEPS_PER_REQUEST]
+            texts = ([(0, "observation", episode.initial_observation)] if start == 0 else []) + [
+                (start + i + 1, kind, text)
+                for i, step in enumerate(chunk)
+                for kind, text in (("action", step.action), ("observation", step.next_observation))
+            ]
+            sections = self._ask_sections(state, statics, texts)
+            for number, kind, text in texts:
+                where = "initial observation" if number == 0 else f"trajectory step {number - 1}"
+                try:
+                    if kind == "action":
+                        action = self._action_from(sections.get((kind, number), []), text)
+                        continue
+                    next_state, next_statics = self._state_from(
+                        sections.get((kind, number), []), text, statics
+                    )
+                except UnparsedText as exc:
+                    raise ctx.fail(f"{where}: {exc}") from None
+                if number > 0:
+                    out.append(Transition(sorted(state), sorted(statics), action, sorted(next_state)))
+                state, statics = next_state, next_statics
+        return out
+
+    def _ask_sections(
+        self, state: set[str], statics: set[str], texts: list[tuple[int, str, str]]
+    ) -> dict[tuple[str, int], list[str]]:
+        user = self.prompt["episode"].format(
+            predicates=self.predicates,
+            actions=self.actions,
+            state=_shown_state(state, statics),
+            steps="\n".join(f"{kind} {number}: {' '.join(text.split())}" for number, kind, text in texts),
+        )
+        wanted = {(kind, number) for number, kind, _ in texts}
+        reply = self.client.complete(
+            [{"role": "system", "content": self.prompt["system"]}, {"role": "user", "content": user}],
+            usable=lambda text: wanted <= set(_sections(text)),
+        )
+        return _sections(reply)
+
+
+def _sections(reply: str) -> dict[tuple[str, int], list[str]]:
+    """The reply's lines under each `% observation N` / `% action N` header."""
+    out: dict[tuple[str, int], list[str]] = {}
+    current: list[str] | None = None
+    body = extract_code(reply) if "```" in reply else reply
+    for raw in body.splitlines():
+        line = raw.strip()
+        header = _HEADER.match(line)
+        if header:
+            current = out.setdefault((header.group(1), int(header.group(2))), [])
+        elif line and not line.startswith("%") and current is not None:
+            current.append(line.rstrip("."))
+    return out
+
+
+def _shown_state(state: set[str], statics: set[str]) -> str:
+    return "\n".join(sorted(state) + [f"static {s}" for s in sorted(statics)]) or "(nothing yet)"
 
 
 def _quote(text: str, limit: int = 60) -> str:

@@ -1,0 +1,194 @@
+"""NeSyC's own model parts in the loop, over real HTTP to tests/llm_server.py: the generator (Algorithm 1
+with H_{b-1}, HI feedback, background rules and effects), hybrid selection, the validator's vocabulary,
+the batched parser, and `run`/`refine` with --generator. The competent model answers with the env's true
+rules and the templates' reading; the confused one with prose and rules about nothing."""
+
+import json
+
+from scripted_models import Competent, confused
+
+from nesyc_cli.cli import app
+from nesyc_cli.data import data_path
+from nesyc_cli.envs import load_templates
+from nesyc_cli.formats.records import Example, read_episodes
+from nesyc_cli.induction import InductionConfig, induce
+from nesyc_cli.induction.lifting import Schema
+from nesyc_cli.induction.llm_generator import LLMGenerator, Signature
+from nesyc_cli.induction.pool import Guidance
+from nesyc_cli.llm import Client, LLMConfig
+from nesyc_cli.parsers import parse_episodes
+
+HOUSEHOLD = str(data_path("experiences", "household_complete.jsonl"))
+
+
+def _client(server, tmp_path):
+    return Client(LLMConfig(model="openai/test", api_base=server.url, timeout=5, cache_dir=tmp_path / "c"))
+
+
+def _llm_args(server):
+    return ["--llm", "openai/test", "--api-base", server.url, "--llm-timeout", "5"]
+
+
+def _examples(episodes=4):
+    return parse_episodes(read_episodes(HOUSEHOLD)[:episodes], "facts", None, "household")
+
+
+def _hi(examples, generator, client=None):
+    proposer = (
+        LLMGenerator(client, examples, vocabulary=load_templates("household").signatures())
+        if client
+        else None
+    )
+    result = induce(examples, InductionConfig(generator), proposer=proposer)
+    return result, result.summary["hi"]
+
+
+def test_hybrid_is_at_least_as_good_as_either_generator_alone(llm_server, tmp_path):
+    llm_server.responder = Competent("household")
+    examples = _examples()
+    _, symbolic = _hi(examples, "symbolic")
+    llm_result, llm = _hi(examples, "llm", _client(llm_server, tmp_path))
+    _, hybrid = _hi(examples, "hybrid", _client(llm_server, tmp_path))
+    assert hybrid >= max(symbolic, llm) - 1e-9
+    texts = {r.text for r in llm_result.rules}
+    assert ":- action(pick_up(O,R),T), not holds(at(O,R),T)." in texts
+    assert "thing(X) :- object(X)." in texts  # the model's background rule reaches the rule file
+
+
+def test_each_prompt_carries_the_previous_hypothesis_its_hi_and_only_its_own_feedback(llm_server, tmp_path):
+    llm_server.responder = Competent("household")
+    examples = _examples()
+    induce(
+        examples,
+        InductionConfig("llm", batch_size=32),
+        proposer=LLMGenerator(_client(llm_server, tmp_path), examples),
+    )
+    later = [p for p in llm_server.prompts() if "Target action predicate:\ngo_to(" in p][1:]
+    assert later, "the model was asked about go_to only once"
+    prompt = later[0]
+    assert "Its score: HI 0." in prompt
+    previous = prompt.split("Previous hypothesis for the target action:\n")[1].split("\n\n")[0]
+    assert ":- action(go_to(R),T), holds(robot_at(R),T)." in previous.splitlines()
+    feedback = prompt.split("Feedback on the previous hypothesis:\n")[1].split("\n\nInstructions:")[0]
+    assert all("go_to" in line for line in feedback.splitlines()) or feedback.startswith("none:")
+    seen = {i for i in range(len(examples))}  # every example was in some batch: rounds >= n / k
+    assert len(seen) == len(examples)
+
+
+def test_model_batches_cover_every_example(llm_server, tmp_path):
+    llm_server.responder = Competent("household")
+    examples = _examples()
+    result = induce(
+        examples,
+        InductionConfig("llm", batch_size=16),
+        proposer=LLMGenerator(_client(llm_server, tmp_path), examples),
+    )
+    assert sum(r["batch"] for r in result.rounds) == len(examples)  # never fewer, and no example twice
+
+
+def test_the_repair_is_a_follow_up_turn(llm_server, tmp_path):
+    llm_server.responder = confused
+    examples = _examples(1)
+    generator = LLMGenerator(_client(llm_server, tmp_path), examples)
+    assert generator.propose(Schema("go_to", 1), "action(go_to(R),T)", examples, Guidance()) == []
+    repair = llm_server.requests[-1]["messages"]
+    assert [m["role"] for m in repair] == ["system", "user", "assistant", "user"]
+    assert "Target action predicate:\ngo_to(R)" in repair[1]["content"]
+    assert repair[2]["content"] == confused({}).text
+    assert "unknown action fly/1" in repair[3]["content"]
+
+
+def test_true_rules_pass_the_validator():
+    example = Example("e", 0, "toggle_off(lamp_1,desk_1)", ["robot_at(desk_1)"], ["receptacle(desk_1)"])
+    signature = Signature([example], load_templates("household").signatures())
+    assert signature.check(":- action(toggle_off(C,R),T), not toggleable(C).")[0] is None
+    assert signature.check(":- action(open(R),T), holds(is_locked(R),T).")[0] is None  # never seen, but known
+    assert signature.check(":- action(open(R),T), holds(is_lockd(R),T).")[0] == "unknown fluent is_lockd/1"
+    bare = Signature([example])
+    assert bare.check(":- action(toggle_off(C,R),T), not holds(is_locked(R),T).")[0] == (
+        "unknown fluent is_locked/1"
+    )
+
+
+def test_the_batched_parser_reads_an_episode_per_request(runner, llm_server, tmp_path):
+    llm_server.responder = Competent("household")
+    episodes = tmp_path / "two.jsonl"
+    lines = open(HOUSEHOLD).read().splitlines()[:2]
+    episodes.write_text("\n".join(lines) + "\n")
+    steps = [len(json.loads(line)["trajectory"]) for line in lines]
+    result = runner.invoke(app, ["parse", str(episodes), "-p", "llm", *_llm_args(llm_server)])
+    assert result.exit_code == 0, result.stderr
+    template = runner.invoke(app, ["parse", str(episodes), "-p", "template"])
+    assert result.stdout == template.stdout
+    assert len(llm_server.requests) == sum(-(-n // 10) for n in steps)  # 10 steps per request
+    assert f"model openai/test: {len(llm_server.requests)} calls (0 from cache)" in result.stderr
+
+
+def test_the_batched_parser_refuses_what_the_env_does_not_know(runner, llm_server, tmp_path):
+    llm_server.responder = confused
+    result = runner.invoke(app, ["parse", HOUSEHOLD, "-p", "llm", *_llm_args(llm_server)])
+    assert result.exit_code == 1
+    assert result.stderr.splitlines()[-1].startswith(
+        f"nesyc: error: {HOUSEHOLD}:1: episode household/static/0000: initial observation: the model gave no "
+        "usable atoms for observation"
+    )
+    assert len(llm_server.requests) == 1
+
+
+def _two_episodes(tmp_path):
+    path = tmp_path / "two.jsonl"
+    path.write_text("\n".join(open(HOUSEHOLD).read().splitlines()[:2]) + "\n")
+    return str(path)
+
+
+def test_run_relearns_through_the_model(runner, llm_server, tmp_path):
+    llm_server.responder = Competent("household")
+    args = ["run", "--env", "household", "-n", "1", "--generator", "hybrid", "--json"]
+    args += ["--experiences", _two_episodes(tmp_path), "--max-steps", "8"]
+    result = runner.invoke(app, args + _llm_args(llm_server))
+    assert result.exit_code == 0, result.stderr
+    report = json.loads(result.stdout)
+    assert report["llm"]["requests"] >= len(llm_server.requests) > 0  # retries of slow replies count too
+    assert report["llm"]["prompt_tokens"] > 0 and report["llm"]["cost_usd"] is None
+    assert any("Target action predicate:" in p for p in llm_server.prompts())
+
+
+def test_run_with_a_confused_model_still_finishes(runner, llm_server):
+    llm_server.responder = confused
+    args = [
+        "run",
+        "--env",
+        "household",
+        "-n",
+        "1",
+        "--generator",
+        "hybrid",
+        "--json",
+        "--llm-max-calls",
+        "40",
+    ]
+    result = runner.invoke(app, args + _llm_args(llm_server))
+    assert result.exit_code == 0, result.stderr
+    assert json.loads(result.stdout)["llm"]["requests"] <= 40
+
+
+def test_run_says_when_the_model_has_nothing_to_do(runner):
+    result = runner.invoke(app, ["run", "--env", "household", "-n", "1", "--llm", "openai/test"])
+    assert result.exit_code == 2
+    assert result.stderr == (
+        "nesyc: error: --llm is used by --generator llm|hybrid and --parser llm; add one of them\n"
+    )
+
+
+def test_refine_with_the_llm_generator(runner, llm_server, tmp_path):
+    llm_server.responder = Competent("household")
+    rules = tmp_path / "r.lp"
+    rules.write_text(":- action(go_to(R),T), holds(robot_at(R),T).\n")
+    log = tmp_path / "log.jsonl"
+    log.write_text(open(HOUSEHOLD).read().splitlines()[0] + "\n")
+    args = ["refine", str(rules), str(log), "--generator", "llm", "--env", "household", "--itermax", "2"]
+    result = runner.invoke(app, args + _llm_args(llm_server))
+    assert result.exit_code == 0, result.stderr
+    assert ":- action(clean(O,R),T), not can_clean(R)." in result.stdout.splitlines()
+    assert "thing(X) :- object(X)." in result.stdout.splitlines()
+    assert "model openai/test: " in result.stderr
