@@ -5,6 +5,7 @@ rules and the templates' reading; the confused one with prose and rules about no
 
 import json
 
+from llm_server import reply
 from scripted_models import Competent, confused
 
 from nesyc_cli.cli import app
@@ -192,3 +193,43 @@ def test_refine_with_the_llm_generator(runner, llm_server, tmp_path):
     assert ":- action(clean(O,R),T), not can_clean(R)." in result.stdout.splitlines()
     assert "thing(X) :- object(X)." in result.stdout.splitlines()
     assert "model openai/test: " in result.stderr
+
+
+def test_background_rules_are_kept_only_when_they_define_new_statics(llm_server, tmp_path):
+    rules = [
+        "thing(X) :- object(X).",
+        "object(X) :- receptacle(X).",
+        "near(X,T) :- holds(robot_at(X),T).",
+        "p(1..30000000).",
+    ]
+    background = "1. Things are objects.\n```asp\n" + "\n".join(rules) + "\n```"
+    llm_server.responder = lambda request: (
+        reply(background)
+        if "Make background knowledge." in request["messages"][-1]["content"]
+        else reply("```asp\n:- action(pick_up(O,R),T), not thing(O).\n```")
+    )
+    examples = _examples(1)
+    generator = LLMGenerator(_client(llm_server, tmp_path), examples)
+    proposed = generator.propose(Schema("pick_up", 2), "action(pick_up(O,R),T)", examples, Guidance())
+    assert generator.background_rules() == ["thing(X) :- object(X)."]
+    assert proposed == [":- action(pick_up(O,R),T), not thing(O)."]  # the new predicate is vocabulary now
+    assert generator.rejected == [
+        "background `object(X) :- receptacle(X).`: redefines object, which the examples already give; "
+        "define a new predicate instead",
+        "background `near(X,T) :- holds(robot_at(X),T).`: uses holds/2: background rules may only use "
+        "static predicates",
+        "background `p(1..30000000).`: intervals over 30000000 values; a rule may range over at most 10000 "
+        "values with constant bounds",
+    ]
+
+
+def test_a_background_rule_reaches_the_planner():
+    from nesyc_cli import asp
+    from nesyc_cli.planning import planner
+
+    rules = asp.load_rules(
+        "thing(X) :- object(X).  % model\n:- action(pick_up(O),T), not thing(O).\n"
+        "holds(holding(O),T+1) :- action(pick_up(O),T).\n"
+    )
+    assert planner.plan(rules, [], ["object(a)"], ["holding(a)"]).actions == ["pick_up(a)"]
+    assert planner.plan(rules, [], ["receptacle(a)"], ["holding(a)"]).status == "unreachable"

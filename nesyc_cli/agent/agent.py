@@ -66,6 +66,7 @@ class AgentConfig:
         Generator.SYMBOLIC
     )  # who proposes rules when the agent re-learns (needs a model but symbolic)
     parser: str = Parser.TEMPLATE  # how the agent reads observations and instructions: template or llm
+    clear_memory: bool = False  # Algorithm 2 as written: after a refinement M joins T and is emptied
 
     def validate(self) -> None:
         choose(Method, self.method, "method")
@@ -196,6 +197,7 @@ class EpisodeState:
     started: float
     rules_before: int
     memory: list[Example] = field(default_factory=list)  # working memory M
+    settled: int = 0  # with clear_memory: memory[:settled] has joined T at a refinement
     steps: list[Step] = field(default_factory=list)
     executed: list[str] = field(default_factory=list)
     plan: list[str] = field(default_factory=list)
@@ -253,9 +255,10 @@ class Agent:
         parsed = self.templates.apply(text, state, statics)
         return parsed.state, parsed.statics
 
-    def relearn(self, memory: list[Example]) -> None:
-        """Rule reformulation over T ∪ M, starting from the current rules."""
-        examples = [_as_source(e, "T") for e in self.experience] + [_as_source(e, "M") for e in memory]
+    def relearn(self, memory: list[Example], settled: Sequence[Example] = ()) -> None:
+        """Rule reformulation over T ∪ M, starting from the current rules; `settled` joins T."""
+        experience = [*self.experience, *settled]
+        examples = [_as_source(e, "T") for e in experience] + [_as_source(e, "M") for e in memory]
         induction = InductionConfig(
             self.config.generator,
             alpha=self.config.alpha,
@@ -412,7 +415,9 @@ class Agent:
     def refine(self, episode: EpisodeState, t: Transition, surprised: bool) -> None:
         """On surprise, rule reformulation over T ∪ M and a new plan; then move on to the next state."""
         if surprised and self.learns and episode.refinements < self.config.max_refinements:
-            self.relearn(episode.memory)
+            self.relearn(episode.memory[episode.settled :], episode.memory[: episode.settled])
+            if self.config.clear_memory:
+                episode.settled = len(episode.memory)
             episode.refinements += 1
             episode.plan = []
             self.say(STEPS, f"  refined rules ({rule_count(self.rules)} rules)")

@@ -53,6 +53,12 @@ def run(
         "induce and refine on purpose: while acting, what just happened (M) counts for more.",
     ),
     max_steps: int = typer.Option(40, "--max-steps", min=1, help="Actions per episode at most."),
+    clear_memory: bool = typer.Option(
+        False,
+        "--clear-memory",
+        help="Algorithm 2 as written: after each refinement working memory M joins T and starts empty. "
+        "Off by default: M keeps the whole episode at weight 1-λ (measured in docs/architecture.md).",
+    ),
     max_horizon: int = typer.Option(
         25,
         "--max-horizon",
@@ -138,6 +144,7 @@ def run(
             max_horizon=max_horizon,
             generator=generator,
             parser=parser,
+            clear_memory=clear_memory,
         ),
     )
     say = agent.Reporter(info, agent.EPISODES + verbose)
