@@ -3,6 +3,7 @@ HTTP to a local OpenAI-compatible server (tests/llm_server.py). The scripted fak
 
 import json
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -391,13 +392,26 @@ def test_induce_gives_up_on_a_hung_model(runner, llm_server, tmp_path):
     assert len(llm_server.requests) == 3
 
 
+def _episode_reply(request, state_lines, action):
+    """A batched parser reply: `state_lines` under every observation header, `action` under every action."""
+    parts = re.findall(r"^(observation|action) (\d+): ", _last_user_message(request), re.M)
+    lines = [
+        ln
+        for kind, n in parts
+        for ln in (f"% {kind} {n}", *(state_lines if kind == "observation" else [action]))
+    ]
+    return reply("```asp\n" + "\n".join(lines) + "\n```")
+
+
 def test_parse_with_a_model_drops_what_the_env_does_not_know(runner, llm_server):
-    state = "robot_at(countertop_1)\nfly_to(moon)\nholds(at(mug_1,countertop_1),0)\nat(X,countertop_1)"
-    llm_server.responder = lambda request: reply(
-        "pick_up(mug_1,countertop_1)"
-        if "Translate this command" in _last_user_message(request)
-        else f"```asp\n{state}\nstatic openable(fridge_1)\n```"
-    )
+    state = [
+        "robot_at(countertop_1)",
+        "fly_to(moon)",
+        "holds(at(mug_1,countertop_1),0)",
+        "at(X,countertop_1)",
+    ]
+    state.append("static openable(fridge_1)")
+    llm_server.responder = lambda request: _episode_reply(request, state, "pick_up(mug_1,countertop_1)")
     args = ["parse", EXPERIENCES, "--parser", "llm", "--env", TEMPLATES]
     result = runner.invoke(app, args + _llm_args(llm_server))
     assert result.exit_code == 0, result.stderr
@@ -409,12 +423,11 @@ def test_parse_with_a_model_drops_what_the_env_does_not_know(runner, llm_server)
         "a...': fly_to(moon) (unknown predicate fly_to/1); holds(at(mug_1,countertop_1),0) (wrapped in "
         "holds/2; give the bare atom); at(X,countertop_1) (not ground (has a variable))"
     ) in result.stderr
+    assert len(llm_server.requests) == 2  # one per episode
 
 
 def test_parse_with_a_model_that_names_an_unknown_action(runner, llm_server):
-    llm_server.responder = lambda request: reply(
-        "fly_to(moon)" if "Translate this command" in _last_user_message(request) else "robot_at(a)"
-    )
+    llm_server.responder = lambda request: _episode_reply(request, ["robot_at(a)"], "fly_to(moon)")
     args = ["parse", EXPERIENCES, "--parser", "llm", "--env", TEMPLATES]
     result = runner.invoke(app, args + _llm_args(llm_server))
     assert result.exit_code == 1
@@ -426,7 +439,8 @@ def test_parse_with_a_model_that_names_an_unknown_action(runner, llm_server):
 
 def test_run_with_a_model_that_gives_nothing_usable_says_so(runner, llm_server):
     llm_server.responder = lambda _request: reply("I see a room. It is nice.")
-    result = runner.invoke(app, ["run", "--env", "household", "--episodes", "1", *_llm_args(llm_server)])
+    args = ["run", "--env", "household", "--episodes", "1", "--parser", "llm"]
+    result = runner.invoke(app, args + _llm_args(llm_server))
     assert result.exit_code == 1
     last = result.stderr.splitlines()[-1]
     assert last.startswith(
