@@ -266,9 +266,10 @@ class Agent:
             itermax=self.config.itermax,
             seed=self.seed,
         )
-        proposer = model_generator(
-            self.config.generator, self.llm_client, examples, self.templates.signatures()
-        )
+        proposer = None
+        if self.config.generator != Generator.SYMBOLIC:
+            vocabulary = self.templates.signatures()
+            proposer = model_generator(self.config.generator, self.llm_client, examples, vocabulary)
         result = induce(examples, induction, old=self.rules, proposer=proposer)
         self.rules_text = render(result)
         self.rules = asp.load_rules(self.rules_text, "<refined>")
