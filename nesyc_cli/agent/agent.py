@@ -21,14 +21,15 @@ from nesyc_cli import asp
 from nesyc_cli.agent.metrics import goal_conditions, step_match
 from nesyc_cli.agent.search import Priors, Search, Senses, revealed
 from nesyc_cli.envs import load_templates
-from nesyc_cli.errors import EnvError
+from nesyc_cli.errors import EnvError, UsageError
 from nesyc_cli.formats.records import Episode, Example, Step
 from nesyc_cli.induction import InductionConfig, induce, render
+from nesyc_cli.induction.llm_generator import model_generator
 from nesyc_cli.logic.rules import comment_fields
 from nesyc_cli.logic.terms import named_constants
 from nesyc_cli.planning import planner
 from nesyc_cli.templates import TemplateSet
-from nesyc_cli.vocabulary import Method, choose
+from nesyc_cli.vocabulary import Generator, Method, Parser, choose
 
 _NEW_TASK = re.compile(r"\s*Your (?:new )?task is to:?\s*(.+?[.!?])(?=\s|$)", re.I)
 
@@ -66,9 +67,16 @@ class AgentConfig:
     experiments: int = 5
     partial: bool = False  # observations show only what is in view: plan over assumptions, search
     search_steps: int = 6  # plans to an unsearched place when nothing is lost but no plan is found
+    # who proposes rules when the agent re-learns (all but symbolic need a model)
+    generator: str = Generator.SYMBOLIC
+    parser: str = Parser.TEMPLATE  # how the agent reads observations and instructions: template or llm
+    clear_memory: bool = False  # Algorithm 2 as written: after a refinement M joins T and is emptied
 
     def validate(self) -> None:
         choose(Method, self.method, "method")
+        choose(Generator, self.generator, "generator")
+        if self.parser not in (Parser.TEMPLATE, Parser.LLM):
+            raise UsageError("the agent reads text: --parser template or --parser llm")
 
 
 @dataclass
@@ -218,6 +226,7 @@ class EpisodeState:
     started: float
     rules_before: int
     memory: list[Example] = field(default_factory=list)  # working memory M
+    settled: int = 0  # with clear_memory: memory[:settled] has joined T at a refinement
     steps: list[Step] = field(default_factory=list)
     executed: list[str] = field(default_factory=list)
     plan: list[str] = field(default_factory=list)
@@ -265,7 +274,7 @@ class Agent:
         self._priors: tuple[int, Priors] | None = None
         self.read_state = self._template_state
         self.llm_client = llm_client
-        if llm_client is not None:
+        if config.parser == Parser.LLM:
             from nesyc_cli.parsers.llm_parser import LLMParser
 
             self.read_state = LLMParser(llm_client, self.templates).read_state
@@ -279,13 +288,22 @@ class Agent:
         parsed = self.templates.apply(text, state, statics)
         return parsed.state, parsed.statics
 
-    def relearn(self, memory: list[Example]) -> None:
-        """Rule reformulation over T ∪ M, starting from the current rules."""
-        examples = [_as_source(e, "T") for e in self.experience] + [_as_source(e, "M") for e in memory]
+    def relearn(self, memory: list[Example], settled: Sequence[Example] = ()) -> None:
+        """Rule reformulation over T ∪ M, starting from the current rules; `settled` joins T."""
+        experience = [*self.experience, *settled]
+        examples = [_as_source(e, "T") for e in experience] + [_as_source(e, "M") for e in memory]
         induction = InductionConfig(
-            alpha=self.config.alpha, lam=self.config.lam, itermax=self.config.itermax, seed=self.seed
+            self.config.generator,
+            alpha=self.config.alpha,
+            lam=self.config.lam,
+            itermax=self.config.itermax,
+            seed=self.seed,
         )
-        result = induce(examples, induction, old=self.rules)
+        proposer = None
+        if self.config.generator != Generator.SYMBOLIC:
+            vocabulary = self.templates.signatures()
+            proposer = model_generator(self.config.generator, self.llm_client, examples, vocabulary)
+        result = induce(examples, induction, old=self.rules, proposer=proposer)
         self.rules_text = render(result)
         self.rules = asp.load_rules(self.rules_text, "<refined>")
 
@@ -556,7 +574,9 @@ class Agent:
     def refine(self, episode: EpisodeState, t: Transition, surprised: bool) -> None:
         """On surprise, rule reformulation over T ∪ M and a new plan; then move on to the next state."""
         if surprised and self.learns and episode.refinements < self.config.max_refinements:
-            self.relearn(episode.memory)
+            self.relearn(episode.memory[episode.settled :], episode.memory[: episode.settled])
+            if self.config.clear_memory:
+                episode.settled = len(episode.memory)
             episode.refinements += 1
             episode.plan = []
             self.say(STEPS, f"  refined rules ({rule_count(self.rules)} rules)")
@@ -692,7 +712,8 @@ class Agent:
     def _goal(self, instruction: str, known: set[str]) -> list[str]:
         from nesyc_cli.parsers.goal_parser import goal_parser
 
-        goal = goal_parser(self.env_name).parse(instruction, known, self.llm_client)
+        client = self.llm_client if self.config.parser == Parser.LLM else None
+        goal = goal_parser(self.env_name).parse(instruction, known, client)
         if goal is None:
             raise EnvError(f"no task of env {self.env_name} fits the instruction {instruction!r}")
         return goal

@@ -8,9 +8,11 @@ from dataclasses import dataclass, field
 
 from nesyc_cli import asp
 from nesyc_cli.agent.agent import EPISODES, Agent, AgentConfig, EpisodeResult, Reporter, rule_count
+from nesyc_cli.envs import load_templates
 from nesyc_cli.errors import UsageError
 from nesyc_cli.formats.records import Example
 from nesyc_cli.induction import InductionConfig, induce, render
+from nesyc_cli.induction.llm_generator import model_generator
 from nesyc_cli.parsers import parse_episodes
 from nesyc_cli.vocabulary import Method, Observability, choose
 
@@ -84,6 +86,7 @@ def starting_rules(
     rules_path: str | None,
     seed: int,
     config: AgentConfig,
+    llm_client=None,
 ) -> str:
     """The rule file the agent starts from: the given one, the expert's (CLMASP), or one learned from T."""
     if rules_path:
@@ -94,7 +97,10 @@ def starting_rules(
         from nesyc_cli.envs.ground_truth import expert_rules
 
         return expert_rules(env_name, "static", seed)
-    return render(induce(examples, InductionConfig(alpha=config.alpha, lam=config.lam, seed=seed)))
+    induction = InductionConfig(config.generator, alpha=config.alpha, lam=config.lam, seed=seed)
+    vocabulary = load_templates(env_name).signatures() if config.generator != "symbolic" else None
+    proposer = model_generator(config.generator, llm_client, examples, vocabulary)
+    return render(induce(examples, induction, proposer=proposer))
 
 
 @dataclass
@@ -197,7 +203,7 @@ def _agent(config: RunConfig, examples: list[Example], run_seed: int, say: Repor
         return baselines.make_text_agent(
             env_name, method, config.agent, llm_client, say, run_seed, config.experiences
         )
-    text = starting_rules(env_name, method, examples, config.rules, run_seed, config.agent)
+    text = starting_rules(env_name, method, examples, config.rules, run_seed, config.agent, llm_client)
     origin = config.rules or f"<starting rules of {env_name}>"
     if method in baselines.PLANNER_METHODS:
         return baselines.make_planner_agent(

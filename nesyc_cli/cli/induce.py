@@ -49,6 +49,12 @@ def induce(
         help="Share of right predicted changes an effect rule needs.",
     ),
     trust_labels: bool = options.TRUST_LABELS,
+    env: str = typer.Option(
+        None,
+        "--env",
+        help="With a model: the env whose templates name every fluent, static and action the model's "
+        "rules may use (default: only the predicates the examples show).",
+    ),
     llm: str = options.LLM_MODEL,
     no_cache: bool = options.NO_CACHE,
     llm_timeout: float = options.LLM_TIMEOUT,
@@ -105,18 +111,16 @@ def induce(
     )
     model = None
     if generator != "symbolic":
-        from nesyc_cli.induction.llm_generator import LLMGenerator
+        from nesyc_cli.envs import load_templates
+        from nesyc_cli.induction.llm_generator import model_generator
 
-        model = LLMGenerator(
-            options.llm_client(
-                llm, no_cache, llm_timeout, api_base, llm_option, llm_max_calls, llm_max_seconds
-            ),
-            data,
-            bk,
+        client = options.llm_client(
+            llm, no_cache, llm_timeout, api_base, llm_option, llm_max_calls, llm_max_seconds
         )
-    result = run_induction(
-        data, config, old=old, background=bk, proposer=model.propose if model else None, progress=info
-    )
+        model = model_generator(
+            generator, client, data, load_templates(env).signatures() if env else None, bk
+        )
+    result = run_induction(data, config, old=old, background=bk, proposer=model, progress=info)
     if model is not None:
         _check_model_output(model, generator, verbose)
     write_output(output, render(result))
@@ -135,8 +139,10 @@ def _shown(items: list[str], verbose: int) -> list[str]:
 def _check_model_output(model, generator: str, verbose: int) -> None:
     from nesyc_cli.console import info
     from nesyc_cli.errors import LLMError
+    from nesyc_cli.llm import report_usage
 
-    info(f"model: {model.accepted} rules accepted, {len(model.rejected)} rejected, {model.client.summary()}")
+    info(f"model: {model.accepted} rules accepted, {len(model.rejected)} rejected")
+    report_usage(model.client)
     for reason in _shown(model.rejected, verbose):
         info(f"  rejected {reason}")
     if model.accepted == 0:
