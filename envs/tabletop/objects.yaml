@@ -25,15 +25,16 @@ kinds:
   box:   {shape: box, size: [0.12, 0.12, 0.08], mass: 0.3, friction: 0.6}
   cup:   {shape: cylinder, radius: 0.032, height: 0.09, mass: 0.03, friction: 0.5, break_force: 30,
           fragile: true, grip: focus}
-  tile:  {shape: box, size: [0.05, 0.05, 0.025], mass: 0.1, friction: 0.8, grip: standard}
-  disc:  {shape: cylinder, radius: 0.03, height: 0.016, mass: 0.03, friction: 0.6, break_force: 11,
-          grip: precision}
+  tile:  {shape: box, size: [0.05, 0.05, 0.025], mass: 0.1, friction: 0.8, grip: standard, hole: 0.012}
+  disc:  {shape: cylinder, radius: 0.03, height: 0.016, mass: 0.03, friction: 0.6, break_force: 13.5,
+          grip: precision, hole: 0.012}
 
-# Fixed furniture. Receptacles are built from boxes: a floor and walls of the given height.
+# Fixed furniture. Receptacles are built from boxes: a floor and walls of the given height. A peg is a
+# plate with a rod that collides; Hanoi pieces (tiles, discs) have a hole and slide down it.
 fixtures:
   tray: {size: [0.2, 0.2], wall: 0.02, receptacle: true}
   bin:  {size: [0.16, 0.16], wall: 0.07, receptacle: true}
-  peg:  {radius: 0.045, height: 0.01}
+  peg:  {radius: 0.045, height: 0.01, rod: 0.006, rod_height: 0.045}
 
 instances:
   red_cube_1:      {kind: cube, color: [0.85, 0.15, 0.15]}

@@ -73,6 +73,7 @@ observations:
   - pattern: "You open the gripper."
   - pattern: "You move the arm back to its default pose."
   - pattern: "You rotate the gripper {d} by {n} degrees."
+  - pattern: "Something lies on the {o}."
   - pattern: "The {o} does not fit between the fingers."
   - pattern: "The fingers close on nothing."
   - pattern: "The {o} slips out of the gripper."

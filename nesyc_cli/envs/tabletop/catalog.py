@@ -50,6 +50,13 @@ class Spec:
     fragile: bool = False
     grip: str | None = None
     wall: float = 0.0
+    hole: float = 0.0  # radius of the hole of a Hanoi piece, which slides down a peg's rod
+    rod: float = 0.0  # radius of a peg's rod
+    rod_height: float = 0.0
+
+    @property
+    def piece(self) -> bool:
+        return self.hole > 0
 
     @property
     def movable(self) -> bool:
@@ -94,6 +101,8 @@ class Catalog:
         facts |= {f"{c}({g.name})" for g in self.grips.values() for c in g.classes}
         for name in names:
             facts |= self.object_statics(self.spec(name))
+        pieces = [self.spec(n) for n in names if self.spec(n).piece]
+        facts |= {f"smaller({a.name},{b.name})" for a in pieces for b in pieces if a.width < b.width}
         return facts
 
     def object_statics(self, spec: Spec) -> set[str]:
@@ -108,6 +117,8 @@ class Catalog:
         facts.add(f"{_band(spec.mass, weight, 'very_heavy')}({spec.name})")
         if spec.fragile:
             facts.add(f"fragile({spec.name})")
+        if spec.piece:
+            facts.add(f"piece({spec.name})")
         if spec.shape == "cylinder":
             facts.add(f"round({spec.name})")
         if spec.tall <= self.classes["thin"]:

@@ -81,6 +81,23 @@ PAD = 0.01  # half a finger pad: the fingers never aim beyond the object's edge
 BROKEN_RGBA = [0.35, 0.3, 0.3, 1.0]
 
 
+def _ring(spec: Spec) -> tuple[list, list, list]:
+    """Boxes (half extents, centres, yaw turns) that make a Hanoi piece with a hole of `spec.hole`:
+    a square frame for a tile, an eight-sided ring for a disc."""
+    h, r = spec.tall / 2, spec.hole
+    if spec.shape == "box":
+        sx, sy = spec.size[0] / 2, spec.size[1] / 2
+        halves = [[sx, (sy - r) / 2, h]] * 2 + [[(sx - r) / 2, r, h]] * 2
+        frames = [[0, (sy + r) / 2, 0], [0, -(sy + r) / 2, 0], [(sx + r) / 2, 0, 0], [-(sx + r) / 2, 0, 0]]
+        return halves, frames, [0.0] * 4
+    sides, big = 8, spec.radius
+    mid, half_t = (big + r) / 2, big * math.tan(math.pi / sides)
+    turns = [2 * math.pi * i / sides for i in range(sides)]
+    halves = [[(big - r) / 2, half_t, h]] * sides
+    frames = [[mid * math.cos(a), mid * math.sin(a), 0] for a in turns]
+    return halves, frames, turns
+
+
 @dataclass
 class Outcome:
     ok: bool
@@ -154,15 +171,7 @@ class Sim:
         if spec.kind in ("tray", "bin"):
             body = self._receptacle(spec, rgba, [at.x, at.y, at.z], orn)
         elif spec.kind == "peg":
-            col = c.createCollisionShape(pybullet.GEOM_CYLINDER, radius=spec.radius, height=spec.height)
-            vis = c.createVisualShapeArray(
-                [pybullet.GEOM_CYLINDER, pybullet.GEOM_CYLINDER],
-                radii=[spec.radius, 0.005],
-                lengths=[spec.height, 0.1],
-                rgbaColors=[rgba, rgba],
-                visualFramePositions=[[0, 0, 0], [0, 0, 0.05]],
-            )
-            body = c.createMultiBody(0, col, vis, [at.x, at.y, at.z + spec.height / 2], orn)
+            body = self._peg(spec, rgba, [at.x, at.y, at.z], orn)
         else:
             body = self._movable(spec, rgba, [at.x, at.y, at.z + spec.tall / 2], orn)
         self.bodies[spec.name] = body
@@ -170,7 +179,23 @@ class Sim:
 
     def _movable(self, spec: Spec, rgba: list[float], pos: list[float], orn) -> int:
         c = self.client
-        if spec.shape == "cylinder":
+        if spec.piece:
+            halves, frames, turns = _ring(spec)
+            quats = [c.getQuaternionFromEuler([0, 0, a]) for a in turns]
+            col = c.createCollisionShapeArray(
+                [pybullet.GEOM_BOX] * len(halves),
+                halfExtents=halves,
+                collisionFramePositions=frames,
+                collisionFrameOrientations=quats,
+            )
+            vis = c.createVisualShapeArray(
+                [pybullet.GEOM_BOX] * len(halves),
+                halfExtents=halves,
+                visualFramePositions=frames,
+                visualFrameOrientations=quats,
+                rgbaColors=[rgba] * len(halves),
+            )
+        elif spec.shape == "cylinder":
             col = c.createCollisionShape(pybullet.GEOM_CYLINDER, radius=spec.radius, height=spec.height)
             vis = c.createVisualShape(
                 pybullet.GEOM_CYLINDER, radius=spec.radius, length=spec.height, rgbaColor=rgba
@@ -184,6 +209,18 @@ class Sim:
             body, -1, lateralFriction=spec.friction, spinningFriction=0.001, rollingFriction=0.0001
         )
         return body
+
+    def _peg(self, spec: Spec, rgba: list[float], pos: list[float], orn) -> int:
+        """A base plate and a rod, both solid: pieces slide down the rod through their holes."""
+        c = self.client
+        shapes = [pybullet.GEOM_CYLINDER] * 2
+        radii, lengths = [spec.radius, spec.rod], [spec.height, spec.rod_height]
+        frames = [[0, 0, spec.height / 2], [0, 0, spec.height + spec.rod_height / 2]]
+        col = c.createCollisionShapeArray(shapes, radii=radii, lengths=lengths, collisionFramePositions=frames)
+        vis = c.createVisualShapeArray(
+            shapes, radii=radii, lengths=lengths, visualFramePositions=frames, rgbaColors=[rgba] * 2
+        )
+        return c.createMultiBody(0, col, vis, pos, orn)
 
     def _receptacle(self, spec: Spec, rgba: list[float], pos: list[float], orn) -> int:
         sx, sy, wall = spec.size[0] / 2, spec.size[1] / 2, spec.wall
@@ -340,6 +377,9 @@ class Sim:
 
     def grasp(self, name: str, grip: Grip) -> Outcome:
         spec, body = self.catalog.spec(name), self.bodies[name]
+        above = self.resting_on(name)
+        if above:
+            return Outcome(False, "covered", {"under": above[0]})
         low, high = self.client.getAABB(body)
         centre, orn = self.client.getBasePositionAndOrientation(body)
         yaw = self.yaw + self._face_turn(spec, orn)
@@ -439,16 +479,22 @@ class Sim:
         return Outcome(ok, "" if ok else "unreachable")
 
     def place(self, name: str, target: str, spot: tuple[float, float]) -> Outcome:
-        """Carry the held object over `spot`, lower it onto whatever lies there, and let go."""
+        """Carry the held object over `spot`, lower it onto whatever lies there, and let go. The last
+        stretch goes down in short legs, so that a piece's hole stays on a peg's rod."""
         body = self.bodies[name]
         low = self.client.getAABB(body)[0]
         hold = self.ee()[2] - low[2]
         spec = self.catalog.spec(name)
         surface = self.surface(spot, spec.footprint * 0.8, exclude=name)
         self.above = None
-        self._travel(spot[0], spot[1], surface + 0.04 + hold)
+        self._travel(spot[0], spot[1])
         shift = self.position(name)[:2] - self.ee()[:2]
-        self._go([spot[0] - shift[0], spot[1] - shift[1], surface + 0.012 + hold], cap=60)
+        x, y = spot[0] - shift[0], spot[1] - shift[1]
+        self._go([x, y, TABLE_Z + HOVER], cap=60)
+        start, end = TABLE_Z + HOVER, surface + 0.012 + hold
+        legs = max(1, math.ceil((start - end) / 0.04))
+        for i in range(1, legs + 1):
+            self._go([x, y, start + (end - start) * i / legs], cap=60, tol=2e-3 if i == legs else 5e-3)
         self._set_fingers(FINGER_OPEN, OPEN_FORCE)
         self._step(25)
         here = self.ee()
@@ -464,7 +510,12 @@ class Sim:
                 continue
             low, high = self.client.getAABB(body)
             if low[0] - radius < xy[0] < high[0] + radius and low[1] - radius < xy[1] < high[1] + radius:
-                top = low[2] + FLOOR if self.catalog.spec(other).receptacle else high[2]
+                spec = self.catalog.spec(other)
+                top = high[2]
+                if spec.receptacle:
+                    top = low[2] + FLOOR
+                elif spec.kind == "peg":
+                    top = low[2] + spec.height  # the plate: a piece goes down the rod
                 z = max(z, top)
         return z
 
@@ -483,6 +534,14 @@ class Sim:
 
     def top(self, name: str) -> float:
         return self.client.getAABB(self.bodies[name])[1][2]
+
+    def resting_on(self, name: str) -> list[str]:
+        """The movable objects whose weight rests on `name`."""
+        return [
+            other
+            for other in self.bodies
+            if other != name and self.catalog.spec(other).movable and self.support(other) == name
+        ]
 
     def holding(self) -> str | None:
         for name, body in self.bodies.items():

@@ -66,6 +66,7 @@ FAILURES = {
     "rotate": "The rotation fails.",
 }
 REASONS = {
+    "covered": "Something lies on the {0}.",
     "too_wide": "The {0} does not fit between the fingers.",
     "closes_on_nothing": "The fingers close on nothing.",
     "slips": "The {0} slips out of the gripper.",
