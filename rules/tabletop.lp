@@ -7,6 +7,8 @@
 % ---- grasp(O,G)
 % Only movable objects, and only with the gripper open and empty.
 :- action(grasp(O,G),T), not object(O).
+% Whatever lies on top is in the way of the fingers.
+:- action(grasp(O,G),T), not holds(clear(O),T).
 :- action(grasp(O,G),T), not grip(G).
 :- action(grasp(O,G),T), not holds(gripper_open,T).
 % Wider than the 8 cm opening: the fingers land on top and close on nothing.
@@ -26,6 +28,9 @@ holds(clear(S),T+1) :- action(grasp(O,G),T), holds(on(O,S),T), holds(clear(O),T)
 % ---- place(O,X): set the held object down on the table, a receptacle, an object or a peg.
 :- action(place(O,X),T), not holds(holding(O),T).
 :- action(place(O,X),T), not receptacle(X), X != table, not holds(clear(X),T).
+% The rules of the Tower of Hanoi (stated in its instruction): a piece goes onto a peg or a larger piece.
+:- action(place(O,X),T), smaller(X,O).
+:- action(place(O,X),T), piece(O), not peg(X), not piece(X).
 holds(on(O,X),T+1) :- action(place(O,X),T), not receptacle(X).
 holds(in(O,X),T+1) :- action(place(O,X),T), receptacle(X).
 -holds(holding(O),T+1) :- action(place(O,X),T).

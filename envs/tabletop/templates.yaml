@@ -36,6 +36,8 @@ observations:
   - {pattern: "The fragile objects are {items}.", lists: [items], static: ["fragile({items})"]}
   - {pattern: "The round objects are {items}.", lists: [items], static: ["round({items})"]}
   - {pattern: "The thin objects are {items}.", lists: [items], static: ["thin({items})"]}
+  - {pattern: "The pieces of the Tower of Hanoi are {items}.", lists: [items], static: ["piece({items})"]}
+  - {pattern: "The {o} is smaller than {items}.", lists: [items], static: ["smaller({o},{items})"]}
   # ---- the scene: fluents
   - {pattern: "On the {s}, you see {items}.", lists: [items], add: ["on({items},{s})"]}
   - {pattern: "In the {r}, you see {items}.", lists: [items], add: ["in({items},{r})"]}
@@ -74,6 +76,8 @@ observations:
   - pattern: "You move the arm back to its default pose."
   - pattern: "You rotate the gripper {d} by {n} degrees."
   - pattern: "Something lies on the {o}."
+  - pattern: "The rules of the game let the {o} go only onto a peg or a larger piece."
+  - pattern: "The rules of the game forbid putting the {o} on the smaller {x}."
   - pattern: "The {o} does not fit between the fingers."
   - pattern: "The fingers close on nothing."
   - pattern: "The {o} slips out of the gripper."
@@ -107,7 +111,8 @@ instructions:
   - {pattern: "Build a tower with the {c} at the bottom, the {b} in the middle and the {a} on top.",
      goal: ["on({a},{b})", "on({b},{c})"]}
   # Tower of Hanoi
-  - {pattern: "Complete the Tower of Hanoi: move the tower of the {c}, the {b} and the {a} onto the {p}.",
+  # The game's rule is part of the task: one piece at a time, only onto a peg or a larger piece.
+  - {pattern: "Complete the Tower of Hanoi: move the tower of the {c}, the {b} and the {a} onto the {p}, one piece at a time and only onto a peg or a larger piece.",
      goal: ["on({c},{p})", "on({b},{c})", "on({a},{b})"]}
-  - {pattern: "Solve the Tower of Hanoi by rebuilding it on the {p}, with the {c} at the bottom, then the {b}, then the {a}.",
+  - {pattern: "Solve the Tower of Hanoi by rebuilding it on the {p}, with the {c} at the bottom, then the {b}, then the {a}; a piece may only go onto a peg or a larger piece.",
      goal: ["on({c},{p})", "on({b},{c})", "on({a},{b})"]}

@@ -410,12 +410,14 @@ class Agent:
 
     def _result(self, episode: EpisodeState) -> EpisodeResult:
         info = episode.info
-        met, total = goal_conditions(info.get("goal", episode.goal), info.get("facts", sorted(episode.state)))
+        goal, facts = info.get("goal", episode.goal), info.get("facts", sorted(episode.state))
+        met, total = goal_conditions(info.get("goal_changes") or goal, facts)  # GC: what the task changes
+        reached = goal_conditions(goal, facts)
         steps = episode.steps
         return EpisodeResult(
             episode=episode.id,
             seed=episode.seed,
-            success=total > 0 and met == total,
+            success=reached[1] > 0 and reached[0] == reached[1],
             goal_conditions=met / total if total else 0.0,
             step_score=step_match(episode.executed, episode.reference),
             steps=len(steps),

@@ -123,7 +123,7 @@ class _Recorder:
                 next_observation=obs,
                 state=state,
                 action_atom=self.info["action_atom"] or command,
-                next_state=self.info["facts"],
+                next_state=self.info.get("action_facts", self.info["facts"]),
                 statics=self.info["statics"],
             )
         )

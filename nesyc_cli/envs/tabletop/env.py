@@ -46,7 +46,9 @@ class TabletopEnv(gym.Env):
 
     ## Information
     `facts`, `statics`, `goal`, `instruction`, `success`, `action_atom`, `reference_plan` and
-    `reference_plan_atoms` (the same commands), `perturbations`, `seed`, and `task` (the task kind).
+    `reference_plan_atoms` (the same commands), `perturbations`, `seed`, and `task` (the task kind);
+    `goal_changes` (the goal atoms that did not hold when the task was set: GC is scored on them) and
+    `action_facts` (the facts right after the action, before any event of the step).
     For scoring and tools only.
 
     ## Arguments
@@ -103,6 +105,8 @@ class TabletopEnv(gym.Env):
         self.perturbations: list[dict] = []
         self._schedule()
         self.facts = self.sim.facts()
+        self.action_facts = set(self.facts)
+        self.goal_changes = [g for g in self.goal if g not in self.facts] or list(self.goal)
         self.pegs = self._pegs()
         self.plan = reference_plan(self.catalog, self.facts, self.goal, self.pegs)
         obs = text.first_observation(self.catalog, self.names, self.facts, self.statics)
@@ -112,11 +116,12 @@ class TabletopEnv(gym.Env):
         self.steps += 1
         atom, sentences, ok = self._act(str(action))
         before, self.facts = self.facts, self.live_sim.facts()
-        events = self._perturb()
-        if events:
-            sentences += events
-            self.facts = self.live_sim.facts()
         sentences += text.changes(before, self.facts)
+        self.action_facts = set(self.facts)
+        events = self._perturb(atom)
+        if events:  # after the action, on what it did not touch: its own sentences, then its own changes
+            before, self.facts = self.facts, self.live_sim.facts()
+            sentences += events + text.changes(before, self.facts)
         sentences += self._maybe_change_goal()
         reached = all(g in self.facts for g in self.goal)
         truncated = not reached and self.steps >= self.max_steps
@@ -177,7 +182,23 @@ class TabletopEnv(gym.Env):
     def _place(self, obj: str, target: str) -> Outcome:
         if self.live_sim.holding() != obj:
             return Outcome(False, "not_held")
+        refused = self._game_rule(obj, target)
+        if refused:
+            return Outcome(False, refused)
         return self.live_sim.place(obj, target, self._spot(obj, target))
+
+    def _game_rule(self, obj: str, target: str) -> str:
+        """The rules of the Tower of Hanoi, which the instruction states: a piece goes only onto a peg
+        or a larger piece. The referee refuses other moves before the arm moves."""
+        piece = self.catalog.spec(obj)
+        if not piece.piece:
+            return ""
+        onto = self.catalog.spec(target) if target != "table" else None
+        if onto is None or not (onto.kind == "peg" or onto.piece):
+            return "off_peg"
+        if onto.piece and onto.width < piece.width:
+            return "larger_on_smaller"
+        return ""
 
     def _check_place(self, obj: str, target: str) -> Outcome:
         facts = self.live_sim.facts()
@@ -229,17 +250,22 @@ class TabletopEnv(gym.Env):
         if self.setting == "high":
             self.goal_change_step = int(self.np_random.integers(2, 5))
 
-    def _perturb(self) -> list[str]:
+    def _perturb(self, atom: str | None) -> list[str]:
+        """Someone moves or nudges an object that stands alone on the table, never one the action
+        named or the one in the hand."""
         kind = self.events.get(self.steps)
         if kind is None:
             return []
+        named = {str(a) for a in parse_atom(atom).args} if atom else set()
         held = self.live_sim.holding()
         candidates = [
             n
             for n in self.names
             if self.catalog.spec(n).movable
             and n != held
+            and n not in named
             and f"clear({n})" in self.facts
+            and f"on({n},table)" in self.facts
             and self.catalog.spec(n).kind not in ("box",)
         ]
         if not candidates:
@@ -252,7 +278,7 @@ class TabletopEnv(gym.Env):
         else:
             angle = float(self.np_random.uniform(0, 2 * math.pi))
             x, y = pos[0] + 0.03 * math.cos(angle), pos[1] + 0.03 * math.sin(angle)
-            if not self._free(name, x, y) or f"on({name},table)" not in self.facts:
+            if not self._free(name, x, y):
                 x, y = pos[0], pos[1]
         self.live_sim.displace(name, float(x), float(y), yaw)
         self.perturbations.append(
@@ -282,6 +308,7 @@ class TabletopEnv(gym.Env):
         obj = options[int(self.np_random.integers(len(options)))]
         receptacle = receptacles[int(self.np_random.integers(len(receptacles)))]
         self.goal = [f"in({obj},{receptacle})"]
+        self.goal_changes = [g for g in self.goal if g not in self.facts] or list(self.goal)
         self.instruction = self._instruction("pick_place", {"o": obj, "r": receptacle})
         self.pegs = None
         self.plan = reference_plan(self.catalog, self.facts, self.goal)
@@ -313,6 +340,8 @@ class TabletopEnv(gym.Env):
             "facts": sorted(self.facts),
             "statics": sorted(self.statics),
             "goal": list(self.goal),
+            "goal_changes": list(self.goal_changes),
+            "action_facts": sorted(self.action_facts),
             "instruction": self.instruction,
             "success": ok,
             "action_atom": atom,

@@ -20,6 +20,7 @@ STATIC_GROUPS = [
     ("fragile", "fragile objects"),
     ("round", "round objects"),
     ("thin", "thin objects"),
+    ("piece", "pieces of the Tower of Hanoi"),
 ]
 GRIP_GROUPS = [
     ("gentle_grip", "gentle grips"),
@@ -67,6 +68,8 @@ FAILURES = {
 }
 REASONS = {
     "covered": "Something lies on the {0}.",
+    "off_peg": "The rules of the game let the {0} go only onto a peg or a larger piece.",
+    "larger_on_smaller": "The rules of the game forbid putting the {0} on the smaller {1}.",
     "too_wide": "The {0} does not fit between the fingers.",
     "closes_on_nothing": "The fingers close on nothing.",
     "slips": "The {0} slips out of the gripper.",
@@ -107,6 +110,10 @@ def first_observation(catalog: Catalog, names: list[str], facts: set[str], stati
         members = [n for n in names if f"{cls}({n})" in statics]
         if members:
             out.append(f"The {label} are {listing(members)}.")
+    for a in names:
+        smaller = [b for b in names if f"smaller({a},{b})" in statics]
+        if smaller:
+            out.append(f"The {say(a)} is smaller than {listing(smaller)}.")
     out += _scene(names, facts)
     return " ".join(out)
 
