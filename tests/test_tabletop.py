@@ -13,7 +13,7 @@ from nesyc_cli.asp import PRECONDITION, load_rules, solve_text  # noqa: E402
 from nesyc_cli.data import data_path  # noqa: E402
 from nesyc_cli.envs.tabletop import TabletopEnv  # noqa: E402
 from nesyc_cli.envs.tabletop.catalog import load_catalog  # noqa: E402
-from nesyc_cli.envs.tabletop.sim import LIFT, TABLE_Z, Placement, Sim  # noqa: E402
+from nesyc_cli.envs.tabletop.sim import LIFT, REACH, TABLE_Z, Placement, Sim  # noqa: E402
 from nesyc_cli.templates import TemplateSet  # noqa: E402
 
 TEMPLATES = TemplateSet.load(data_path("envs", "tabletop", "templates.yaml"))
@@ -57,10 +57,9 @@ def test_small_cube_is_grasped_and_lifted(sim):
 def test_oversized_box_is_not_grasped_and_physics_says_why(sim):
     outcome, rose = grasp_alone(sim, "cardboard_box_1", "power")
     assert not outcome.ok and outcome.reason == "too_wide"
-    gap = outcome.detail["gap"]
-    assert rose < 0.3 * LIFT and (gap < 0.003 or gap > 0.07)  # on the top face, or closed past it
+    assert outcome.detail["short_by"] > REACH  # the fingers stopped on the top face, short of the grasp point
+    assert rose < 0.3 * LIFT
     assert not sim._side_contact(sim.bodies["cardboard_box_1"])
-    assert sim.catalog.spec("cardboard_box_1").width > 0.08
     assert "holding(cardboard_box_1)" not in sim.facts()
 
 

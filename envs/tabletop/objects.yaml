@@ -21,7 +21,7 @@ classes:
 # Movable kinds. `grip` is the expert's grip, used only by the reference planner.
 kinds:
   cube:  {shape: box, size: [0.04, 0.04, 0.04], mass: 0.1, friction: 0.8, grip: standard}
-  block: {shape: box, size: [0.06, 0.06, 0.05], mass: 2.5, friction: 0.6, grip: balance}
+  block: {shape: box, size: [0.06, 0.06, 0.05], mass: 2.0, friction: 0.6, grip: balance}
   box:   {shape: box, size: [0.12, 0.12, 0.08], mass: 0.3, friction: 0.6}
   cup:   {shape: cylinder, radius: 0.032, height: 0.09, mass: 0.03, friction: 0.5, break_force: 30,
           fragile: true, grip: focus}
@@ -61,13 +61,13 @@ instances:
 
 # Fixture positions (x, y on the table, robot base at the origin) and the free area for objects.
 layout:
-  goal_tray: [0.42, -0.33]
-  trash_bin: [0.42, 0.33]
+  goal_tray: [0.42, -0.36]
+  trash_bin: [0.42, 0.36]
   peg_1: [0.62, -0.15]
   peg_2: [0.62, 0.0]
   peg_3: [0.62, 0.15]
   jitter: 0.02
-  area: {x: [0.34, 0.64], y: [-0.22, 0.22]}
+  area: {x: [0.37, 0.64], y: [-0.2, 0.2]}
 
 # Scenes per task. `high` objects replace or join the originals in the high setting.
 tasks:

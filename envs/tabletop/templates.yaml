@@ -68,6 +68,9 @@ observations:
   - {pattern: "The {o} is now broken.", add: ["broken({o})"]}
   - {pattern: "The {o} is no longer broken.", remove: ["broken({o})"]}
   - {pattern: "The {o} is broken.", add: ["broken({o})"]}
+  - {pattern: "The {o} has now fallen over.", add: ["tilted({o})"]}
+  - {pattern: "The {o} is now upright.", remove: ["tilted({o})"]}
+  - {pattern: "The {o} has fallen over.", add: ["tilted({o})"]}
   # ---- outcomes, reasons and events (they carry no facts; the change sentences do)
   - pattern: "You grasp the {o} with the {g} grip."
   - pattern: "You move the gripper above the {x}."
@@ -76,6 +79,8 @@ observations:
   - pattern: "You move the arm back to its default pose."
   - pattern: "You rotate the gripper {d} by {n} degrees."
   - pattern: "Something lies on the {o}."
+  - pattern: "The {o} falls out of the gripper on the way."
+  - pattern: "The hand stops short of the {o}."
   - pattern: "The rules of the game let the {o} go only onto a peg or a larger piece."
   - pattern: "The rules of the game forbid putting the {o} on the smaller {x}."
   - pattern: "The {o} does not fit between the fingers."

@@ -18,6 +18,8 @@ from nesyc_cli.logic.terms import TermSyntaxError, parse_atom
 
 CHARSET = string.ascii_letters + string.digits + " .,:;!?'()_-"
 MAX_TEXT = 8192
+WALL = 0.005  # a receptacle's wall thickness (sim._receptacle)
+SPOT_MARGIN = 0.012  # room left between a placed object and a receptacle's wall
 DIRECTIONS = {"left": 1, "counterclockwise": 1, "anticlockwise": 1, "right": -1, "clockwise": -1}
 
 
@@ -214,10 +216,11 @@ class TabletopEnv(gym.Env):
         centre = self.live_sim.position(target)
         if not spec.receptacle:
             return float(centre[0]), float(centre[1])
-        quarter = [s / 4 for s in spec.size[:2]]
-        slots = [
-            (centre[0] + dx * quarter[0], centre[1] + dy * quarter[1]) for dx in (-1, 1) for dy in (-1, 1)
-        ]
+        # a spot in each corner that keeps the whole object clear of the walls
+        inside = min(spec.size[:2]) / 2 - WALL - SPOT_MARGIN
+        reach = min(min(spec.size[:2]) / 4, inside - self.catalog.spec(obj).footprint)
+        slots = [(centre[0] + dx * reach, centre[1] + dy * reach) for dx in (-1, 1) for dy in (-1, 1)]
+        slots = slots if reach > 0 else [(float(centre[0]), float(centre[1]))]
         others = [self.live_sim.position(n) for n in self.names if n != obj and self.catalog.spec(n).movable]
         return max(
             slots, key=lambda s: min((math.hypot(s[0] - o[0], s[1] - o[1]) for o in others), default=1.0)

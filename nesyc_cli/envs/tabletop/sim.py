@@ -72,11 +72,18 @@ ARM_FORCES = [87.0] * 4 + [12.0] * 3
 FINGER_OPEN = 0.04
 OPEN_FORCE = 20.0
 HOVER = 0.24
-JOINT_SPEED = 1.2  # rad/s, so a held load is carried without jerks
+JOINT_SPEED = 1.2  # rad/s
+CARRY_SPEED = 0.4  # rad/s across the table with a heavy load, so that it is carried without jerks
+HEAVY_LOAD = 1.0  # kg
 LIFT = 0.12
 FLOOR = 0.01
 MIN_GAP = 0.003
 OPEN_GAP = 0.07
+HAND_SPAN, HAND_DEPTH, HAND_RISE = 0.11, 0.04, 0.03  # the Panda hand around its grasp point
+FINGER_SPAN = 0.055
+PAD_TORSION = 0.1
+REACH = 0.01  # the hand must come this close to its grasp point before the fingers close
+TILT = math.radians(30)  # an object leaning further than this has fallen over
 PAD = 0.01  # half a finger pad: the fingers never aim beyond the object's edge
 BROKEN_RGBA = [0.35, 0.3, 0.3, 1.0]
 
@@ -123,6 +130,7 @@ class Sim:
         self.steps = 0
         self.bodies: dict[str, int] = {}
         self.names: dict[int, str] = {}
+        self.speed = JOINT_SPEED
 
     def close(self) -> None:
         self.client.disconnect()
@@ -147,6 +155,8 @@ class Sim:
             c.resetJointState(self.robot, joint, angle)
         for finger in FINGERS:
             c.resetJointState(self.robot, finger, FINGER_OPEN)
+        for finger in FINGERS:  # soft pads: they resist an object turning between them
+            c.changeDynamics(self.robot, finger, lateralFriction=1.0, spinningFriction=PAD_TORSION)
         gear = c.createConstraint(
             self.robot,
             FINGERS[0],
@@ -216,7 +226,9 @@ class Sim:
         shapes = [pybullet.GEOM_CYLINDER] * 2
         radii, lengths = [spec.radius, spec.rod], [spec.height, spec.rod_height]
         frames = [[0, 0, spec.height / 2], [0, 0, spec.height + spec.rod_height / 2]]
-        col = c.createCollisionShapeArray(shapes, radii=radii, lengths=lengths, collisionFramePositions=frames)
+        col = c.createCollisionShapeArray(
+            shapes, radii=radii, lengths=lengths, collisionFramePositions=frames
+        )
         vis = c.createVisualShapeArray(
             shapes, radii=radii, lengths=lengths, visualFramePositions=frames, rgbaColors=[rgba] * 2
         )
@@ -276,7 +288,7 @@ class Sim:
                 targetPosition=float(angle),
                 force=force,
                 positionGain=0.12,
-                maxVelocity=JOINT_SPEED,
+                maxVelocity=self.speed,
             )
 
     def _drive(self, q, cap: int = 120, tol: float = 2e-3, watch=None) -> bool:
@@ -370,6 +382,14 @@ class Sim:
                 return False
         return True
 
+    def _top_contact(self, body: int) -> bool:
+        """A finger rests on the body from above: it was too wide to get between the fingers."""
+        return any(
+            abs(p[7][2]) > 0.5 and p[9] > 0
+            for finger in FINGERS
+            for p in self.client.getContactPoints(self.robot, body, finger)
+        )
+
     def touches_both(self, body: int) -> bool:
         return all(self.client.getContactPoints(self.robot, body, f) for f in FINGERS)
 
@@ -382,10 +402,18 @@ class Sim:
             return Outcome(False, "covered", {"under": above[0]})
         low, high = self.client.getAABB(body)
         centre, orn = self.client.getBasePositionAndOrientation(body)
-        yaw = self.yaw + self._face_turn(spec, orn)
+        gz = max((low[2] + high[2]) / 2, low[2] + 0.008, high[2] - 0.035)
+        face = self.yaw + self._face_turn(spec, orn)
+        yaw = next(
+            (
+                y
+                for y in (face, face + math.pi / 2, face - math.pi / 2)
+                if self._hand_fits(name, centre, y, gz)
+            ),
+            face,
+        )
         offset = min(grip.offset * spec.width, spec.width / 2 - PAD)
         gx, gy = centre[0] + offset * math.cos(yaw), centre[1] + offset * math.sin(yaw)
-        gz = max((low[2] + high[2]) / 2, low[2] + 0.008, high[2] - 0.035)
         self.above = None
         if not self.holding():
             self._set_fingers(FINGER_OPEN, OPEN_FORCE)
@@ -394,6 +422,10 @@ class Sim:
         self._go([gx, gy, gz + 0.1], cap=60, tol=5e-3)
         self._go([gx, gy, gz], cap=90)
         self.yaw = base
+        short = math.dist(self.ee(), [gx, gy, gz])
+        if short > REACH:  # measured before the fingers close, not guessed from the catalogue
+            why = "too_wide" if self._top_contact(body) else "stalled"
+            return self._release(Outcome(False, why, {"short_by": round(short, 4)}))
         peak = [0.0]
 
         def watch() -> None:
@@ -403,6 +435,7 @@ class Sim:
         for _ in range(40):
             self._step()
             watch()
+        on_top = self._top_contact(body)
         gripped = self.gap() > MIN_GAP and self._side_contact(body)
         z0 = self.client.getBasePositionAndOrientation(body)[0][2]
         here = self.ee()
@@ -421,11 +454,29 @@ class Sim:
             self.client.changeVisualShape(body, -1, rgbaColor=BROKEN_RGBA)
             return self._release(Outcome(False, "breaks", detail))
         if not gripped:
-            wide = self.gap() > spec.width - 0.01 or spec.width > 2 * FINGER_OPEN - 0.002
-            return self._release(Outcome(False, "too_wide" if wide else "closes_on_nothing", detail))
+            return self._release(Outcome(False, "too_wide" if on_top else "closes_on_nothing", detail))
         if rose < 0.6 * LIFT or not self.touches_both(body):
             return self._release(Outcome(False, "slips", detail))
         return Outcome(True, "", detail)
+
+    def _hand_fits(self, name: str, centre, yaw: float, gz: float) -> bool:
+        """The hand, turned to `yaw` with its grasp point at `gz`, clears every other thing: its palm
+        is 2·HAND_SPAN long across the fingers and starts HAND_RISE above the grasp point, and the open
+        fingers reach FINGER_SPAN either side down to the grasp point."""
+        across = (-math.sin(yaw), math.cos(yaw))
+        zones = [(HAND_SPAN, gz + HAND_RISE, HAND_DEPTH), (FINGER_SPAN, gz - 0.015, 0.015)]
+        for other, body in self.bodies.items():
+            if other == name:
+                continue
+            low, high = self.client.getAABB(body)
+            for span, above, margin in zones:
+                if high[2] < above:
+                    continue
+                for t in np.linspace(-span, span, 9):
+                    x, y = centre[0] + t * across[0], centre[1] + t * across[1]
+                    if low[0] - margin < x < high[0] + margin and low[1] - margin < y < high[1] + margin:
+                        return False
+        return True
 
     def _face_turn(self, spec: Spec, orn) -> float:
         """The small wrist turn that sets the fingers square to a box's faces."""
@@ -486,8 +537,16 @@ class Sim:
         hold = self.ee()[2] - low[2]
         spec = self.catalog.spec(name)
         surface = self.surface(spot, spec.footprint * 0.8, exclude=name)
-        self.above = None
-        self._travel(spot[0], spot[1])
+        load = self.client.getDynamicsInfo(body, -1)[0]  # what a wrist force sensor reads
+        self.above, self.speed = None, CARRY_SPEED if load > HEAVY_LOAD else JOINT_SPEED
+        try:
+            self._travel(spot[0], spot[1])
+        finally:
+            self.speed = JOINT_SPEED
+        if not self.touches_both(body):
+            self._set_fingers(FINGER_OPEN, OPEN_FORCE)
+            self._settle(90)
+            return Outcome(False, "dropped")
         shift = self.position(name)[:2] - self.ee()[:2]
         x, y = spot[0] - shift[0], spot[1] - shift[1]
         self._go([x, y, TABLE_Z + HOVER], cap=60)
@@ -531,6 +590,12 @@ class Sim:
 
     def position(self, name: str) -> np.ndarray:
         return np.array(self.client.getBasePositionAndOrientation(self.bodies[name])[0])
+
+    def tilt(self, name: str) -> float:
+        """The angle between the object's up axis and the vertical."""
+        orn = self.client.getBasePositionAndOrientation(self.bodies[name])[1]
+        up = self.client.getMatrixFromQuaternion(orn)[8]
+        return math.acos(max(-1.0, min(1.0, up)))
 
     def top(self, name: str) -> float:
         return self.client.getAABB(self.bodies[name])[1][2]
@@ -588,6 +653,9 @@ class Sim:
             for receptacle in (n for n, s in specs.items() if s.receptacle):
                 if self.inside(name, receptacle):
                     facts.add(f"in({name},{receptacle})")
+            if self.tilt(name) > TILT:
+                facts.add(f"tilted({name})")
+                continue
             below = self.support(name)
             if below is not None and not (below in specs and specs[below].receptacle):
                 facts.add(f"on({name},{below})")

@@ -35,6 +35,7 @@ ADDED = {
     "holding": "You are now holding the {0}.",
     "clear": "The {0} is now clear.",
     "broken": "The {0} is now broken.",
+    "tilted": "The {0} has now fallen over.",
     "gripper_above": "The gripper is now above the {0}.",
     "gripper_open": "The gripper is now open.",
     "at_home": "The arm is now in its default pose.",
@@ -46,6 +47,7 @@ REMOVED = {
     "holding": "You are no longer holding the {0}.",
     "clear": "The {0} is no longer clear.",
     "broken": "The {0} is no longer broken.",
+    "tilted": "The {0} is now upright.",
     "gripper_above": "The gripper is no longer above the {0}.",
     "gripper_open": "The gripper is now closed.",
     "at_home": "The arm has left its default pose.",
@@ -68,6 +70,8 @@ FAILURES = {
 }
 REASONS = {
     "covered": "Something lies on the {0}.",
+    "dropped": "The {0} falls out of the gripper on the way.",
+    "stalled": "The hand stops short of the {0}.",
     "off_peg": "The rules of the game let the {0} go only onto a peg or a larger piece.",
     "larger_on_smaller": "The rules of the game forbid putting the {0} on the smaller {1}.",
     "too_wide": "The {0} does not fit between the fingers.",
@@ -133,7 +137,7 @@ def _scene(names: list[str], facts: set[str]) -> list[str]:
         if inside:
             out.append(f"In the {say(place)}, you see {listing(inside)}.")
     for atom in atoms:
-        if atom.name in ("holding", "broken", "gripper_above"):
+        if atom.name in ("holding", "broken", "gripper_above", "tilted"):
             out.append(ADDED[atom.name].format(*(say(str(x)) for x in atom.args)).replace(" now ", " "))
     clear = [str(a.args[0]) for a in atoms if a.name == "clear"]
     if clear:
