@@ -11,9 +11,13 @@ pytest.importorskip("pybullet")
 
 from nesyc_cli.asp import PRECONDITION, load_rules, solve_text  # noqa: E402
 from nesyc_cli.data import data_path  # noqa: E402
-from nesyc_cli.envs.tabletop import TabletopEnv  # noqa: E402
+from nesyc_cli.envs.tabletop import (
+    TabletopEnv,  # noqa: E402
+    text,  # noqa: E402
+)
 from nesyc_cli.envs.tabletop.catalog import load_catalog  # noqa: E402
 from nesyc_cli.envs.tabletop.sim import LIFT, REACH, TABLE_Z, Placement, Sim  # noqa: E402
+from nesyc_cli.logic.terms import parse_atom  # noqa: E402
 from nesyc_cli.templates import TemplateSet  # noqa: E402
 
 TEMPLATES = TemplateSet.load(data_path("envs", "tabletop", "templates.yaml"))
@@ -257,8 +261,148 @@ def test_rgb_array_pictures(tmp_path):
     image = env.render()
     assert image.shape == (120, 160, 3) and image.dtype == np.uint8 and image.std() > 5
     paths = render_episode(env, info["reference_plan"][:1], tmp_path)
-    assert [p.name for p in paths] == ["step_000.png", "step_001.png", "contact_sheet.png"]
+    names = ["step_000.png", "step_001.png", "contact_sheet.png", "episode.gif"]
+    assert [p.name for p in paths] == names
     assert all(p.stat().st_size > 1000 for p in paths)
+
+
+def test_every_frame_has_a_caption_and_the_gif_shows_the_skill(tmp_path):
+    import imageio.v3 as iio
+    import matplotlib.image as mpimg
+
+    from nesyc_cli.envs.tabletop.render import caption, render_episode
+
+    env = TabletopEnv(task="pick_place", render_mode="rgb_array")
+    _, info = env.reset(seed=0)
+    commands = ["grasp(cardboard_box_1,power)", info["reference_plan"][0]]
+    paths = render_episode(env, commands, tmp_path)
+    for path in paths[:3]:
+        frame = mpimg.imread(path)[:, :, :3]
+        assert frame.shape == (480, 640, 3)
+        band, above = frame[-12:].mean(), frame[-60:-40].mean()
+        assert band < 0.5 * above  # the dark caption band along the bottom, with text in it
+        assert frame[-12:].max() > 0.9
+    movie = iio.imread(paths[-1])
+    assert len(movie) > 2 * len(commands) + 1  # frames during the skills, not one per step
+    failed = {"success": False, "caption": {"reason": "The grasp fails.", "events": [], "new_task": None}}
+    assert caption(1, commands[0], failed) == "1. grasp(cardboard_box_1,power): FAILED - The grasp fails."
+    ok = {
+        "success": True,
+        "caption": {"reason": "", "events": ["Someone moves the red cube 1."], "new_task": "Put X."},
+    }
+    assert caption(2, "open_gripper", ok).split("\n") == [
+        "2. open_gripper: ok",
+        "event: Someone moves the red cube 1.",
+        "new task: Put X.",
+    ]
+
+
+# ---------------------------------------------------------------- stacking and the Tower of Hanoi
+
+
+def hanoi(seed=1, setting="static"):
+    env = TabletopEnv(setting=setting, task="hanoi")
+    _, info = env.reset(seed=seed)
+    return env, info
+
+
+def test_a_covered_object_cannot_be_lifted_alone():
+    env, info = hanoi()
+    assert {"on(tile_1,tile_2)", "on(tile_2,tile_3)", "on(tile_3,peg_1)"} <= set(info["facts"])
+    before = {n: env.sim.position(n) for n in ("tile_1", "tile_2", "tile_3")}
+    obs, _, _, _, info = env.step("grasp(tile_3,standard)")
+    assert not info["success"] and "Something lies on the tile 3." in obs
+    assert "holding(tile_3)" not in info["facts"] and "on(tile_3,peg_1)" in info["facts"]
+    for name, where in before.items():
+        assert np.allclose(env.sim.position(name), where, atol=0.002)
+
+
+def test_a_piece_slides_down_the_peg_rod_and_the_rod_collides():
+    env, info = hanoi()
+    env.step("grasp(tile_1,standard)")
+    _, _, _, _, info = env.step("place(tile_1,peg_2)")
+    assert info["success"] and "on(tile_1,peg_2)" in info["facts"]
+    sim, peg = env.sim, env.catalog.spec("peg_2")
+    assert np.hypot(*(sim.position("tile_1") - sim.position("peg_2"))[:2]) < peg.rod + 0.006  # around it
+    assert abs(sim.client.getAABB(sim.bodies["tile_1"])[0][2] - (TABLE_Z + peg.height)) < 0.004
+    assert sim.client.getAABB(sim.bodies["peg_2"])[1][2] > TABLE_Z + peg.height + peg.rod_height - 0.001
+    sim.build([Placement("peg_2", 0.6, 0.0), Placement("red_cube_1", 0.6, 0.0, TABLE_Z + 0.07)])
+    assert sim.position("red_cube_1")[2] > TABLE_Z + peg.height + 0.02  # a cube rests on the rod's top
+
+
+def test_illegal_hanoi_moves_fail_by_the_rules_of_the_game():
+    env, info = hanoi()
+    assert "one piece at a time and only onto a peg or a larger piece" in info["instruction"] or (
+        "a piece may only go onto a peg or a larger piece" in info["instruction"]
+    )
+    assert {"smaller(tile_1,tile_2)", "smaller(tile_2,tile_3)", "piece(tile_1)"} <= set(info["statics"])
+    for command in ("grasp(tile_1,standard)", "place(tile_1,peg_2)", "grasp(tile_2,standard)"):
+        assert env.step(command)[4]["success"], command
+    obs, _, _, _, info = env.step("place(tile_2,tile_1)")
+    assert not info["success"] and "holding(tile_2)" in info["facts"]
+    assert "The rules of the game forbid putting the tile 2 on the smaller tile 1." in obs
+    obs, _, _, _, info = env.step("place(tile_2,table)")
+    assert not info["success"] and "holding(tile_2)" in info["facts"]
+    assert "The rules of the game let the tile 2 go only onto a peg or a larger piece." in obs
+    assert env.step("place(tile_2,peg_3)")[4]["success"]
+
+
+def test_hanoi_goal_conditions_count_only_what_the_task_changes():
+    _, info = hanoi()
+    assert len(info["goal"]) == 3 and info["goal_changes"] == [info["goal"][0]]
+
+
+def test_expert_rules_need_clear_objects_and_keep_the_game_rule():
+    env, info = hanoi()
+    rules = preconditions()
+    step = {"state": info["facts"], "statics": info["statics"]}
+    assert not admitted(rules, {**step, "action_atom": "grasp(tile_3,standard)"})
+    assert admitted(rules, {**step, "action_atom": "grasp(tile_1,standard)"})
+    state = ["holding(tile_2)", "on(tile_1,peg_2)", "on(tile_3,peg_1)", "clear(tile_1)", "clear(tile_3)"]
+    for target, ok in (
+        ("tile_1", False),
+        ("table", False),
+        ("goal_tray", False),
+        ("peg_3", True),
+        ("tile_3", True),
+    ):
+        place = {
+            "state": state + ["clear(peg_3)"],
+            "statics": info["statics"],
+            "action_atom": f"place(tile_2,{target})",
+        }
+        assert admitted(rules, place) == ok, target
+
+
+# ---------------------------------------------------------------- events
+
+
+def test_events_are_their_own_changes_and_never_touch_what_the_action_named():
+    env = TabletopEnv(setting="low", task="pick_place")
+    seen = 0
+    for seed in range(4):
+        _, info = env.reset(seed=seed)
+        for command in info["reference_plan"] + ["open_gripper"] * 6:
+            before = set(info["facts"])
+            obs, _, done, _, info = env.step(command)
+            events = [
+                p for p in info["perturbations"] if p["step"] == env.steps and p["kind"] != "goal_change"
+            ]
+            if not events:
+                assert info["action_facts"] == info["facts"]
+                continue
+            seen += 1
+            moved = events[0]["detail"]["object"]
+            named = {str(a) for a in parse_atom(info["action_atom"]).args} if info["action_atom"] else set()
+            assert moved not in named and f"holding({moved})" not in info["facts"]
+            changed = set(info["facts"]) ^ set(info["action_facts"])
+            assert all(moved in f or f.startswith("clear(") for f in changed), changed
+            assert not any(moved in f for f in set(info["action_facts"]) ^ before)
+            said = obs.index(f"Someone {'moves' if events[0]['kind'] == 'moved' else 'nudges'} the ")
+            assert all(obs.index(s) < said for s in text.changes(before, set(info["action_facts"])))
+            if done:
+                break
+    assert seen >= 3
 
 
 # ---------------------------------------------------------------- rules and the seed set

@@ -50,7 +50,8 @@ class TabletopEnv(gym.Env):
     `facts`, `statics`, `goal`, `instruction`, `success`, `action_atom`, `reference_plan` and
     `reference_plan_atoms` (the same commands), `perturbations`, `seed`, and `task` (the task kind);
     `goal_changes` (the goal atoms that did not hold when the task was set: GC is scored on them) and
-    `action_facts` (the facts right after the action, before any event of the step).
+    `action_facts` (the facts right after the action, before any event of the step), `caption`
+    (the step's failure reason, event sentences and new task, for pictures).
     For scoring and tools only.
 
     ## Arguments
@@ -65,8 +66,8 @@ class TabletopEnv(gym.Env):
         task: str | None = None,
         max_steps: int = 40,
         render_mode: str | None = None,
-        width: int = 320,
-        height: int = 240,
+        width: int = 640,
+        height: int = 480,
     ):
         check_setting(setting)
         if task is not None and task not in TASKS:
@@ -109,6 +110,7 @@ class TabletopEnv(gym.Env):
         self.facts = self.sim.facts()
         self.action_facts = set(self.facts)
         self.goal_changes = [g for g in self.goal if g not in self.facts] or list(self.goal)
+        self.caption: dict = {"reason": "", "events": [], "new_task": None}
         self.pegs = self._pegs()
         self.plan = reference_plan(self.catalog, self.facts, self.goal, self.pegs)
         obs = text.first_observation(self.catalog, self.names, self.facts, self.statics)
@@ -117,6 +119,7 @@ class TabletopEnv(gym.Env):
     def step(self, action):
         self.steps += 1
         atom, sentences, ok = self._act(str(action))
+        self.caption = {"reason": " ".join(sentences[1:]), "events": [], "new_task": None}
         before, self.facts = self.facts, self.live_sim.facts()
         sentences += text.changes(before, self.facts)
         self.action_facts = set(self.facts)
@@ -124,7 +127,10 @@ class TabletopEnv(gym.Env):
         if events:  # after the action, on what it did not touch: its own sentences, then its own changes
             before, self.facts = self.facts, self.live_sim.facts()
             sentences += events + text.changes(before, self.facts)
-        sentences += self._maybe_change_goal()
+            self.caption["events"] = events
+        announced = self._maybe_change_goal()
+        self.caption["new_task"] = self.instruction if announced else None
+        sentences += announced
         reached = all(g in self.facts for g in self.goal)
         truncated = not reached and self.steps >= self.max_steps
         return " ".join(sentences), float(reached), reached, truncated, self._info(ok, atom)
@@ -345,6 +351,7 @@ class TabletopEnv(gym.Env):
             "goal": list(self.goal),
             "goal_changes": list(self.goal_changes),
             "action_facts": sorted(self.action_facts),
+            "caption": dict(self.caption),
             "instruction": self.instruction,
             "success": ok,
             "action_atom": atom,

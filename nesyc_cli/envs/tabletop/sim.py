@@ -14,6 +14,7 @@ import functools
 import math
 import os
 import sys
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -86,6 +87,7 @@ REACH = 0.01  # the hand must come this close to its grasp point before the fing
 TILT = math.radians(30)  # an object leaning further than this has fallen over
 PAD = 0.01  # half a finger pad: the fingers never aim beyond the object's edge
 BROKEN_RGBA = [0.35, 0.3, 0.3, 1.0]
+CAMERA_EYE, CAMERA_TARGET, CAMERA_FOV = [1.15, -0.5, 1.3], [0.35, 0.0, 0.85], 60  # arm and workspace
 
 
 def _ring(spec: Spec) -> tuple[list, list, list]:
@@ -131,6 +133,8 @@ class Sim:
         self.bodies: dict[str, int] = {}
         self.names: dict[int, str] = {}
         self.speed = JOINT_SPEED
+        self.watcher: Callable[[], None] | None = None  # called every `watch_every` sim steps (frames)
+        self.watch_every = 30
 
     def close(self) -> None:
         self.client.disconnect()
@@ -265,7 +269,9 @@ class Sim:
     def _step(self, n: int = 1) -> None:
         for _ in range(n):
             self.client.stepSimulation()
-        self.steps += n
+            self.steps += 1
+            if self.watcher is not None and self.steps % self.watch_every == 0:
+                self.watcher()
 
     def _settle(self, cap: int = 60) -> None:
         """Step until nothing movable moves, at most `cap` steps."""
@@ -681,13 +687,30 @@ class Sim:
 
     # ------------------------------------------------------------ pictures
 
-    def render(self, width: int = 320, height: int = 240) -> np.ndarray:
-        c = self.client
-        view = c.computeViewMatrix(
-            cameraEyePosition=[1.25, 0.0, 1.35],
-            cameraTargetPosition=[0.45, 0.0, 0.62],
-            cameraUpVector=[0, 0, 1],
+    def render(self, width: int = 640, height: int = 480) -> np.ndarray:
+        view, proj = self._camera(width, height)
+        _, _, rgba, _, _ = self.client.getCameraImage(
+            width, height, view, proj, renderer=pybullet.ER_TINY_RENDERER
         )
-        proj = c.computeProjectionMatrixFOV(fov=50, aspect=width / height, nearVal=0.05, farVal=4.0)
-        _, _, rgba, _, _ = c.getCameraImage(width, height, view, proj, renderer=pybullet.ER_TINY_RENDERER)
         return np.asarray(rgba, dtype=np.uint8).reshape(height, width, 4)[:, :, :3].copy()
+
+    def _camera(self, width: int, height: int):
+        view = self.client.computeViewMatrix(
+            cameraEyePosition=CAMERA_EYE, cameraTargetPosition=CAMERA_TARGET, cameraUpVector=[0, 0, 1]
+        )
+        proj = self.client.computeProjectionMatrixFOV(
+            fov=CAMERA_FOV, aspect=width / height, nearVal=0.05, farVal=4.0
+        )
+        return view, proj
+
+    def labels(self, width: int = 640, height: int = 480) -> list[tuple[str, float, float]]:
+        """Each object's name and the pixel (column, row) of its top centre in `render`'s picture."""
+        view, proj = self._camera(width, height)
+        matrix = np.array(proj).reshape(4, 4).T @ np.array(view).reshape(4, 4).T
+        out = []
+        for name, body in self.bodies.items():
+            x, y, _ = self.position(name)
+            clip = matrix @ np.array([x, y, self.client.getAABB(body)[1][2], 1.0])
+            u, v = clip[0] / clip[3], clip[1] / clip[3]
+            out.append((name, (u + 1) / 2 * width, (1 - v) / 2 * height))
+        return out
