@@ -16,6 +16,7 @@ from nesyc_cli.envs.tabletop import (
     text,  # noqa: E402
 )
 from nesyc_cli.envs.tabletop.catalog import load_catalog  # noqa: E402
+from nesyc_cli.envs.tabletop.collect import SEED_EPISODES  # noqa: E402
 from nesyc_cli.envs.tabletop.sim import LIFT, REACH, TABLE_Z, Placement, Sim  # noqa: E402
 from nesyc_cli.logic.terms import parse_atom  # noqa: E402
 from nesyc_cli.templates import TemplateSet  # noqa: E402
@@ -423,7 +424,7 @@ def admitted(rules: str, step: dict) -> bool:
 def test_seed_set_and_expert_rules_agree_with_the_physics():
     lines = data_path("experiences", "tabletop_complete.jsonl").read_text().splitlines()
     episodes = [json.loads(line) for line in lines]
-    assert len(episodes) == 10
+    assert len(episodes) == SEED_EPISODES
     steps = [s for e in episodes for s in e["trajectory"]]
     failed = {s["action_atom"] for s in steps if not s["affordance"]}
     assert {"grasp(cardboard_box_1,power)", "grasp(paper_cup_1,power)"} <= failed

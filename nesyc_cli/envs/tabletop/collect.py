@@ -16,7 +16,8 @@ from nesyc_cli.formats.records import Episode, Step, dumps_jsonl, write_output
 
 # Commands tried before the reference plan in the seed set: wrong grips, a box too wide for the
 # gripper, a heavy block under a light grip, a fragile cup under the power grip, a placement
-# without holding. What happens to each is up to the simulation.
+# without holding, covered Hanoi pieces and moves against the game's rule. What happens to each is up
+# to the simulation and the referee.
 SEED_PROBES = [
     (
         "pick_place",
@@ -42,7 +43,21 @@ SEED_PROBES = [
     ),
     (
         "hanoi",
-        ["rotate(left,90)", "grasp(red_cube_1,focus)", "place(red_cube_1,goal_tray)", "rotate(right,90)"],
+        [
+            "grasp(tile_3,standard)",
+            "grasp(tile_2,power)",
+            "grasp(tile_1,power)",
+            "place(tile_1,table)",
+            "place(tile_1,goal_tray)",
+            "place(tile_1,peg_3)",
+            "grasp(tile_2,standard)",
+            "place(tile_2,tile_1)",
+            "place(tile_2,peg_2)",
+            "rotate(left,90)",
+            "grasp(red_cube_1,focus)",
+            "place(red_cube_1,goal_tray)",
+            "rotate(right,90)",
+        ],
     ),
     (
         "pick_place",
@@ -56,6 +71,7 @@ SEED_PROBES = [
     ),
 ]
 SEED_SET = "tabletop_complete.jsonl"
+SEED_EPISODES = 16
 
 
 def collect_episodes(
@@ -86,9 +102,12 @@ def _episode(env: TabletopEnv, setting: str, task: str, seed: int, probe, rng, i
         record.run(command)
     for _ in range(2):  # a second plan after a goal change or a perturbation
         for command in reference_plan(env.catalog, env.facts, env.goal, env.pegs):
-            if probe is None and command.startswith("grasp(") and rng.random() < 0.5:
-                record.run(_other_grip(env, command, rng))
-                if command[6:-1].split(",")[0] in {a[8:-1] for a in env.facts if a.startswith("holding(")}:
+            if probe is None:
+                for trial in _trials(env, command, rng):
+                    if _holding(env) and trial.startswith("grasp(") or _spoilt(env, command):
+                        break
+                    record.run(trial)
+                if _holding(env) and command.startswith("grasp("):
                     continue
             record.run(command)
     return Episode(
@@ -130,16 +149,38 @@ class _Recorder:
         self.obs, self.over = obs, terminated or truncated
 
 
-def _other_grip(env: TabletopEnv, command: str, rng) -> str:
-    obj, grip = command[6:-1].split(",")
-    others = [g for g in env.catalog.grips if g != grip]
-    return f"grasp({obj},{others[int(rng.integers(len(others)))]})"
+def _trials(env: TabletopEnv, command: str, rng) -> list[str]:
+    """What the explorer tries before an expert step: other grips one at a time before a grasp (until
+    one holds), and before a Hanoi piece is placed, a move the game forbids."""
+    name, args = command.split("(")[0], command[:-1].split("(")[-1].split(",")
+    if name == "grasp":
+        others = [g for g in env.catalog.grips if g != args[1]]
+        picked = rng.permutation(others)[: int(rng.integers(1, 4))]
+        return [f"grasp({args[0]},{g})" for g in picked]
+    if name == "place" and env.catalog.spec(args[0]).piece and rng.random() < 0.6:
+        smaller = [
+            p for p in env.names if f"smaller({p},{args[0]})" in env.statics and f"clear({p})" in env.facts
+        ]
+        wrong = [*smaller, "table"]
+        return [f"place({args[0]},{wrong[int(rng.integers(len(wrong)))]})"]
+    return []
+
+
+def _spoilt(env: TabletopEnv, command: str) -> bool:
+    """A trial broke or toppled the object: more trials would only repeat the damage."""
+    obj = command[:-1].split("(")[-1].split(",")[0]
+    return f"broken({obj})" in env.facts or f"tilted({obj})" in env.facts
+
+
+def _holding(env: TabletopEnv) -> bool:
+    return any(f.startswith("holding(") for f in env.facts)
 
 
 def write_seed_set(path: str | None = None) -> str:
-    """Write experiences/tabletop_complete.jsonl (10 static episodes: the scripted probes, then five with
-    random wrong grips, so that a grasp's outcome is not confounded with where the arm starts); returns
-    the path written."""
+    """Write experiences/tabletop_complete.jsonl (SEED_EPISODES static episodes from seed 0: the scripted
+    probes, then episodes that try other grips one at a time and moves the game forbids, so that a
+    grasp's outcome is not confounded with where the arm starts); returns the path written."""
     target = path or str(data_path("experiences", SEED_SET))
-    write_output(target, dumps_jsonl(e.to_json() for e in collect_episodes("static", 10, 0, SEED_PROBES)))
+    episodes = collect_episodes("static", SEED_EPISODES, 0, SEED_PROBES)
+    write_output(target, dumps_jsonl(e.to_json() for e in episodes))
     return target

@@ -424,13 +424,18 @@ class Sim:
         if not self.holding():
             self._set_fingers(FINGER_OPEN, OPEN_FORCE)
         self._travel(gx, gy, gz + 0.1)
-        base, self.yaw = self.yaw, yaw
-        self._go([gx, gy, gz + 0.1], cap=60, tol=5e-3)
+        base = self.yaw
+        turns = max(1, math.ceil(abs(yaw - base) / (math.pi / 6)))
+        for i in range(1, turns + 1):  # turn the wrist above the object first, then go straight down
+            self.yaw = base + (yaw - base) * i / turns
+            self._go([gx, gy, gz + 0.1], cap=90, tol=3e-3 if i == turns else 2e-2)
         self._go([gx, gy, gz], cap=90)
         self.yaw = base
-        short = math.dist(self.ee(), [gx, gy, gz])
+        here = self.ee()
+        short = math.dist(here, [gx, gy, gz])
         if short > REACH:  # measured before the fingers close, not guessed from the catalogue
-            why = "too_wide" if self._top_contact(body) else "stalled"
+            aside = math.hypot(here[0] - gx, here[1] - gy) > REACH
+            why = "too_wide" if self._top_contact(body) and not aside else "stalled"
             return self._release(Outcome(False, why, {"short_by": round(short, 4)}))
         peak = [0.0]
 
@@ -528,9 +533,18 @@ class Sim:
             return Outcome(False, "joint_limit", {"yaw": round(math.degrees(reached), 1)})
         return Outcome(True, "", {"yaw": round(math.degrees(self.yaw), 1)})
 
+    def _carry_speed(self) -> float:
+        held = self.holding()
+        load = self.client.getDynamicsInfo(self.bodies[held], -1)[0] if held else 0.0  # a wrist sensor
+        return CARRY_SPEED if load > HEAVY_LOAD else JOINT_SPEED
+
     def move_to(self, target: str) -> Outcome:
         x, y = self.position(target)[:2]
-        ok = self._travel(x, y)
+        self.speed = self._carry_speed()
+        try:
+            ok = self._travel(x, y)
+        finally:
+            self.speed = JOINT_SPEED
         self._settle(30)
         self.above = target if ok else None
         return Outcome(ok, "" if ok else "unreachable")
@@ -543,8 +557,7 @@ class Sim:
         hold = self.ee()[2] - low[2]
         spec = self.catalog.spec(name)
         surface = self.surface(spot, spec.footprint * 0.8, exclude=name)
-        load = self.client.getDynamicsInfo(body, -1)[0]  # what a wrist force sensor reads
-        self.above, self.speed = None, CARRY_SPEED if load > HEAVY_LOAD else JOINT_SPEED
+        self.above, self.speed = None, self._carry_speed()
         try:
             self._travel(spot[0], spot[1])
         finally:

@@ -162,22 +162,56 @@ def _is_goal_object(goal, pending) -> bool:
 
 
 def _hanoi_plan(catalog: Catalog, facts: set[str], goal: list[str], pegs: tuple) -> list[str]:
-    src, dst, aux = pegs
+    """The shortest legal sequence of moves (breadth first over where each piece is) from the pieces'
+    pegs in `facts` to the tower of `goal` on its peg."""
     if all(g in facts for g in goal):
         return []
     tower = [str(parse_atom(g).args[0]) for g in reversed(goal)]  # small, mid, large
-    stacks = {src: list(reversed(tower)), dst: [], aux: []}
+    peg_list = list(pegs)
+    start = tuple(_peg_of(p, facts, peg_list) for p in tower)
+    if None in start:
+        return []
+    target = tuple([str(parse_atom(goal[0]).args[1])] * len(tower))
+    previous: dict[tuple, tuple | None] = {start: None}
+    frontier = [start]
+    while frontier and target not in previous:
+        reached = []
+        for state in frontier:
+            for after in _moves(state, peg_list):
+                if after not in previous:
+                    previous[after] = state
+                    reached.append(after)
+        frontier = reached
     plan: list[str] = []
-
-    def move(n: int, a: str, b: str, c: str) -> None:
-        if n == 0:
-            return
-        move(n - 1, a, c, b)
-        disc = stacks[a].pop()
-        onto = stacks[b][-1] if stacks[b] else b
-        stacks[b].append(disc)
-        plan.extend([f"grasp({disc},{catalog.spec(disc).grip})", f"place({disc},{onto})"])
-        move(n - 1, c, b, a)
-
-    move(len(tower), src, dst, aux)
+    state = target if target in previous else None
+    while state is not None and (before := previous[state]) is not None:
+        moved = next(i for i, (a, b) in enumerate(zip(before, state, strict=True)) if a != b)
+        below = [i for i in range(moved + 1, len(tower)) if state[i] == state[moved]]
+        onto = tower[below[0]] if below else state[moved]
+        disc = tower[moved]
+        plan[:0] = [f"grasp({disc},{catalog.spec(disc).grip})", f"place({disc},{onto})"]
+        state = before
     return plan
+
+
+def _moves(state: tuple, pegs: list[str]) -> list[tuple]:
+    """Legal Hanoi moves: a piece with no smaller one on its peg goes to a peg without smaller ones."""
+    out = []
+    for i, peg in enumerate(state):
+        if any(state[j] == peg for j in range(i)):
+            continue
+        for to in pegs:
+            if to != peg and not any(state[j] == to for j in range(i)):
+                out.append(state[:i] + (to,) + state[i + 1 :])
+    return out
+
+
+def _peg_of(piece: str, facts: set[str], pegs: list[str]) -> str | None:
+    """The peg under a piece, down the chain of on(...) facts."""
+    below = {str(a.args[0]): str(a.args[1]) for a in map(parse_atom, facts) if a.name == "on"}
+    seen = piece
+    for _ in range(len(below) + 1):
+        seen = below.get(seen, "")
+        if seen in pegs:
+            return seen
+    return None
