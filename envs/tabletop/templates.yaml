@@ -79,6 +79,7 @@ observations:
   - pattern: "You move the arm back to its default pose."
   - pattern: "You rotate the gripper {d} by {n} degrees."
   - pattern: "Something lies on the {o}."
+  - pattern: "The gripper is already holding something."
   - pattern: "The {o} falls out of the gripper on the way."
   - pattern: "The hand stops short of the {o}."
   - pattern: "The rules of the game let the {o} go only onto a peg or a larger piece."

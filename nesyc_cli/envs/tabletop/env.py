@@ -19,7 +19,15 @@ from nesyc_cli.logic.terms import TermSyntaxError, parse_atom
 CHARSET = string.ascii_letters + string.digits + " .,:;!?'()_-"
 MAX_TEXT = 8192
 WALL = 0.005  # a receptacle's wall thickness (sim._receptacle)
-SPOT_MARGIN = 0.012  # room left between a placed object and a receptacle's wall
+SPOT_MARGIN = 0.012
+SHIFTS = {"weaker_gripper": 0.4, "heavier": 2.0, "slippery": 0.3}  # factors on force, mass, friction
+SHIFT_TRIALS = 3  # changes tried out at most, each by running the expert's plan in the simulation
+SHIFT_ATTEMPTS, SHIFT_WAIT = 2, 2  # when none bites: steps until the next attempt, attempts at most
+SHIFT_WORDS = {
+    "weaker_gripper": "the gripper grows weaker",
+    "heavier": "an object grows heavier",
+    "slippery": "an object grows slippery",
+}  # room left between a placed object and a receptacle's wall
 DIRECTIONS = {"left": 1, "counterclockwise": 1, "anticlockwise": 1, "right": -1, "clockwise": -1}
 
 
@@ -29,7 +37,9 @@ class TabletopEnv(gym.Env):
     ## Description
     Options for reset: {"task": one of pick_place, clean_up, stack, hanoi}. Without it the task is drawn
     from the seed. Settings: static; low (objects are nudged or moved by someone during the episode);
-    high (new kinds of object, a very heavy block, perturbations and a goal change mid-episode).
+    high (new kinds of object, a very heavy block, perturbations, a goal change mid-episode, and one
+    unannounced change of dynamics that breaks the expert's plan: a weaker gripper, a heavier or a
+    slippery object; `info["bitten"]` says whether one was applied).
 
     ## Action Space
     `Text(200)`: a command equal to its atom, e.g. "grasp(red_cube_1,focus)" (the grip is one of
@@ -108,10 +118,11 @@ class TabletopEnv(gym.Env):
         self.perturbations: list[dict] = []
         self._schedule()
         self.facts = self.sim.facts()
+        self.pegs = self._pegs()
+        self._maybe_shift()
         self.action_facts = set(self.facts)
         self.goal_changes = [g for g in self.goal if g not in self.facts] or list(self.goal)
         self.caption: dict = {"reason": "", "events": [], "new_task": None}
-        self.pegs = self._pegs()
         self.plan = reference_plan(self.catalog, self.facts, self.goal, self.pegs)
         obs = text.first_observation(self.catalog, self.names, self.facts, self.statics)
         return f"{obs} Your task is to: {self.instruction}", self._info(True, None)
@@ -131,6 +142,9 @@ class TabletopEnv(gym.Env):
         announced = self._maybe_change_goal()
         self.caption["new_task"] = self.instruction if announced else None
         sentences += announced
+        shift = self._maybe_shift()  # after a goal change, so that it bites the plan for the goal now
+        if shift:
+            self.caption["events"].append(f"(unannounced) {SHIFT_WORDS[shift['shift']]}")
         reached = all(g in self.facts for g in self.goal)
         truncated = not reached and self.steps >= self.max_steps
         return " ".join(sentences), float(reached), reached, truncated, self._info(ok, atom)
@@ -252,12 +266,16 @@ class TabletopEnv(gym.Env):
     def _schedule(self) -> None:
         self.events: dict[int, str] = {}
         self.goal_change_step = None
+        self.shift_step: int | None = None
+        self.shift_attempts = 0
+        self.bitten = False
         if self.setting == "static":
             return
         for step in sorted(self.np_random.choice(np.arange(1, 9), size=2, replace=False)):
             self.events[int(step)] = "moved" if self.np_random.random() < 0.5 else "nudged"
         if self.setting == "high":
             self.goal_change_step = int(self.np_random.integers(2, 5))
+            self.shift_step = int(self.np_random.integers(0, 3))
 
     def _perturb(self, atom: str | None) -> list[str]:
         """Someone moves or nudges an object that stands alone on the table, never one the action
@@ -298,6 +316,61 @@ class TabletopEnv(gym.Env):
             }
         )
         return [text.EVENTS[kind].format(text.say(name))]
+
+    def _maybe_shift(self) -> dict | None:
+        """From `shift_step` on, the high setting changes the world's dynamics once, as the paper's
+        RLBench variant does: a weaker gripper, a heavier object or a slippery one. A change is kept
+        only if it breaks the expert's fixed-rule plan (it bites); one that bites nothing waits."""
+        if self.shift_step is None or self.steps < self.shift_step or self.live_sim.holding():
+            return None
+        targets = [str(parse_atom(g).args[0]) for g in self.goal]
+        sturdy = [o for o in targets if self._shift_able(o)]  # so that some grip still does the task
+        options = [(k, o) for o in sturdy for k in ("heavier", "slippery")]
+        options += [("weaker_gripper", "")] if len(sturdy) == len(targets) else []
+        for index in self.np_random.permutation(len(options))[:SHIFT_TRIALS]:
+            kind, obj = options[int(index)]
+            undo = self._shift(kind, obj)
+            if not self._plan_works():
+                detail = {"shift": kind, **({"object": obj} if obj else {})}
+                self.perturbations.append(
+                    {"kind": "precondition_shift", "step": self.steps, "detail": detail}
+                )
+                self.shift_step, self.bitten = None, True
+                return detail
+            undo()
+        self.shift_attempts += 1
+        self.shift_step = self.steps + SHIFT_WAIT if self.shift_attempts < SHIFT_ATTEMPTS else None
+        return None
+
+    def _shift_able(self, obj: str) -> bool:
+        spec = self.catalog.spec(obj)
+        return spec.break_force is None and f"very_heavy({obj})" not in self.statics
+
+    def _shift(self, kind: str, obj: str):
+        """Apply a change of dynamics; returns what undoes it."""
+        sim = self.live_sim
+        if kind == "weaker_gripper":
+            sim.grip_scale = SHIFTS[kind]
+            return lambda: setattr(sim, "grip_scale", 1.0)
+        mass, friction = sim.dynamics(obj)
+        if kind == "heavier":
+            sim.set_dynamics(obj, mass=mass * SHIFTS[kind])
+        else:
+            sim.set_dynamics(obj, friction=friction * SHIFTS[kind])
+        return lambda: sim.set_dynamics(obj, mass=mass, friction=friction)
+
+    def _plan_works(self) -> bool:
+        """Try the expert's plan from here in the simulation, then put everything back."""
+        sim, watcher = self.live_sim, self.live_sim.watcher
+        plan = reference_plan(self.catalog, self.facts, self.goal, self.pegs)
+        saved, sim.watcher = sim.save(), None
+        try:
+            works = all(self._act(command)[2] for command in plan)
+            facts = sim.facts()
+            return works and all(g in facts for g in self.goal)
+        finally:
+            sim.restore(saved)
+            sim.watcher = watcher
 
     def _maybe_change_goal(self) -> list[str]:
         if self.goal_change_step != self.steps:
@@ -359,6 +432,7 @@ class TabletopEnv(gym.Env):
             "reference_plan_atoms": list(self.plan),
             "perturbations": [dict(p) for p in self.perturbations],
             "seed": self._seed,
+            "bitten": self.bitten,
             "task": self.scenario.task,
         }
 

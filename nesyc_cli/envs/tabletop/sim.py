@@ -151,6 +151,7 @@ class Sim:
         self.table = c.loadURDF("table/table.urdf", [0.5, 0, 0], useFixedBase=True)
         self.robot = c.loadURDF("franka_panda/panda.urdf", [0, 0, TABLE_Z], useFixedBase=True)
         self.bodies, self.names = {}, {}
+        self.grip_scale = 1.0  # the actuator's strength: a weaker gripper closes with less force
         self.broken: set[str] = set()
         self.above: str | None = None
         self.yaw = 0.0
@@ -403,6 +404,9 @@ class Sim:
 
     def grasp(self, name: str, grip: Grip) -> Outcome:
         spec, body = self.catalog.spec(name), self.bodies[name]
+        held = self.holding()
+        if held:  # the fingers are closed on something already
+            return Outcome(False, "hand_full", {"holding": held})
         above = self.resting_on(name)
         if above:
             return Outcome(False, "covered", {"under": above[0]})
@@ -421,8 +425,7 @@ class Sim:
         offset = min(grip.offset * spec.width, spec.width / 2 - PAD)
         gx, gy = centre[0] + offset * math.cos(yaw), centre[1] + offset * math.sin(yaw)
         self.above = None
-        if not self.holding():
-            self._set_fingers(FINGER_OPEN, OPEN_FORCE)
+        self._set_fingers(FINGER_OPEN, OPEN_FORCE)
         self._travel(gx, gy, gz + 0.1)
         base = self.yaw
         turns = max(1, math.ceil(abs(yaw - base) / (math.pi / 6)))
@@ -442,7 +445,7 @@ class Sim:
         def watch() -> None:
             peak[0] = max(peak[0], *self._finger_forces(body))
 
-        self._set_fingers(0.0, grip.force)
+        self._set_fingers(0.0, grip.force * self.grip_scale)
         for _ in range(40):
             self._step()
             watch()
@@ -455,7 +458,7 @@ class Sim:
         rose = self.client.getBasePositionAndOrientation(body)[0][2] - z0
         detail = {
             "grip": grip.name,
-            "force": grip.force,
+            "force": round(grip.force * self.grip_scale, 2),
             "gap": round(self.gap(), 4),
             "peak_force": round(peak[0], 1),
             "rose": round(rose, 3),
@@ -604,6 +607,33 @@ class Sim:
         self.client.resetBasePositionAndOrientation(body, [x, y, TABLE_Z + spec.tall / 2 + 0.002], orn)
         self.client.resetBaseVelocity(body, [0, 0, 0], [0, 0, 0])
         self._settle(60)
+
+    # ------------------------------------------------------------ trying things out
+
+    def save(self) -> tuple:
+        """Everything `restore` needs to undo what happens next (to try a plan out)."""
+        fields = (set(self.broken), self.above, self.yaw, self.steps, self.grip_scale)
+        return self.client.saveState(), fields
+
+    def restore(self, saved: tuple) -> None:
+        state, (broken, self.above, self.yaw, self.steps, self.grip_scale) = saved
+        self.client.restoreState(stateId=state)
+        self.client.removeState(state)
+        for name in self.broken - broken:
+            rgba = [*self.catalog.spec(name).color, 1.0]
+            self.client.changeVisualShape(self.bodies[name], -1, rgbaColor=rgba)
+        self.broken = broken
+        self._hold_arm(self._arm_q())  # the motors still aim where the trial left them
+        self._set_fingers(FINGER_OPEN, OPEN_FORCE)
+
+    def set_dynamics(self, name: str, mass: float | None = None, friction: float | None = None) -> None:
+        changes = {k: v for k, v in (("mass", mass), ("lateralFriction", friction)) if v is not None}
+        self.client.changeDynamics(self.bodies[name], -1, **changes)
+
+    def dynamics(self, name: str) -> tuple[float, float]:
+        """(mass, friction) of an object now."""
+        got = self.client.getDynamicsInfo(self.bodies[name], -1)
+        return float(got[0]), float(got[1])
 
     # ------------------------------------------------------------ state
 

@@ -70,6 +70,7 @@ FAILURES = {
 }
 REASONS = {
     "covered": "Something lies on the {0}.",
+    "hand_full": "The gripper is already holding something.",
     "dropped": "The {0} falls out of the gripper on the way.",
     "stalled": "The hand stops short of the {0}.",
     "off_peg": "The rules of the game let the {0} go only onto a peg or a larger piece.",
