@@ -45,7 +45,8 @@ holds(gripper_above(X),T+1) :- action(move_to(X),T).
 -holds(gripper_above(Y),T+1) :- action(move_to(X),T), holds(gripper_above(Y),T), Y != X.
 -holds(at_home,T+1) :- action(move_to(X),T).
 
-% ---- open_gripper: whatever is held drops into or onto what lies below.
+% ---- open_gripper: whatever is held drops into or onto what lies below; the game forbids dropping a piece.
+:- action(open_gripper,T), holds(holding(O),T), piece(O).
 holds(gripper_open,T+1) :- action(open_gripper,T).
 -holds(holding(O),T+1) :- action(open_gripper,T), holds(holding(O),T).
 holds(in(O,R),T+1) :- action(open_gripper,T), holds(holding(O),T), holds(gripper_above(R),T), receptacle(R).

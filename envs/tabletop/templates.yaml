@@ -7,6 +7,7 @@ failure:
   - "The placement fails."
   - "The move fails."
   - "The rotation fails."
+  - "The gripper stays closed."
 ignore:
   - "Your task is to: .*"
   - "Your new task is to: .*"
@@ -79,6 +80,7 @@ observations:
   - pattern: "You move the arm back to its default pose."
   - pattern: "You rotate the gripper {d} by {n} degrees."
   - pattern: "Something lies on the {o}."
+  - pattern: "The rules of the game forbid dropping a piece."
   - pattern: "The gripper is already holding something."
   - pattern: "The {o} falls out of the gripper on the way."
   - pattern: "The hand stops short of the {o}."

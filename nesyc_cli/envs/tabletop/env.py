@@ -197,8 +197,10 @@ class TabletopEnv(gym.Env):
             and 0 < term.args[1] <= 360
         ):
             return lambda: self.live_sim.rotate(DIRECTIONS[args[0]] * term.args[1])
-        if term.name in ("open_gripper", "back_to_default_pose") and not args:
-            return getattr(self.live_sim, term.name)
+        if term.name == "open_gripper" and not args:
+            return self._open_gripper
+        if term.name == "back_to_default_pose" and not args:
+            return self.live_sim.back_to_default_pose
         return None
 
     def _place(self, obj: str, target: str) -> Outcome:
@@ -208,6 +210,12 @@ class TabletopEnv(gym.Env):
         if refused:
             return Outcome(False, refused)
         return self.live_sim.place(obj, target, self._spot(obj, target))
+
+    def _open_gripper(self) -> Outcome:
+        held = self.live_sim.holding()
+        if held and self.catalog.spec(held).piece:  # a dropped piece lands off the pegs
+            return Outcome(False, "drops_piece")
+        return self.live_sim.open_gripper()
 
     def _game_rule(self, obj: str, target: str) -> str:
         """The rules of the Tower of Hanoi, which the instruction states: a piece goes only onto a peg

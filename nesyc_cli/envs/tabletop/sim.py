@@ -437,8 +437,8 @@ class Sim:
         here = self.ee()
         short = math.dist(here, [gx, gy, gz])
         if short > REACH:  # measured before the fingers close, not guessed from the catalogue
-            aside = math.hypot(here[0] - gx, here[1] - gy) > REACH
-            why = "too_wide" if self._top_contact(body) and not aside else "stalled"
+            from_above = here[2] - gz > math.hypot(here[0] - gx, here[1] - gy)  # not pushed aside
+            why = "too_wide" if self._top_contact(body) and from_above else "stalled"
             return self._release(Outcome(False, why, {"short_by": round(short, 4)}))
         peak = [0.0]
 

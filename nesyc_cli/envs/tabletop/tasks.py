@@ -168,22 +168,23 @@ def _hanoi_plan(catalog: Catalog, facts: set[str], goal: list[str], pegs: tuple)
         return []
     tower = [str(parse_atom(g).args[0]) for g in reversed(goal)]  # small, mid, large
     peg_list = list(pegs)
-    start = tuple(_peg_of(p, facts, peg_list) for p in tower)
-    if None in start:
+    found = [_peg_of(p, facts, peg_list) for p in tower]
+    if None in found:
         return []
+    start: tuple = tuple(found)
     target = tuple([str(parse_atom(goal[0]).args[1])] * len(tower))
     previous: dict[tuple, tuple | None] = {start: None}
     frontier = [start]
     while frontier and target not in previous:
         reached = []
-        for state in frontier:
-            for after in _moves(state, peg_list):
+        for here in frontier:
+            for after in _moves(here, peg_list):
                 if after not in previous:
-                    previous[after] = state
+                    previous[after] = here
                     reached.append(after)
         frontier = reached
     plan: list[str] = []
-    state = target if target in previous else None
+    state: tuple | None = target if target in previous else None
     while state is not None and (before := previous[state]) is not None:
         moved = next(i for i, (a, b) in enumerate(zip(before, state, strict=True)) if a != b)
         below = [i for i in range(moved + 1, len(tower)) if state[i] == state[moved]]

@@ -67,9 +67,11 @@ FAILURES = {
     "place": "The placement fails.",
     "move_to": "The move fails.",
     "rotate": "The rotation fails.",
+    "open_gripper": "The gripper stays closed.",
 }
 REASONS = {
     "covered": "Something lies on the {0}.",
+    "drops_piece": "The rules of the game forbid dropping a piece.",
     "hand_full": "The gripper is already holding something.",
     "dropped": "The {0} falls out of the gripper on the way.",
     "stalled": "The hand stops short of the {0}.",
