@@ -430,8 +430,11 @@ def test_seed_set_and_expert_rules_agree_with_the_physics():
     assert {"grasp(cardboard_box_1,power)", "grasp(paper_cup_1,power)"} <= failed
     assert any(a.startswith("grasp(wood_block_1,") for a in failed)
     rules = preconditions()
-    for step in steps:
-        if step["action_atom"].startswith("grasp("):
+    for step in steps:  # a hand stopped by a neighbour is the layout's doing, which no rule states
+        if (
+            step["action_atom"].startswith("grasp(")
+            and "The hand stops short" not in step["next_observation"]
+        ):
             assert admitted(rules, step) == step["affordance"], step["action_atom"]
 
 

@@ -389,6 +389,11 @@ class Sim:
                 return False
         return True
 
+    def _span(self, body: int, yaw: float) -> float:
+        """How far the body reaches along the fingers' closing direction (from its bounding box)."""
+        low, high = self.client.getAABB(body)
+        return abs((high[0] - low[0]) * math.sin(yaw)) + abs((high[1] - low[1]) * math.cos(yaw))
+
     def _top_contact(self, body: int) -> bool:
         """A finger rests on the body from above: it was too wide to get between the fingers."""
         return any(
@@ -437,8 +442,7 @@ class Sim:
         here = self.ee()
         short = math.dist(here, [gx, gy, gz])
         if short > REACH:  # measured before the fingers close, not guessed from the catalogue
-            from_above = here[2] - gz > math.hypot(here[0] - gx, here[1] - gy)  # not pushed aside
-            why = "too_wide" if self._top_contact(body) and from_above else "stalled"
+            why = "too_wide" if self._top_contact(body) and self._span(body, yaw) > self.gap() else "stalled"
             return self._release(Outcome(False, why, {"short_by": round(short, 4)}))
         peak = [0.0]
 
@@ -658,8 +662,9 @@ class Sim:
         ]
 
     def holding(self) -> str | None:
+        """The object both fingers press from the side (one resting on the fingertips is not held)."""
         for name, body in self.bodies.items():
-            if self.catalog.spec(name).movable and self.touches_both(body):
+            if self.catalog.spec(name).movable and self._side_contact(body):
                 return name
         return None
 
