@@ -60,6 +60,28 @@ def speed(
 
 TEXT_ENVS = ["household", "virtualhome", "crafting"]
 
+EXECUTOR = typer.Option(
+    "local",
+    "--executor",
+    help="Where sweep cells run: local (processes on this machine) or ray (pip install 'nesyc[ray]').",
+)
+ADDRESS = typer.Option(
+    None,
+    "--address",
+    metavar="ADDR",
+    help="Ray cluster address (ray://HOST:10001 or auto); default: start Ray here.",
+)
+WORKERS = typer.Option(
+    1, "--workers", "-j", min=1, help="Cells run at once (processes, or Ray CPUs when local)."
+)
+EXPERIENCES = typer.Option(
+    "complete",
+    "--experiences",
+    metavar="SET",
+    help="Seed experience set: complete, noisy or imperfect (experiences/ENV_SET.jsonl); "
+    "CLMASP gets expert rules of matching quality.",
+)
+
 
 @app.command("tasks")
 def tasks(
@@ -78,12 +100,19 @@ def tasks(
         help="Seeds per cell (more than run's 1 on purpose: the table's std is over seeds).",
     ),
     seed: int = options.SEED,
+    experiences: str = EXPERIENCES,
     output: str = typer.Option(
         None, "-o", "--output", metavar="FILE", help="Write the table rows (JSONL) here instead of stdout."
     ),
     tables: str = typer.Option(
-        "bench-tasks", "--tables", metavar="DIR", help="Folder for table1.json, table1.md and table1.png."
+        "bench-tasks",
+        "--tables",
+        metavar="DIR",
+        help="Results folder: table1.json, .md, .png, and cells/ (one JSON per finished run; reruns skip them).",
     ),
+    executor: str = EXECUTOR,
+    address: str = ADDRESS,
+    workers: int = WORKERS,
     verbose: int = options.VERBOSE,
     envs: str = typer.Option(None, "--envs", hidden=True, help="Old form: comma-separated --env."),
     settings: str = typer.Option(
@@ -94,15 +123,20 @@ def tasks(
 ) -> None:
     """Lay out the paper's Table 1 (SR/GC/Step ± std over seeds) and save JSON, markdown and a PNG chart.
 
-    A line per cell on stderr; -v adds a line per episode, -vv every step.
+    A line per table row on stderr; -v adds a line per episode, -vv every step (with --workers 1).
+    Each run seed of each row is a sweep cell kept in DIR/cells/: an interrupted sweep resumes.
 
     \b
       nesyc bench tasks --episodes 5 --seeds 3
       nesyc bench tasks --env household --setting high -m nesyc -m clmasp --tables results/ -o rows.jsonl
+      nesyc bench tasks --experiences noisy --workers 2 --tables results/
+      nesyc bench tasks --executor ray --address auto --tables results/
     """
     from pathlib import Path
 
     from nesyc_cli.bench import tasks
+    from nesyc_cli.bench.robustness import experience_file
+    from nesyc_cli.bench.sweep import Executor, SweepStats, record_invocation
     from nesyc_cli.console import info
     from nesyc_cli.formats.records import check_writable, dumps_jsonl, write_output
     from nesyc_cli.vocabulary import choose
@@ -111,10 +145,74 @@ def tasks(
     env = _split(envs) if envs else env
     setting = [choose(Setting, s, "setting") for s in _split(settings)] if settings else setting
     method = [choose(Method, m, "method") for m in _split(methods)] if methods else method
-    rows = tasks.run_table(env, setting, method, episodes, seeds, seed, say=info, verbosity=verbose)
-    for path in tasks.save(rows, Path(out or tables)):
+    for name in env:
+        experience_file(name, experiences)
+    run_on, stats, results = Executor(executor, workers, address), SweepStats(), Path(out or tables)
+    rows = tasks.run_table(
+        env, setting, method, episodes, seeds, seed, info, verbose, experiences, results, run_on, stats
+    )
+    for path in tasks.save(rows, results):
         info(f"wrote {path}")
+    record_invocation(results, "tasks", seed, stats, run_on)
+    info(f"cells: {stats.computed} run, {stats.skipped} kept from before; {stats.cpu_seconds:.1f} s CPU")
     info(tasks.markdown(rows))
+    write_output(output, dumps_jsonl(rows))
+
+
+@app.command("robustness")
+def robustness(
+    env: list[str] = typer.Option(TEXT_ENVS, "--env", help="Environment (repeatable)."),
+    setting: Setting = typer.Option(Setting.STATIC, "--setting", help="Setting of the runs."),
+    method: list[Method] = typer.Option(
+        list(Method), "--method", "-m", help="Method (repeatable; default all)."
+    ),
+    experiences: list[str] = typer.Option(
+        ["complete", "noisy", "imperfect"], "--experiences", metavar="SET", help="Seed sets (repeatable)."
+    ),
+    episodes: int = typer.Option(5, "--episodes", "-n", min=1, help="Episodes per seed and cell."),
+    seeds: int = typer.Option(
+        3, "--seeds", min=1, help="Seeds per row (more than run's 1 on purpose: the std is over seeds)."
+    ),
+    seed: int = options.SEED,
+    results: str = typer.Option(
+        "bench-results", "--results", metavar="DIR", help="Results folder: table2.*, cells/, runs.jsonl."
+    ),
+    executor: str = EXECUTOR,
+    address: str = ADDRESS,
+    workers: int = WORKERS,
+    output: str = typer.Option(
+        None, "-o", "--output", metavar="FILE", help="Write the table rows (JSONL) here instead of stdout."
+    ),
+) -> None:
+    """The paper's Table 2: SR/GC/Step on the complete, noisy and imperfect seed sets.
+
+    CLMASP gets the expert rules degraded the same way (see nesyc_cli/bench/robustness.py).
+
+    \b
+      nesyc bench robustness --episodes 5 --seeds 3 --results results/
+      nesyc bench robustness --env crafting -m nesyc -m clmasp -n 2 --seeds 1 --workers 2
+    """
+    from pathlib import Path
+
+    from nesyc_cli.bench import robustness, tasks
+    from nesyc_cli.bench.sweep import Executor, SweepStats, record_invocation
+    from nesyc_cli.console import info
+    from nesyc_cli.formats.records import check_writable, dumps_jsonl, write_output
+
+    check_writable(output)
+    for name in env:
+        for quality in experiences:
+            robustness.experience_file(name, quality)
+    run_on, stats, folder = Executor(executor, workers, address), SweepStats(), Path(results)
+    rows = []
+    for quality in experiences:
+        rows += tasks.run_table(
+            env, [setting], method, episodes, seeds, seed, info, 0, quality, folder, run_on, stats
+        )
+    for path in robustness.save(rows, folder):
+        info(f"wrote {path}")
+    record_invocation(folder, "robustness", seed, stats, run_on)
+    info(robustness.markdown(rows))
     write_output(output, dumps_jsonl(rows))
 
 
@@ -159,3 +257,212 @@ def goals(
 
 def _split(text: str) -> list[str]:
     return [t.strip() for t in text.split(",") if t.strip()]
+
+
+RESULTS = typer.Option(
+    "bench-results",
+    "--results",
+    metavar="DIR",
+    help="Results folder: NAME.json, .md, .png, cells/ (one JSON per finished cell; reruns skip them), runs.jsonl.",
+)
+HELD_OUT_HELP = (
+    "Static episodes to run the learned rules on, kept fixed (SR/GC); 0 skips the runs. Fewer than "
+    "run's 5 on purpose: each cell's point is its rules, the runs only check them."
+)
+
+
+def _finish(name: str, rows: list[dict], folder, seed: int, stats, run_on, output: str | None) -> None:
+    from nesyc_cli.bench.experiments import save_experiment
+    from nesyc_cli.bench.sweep import record_invocation
+    from nesyc_cli.console import info
+    from nesyc_cli.formats.records import dumps_jsonl, write_output
+
+    for path in save_experiment(name, rows, folder):
+        info(f"wrote {path}")
+    record_invocation(folder, name, seed, stats, run_on)
+    info(f"cells: {stats.computed} run, {stats.skipped} kept from before; {stats.cpu_seconds:.1f} s CPU")
+    info((folder / f"{name}.md").read_text(encoding="utf-8"))
+    write_output(output, dumps_jsonl(rows))
+
+
+def _setup(output: str | None, results: str, executor: str, workers: int, address: str | None):
+    from pathlib import Path
+
+    from nesyc_cli.bench.sweep import Executor, SweepStats
+    from nesyc_cli.formats.records import check_writable
+
+    check_writable(output)
+    return Path(results), Executor(executor, workers, address), SweepStats()
+
+
+@app.command("rule-quality")
+def rule_quality(
+    env: list[str] = typer.Option(TEXT_ENVS, "--env", help="Environment (repeatable)."),
+    llm: str = typer.Option(
+        None, "--llm", metavar="MODEL", help="Also the llm and hybrid generators with this litellm model."
+    ),
+    episodes: int = typer.Option(3, "--episodes", "-n", min=0, help=HELD_OUT_HELP),
+    seed: int = options.SEED,
+    results: str = RESULTS,
+    executor: str = EXECUTOR,
+    address: str = ADDRESS,
+    workers: int = WORKERS,
+    output: str = typer.Option(None, "-o", "--output", metavar="FILE", help="Write the rows (JSONL) here."),
+) -> None:
+    """Rule quality per generator (paper Table 3 and its appendix table): TP/FP/TN/FN, precision,
+    recall, F1, specificity, accuracy and HI on held-out examples, rule F1 against the true rules and
+    SR/GC, after the first interpretation step and after the last.
+
+    \b
+      nesyc bench rule-quality --results results/
+      nesyc bench rule-quality --env household --llm ollama/llama3 --workers 2
+    """
+    from nesyc_cli.bench import experiments
+
+    folder, run_on, stats = _setup(output, results, executor, workers, address)
+    rows = experiments.run_rule_quality(env, llm, episodes, seed, folder, run_on, stats)
+    _finish("rule_quality", rows, folder, seed, stats, run_on, output)
+
+
+@app.command("categories")
+def categories(
+    env: list[str] = typer.Option(TEXT_ENVS, "--env", help="Environment (repeatable)."),
+    llm: str = typer.Option(
+        None, "--llm", metavar="MODEL", help="Also the llm and hybrid generators with this litellm model."
+    ),
+    episodes: int = typer.Option(3, "--episodes", "-n", min=0, help=HELD_OUT_HELP),
+    seed: int = options.SEED,
+    results: str = RESULTS,
+    executor: str = EXECUTOR,
+    address: str = ADDRESS,
+    workers: int = WORKERS,
+    output: str = typer.Option(None, "-o", "--output", metavar="FILE", help="Write the rows (JSONL) here."),
+) -> None:
+    """Rule F1 per dynamics-predicate category (Attribute, Status, Spatiality; the paper's
+    tab:ana:cat and fig:ana:cat), initial (first step) against updated (last step). Shares its cells
+    with rule-quality.
+
+    \b
+      nesyc bench categories --results results/
+    """
+    from nesyc_cli.bench import experiments
+
+    folder, run_on, stats = _setup(output, results, executor, workers, address)
+    rows = experiments.run_rule_quality(env, llm, episodes, seed, folder, run_on, stats)
+    _finish("categories", rows, folder, seed, stats, run_on, output)
+
+
+@app.command("ablations")
+def ablations(
+    env: list[str] = typer.Option(TEXT_ENVS, "--env", help="Environment (repeatable)."),
+    experiences: list[str] = typer.Option(
+        ["complete", "noisy"], "--experiences", metavar="SET", help="Seed sets (repeatable)."
+    ),
+    episodes: int = typer.Option(3, "--episodes", "-n", min=0, help=HELD_OUT_HELP),
+    seed: int = options.SEED,
+    results: str = RESULTS,
+    executor: str = EXECUTOR,
+    address: str = ADDRESS,
+    workers: int = WORKERS,
+    output: str = typer.Option(None, "-o", "--output", metavar="FILE", help="Write the rows (JSONL) here."),
+) -> None:
+    """Ablations of the learner (paper Table 5's layout): without label repair, without the STRIPS
+    typing prior, the safe bias against the general one; rule quality and SR/GC of the fixed rules.
+
+    \b
+      nesyc bench ablations --results results/
+      nesyc bench ablations --env household --experiences noisy -n 5
+    """
+    from nesyc_cli.bench import experiments
+    from nesyc_cli.bench.robustness import experience_file
+
+    for name in env:
+        for quality in experiences:
+            experience_file(name, quality)
+    folder, run_on, stats = _setup(output, results, executor, workers, address)
+    rows = experiments.run_ablations(env, experiences, episodes, seed, folder, run_on, stats)
+    _finish("ablations", rows, folder, seed, stats, run_on, output)
+
+
+@app.command("scaling")
+def scaling(
+    env: list[str] = typer.Option(TEXT_ENVS, "--env", help="Environment (repeatable)."),
+    sizes: list[int] = typer.Option(
+        [25, 50, 100, 200, 400],
+        "--examples",
+        min=1,
+        help="Numbers of seed-set examples to learn from (repeatable).",
+    ),
+    seed: int = options.SEED,
+    results: str = RESULTS,
+    executor: str = EXECUTOR,
+    address: str = ADDRESS,
+    workers: int = WORKERS,
+    output: str = typer.Option(None, "-o", "--output", metavar="FILE", help="Write the rows (JSONL) here."),
+) -> None:
+    """Induction CPU time and rule quality against the number of examples (a table and a plot).
+
+    \b
+      nesyc bench scaling --results results/
+      nesyc bench scaling --env household --examples 50 --examples 200
+    """
+    from nesyc_cli.bench import experiments
+
+    folder, run_on, stats = _setup(output, results, executor, workers, address)
+    rows = experiments.run_scaling(env, sizes, seed, folder, run_on, stats)
+    _finish("scaling", rows, folder, seed, stats, run_on, output)
+
+
+@app.command("phases")
+def phases(
+    env: list[str] = typer.Option(TEXT_ENVS, "--env", help="Environment (repeatable)."),
+    count: int = typer.Option(8, "--phases", min=1, help="Phases per scenario (the paper has 8)."),
+    episodes: int = typer.Option(
+        2, "--episodes", "-n", min=1, help="Episodes per phase (fewer than run's 5 on purpose: 8 phases)."
+    ),
+    zero_shot: int = typer.Option(
+        3, "--zero-shot", min=0, help="Held-out static tasks for each phase's fixed rules; 0 skips them."
+    ),
+    held_out: int = typer.Option(
+        4, "--held-out", min=1, help="Held-out episodes whose examples the rule F1 is measured on."
+    ),
+    seed: int = options.SEED,
+    results: str = RESULTS,
+    executor: str = EXECUTOR,
+    address: str = ADDRESS,
+    workers: int = WORKERS,
+    output: str = typer.Option(None, "-o", "--output", metavar="FILE", help="Write the rows (JSONL) here."),
+) -> None:
+    """Continual phases: per phase SR/GC, zero-shot SR/GC on held-out tasks, rule F1 against the
+    phase's true rules and Δ; each phase's rules and diff as phases/ENV/phase_K.lp and .diff.
+
+    \b
+      nesyc bench phases --results results/
+      nesyc bench phases --env crafting --phases 4 -n 1 --workers 2
+    """
+    from nesyc_cli.bench import phases as scenario
+    from nesyc_cli.bench.sweep import Cell, record_invocation, run_sweep
+    from nesyc_cli.console import info
+    from nesyc_cli.formats.records import dumps_jsonl, write_output
+
+    folder, run_on, stats = _setup(output, results, executor, workers, address)
+    cells = [
+        Cell(
+            "phases",
+            {
+                "env": name,
+                "phases": count,
+                "episodes": episodes,
+                "zero_shot": zero_shot,
+                "held_out_examples": held_out,
+                "seed": seed,
+            },
+        )  # fmt: skip
+        for name in env
+    ]
+    rows = scenario.rows_of(run_sweep(cells, scenario.phases_cell, folder, run_on, stats), env)
+    for path in scenario.save(rows, folder):
+        info(f"wrote {path}")
+    record_invocation(folder, "phases", seed, stats, run_on)
+    info(scenario.markdown(rows))
+    write_output(output, dumps_jsonl({k: v for k, v in r.items() if k != "rule_file"} for r in rows))
