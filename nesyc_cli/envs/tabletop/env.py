@@ -18,6 +18,16 @@ from nesyc_cli.logic.terms import TermSyntaxError, parse_atom
 
 CHARSET = string.ascii_letters + string.digits + " .,:;!?'()_-"
 MAX_TEXT = 8192
+WALL = 0.005  # a receptacle's wall thickness (sim._receptacle)
+SPOT_MARGIN = 0.012
+SHIFTS = {"weaker_gripper": 0.4, "heavier": 2.0, "slippery": 0.3}  # factors on force, mass, friction
+SHIFT_TRIALS = 3  # changes tried out at most, each by running the expert's plan in the simulation
+SHIFT_ATTEMPTS, SHIFT_WAIT = 2, 2  # when none bites: steps until the next attempt, attempts at most
+SHIFT_WORDS = {
+    "weaker_gripper": "the gripper grows weaker",
+    "heavier": "an object grows heavier",
+    "slippery": "an object grows slippery",
+}  # room left between a placed object and a receptacle's wall
 DIRECTIONS = {"left": 1, "counterclockwise": 1, "anticlockwise": 1, "right": -1, "clockwise": -1}
 
 
@@ -27,7 +37,9 @@ class TabletopEnv(gym.Env):
     ## Description
     Options for reset: {"task": one of pick_place, clean_up, stack, hanoi}. Without it the task is drawn
     from the seed. Settings: static; low (objects are nudged or moved by someone during the episode);
-    high (new kinds of object, a very heavy block, perturbations and a goal change mid-episode).
+    high (new kinds of object, a very heavy block, perturbations, a goal change mid-episode, and one
+    unannounced change of dynamics that breaks the expert's plan: a weaker gripper, a heavier or a
+    slippery object; `info["bitten"]` says whether one was applied).
 
     ## Action Space
     `Text(200)`: a command equal to its atom, e.g. "grasp(red_cube_1,focus)" (the grip is one of
@@ -46,7 +58,10 @@ class TabletopEnv(gym.Env):
 
     ## Information
     `facts`, `statics`, `goal`, `instruction`, `success`, `action_atom`, `reference_plan` and
-    `reference_plan_atoms` (the same commands), `perturbations`, `seed`, and `task` (the task kind).
+    `reference_plan_atoms` (the same commands), `perturbations`, `seed`, and `task` (the task kind);
+    `goal_changes` (the goal atoms that did not hold when the task was set: GC is scored on them) and
+    `action_facts` (the facts right after the action, before any event of the step), `caption`
+    (the step's failure reason, event sentences and new task, for pictures).
     For scoring and tools only.
 
     ## Arguments
@@ -61,8 +76,8 @@ class TabletopEnv(gym.Env):
         task: str | None = None,
         max_steps: int = 40,
         render_mode: str | None = None,
-        width: int = 320,
-        height: int = 240,
+        width: int = 640,
+        height: int = 480,
     ):
         check_setting(setting)
         if task is not None and task not in TASKS:
@@ -104,6 +119,10 @@ class TabletopEnv(gym.Env):
         self._schedule()
         self.facts = self.sim.facts()
         self.pegs = self._pegs()
+        self._maybe_shift()
+        self.action_facts = set(self.facts)
+        self.goal_changes = [g for g in self.goal if g not in self.facts] or list(self.goal)
+        self.caption: dict = {"reason": "", "events": [], "new_task": None}
         self.plan = reference_plan(self.catalog, self.facts, self.goal, self.pegs)
         obs = text.first_observation(self.catalog, self.names, self.facts, self.statics)
         return f"{obs} Your task is to: {self.instruction}", self._info(True, None)
@@ -111,13 +130,21 @@ class TabletopEnv(gym.Env):
     def step(self, action):
         self.steps += 1
         atom, sentences, ok = self._act(str(action))
+        self.caption = {"reason": " ".join(sentences[1:]), "events": [], "new_task": None}
         before, self.facts = self.facts, self.live_sim.facts()
-        events = self._perturb()
-        if events:
-            sentences += events
-            self.facts = self.live_sim.facts()
         sentences += text.changes(before, self.facts)
-        sentences += self._maybe_change_goal()
+        self.action_facts = set(self.facts)
+        events = self._perturb(atom)
+        if events:  # after the action, on what it did not touch: its own sentences, then its own changes
+            before, self.facts = self.facts, self.live_sim.facts()
+            sentences += events + text.changes(before, self.facts)
+            self.caption["events"] = events
+        announced = self._maybe_change_goal()
+        self.caption["new_task"] = self.instruction if announced else None
+        sentences += announced
+        shift = self._maybe_shift()  # after a goal change, so that it bites the plan for the goal now
+        if shift:
+            self.caption["events"].append(f"(unannounced) {SHIFT_WORDS[shift['shift']]}")
         reached = all(g in self.facts for g in self.goal)
         truncated = not reached and self.steps >= self.max_steps
         return " ".join(sentences), float(reached), reached, truncated, self._info(ok, atom)
@@ -170,14 +197,38 @@ class TabletopEnv(gym.Env):
             and 0 < term.args[1] <= 360
         ):
             return lambda: self.live_sim.rotate(DIRECTIONS[args[0]] * term.args[1])
-        if term.name in ("open_gripper", "back_to_default_pose") and not args:
-            return getattr(self.live_sim, term.name)
+        if term.name == "open_gripper" and not args:
+            return self._open_gripper
+        if term.name == "back_to_default_pose" and not args:
+            return self.live_sim.back_to_default_pose
         return None
 
     def _place(self, obj: str, target: str) -> Outcome:
         if self.live_sim.holding() != obj:
             return Outcome(False, "not_held")
+        refused = self._game_rule(obj, target)
+        if refused:
+            return Outcome(False, refused)
         return self.live_sim.place(obj, target, self._spot(obj, target))
+
+    def _open_gripper(self) -> Outcome:
+        held = self.live_sim.holding()
+        if held and self.catalog.spec(held).piece:  # a dropped piece lands off the pegs
+            return Outcome(False, "drops_piece")
+        return self.live_sim.open_gripper()
+
+    def _game_rule(self, obj: str, target: str) -> str:
+        """The rules of the Tower of Hanoi, which the instruction states: a piece goes only onto a peg
+        or a larger piece. The referee refuses other moves before the arm moves."""
+        piece = self.catalog.spec(obj)
+        if not piece.piece:
+            return ""
+        onto = self.catalog.spec(target) if target != "table" else None
+        if onto is None or not (onto.kind == "peg" or onto.piece):
+            return "off_peg"
+        if onto.piece and onto.width < piece.width:
+            return "larger_on_smaller"
+        return ""
 
     def _check_place(self, obj: str, target: str) -> Outcome:
         facts = self.live_sim.facts()
@@ -193,10 +244,11 @@ class TabletopEnv(gym.Env):
         centre = self.live_sim.position(target)
         if not spec.receptacle:
             return float(centre[0]), float(centre[1])
-        quarter = [s / 4 for s in spec.size[:2]]
-        slots = [
-            (centre[0] + dx * quarter[0], centre[1] + dy * quarter[1]) for dx in (-1, 1) for dy in (-1, 1)
-        ]
+        # a spot in each corner that keeps the whole object clear of the walls
+        inside = min(spec.size[:2]) / 2 - WALL - SPOT_MARGIN
+        reach = min(min(spec.size[:2]) / 4, inside - self.catalog.spec(obj).footprint)
+        slots = [(centre[0] + dx * reach, centre[1] + dy * reach) for dx in (-1, 1) for dy in (-1, 1)]
+        slots = slots if reach > 0 else [(float(centre[0]), float(centre[1]))]
         others = [self.live_sim.position(n) for n in self.names if n != obj and self.catalog.spec(n).movable]
         return max(
             slots, key=lambda s: min((math.hypot(s[0] - o[0], s[1] - o[1]) for o in others), default=1.0)
@@ -222,24 +274,33 @@ class TabletopEnv(gym.Env):
     def _schedule(self) -> None:
         self.events: dict[int, str] = {}
         self.goal_change_step = None
+        self.shift_step: int | None = None
+        self.shift_attempts = 0
+        self.bitten = False
         if self.setting == "static":
             return
         for step in sorted(self.np_random.choice(np.arange(1, 9), size=2, replace=False)):
             self.events[int(step)] = "moved" if self.np_random.random() < 0.5 else "nudged"
         if self.setting == "high":
             self.goal_change_step = int(self.np_random.integers(2, 5))
+            self.shift_step = int(self.np_random.integers(0, 3))
 
-    def _perturb(self) -> list[str]:
+    def _perturb(self, atom: str | None) -> list[str]:
+        """Someone moves or nudges an object that stands alone on the table, never one the action
+        named or the one in the hand."""
         kind = self.events.get(self.steps)
         if kind is None:
             return []
+        named = {str(a) for a in parse_atom(atom).args} if atom else set()
         held = self.live_sim.holding()
         candidates = [
             n
             for n in self.names
             if self.catalog.spec(n).movable
             and n != held
+            and n not in named
             and f"clear({n})" in self.facts
+            and f"on({n},table)" in self.facts
             and self.catalog.spec(n).kind not in ("box",)
         ]
         if not candidates:
@@ -252,7 +313,7 @@ class TabletopEnv(gym.Env):
         else:
             angle = float(self.np_random.uniform(0, 2 * math.pi))
             x, y = pos[0] + 0.03 * math.cos(angle), pos[1] + 0.03 * math.sin(angle)
-            if not self._free(name, x, y) or f"on({name},table)" not in self.facts:
+            if not self._free(name, x, y):
                 x, y = pos[0], pos[1]
         self.live_sim.displace(name, float(x), float(y), yaw)
         self.perturbations.append(
@@ -263,6 +324,61 @@ class TabletopEnv(gym.Env):
             }
         )
         return [text.EVENTS[kind].format(text.say(name))]
+
+    def _maybe_shift(self) -> dict | None:
+        """From `shift_step` on, the high setting changes the world's dynamics once, as the paper's
+        RLBench variant does: a weaker gripper, a heavier object or a slippery one. A change is kept
+        only if it breaks the expert's fixed-rule plan (it bites); one that bites nothing waits."""
+        if self.shift_step is None or self.steps < self.shift_step or self.live_sim.holding():
+            return None
+        targets = [str(parse_atom(g).args[0]) for g in self.goal]
+        sturdy = [o for o in targets if self._shift_able(o)]  # so that some grip still does the task
+        options = [(k, o) for o in sturdy for k in ("heavier", "slippery")]
+        options += [("weaker_gripper", "")] if len(sturdy) == len(targets) else []
+        for index in self.np_random.permutation(len(options))[:SHIFT_TRIALS]:
+            kind, obj = options[int(index)]
+            undo = self._shift(kind, obj)
+            if not self._plan_works():
+                detail = {"shift": kind, **({"object": obj} if obj else {})}
+                self.perturbations.append(
+                    {"kind": "precondition_shift", "step": self.steps, "detail": detail}
+                )
+                self.shift_step, self.bitten = None, True
+                return detail
+            undo()
+        self.shift_attempts += 1
+        self.shift_step = self.steps + SHIFT_WAIT if self.shift_attempts < SHIFT_ATTEMPTS else None
+        return None
+
+    def _shift_able(self, obj: str) -> bool:
+        spec = self.catalog.spec(obj)
+        return spec.break_force is None and f"very_heavy({obj})" not in self.statics
+
+    def _shift(self, kind: str, obj: str):
+        """Apply a change of dynamics; returns what undoes it."""
+        sim = self.live_sim
+        if kind == "weaker_gripper":
+            sim.grip_scale = SHIFTS[kind]
+            return lambda: setattr(sim, "grip_scale", 1.0)
+        mass, friction = sim.dynamics(obj)
+        if kind == "heavier":
+            sim.set_dynamics(obj, mass=mass * SHIFTS[kind])
+        else:
+            sim.set_dynamics(obj, friction=friction * SHIFTS[kind])
+        return lambda: sim.set_dynamics(obj, mass=mass, friction=friction)
+
+    def _plan_works(self) -> bool:
+        """Try the expert's plan from here in the simulation, then put everything back."""
+        sim, watcher = self.live_sim, self.live_sim.watcher
+        plan = reference_plan(self.catalog, self.facts, self.goal, self.pegs)
+        saved, sim.watcher = sim.save(), None
+        try:
+            works = all(self._act(command)[2] for command in plan)
+            facts = sim.facts()
+            return works and all(g in facts for g in self.goal)
+        finally:
+            sim.restore(saved)
+            sim.watcher = watcher
 
     def _maybe_change_goal(self) -> list[str]:
         if self.goal_change_step != self.steps:
@@ -282,6 +398,7 @@ class TabletopEnv(gym.Env):
         obj = options[int(self.np_random.integers(len(options)))]
         receptacle = receptacles[int(self.np_random.integers(len(receptacles)))]
         self.goal = [f"in({obj},{receptacle})"]
+        self.goal_changes = [g for g in self.goal if g not in self.facts] or list(self.goal)
         self.instruction = self._instruction("pick_place", {"o": obj, "r": receptacle})
         self.pegs = None
         self.plan = reference_plan(self.catalog, self.facts, self.goal)
@@ -313,6 +430,9 @@ class TabletopEnv(gym.Env):
             "facts": sorted(self.facts),
             "statics": sorted(self.statics),
             "goal": list(self.goal),
+            "goal_changes": list(self.goal_changes),
+            "action_facts": sorted(self.action_facts),
+            "caption": dict(self.caption),
             "instruction": self.instruction,
             "success": ok,
             "action_atom": atom,
@@ -320,6 +440,7 @@ class TabletopEnv(gym.Env):
             "reference_plan_atoms": list(self.plan),
             "perturbations": [dict(p) for p in self.perturbations],
             "seed": self._seed,
+            "bitten": self.bitten,
             "task": self.scenario.task,
         }
 

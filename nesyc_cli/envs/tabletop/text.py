@@ -20,6 +20,7 @@ STATIC_GROUPS = [
     ("fragile", "fragile objects"),
     ("round", "round objects"),
     ("thin", "thin objects"),
+    ("piece", "pieces of the Tower of Hanoi"),
 ]
 GRIP_GROUPS = [
     ("gentle_grip", "gentle grips"),
@@ -34,6 +35,7 @@ ADDED = {
     "holding": "You are now holding the {0}.",
     "clear": "The {0} is now clear.",
     "broken": "The {0} is now broken.",
+    "tilted": "The {0} has now fallen over.",
     "gripper_above": "The gripper is now above the {0}.",
     "gripper_open": "The gripper is now open.",
     "at_home": "The arm is now in its default pose.",
@@ -45,6 +47,7 @@ REMOVED = {
     "holding": "You are no longer holding the {0}.",
     "clear": "The {0} is no longer clear.",
     "broken": "The {0} is no longer broken.",
+    "tilted": "The {0} is now upright.",
     "gripper_above": "The gripper is no longer above the {0}.",
     "gripper_open": "The gripper is now closed.",
     "at_home": "The arm has left its default pose.",
@@ -64,8 +67,16 @@ FAILURES = {
     "place": "The placement fails.",
     "move_to": "The move fails.",
     "rotate": "The rotation fails.",
+    "open_gripper": "The gripper stays closed.",
 }
 REASONS = {
+    "covered": "Something lies on the {0}.",
+    "drops_piece": "The rules of the game forbid dropping a piece.",
+    "hand_full": "The gripper is already holding something.",
+    "dropped": "The {0} falls out of the gripper on the way.",
+    "stalled": "The hand stops short of the {0}.",
+    "off_peg": "The rules of the game let the {0} go only onto a peg or a larger piece.",
+    "larger_on_smaller": "The rules of the game forbid putting the {0} on the smaller {1}.",
     "too_wide": "The {0} does not fit between the fingers.",
     "closes_on_nothing": "The fingers close on nothing.",
     "slips": "The {0} slips out of the gripper.",
@@ -106,6 +117,10 @@ def first_observation(catalog: Catalog, names: list[str], facts: set[str], stati
         members = [n for n in names if f"{cls}({n})" in statics]
         if members:
             out.append(f"The {label} are {listing(members)}.")
+    for a in names:
+        smaller = [b for b in names if f"smaller({a},{b})" in statics]
+        if smaller:
+            out.append(f"The {say(a)} is smaller than {listing(smaller)}.")
     out += _scene(names, facts)
     return " ".join(out)
 
@@ -125,7 +140,7 @@ def _scene(names: list[str], facts: set[str]) -> list[str]:
         if inside:
             out.append(f"In the {say(place)}, you see {listing(inside)}.")
     for atom in atoms:
-        if atom.name in ("holding", "broken", "gripper_above"):
+        if atom.name in ("holding", "broken", "gripper_above", "tilted"):
             out.append(ADDED[atom.name].format(*(say(str(x)) for x in atom.args)).replace(" now ", " "))
     clear = [str(a.args[0]) for a in atoms if a.name == "clear"]
     if clear:
