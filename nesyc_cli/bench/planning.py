@@ -15,6 +15,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from nesyc_cli.bench.problems import random_towers, tower_facts
+
 DOMAINS = ("blocksworld", "gripper")  # PDDL files shipped in envs/planning/
 
 
@@ -33,32 +35,11 @@ def domain_rules(name: str) -> str:
     return ground_truth.domain_rules(domain, sorted(domain.schemas), {}, [f"% ground truth of {name}"])
 
 
-def _towers(blocks: list[str], rng: random.Random) -> list[list[str]]:
-    order = blocks[:]
-    rng.shuffle(order)
-    towers: list[list[str]] = []
-    for b in order:
-        if towers and rng.random() < 0.6:
-            rng.choice(towers).append(b)
-        else:
-            towers.append([b])
-    return towers
-
-
-def _tower_facts(towers: list[list[str]]) -> list[str]:
-    facts = []
-    for tower in towers:
-        facts.append(f"ontable({tower[0]})")
-        facts += [f"on({upper},{lower})" for lower, upper in zip(tower, tower[1:], strict=False)]
-        facts.append(f"clear({tower[-1]})")
-    return facts
-
-
 def blocksworld_task(n: int, rng: random.Random) -> dict:
     """A random blocksworld task: state, statics, goal (the full goal towers' on/ontable atoms)."""
     blocks = [f"b{i}" for i in range(n)]
-    state = sorted(_tower_facts(_towers(blocks, rng)) + ["handempty"])
-    goal = sorted(a for a in _tower_facts(_towers(blocks, rng)) if a.startswith("on("))
+    state = sorted(tower_facts(random_towers(blocks, rng)) + ["handempty"])
+    goal = sorted(a for a in tower_facts(random_towers(blocks, rng)) if a.startswith("on("))
     if set(goal) <= set(state) or not goal:
         return blocksworld_task(n, rng)
     return {

@@ -21,7 +21,8 @@ class Generated:
     problem: Problem
 
 
-def _towers(blocks: list[str], rng: random.Random) -> list[list[str]]:
+def random_towers(blocks: list[str], rng: random.Random) -> list[list[str]]:
+    """The blocks shuffled into towers, bottom first."""
     order = blocks[:]
     rng.shuffle(order)
     towers: list[list[str]] = []
@@ -33,12 +34,13 @@ def _towers(blocks: list[str], rng: random.Random) -> list[list[str]]:
     return towers
 
 
-def _tower_facts(towers: list[list[str]]) -> set[str]:
-    facts = set()
+def tower_facts(towers: list[list[str]]) -> list[str]:
+    """Blocksworld facts of the towers: ontable, on and clear."""
+    facts = []
     for tower in towers:
-        facts.add(f"ontable({tower[0]})")
-        facts.update(f"on({upper},{lower})" for lower, upper in zip(tower, tower[1:], strict=False))
-        facts.add(f"clear({tower[-1]})")
+        facts.append(f"ontable({tower[0]})")
+        facts += [f"on({upper},{lower})" for lower, upper in zip(tower, tower[1:], strict=False)]
+        facts.append(f"clear({tower[-1]})")
     return facts
 
 
@@ -46,8 +48,8 @@ def blocksworld(n: int, rng: random.Random) -> Generated:
     """n blocks in random towers, to be rebuilt into other random towers (the goal's on/2 atoms)."""
     blocks = [f"b{i}" for i in range(n)]
     while True:
-        init = _tower_facts(_towers(blocks, rng)) | {"handempty"}
-        goal = sorted(a for a in _tower_facts(_towers(blocks, rng)) if a.startswith("on("))
+        init = {*tower_facts(random_towers(blocks, rng)), "handempty"}
+        goal = sorted(a for a in tower_facts(random_towers(blocks, rng)) if a.startswith("on("))
         if goal and not set(goal) <= init:
             break
     return Generated(
