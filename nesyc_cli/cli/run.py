@@ -181,7 +181,7 @@ def run(
     usage = report_usage(client)
     if as_json:
         payload = {"summary": summary, "episodes": [e.to_json() for e in report.episodes]}
-        write_output(None, json.dumps({**payload, "llm": usage} if usage else payload) + "\n")
+        write_output(None, json.dumps({**payload, "llm": usage}) + "\n")  # null without a model
 
 
 def _render(report, directory: str, setting: str) -> None:
