@@ -74,6 +74,8 @@ def speed(
 
 
 TEXT_ENVS = ["household", "virtualhome", "crafting"]
+ENVS = typer.Option(TEXT_ENVS, "--env", help="Environment (repeatable).")
+ROWS_OUTPUT = typer.Option(None, "-o", "--output", metavar="FILE", help="Write the rows (JSONL) here.")
 
 EXECUTOR = typer.Option(
     "local",
@@ -100,7 +102,7 @@ EXPERIENCES = typer.Option(
 
 @app.command("tasks")
 def tasks(
-    env: list[str] = typer.Option(TEXT_ENVS, "--env", help="Environment (repeatable)."),
+    env: list[str] = ENVS,
     setting: list[Setting] = typer.Option(
         list(Setting), "--setting", help="Setting (repeatable; default all)."
     ),
@@ -204,7 +206,7 @@ def tasks(
 
 @app.command("robustness")
 def robustness(
-    env: list[str] = typer.Option(TEXT_ENVS, "--env", help="Environment (repeatable)."),
+    env: list[str] = ENVS,
     setting: Setting = typer.Option(Setting.STATIC, "--setting", help="Setting of the runs."),
     method: list[Method] = typer.Option(
         list(OFFLINE_METHODS),
@@ -264,7 +266,7 @@ def robustness(
 
 @app.command("goals")
 def goals(
-    env: list[str] = typer.Option(TEXT_ENVS, "--env", help="Environment (repeatable)."),
+    env: list[str] = ENVS,
     scenes: int = typer.Option(
         20, "--scenes", min=1, help="Generated scenes per env (a task per task type)."
     ),
@@ -317,6 +319,10 @@ HELD_OUT_HELP = (
     "Static episodes to run the learned rules on, kept fixed (SR/GC); 0 skips the runs. Fewer than "
     "run's 5 on purpose: each cell's point is its rules, the runs only check them."
 )
+HELD_OUT_EPISODES = typer.Option(3, "--episodes", "-n", min=0, help=HELD_OUT_HELP)
+GENERATOR_MODEL = typer.Option(
+    None, "--llm", metavar="MODEL", help="Also the llm and hybrid generators with this litellm model."
+)
 
 
 def _finish(name: str, rows: list[dict], folder, seed: int, stats, run_on, output: str | None) -> None:
@@ -345,17 +351,15 @@ def _setup(output: str | None, results: str, executor: str, workers: int, addres
 
 @app.command("rule-quality")
 def rule_quality(
-    env: list[str] = typer.Option(TEXT_ENVS, "--env", help="Environment (repeatable)."),
-    llm: str = typer.Option(
-        None, "--llm", metavar="MODEL", help="Also the llm and hybrid generators with this litellm model."
-    ),
-    episodes: int = typer.Option(3, "--episodes", "-n", min=0, help=HELD_OUT_HELP),
+    env: list[str] = ENVS,
+    llm: str = GENERATOR_MODEL,
+    episodes: int = HELD_OUT_EPISODES,
     seed: int = options.SEED,
     results: str = RESULTS,
     executor: str = EXECUTOR,
     address: str = ADDRESS,
     workers: int = WORKERS,
-    output: str = typer.Option(None, "-o", "--output", metavar="FILE", help="Write the rows (JSONL) here."),
+    output: str = ROWS_OUTPUT,
 ) -> None:
     """Rule quality per generator (paper Table 3 and its appendix table): TP/FP/TN/FN, precision,
     recall, F1, specificity, accuracy and HI on held-out examples, rule F1 against the true rules and
@@ -374,17 +378,15 @@ def rule_quality(
 
 @app.command("categories")
 def categories(
-    env: list[str] = typer.Option(TEXT_ENVS, "--env", help="Environment (repeatable)."),
-    llm: str = typer.Option(
-        None, "--llm", metavar="MODEL", help="Also the llm and hybrid generators with this litellm model."
-    ),
-    episodes: int = typer.Option(3, "--episodes", "-n", min=0, help=HELD_OUT_HELP),
+    env: list[str] = ENVS,
+    llm: str = GENERATOR_MODEL,
+    episodes: int = HELD_OUT_EPISODES,
     seed: int = options.SEED,
     results: str = RESULTS,
     executor: str = EXECUTOR,
     address: str = ADDRESS,
     workers: int = WORKERS,
-    output: str = typer.Option(None, "-o", "--output", metavar="FILE", help="Write the rows (JSONL) here."),
+    output: str = ROWS_OUTPUT,
 ) -> None:
     """Rule F1 per dynamics-predicate category (Attribute, Status, Spatiality; the paper's
     tab:ana:cat and fig:ana:cat), initial (first step) against updated (last step). Shares its cells
@@ -402,17 +404,17 @@ def categories(
 
 @app.command("ablations")
 def ablations(
-    env: list[str] = typer.Option(TEXT_ENVS, "--env", help="Environment (repeatable)."),
+    env: list[str] = ENVS,
     experiences: list[str] = typer.Option(
         ["complete", "noisy"], "--experiences", metavar="SET", help="Seed sets (repeatable)."
     ),
-    episodes: int = typer.Option(3, "--episodes", "-n", min=0, help=HELD_OUT_HELP),
+    episodes: int = HELD_OUT_EPISODES,
     seed: int = options.SEED,
     results: str = RESULTS,
     executor: str = EXECUTOR,
     address: str = ADDRESS,
     workers: int = WORKERS,
-    output: str = typer.Option(None, "-o", "--output", metavar="FILE", help="Write the rows (JSONL) here."),
+    output: str = ROWS_OUTPUT,
 ) -> None:
     """Ablations of the learner (paper Table 5's layout): without label repair, without the STRIPS
     typing prior, the safe bias against the general one; rule quality and SR/GC of the fixed rules.
@@ -434,7 +436,7 @@ def ablations(
 
 @app.command("scaling")
 def scaling(
-    env: list[str] = typer.Option(TEXT_ENVS, "--env", help="Environment (repeatable)."),
+    env: list[str] = ENVS,
     sizes: list[int] = typer.Option(
         [25, 50, 100, 200, 400],
         "--examples",
@@ -446,7 +448,7 @@ def scaling(
     executor: str = EXECUTOR,
     address: str = ADDRESS,
     workers: int = WORKERS,
-    output: str = typer.Option(None, "-o", "--output", metavar="FILE", help="Write the rows (JSONL) here."),
+    output: str = ROWS_OUTPUT,
 ) -> None:
     """Induction CPU time and rule quality against the number of examples (a table and a plot).
 
@@ -463,7 +465,7 @@ def scaling(
 
 @app.command("phases")
 def phases(
-    env: list[str] = typer.Option(TEXT_ENVS, "--env", help="Environment (repeatable)."),
+    env: list[str] = ENVS,
     count: int = typer.Option(8, "--phases", min=1, help="Phases per scenario (the paper has 8)."),
     episodes: int = typer.Option(
         2, "--episodes", "-n", min=1, help="Episodes per phase (fewer than run's 5 on purpose: 8 phases)."
@@ -479,7 +481,7 @@ def phases(
     executor: str = EXECUTOR,
     address: str = ADDRESS,
     workers: int = WORKERS,
-    output: str = typer.Option(None, "-o", "--output", metavar="FILE", help="Write the rows (JSONL) here."),
+    output: str = ROWS_OUTPUT,
 ) -> None:
     """Continual phases: per phase SR/GC, zero-shot SR/GC on held-out tasks, rule F1 against the
     phase's true rules and Δ; each phase's rules and diff as phases/ENV/phase_K.lp and .diff.
