@@ -142,10 +142,11 @@ def test_bench_tasks_saves_json_markdown_and_a_chart(runner, tmp_path):
     assert result.exit_code == 0, result.stderr
     assert result.stdout == ""
     rows = [json.loads(line) for line in rows_file.read_text().splitlines()]
-    assert [(r["env"], r["setting"], r["method"], r["episodes"]) for r in rows] == [
-        ("crafting", "static", "clmasp", 1)
+    assert [(r["env"], r["observability"], r["setting"], r["method"], r["episodes"]) for r in rows] == [
+        ("crafting", "partial", "static", "clmasp", 1)  # Table 1 is the paper's POMDP unless told
     ]
     assert json.loads((tmp_path / "table1.json").read_text()) == rows
+    assert "### crafting, partial observability" in (tmp_path / "table1.md").read_text()
     assert "| clmasp |" in (tmp_path / "table1.md").read_text()
     assert (tmp_path / "table1.png").read_bytes()[:4] == b"\x89PNG"
 

@@ -76,3 +76,22 @@ def test_ray_gives_the_results_of_local_processes(tmp_path):
     there = run_sweep(cells, quality_cell, tmp_path / "ray", Executor("ray", 2))
     assert [r.pop("timings") and r for r in here] == [r.pop("timings") and r for r in there]
     assert here[0]["rule_file"] != here[1]["rule_file"]
+
+
+def test_bench_tasks_cells_and_rows_are_keyed_by_observability(tmp_path):
+    rows = tasks.run_table(
+        ["crafting"], ["static"], ["clmasp"], 1, 1, 0, results=tmp_path, observability=("full", "partial")
+    )
+    assert [r["observability"] for r in rows] == ["full", "partial"]
+    kept = sorted(params["observability"] for params, _ in _results(tmp_path).values())
+    assert kept == ["full", "partial"]
+    text = tasks.markdown(rows)
+    assert text.index("### crafting, full observability") < text.index("### crafting, partial observability")
+
+
+def test_bench_tasks_refuses_partial_observability_where_no_env_has_it(tmp_path):
+    message = "--observability partial works with household, virtualhome and crafting, not tabletop"
+    with pytest.raises(UsageError, match=message):
+        tasks.run_table(
+            ["tabletop"], ["static"], ["clmasp"], 1, 1, 0, results=tmp_path, observability=["partial"]
+        )

@@ -219,15 +219,17 @@ def _usage(client) -> tuple[int, int, int]:
     return client.requests, client.tokens_in, client.tokens_out
 
 
+def check_observability(env_name: str, observability: str) -> None:
+    choose(Observability, observability, "observability")
+    if observability == Observability.PARTIAL and (env_name == "tabletop" or env_name.startswith("pddl:")):
+        raise UsageError(
+            f"--observability partial works with household, virtualhome and crafting, not {env_name}"
+        )
+
+
 def _observability(config: RunConfig) -> dict:
     """The env's kwarg; partial observability is the agent's to know too (it then plans its search)."""
-    choose(Observability, config.observability, "observability")
-    if config.observability == Observability.PARTIAL and (
-        config.env == "tabletop" or config.env.startswith("pddl:")
-    ):
-        raise UsageError(
-            f"--observability partial works with household, virtualhome and crafting, not {config.env}"
-        )
+    check_observability(config.env, config.observability)
     config.agent.partial = config.observability == Observability.PARTIAL
     return {"observability": config.observability} if config.agent.partial else {}
 

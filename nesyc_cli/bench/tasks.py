@@ -9,8 +9,13 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 
 from nesyc_cli.bench.sweep import Cell, Executor, SweepStats, run_sweep
+from nesyc_cli.vocabulary import Observability
 
 METRICS = (("sr", "SR"), ("gc", "GC"), ("step", "Step"))
+STEP_LEGEND = (
+    "SR: episodes whose goal holds (%); GC: goal conditions met (%); Step: the share of the reference "
+    "action sequence matched from the start, as the paper defines it (%); mean ± std over seeds."
+)
 
 
 def run_table(
@@ -27,27 +32,37 @@ def run_table(
     executor: Executor | None = None,
     stats: SweepStats | None = None,
     llm: dict | None = None,
+    observability: Sequence[str] = (Observability.FULL,),
 ) -> list[dict]:
-    """One row per env, setting and method, from a sweep cell per run seed (kept under `results`, so a
-    rerun resumes); `say` gets a line per row, and the agent's lines up to `verbosity` (1: a line per
+    """One row per env, observability, setting and method, from a sweep cell per run seed (kept under
+    `results`, so a rerun resumes); `say` gets a line per row, and the agent's lines up to `verbosity` (1: a line per
     episode, 2: every step) when the cells run in this process. `llm` (the `LLMConfig` fields model,
     api_base, use_cache, max_calls) is the model of the methods that act with one; only their cells
     carry it, so the others' cells stay as they were."""
-    from nesyc_cli.agent.runner import summarise
+    from nesyc_cli.agent.runner import check_observability, summarise
     from nesyc_cli.baselines import check_model, needs_model
     from nesyc_cli.bench.goal_parse import accuracy
 
     say = say or (lambda _m: None)
     for method in methods:
         check_model(method, llm)
-    grid = [(env, setting, method) for env in envs for setting in settings for method in methods]
+    for env in envs:
+        for view in observability:
+            check_observability(env, view)
+    grid = [
+        (env, view, setting, method)
+        for env in envs
+        for view in observability
+        for setting in settings
+        for method in methods
+    ]
     cells = [
         Cell(
             "tasks",
-            cell_params(env, setting, method, episodes, s, experiences)
+            cell_params(env, setting, method, episodes, s, experiences, view)
             | ({"llm": llm} if llm and needs_model(method) else {}),
         )
-        for env, setting, method in grid
+        for env, view, setting, method in grid
         for s in range(seed, seed + seeds)
     ]
     function = functools.partial(task_cell, verbosity=verbosity) if verbosity else task_cell
@@ -57,20 +72,30 @@ def run_table(
     for env in envs:
         goal_parse = {part: {k: r[k] for k in ("accuracy", "total")} for part, r in accuracy(env).items()}
         say(f"== {env}: goal parse {describe_goal_parse(goal_parse)}")
-        for setting, method in [(s, m) for e, s, m in grid if e == env]:
-            mine = [r for c, r in zip(cells, done, strict=True) if _in_row(c.params, env, setting, method)]
+        for view, setting, method in [(v, s, m) for e, v, s, m in grid if e == env]:
+            row_key = (env, str(view), str(setting), str(method))
+            mine = [r for c, r in zip(cells, done, strict=True) if _row_key(c.params) == row_key]
             merged = [{**m, "seed_group": g} for g, r in enumerate(mine) for m in r["episodes"]]
             row = summarise(env, setting, method, list(range(seed, seed + seeds)), merged)
-            rows.append({**row, "experiences": experiences, "goal_parse": goal_parse})
+            row |= {"observability": str(view), "experiences": experiences, "goal_parse": goal_parse}
+            rows.append(row)
             say(
-                f"== {env} / {setting} / {method}: SR {row['sr']['mean']:.1f}±{row['sr']['std']:.1f}  "
+                f"== {env} / {view} / {setting} / {method}: SR {row['sr']['mean']:.1f}±{row['sr']['std']:.1f}  "
                 f"GC {row['gc']['mean']:.1f}  Step {row['step']['mean']:.1f}  refinements "
                 f"{row['refinements']}  bite rate {row['bite_rate']:.2f}"
             )
     return rows
 
 
-def cell_params(env: str, setting: str, method: str, episodes: int, seed: int, experiences: str) -> dict:
+def cell_params(
+    env: str,
+    setting: str,
+    method: str,
+    episodes: int,
+    seed: int,
+    experiences: str,
+    observability: str = Observability.FULL,
+) -> dict:
     return {
         "env": env,
         "setting": str(setting),
@@ -78,11 +103,12 @@ def cell_params(env: str, setting: str, method: str, episodes: int, seed: int, e
         "experiences": experiences,
         "episodes": episodes,
         "seed": seed,
+        "observability": str(observability),
     }
 
 
-def _in_row(params: dict, env: str, setting: str, method: str) -> bool:
-    return (params["env"], params["setting"], params["method"]) == (env, str(setting), str(method))
+def _row_key(params: dict) -> tuple[str, str, str, str]:
+    return params["env"], params["observability"], params["setting"], params["method"]
 
 
 def task_cell(params: dict, verbosity: int = 0) -> dict:
@@ -108,6 +134,7 @@ def task_cell(params: dict, verbosity: int = 0) -> dict:
             experiences=experience_file(env, quality),
             rules=rules,
             agent=AgentConfig(method=params["method"]),
+            observability=params["observability"],
         )
         client = None
         if "llm" in params:
@@ -128,32 +155,36 @@ def describe_goal_parse(goal_parse: dict) -> str:
     return ", ".join(reversed(parts)) or "(no paraphrase bank)"
 
 
+def _sections(rows: list[dict]) -> dict[tuple[str, str], list[dict]]:
+    """The rows of each env and observability, in order; rows from before observability was a key are
+    full observability's."""
+    out: dict[tuple[str, str], list[dict]] = {}
+    for r in rows:
+        out.setdefault((r["env"], r.get("observability", Observability.FULL)), []).append(r)
+    return out
+
+
 def markdown(rows: list[dict]) -> str:
     out = []
-    for env in dict.fromkeys(r["env"] for r in rows):
-        settings = list(dict.fromkeys(r["setting"] for r in rows if r["env"] == env))
-        out.append(f"### {env}\n")
+    for (env, view), section in _sections(rows).items():
+        settings = list(dict.fromkeys(r["setting"] for r in section))
+        out.append(f"### {env}, {view} observability\n")
         out.append(
             "| Method | " + " | ".join(f"{s} {label}" for s in settings for _, label in METRICS) + " |"
         )
         out.append("|---|" + "---|" * (len(settings) * len(METRICS)))
-        for method in dict.fromkeys(r["method"] for r in rows if r["env"] == env):
+        for method in dict.fromkeys(r["method"] for r in section):
             cells = []
             for s in settings:
-                row = next(
-                    (r for r in rows if (r["env"], r["setting"], r["method"]) == (env, s, method)), None
-                )
+                row = next((r for r in section if (r["setting"], r["method"]) == (s, method)), None)
                 cells += [f"{row[k]['mean']:.1f} ± {row[k]['std']:.1f}" if row else "-" for k, _ in METRICS]
             out.append(f"| {method} | " + " | ".join(cells) + " |")
-        goal_parse = next((r["goal_parse"] for r in rows if r["env"] == env and "goal_parse" in r), None)
+        out.append(f"\n{STEP_LEGEND}")
+        goal_parse = next((r["goal_parse"] for r in section if "goal_parse" in r), None)
         if goal_parse:
             out.append(f"\nGoal-parse accuracy (offline, exact goal): {describe_goal_parse(goal_parse)}")
         out.append("")
-        bites = [
-            f"{r['setting']} {r['method']} {r['bite_rate']:.2f}"
-            for r in rows
-            if r["env"] == env and "bite_rate" in r
-        ]
+        bites = [f"{r['setting']} {r['method']} {r['bite_rate']:.2f}" for r in section if "bite_rate" in r]
         if bites:
             out.append(
                 "Bite rate (share of episodes where a rule shift broke the fixed-rule plan): "
@@ -169,10 +200,9 @@ def chart(rows: list[dict], path: Path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    envs = list(dict.fromkeys(r["env"] for r in rows))
-    fig, axes = plt.subplots(1, len(envs), figsize=(5 * len(envs), 3.6), squeeze=False)
-    for ax, env in zip(axes[0], envs, strict=True):
-        subset = [r for r in rows if r["env"] == env]
+    sections = _sections(rows)
+    fig, axes = plt.subplots(1, len(sections), figsize=(5 * len(sections), 3.6), squeeze=False)
+    for ax, ((env, view), subset) in zip(axes[0], sections.items(), strict=True):
         settings = list(dict.fromkeys(r["setting"] for r in subset))
         methods = list(dict.fromkeys(r["method"] for r in subset))
         width = 0.8 / max(len(methods), 1)
@@ -195,7 +225,7 @@ def chart(rows: list[dict], path: Path) -> None:
             )
         ax.set_xticks([x + width * (len(methods) - 1) / 2 for x in range(len(settings))], settings)
         ax.set_ylim(0, 100)
-        ax.set_title(env)
+        ax.set_title(f"{env}, {view} observability")
         ax.set_ylabel("SR (%)")
     handles, labels = axes[0][0].get_legend_handles_labels()
     fig.legend(handles, labels, loc="upper center", ncol=len(labels), frameon=False)

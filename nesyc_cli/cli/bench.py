@@ -9,7 +9,7 @@ import typer
 
 from nesyc_cli.bench import SPEED_ENTRIES, SpeedOptions
 from nesyc_cli.cli import options
-from nesyc_cli.vocabulary import OFFLINE_METHODS, Method, Setting
+from nesyc_cli.vocabulary import OFFLINE_METHODS, Method, Observability, Setting
 
 app = typer.Typer(no_args_is_help=True, help="Benchmarks: speed ratios from one run, and task tables.")
 
@@ -112,6 +112,12 @@ def tasks(
         "-m",
         help="Method (repeatable; default nesyc, clmasp and norefine, and with --llm every method).",
     ),
+    observability: list[Observability] = typer.Option(
+        [Observability.PARTIAL],
+        "--observability",
+        help="Observability (repeatable): partial (default, the paper's POMDP: only what is in view, "
+        "so the agent searches) or full (every observation says the whole state).",
+    ),
     episodes: int = typer.Option(5, "--episodes", "-n", min=1, help="Episodes per seed and cell."),
     seeds: int = typer.Option(
         3,
@@ -157,6 +163,7 @@ def tasks(
 
     \b
       nesyc bench tasks --episodes 5 --seeds 3
+      nesyc bench tasks --observability partial --observability full --tables results/
       nesyc bench tasks --env household --setting high -m nesyc -m clmasp --tables results/ -o rows.jsonl
       nesyc bench tasks --env household --setting static --methods react,autogen,nesyc --llm openai/gpt-4o
       nesyc bench tasks --experiences noisy --workers 2 --tables results/
@@ -195,6 +202,7 @@ def tasks(
         run_on,
         stats,
         llm=model if llm else None,
+        observability=observability,
     )
     for path in tasks.save(rows, results):
         info(f"wrote {path}")
