@@ -402,16 +402,26 @@ class Agent:
 
     def _plan_assuming(self, episode: EpisodeState, tabu: set[str]) -> planner.PlanResult | None:
         """A plan under the first assumption about where the lost goal things are that admits one, cut
-        before its first action on a lost thing: only what is seen may be acted on. A plan that starts
-        with such an action where the thing is assumed means the agent cannot see it there: it tries to
-        uncover the place, else gives it up for now and tries the next assumption. One that starts
-        with it elsewhere (the rules let the agent act from afar) is replaced by a plan to go there."""
+        before its first action on a lost thing: only what is seen may be acted on. Standing at a place
+        where a thing is assumed, the agent cannot see it there: it tries to uncover the place first
+        (whatever the plan would do next), else gives it up for now and tries the next assumption. A
+        plan that starts with an action on the thing from afar (the rules allow it) is replaced by a
+        plan to go where it is assumed."""
         search = episode.search
         assert search is not None
         program = _without(self.rules, tabu)
         for _ in range(ASSUMPTION_ROUNDS):
             lost = set(search.lost(episode.goal, episode.state, episode.statics))
             for assumption in search.assumptions(episode.goal, episode.state, episode.statics):
+                here = search.places_here(assumption.places, episode.state)
+                if here:
+                    # standing where it assumes a lost thing and not seeing it: look inside, or give up
+                    uncover = self._uncover(episode, here, tabu)
+                    if uncover is not None:
+                        self.say(STEPS, f"  cannot see in here; uncovering it: {uncover}")
+                        return planner.PlanResult([uncover], 1, 0.0)
+                    search.give_up(assumption.at(here))
+                    break
                 result = planner.plan(
                     program,
                     episode.state | assumption.fluents,
@@ -423,20 +433,13 @@ class Agent:
                 if not result.found or not result.actions:
                     continue  # no plan, or the assumption alone meets the goal: nothing to go and see
                 blind = next((i for i, a in enumerate(result.actions) if named_constants([a]) & lost), None)
-                if blind == 0 and not search.at_any(assumption.places, episode.state):
+                if blind == 0:
                     # the rules let it act on the thing from afar: go where it is assumed, and look
                     there = self._plan_to(episode, tabu, search.goals_at(assumption.places, episode.state))
                     if there is not None:
                         self.say(STEPS, f"  searching, assuming {assumption.text}")
                         return there
                     blind = 1  # nowhere to go: test the rules that allow it
-                if blind == 0:
-                    uncover = self._uncover(episode, assumption.places, tabu)
-                    if uncover is not None:
-                        self.say(STEPS, f"  cannot see in there; uncovering it: {uncover}")
-                        return planner.PlanResult([uncover], 1, 0.0)
-                    search.give_up(assumption)
-                    break
                 self.say(STEPS, f"  searching, assuming {assumption.text}")
                 result.actions = result.actions[:blind]
                 return result

@@ -210,8 +210,8 @@ class Search:
     def _here(self, place: str, state: set[str]) -> bool:
         return any(f"{q}({place})" in state for q in self.senses.position)
 
-    def at_any(self, places: Iterable[str], state: set[str]) -> bool:
-        return any(self._here(p, state) for p in places)
+    def places_here(self, places: Iterable[str], state: set[str]) -> set[str]:
+        return {p for p in places if self._here(p, state)}
 
 
 @dataclass(frozen=True)
@@ -226,6 +226,10 @@ class Assumption:
     @property
     def places(self) -> set[str]:
         return {_split(f)[1][1] for f in self.fluents}
+
+    def at(self, places: set[str]) -> Assumption:
+        """The part of the assumption that puts things at these places."""
+        return Assumption(frozenset(f for f in self.fluents if _split(f)[1][1] in places), frozenset())
 
 
 def _inside(predicate: str, fact: str) -> str | None:
