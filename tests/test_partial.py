@@ -215,3 +215,26 @@ def test_what_a_closure_shows_is_revealed_and_what_the_rules_predict_is_an_effec
 def test_the_agent_searches_in_every_text_env(name):
     report = run(RunConfig(name, "static", 5, observability="partial"))
     assert [r.success for r in report.episodes] == [True] * 5
+
+
+def test_standing_where_a_lost_thing_is_assumed_the_agent_looks_in_before_anything_else():
+    # the goal is met under the assumption once the robot is at the sink: a plan that goes there at
+    # once would leave the closed drawer unseen, then come back to it for ever
+    from nesyc_cli.agent.agent import Agent, EpisodeState
+    from nesyc_cli.agent.search import Priors, Search
+    from nesyc_cli.envs.ground_truth import expert_rules
+
+    agent = Agent(
+        "household", expert_rules("household", "static", 0), [], AgentConfig("clmasp", partial=True)
+    )
+    search = Search(agent.senses, Priors.of(agent.senses, []))
+    statics = {"receptacle(drawer_3)", "openable(drawer_3)", "receptacle(sink_basin_1)"}
+    state = {"robot_at(drawer_3)", "is_closed(drawer_3)"}
+    search.observe({"at(_,sink_basin_1)"}, state, state)  # seen to hold nothing
+    goal = ["at(mug_1,drawer_3)", "robot_at(sink_basin_1)"]
+    episode = EpisodeState("e", 0, "", "", state, statics, goal, [], {}, 0.0, 0, search=search)
+    assert agent.plan(episode) and episode.plan == ["open(drawer_3)"]
+    episode.state = {"robot_at(drawer_3)"}  # opened, and the mug is not in there
+    search.uncovered.add("drawer_3")
+    search.observe({"at(_,drawer_3)"}, state, episode.state)
+    assert agent.plan(episode) and episode.plan == ["go_to(sink_basin_1)"]
