@@ -18,6 +18,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 from nesyc_cli import asp
+from nesyc_cli.agent import vary
 from nesyc_cli.agent.metrics import goal_conditions, step_match
 from nesyc_cli.agent.search import Priors, Search, Senses, revealed
 from nesyc_cli.envs import load_templates
@@ -26,7 +27,7 @@ from nesyc_cli.formats.records import Episode, Example, Step
 from nesyc_cli.induction import InductionConfig, induce, render
 from nesyc_cli.induction.llm_generator import model_generator
 from nesyc_cli.logic.rules import comment_fields
-from nesyc_cli.logic.terms import named_constants
+from nesyc_cli.logic.terms import named_constants, parse_atom
 from nesyc_cli.planning import planner
 from nesyc_cli.templates import TemplateSet
 from nesyc_cli.vocabulary import Generator, Method, Parser, choose
@@ -35,6 +36,7 @@ _NEW_TASK = re.compile(r"\s*Your (?:new )?task is to:?\s*(.+?[.!?])(?=\s|$)", re
 
 
 ASSUMPTION_ROUNDS = 4  # places given up (the thing not seen there) before planning falls back to search
+ENDING_GOALS = 3  # plans tried to end one suspect fluent of an action that keeps failing
 STALE_TRIES_PER_TRY = 3  # constraints that explain no failure of this episode tried per weak one
 
 # verbosity levels of what the agent says: a line per episode; every plan, action and refinement
@@ -238,6 +240,7 @@ class EpisodeState:
     experiments: int = 0
     searches: int = 0
     search: Search | None = None  # partial observability: the places searched, the things lost
+    varied: set[tuple[str, str]] = field(default_factory=set)  # (failing action, fluent ended for it)
     note: str = ""
 
     @property
@@ -371,6 +374,8 @@ class Agent:
                 timeout_option="--plan-timeout",
             )
         episode.replans += 1
+        if result.found and self.learns:
+            result = self._vary(episode, result.actions, tabu) or result
         if not result.found and self.learns:
             failures = [m for m in episode.memory if not m.label]
             result = self._explore(episode.state, episode.statics, episode.goal, tabu, failures) or result
@@ -494,6 +499,57 @@ class Agent:
                 self.say(STEPS, f"  searching: {' '.join(goal)}")
                 return result
         return None
+
+    def _vary(self, episode: EpisodeState, actions: list[str], tabu: set[str]) -> planner.PlanResult | None:
+        """A plan that ends a suspect fluent of an action of `actions` that keeps failing (see
+        `agent/vary.py`), each suspect once an episode; None when there is none left to try."""
+        for action, shared in vary.stubborn(actions, episode.memory):
+            # the failing action waits until the suspect is ended: it is no step of the plan that ends it
+            never = asp.load_rules(f":- action({action},T).", "<varying>")
+            program = asp.Program(_without(self.rules, tabu).rules + never.rules)
+            for fluent in vary.suspects(action, shared, self.rules, episode.goal):
+                if (action, fluent) in episode.varied or fluent not in episode.state:
+                    continue
+                episode.varied.add((action, fluent))
+                for goal in self._ending_goals(episode, fluent, parse_atom(action).name):
+                    result = planner.plan(
+                        program,
+                        episode.state,
+                        episode.statics,
+                        goal,
+                        self.config.max_horizon,
+                        self.config.plan_timeout,
+                    )
+                    if result.found and result.actions:
+                        self.say(STEPS, f"  {action} keeps failing; ending {fluent} before trying it again")
+                        return result
+        return None
+
+    def _ending_goals(self, episode: EpisodeState, fluent: str, skip: str) -> list[list[str]]:
+        """The effects of actions that, the rules say, end `fluent` here: goals that get it ended. When
+        no rule ends it, the effects of actions (of other kinds than `skip`) on its objects."""
+        slots, types = self.templates.action_slots(), self._slot_types()
+        kinds: dict[str, set[str]] = {}
+        for fact in episode.statics:
+            name, _, rest = fact.partition("(")
+            if rest and "," not in rest:
+                kinds.setdefault(rest.rstrip(")"), set()).add(name)
+        known = sorted(named_constants(episode.state | episode.statics))
+
+        def fill(name: str, arity: int, position: int) -> list[str]:
+            names = slots.get((name, arity), ())
+            need = types.get(names[position], set()) if position < len(names) else set()
+            return [c for c in known if need <= kinds.get(c, set())]
+
+        goals: list[list[str]] = []
+        enders = vary.enders(fluent, self.rules, fill)
+        tries = enders or vary.touching(fluent, slots, fill, skip)
+        for ender in tries:
+            _admitted, after = _predict(self.rules, episode.state, episode.statics, ender)
+            adds = sorted(after - episode.state)
+            if (fluent not in after or not enders) and adds and adds not in goals:
+                goals.append(adds)
+        return goals[:ENDING_GOALS]
 
     def act(self, env, episode: EpisodeState) -> Transition:
         """Φ_exe: execute the plan's next action; Φ_err: read its affordance and the next state."""
