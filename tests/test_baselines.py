@@ -218,6 +218,8 @@ def test_bench_tasks_runs_the_baselines_and_nesyc_end_to_end(llm_server, runner,
             "household",
             "--setting",
             "static",
+            "--observability",  # the scripted model reads the whole scene from the first observation
+            "full",
             "--methods",
             methods_list,
             "--llm",
