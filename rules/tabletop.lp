@@ -17,6 +17,8 @@
 :- action(grasp(O,G),T), heavy(O), not strong_grip(G).
 % Fragile objects give way under strong grips.
 :- action(grasp(O,G),T), fragile(O), strong_grip(G).
+% A crushed object has no strength left: it gives way under any grip.
+:- action(grasp(O,G),T), holds(broken(O),T).
 holds(holding(O),T+1) :- action(grasp(O,G),T).
 -holds(gripper_open,T+1) :- action(grasp(O,G),T).
 -holds(on(O,S),T+1) :- action(grasp(O,G),T), holds(on(O,S),T).

@@ -84,6 +84,34 @@ def test_fragile_cup_breaks_under_the_power_grip(sim):
     assert gentle.ok and rose > 0.8 * LIFT and "broken(paper_cup_1)" not in sim.facts()
 
 
+def test_a_crushed_cup_gives_way_under_any_grip_and_the_rules_say_so(sim):
+    crushed, _ = grasp_alone(sim, "paper_cup_1", "power")
+    assert crushed.reason == "breaks"
+    again = sim.grasp("paper_cup_1", sim.catalog.grips["focus"])  # focus lifts a whole cup (above)
+    assert not again.ok and again.reason == "breaks" and "holding(paper_cup_1)" not in sim.facts()
+    statics = sorted(sim.catalog.statics(["paper_cup_1"]))
+    step = {"state": sorted(sim.facts()), "statics": statics, "action_atom": "grasp(paper_cup_1,focus)"}
+    assert not admitted(preconditions(), step)
+    assert admitted(preconditions(), {**step, "state": [s for s in step["state"] if "broken" not in s]})
+
+
+def test_the_span_across_the_fingers_comes_from_the_pose(sim):
+    import math
+
+    sim.build([Placement("wood_block_1", 0.5, 0.0, yaw=math.radians(45))])
+    assert abs(sim._span("wood_block_1", math.radians(45)) - 0.06) < 1e-3  # square to its faces
+    assert abs(sim._span("wood_block_1", 0.0) - 0.06 * math.sqrt(2)) < 1e-3  # across its corners
+    sim.build([Placement("paper_cup_1", 0.5, 0.0)])
+    assert abs(sim._span("paper_cup_1", 0.3) - 0.064) < 1e-3
+
+
+def test_a_failed_grasp_takes_the_hand_up_clear(sim):
+    outcome, _ = grasp_alone(sim, "cardboard_box_1", "power")
+    assert outcome.reason == "too_wide"
+    assert sim.ee()[2] > sim.top("cardboard_box_1") + 0.03
+    assert not sim.client.getContactPoints(bodyA=sim.robot, bodyB=sim.bodies["cardboard_box_1"])
+
+
 def test_hanoi_discs_need_the_precision_grip(sim):
     assert grasp_alone(sim, "disc_2", "precision")[0].ok
     focus, _ = grasp_alone(sim, "disc_2", "focus")
@@ -421,12 +449,6 @@ def admitted(rules: str, step: dict) -> bool:
     )
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="issue 14, open: since the seed set was regenerated with the two-finger hold (82c3eef), the "
-    "physics fails grasp(wood_block_1,power) (a toppled neighbour, reported 'does not fit') and crushes "
-    "paper_cup_1 with the focus grip, which rules/tabletop.lp admits",
-)
 def test_seed_set_and_expert_rules_agree_with_the_physics():
     lines = data_path("experiences", "tabletop_complete.jsonl").read_text().splitlines()
     episodes = [json.loads(line) for line in lines]

@@ -389,10 +389,17 @@ class Sim:
                 return False
         return True
 
-    def _span(self, body: int, yaw: float) -> float:
-        """How far the body reaches along the fingers' closing direction (from its bounding box)."""
-        low, high = self.client.getAABB(body)
-        return abs((high[0] - low[0]) * math.sin(yaw)) + abs((high[1] - low[1]) * math.cos(yaw))
+    def _span(self, name: str, yaw: float) -> float:
+        """How far the object reaches along the fingers' closing direction, from its shape and its pose
+        now (a box turned 45 degrees is wider than its face; a cup on its side is as wide as it is tall)."""
+        spec = self.catalog.spec(name)
+        orn = self.client.getBasePositionAndOrientation(self.bodies[name])[1]
+        axes = np.array(self.client.getMatrixFromQuaternion(orn)).reshape(3, 3).T  # rows: body axes
+        across = np.array([-math.sin(yaw), math.cos(yaw), 0.0])
+        along = np.abs(axes @ across)
+        if spec.shape == "cylinder":
+            return float(2 * spec.radius * math.sqrt(max(0.0, 1 - along[2] ** 2)) + spec.height * along[2])
+        return float(along @ np.array(spec.size))
 
     def _top_contact(self, body: int) -> bool:
         """A finger rests on the body from above: it was too wide to get between the fingers."""
@@ -442,13 +449,16 @@ class Sim:
         here = self.ee()
         short = math.dist(here, [gx, gy, gz])
         if short > REACH:  # measured before the fingers close, not guessed from the catalogue
-            why = "too_wide" if self._top_contact(body) and self._span(body, yaw) > self.gap() else "stalled"
-            return self._release(Outcome(False, why, {"short_by": round(short, 4)}))
+            wide = self._top_contact(body) and self._span(name, yaw) > self.gap()
+            return self._release(
+                Outcome(False, "too_wide" if wide else "stalled", {"short_by": round(short, 4)})
+            )
         peak = [0.0]
 
         def watch() -> None:
             peak[0] = max(peak[0], *self._finger_forces(body))
 
+        span = self._span(name, yaw)
         self._set_fingers(0.0, grip.force * self.grip_scale)
         for _ in range(40):
             self._step()
@@ -467,12 +477,14 @@ class Sim:
             "peak_force": round(peak[0], 1),
             "rose": round(rose, 3),
         }
-        if spec.break_force is not None and peak[0] > spec.break_force:
+        strength = 0.0 if name in self.broken else spec.break_force  # a crushed cup has none left
+        if strength is not None and peak[0] > strength:
             self.broken.add(name)
             self.client.changeVisualShape(body, -1, rgbaColor=BROKEN_RGBA)
             return self._release(Outcome(False, "breaks", detail))
         if not gripped:
-            return self._release(Outcome(False, "too_wide" if on_top else "closes_on_nothing", detail))
+            wide = on_top and span > FINGER_OPEN * 2
+            return self._release(Outcome(False, "too_wide" if wide else "closes_on_nothing", detail))
         if rose < 0.6 * LIFT or not self.touches_both(body):
             return self._release(Outcome(False, "slips", detail))
         return Outcome(True, "", detail)
@@ -504,8 +516,11 @@ class Sim:
         return (yaw - self.yaw + math.pi / 4) % (math.pi / 2) - math.pi / 4
 
     def _release(self, outcome: Outcome) -> Outcome:
+        """Open the fingers and take the hand up clear, so that nothing is left leaning on it."""
         self._set_fingers(FINGER_OPEN, OPEN_FORCE)
         self._step(25)
+        here = self.ee()
+        self._go([here[0], here[1], max(here[2], TABLE_Z + HOVER / 2)], cap=60, tol=1e-2)
         self._settle()
         return outcome
 
