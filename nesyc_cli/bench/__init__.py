@@ -138,10 +138,24 @@ def _tabletop(options: SpeedOptions) -> dict:
 
 
 def _describe_tabletop(r: dict, verbose: int) -> list[str]:
-    return [
-        f"tabletop: {r['sim_steps_per_s']:,} sim steps/s; pick-and-place {r['pick_and_place_s']:.3f} s; "
-        + ", ".join(f"{k} {v:.3f} s" for k, v in r["seconds_per_skill"].items())
+    runs = r["pick_and_place_runs"]
+    lines = [
+        f"tabletop: {r['sim_steps_per_s']:,} sim steps/s wall, {r['sim_steps_per_cpu_s']:,} per CPU s; "
+        f"pick-and-place median {r['pick_and_place_s']:.3f} s wall, {r['pick_and_place_cpu_s']:.3f} s CPU "
+        f"(max {r['pick_and_place_cpu_max_s']:.3f}; {r['pick_and_place_under_target']}/{len(runs)} under "
+        f"{r['pick_and_place_target_s']:g} s CPU)",
+        "  skills (wall/CPU s): "
+        + ", ".join(
+            f"{k} {v:.3f}/{r['cpu_seconds_per_skill'][k]:.3f}" for k, v in r["seconds_per_skill"].items()
+        ),
     ]
+    if verbose:
+        lines += [
+            f"  seed {x['seed']} {x['object']}: {x['wall_s']:.3f} s wall, {x['cpu_s']:.3f} s CPU, "
+            f"{x['sim_steps']} sim steps, {'ok' if x['succeeded'] else 'FAILED'}"
+            for x in runs
+        ]
+    return lines
 
 
 SPEED_ENTRIES: dict[str, SpeedEntry] = {

@@ -10,7 +10,10 @@ from nesyc_cli.vocabulary import Setting
 
 def collect(
     env: str = typer.Option(
-        ..., "--env", help="household, virtualhome, crafting or pddl:DOMAIN.pddl:PROBLEM.pddl."
+        ...,
+        "--env",
+        help="household, virtualhome, crafting, tabletop (--fail-rate, --explore and --max-steps do not "
+        "apply: it probes grips) or pddl:DOMAIN.pddl:PROBLEM.pddl.",
     ),
     setting: Setting = options.SETTING,
     episodes: int = typer.Option(
@@ -67,17 +70,14 @@ def collect(
     """
     from nesyc_cli.console import info, track
     from nesyc_cli.envs.collect import collect as run_collect
-    from nesyc_cli.errors import UsageError
     from nesyc_cli.formats.records import check_writable, dumps_jsonl, write_output
 
     check_writable(output)
     omitted = tuple(a.strip() for a in omit_actions.split(",") if a.strip())
-    if env == "tabletop":
-        if noise or omitted:
-            raise UsageError("--noise and --omit-actions are not available for the tabletop yet")
-        from nesyc_cli.envs.tabletop.collect import collect_episodes
+    if env == "tabletop":  # the scripted probes first, then other grips tried one at a time
+        from nesyc_cli.envs.tabletop.collect import SEED_PROBES, collect_episodes
 
-        records = collect_episodes(setting, episodes, seed)
+        records = collect_episodes(setting, episodes, seed, SEED_PROBES, noise, omitted)
     else:
         records = run_collect(
             env,

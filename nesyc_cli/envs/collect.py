@@ -87,7 +87,7 @@ def collect(
                 break
     _check_collected(name, out)
     if noise:
-        _flip(out, noise, rng)
+        flip_labels(out, noise, rng)
     return out
 
 
@@ -306,7 +306,7 @@ def _violated(task, action, state) -> tuple[str, str, tuple[str, ...], bool]:
     return action.name, fact.split("(")[0], (), bool(missing)
 
 
-def _flip(episodes: list[Episode], share: float, rng) -> None:
+def flip_labels(episodes: list[Episode], share: float, rng) -> None:
     where = [(e, i) for e, episode in enumerate(episodes) for i in range(len(episode.trajectory))]
     k = round(share * len(where))
     chosen = sorted(int(j) for j in rng.choice(len(where), size=k, replace=False)) if k else []

@@ -1,8 +1,12 @@
 """Experience episodes from the tabletop: the reference plan, with probing grasps before it.
 
-Regenerate the shipped seed set (byte-identical) with:
+The shipped seed sets regenerate byte-identically (README "Environments"):
 
-    .venv/bin/python -c "from nesyc_cli.envs.tabletop.collect import write_seed_set; write_seed_set()"
+    nesyc collect --env tabletop --episodes 16 --seed 0 -o experiences/tabletop_complete.jsonl
+    nesyc collect --env tabletop --episodes 16 --seed 0 --noise 0.1 -o experiences/tabletop_noisy.jsonl
+    nesyc collect --env tabletop --episodes 16 --seed 0 --omit-actions IMPERFECT -o experiences/tabletop_imperfect.jsonl
+
+with IMPERFECT as below (`write_seed_set` does the same from Python).
 """
 
 from __future__ import annotations
@@ -10,9 +14,13 @@ from __future__ import annotations
 import numpy as np
 
 from nesyc_cli.data import data_path
+from nesyc_cli.envs.collect import flip_labels
 from nesyc_cli.envs.tabletop.env import TabletopEnv
 from nesyc_cli.envs.tabletop.tasks import TASKS, reference_plan
+from nesyc_cli.errors import UsageError
 from nesyc_cli.formats.records import Episode, Step, dumps_jsonl, write_output
+
+ACTIONS = ("grasp", "place", "move_to", "open_gripper", "rotate", "back_to_default_pose")
 
 # Commands tried before the reference plan in the seed set: wrong grips, a box too wide for the
 # gripper, a heavy block under a light grip, a fragile cup under the power grip, a placement
@@ -70,8 +78,12 @@ SEED_PROBES = [
         ],
     ),
 ]
-SEED_SET = "tabletop_complete.jsonl"
 SEED_EPISODES = 16
+NOISE = 0.1  # the share of labels the noisy set flips, as in the text envs' noisy sets
+# The imperfect set never shows the arm's auxiliary skills: the four tasks' plans need only grasp and
+# place, so these are the action types an experience set can lack and still hold every task.
+IMPERFECT = ("move_to", "open_gripper", "rotate", "back_to_default_pose")
+VARIANTS: dict[str, dict] = {"complete": {}, "noisy": {"noise": NOISE}, "imperfect": {"omit": IMPERFECT}}
 
 
 def collect_episodes(
@@ -79,37 +91,59 @@ def collect_episodes(
     episodes: int = 5,
     seed: int = 0,
     probes: list[tuple[str, list[str]]] | None = None,
+    noise: float = 0.0,
+    omit: tuple[str, ...] = (),
 ) -> list[Episode]:
     """Run `episodes` episodes (tasks in turn, seeds seed, seed+1, ...). Each runs its probing commands
     (from `probes` while they last, then random wrong grips before each expert grasp) and then the
-    reference plan."""
+    reference plan. Commands of the `omit` action types are never tried; `noise` flips that share of
+    all labels afterwards (recorded per episode)."""
+    unknown = set(omit) - set(ACTIONS)
+    if unknown:
+        raise UsageError(f"--omit-actions names unknown tabletop actions: {', '.join(sorted(unknown))}")
     rng = np.random.default_rng(seed)
     env = TabletopEnv(setting=setting)
     out = []
     try:
         for i in range(episodes):
             task, probe = probes[i] if probes and i < len(probes) else (TASKS[i % len(TASKS)], None)
-            out.append(_episode(env, setting, task, seed + i, probe, rng, i))
+            kept = None if probe is None else [c for c in probe if c.split("(")[0] not in omit]
+            out.append(_episode(env, setting, task, seed + i, kept, rng, i, set(omit)))
     finally:
         env.close()
+    if noise:
+        flip_labels(out, noise, rng)
     return out
 
 
-def _episode(env: TabletopEnv, setting: str, task: str, seed: int, probe, rng, index: int) -> Episode:
+def _episode(env: TabletopEnv, setting: str, task: str, seed: int, probe, rng, index: int, omit) -> Episode:
     obs, info = env.reset(seed=seed, options={"task": task})
     record = _Recorder(env, obs, info)
     for command in probe or []:
         record.run(command)
+    lost: set[str] = set()  # objects a trial spoilt: the expert tries each once more, then gives up
+    laddered: set[str] = set()  # kinds of object whose grips were tried in turn in this episode
     for _ in range(2):  # a second plan after a goal change or a perturbation
         for command in reference_plan(env.catalog, env.facts, env.goal, env.pegs):
-            if probe is None:
+            if _object(command) in lost:
+                continue
+            kind = env.catalog.spec(_object(command)).kind if command.startswith("grasp(") else ""
+            if probe is None and kind and kind not in laddered:
+                laddered.add(kind)
+                _ladder(env, record, _object(command))
+            elif probe is None:
                 for trial in _trials(env, command, rng):
                     if _holding(env) and trial.startswith("grasp(") or _spoilt(env, command):
                         break
                     record.run(trial)
                 if _holding(env) and command.startswith("grasp("):
                     continue
+            if command.split("(")[0] in omit:
+                continue
+            spoilt = _spoilt(env, command)
             record.run(command)
+            if spoilt and record.steps and not record.steps[-1].affordance:
+                lost.add(_object(command))
     return Episode(
         episode=f"tabletop/{setting}/{index:04d}",
         instruction=record.info["instruction"],
@@ -149,6 +183,20 @@ class _Recorder:
         self.obs, self.over = obs, terminated or truncated
 
 
+def _ladder(env: TabletopEnv, record: _Recorder, obj: str) -> None:
+    """Try every grip on `obj` in turn, gentle to strong, putting it back where it lay after each grasp
+    that holds: one grip varied at a time, the rest of the scene the same, so that which grips a kind of
+    object takes is not confounded with anything else (until a grip spoils the object)."""
+    for grip in sorted(env.catalog.grips, key=lambda g: env.catalog.grips[g].force):
+        if _spoilt(env, obj) or _holding(env) or record.over:
+            return
+        back = next((f[:-1].split(",")[1] for f in env.facts if f.startswith(f"on({obj},")), None)
+        back = back or next((f[:-1].split(",")[1] for f in env.facts if f.startswith(f"in({obj},")), "table")
+        record.run(f"grasp({obj},{grip})")
+        if f"holding({obj})" in env.facts:
+            record.run(f"place({obj},{back})")
+
+
 def _trials(env: TabletopEnv, command: str, rng) -> list[str]:
     """What the explorer tries before an expert step: other grips one at a time before a grasp (until
     one holds), and before a Hanoi piece is placed, a move the game forbids."""
@@ -166,9 +214,15 @@ def _trials(env: TabletopEnv, command: str, rng) -> list[str]:
     return []
 
 
+def _object(command: str) -> str:
+    """The object a command names first ("" for one without arguments)."""
+    return command[:-1].split("(")[1].split(",")[0] if "(" in command else ""
+
+
 def _spoilt(env: TabletopEnv, command: str) -> bool:
-    """A trial broke or toppled the object: more trials would only repeat the damage."""
-    obj = command[:-1].split("(")[-1].split(",")[0]
+    """A trial broke or toppled the object (named or named first by `command`): more trials would only
+    repeat the damage."""
+    obj = _object(command) if "(" in command else command
     return f"broken({obj})" in env.facts or f"tilted({obj})" in env.facts
 
 
@@ -176,11 +230,11 @@ def _holding(env: TabletopEnv) -> bool:
     return any(f.startswith("holding(") for f in env.facts)
 
 
-def write_seed_set(path: str | None = None) -> str:
-    """Write experiences/tabletop_complete.jsonl (SEED_EPISODES static episodes from seed 0: the scripted
+def write_seed_set(path: str | None = None, variant: str = "complete") -> str:
+    """Write experiences/tabletop_VARIANT.jsonl (SEED_EPISODES static episodes from seed 0: the scripted
     probes, then episodes that try other grips one at a time and moves the game forbids, so that a
     grasp's outcome is not confounded with where the arm starts); returns the path written."""
-    target = path or str(data_path("experiences", SEED_SET))
-    episodes = collect_episodes("static", SEED_EPISODES, 0, SEED_PROBES)
+    target = path or str(data_path("experiences", f"tabletop_{variant}.jsonl"))
+    episodes = collect_episodes("static", SEED_EPISODES, 0, SEED_PROBES, **VARIANTS[variant])
     write_output(target, dumps_jsonl(e.to_json() for e in episodes))
     return target
