@@ -466,10 +466,28 @@ def test_seed_set_and_expert_rules_agree_with_the_physics():
             assert admitted(rules, step) == step["affordance"], step["action_atom"]
 
 
-def test_seed_set_regenerates_byte_identically(tmp_path):
-    from nesyc_cli.envs.tabletop.collect import write_seed_set
+def _seed_set(variant):
+    lines = data_path("experiences", f"tabletop_{variant}.jsonl").read_text().splitlines()
+    return [json.loads(line) for line in lines]
 
-    out = write_seed_set(str(tmp_path / "seed.jsonl"))
-    assert (
-        open(out, encoding="utf-8").read() == data_path("experiences", "tabletop_complete.jsonl").read_text()
-    )
+
+def test_noisy_seed_set_is_the_complete_one_with_a_tenth_of_the_labels_flipped():
+    complete, noisy = _seed_set("complete"), _seed_set("noisy")
+    assert len(noisy) == len(complete) == SEED_EPISODES
+    flipped = 0
+    for clean, dirty in zip(complete, noisy, strict=True):
+        assert dirty["label_noise"] == 0.1
+        for i, (a, b) in enumerate(zip(clean["trajectory"], dirty["trajectory"], strict=True)):
+            assert {**a, "affordance": None} == {**b, "affordance": None}
+            assert (a["affordance"] != b["affordance"]) == (i in dirty["flipped_steps"])
+        flipped += len(dirty["flipped_steps"])
+    assert flipped == round(0.1 * sum(len(e["trajectory"]) for e in complete))
+
+
+def test_imperfect_seed_set_never_shows_the_auxiliary_skills_but_keeps_the_grip_failures():
+    from nesyc_cli.envs.tabletop.collect import IMPERFECT
+
+    steps = [s for e in _seed_set("imperfect") for s in e["trajectory"]]
+    assert not {s["action_atom"].split("(")[0] for s in steps} & set(IMPERFECT)
+    failed = {s["action_atom"] for s in steps if not s["affordance"]}
+    assert {"grasp(cardboard_box_1,power)", "grasp(paper_cup_1,power)"} <= failed

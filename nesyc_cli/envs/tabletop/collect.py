@@ -133,9 +133,10 @@ def _episode(env: TabletopEnv, setting: str, task: str, seed: int, probe, rng, i
                 _ladder(env, record, _object(command))
             elif probe is None:
                 for trial in _trials(env, command, rng):
-                    if _holding(env) and trial.startswith("grasp(") or _spoilt(env, command):
+                    if command.startswith("grasp(") and _holding(env) or _spoilt(env, command):
                         break
-                    record.run(trial)
+                    if trial.split("(")[0] not in omit:
+                        record.run(trial)
                 if _holding(env) and command.startswith("grasp("):
                     continue
             if command.split("(")[0] in omit:
@@ -199,19 +200,29 @@ def _ladder(env: TabletopEnv, record: _Recorder, obj: str) -> None:
 
 def _trials(env: TabletopEnv, command: str, rng) -> list[str]:
     """What the explorer tries before an expert step: other grips one at a time before a grasp (until
-    one holds), and before a Hanoi piece is placed, a move the game forbids."""
+    one holds); before a placement, sometimes a grasp of another object with the hand full; and before
+    a Hanoi piece is placed, a move the game forbids (onto a smaller piece or off the pegs) or letting
+    the piece drop."""
     name, args = command.split("(")[0], command[:-1].split("(")[-1].split(",")
     if name == "grasp":
         others = [g for g in env.catalog.grips if g != args[1]]
         picked = rng.permutation(others)[: int(rng.integers(1, 4))]
         return [f"grasp({args[0]},{g})" for g in picked]
-    if name == "place" and env.catalog.spec(args[0]).piece and rng.random() < 0.6:
-        smaller = [
-            p for p in env.names if f"smaller({p},{args[0]})" in env.statics and f"clear({p})" in env.facts
-        ]
-        wrong = [*smaller, "table"]
-        return [f"place({args[0]},{wrong[int(rng.integers(len(wrong)))]})"]
-    return []
+    if name != "place":
+        return []
+    clear = [n for n in env.names if f"clear({n})" in env.facts and n != args[0]]
+    movable = [n for n in clear if env.catalog.spec(n).movable]
+    trials = []
+    if movable and rng.random() < 0.3:
+        grip = list(env.catalog.grips)[int(rng.integers(len(env.catalog.grips)))]
+        trials.append(f"grasp({movable[int(rng.integers(len(movable)))]},{grip})")
+    if env.catalog.spec(args[0]).piece and rng.random() < 0.6:
+        off = [n for n in env.names if env.catalog.spec(n).receptacle]
+        smaller = [p for p in clear if f"smaller({p},{args[0]})" in env.statics]
+        wrong = [*smaller, "table", *off, "open_gripper"]
+        pick = wrong[int(rng.integers(len(wrong)))]
+        trials.append(pick if pick == "open_gripper" else f"place({args[0]},{pick})")
+    return trials
 
 
 def _object(command: str) -> str:
