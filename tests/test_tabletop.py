@@ -170,6 +170,19 @@ def test_in_and_holding_facts_match_positions():
     assert done and low[0] < x < high[0] and low[1] < y < high[1]
 
 
+def test_the_gripper_cannot_move_above_what_it_holds_and_the_rules_agree():
+    env = TabletopEnv(task="pick_place")
+    _, info = env.reset(seed=2)
+    obj = info["goal"][0][3:-1].split(",")[0]
+    before = env.step(info["reference_plan"][0])[4]
+    assert f"holding({obj})" in before["facts"]
+    obs, _, _, _, info = env.step(f"move_to({obj})")
+    assert not info["success"] and f"The gripper holds the {obj.replace('_', ' ')} itself." in obs
+    assert f"holding({obj})" in info["facts"] and info["facts"] == before["facts"]
+    step = {"state": before["facts"], "statics": info["statics"], "action_atom": f"move_to({obj})"}
+    assert not admitted(preconditions(), step)
+
+
 def test_unknown_or_malformed_commands_do_nothing():
     env = TabletopEnv(task="pick_place")
     _, before = env.reset(seed=0)

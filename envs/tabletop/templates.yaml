@@ -91,6 +91,7 @@ observations:
   - pattern: "The {o} slips out of the gripper."
   - pattern: "The {o} gives way under the fingers."
   - pattern: "You are not holding the {o}."
+  - pattern: "The gripper holds the {x} itself."
   - pattern: "The {o} does not stay at the {x}."
   - pattern: "The arm cannot reach the {x}."
   - pattern: "The wrist cannot turn any further."

@@ -561,6 +561,8 @@ class Sim:
         return CARRY_SPEED if load > HEAVY_LOAD else JOINT_SPEED
 
     def move_to(self, target: str) -> Outcome:
+        if self.holding() == target:  # the gripper cannot hover above what it holds
+            return Outcome(False, "in_hand")
         x, y = self.position(target)[:2]
         self.speed = self._carry_speed()
         try:

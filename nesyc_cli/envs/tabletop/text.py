@@ -82,6 +82,7 @@ REASONS = {
     "slips": "The {0} slips out of the gripper.",
     "breaks": "The {0} gives way under the fingers.",
     "not_held": "You are not holding the {0}.",
+    "in_hand": "The gripper holds the {0} itself.",
     "misplaced": "The {0} does not stay at the {1}.",
     "unreachable": "The arm cannot reach the {0}.",
     "joint_limit": "The wrist cannot turn any further.",
