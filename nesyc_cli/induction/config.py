@@ -24,6 +24,7 @@ class InductionConfig:
     effect_precision: float = 0.9
     max_existentials: int = 1
     typing: bool = True
+    evidence: bool = True  # add preconditions no failure showed, by their Bayes factor
     trust_labels: bool = False
 
     def validate(self) -> None:

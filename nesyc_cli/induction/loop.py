@@ -16,7 +16,7 @@ import numpy as np
 from nesyc_cli import asp, scoring
 from nesyc_cli.errors import UsageError
 from nesyc_cli.formats.records import Example
-from nesyc_cli.induction import continual, priors
+from nesyc_cli.induction import continual, evidence, priors
 from nesyc_cli.induction import effects as effect_learning
 from nesyc_cli.induction.config import InductionConfig
 from nesyc_cli.induction.labels import contradicted
@@ -130,6 +130,8 @@ def induce(
             sch: priors.with_deleted(chosen, states[sch], effects.get(sch, []), objective)
             for sch, chosen in best_choice.items()
         }
+        if config.evidence:
+            best_choice = evidence.with_evidence(best_choice, states, examples, config.seed)
     learned = _precondition_rules(states, best_choice, examples, config) + effect_rules
     learned += continual.untouched_old_rules(old, states)
     final = asp.Program([r.record for r in learned] + bk_rules)

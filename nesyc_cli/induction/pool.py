@@ -31,6 +31,7 @@ class Candidate:
     old: bool = False
     typing: bool = False
     deleted: bool = False  # added because the action deletes the fluent
+    evidence: bool = False  # added by the Bayes factor of its literal (induction/evidence.py)
     parts: tuple = ()  # for a conjunction: the single-unit candidates it joins
 
     @property

@@ -49,7 +49,7 @@ class InductionResult:
 def precondition_comment(
     candidate: Candidate, members: np.ndarray, examples: Sequence[Example], alpha: float, lam: float
 ) -> str:
-    """`% hi=... tpr=... fpr=... pos=... neg=... rejects=...`, flagged `kept`, `type` or `deleted`."""
+    """`% hi=... tpr=... fpr=... pos=... neg=... rejects=...`, flagged `kept`, `type`, `deleted` or `evidence`."""
     by_source = {s: scoring.Counts() for s in scoring.SOURCES}
     for i in np.flatnonzero(members):
         e = examples[int(i)]
@@ -63,9 +63,13 @@ def precondition_comment(
         "neg": _count(sum(c.negatives for c in by_source.values())),
         "rejects": _count(sum(c.tn for c in by_source.values())),
     }
-    origin = (
-        "kept" if candidate.old else "type" if candidate.typing else "deleted" if candidate.deleted else ""
+    flags = (
+        ("kept", candidate.old),
+        ("type", candidate.typing),
+        ("deleted", candidate.deleted),
+        ("evidence", candidate.evidence),
     )
+    origin = next((name for name, flag in flags if flag), "")
     if origin:
         fields[origin] = ""
     return print_comment(fields)

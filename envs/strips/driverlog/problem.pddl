@@ -1,0 +1,6 @@
+(define (problem driverlog-1)
+  (:domain driverlog)
+  (:objects s0 s1 p01 - location dr1 - driver tr1 - truck pk1 - obj)
+  (:init (at dr1 s1) (at tr1 s0) (empty tr1) (at pk1 s0)
+         (link s0 s1) (link s1 s0) (path s1 p01) (path p01 s1) (path s0 p01) (path p01 s0))
+  (:goal (and (at pk1 s1) (at dr1 s0))))

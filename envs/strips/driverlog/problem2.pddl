@@ -1,0 +1,7 @@
+(define (problem driverlog-2)
+  (:domain driverlog)
+  (:objects la lb lc pab - location da - driver ta tb - truck ka kb - obj)
+  (:init (at da la) (at ta la) (empty ta) (at tb lc) (empty tb) (at ka lb) (at kb la)
+         (link la lb) (link lb la) (link lb lc) (link lc lb) (path la pab) (path pab la) (path lb pab)
+         (path pab lb))
+  (:goal (and (at ka lc) (at kb lb))))

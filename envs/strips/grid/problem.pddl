@@ -1,0 +1,7 @@
+(define (problem grid-1)
+  (:domain grid)
+  (:objects g1 g2 g3 g4 - place k1 k2 - key round square - shape)
+  (:init (conn g1 g2) (conn g2 g1) (conn g2 g3) (conn g3 g2) (conn g3 g4) (conn g4 g3)
+         (key-shape k1 round) (key-shape k2 square) (lock-shape g3 round) (lock-shape g4 square)
+         (open g1) (open g2) (locked g3) (locked g4) (at-robot g1) (at k1 g2) (at k2 g1) (arm-empty))
+  (:goal (and (at k2 g4))))

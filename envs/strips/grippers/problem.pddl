@@ -1,0 +1,6 @@
+(define (problem grippers-1)
+  (:domain grippers)
+  (:objects r1 r2 - robot left right - gripper ra rb - room b1 b2 - obj)
+  (:init (at-robby r1 ra) (free r1 left) (free r1 right) (at-robby r2 rb) (free r2 left) (free r2 right)
+         (at b1 ra) (at b2 rb))
+  (:goal (and (at b1 rb) (at b2 ra))))

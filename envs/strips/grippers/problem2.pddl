@@ -1,0 +1,5 @@
+(define (problem grippers-2)
+  (:domain grippers)
+  (:objects q1 - robot lg rg - gripper x y z - room ball1 ball2 ball3 - obj)
+  (:init (at-robby q1 x) (free q1 lg) (free q1 rg) (at ball1 x) (at ball2 y) (at ball3 z))
+  (:goal (and (at ball1 z) (at ball2 x) (at ball3 y))))

@@ -1,0 +1,6 @@
+(define (problem movie-1)
+  (:domain movie)
+  (:objects c1 c2 - chips d1 d2 - dip p1 p2 - pop z1 z2 - cheese k1 k2 - crackers)
+  (:init (counter-at-two-hours))
+  (:goal (and (movie-rewound) (counter-at-zero) (have-chips) (have-dip) (have-pop) (have-cheese)
+              (have-crackers))))

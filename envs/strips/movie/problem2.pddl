@@ -1,0 +1,6 @@
+(define (problem movie-2)
+  (:domain movie)
+  (:objects ch1 ch2 ch3 - chips dp1 - dip pp1 pp2 pp3 - pop cz1 - cheese cr1 cr2 - crackers)
+  (:init (counter-at-two-hours))
+  (:goal (and (movie-rewound) (counter-at-zero) (have-chips) (have-dip) (have-pop) (have-cheese)
+              (have-crackers))))

@@ -1,0 +1,8 @@
+(define (problem npuzzle-2x3)
+  (:domain npuzzle)
+  (:objects u1 u2 u3 u4 u5 - tile s1 s2 s3 s4 s5 s6 - position)
+  (:init (neighbor s1 s2) (neighbor s2 s1) (neighbor s2 s3) (neighbor s3 s2)
+         (neighbor s4 s5) (neighbor s5 s4) (neighbor s5 s6) (neighbor s6 s5)
+         (neighbor s1 s4) (neighbor s4 s1) (neighbor s2 s5) (neighbor s5 s2) (neighbor s3 s6) (neighbor s6 s3)
+         (at u1 s2) (at u2 s3) (at u3 s6) (at u4 s4) (at u5 s5) (blank s1))
+  (:goal (and (at u1 s1) (at u2 s2) (at u3 s3))))

@@ -1,0 +1,6 @@
+(define (problem parking-3)
+  (:domain parking)
+  (:objects c0 c1 c2 - car k0 k1 k2 - curb)
+  (:init (at-curb c0) (at-curb-num c0 k0) (behind-car c1 c0) (car-clear c1) (at-curb c2)
+         (at-curb-num c2 k1) (car-clear c2) (curb-clear k2))
+  (:goal (and (at-curb-num c1 k0) (behind-car c0 c1) (at-curb-num c2 k1))))

@@ -1,0 +1,6 @@
+(define (problem parking-4)
+  (:domain parking)
+  (:objects ca cb cc cd - car ka kb kc kd - curb)
+  (:init (at-curb ca) (at-curb-num ca ka) (behind-car cb ca) (car-clear cb) (at-curb cc)
+         (at-curb-num cc kb) (behind-car cd cc) (car-clear cd) (curb-clear kc) (curb-clear kd))
+  (:goal (and (at-curb-num cb ka) (at-curb-num cd kb) (behind-car ca cb) (behind-car cc cd))))

@@ -1,0 +1,8 @@
+(define (problem pegsol-line8)
+  (:domain pegsol)
+  (:objects h1 h2 h3 h4 h5 h6 h7 h8 - location)
+  (:init (in-line h1 h2 h3) (in-line h3 h2 h1) (in-line h2 h3 h4) (in-line h4 h3 h2)
+         (in-line h3 h4 h5) (in-line h5 h4 h3) (in-line h4 h5 h6) (in-line h6 h5 h4)
+         (in-line h5 h6 h7) (in-line h7 h6 h5) (in-line h6 h7 h8) (in-line h8 h7 h6)
+         (free h1) (occupied h2) (occupied h3) (free h4) (occupied h5) (occupied h6) (free h7) (free h8))
+  (:goal (and (occupied h1) (occupied h7) (free h2) (free h3) (free h5) (free h6))))

@@ -1,0 +1,8 @@
+(define (problem pegsol-line7)
+  (:domain pegsol)
+  (:objects g1 g2 g3 g4 g5 g6 g7 - location)
+  (:init (in-line g1 g2 g3) (in-line g3 g2 g1) (in-line g2 g3 g4) (in-line g4 g3 g2)
+         (in-line g3 g4 g5) (in-line g5 g4 g3) (in-line g4 g5 g6) (in-line g6 g5 g4)
+         (in-line g5 g6 g7) (in-line g7 g6 g5)
+         (free g1) (occupied g2) (occupied g3) (free g4) (occupied g5) (occupied g6) (free g7))
+  (:goal (and (occupied g1) (occupied g4) (free g2) (free g3) (free g5) (free g6))))

@@ -1,0 +1,7 @@
+(define (problem satellite-1)
+  (:domain satellite)
+  (:objects sat1 - satellite cam spec - instrument thermo infra - mode star0 phen1 phen2 - direction)
+  (:init (on_board cam sat1) (on_board spec sat1) (supports cam thermo) (supports spec infra)
+         (supports spec thermo) (calibration_target cam star0) (calibration_target spec phen2)
+         (power_avail sat1) (pointing sat1 phen1))
+  (:goal (and (have_image phen1 thermo) (have_image phen2 infra))))

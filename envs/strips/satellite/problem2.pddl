@@ -1,0 +1,7 @@
+(define (problem satellite-2)
+  (:domain satellite)
+  (:objects sa sb - satellite ia ib - instrument image spectro - mode gs0 gs1 pl1 pl2 - direction)
+  (:init (on_board ia sa) (on_board ib sb) (supports ia image) (supports ib spectro) (supports ib image)
+         (calibration_target ia gs0) (calibration_target ib gs1)
+         (power_avail sa) (power_avail sb) (pointing sa pl1) (pointing sb gs0))
+  (:goal (and (have_image pl1 image) (have_image pl2 spectro))))

@@ -1,0 +1,6 @@
+(define (problem spanner-1)
+  (:domain spanner)
+  (:objects bob - man sp1 sp2 - spanner n1 n2 - nut shed l1 l2 gate - location)
+  (:init (at bob shed) (at sp1 l1) (usable sp1) (at sp2 l2) (usable sp2) (loose n1) (loose n2)
+         (at n1 gate) (at n2 gate) (link shed l1) (link l1 l2) (link l2 gate))
+  (:goal (and (tightened n1) (tightened n2))))

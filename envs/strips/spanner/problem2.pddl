@@ -1,0 +1,7 @@
+(define (problem spanner-2)
+  (:domain spanner)
+  (:objects ann - man sa sb sc - spanner na nb - nut home c1 c2 c3 exit - location)
+  (:init (at ann home) (at sa c1) (usable sa) (at sb c1) (usable sb) (at sc c3) (usable sc)
+         (loose na) (loose nb) (at na exit) (at nb exit)
+         (link home c1) (link c1 c2) (link c2 c3) (link c3 exit))
+  (:goal (and (tightened na) (tightened nb))))

@@ -1,0 +1,7 @@
+(define (problem tsp-4)
+  (:domain tsp)
+  (:objects a b c d - city)
+  (:init (at a)
+         (road a b) (road b a) (road a c) (road c a) (road a d) (road d a)
+         (road b c) (road c b) (road b d) (road d b) (road c d) (road d c))
+  (:goal (and (visited a) (visited b) (visited c) (visited d))))

@@ -1,0 +1,7 @@
+(define (problem tsp-5)
+  (:domain tsp)
+  (:objects t1 t2 t3 t4 t5 - city)
+  (:init (at t1)
+         (road t1 t2) (road t2 t1) (road t2 t3) (road t3 t2) (road t3 t4) (road t4 t3)
+         (road t4 t5) (road t5 t4) (road t5 t1) (road t1 t5) (road t1 t3) (road t3 t1))
+  (:goal (and (visited t1) (visited t2) (visited t3) (visited t4) (visited t5))))

@@ -1,0 +1,10 @@
+(define (problem tyreworld-2)
+  (:domain tyreworld)
+  (:objects spanner - wrench lift - jack pumpa - pump hub-a hub-b - hub nut-a nut-b - nut trunk - container
+            old-a old-b spare-a spare-b - wheel)
+  (:init (in lift trunk) (in pumpa trunk) (in spanner trunk) (unlocked trunk) (closed trunk)
+         (intact spare-a) (intact spare-b) (in spare-a trunk) (in spare-b trunk)
+         (not-inflated spare-a) (not-inflated spare-b) (on old-a hub-a) (on old-b hub-b)
+         (on-ground hub-a) (on-ground hub-b) (tight nut-a hub-a) (tight nut-b hub-b)
+         (fastened hub-a) (fastened hub-b))
+  (:goal (and (on spare-a hub-a) (inflated spare-a) (tight nut-a hub-a))))
