@@ -24,31 +24,23 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from nesyc_cli import scoring
+from nesyc_cli import asp, scoring
 from nesyc_cli.formats.records import Example
+from nesyc_cli.induction.effects import EffectCandidate, EffectStats
 from nesyc_cli.induction.lifting import Schema, Unit
 from nesyc_cli.induction.pool import Candidate, SchemaState, coverage, mask
-from nesyc_cli.logic.terms import parse_atom
+from nesyc_cli.logic.terms import Term, parse_atom
 
 MISLABELLED = 0.02  # ε: the share of successes that are failures recorded as successes
 SAMPLES = 400  # sampled groundings per action schema
 # prior probability that a one-literal unit of each shape is a precondition (positive: the literal must
 # hold; negative: it must not)
-PRIORS = {
-    "fluent": 0.5,
-    "not fluent": 0.3,
-    "static": 0.5,
-    "not static": 0.2,
-    "distinct": 0.5,
-    "equal": 0.1,
-}
+PRIORS = {"fluent": 0.5, "not fluent": 0.3, "static": 0.3, "not static": 0.15}
 
 
 def prior(unit: Unit) -> float:
     """The prior of the precondition a one-literal constraint states (its literal, negated)."""
     literal = unit.literals[0]
-    if literal.is_comparison:
-        return PRIORS["distinct" if (literal.atom.name == "=") != literal.negated else "equal"]
     shape = "fluent" if literal.fluent is not None else "static"
     return PRIORS[shape if literal.negated else f"not {shape}"]
 
@@ -81,17 +73,46 @@ def _seen_constants(examples: Sequence[Example], state: SchemaState) -> list[set
     return columns
 
 
-def candidates(state: SchemaState, chosen: list[Candidate]) -> list[Unit]:
+def candidates(state: SchemaState, chosen: list[Candidate], adds: set[Term]) -> list[Unit]:
+    """One literal over the action's arguments, not yet chosen. Left out: argument relations (`O != R`),
+    which depend on the grounding alone and which a collector's near misses test directly; and "what the
+    action adds must not hold yet", since successes where it already held would be actions that change
+    nothing, which an expert does not take whether or not they can run."""
     bodies = {c.body for c in chosen}
     return sorted(
-        u for u in state.units if u.size == 1 and not u.existentials and len(u.literals) == 1 and (u,) not in bodies
+        u
+        for u in state.units
+        if len(u.literals) == 1
+        and not u.existentials
+        and not u.literals[0].is_comparison
+        and not (not u.literals[0].negated and u.literals[0].fluent in adds)
+        and (u,) not in bodies
     )
+
+
+def _evidence(unit: Unit, state: SchemaState, positives: np.ndarray, examples: Sequence[Example]):
+    """(k, m): the successes, and those the literal held in. A static literal is the same fact in every
+    success over the same objects, so it counts the distinct objects it was seen true of, once each."""
+    blocked = state.units[unit].covers & positives
+    literal = unit.literals[0]
+    if literal.fluent is not None:
+        return int(positives.sum()), int(positives.sum() - blocked.sum())
+    positions = [i for i, v in enumerate(state.variables) if v in literal.variables]
+
+    def key(i: int) -> tuple:
+        args = parse_atom(examples[i].action).args
+        return tuple(str(args[p]) for p in positions)
+
+    seen = {key(int(i)) for i in np.flatnonzero(positives)}
+    refuted = {key(int(i)) for i in np.flatnonzero(blocked)}
+    return len(seen), len(seen - refuted)
 
 
 def with_evidence(
     choice: dict[Schema, list[Candidate]],
     states: dict[Schema, SchemaState],
     examples: Sequence[Example],
+    effects: dict[Schema, list[tuple[EffectCandidate, EffectStats]]],
     seed: int,
 ) -> dict[Schema, list[Candidate]]:
     """Each schema's constraints with the literals the Bayes factor keeps added (marked `evidence`)."""
@@ -104,7 +125,8 @@ def with_evidence(
     jobs: list[tuple[Schema, Unit | None, Candidate]] = []
     for s in drawn:
         jobs += [(s, None, c) for c in choice.get(s, [])]
-        jobs += [(s, u, states[s].units[u]) for u in candidates(states[s], choice.get(s, []))]
+        adds = {e.fluent for e, _ in effects.get(s, []) if e.kind == asp.ADD}
+        jobs += [(s, u, states[s].units[u]) for u in candidates(states[s], choice.get(s, []), adds)]
     covers = coverage([c.record(states[s].action) for s, _, c in jobs], scoring.ExampleSet(pool))
     offsets, start = {}, 0
     for s, d in drawn.items():
@@ -134,14 +156,14 @@ def _add(
     """Add the unit of the highest posterior log odds while it is positive; re-estimate q after each."""
     labels = np.array([bool(e.label) for e in examples])
     positives = mask(state.members, len(examples)) & labels
-    k = int(positives.sum())
-    if k == 0:
+    if not positives.any():
         return chosen
+    counts = {u: _evidence(u, state, positives, examples) for u in sampled}
     while True:
         best, best_score = None, 0.0
         n = int(admitted.sum())
         for unit, blocks in sampled.items():
-            m = k - int((state.units[unit].covers & positives).sum())
+            k, m = counts[unit]
             if m * 2 <= k:
                 continue
             q = (int((admitted & ~blocks).sum()) + 1) / (n + 2)

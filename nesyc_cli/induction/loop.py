@@ -131,7 +131,7 @@ def induce(
             for sch, chosen in best_choice.items()
         }
         if config.evidence:
-            best_choice = evidence.with_evidence(best_choice, states, examples, config.seed)
+            best_choice = evidence.with_evidence(best_choice, states, examples, effects, config.seed)
     learned = _precondition_rules(states, best_choice, examples, config) + effect_rules
     learned += continual.untouched_old_rules(old, states)
     final = asp.Program([r.record for r in learned] + bk_rules)
