@@ -157,6 +157,11 @@ def _support(rule: asp.Rule) -> int:
         return 1_000_000
 
 
+def _uncontrasted(rule: asp.Rule) -> bool:
+    """A constraint the learner kept on its literal's Bayes factor, though no failure contrasted it."""
+    return "evidence" in comment_fields(rule.comment or "")
+
+
 @dataclass
 class Transition:
     """One executed action: what the rules expected of it and what the world answered."""
@@ -446,9 +451,10 @@ class Agent:
         Constraints learned from one or two failures are the likeliest to be too general, and so are
         those that explain none of this episode's failures: the world may have changed since they were
         learned. If the action they forbid then succeeds, the refinement that follows drops them."""
-        # a constraint that rejected nothing (a type, say) is no obstacle worth a try
+        # a constraint that rejected nothing (a type, say) is no obstacle worth a try, unless the learner
+        # added it for want of a contrast (`evidence`): then trying the action is the experiment it lacks
         ranked = sorted(
-            (r for r in self.rules.of_kind(asp.PRECONDITION) if _support(r) > 0),
+            (r for r in self.rules.of_kind(asp.PRECONDITION) if _support(r) > 0 or _uncontrasted(r)),
             key=lambda r: (_support(r), r.sort_key),
         )
         weak = ranked[: self.config.explore_tries]

@@ -1,8 +1,10 @@
 """Effect learning: lifted add and delete lists from positive transitions, conditional where needed.
 
 A change whose fluent mentions only action arguments lifts directly (`holding(O)`). A change that
-mentions another constant is bound through the state: `go_to(L)` deletes `robot_at(Y1)` where
-`holds(robot_at(Y1),T)` held, `Y1 != L`. Candidates are scored by one batch solve; each is kept when
+mentions one other constant is bound through the state: `go_to(L)` deletes `robot_at(Y1)` where
+`holds(robot_at(Y1),T)` held, `Y1 != L`. Effects are lifted only: a change over constants that neither
+the action nor the state ties to the action's objects (an exogenous event in the same step) is none of
+the action's, and a change seen in one transition only is not evidence enough. Candidates are scored by one batch solve; each is kept when
 its predicted changes are right often enough, and otherwise refined by one condition literal.
 Positives with no change at all are left out of the precision estimate: they are most often failed
 actions recorded as successes (label noise), and an action that never changes anything has no
@@ -21,7 +23,7 @@ from nesyc_cli.induction.lifting import Vocabulary, existential, existential_ind
 from nesyc_cli.induction.pool import as_record
 from nesyc_cli.logic import rules, terms
 from nesyc_cli.logic.rules import Literal, comparison, holds
-from nesyc_cli.logic.terms import Term, parse_atom, rename, substitute, unify
+from nesyc_cli.logic.terms import Term, parse_atom, substitute, unify
 
 # literals tying a new constant to the action's arguments kept per constant: bounds the effect search
 MAX_TIE_LITERALS = 6
@@ -32,7 +34,6 @@ class EffectCandidate:
     kind: str  # asp.ADD or asp.DELETE
     fluent: Term
     conditions: tuple[Literal, ...] = ()
-    constants: int = 0  # non-argument constants kept in the fluent; fewer is more general
 
     def rule(self, action: Term) -> rules.Rule:
         return rules.effect(action, self.fluent, self.kind == asp.DELETE, self.conditions)
@@ -40,7 +41,7 @@ class EffectCandidate:
     @cached_property
     def sort_key(self) -> tuple:
         """Candidates sort as their text does, so ties break the same way in every run."""
-        return self.kind, str(self.fluent), tuple(str(c) for c in self.conditions), self.constants
+        return self.kind, str(self.fluent), tuple(str(c) for c in self.conditions)
 
     def __lt__(self, other: EffectCandidate) -> bool:
         return self.sort_key < other.sort_key
@@ -68,6 +69,11 @@ class EffectStats:
         return len(self.hits)
 
     @property
+    def support(self) -> int:
+        """The transitions that showed a predicted change: one is a coincidence as often as an effect."""
+        return len({position for position, _ in self.hits})
+
+    @property
     def precision(self) -> float:
         return self.correct / (self.correct + self.wrong) if self.correct + self.wrong else 0.0
 
@@ -92,9 +98,8 @@ def propose(example: Example, vocabulary: Vocabulary) -> set[EffectCandidate]:
             if not fresh:
                 out.add(EffectCandidate(kind, lifted))
                 continue
-            out.add(EffectCandidate(kind, _ground_rest(lifted, fresh), constants=len(fresh)))
             if len(fresh) != 1:
-                continue
+                continue  # effects are lifted: a change over other constants is not the action's
             binders = (
                 [holds(lifted)]
                 if kind == asp.DELETE
@@ -109,13 +114,6 @@ def propose(example: Example, vocabulary: Vocabulary) -> set[EffectCandidate]:
 
 def _apart(variable: str) -> Literal:
     return comparison(existential(1), "!=", Term(variable))
-
-
-def _ground_rest(lifted: Term, fresh: list[str]) -> Term:
-    """Keep non-argument constants as they are (e.g. a fixed `agent` or `table`)."""
-    grounded = rename(lifted, {str(existential(i + 1)): Term(c) for i, c in enumerate(fresh)})
-    assert isinstance(grounded, Term)
-    return grounded
 
 
 def _binders(constant: str, facts, binding: dict[str, str], variables: list[str]) -> list[Literal]:
@@ -162,7 +160,7 @@ def evaluate(
 @dataclass
 class EffectSettings:
     min_precision: float = 0.9
-    min_support: int = 1
+    min_support: int = 2  # transitions showing the change
 
 
 def learn(
@@ -252,9 +250,7 @@ def _refine(
         for current, kept in frontier:
             ranked = _rank_conditions(current, kept, options, by_position, variables)
             for score, condition, survivors in ranked[: FIRST_CHOICES if depth == 0 else 1]:
-                refined = EffectCandidate(
-                    current.kind, current.fluent, current.conditions + (condition,), current.constants
-                )
+                refined = EffectCandidate(current.kind, current.fluent, current.conditions + (condition,))
                 out.append(refined)
                 if score[0] < settings.min_precision:
                     following.append((refined, survivors))
@@ -309,7 +305,7 @@ def _holds(condition: Literal, pattern: Term, prediction, by_position, variables
 def _choose(pool, examples, settings: EffectSettings):
     """Greedy cover of the observed changes by precise candidates: most new changes first, simplest on ties."""
     good = [
-        (c, s) for c, s in pool if s.correct >= settings.min_support and s.precision >= settings.min_precision
+        (c, s) for c, s in pool if s.support >= settings.min_support and s.precision >= settings.min_precision
     ]
     chosen: list[tuple[EffectCandidate, EffectStats]] = []
     explained: set = set()
@@ -318,9 +314,9 @@ def _choose(pool, examples, settings: EffectSettings):
         best_key: tuple = ()  # below every key
         for candidate, stat in good:
             new = len(stat.hits - explained)
-            if new < settings.min_support:
+            if new < 1:
                 continue
-            key = (new, -candidate.constants, -len(candidate.conditions), stat.precision)
+            key = (new, -len(candidate.conditions), stat.precision)
             if key > best_key or (best is not None and key == best_key and candidate < best[0]):
                 best, best_key = (candidate, stat), key
         if best is None:
@@ -350,9 +346,7 @@ def _guard_toggles(chosen, by_position: dict):
         ):
             guard = holds(candidate.fluent, negated=candidate.kind == asp.ADD)
             if guard not in candidate.conditions:
-                candidate = EffectCandidate(
-                    candidate.kind, candidate.fluent, candidate.conditions + (guard,), candidate.constants
-                )
+                candidate = EffectCandidate(candidate.kind, candidate.fluent, candidate.conditions + (guard,))
         out.append((candidate, stat))
     return out
 

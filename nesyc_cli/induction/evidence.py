@@ -29,20 +29,25 @@ from nesyc_cli.formats.records import Example
 from nesyc_cli.induction.effects import EffectCandidate, EffectStats
 from nesyc_cli.induction.lifting import Schema, Unit
 from nesyc_cli.induction.pool import Candidate, SchemaState, coverage, mask
-from nesyc_cli.logic.terms import Term, parse_atom
+from nesyc_cli.logic.terms import Term, parse_atom, substitute
 
-MISLABELLED = 0.02  # ε: the share of successes that are failures recorded as successes
-SAMPLES = 400  # sampled groundings per action schema
+import os
+DEBUG = os.environ.get('EVDEBUG')
+MISLABELLED = 0.001  # ε: the share of successes left mislabelled after label repair (labels.py)
+SAMPLES = 600  # sampled groundings per action schema
 # prior probability that a one-literal unit of each shape is a precondition (positive: the literal must
 # hold; negative: it must not)
-PRIORS = {"fluent": 0.5, "not fluent": 0.3, "static": 0.3, "not static": 0.15}
+MISSING = 3.0  # preconditions expected to be missing from the search's choice, over all candidates
+SHAPES = {"fluent": 1.0, "not fluent": 0.5, "static": 1.0, "not static": 0.5}  # negative ones are rarer
+MIN_ADMITTED = 5  # sampled groundings the rules must admit before q can be estimated at all
 
 
-def prior(unit: Unit) -> float:
-    """The prior of the precondition a one-literal constraint states (its literal, negated)."""
+def prior(unit: Unit, candidates: int) -> float:
+    """The prior that the precondition a one-literal constraint states (its literal, negated) is one: a
+    few of the candidates are, so each is less likely the more there are (the MDL cost of naming one)."""
     literal = unit.literals[0]
     shape = "fluent" if literal.fluent is not None else "static"
-    return PRIORS[shape if literal.negated else f"not {shape}"]
+    return min(0.5, MISSING * SHAPES[shape if literal.negated else f"not {shape}"] / max(candidates, 1))
 
 
 def log_factor(k: int, m: int, q: float) -> float:
@@ -51,18 +56,37 @@ def log_factor(k: int, m: int, q: float) -> float:
 
 
 def samples(examples: Sequence[Example], state: SchemaState, rng: random.Random) -> list[Example]:
-    """Groundings of the action over the constants seen in each argument position, in observed states."""
+    """Groundings like the successes: each success's objects in another observed state ("moved"), and its
+    state with one object swapped for another seen in that position ("swapped"). H0 asks how often a
+    literal holds among such groundings that the rules admit; groundings drawn at random would seldom be
+    admitted at all. A static cannot differ between states, so only the swapped ones test it."""
     situations = sorted({(tuple(e.state), tuple(e.statics)) for e in examples})
     columns = [sorted(c) for c in _seen_constants(examples, state)]
-    if not situations or any(not c for c in columns):
-        return []
+    moved: set[tuple] = set()  # the same objects elsewhere
+    swapped: set[tuple] = set()  # other objects in the same state
+    for i in state.members:
+        e = examples[i]
+        if not e.label:
+            continue
+        args = tuple(str(a) for a in parse_atom(e.action).args)
+        moved |= {(args, situation) for situation in situations}
+        for position, column in enumerate(columns):
+            for constant in column:
+                other = args[:position] + (constant,) + args[position + 1 :]
+                if other != args:
+                    swapped.add((other, (tuple(e.state), tuple(e.statics))))
     out = []
-    for index in range(SAMPLES):
-        state_facts, statics = situations[rng.randrange(len(situations))]
-        args = [c[rng.randrange(len(c))] for c in columns]
-        atom = f"{state.schema.name}({','.join(args)})" if args else state.schema.name
-        out.append(Example(f"sample{index}", 0, atom, list(state_facts), list(statics)))
-    return out
+    for kind, variants in (("moved", moved), ("swapped", swapped)):
+        ordered = sorted(variants)
+        chosen = ordered if len(ordered) <= SAMPLES // 2 else rng.sample(ordered, SAMPLES // 2)
+        out += [(kind, args, facts, statics) for args, (facts, statics) in chosen]
+    name = state.schema.name
+    return [
+        Example(
+            f"{kind}{index}", 0, f"{name}({','.join(args)})" if args else name, list(facts), list(statics)
+        )
+        for index, (kind, args, facts, statics) in enumerate(out)
+    ]
 
 
 def _seen_constants(examples: Sequence[Example], state: SchemaState) -> list[set[str]]:
@@ -90,22 +114,35 @@ def candidates(state: SchemaState, chosen: list[Candidate], adds: set[Term]) -> 
     )
 
 
-def _evidence(unit: Unit, state: SchemaState, positives: np.ndarray, examples: Sequence[Example]):
-    """(k, m): the successes, and those the literal held in. A static literal is the same fact in every
-    success over the same objects, so it counts the distinct objects it was seen true of, once each."""
+def _evidence(unit: Unit, state: SchemaState, positives: np.ndarray, examples: Sequence[Example], varying):
+    """(k, m): the independent witnesses among the successes, and those in which the literal held.
+
+    Successes over the same objects are one witness where the literal's fact cannot differ between them:
+    a static, or a fluent that was the same in every observed state (a fridge that is always plugged in).
+    A fluent seen to change makes every success over it a witness of its own."""
     blocked = state.units[unit].covers & positives
     literal = unit.literals[0]
-    if literal.fluent is not None:
-        return int(positives.sum()), int(positives.sum() - blocked.sum())
     positions = [i for i, v in enumerate(state.variables) if v in literal.variables]
 
     def key(i: int) -> tuple:
         args = parse_atom(examples[i].action).args
-        return tuple(str(args[p]) for p in positions)
+        objects = tuple(str(args[p]) for p in positions)
+        fluent = literal.fluent
+        if fluent is None:
+            return objects
+        ground = substitute(fluent, dict(zip(state.variables, (str(a) for a in args), strict=True)))
+        return (objects, i) if str(ground) in varying else objects
 
     seen = {key(int(i)) for i in np.flatnonzero(positives)}
     refuted = {key(int(i)) for i in np.flatnonzero(blocked)}
     return len(seen), len(seen - refuted)
+
+
+def _varying(examples: Sequence[Example]) -> set[str]:
+    """The fluents true in some observed states and false in others."""
+    states = [set(e.state) for e in examples]
+    every = set.intersection(*states) if states else set()
+    return set().union(*states) - every if states else set()
 
 
 def with_evidence(
@@ -141,8 +178,10 @@ def with_evidence(
         else:
             sampled[s][unit] = cover[low:high]
     out = dict(choice)
+    varying = _varying(examples)
     for s in drawn:
-        out[s] = _add(list(choice.get(s, [])), states[s], sampled[s], admitted[s], examples)
+        swapped = np.array([e.id.startswith("swapped") for e in drawn[s]], dtype=bool)
+        out[s] = _add(list(choice.get(s, [])), states[s], sampled[s], admitted[s], examples, varying, swapped)
     return out
 
 
@@ -152,22 +191,32 @@ def _add(
     sampled: dict[Unit, np.ndarray],
     admitted: np.ndarray,
     examples: Sequence[Example],
+    varying: set[str],
+    swapped: np.ndarray,
 ) -> list[Candidate]:
     """Add the unit of the highest posterior log odds while it is positive; re-estimate q after each."""
     labels = np.array([bool(e.label) for e in examples])
     positives = mask(state.members, len(examples)) & labels
     if not positives.any():
         return chosen
-    counts = {u: _evidence(u, state, positives, examples) for u in sampled}
+    counts = {u: _evidence(u, state, positives, examples, varying) for u in sampled}
+    odds = {u: math.log(prior(u, len(sampled)) / (1 - prior(u, len(sampled)))) for u in sampled}
     while True:
         best, best_score = None, 0.0
         n = int(admitted.sum())
+        if n < MIN_ADMITTED:
+            return chosen
         for unit, blocks in sampled.items():
             k, m = counts[unit]
             if m * 2 <= k:
                 continue
-            q = (int((admitted & ~blocks).sum()) + 1) / (n + 2)
-            score = math.log(prior(unit) / (1 - prior(unit))) + log_factor(k, m, q)
+            base = admitted & swapped if unit.literals[0].fluent is None else admitted
+            if base.sum() < MIN_ADMITTED:
+                continue
+            q = (int((base & ~blocks).sum()) + 1) / (int(base.sum()) + 2)
+            score = odds[unit] + log_factor(k, m, q)
+            if DEBUG:
+                print(state.schema, unit.text, k, m, n, round(q, 3), round(odds[unit], 2), round(score, 2))
             if score > best_score + 1e-9:
                 best, best_score = unit, score
         if best is None:

@@ -132,6 +132,8 @@ def induce(
         }
         if config.evidence:
             best_choice = evidence.with_evidence(best_choice, states, examples, effects, config.seed)
+    if best_choice and old is not None:
+        best_choice = {s: _admitting(chosen, states[s], len(examples)) for s, chosen in best_choice.items()}
     learned = _precondition_rules(states, best_choice, examples, config) + effect_rules
     learned += continual.untouched_old_rules(old, states)
     final = asp.Program([r.record for r in learned] + bk_rules)
@@ -177,6 +179,19 @@ def _next_batch(
     if not chosen:
         chosen = rng.sample(order, min(size, len(order)))
     return chosen
+
+
+def _admitting(chosen: list[Candidate], state: SchemaState, n: int) -> list[Candidate]:
+    """A refinement that leaves the action no admissible example in T ∪ M is refused: its new constraints
+    forbid the action outright (`O != R` where every example has O != R), which no failure can justify,
+    and the agent would never try the action again to find out."""
+    members = mask(state.members, n)
+    blocked = np.zeros(n, dtype=bool)
+    for candidate in chosen:
+        blocked |= candidate.covers
+    if (members & ~blocked).any():
+        return chosen
+    return [c for c in chosen if c.old]
 
 
 def _precondition_rules(

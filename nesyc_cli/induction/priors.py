@@ -77,7 +77,6 @@ def with_deleted(
     for effect, stat in effects:
         if (
             effect.kind != asp.DELETE
-            or effect.constants
             or effect.existential
             or not effect.unconditional
             or stat.correct < MIN_DELETE_SUPPORT

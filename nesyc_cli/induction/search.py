@@ -141,25 +141,26 @@ def _significant(
     new: np.ndarray,
     settings: SearchSettings,
 ) -> bool:
-    """Evidence from the experience set must beat chance, unless the rule is one literal over the action's
-    own arguments (the simplest kind, plausible a priori); a failure in working memory is trusted as is.
+    """Evidence from the experience set must beat chance; a failure in working memory is trusted as is.
 
     The test asks whether the rule separates the failures that the rules chosen so far leave unexplained
     from the successes better than a random rule would: a static that covers the five failures nothing
     else explains is significant even where most failures have other causes. The level is corrected by
     the square root of the number of candidates of the kind: the candidates are strongly correlated (a
-    literal and its negation, one predicate on each argument), so a full Bonferroni would over-correct."""
+    literal and its negation, one predicate on each argument), so a full Bonferroni would over-correct.
+    One fluent literal over the action's own arguments (the simplest kind, plausible a priori) is held to
+    the test only once the data allow it, that is once a rule firing on exactly the unexplained failures
+    would pass: before that it is accepted on its HI gain alone."""
     if (new & ~objective.labels & objective.memory).any():
         return True
     kind = _kind(candidate)
-    if kind == "fluent":
-        return True
     fired = candidate.covers & unexplained
     negatives = unexplained & ~objective.labels
-    p = fisher_p(
-        int((fired & negatives).sum()), int(fired.sum()), int(negatives.sum()), int(unexplained.sum())
-    )
-    return p <= settings.significance / math.sqrt(max(settings.tests.get(kind, 1), 1))
+    level = settings.significance / math.sqrt(max(settings.tests.get(kind, 1), 1))
+    n_neg, total = int(negatives.sum()), int(unexplained.sum())
+    if kind == "fluent" and fisher_p(n_neg, n_neg, n_neg, total) > level:
+        return True
+    return fisher_p(int((fired & negatives).sum()), int(fired.sum()), n_neg, total) <= level
 
 
 def _needs_both(
