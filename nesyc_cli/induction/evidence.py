@@ -39,7 +39,7 @@ SAMPLES = 600  # sampled groundings per action schema
 # hold; negative: it must not)
 MISSING = 3.0  # preconditions expected to be missing from the search's choice, over all candidates
 SHAPES = {"fluent": 1.0, "not fluent": 0.5, "static": 1.0, "not static": 0.5}  # negative ones are rarer
-MIN_ADMITTED = 5  # sampled groundings the rules must admit before q can be estimated at all
+SHRINK = 4.0  # pseudo-groundings: where the rules admit few sampled groundings, q is mostly the rate among all
 
 
 def prior(unit: Unit, candidates: int) -> float:
@@ -138,6 +138,15 @@ def _evidence(unit: Unit, state: SchemaState, positives: np.ndarray, examples: S
     return len(seen), len(seen - refuted)
 
 
+def _rate(blocks: np.ndarray, admitted: np.ndarray, only: np.ndarray | None) -> float:
+    """q: how often the literal holds among the sampled groundings the rules admit, shrunk towards how often
+    it holds among all of them (of the kind that tests it: only swapped objects test a static)."""
+    within = np.ones_like(blocks) if only is None else only
+    overall = (int((within & ~blocks).sum()) + 1) / (int(within.sum()) + 2)
+    base = within & admitted
+    return (int((base & ~blocks).sum()) + SHRINK * overall) / (int(base.sum()) + SHRINK)
+
+
 def _varying(examples: Sequence[Example]) -> set[str]:
     """The fluents true in some observed states and false in others."""
     states = [set(e.state) for e in examples]
@@ -203,17 +212,11 @@ def _add(
     odds = {u: math.log(prior(u, len(sampled)) / (1 - prior(u, len(sampled)))) for u in sampled}
     while True:
         best, best_score = None, 0.0
-        n = int(admitted.sum())
-        if n < MIN_ADMITTED:
-            return chosen
         for unit, blocks in sampled.items():
             k, m = counts[unit]
             if m * 2 <= k:
                 continue
-            base = admitted & swapped if unit.literals[0].fluent is None else admitted
-            if base.sum() < MIN_ADMITTED:
-                continue
-            q = (int((base & ~blocks).sum()) + 1) / (int(base.sum()) + 2)
+            q = _rate(blocks, admitted, swapped if unit.literals[0].fluent is None else None)
             score = odds[unit] + log_factor(k, m, q)
             if DEBUG:
                 print(state.schema, unit.text, k, m, n, round(q, 3), round(odds[unit], 2), round(score, 2))
