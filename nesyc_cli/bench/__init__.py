@@ -1,4 +1,5 @@
-"""Benchmarks. `nesyc bench speed` runs the entries of SPEED_ENTRIES; `nesyc bench tasks` lays out Table 1.
+"""Benchmarks. `nesyc bench speed` runs the entries of SPEED_ENTRIES; `nesyc bench tasks` lays out Table 1;
+`nesyc bench learning` draws learning curves (LearningOptions).
 
 Each entry measures one thing (data, for the JSON line) and says it for a human (lines for stderr). The
 measuring modules are imported only when an entry runs, so listing the entries is cheap.
@@ -14,6 +15,19 @@ from dataclasses import dataclass
 class SpeedOptions:
     examples: int = 2000  # generated examples for the scoring entry
     rules: int = 40  # generated rules for the scoring entry
+    seed: int = 0
+
+
+NOISES = {"clean": 0.0, "flipped": 0.1}  # share of affordance labels flipped
+
+
+@dataclass(frozen=True)
+class LearningOptions:
+    """`nesyc bench learning` (bench/learning.py): learning curves on the STRIPS domains of envs/strips."""
+
+    domains: tuple[str, ...] = ()  # empty: every shipped domain
+    counts: tuple[int, ...] = (1, 2, 5, 10)
+    noises: tuple[str, ...] = tuple(NOISES)
     seed: int = 0
 
 

@@ -11,26 +11,16 @@ from __future__ import annotations
 
 import itertools
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
 
 from nesyc_cli import asp, scoring
+from nesyc_cli.bench import NOISES, LearningOptions
 from nesyc_cli.data import data_path
 from nesyc_cli.formats.records import Example
 
-COUNTS = (1, 2, 5, 10)
-NOISES = {"clean": 0.0, "flipped": 0.1}
 FAIL_RATE = 0.3
 HELD_OUT_SEED = 100
 HELD_OUT_EPISODES = 3
 MAX_HELD_OUT_STATES = 12
-
-
-@dataclass(frozen=True)
-class LearningOptions:
-    domains: tuple[str, ...] = ()  # empty: every shipped domain
-    counts: tuple[int, ...] = COUNTS
-    noises: tuple[str, ...] = tuple(NOISES)
-    seed: int = 0
 
 
 def strips_domains() -> list[str]:

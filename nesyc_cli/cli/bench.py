@@ -7,7 +7,7 @@ from enum import StrEnum
 
 import typer
 
-from nesyc_cli.bench import SPEED_ENTRIES, SpeedOptions
+from nesyc_cli.bench import NOISES, SPEED_ENTRIES, LearningOptions, SpeedOptions
 from nesyc_cli.cli import options
 from nesyc_cli.vocabulary import Method, Setting
 
@@ -155,6 +155,53 @@ def goals(
             json.dumps({"env": name, "scenes": scenes, "seed": seed, "parser": llm or "offline", **result})
         )
     write_output(output, "\n".join(lines) + "\n")
+
+
+@app.command("learning")
+def learning(
+    domain: list[str] = typer.Option(
+        [], "--domain", "-d", help="A STRIPS domain under envs/strips (repeatable; default all)."
+    ),
+    trajectories: list[int] = typer.Option(
+        list(LearningOptions.counts), "--trajectories", "-n", min=1, help="Trajectory counts (repeatable)."
+    ),
+    noise: list[str] = typer.Option(
+        list(LearningOptions.noises),
+        "--noise",
+        help=f"Kinds of noise (repeatable): {', '.join(NOISES)}.",
+    ),
+    seed: int = options.SEED,
+    output: str = options.OUTPUT,
+    verbose: int = options.VERBOSE,
+) -> None:
+    """Learning curves: precision and recall of learned preconditions against the number of trajectories.
+
+    Rules learned from the first N trajectories on each domain's problem.pddl are scored exhaustively on
+    held-out states of the same problem and of problem2.pddl (other objects). A JSON line per domain, noise
+    and count on stdout, and the mean table on stderr; -v adds a line per domain.
+
+    \b
+      nesyc bench learning
+      nesyc bench learning -d hanoi -d spanner -n 2 -n 10 --noise clean -o curves.jsonl
+    """
+    from nesyc_cli.bench.learning import learning_curves, strips_domains, table
+    from nesyc_cli.console import info, status
+    from nesyc_cli.errors import UsageError
+    from nesyc_cli.formats.records import check_writable, dumps_jsonl, write_output
+
+    check_writable(output)
+    unknown = sorted(set(domain) - set(strips_domains())) + sorted(set(noise) - set(NOISES))
+    if unknown:
+        raise UsageError(
+            f"unknown domain or noise {', '.join(unknown)}: choose from {', '.join(strips_domains())} "
+            f"and {', '.join(NOISES)}"
+        )
+    settings = LearningOptions(tuple(domain), tuple(trajectories), tuple(noise), seed)
+    with status("bench learning"):
+        result = learning_curves(settings, say=info if verbose else lambda _m: None)
+    for line in table(result):
+        info(line)
+    write_output(output, dumps_jsonl([{"seed": seed, **row} for row in result["rows"]]))
 
 
 def _split(text: str) -> list[str]:

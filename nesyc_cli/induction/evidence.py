@@ -37,17 +37,35 @@ MISLABELLED = 0.001  # ε: the share of successes left mislabelled after label r
 SAMPLES = 600  # sampled groundings per action schema
 # prior probability that a one-literal unit of each shape is a precondition (positive: the literal must
 # hold; negative: it must not)
-MISSING = 3.0  # preconditions expected to be missing from the search's choice, over all candidates
-SHAPES = {"fluent": 1.0, "not fluent": 0.5, "static": 1.0, "not static": 0.5}  # negative ones are rarer
+# shape weights of the prior: negative preconditions are rarer than positive ones, and a fluent over none
+# of the action's objects (`hand_empty`) says least about them; a fluent the action deletes held before it
+SHAPES = {"fluent": 1.0, "not fluent": 0.5, "static": 1.0, "not static": 0.5, "global": 0.25, "deleted": 4.0}
 SHRINK = 4.0  # pseudo-groundings: where the rules admit few sampled groundings, q is mostly the rate among all
 
 
-def prior(unit: Unit, candidates: int) -> float:
-    """The prior that the precondition a one-literal constraint states (its literal, negated) is one: a
-    few of the candidates are, so each is less likely the more there are (the MDL cost of naming one)."""
+def prior(unit: Unit, candidates: int, missing: float, deleted: set[Term]) -> float:
+    """The prior that the precondition a one-literal constraint states (its literal, negated) is one: of
+    the candidates, `missing` are expected to be, so each is less likely the more there are (the MDL cost
+    of naming one), weighted by its shape."""
     literal = unit.literals[0]
-    shape = "fluent" if literal.fluent is not None else "static"
-    return min(0.5, MISSING * SHAPES[shape if literal.negated else f"not {shape}"] / max(candidates, 1))
+    fluent = literal.fluent
+    if fluent is None:
+        shape = "static" if literal.negated else "not static"
+    elif fluent in deleted and literal.negated:
+        shape = "deleted"
+    elif not fluent.args:
+        shape = "global"
+    else:
+        shape = "fluent" if literal.negated else "not fluent"
+    return min(0.5, missing * SHAPES[shape] / max(candidates, 1))
+
+
+def expected_missing(state: SchemaState, chosen: list[Candidate]) -> float:
+    """Preconditions the search is expected to have missed: a STRIPS action has about one per argument and
+    one more; those it found are not missing. Where no failure showed any, all are: the choice is safe
+    where evidence is absent, and general where the near misses already explain the action."""
+    found = sum(1 for c in chosen if not c.typing)
+    return max(1.0, 1.0 + state.schema.arity - found)
 
 
 def log_factor(k: int, m: int, q: float) -> float:
@@ -115,7 +133,8 @@ def candidates(state: SchemaState, chosen: list[Candidate], adds: set[Term]) -> 
 
 
 def _evidence(unit: Unit, state: SchemaState, positives: np.ndarray, examples: Sequence[Example], varying):
-    """(k, m): the independent witnesses among the successes, and those in which the literal held.
+    """(k, m, fixed): the independent witnesses among the successes, those in which the literal held, and
+    whether its facts were fixed (the same in every observed state), so that only other objects test it.
 
     Successes over the same objects are one witness where the literal's fact cannot differ between them:
     a static, or a fluent that was the same in every observed state (a fridge that is always plugged in).
@@ -135,7 +154,8 @@ def _evidence(unit: Unit, state: SchemaState, positives: np.ndarray, examples: S
 
     seen = {key(int(i)) for i in np.flatnonzero(positives)}
     refuted = {key(int(i)) for i in np.flatnonzero(blocked)}
-    return len(seen), len(seen - refuted)
+    fixed = all(not (len(k) == 2 and isinstance(k[1], int)) for k in seen) if positions else False
+    return len(seen), len(seen - refuted), fixed
 
 
 def _rate(blocks: np.ndarray, admitted: np.ndarray, only: np.ndarray | None) -> float:
@@ -190,7 +210,10 @@ def with_evidence(
     varying = _varying(examples)
     for s in drawn:
         swapped = np.array([e.id.startswith("swapped") for e in drawn[s]], dtype=bool)
-        out[s] = _add(list(choice.get(s, [])), states[s], sampled[s], admitted[s], examples, varying, swapped)
+        deleted = {e.fluent for e, _ in effects.get(s, []) if e.kind == asp.DELETE}
+        out[s] = _add(
+            list(choice.get(s, [])), states[s], sampled[s], admitted[s], examples, varying, swapped, deleted
+        )
     return out
 
 
@@ -202,6 +225,7 @@ def _add(
     examples: Sequence[Example],
     varying: set[str],
     swapped: np.ndarray,
+    deleted: set[Term],
 ) -> list[Candidate]:
     """Add the unit of the highest posterior log odds while it is positive; re-estimate q after each."""
     labels = np.array([bool(e.label) for e in examples])
@@ -209,17 +233,19 @@ def _add(
     if not positives.any():
         return chosen
     counts = {u: _evidence(u, state, positives, examples, varying) for u in sampled}
-    odds = {u: math.log(prior(u, len(sampled)) / (1 - prior(u, len(sampled)))) for u in sampled}
+    missing = expected_missing(state, chosen)
+    priors = {u: prior(u, len(sampled), missing, deleted) for u in sampled}
+    odds = {u: math.log(p / (1 - p)) for u, p in priors.items()}
     while True:
         best, best_score = None, 0.0
         for unit, blocks in sampled.items():
-            k, m = counts[unit]
+            k, m, fixed = counts[unit]
             if m * 2 <= k:
                 continue
-            q = _rate(blocks, admitted, swapped if unit.literals[0].fluent is None else None)
+            q = _rate(blocks, admitted, swapped if fixed else None)
             score = odds[unit] + log_factor(k, m, q)
             if DEBUG:
-                print(state.schema, unit.text, k, m, n, round(q, 3), round(odds[unit], 2), round(score, 2))
+                print(state.schema, unit.text, k, m, int(admitted.sum()), round(q, 3), round(odds[unit], 2), round(score, 2))
             if score > best_score + 1e-9:
                 best, best_score = unit, score
         if best is None:
