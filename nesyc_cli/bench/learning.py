@@ -43,7 +43,7 @@ def held_out(env: str, seed: int = HELD_OUT_SEED) -> list[Example]:
     made.reset(seed=seed)
     task = made.unwrapped.task
     episodes = collect(env, episodes=HELD_OUT_EPISODES, seed=seed, fail_rate=FAIL_RATE)
-    states = sorted({tuple(s.state) for e in episodes for s in e.trajectory})
+    states = sorted({tuple(s.state or ()) for e in episodes for s in e.trajectory})
     states = states[:: max(1, len(states) // MAX_HELD_OUT_STATES)][:MAX_HELD_OUT_STATES]
     statics = sorted(task.statics)
     out = []
@@ -91,7 +91,12 @@ def learning_curves(options: LearningOptions, say: Callable[[str], None] = lambd
         for noise_name in options.noises:
             for count in options.counts:
                 program, transitions = learn(same, count, NOISES[noise_name], options.seed)
-                row = {"domain": domain, "noise": noise_name, "trajectories": count, "transitions": transitions}
+                row = {
+                    "domain": domain,
+                    "noise": noise_name,
+                    "trajectories": count,
+                    "transitions": transitions,
+                }
                 for where, examples in tests.items():
                     p, r = precision_recall(program, examples)
                     row[f"{where}_precision"], row[f"{where}_recall"] = round(p, 4), round(r, 4)

@@ -31,8 +31,6 @@ from nesyc_cli.induction.lifting import Schema, Unit
 from nesyc_cli.induction.pool import Candidate, SchemaState, coverage, mask
 from nesyc_cli.logic.terms import Term, parse_atom, substitute
 
-import os
-DEBUG = os.environ.get('EVDEBUG')
 MISLABELLED = 0.001  # ε: the share of successes left mislabelled after label repair (labels.py)
 SAMPLES = 600  # sampled groundings per action schema
 # prior probability that a one-literal unit of each shape is a precondition (positive: the literal must
@@ -40,7 +38,9 @@ SAMPLES = 600  # sampled groundings per action schema
 # shape weights of the prior: negative preconditions are rarer than positive ones, and a fluent over none
 # of the action's objects (`hand_empty`) says least about them; a fluent the action deletes held before it
 SHAPES = {"fluent": 1.0, "not fluent": 0.5, "static": 1.0, "not static": 0.5, "global": 0.25, "deleted": 4.0}
-SHRINK = 4.0  # pseudo-groundings: where the rules admit few sampled groundings, q is mostly the rate among all
+SHRINK = (
+    4.0  # pseudo-groundings: where the rules admit few sampled groundings, q is mostly the rate among all
+)
 
 
 def prior(unit: Unit, candidates: int, missing: float, deleted: set[Term]) -> float:
@@ -60,6 +60,11 @@ def prior(unit: Unit, candidates: int, missing: float, deleted: set[Term]) -> fl
     return min(0.5, missing * SHAPES[shape] / max(candidates, 1))
 
 
+def _is_type(unit: Unit) -> bool:
+    literal = unit.literals[0]
+    return literal.fluent is None and len(literal.atom.args) == 1
+
+
 def expected_missing(state: SchemaState, chosen: list[Candidate]) -> float:
     """Preconditions the search is expected to have missed: a STRIPS action has about one per argument and
     one more; those it found are not missing. Where no failure showed any, all are: the choice is safe
@@ -77,7 +82,8 @@ def samples(examples: Sequence[Example], state: SchemaState, rng: random.Random)
     """Groundings like the successes: each success's objects in another observed state ("moved"), and its
     state with one object swapped for another seen in that position ("swapped"). H0 asks how often a
     literal holds among such groundings that the rules admit; groundings drawn at random would seldom be
-    admitted at all. A static cannot differ between states, so only the swapped ones test it."""
+    admitted at all. A literal is tested by swaps of the objects it names, and a fluent also by moves; a
+    static, or a fluent that never changed, cannot differ between states."""
     situations = sorted({(tuple(e.state), tuple(e.statics)) for e in examples})
     columns = [sorted(c) for c in _seen_constants(examples, state)]
     moved: set[tuple] = set()  # the same objects elsewhere
@@ -92,12 +98,18 @@ def samples(examples: Sequence[Example], state: SchemaState, rng: random.Random)
             for constant in column:
                 other = args[:position] + (constant,) + args[position + 1 :]
                 if other != args:
-                    swapped.add((other, (tuple(e.state), tuple(e.statics))))
+                    swapped.add((position, other, (tuple(e.state), tuple(e.statics))))
     out = []
-    for kind, variants in (("moved", moved), ("swapped", swapped)):
-        ordered = sorted(variants)
-        chosen = ordered if len(ordered) <= SAMPLES // 2 else rng.sample(ordered, SAMPLES // 2)
-        out += [(kind, args, facts, statics) for args, (facts, statics) in chosen]
+    ordered = sorted(moved)
+    for args, (facts, statics) in (
+        ordered if len(ordered) <= SAMPLES // 2 else rng.sample(ordered, SAMPLES // 2)
+    ):
+        out.append(("moved", args, facts, statics))
+    others = sorted(swapped)
+    for position, args, (facts, statics) in (
+        others if len(others) <= SAMPLES // 2 else rng.sample(others, SAMPLES // 2)
+    ):
+        out.append((f"swapped{position}_", args, facts, statics))
     name = state.schema.name
     return [
         Example(
@@ -105,6 +117,13 @@ def samples(examples: Sequence[Example], state: SchemaState, rng: random.Random)
         )
         for index, (kind, args, facts, statics) in enumerate(out)
     ]
+
+
+MOVED = -1  # the kind of a moved sample; a swapped one's kind is the position swapped
+
+
+def _kind(sample_id: str) -> int:
+    return MOVED if sample_id.startswith("moved") else int(sample_id.removeprefix("swapped").split("_")[0])
 
 
 def _seen_constants(examples: Sequence[Example], state: SchemaState) -> list[set[str]]:
@@ -133,8 +152,9 @@ def candidates(state: SchemaState, chosen: list[Candidate], adds: set[Term]) -> 
 
 
 def _evidence(unit: Unit, state: SchemaState, positives: np.ndarray, examples: Sequence[Example], varying):
-    """(k, m, fixed): the independent witnesses among the successes, those in which the literal held, and
-    whether its facts were fixed (the same in every observed state), so that only other objects test it.
+    """(k, m, fixed, positions): the independent witnesses among the successes, those in which the literal
+    held, whether its facts were fixed (the same in every observed state), and the argument positions it
+    names.
 
     Successes over the same objects are one witness where the literal's fact cannot differ between them:
     a static, or a fluent that was the same in every observed state (a fridge that is always plugged in).
@@ -155,16 +175,21 @@ def _evidence(unit: Unit, state: SchemaState, positives: np.ndarray, examples: S
     seen = {key(int(i)) for i in np.flatnonzero(positives)}
     refuted = {key(int(i)) for i in np.flatnonzero(blocked)}
     fixed = all(not (len(k) == 2 and isinstance(k[1], int)) for k in seen) if positions else False
-    return len(seen), len(seen - refuted), fixed
+    return len(seen), len(seen - refuted), fixed, positions
 
 
-def _rate(blocks: np.ndarray, admitted: np.ndarray, only: np.ndarray | None) -> float:
-    """q: how often the literal holds among the sampled groundings the rules admit, shrunk towards how often
-    it holds among all of them (of the kind that tests it: only swapped objects test a static)."""
-    within = np.ones_like(blocks) if only is None else only
+def _rate(blocks: np.ndarray, admitted: np.ndarray, within: np.ndarray) -> float:
+    """q: how often the literal holds among the sampled groundings that test it and that the rules admit,
+    shrunk towards how often it holds among all that test it."""
     overall = (int((within & ~blocks).sum()) + 1) / (int(within.sum()) + 2)
     base = within & admitted
     return (int((base & ~blocks).sum()) + SHRINK * overall) / (int(base.sum()) + SHRINK)
+
+
+def _testing(kinds: np.ndarray, fixed: bool, positions: list[int]) -> np.ndarray:
+    """The samples that test a literal: swaps of the objects it names, and moves unless it never changed."""
+    within = np.isin(kinds, positions)
+    return within | (kinds == MOVED) if not fixed else within
 
 
 def _varying(examples: Sequence[Example]) -> set[str]:
@@ -209,10 +234,10 @@ def with_evidence(
     out = dict(choice)
     varying = _varying(examples)
     for s in drawn:
-        swapped = np.array([e.id.startswith("swapped") for e in drawn[s]], dtype=bool)
+        kinds = np.array([_kind(e.id) for e in drawn[s]], dtype=int)
         deleted = {e.fluent for e, _ in effects.get(s, []) if e.kind == asp.DELETE}
         out[s] = _add(
-            list(choice.get(s, [])), states[s], sampled[s], admitted[s], examples, varying, swapped, deleted
+            list(choice.get(s, [])), states[s], sampled[s], admitted[s], examples, varying, kinds, deleted
         )
     return out
 
@@ -224,7 +249,7 @@ def _add(
     admitted: np.ndarray,
     examples: Sequence[Example],
     varying: set[str],
-    swapped: np.ndarray,
+    kinds: np.ndarray,
     deleted: set[Term],
 ) -> list[Candidate]:
     """Add the unit of the highest posterior log odds while it is positive; re-estimate q after each."""
@@ -234,18 +259,18 @@ def _add(
         return chosen
     counts = {u: _evidence(u, state, positives, examples, varying) for u in sampled}
     missing = expected_missing(state, chosen)
-    priors = {u: prior(u, len(sampled), missing, deleted) for u in sampled}
+    # unary statics are argument types, which with_typing already weighs: they do not dilute the prior
+    relations = sum(1 for u in sampled if not _is_type(u))
+    priors = {u: prior(u, relations, missing, deleted) for u in sampled}
     odds = {u: math.log(p / (1 - p)) for u, p in priors.items()}
     while True:
         best, best_score = None, 0.0
         for unit, blocks in sampled.items():
-            k, m, fixed = counts[unit]
+            k, m, fixed, positions = counts[unit]
             if m * 2 <= k:
                 continue
-            q = _rate(blocks, admitted, swapped if fixed else None)
+            q = _rate(blocks, admitted, _testing(kinds, fixed, positions))
             score = odds[unit] + log_factor(k, m, q)
-            if DEBUG:
-                print(state.schema, unit.text, k, m, int(admitted.sum()), round(q, 3), round(odds[unit], 2), round(score, 2))
             if score > best_score + 1e-9:
                 best, best_score = unit, score
         if best is None:
