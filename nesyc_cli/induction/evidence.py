@@ -38,6 +38,7 @@ SAMPLES = 600  # sampled groundings per action schema
 # shape weights of the prior: negative preconditions are rarer than positive ones, and a fluent over none
 # of the action's objects (`hand_empty`) says least about them; a fluent the action deletes held before it
 SHAPES = {"fluent": 1.0, "not fluent": 0.5, "static": 1.0, "not static": 0.5, "global": 0.25, "deleted": 4.0}
+SHAPES["type"] = 0.25  # a property of one argument beyond the type that with_typing gave it
 SHRINK = (
     4.0  # pseudo-groundings: where the rules admit few sampled groundings, q is mostly the rate among all
 )
@@ -50,7 +51,7 @@ def prior(unit: Unit, candidates: int, missing: float, deleted: set[Term]) -> fl
     literal = unit.literals[0]
     fluent = literal.fluent
     if fluent is None:
-        shape = "static" if literal.negated else "not static"
+        shape = "not static" if not literal.negated else "type" if _is_type(unit) else "static"
     elif fluent in deleted and literal.negated:
         shape = "deleted"
     elif not fluent.args:
