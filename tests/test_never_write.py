@@ -46,13 +46,20 @@ def test_a_change_over_none_of_the_actions_objects_is_not_its_effect():
     assert _effects(rules, "clean") == _effects(_rules(_clean_steps(exogenous=False)), "clean")
 
 
-def test_a_single_observation_is_not_evidence_enough_for_an_effect():
-    drawers = ["receptacle(drawer_1)", "receptacle(drawer_2)"]
-    once = [_step(0, "unlock(drawer_1)", 1, {"is_locked(drawer_1)"}, set(), statics=drawers)]
-    once.append(_step(1, "unlock(drawer_1)", 0, set(), statics=drawers))
-    assert _effects(_rules(once), "unlock") == set()
-    twice = once + [_step(2, "unlock(drawer_2)", 1, {"is_locked(drawer_2)"}, set(), statics=drawers)]
-    assert _effects(_rules(twice), "unlock") == {"-holds(is_locked(R),T+1) :- action(unlock(R),T)."}
+def test_a_single_observation_is_not_evidence_enough_for_an_effect_bound_through_the_state():
+    """move_to(R) drops what the gripper held (Y1, bound by holds(holding(Y1),T)): seen once, it may be the
+    block slipping on its own; seen twice, it is the action's. A change of R itself counts from once."""
+    statics = ["receptacle(bowl_1)", "receptacle(plate_1)", "object(block_1)"]
+
+    def move(i, r):
+        state = {"holding(block_1)"}
+        return _step(i, f"move_to({r})", 1, state, {f"above({r})"}, statics=statics)
+
+    bound = "-holds(holding(Y1),T+1) :- action(move_to(R),T), holds(holding(Y1),T)."
+    own = "holds(above(R),T+1) :- action(move_to(R),T)."
+    once = _effects(_rules([move(0, "bowl_1")]), "move_to")
+    assert own in once and bound not in once
+    assert bound in _effects(_rules([move(0, "bowl_1"), move(1, "plate_1")]), "move_to")
 
 
 def test_a_refinement_that_forbids_an_action_outright_is_refused():

@@ -4,7 +4,10 @@ A change whose fluent mentions only action arguments lifts directly (`holding(O)
 mentions one other constant is bound through the state: `go_to(L)` deletes `robot_at(Y1)` where
 `holds(robot_at(Y1),T)` held, `Y1 != L`. Effects are lifted only: a change over constants that neither
 the action nor the state ties to the action's objects (an exogenous event in the same step) is none of
-the action's, and a change seen in one transition only is not evidence enough. Candidates are scored by one batch solve; each is kept when
+the action's, and a change tied to the action's objects by neither its fluent nor a condition (`move_to(R)` dropping
+what was held, Y1 bound by holding(Y1) alone) needs two transitions that show it: in one, the object may
+have changed on its own. A change that names the action's objects is the action's from its first
+success (a seed set may show `heat`, or `close` emptying what it closes, once). Candidates are scored by one batch solve; each is kept when
 its predicted changes are right often enough, and otherwise refined by one condition literal.
 Positives with no change at all are left out of the precision estimate: they are most often failed
 actions recorded as successes (label noise), and an action that never changes anything has no
@@ -50,6 +53,12 @@ class EffectCandidate:
     def unconditional(self) -> bool:
         """No condition but, for a delete, that the fluent held."""
         return self.conditions in ((), (holds(self.fluent),))
+
+    def detached(self, variables: Sequence[str]) -> bool:
+        """Whether neither the fluent nor a condition names one of the action's arguments: a change tied to
+        the action's objects by nothing but that it happened in the same step."""
+        named = terms.variables(self.fluent).union(*(c.variables for c in self.conditions))
+        return bool(terms.variables(self.fluent)) and not named & set(variables)
 
     @property
     def existential(self) -> bool:
@@ -160,7 +169,7 @@ def evaluate(
 @dataclass
 class EffectSettings:
     min_precision: float = 0.9
-    min_support: int = 2  # transitions showing the change
+    min_support: int = 2  # transitions showing a change that names none of the action's objects
 
 
 def learn(
@@ -184,7 +193,7 @@ def learn(
         }
     )
     pool += list(zip(refined, evaluate(refined, vocabulary.action, facts, with_next), strict=True))
-    return _guard_toggles(_choose(pool, with_next, settings), by_position)
+    return _guard_toggles(_choose(pool, with_next, settings, vocabulary.variables), by_position)
 
 
 MAX_CONDITIONS = 3  # condition literals an effect may gain
@@ -302,10 +311,13 @@ def _holds(condition: Literal, pattern: Term, prediction, by_position, variables
     return (substitute(atom, binding) in set(facts)) != condition.negated
 
 
-def _choose(pool, examples, settings: EffectSettings):
+def _choose(pool, examples, settings: EffectSettings, variables: Sequence[str]):
     """Greedy cover of the observed changes by precise candidates: most new changes first, simplest on ties."""
     good = [
-        (c, s) for c, s in pool if s.support >= settings.min_support and s.precision >= settings.min_precision
+        (c, s)
+        for c, s in pool
+        if s.support >= (settings.min_support if c.detached(variables) else 1)
+        and s.precision >= settings.min_precision
     ]
     chosen: list[tuple[EffectCandidate, EffectStats]] = []
     explained: set = set()
