@@ -1,7 +1,7 @@
 """Rules the learner must never write (issue 16, part 2), each on the case that showed it.
 
 - README's `nesyc refine household.lp run.jsonl`: effects over constants from an event in the same step
-  (`holds(at(soap_bar_1,garbage_can_1),T+1) :- action(clean(O,R),T), ...`, support 1), and a constraint
+  (`holds(at(key_chain_1,garbage_can_1),T+1) :- action(clean(O,R),T), ...`, support 1), and a constraint
   that forbids an action outright (`:- action(toggle_on(O,R),T), O != R.`);
 - `make run`'s failed episode: a fluent that happened to hold in every success (a plugged-in fridge).
 """
@@ -27,12 +27,12 @@ def _clean_steps(exogenous: bool) -> list[Example]:
     """clean(O,R) makes O clean; in two of its steps the soap bar also falls into the garbage can."""
     out = []
     for i, (o, r) in enumerate([("cloth_1", "sink_1"), ("soap_bar_1", "sink_1"), ("cloth_1", "sink_1")]):
-        state = {f"holding({o})", f"robot_at({r})", "at(soap_bar_1,countertop_1)"}
+        state = {f"holding({o})", f"robot_at({r})", "at(key_chain_1,countertop_1)"}
         after = state | {f"is_clean({o})"}
         if exogenous and i < 2:
-            after = (after - {"at(soap_bar_1,countertop_1)"}) | {"at(soap_bar_1,garbage_can_1)"}
+            after = (after - {"at(key_chain_1,countertop_1)"}) | {"at(key_chain_1,garbage_can_1)"}
         out.append(_step(i, f"clean({o},{r})", 1, state, after))
-    out.append(_step(9, "clean(cloth_1,sink_1)", 0, {"robot_at(sink_1)", "at(soap_bar_1,countertop_1)"}))
+    out.append(_step(9, "clean(cloth_1,sink_1)", 0, {"robot_at(sink_1)", "at(key_chain_1,countertop_1)"}))
     return out
 
 
