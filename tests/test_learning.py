@@ -1,0 +1,45 @@
+"""Learning from little data (issue 16, part 1): the STRIPS domains of envs/strips and `nesyc bench learning`."""
+
+import json
+
+import pytest
+
+from nesyc_cli.bench.learning import env_name, held_out, learn, precision_recall, strips_domains
+from nesyc_cli.cli import app
+from nesyc_cli.envs.pddl_engine import Task, load_domain, load_problem
+
+
+def test_at_least_twelve_domains_ship_with_two_problems_each():
+    domains = strips_domains()
+    assert len(domains) >= 12
+    for domain in domains:
+        for problem in ("problem.pddl", "problem2.pddl"):
+            path = env_name(domain, problem).split(":")
+            task = Task(load_domain(path[1]), load_problem(path[2], load_domain(path[1])))
+            assert task.actions, (domain, problem)
+
+
+@pytest.mark.parametrize("domain", ["driverlog", "spanner"])
+def test_two_trajectories_give_exact_preconditions_where_no_near_miss_shows_them(domain):
+    """Two trajectories hold about thirty transitions: most preconditions of these domains are never
+    violated by a failure, so the search alone admits most inapplicable actions (precision 0.14 and 0.33
+    before the Bayes factor of induction/evidence.py)."""
+    rules, transitions = learn(env_name(domain), 2, 0.0, seed=0)
+    assert transitions < 40
+    for problem in ("problem.pddl", "problem2.pddl"):
+        assert precision_recall(rules, held_out(env_name(domain, problem))) == (1.0, 1.0)
+
+
+def test_bench_learning_prints_a_json_line_per_domain_and_count(runner):
+    result = runner.invoke(app, ["bench", "learning", "-d", "hanoi", "-n", "1", "--noise", "clean"])
+    assert result.exit_code == 0, result.output
+    rows = [json.loads(line) for line in result.stdout.splitlines()]
+    assert [(r["domain"], r["trajectories"], r["noise"]) for r in rows] == [("hanoi", 1, "clean")]
+    assert 0.0 < rows[0]["same_precision"] <= 1.0 and 0.0 < rows[0]["other_recall"] <= 1.0
+    assert "| clean | 1 |" in result.stderr
+
+
+def test_bench_learning_names_the_domains_it_knows(runner):
+    result = runner.invoke(app, ["bench", "learning", "-d", "sokoban"])
+    assert result.exit_code == 2
+    assert "unknown domain or noise sokoban: choose from depot, driverlog," in result.stderr
