@@ -159,8 +159,7 @@ def _evidence(unit: Unit, state: SchemaState, positives: np.ndarray, examples: S
 
     Successes over the same objects are one witness where the literal's fact cannot differ between them:
     a static, or a fluent that was the same in every observed state (a fridge that is always plugged in).
-    A fluent seen to change makes every success over it in another state a witness of its own: the same
-    plan replayed in the same states is one witness, however often."""
+    A fluent seen to change makes every success over it a witness of its own."""
     blocked = state.units[unit].covers & positives
     literal = unit.literals[0]
     positions = [i for i, v in enumerate(state.variables) if v in literal.variables]
@@ -172,11 +171,11 @@ def _evidence(unit: Unit, state: SchemaState, positives: np.ndarray, examples: S
         if fluent is None:
             return objects
         ground = substitute(fluent, dict(zip(state.variables, (str(a) for a in args), strict=True)))
-        return (objects, tuple(examples[i].state)) if str(ground) in varying else objects
+        return (objects, i) if str(ground) in varying else objects
 
     seen = {key(int(i)) for i in np.flatnonzero(positives)}
     refuted = {key(int(i)) for i in np.flatnonzero(blocked)}
-    fixed = all(not (len(k) == 2 and isinstance(k[1], tuple)) for k in seen) if positions else False
+    fixed = all(not (len(k) == 2 and isinstance(k[1], int)) for k in seen) if positions else False
     return len(seen), len(seen - refuted), fixed, positions
 
 
