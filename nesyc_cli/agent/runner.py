@@ -107,61 +107,73 @@ class RunReport:
     final_rule_file: str = ""  # the same, as a rule file with provenance comments and section headers
 
     def summary(self) -> dict:
-        groups: dict[int, list[EpisodeResult]] = {}
-        for r in self.episodes:
-            groups.setdefault(r.seed_group, []).append(r)
-        metrics = {}
-        for key, get in (
-            ("sr", lambda r: 100.0 * r.success),
-            ("gc", lambda r: 100.0 * r.goal_conditions),
-            ("step", lambda r: 100.0 * r.step_score),
-        ):
-            if len(groups) > 1:
-                values = [statistics.mean(get(r) for r in g) for g in groups.values()]
-                over = "seeds"
-            else:
-                values = [get(r) for r in self.episodes]
-                over = "episodes"
-            metrics[key] = {
-                "mean": round(statistics.mean(values), 2) if values else 0.0,
-                "std": round(statistics.pstdev(values), 2) if len(values) > 1 else 0.0,
-            }
-        first = self.episodes[0] if self.episodes else None
-        return {
-            "env": self.env,
-            "setting": self.setting,
-            "method": self.method,
-            "seeds": self.seeds,
-            "episodes": len(self.episodes),
-            "std_over": over if self.episodes else "episodes",
-            **metrics,
-            "refinements": sum(r.refinements for r in self.episodes),
-            "failed_actions": sum(r.failed_actions for r in self.episodes),
-            "bite_rate": round(statistics.mean(r.bitten for r in self.episodes), 2) if self.episodes else 0.0,
-            "rules_before": first.rules_before if first else 0,
-            "rules_after": self.episodes[-1].rules_after if first else 0,
+        return summarise(
+            self.env, self.setting, self.method, self.seeds, [r.metrics() for r in self.episodes]
+        )
+
+
+USAGE_KEYS = ("requests", "prompt_tokens", "completion_tokens")  # the model's cost, summed over episodes
+
+
+def summarise(env: str, setting: str, method: str, seeds: list[int], episodes: Sequence[dict]) -> dict:
+    """The run's summary from its episodes' `EpisodeResult.metrics()`: SR, GC and Step as mean ± std over
+    seeds (over episodes for one seed), and the counts; a sweep merges per-seed cells with it."""
+    groups: dict[int, list[dict]] = {}
+    for r in episodes:
+        groups.setdefault(r["seed_group"], []).append(r)
+    metrics = {}
+    for key in ("sr", "gc", "step"):
+        if len(groups) > 1:
+            values = [statistics.mean(r[key] for r in g) for g in groups.values()]
+            over = "seeds"
+        else:
+            values = [r[key] for r in episodes]
+            over = "episodes"
+        metrics[key] = {
+            "mean": round(statistics.mean(values), 2) if values else 0.0,
+            "std": round(statistics.pstdev(values), 2) if len(values) > 1 else 0.0,
         }
+    return {
+        "env": env,
+        "setting": setting,
+        "method": method,
+        "seeds": seeds,
+        "episodes": len(episodes),
+        "std_over": over if episodes else "episodes",
+        **metrics,
+        "refinements": sum(r["refinements"] for r in episodes),
+        "failed_actions": sum(r["failed_actions"] for r in episodes),
+        "bite_rate": round(statistics.mean(r["bitten"] for r in episodes), 2) if episodes else 0.0,
+        **{k: sum(r.get(k, 0) for r in episodes) for k in USAGE_KEYS},
+        "rules_before": episodes[0]["rules_before"] if episodes else 0,
+        "rules_after": episodes[-1]["rules_after"] if episodes else 0,
+    }
 
 
 def run(config: RunConfig, say: Reporter | None = None, llm_client=None) -> RunReport:
     """Run one method for `episodes` episodes under each of `seeds` consecutive seeds."""
+    from nesyc_cli import baselines
     from nesyc_cli.envs import make_env
 
     config.agent.validate()
     say = say or Reporter()
     method, env_name, setting = config.method, config.env, config.setting
+    baselines.check_model(method, llm_client)
     report = RunReport(env_name, setting, method, config.run_seeds)
-    examples = [] if method == Method.CLMASP else seed_examples(env_name, config.experiences)
+    no_examples = method == Method.CLMASP or method in baselines.TEXT_METHODS
+    examples = [] if no_examples else seed_examples(env_name, config.experiences)
     for group, run_seed in enumerate(report.seeds):
-        text = starting_rules(env_name, method, examples, config.rules, run_seed, config.agent)
-        origin = config.rules or f"<starting rules of {env_name}>"
-        agent = Agent(env_name, text, examples, config.agent, run_seed, say, llm_client, origin)
+        agent = _agent(config, examples, run_seed, say, llm_client)
         env = make_env(env_name, setting, **config.env_kwargs)
         try:
             for index in range(config.episodes):
                 episode_id = f"{env_name}/{setting}/{method}/s{run_seed}/{index:04d}"
                 say(EPISODES, f"{episode_id}: {method} with {rule_count(agent.rules)} rules")
+                before = _usage(llm_client)
                 result = agent.run_episode(env, episode_seed(run_seed, index), episode_id)
+                result.requests, result.prompt_tokens, result.completion_tokens = (
+                    now - then for now, then in zip(_usage(llm_client), before, strict=True)
+                )
                 result.seed_group = group
                 report.episodes.append(result)
                 say(EPISODES, _outcome(result))
@@ -171,9 +183,35 @@ def run(config: RunConfig, say: Reporter | None = None, llm_client=None) -> RunR
     return report
 
 
+def _agent(config: RunConfig, examples: list[Example], run_seed: int, say: Reporter, llm_client):
+    """NeSyC's agent, a text baseline, or NeSyC with a model planner (paper Table 5)."""
+    from nesyc_cli import baselines
+
+    env_name, method = config.env, config.method
+    if method in baselines.TEXT_METHODS:
+        return baselines.make_text_agent(
+            env_name, method, config.agent, llm_client, say, run_seed, config.experiences
+        )
+    text = starting_rules(env_name, method, examples, config.rules, run_seed, config.agent)
+    origin = config.rules or f"<starting rules of {env_name}>"
+    if method in baselines.PLANNER_METHODS:
+        return baselines.make_planner_agent(
+            env_name, text, examples, config.agent, run_seed, say, llm_client, origin
+        )
+    return Agent(env_name, text, examples, config.agent, run_seed, say, llm_client, origin)
+
+
+def _usage(client) -> tuple[int, int, int]:
+    """Model requests and tokens spent so far (zeros without a model)."""
+    if client is None:
+        return 0, 0, 0
+    return client.requests, client.tokens_in, client.tokens_out
+
+
 def _outcome(result: EpisodeResult) -> str:
     return (
         f"  {'SUCCESS' if result.success else 'fail'}: GC {result.goal_conditions:.2f}, "
         f"{result.steps} steps, {result.failed_actions} failed, {result.refinements} refinements"
+        + (f", {result.requests} model requests" if result.requests else "")
         + (f" ({result.note})" if result.note else "")
     )

@@ -16,6 +16,8 @@ class SpeedOptions:
     examples: int = 2000  # generated examples for the scoring entry
     rules: int = 40  # generated rules for the scoring entry
     seed: int = 0
+    plan_timeout: float = 10.0  # CPU seconds per problem and planner for the planning-scale entry
+    anytime: bool = False  # nesyc's anytime mode in the planning-scale entry
 
 
 NOISES = {"clean": 0.0, "flipped": 0.1}  # share of affordance labels flipped
@@ -46,8 +48,9 @@ def _scoring(options: SpeedOptions) -> dict:
 def _describe_scoring(r: dict, verbose: int) -> list[str]:
     return [
         f"scoring: {r['rules']} rules x {r['examples']} examples: batch {r['batch_pairs_per_s']:,} pairs/s, "
-        f"one solve per example {r['exact_pairs_per_s']:,} pairs/s, ratio {r['ratio']}x "
-        f"(agreement {r['agreement']:.3f})"
+        f"one solve per example {r['exact_pairs_per_s']:,} pairs/s (CPU), ratio {r['ratio']}x CPU, "
+        f"{r['ratio_wall']}x wall (median of {r['rounds']} alternating rounds; batch "
+        f"{r['batch_cpu_seconds']:.3f} s CPU {r['batch_seconds']:.3f} s wall; agreement {r['agreement']:.3f})"
     ]
 
 
@@ -59,9 +62,27 @@ def _induction(options: SpeedOptions) -> dict:
 
 def _describe_induction(r: dict, verbose: int) -> list[str]:
     return [
-        f"induction: {name}: {row['examples']} examples -> {row['rules']} rules in {row['seconds']:.2f} s"
+        f"induction: {name}: {row['examples']} examples -> {row['rules']} rules in {row['cpu_seconds']:.2f} s "
+        f"CPU, {row['seconds']:.2f} s wall"
         for name, row in r["seed_sets"].items()
     ]
+
+
+def _scale(options: SpeedOptions) -> dict:
+    from nesyc_cli.bench import speed
+
+    return speed.induction_scale(seed=options.seed)
+
+
+def _describe_scale(r: dict, verbose: int) -> list[str]:
+    lines = []
+    for env, curve in r["envs"].items():
+        points = ", ".join(
+            f"{p['episodes']} ep/{p['examples']} ex {p['cpu_seconds']:.2f} s {p['peak_mb']:.0f} MB"
+            for p in curve["points"]
+        )
+        lines.append(f"induction scale: {env}: {points}; CPU grows as examples^{curve['exponent']}")
+    return lines
 
 
 def _envs(options: SpeedOptions) -> dict:
@@ -95,6 +116,35 @@ def _describe_planning(r: dict, verbose: int) -> list[str]:
     ]
 
 
+def _planning_scale(options: SpeedOptions) -> dict:
+    from nesyc_cli.bench.planning import bench_scale
+
+    mode = "anytime" if options.anytime else "optimal"
+    return bench_scale(seed=options.seed, timeout=options.plan_timeout, mode=mode)
+
+
+def _cell(row: dict, planner: str) -> str:
+    cell = row.get(planner)
+    if cell is None:
+        return f"{planner}: -"
+    if cell["status"] != "found":
+        return f"{planner}: {cell['status']} ({cell['cpu_s']:.2f} s)"
+    label = "" if cell["optimal"] else ", not proved shortest"
+    return f"{planner}: {cell['length']} steps{label} in {cell['cpu_s']:.2f} s"
+
+
+def _describe_planning_scale(r: dict, verbose: int) -> list[str]:
+    from nesyc_cli.bench.planning import PLANNERS
+
+    lines = [f"planning at scale (CPU seconds, limit {r['timeout_s']:g} s CPU, nesyc {r['mode']}):"]
+    for name, s in r["summary"].items():
+        lines.append(f"  {name}: solved {s['solved']}/{s['ran']}, median {s['median_cpu_s']:.3f} s")
+    for row in r["problems"]:
+        cells = "; ".join(_cell(row, p) for p in PLANNERS)
+        lines.append(f"  {row['domain']} {row['size']} ({row['objects']} objects): {cells}")
+    return lines
+
+
 def _tabletop(options: SpeedOptions) -> dict:
     from nesyc_cli.bench.tabletop import bench
 
@@ -111,7 +161,9 @@ def _describe_tabletop(r: dict, verbose: int) -> list[str]:
 SPEED_ENTRIES: dict[str, SpeedEntry] = {
     "scoring": SpeedEntry(_scoring, _describe_scoring),
     "induction": SpeedEntry(_induction, _describe_induction),
+    "scale": SpeedEntry(_scale, _describe_scale),
     "envs": SpeedEntry(_envs, _describe_envs),
     "planning": SpeedEntry(_planning, _describe_planning),
+    "planning-scale": SpeedEntry(_planning_scale, _describe_planning_scale),
     "tabletop": SpeedEntry(_tabletop, _describe_tabletop),
 }

@@ -60,6 +60,12 @@ def run(
         help="Longest plan the planner searches. Below plan's 30 on purpose: the agent replans after "
         "every surprise, and each search that fails costs up to its timeout.",
     ),
+    plan_timeout: float = typer.Option(
+        10.0,
+        "--plan-timeout",
+        metavar="S",
+        help="Seconds each plan search may take (grounding and solving) before the agent gives up on it.",
+    ),
     render_dir: str = typer.Option(
         None,
         "--render",
@@ -68,7 +74,11 @@ def run(
     ),
     verbose: int = options.VERBOSE,
     llm: str = typer.Option(
-        None, "--llm", metavar="MODEL", help="Parse observations with this model instead of the templates."
+        None,
+        "--llm",
+        metavar="MODEL",
+        help="The model: the LLM baselines and nesyc-naive/cot/symbcot act with it (required for them); "
+        "for nesyc, clmasp and norefine it parses observations instead of the templates.",
     ),
     no_cache: bool = options.NO_CACHE,
     llm_timeout: float = options.LLM_TIMEOUT,
@@ -87,7 +97,9 @@ def run(
       nesyc run --env household --setting high --episodes 5 --seed 0 -v
       nesyc run --env crafting --method clmasp --seeds 3 --json > clmasp.json
       nesyc run --env household --setting low -o run.jsonl --rules-out rules.lp
+      nesyc run --env pddl:ferry.pddl:p1.pddl --plan-timeout 30 --max-horizon 40
       nesyc refine rules.lp run.jsonl -o rules2.lp
+      nesyc run --env virtualhome --method react --llm openai/gpt-4o-2024-08-06 --json
     """
     from nesyc_cli.agent import agent, runner
     from nesyc_cli.console import info
@@ -101,6 +113,8 @@ def run(
     output, rules_out = output or log, rules_out or save_rules
     if as_json and output == STDIO:
         raise UsageError("--json and -o - both write to stdout; give -o a file")
+    if plan_timeout <= 0:
+        raise UsageError("--plan-timeout must be more than 0 seconds")
     if render_dir and env != "tabletop":
         raise UsageError("--render works with --env tabletop")
     for path in (output, rules_out):
@@ -114,7 +128,14 @@ def run(
         seeds,
         experiences,
         rules,
-        agent.AgentConfig(method=method, alpha=alpha, lam=lam, max_steps=max_steps, max_horizon=max_horizon),
+        agent.AgentConfig(
+            method=method,
+            alpha=alpha,
+            lam=lam,
+            max_steps=max_steps,
+            max_horizon=max_horizon,
+            plan_timeout=plan_timeout,
+        ),
     )
     say = agent.Reporter(info, agent.EPISODES + verbose)
     client = options.llm_client(
