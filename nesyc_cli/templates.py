@@ -39,11 +39,12 @@ import yaml
 
 from nesyc_cli.errors import InputError
 from nesyc_cli.formats.records import read_text
-from nesyc_cli.logic.terms import TermSyntaxError, named_constants, parse_atom, unify
+from nesyc_cli.logic.terms import Term, TermSyntaxError, named_constants, parse_atom, unify
 
 SLOT = re.compile(r"\{([A-Za-z_][A-Za-z0-9_]*)\}")  # `{name}`, the one slot syntax of every pattern
 _SENTENCE_END = re.compile(r"(?<=[.!?])\s+")
 _ARTICLE = re.compile(r"^(?:a|an|the|some)\s+", re.I)
+_WILDCARD = Term("_")
 _LIST_SPLIT = re.compile(r"\s*,\s*(?:and\s+)?|\s+and\s+")
 
 
@@ -192,6 +193,18 @@ class TemplateSet:
                 unmatched.append(sentence)
         return ParsedObservation(state, statics, unmatched, failed)
 
+    def closures(self, text: str) -> set[str]:
+        """The wildcard facts an observation states in full, e.g. `at(_,drawer_1)` for "In the drawer 1,
+        you see nothing.": every sentence that retracts a pattern with `_` says all that fits it."""
+        out: set[str] = set()
+        for sentence in self.sentences(text):
+            for template in self.observations:
+                values = template.match(sentence)
+                if values is not None:
+                    out.update(p for p in _fill(template.remove, values) if _WILDCARD in parse_atom(p).args)
+                    break
+        return out
+
     @staticmethod
     def _retract(state: set[str], patterns: list[str]) -> None:
         for pattern in patterns:
@@ -234,6 +247,24 @@ class TemplateSet:
             atom = parse_atom(_lift_slots(template.action_atom))
             slots = [str(a)[: -len("SLOT")].lower() if str(a).endswith("SLOT") else "" for a in atom.args]
             out.setdefault(atom.signature, slots)
+        return out
+
+    def signatures(self) -> dict[str, dict[str, int]]:
+        """The env's vocabulary: name -> arity of every fluent, static and action the templates write."""
+        kinds: dict[str, list[str]] = {
+            "fluent": [f for t in self.observations for f in (*t.add, *t.remove)],
+            "static": [f for t in self.observations for f in t.static],
+            "action": [t.action_atom for t in self.actions],
+        }
+        out: dict[str, dict[str, int]] = {}
+        for kind, patterns in kinds.items():
+            out[kind] = {}
+            for pattern in patterns:
+                try:
+                    atom = parse_atom(_lift_slots(pattern))
+                except TermSyntaxError:
+                    continue
+                out[kind].setdefault(atom.name, atom.arity)
         return out
 
     def parse_instruction(self, text: str, known: Iterable[str] = ()) -> list[str] | None:

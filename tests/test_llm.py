@@ -3,6 +3,7 @@ HTTP to a local OpenAI-compatible server (tests/llm_server.py). The scripted fak
 
 import json
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -16,6 +17,7 @@ from nesyc_cli.errors import LLMError, UsageError
 from nesyc_cli.formats.records import read_examples
 from nesyc_cli.induction.lifting import Schema
 from nesyc_cli.induction.llm_generator import MAX_BACKGROUND_CHARS, LLMGenerator
+from nesyc_cli.induction.pool import Guidance
 from nesyc_cli.llm import MAX_REPLY_CHARS, Client, LLMConfig, extract_code, provider_options
 
 ROOT = Path(__file__).parents[1]
@@ -166,6 +168,32 @@ def test_a_good_reply_over_http_is_counted_and_cached(llm_server, tmp_path):
     assert (again.cache_hits, len(llm_server.requests)) == (1, 1)
 
 
+def test_usage_counts_requests_tokens_and_a_known_price(llm_server, tmp_path):
+    llm_server.script(reply("x" * 400), reply("y" * 40))
+    client, _ = _client(llm_server, tmp_path)
+    client.complete([{"role": "user", "content": "z" * 4000}])
+    client.complete([{"role": "user", "content": "z" * 4000}])  # from the cache: no request, no tokens
+    assert client.usage().to_json() == {
+        "model": "openai/test",
+        "calls": 2,
+        "cache_hits": 1,
+        "requests": 1,
+        "prompt_tokens": 1000,
+        "completion_tokens": 100,
+        "cost_usd": None,
+    }
+    assert client.usage().line() == (
+        "model openai/test: 2 calls (1 from cache), 1 requests, 1000 prompt + 100 completion tokens, "
+        "cost unknown"
+    )
+    priced, _ = _client(llm_server, tmp_path, use_cache=False)
+    priced.config.model = "openai/gpt-4o-mini"
+    priced.complete([{"role": "user", "content": "z" * 4000}])
+    both = client.usage() + priced.usage()
+    assert (both.requests, both.prompt_tokens, both.completion_tokens) == (2, 2000, 110)
+    assert both.cost is not None and both.cost > 0  # litellm's price list knows gpt-4o-mini
+
+
 def test_the_api_base_is_part_of_the_cache_key(llm_server, tmp_path):
     llm_server.script(reply("from here"), reply("from elsewhere"))
     client, _ = _client(llm_server, tmp_path)
@@ -309,12 +337,12 @@ def test_the_generator_checks_replies_unground_and_caps_what_it_carries(llm_serv
     client, _ = _client(llm_server, tmp_path)
     examples = read_examples(EXAMPLES)
     generator = LLMGenerator(client, examples)
-    generator.propose(Schema("pick_up", 2), "action(pick_up(O,L),T)", examples, "")
+    generator.propose(Schema("pick_up", 2), "action(pick_up(O,L),T)", examples, Guidance())
     assert generator.rejected[:3] == [
         "the reply had 32 rules; only the first 20 were checked",
-        "`p(1..30000000).`: not a precondition constraint of pick_up",
+        "`p(1..30000000).`: not a precondition or effect rule of pick_up",
         "`:- action(pick_up(O,L),T), #count{ X: X=1..30000000 } > 0.`: intervals over 30000000 values; "
-        "a constraint may range over at most 10000 values with constant bounds",
+        "a rule may range over at most 10000 values with constant bounds",
     ]
     assert generator.accepted == 18
     hypothesis_prompt = llm_server.prompts()[1]
@@ -330,7 +358,9 @@ def test_induce_with_a_model_over_http(runner, llm_server, tmp_path):
     result = runner.invoke(app, args + _llm_args(llm_server))
     assert result.exit_code == 0, result.stderr
     assert PICK_UP_RULE in out.read_text()
-    assert "requests, " in result.stderr and " tokens in, " in result.stderr
+    # per schema (pick_up, open) prompt 1 and prompt 2, and the repair of open's misdirected rule
+    assert "model openai/test: 5 calls (0 from cache), 5 requests, " in result.stderr
+    assert " completion tokens, cost unknown\n" in result.stderr
 
 
 def test_hybrid_induce_keeps_stdout_pure_when_the_model_fails(llm_server, tmp_path):
@@ -362,13 +392,26 @@ def test_induce_gives_up_on_a_hung_model(runner, llm_server, tmp_path):
     assert len(llm_server.requests) == 3
 
 
+def _episode_reply(request, state_lines, action):
+    """A batched parser reply: `state_lines` under every observation header, `action` under every action."""
+    parts = re.findall(r"^(observation|action) (\d+): ", _last_user_message(request), re.M)
+    lines = [
+        ln
+        for kind, n in parts
+        for ln in (f"% {kind} {n}", *(state_lines if kind == "observation" else [action]))
+    ]
+    return reply("```asp\n" + "\n".join(lines) + "\n```")
+
+
 def test_parse_with_a_model_drops_what_the_env_does_not_know(runner, llm_server):
-    state = "robot_at(countertop_1)\nfly_to(moon)\nholds(at(mug_1,countertop_1),0)\nat(X,countertop_1)"
-    llm_server.responder = lambda request: reply(
-        "pick_up(mug_1,countertop_1)"
-        if "Translate this command" in _last_user_message(request)
-        else f"```asp\n{state}\nstatic openable(fridge_1)\n```"
-    )
+    state = [
+        "robot_at(countertop_1)",
+        "fly_to(moon)",
+        "holds(at(mug_1,countertop_1),0)",
+        "at(X,countertop_1)",
+    ]
+    state.append("static openable(fridge_1)")
+    llm_server.responder = lambda request: _episode_reply(request, state, "pick_up(mug_1,countertop_1)")
     args = ["parse", EXPERIENCES, "--parser", "llm", "--env", TEMPLATES]
     result = runner.invoke(app, args + _llm_args(llm_server))
     assert result.exit_code == 0, result.stderr
@@ -380,12 +423,11 @@ def test_parse_with_a_model_drops_what_the_env_does_not_know(runner, llm_server)
         "a...': fly_to(moon) (unknown predicate fly_to/1); holds(at(mug_1,countertop_1),0) (wrapped in "
         "holds/2; give the bare atom); at(X,countertop_1) (not ground (has a variable))"
     ) in result.stderr
+    assert len(llm_server.requests) == 2  # one per episode
 
 
 def test_parse_with_a_model_that_names_an_unknown_action(runner, llm_server):
-    llm_server.responder = lambda request: reply(
-        "fly_to(moon)" if "Translate this command" in _last_user_message(request) else "robot_at(a)"
-    )
+    llm_server.responder = lambda request: _episode_reply(request, ["robot_at(a)"], "fly_to(moon)")
     args = ["parse", EXPERIENCES, "--parser", "llm", "--env", TEMPLATES]
     result = runner.invoke(app, args + _llm_args(llm_server))
     assert result.exit_code == 1
@@ -397,7 +439,8 @@ def test_parse_with_a_model_that_names_an_unknown_action(runner, llm_server):
 
 def test_run_with_a_model_that_gives_nothing_usable_says_so(runner, llm_server):
     llm_server.responder = lambda _request: reply("I see a room. It is nice.")
-    result = runner.invoke(app, ["run", "--env", "household", "--episodes", "1", *_llm_args(llm_server)])
+    args = ["run", "--env", "household", "--episodes", "1", "--parser", "llm"]
+    result = runner.invoke(app, args + _llm_args(llm_server))
     assert result.exit_code == 1
     last = result.stderr.splitlines()[-1]
     assert last.startswith(

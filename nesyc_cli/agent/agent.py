@@ -19,18 +19,22 @@ from dataclasses import dataclass, field
 
 from nesyc_cli import asp
 from nesyc_cli.agent.metrics import goal_conditions, step_match
+from nesyc_cli.agent.search import Priors, Search, Senses, revealed
 from nesyc_cli.envs import load_templates
-from nesyc_cli.errors import EnvError
+from nesyc_cli.errors import EnvError, UsageError
 from nesyc_cli.formats.records import Episode, Example, Step
 from nesyc_cli.induction import InductionConfig, induce, render
+from nesyc_cli.induction.llm_generator import model_generator
 from nesyc_cli.logic.rules import comment_fields
+from nesyc_cli.logic.terms import named_constants
 from nesyc_cli.planning import planner
 from nesyc_cli.templates import TemplateSet
-from nesyc_cli.vocabulary import Method, choose
+from nesyc_cli.vocabulary import Generator, Method, Parser, choose
 
 _NEW_TASK = re.compile(r"\s*Your (?:new )?task is to:?\s*(.+?[.!?])(?=\s|$)", re.I)
 
 
+ASSUMPTION_ROUNDS = 4  # places given up (the thing not seen there) before planning falls back to search
 STALE_TRIES_PER_TRY = 3  # constraints that explain no failure of this episode tried per weak one
 
 # verbosity levels of what the agent says: a line per episode; every plan, action and refinement
@@ -61,9 +65,18 @@ class AgentConfig:
     max_refinements: int = 20
     explore_tries: int = 4
     experiments: int = 5
+    partial: bool = False  # observations show only what is in view: plan over assumptions, search
+    search_steps: int = 6  # plans to an unsearched place when nothing is lost but no plan is found
+    # who proposes rules when the agent re-learns (all but symbolic need a model)
+    generator: str = Generator.SYMBOLIC
+    parser: str = Parser.TEMPLATE  # how the agent reads observations and instructions: template or llm
+    clear_memory: bool = False  # Algorithm 2 as written: after a refinement M joins T and is emptied
 
     def validate(self) -> None:
         choose(Method, self.method, "method")
+        choose(Generator, self.generator, "generator")
+        if self.parser not in (Parser.TEMPLATE, Parser.LLM):
+            raise UsageError("the agent reads text: --parser template or --parser llm")
 
 
 @dataclass
@@ -198,6 +211,8 @@ class Transition:
     next_state: set[str]
     announced: str | None
     ended: bool
+    revealed: set[str] = field(default_factory=set)  # changes the observation showed, not the action made
+    closures: set[str] = field(default_factory=set)  # wildcard facts the observation stated in full
 
 
 @dataclass
@@ -216,6 +231,7 @@ class EpisodeState:
     started: float
     rules_before: int
     memory: list[Example] = field(default_factory=list)  # working memory M
+    settled: int = 0  # with clear_memory: memory[:settled] has joined T at a refinement
     steps: list[Step] = field(default_factory=list)
     executed: list[str] = field(default_factory=list)
     plan: list[str] = field(default_factory=list)
@@ -225,6 +241,8 @@ class EpisodeState:
     refinements: int = 0
     replans: int = 0
     experiments: int = 0
+    searches: int = 0
+    search: Search | None = None  # partial observability: the places searched, the things lost
     note: str = ""
 
     @property
@@ -257,9 +275,11 @@ class Agent:
         self.seed = seed
         self.say = say or Reporter()
         self.templates: TemplateSet = load_templates(env_name)
+        self.senses = Senses.of(self.templates)
+        self._priors: tuple[int, Priors] | None = None
         self.read_state = self._template_state
         self.llm_client = llm_client
-        if llm_client is not None:
+        if config.parser == Parser.LLM:
             from nesyc_cli.parsers.llm_parser import LLMParser
 
             self.read_state = LLMParser(llm_client, self.templates).read_state
@@ -273,13 +293,22 @@ class Agent:
         parsed = self.templates.apply(text, state, statics)
         return parsed.state, parsed.statics
 
-    def relearn(self, memory: list[Example]) -> None:
-        """Rule reformulation over T ∪ M, starting from the current rules."""
-        examples = [_as_source(e, "T") for e in self.experience] + [_as_source(e, "M") for e in memory]
+    def relearn(self, memory: list[Example], settled: Sequence[Example] = ()) -> None:
+        """Rule reformulation over T ∪ M, starting from the current rules; `settled` joins T."""
+        experience = [*self.experience, *settled]
+        examples = [_as_source(e, "T") for e in experience] + [_as_source(e, "M") for e in memory]
         induction = InductionConfig(
-            alpha=self.config.alpha, lam=self.config.lam, itermax=self.config.itermax, seed=self.seed
+            self.config.generator,
+            alpha=self.config.alpha,
+            lam=self.config.lam,
+            itermax=self.config.itermax,
+            seed=self.seed,
         )
-        result = induce(examples, induction, old=self.rules)
+        proposer = None
+        if self.config.generator != Generator.SYMBOLIC:
+            vocabulary = self.templates.signatures()
+            proposer = model_generator(self.config.generator, self.llm_client, examples, vocabulary)
+        result = induce(examples, induction, old=self.rules, proposer=proposer)
         self.rules_text = render(result)
         self.rules = asp.load_rules(self.rules_text, "<refined>")
 
@@ -304,6 +333,10 @@ class Agent:
         observation, announced = split_task(observation)
         instruction = announced or info.get("instruction", "")
         state, statics = self.read_state(observation, set(), set())
+        search = None
+        if self.config.partial:
+            search = Search(self.senses, self._kind_priors())
+            search.observe(self.templates.closures(observation), set(), state)
         return EpisodeState(
             id=episode_id,
             seed=seed,
@@ -317,20 +350,31 @@ class Agent:
             started=started,
             rules_before=rule_count(self.rules),
             visited={frozenset(state)},
+            search=search,
         )
+
+    def _kind_priors(self) -> Priors:
+        if self._priors is None or self._priors[0] != len(self.experience):
+            self._priors = (len(self.experience), Priors.of(self.senses, self.experience))
+        return self._priors[1]
 
     def plan(self, episode: EpisodeState) -> bool:
         """Ψ_plan with the current rules; failing that, explore or experiment. False when nothing is left."""
         tabu = set(episode.tried)
-        result = planner.plan(
-            _without(self.rules, tabu),
-            episode.state,
-            episode.statics,
-            episode.goal,
-            self.config.max_horizon,
-            self.config.plan_timeout,
-            timeout_option="--plan-timeout",
-        )
+        search = episode.search
+        lost = search.lost(episode.goal, episode.state, episode.statics) if search else []
+        if lost:
+            result = self._plan_assuming(episode, tabu) or self._plan_search(episode, tabu)
+        else:
+            result = planner.plan(
+                _without(self.rules, tabu),
+                episode.state,
+                episode.statics,
+                episode.goal,
+                self.config.max_horizon,
+                self.config.plan_timeout,
+                timeout_option="--plan-timeout",
+            )
         episode.replans += 1
         if not result.found and self.learns:
             failures = [m for m in episode.memory if not m.label]
@@ -349,6 +393,10 @@ class Agent:
                 episode.experiments += 1
                 self.say(STEPS, f"  no plan; trying an action whose effects are unknown: {trial}")
                 result = planner.PlanResult([trial], 1, 0.0)
+        if not result.found and search and not lost and episode.searches < self.config.search_steps:
+            searched = self._plan_search(episode, tabu)
+            episode.searches += searched.found
+            result = searched if searched.found else result
         if not result.found:
             episode.note = result.reason
             self.say(STEPS, f"  no plan: {result.reason}")
@@ -357,6 +405,98 @@ class Agent:
         self.say(STEPS, f"  plan: {' '.join(episode.plan)}")
         return True
 
+    def _plan_assuming(self, episode: EpisodeState, tabu: set[str]) -> planner.PlanResult | None:
+        """A plan under the first assumption about where the lost goal things are that admits one, cut
+        before its first action on a lost thing: only what is seen may be acted on. A plan that starts
+        with such an action where the thing is assumed means the agent cannot see it there: it tries to
+        uncover the place, else gives it up for now and tries the next assumption. One that starts
+        with it elsewhere (the rules let the agent act from afar) is replaced by a plan to go there."""
+        search = episode.search
+        assert search is not None
+        program = _without(self.rules, tabu)
+        for _ in range(ASSUMPTION_ROUNDS):
+            lost = set(search.lost(episode.goal, episode.state, episode.statics))
+            for assumption in search.assumptions(episode.goal, episode.state, episode.statics):
+                result = planner.plan(
+                    program,
+                    episode.state | assumption.fluents,
+                    episode.statics | assumption.statics,
+                    episode.goal,
+                    self.config.max_horizon,
+                    self.config.plan_timeout,
+                )
+                if not result.found or not result.actions:
+                    continue  # no plan, or the assumption alone meets the goal: nothing to go and see
+                blind = next((i for i, a in enumerate(result.actions) if named_constants([a]) & lost), None)
+                if blind == 0 and not search.at_any(assumption.places, episode.state):
+                    # the rules let it act on the thing from afar: go where it is assumed, and look
+                    there = self._plan_to(episode, tabu, search.goals_at(assumption.places, episode.state))
+                    if there is not None:
+                        self.say(STEPS, f"  searching, assuming {assumption.text}")
+                        return there
+                    blind = 1  # nowhere to go: test the rules that allow it
+                if blind == 0:
+                    uncover = self._uncover(episode, assumption.places, tabu)
+                    if uncover is not None:
+                        self.say(STEPS, f"  cannot see in there; uncovering it: {uncover}")
+                        return planner.PlanResult([uncover], 1, 0.0)
+                    search.give_up(assumption)
+                    break
+                self.say(STEPS, f"  searching, assuming {assumption.text}")
+                result.actions = result.actions[:blind]
+                return result
+            else:
+                return None
+        return None
+
+    def _uncover(self, episode: EpisodeState, places: set[str], tabu: set[str]) -> str | None:
+        """At a place whose inside it cannot see: an action on the place alone that the rules admit and
+        that they say ends one of its states (opens it), tried once per place."""
+        assert episode.search is not None
+        for place in sorted(places - episode.search.uncovered):
+            episode.search.uncovered.add(place)
+            for (name, arity), _slots in self.templates.action_slots().items():
+                atom = f"{name}({place})"
+                if arity != 1 or atom in tabu:
+                    continue
+                admitted, after = _predict(self.rules, episode.state, episode.statics, atom)
+                if admitted and any(place in named_constants([f]) for f in episode.state - after):
+                    return atom
+        return None
+
+    def _plan_search(self, episode: EpisodeState, tabu: set[str]) -> planner.PlanResult:
+        """A plan to the best unsearched place: what the agent needs may be there."""
+        search = episode.search
+        assert search is not None
+        uncover = self._uncover(episode, search.unseen_here(episode.state), tabu)
+        if uncover is not None:
+            self.say(STEPS, f"  searching: cannot see in here; uncovering it: {uncover}")
+            return planner.PlanResult([uncover], 1, 0.0)
+        goals = search.search_goals(episode.goal, episode.state, episode.statics)
+        found = self._plan_to(episode, tabu, goals)
+        if found is not None:
+            return found
+        return planner.PlanResult([], 0, 0.0, planner.UNREACHABLE, "no unsearched place is reachable")
+
+    def _plan_to(
+        self, episode: EpisodeState, tabu: set[str], goals: list[list[str]]
+    ) -> planner.PlanResult | None:
+        """A plan to the first of these goals (places to look at) that the rules reach."""
+        program = _without(self.rules, tabu)
+        for goal in goals:
+            result = planner.plan(
+                program,
+                episode.state,
+                episode.statics,
+                goal,
+                self.config.max_horizon,
+                self.config.plan_timeout,
+            )
+            if result.found and result.actions:
+                self.say(STEPS, f"  searching: {' '.join(goal)}")
+                return result
+        return None
+
     def act(self, env, episode: EpisodeState) -> Transition:
         """Φ_exe: execute the plan's next action; Φ_err: read its affordance and the next state."""
         action = episode.plan.pop(0)
@@ -364,7 +504,12 @@ class Agent:
         admitted, expected = _predict(self.rules, episode.state, episode.statics, action)
         observation, _reward, terminated, truncated, episode.info = env.step(command)
         text, announced = split_task(observation)
+        known = named_constants(episode.state | episode.statics)
         next_state, episode.statics = self.read_state(text, episode.state, episode.statics)
+        closures, shown = set(), set()
+        if episode.search is not None:
+            closures = self.templates.closures(text)
+            shown = revealed(closures, self.senses, episode.state, next_state, expected, known)
         return Transition(
             action,
             command,
@@ -375,11 +520,17 @@ class Agent:
             next_state,
             announced,
             terminated or truncated,
+            shown,
+            closures,
         )
 
     def observe(self, episode: EpisodeState, t: Transition) -> bool:
         """Store the transition in M and the log; whether the world disagreed with the rules."""
         state, next_state = episode.state, t.next_state
+        if episode.search is not None:
+            episode.search.observe(t.closures, state, next_state)
+            # what the observation revealed held before the action too: the example says so
+            state = (state | (t.revealed & next_state)) - (t.revealed - next_state)
         episode.memory.append(
             Example(
                 f"{episode.id}#{len(episode.steps)}",
@@ -412,7 +563,9 @@ class Agent:
             self.say(STEPS, f"  new task: {t.announced}")
         # a failure, a success the rules forbade, or effects they got wrong on the action's own objects
         # (other changes may be exogenous events)
-        surprised = not t.success or not t.admitted or _touches(t.action, t.expected ^ next_state)
+        surprised = (
+            not t.success or not t.admitted or _touches(t.action, (t.expected ^ next_state) - t.revealed)
+        )
         # back in a state already left, by plan: the rules' picture of the world is off somewhere
         revisited = t.success and frozenset(next_state) in episode.visited and next_state != state
         episode.visited.add(frozenset(next_state))
@@ -426,7 +579,9 @@ class Agent:
     def refine(self, episode: EpisodeState, t: Transition, surprised: bool) -> None:
         """On surprise, rule reformulation over T ∪ M and a new plan; then move on to the next state."""
         if surprised and self.learns and episode.refinements < self.config.max_refinements:
-            self.relearn(episode.memory)
+            self.relearn(episode.memory[episode.settled :], episode.memory[: episode.settled])
+            if self.config.clear_memory:
+                episode.settled = len(episode.memory)
             episode.refinements += 1
             episode.plan = []
             self.say(STEPS, f"  refined rules ({rule_count(self.rules)} rules)")
@@ -439,12 +594,14 @@ class Agent:
 
     def _result(self, episode: EpisodeState) -> EpisodeResult:
         info = episode.info
-        met, total = goal_conditions(info.get("goal", episode.goal), info.get("facts", sorted(episode.state)))
+        goal, facts = info.get("goal", episode.goal), info.get("facts", sorted(episode.state))
+        met, total = goal_conditions(info.get("goal_changes") or goal, facts)  # GC: what the task changes
+        reached = goal_conditions(goal, facts)
         steps = episode.steps
         return EpisodeResult(
             episode=episode.id,
             seed=episode.seed,
-            success=total > 0 and met == total,
+            success=reached[1] > 0 and reached[0] == reached[1],
             goal_conditions=met / total if total else 0.0,
             step_score=step_match(episode.executed, episode.reference),
             steps=len(steps),
@@ -563,7 +720,8 @@ class Agent:
     def _goal(self, instruction: str, known: set[str]) -> list[str]:
         from nesyc_cli.parsers.goal_parser import goal_parser
 
-        goal = goal_parser(self.env_name).parse(instruction, known, self.llm_client)
+        client = self.llm_client if self.config.parser == Parser.LLM else None
+        goal = goal_parser(self.env_name).parse(instruction, known, client)
         if goal is None:
             raise EnvError(f"no task of env {self.env_name} fits the instruction {instruction!r}")
         return goal

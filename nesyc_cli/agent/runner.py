@@ -8,11 +8,13 @@ from dataclasses import dataclass, field
 
 from nesyc_cli import asp
 from nesyc_cli.agent.agent import EPISODES, Agent, AgentConfig, EpisodeResult, Reporter, rule_count
+from nesyc_cli.envs import load_templates
 from nesyc_cli.errors import UsageError
 from nesyc_cli.formats.records import Example
 from nesyc_cli.induction import InductionConfig, induce, render
+from nesyc_cli.induction.llm_generator import model_generator
 from nesyc_cli.parsers import parse_episodes
-from nesyc_cli.vocabulary import Method
+from nesyc_cli.vocabulary import Method, Observability, choose
 
 # episode seeds of consecutive run seeds never overlap while a run has fewer episodes than this
 EPISODE_SEEDS_PER_RUN_SEED = 1000
@@ -34,6 +36,7 @@ class RunConfig:
     rules: str | None = None  # a rule file to start from instead of learning one
     agent: AgentConfig = field(default_factory=AgentConfig)
     env_kwargs: dict = field(default_factory=dict)
+    observability: str = Observability.FULL  # partial: the env shows what is in view, the agent searches
 
     @property
     def method(self) -> str:
@@ -83,6 +86,7 @@ def starting_rules(
     rules_path: str | None,
     seed: int,
     config: AgentConfig,
+    llm_client=None,
 ) -> str:
     """The rule file the agent starts from: the given one, the expert's (CLMASP), or one learned from T."""
     if rules_path:
@@ -93,7 +97,10 @@ def starting_rules(
         from nesyc_cli.envs.ground_truth import expert_rules
 
         return expert_rules(env_name, "static", seed)
-    return render(induce(examples, InductionConfig(alpha=config.alpha, lam=config.lam, seed=seed)))
+    induction = InductionConfig(config.generator, alpha=config.alpha, lam=config.lam, seed=seed)
+    vocabulary = load_templates(env_name).signatures() if config.generator != "symbolic" else None
+    proposer = model_generator(config.generator, llm_client, examples, vocabulary)
+    return render(induce(examples, induction, proposer=proposer))
 
 
 @dataclass
@@ -160,11 +167,15 @@ def run(config: RunConfig, say: Reporter | None = None, llm_client=None) -> RunR
     method, env_name, setting = config.method, config.env, config.setting
     baselines.check_model(method, llm_client)
     report = RunReport(env_name, setting, method, config.run_seeds)
-    no_examples = method == Method.CLMASP or method in baselines.TEXT_METHODS
-    examples = [] if no_examples else seed_examples(env_name, config.experiences)
+    # CLMASP learns nothing from T; under partial observability its search reads T for where things lie
+    wants_t = method not in baselines.TEXT_METHODS and (
+        method != Method.CLMASP or config.observability == Observability.PARTIAL
+    )
+    examples = seed_examples(env_name, config.experiences) if wants_t else []
     for group, run_seed in enumerate(report.seeds):
+        env_kwargs = {**config.env_kwargs, **_observability(config)}
         agent = _agent(config, examples, run_seed, say, llm_client)
-        env = make_env(env_name, setting, **config.env_kwargs)
+        env = make_env(env_name, setting, **env_kwargs)
         try:
             for index in range(config.episodes):
                 episode_id = f"{env_name}/{setting}/{method}/s{run_seed}/{index:04d}"
@@ -192,7 +203,7 @@ def _agent(config: RunConfig, examples: list[Example], run_seed: int, say: Repor
         return baselines.make_text_agent(
             env_name, method, config.agent, llm_client, say, run_seed, config.experiences
         )
-    text = starting_rules(env_name, method, examples, config.rules, run_seed, config.agent)
+    text = starting_rules(env_name, method, examples, config.rules, run_seed, config.agent, llm_client)
     origin = config.rules or f"<starting rules of {env_name}>"
     if method in baselines.PLANNER_METHODS:
         return baselines.make_planner_agent(
@@ -206,6 +217,19 @@ def _usage(client) -> tuple[int, int, int]:
     if client is None:
         return 0, 0, 0
     return client.requests, client.tokens_in, client.tokens_out
+
+
+def _observability(config: RunConfig) -> dict:
+    """The env's kwarg; partial observability is the agent's to know too (it then plans its search)."""
+    choose(Observability, config.observability, "observability")
+    if config.observability == Observability.PARTIAL and (
+        config.env == "tabletop" or config.env.startswith("pddl:")
+    ):
+        raise UsageError(
+            f"--observability partial works with household, virtualhome and crafting, not {config.env}"
+        )
+    config.agent.partial = config.observability == Observability.PARTIAL
+    return {"observability": config.observability} if config.agent.partial else {}
 
 
 def _outcome(result: EpisodeResult) -> str:

@@ -7,12 +7,13 @@ import json
 import typer
 
 from nesyc_cli.cli import options
-from nesyc_cli.vocabulary import Method, Setting
+from nesyc_cli.vocabulary import OFFLINE_METHODS, Generator, Method, Observability, Parser, Setting
 
 
 def run(
     env: str = typer.Option("household", "--env", help=options.ENV_HELP),
     setting: Setting = options.SETTING,
+    observability: Observability = options.OBSERVABILITY,
     episodes: int = typer.Option(5, "--episodes", "-n", min=1, help="Episodes per seed."),
     seed: int = options.SEED,
     seeds: int = typer.Option(
@@ -53,6 +54,12 @@ def run(
         "induce and refine on purpose: while acting, what just happened (M) counts for more.",
     ),
     max_steps: int = typer.Option(40, "--max-steps", min=1, help="Actions per episode at most."),
+    clear_memory: bool = typer.Option(
+        False,
+        "--clear-memory",
+        help="Algorithm 2 as written: after each refinement working memory M joins T and starts empty. "
+        "Off by default: M keeps the whole episode at weight 1-λ (measured in docs/architecture.md).",
+    ),
     max_horizon: int = typer.Option(
         25,
         "--max-horizon",
@@ -73,12 +80,21 @@ def run(
         help="tabletop: save a PNG per step and a contact sheet per episode here.",
     ),
     verbose: int = options.VERBOSE,
+    generator: Generator = options.GENERATOR,
+    parser: Parser = typer.Option(
+        Parser.TEMPLATE,
+        "--parser",
+        "-p",
+        help="How the agent reads observations and instructions: template (the env's templates) or llm "
+        "(the model given by --llm).",
+    ),
     llm: str = typer.Option(
         None,
         "--llm",
         metavar="MODEL",
         help="The model: the LLM baselines and nesyc-naive/cot/symbcot act with it (required for them); "
-        "for nesyc, clmasp and norefine it parses observations instead of the templates.",
+        "nesyc and norefine propose rules with it under --generator llm|hybrid, and --parser llm reads "
+        "observations with it.",
     ),
     no_cache: bool = options.NO_CACHE,
     llm_timeout: float = options.LLM_TIMEOUT,
@@ -97,15 +113,18 @@ def run(
       nesyc run --env household --setting high --episodes 5 --seed 0 -v
       nesyc run --env crafting --method clmasp --seeds 3 --json > clmasp.json
       nesyc run --env household --setting low -o run.jsonl --rules-out rules.lp
+      nesyc run --env household --observability partial -v
       nesyc run --env pddl:ferry.pddl:p1.pddl --plan-timeout 30 --max-horizon 40
       nesyc refine rules.lp run.jsonl -o rules2.lp
       nesyc run --env virtualhome --method react --llm openai/gpt-4o-2024-08-06 --json
+      nesyc run --env household --generator hybrid --llm gpt-4o --json > hybrid.json
     """
     from nesyc_cli.agent import agent, runner
     from nesyc_cli.console import info
     from nesyc_cli.envs import env_id_and_kwargs
     from nesyc_cli.errors import UsageError
     from nesyc_cli.formats.records import STDIO, check_readable, check_writable, dumps_jsonl, write_output
+    from nesyc_cli.llm import report_usage
 
     _, env_files = env_id_and_kwargs(env)
     for path in [*env_files.values(), *(p for p in (experiences, rules) if p)]:
@@ -119,6 +138,11 @@ def run(
         raise UsageError("--render works with --env tabletop")
     for path in (output, rules_out):
         check_writable(path)
+    if llm and method in OFFLINE_METHODS and generator == Generator.SYMBOLIC and parser != Parser.LLM:
+        raise UsageError(
+            f"--llm is used by --method {method} only with --generator llm|hybrid or --parser llm; "
+            "add one of them"
+        )
     options.apply_limits(time_limit, ground_limit)
     config = runner.RunConfig(
         env,
@@ -135,7 +159,11 @@ def run(
             max_steps=max_steps,
             max_horizon=max_horizon,
             plan_timeout=plan_timeout,
+            generator=generator,
+            parser=parser,
+            clear_memory=clear_memory,
         ),
+        observability=observability,
     )
     say = agent.Reporter(info, agent.EPISODES + verbose)
     client = options.llm_client(
@@ -150,10 +178,10 @@ def run(
         write_output(rules_out, report.final_rule_file)
     summary = report.summary()
     _table([summary])
+    usage = report_usage(client)
     if as_json:
-        write_output(
-            None, json.dumps({"summary": summary, "episodes": [e.to_json() for e in report.episodes]}) + "\n"
-        )
+        payload = {"summary": summary, "episodes": [e.to_json() for e in report.episodes]}
+        write_output(None, json.dumps({**payload, "llm": usage} if usage else payload) + "\n")
 
 
 def _render(report, directory: str, setting: str) -> None:

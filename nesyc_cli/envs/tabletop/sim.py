@@ -14,6 +14,7 @@ import functools
 import math
 import os
 import sys
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -72,13 +73,38 @@ ARM_FORCES = [87.0] * 4 + [12.0] * 3
 FINGER_OPEN = 0.04
 OPEN_FORCE = 20.0
 HOVER = 0.24
-JOINT_SPEED = 1.2  # rad/s, so a held load is carried without jerks
+JOINT_SPEED = 1.2  # rad/s
+CARRY_SPEED = 0.4  # rad/s across the table with a heavy load, so that it is carried without jerks
+HEAVY_LOAD = 1.0  # kg
 LIFT = 0.12
 FLOOR = 0.01
 MIN_GAP = 0.003
 OPEN_GAP = 0.07
+HAND_SPAN, HAND_DEPTH, HAND_RISE = 0.11, 0.04, 0.03  # the Panda hand around its grasp point
+FINGER_SPAN = 0.055
+PAD_TORSION = 0.1
+REACH = 0.01  # the hand must come this close to its grasp point before the fingers close
+TILT = math.radians(30)  # an object leaning further than this has fallen over
 PAD = 0.01  # half a finger pad: the fingers never aim beyond the object's edge
 BROKEN_RGBA = [0.35, 0.3, 0.3, 1.0]
+CAMERA_EYE, CAMERA_TARGET, CAMERA_FOV = [1.15, -0.5, 1.3], [0.35, 0.0, 0.85], 60  # arm and workspace
+
+
+def _ring(spec: Spec) -> tuple[list, list, list]:
+    """Boxes (half extents, centres, yaw turns) that make a Hanoi piece with a hole of `spec.hole`:
+    a square frame for a tile, an eight-sided ring for a disc."""
+    h, r = spec.tall / 2, spec.hole
+    if spec.shape == "box":
+        sx, sy = spec.size[0] / 2, spec.size[1] / 2
+        halves = [[sx, (sy - r) / 2, h]] * 2 + [[(sx - r) / 2, r, h]] * 2
+        frames = [[0, (sy + r) / 2, 0], [0, -(sy + r) / 2, 0], [(sx + r) / 2, 0, 0], [-(sx + r) / 2, 0, 0]]
+        return halves, frames, [0.0] * 4
+    sides, big = 8, spec.radius
+    mid, half_t = (big + r) / 2, big * math.tan(math.pi / sides)
+    turns = [2 * math.pi * i / sides for i in range(sides)]
+    halves = [[(big - r) / 2, half_t, h]] * sides
+    frames = [[mid * math.cos(a), mid * math.sin(a), 0] for a in turns]
+    return halves, frames, turns
 
 
 @dataclass
@@ -106,6 +132,9 @@ class Sim:
         self.steps = 0
         self.bodies: dict[str, int] = {}
         self.names: dict[int, str] = {}
+        self.speed = JOINT_SPEED
+        self.watcher: Callable[[], None] | None = None  # called every `watch_every` sim steps (frames)
+        self.watch_every = 30
 
     def close(self) -> None:
         self.client.disconnect()
@@ -122,6 +151,7 @@ class Sim:
         self.table = c.loadURDF("table/table.urdf", [0.5, 0, 0], useFixedBase=True)
         self.robot = c.loadURDF("franka_panda/panda.urdf", [0, 0, TABLE_Z], useFixedBase=True)
         self.bodies, self.names = {}, {}
+        self.grip_scale = 1.0  # the actuator's strength: a weaker gripper closes with less force
         self.broken: set[str] = set()
         self.above: str | None = None
         self.yaw = 0.0
@@ -130,6 +160,8 @@ class Sim:
             c.resetJointState(self.robot, joint, angle)
         for finger in FINGERS:
             c.resetJointState(self.robot, finger, FINGER_OPEN)
+        for finger in FINGERS:  # soft pads: they resist an object turning between them
+            c.changeDynamics(self.robot, finger, lateralFriction=1.0, spinningFriction=PAD_TORSION)
         gear = c.createConstraint(
             self.robot,
             FINGERS[0],
@@ -154,15 +186,7 @@ class Sim:
         if spec.kind in ("tray", "bin"):
             body = self._receptacle(spec, rgba, [at.x, at.y, at.z], orn)
         elif spec.kind == "peg":
-            col = c.createCollisionShape(pybullet.GEOM_CYLINDER, radius=spec.radius, height=spec.height)
-            vis = c.createVisualShapeArray(
-                [pybullet.GEOM_CYLINDER, pybullet.GEOM_CYLINDER],
-                radii=[spec.radius, 0.005],
-                lengths=[spec.height, 0.1],
-                rgbaColors=[rgba, rgba],
-                visualFramePositions=[[0, 0, 0], [0, 0, 0.05]],
-            )
-            body = c.createMultiBody(0, col, vis, [at.x, at.y, at.z + spec.height / 2], orn)
+            body = self._peg(spec, rgba, [at.x, at.y, at.z], orn)
         else:
             body = self._movable(spec, rgba, [at.x, at.y, at.z + spec.tall / 2], orn)
         self.bodies[spec.name] = body
@@ -170,7 +194,23 @@ class Sim:
 
     def _movable(self, spec: Spec, rgba: list[float], pos: list[float], orn) -> int:
         c = self.client
-        if spec.shape == "cylinder":
+        if spec.piece:
+            halves, frames, turns = _ring(spec)
+            quats = [c.getQuaternionFromEuler([0, 0, a]) for a in turns]
+            col = c.createCollisionShapeArray(
+                [pybullet.GEOM_BOX] * len(halves),
+                halfExtents=halves,
+                collisionFramePositions=frames,
+                collisionFrameOrientations=quats,
+            )
+            vis = c.createVisualShapeArray(
+                [pybullet.GEOM_BOX] * len(halves),
+                halfExtents=halves,
+                visualFramePositions=frames,
+                visualFrameOrientations=quats,
+                rgbaColors=[rgba] * len(halves),
+            )
+        elif spec.shape == "cylinder":
             col = c.createCollisionShape(pybullet.GEOM_CYLINDER, radius=spec.radius, height=spec.height)
             vis = c.createVisualShape(
                 pybullet.GEOM_CYLINDER, radius=spec.radius, length=spec.height, rgbaColor=rgba
@@ -184,6 +224,20 @@ class Sim:
             body, -1, lateralFriction=spec.friction, spinningFriction=0.001, rollingFriction=0.0001
         )
         return body
+
+    def _peg(self, spec: Spec, rgba: list[float], pos: list[float], orn) -> int:
+        """A base plate and a rod, both solid: pieces slide down the rod through their holes."""
+        c = self.client
+        shapes = [pybullet.GEOM_CYLINDER] * 2
+        radii, lengths = [spec.radius, spec.rod], [spec.height, spec.rod_height]
+        frames = [[0, 0, spec.height / 2], [0, 0, spec.height + spec.rod_height / 2]]
+        col = c.createCollisionShapeArray(
+            shapes, radii=radii, lengths=lengths, collisionFramePositions=frames
+        )
+        vis = c.createVisualShapeArray(
+            shapes, radii=radii, lengths=lengths, visualFramePositions=frames, rgbaColors=[rgba] * 2
+        )
+        return c.createMultiBody(0, col, vis, pos, orn)
 
     def _receptacle(self, spec: Spec, rgba: list[float], pos: list[float], orn) -> int:
         sx, sy, wall = spec.size[0] / 2, spec.size[1] / 2, spec.wall
@@ -216,7 +270,9 @@ class Sim:
     def _step(self, n: int = 1) -> None:
         for _ in range(n):
             self.client.stepSimulation()
-        self.steps += n
+            self.steps += 1
+            if self.watcher is not None and self.steps % self.watch_every == 0:
+                self.watcher()
 
     def _settle(self, cap: int = 60) -> None:
         """Step until nothing movable moves, at most `cap` steps."""
@@ -239,7 +295,7 @@ class Sim:
                 targetPosition=float(angle),
                 force=force,
                 positionGain=0.12,
-                maxVelocity=JOINT_SPEED,
+                maxVelocity=self.speed,
             )
 
     def _drive(self, q, cap: int = 120, tol: float = 2e-3, watch=None) -> bool:
@@ -333,6 +389,19 @@ class Sim:
                 return False
         return True
 
+    def _span(self, body: int, yaw: float) -> float:
+        """How far the body reaches along the fingers' closing direction (from its bounding box)."""
+        low, high = self.client.getAABB(body)
+        return abs((high[0] - low[0]) * math.sin(yaw)) + abs((high[1] - low[1]) * math.cos(yaw))
+
+    def _top_contact(self, body: int) -> bool:
+        """A finger rests on the body from above: it was too wide to get between the fingers."""
+        return any(
+            abs(p[7][2]) > 0.5 and p[9] > 0
+            for finger in FINGERS
+            for p in self.client.getContactPoints(self.robot, body, finger)
+        )
+
     def touches_both(self, body: int) -> bool:
         return all(self.client.getContactPoints(self.robot, body, f) for f in FINGERS)
 
@@ -340,29 +409,51 @@ class Sim:
 
     def grasp(self, name: str, grip: Grip) -> Outcome:
         spec, body = self.catalog.spec(name), self.bodies[name]
+        held = self.holding()
+        if held:  # the fingers are closed on something already
+            return Outcome(False, "hand_full", {"holding": held})
+        above = self.resting_on(name)
+        if above:
+            return Outcome(False, "covered", {"under": above[0]})
         low, high = self.client.getAABB(body)
         centre, orn = self.client.getBasePositionAndOrientation(body)
-        yaw = self.yaw + self._face_turn(spec, orn)
+        gz = max((low[2] + high[2]) / 2, low[2] + 0.008, high[2] - 0.035)
+        face = self.yaw + self._face_turn(spec, orn)
+        yaw = next(
+            (
+                y
+                for y in (face, face + math.pi / 2, face - math.pi / 2)
+                if self._hand_fits(name, centre, y, gz)
+            ),
+            face,
+        )
         offset = min(grip.offset * spec.width, spec.width / 2 - PAD)
         gx, gy = centre[0] + offset * math.cos(yaw), centre[1] + offset * math.sin(yaw)
-        gz = max((low[2] + high[2]) / 2, low[2] + 0.008, high[2] - 0.035)
         self.above = None
-        if not self.holding():
-            self._set_fingers(FINGER_OPEN, OPEN_FORCE)
+        self._set_fingers(FINGER_OPEN, OPEN_FORCE)
         self._travel(gx, gy, gz + 0.1)
-        base, self.yaw = self.yaw, yaw
-        self._go([gx, gy, gz + 0.1], cap=60, tol=5e-3)
+        base = self.yaw
+        turns = max(1, math.ceil(abs(yaw - base) / (math.pi / 6)))
+        for i in range(1, turns + 1):  # turn the wrist above the object first, then go straight down
+            self.yaw = base + (yaw - base) * i / turns
+            self._go([gx, gy, gz + 0.1], cap=90, tol=3e-3 if i == turns else 2e-2)
         self._go([gx, gy, gz], cap=90)
         self.yaw = base
+        here = self.ee()
+        short = math.dist(here, [gx, gy, gz])
+        if short > REACH:  # measured before the fingers close, not guessed from the catalogue
+            why = "too_wide" if self._top_contact(body) and self._span(body, yaw) > self.gap() else "stalled"
+            return self._release(Outcome(False, why, {"short_by": round(short, 4)}))
         peak = [0.0]
 
         def watch() -> None:
             peak[0] = max(peak[0], *self._finger_forces(body))
 
-        self._set_fingers(0.0, grip.force)
+        self._set_fingers(0.0, grip.force * self.grip_scale)
         for _ in range(40):
             self._step()
             watch()
+        on_top = self._top_contact(body)
         gripped = self.gap() > MIN_GAP and self._side_contact(body)
         z0 = self.client.getBasePositionAndOrientation(body)[0][2]
         here = self.ee()
@@ -371,7 +462,7 @@ class Sim:
         rose = self.client.getBasePositionAndOrientation(body)[0][2] - z0
         detail = {
             "grip": grip.name,
-            "force": grip.force,
+            "force": round(grip.force * self.grip_scale, 2),
             "gap": round(self.gap(), 4),
             "peak_force": round(peak[0], 1),
             "rose": round(rose, 3),
@@ -381,11 +472,29 @@ class Sim:
             self.client.changeVisualShape(body, -1, rgbaColor=BROKEN_RGBA)
             return self._release(Outcome(False, "breaks", detail))
         if not gripped:
-            wide = self.gap() > spec.width - 0.01 or spec.width > 2 * FINGER_OPEN - 0.002
-            return self._release(Outcome(False, "too_wide" if wide else "closes_on_nothing", detail))
+            return self._release(Outcome(False, "too_wide" if on_top else "closes_on_nothing", detail))
         if rose < 0.6 * LIFT or not self.touches_both(body):
             return self._release(Outcome(False, "slips", detail))
         return Outcome(True, "", detail)
+
+    def _hand_fits(self, name: str, centre, yaw: float, gz: float) -> bool:
+        """The hand, turned to `yaw` with its grasp point at `gz`, clears every other thing: its palm
+        is 2·HAND_SPAN long across the fingers and starts HAND_RISE above the grasp point, and the open
+        fingers reach FINGER_SPAN either side down to the grasp point."""
+        across = (-math.sin(yaw), math.cos(yaw))
+        zones = [(HAND_SPAN, gz + HAND_RISE, HAND_DEPTH), (FINGER_SPAN, gz - 0.015, 0.015)]
+        for other, body in self.bodies.items():
+            if other == name:
+                continue
+            low, high = self.client.getAABB(body)
+            for span, above, margin in zones:
+                if high[2] < above:
+                    continue
+                for t in np.linspace(-span, span, 9):
+                    x, y = centre[0] + t * across[0], centre[1] + t * across[1]
+                    if low[0] - margin < x < high[0] + margin and low[1] - margin < y < high[1] + margin:
+                        return False
+        return True
 
     def _face_turn(self, spec: Spec, orn) -> float:
         """The small wrist turn that sets the fingers square to a box's faces."""
@@ -431,24 +540,46 @@ class Sim:
             return Outcome(False, "joint_limit", {"yaw": round(math.degrees(reached), 1)})
         return Outcome(True, "", {"yaw": round(math.degrees(self.yaw), 1)})
 
+    def _carry_speed(self) -> float:
+        held = self.holding()
+        load = self.client.getDynamicsInfo(self.bodies[held], -1)[0] if held else 0.0  # a wrist sensor
+        return CARRY_SPEED if load > HEAVY_LOAD else JOINT_SPEED
+
     def move_to(self, target: str) -> Outcome:
         x, y = self.position(target)[:2]
-        ok = self._travel(x, y)
+        self.speed = self._carry_speed()
+        try:
+            ok = self._travel(x, y)
+        finally:
+            self.speed = JOINT_SPEED
         self._settle(30)
         self.above = target if ok else None
         return Outcome(ok, "" if ok else "unreachable")
 
     def place(self, name: str, target: str, spot: tuple[float, float]) -> Outcome:
-        """Carry the held object over `spot`, lower it onto whatever lies there, and let go."""
+        """Carry the held object over `spot`, lower it onto whatever lies there, and let go. The last
+        stretch goes down in short legs, so that a piece's hole stays on a peg's rod."""
         body = self.bodies[name]
         low = self.client.getAABB(body)[0]
         hold = self.ee()[2] - low[2]
         spec = self.catalog.spec(name)
         surface = self.surface(spot, spec.footprint * 0.8, exclude=name)
-        self.above = None
-        self._travel(spot[0], spot[1], surface + 0.04 + hold)
+        self.above, self.speed = None, self._carry_speed()
+        try:
+            self._travel(spot[0], spot[1])
+        finally:
+            self.speed = JOINT_SPEED
+        if not self.touches_both(body):
+            self._set_fingers(FINGER_OPEN, OPEN_FORCE)
+            self._settle(90)
+            return Outcome(False, "dropped")
         shift = self.position(name)[:2] - self.ee()[:2]
-        self._go([spot[0] - shift[0], spot[1] - shift[1], surface + 0.012 + hold], cap=60)
+        x, y = spot[0] - shift[0], spot[1] - shift[1]
+        self._go([x, y, TABLE_Z + HOVER], cap=60)
+        start, end = TABLE_Z + HOVER, surface + 0.012 + hold
+        legs = max(1, math.ceil((start - end) / 0.04))
+        for i in range(1, legs + 1):
+            self._go([x, y, start + (end - start) * i / legs], cap=60, tol=2e-3 if i == legs else 5e-3)
         self._set_fingers(FINGER_OPEN, OPEN_FORCE)
         self._step(25)
         here = self.ee()
@@ -464,7 +595,12 @@ class Sim:
                 continue
             low, high = self.client.getAABB(body)
             if low[0] - radius < xy[0] < high[0] + radius and low[1] - radius < xy[1] < high[1] + radius:
-                top = low[2] + FLOOR if self.catalog.spec(other).receptacle else high[2]
+                spec = self.catalog.spec(other)
+                top = high[2]
+                if spec.receptacle:
+                    top = low[2] + FLOOR
+                elif spec.kind == "peg":
+                    top = low[2] + spec.height  # the plate: a piece goes down the rod
                 z = max(z, top)
         return z
 
@@ -476,17 +612,59 @@ class Sim:
         self.client.resetBaseVelocity(body, [0, 0, 0], [0, 0, 0])
         self._settle(60)
 
+    # ------------------------------------------------------------ trying things out
+
+    def save(self) -> tuple:
+        """Everything `restore` needs to undo what happens next (to try a plan out)."""
+        fields = (set(self.broken), self.above, self.yaw, self.steps, self.grip_scale)
+        return self.client.saveState(), fields
+
+    def restore(self, saved: tuple) -> None:
+        state, (broken, self.above, self.yaw, self.steps, self.grip_scale) = saved
+        self.client.restoreState(stateId=state)
+        self.client.removeState(state)
+        for name in self.broken - broken:
+            rgba = [*self.catalog.spec(name).color, 1.0]
+            self.client.changeVisualShape(self.bodies[name], -1, rgbaColor=rgba)
+        self.broken = broken
+        self._hold_arm(self._arm_q())  # the motors still aim where the trial left them
+        self._set_fingers(FINGER_OPEN, OPEN_FORCE)
+
+    def set_dynamics(self, name: str, mass: float | None = None, friction: float | None = None) -> None:
+        changes = {k: v for k, v in (("mass", mass), ("lateralFriction", friction)) if v is not None}
+        self.client.changeDynamics(self.bodies[name], -1, **changes)
+
+    def dynamics(self, name: str) -> tuple[float, float]:
+        """(mass, friction) of an object now."""
+        got = self.client.getDynamicsInfo(self.bodies[name], -1)
+        return float(got[0]), float(got[1])
+
     # ------------------------------------------------------------ state
 
     def position(self, name: str) -> np.ndarray:
         return np.array(self.client.getBasePositionAndOrientation(self.bodies[name])[0])
 
+    def tilt(self, name: str) -> float:
+        """The angle between the object's up axis and the vertical."""
+        orn = self.client.getBasePositionAndOrientation(self.bodies[name])[1]
+        up = self.client.getMatrixFromQuaternion(orn)[8]
+        return math.acos(max(-1.0, min(1.0, up)))
+
     def top(self, name: str) -> float:
         return self.client.getAABB(self.bodies[name])[1][2]
 
+    def resting_on(self, name: str) -> list[str]:
+        """The movable objects whose weight rests on `name`."""
+        return [
+            other
+            for other in self.bodies
+            if other != name and self.catalog.spec(other).movable and self.support(other) == name
+        ]
+
     def holding(self) -> str | None:
+        """The object both fingers press from the side (one resting on the fingertips is not held)."""
         for name, body in self.bodies.items():
-            if self.catalog.spec(name).movable and self.touches_both(body):
+            if self.catalog.spec(name).movable and self._side_contact(body):
                 return name
         return None
 
@@ -529,6 +707,9 @@ class Sim:
             for receptacle in (n for n, s in specs.items() if s.receptacle):
                 if self.inside(name, receptacle):
                     facts.add(f"in({name},{receptacle})")
+            if self.tilt(name) > TILT:
+                facts.add(f"tilted({name})")
+                continue
             below = self.support(name)
             if below is not None and not (below in specs and specs[below].receptacle):
                 facts.add(f"on({name},{below})")
@@ -554,13 +735,30 @@ class Sim:
 
     # ------------------------------------------------------------ pictures
 
-    def render(self, width: int = 320, height: int = 240) -> np.ndarray:
-        c = self.client
-        view = c.computeViewMatrix(
-            cameraEyePosition=[1.25, 0.0, 1.35],
-            cameraTargetPosition=[0.45, 0.0, 0.62],
-            cameraUpVector=[0, 0, 1],
+    def render(self, width: int = 640, height: int = 480) -> np.ndarray:
+        view, proj = self._camera(width, height)
+        _, _, rgba, _, _ = self.client.getCameraImage(
+            width, height, view, proj, renderer=pybullet.ER_TINY_RENDERER
         )
-        proj = c.computeProjectionMatrixFOV(fov=50, aspect=width / height, nearVal=0.05, farVal=4.0)
-        _, _, rgba, _, _ = c.getCameraImage(width, height, view, proj, renderer=pybullet.ER_TINY_RENDERER)
         return np.asarray(rgba, dtype=np.uint8).reshape(height, width, 4)[:, :, :3].copy()
+
+    def _camera(self, width: int, height: int):
+        view = self.client.computeViewMatrix(
+            cameraEyePosition=CAMERA_EYE, cameraTargetPosition=CAMERA_TARGET, cameraUpVector=[0, 0, 1]
+        )
+        proj = self.client.computeProjectionMatrixFOV(
+            fov=CAMERA_FOV, aspect=width / height, nearVal=0.05, farVal=4.0
+        )
+        return view, proj
+
+    def labels(self, width: int = 640, height: int = 480) -> list[tuple[str, float, float]]:
+        """Each object's name and the pixel (column, row) of its top centre in `render`'s picture."""
+        view, proj = self._camera(width, height)
+        matrix = np.array(proj).reshape(4, 4).T @ np.array(view).reshape(4, 4).T
+        out = []
+        for name, body in self.bodies.items():
+            x, y, _ = self.position(name)
+            clip = matrix @ np.array([x, y, self.client.getAABB(body)[1][2], 1.0])
+            u, v = clip[0] / clip[3], clip[1] / clip[3]
+            out.append((name, (u + 1) / 2 * width, (1 - v) / 2 * height))
+        return out
