@@ -9,6 +9,7 @@ from typer.testing import CliRunner
 
 from nesyc_cli.cli import app
 from nesyc_cli.envs.collect import collect
+from nesyc_cli.errors import UsageError
 from nesyc_cli.formats.records import dumps_jsonl, read_episodes
 
 ROOT = Path(__file__).parents[1]
@@ -78,6 +79,46 @@ def test_noise_flips_the_stated_share_of_labels():
     assert sum(a != b for a, b in pairs) == round(0.2 * len(pairs))
     assert all(e.extra["label_noise"] == 0.2 for e in noisy)
     assert sum(len(e.extra["flipped_steps"]) for e in noisy) == round(0.2 * len(pairs))
+
+
+def _steps(episodes):
+    return [s for e in episodes for s in e.trajectory]
+
+
+def test_next_state_noise_misreads_one_fact_of_the_stated_share_of_transitions():
+    clean = collect("virtualhome", "static", episodes=5, seed=2)
+    noisy = collect("virtualhome", "static", episodes=5, seed=2, noise=0.2, noise_kind="next-state")
+    changed = [(a, b) for a, b in zip(_steps(clean), _steps(noisy), strict=True) if a != b]
+    assert len(changed) == round(0.2 * len(_steps(clean)))
+    recorded = {tuple(c[1:]) for e in noisy for c in e.extra["wrong_next_states"]}
+    kinds = set()
+    for a, b in changed:
+        assert (a.state, a.affordance, a.next_observation) == (b.state, b.affordance, b.next_observation)
+        (fact,) = set(a.next_state) ^ set(b.next_state)
+        kind = "missed" if fact in a.next_state else "spurious"
+        assert (kind, fact) in recorded
+        kinds.add(kind)
+    assert kinds == {"missed", "spurious"}
+
+
+def test_missing_fact_noise_drops_a_fact_from_an_observed_state_and_the_transition_into_it():
+    clean = collect("household", "static", episodes=3, seed=1)
+    noisy = collect("household", "static", episodes=3, seed=1, noise=0.1, noise_kind="missing-fact")
+    for x, y in zip(clean, noisy, strict=True):
+        for i, fact in y.extra["missing_facts"]:
+            assert set(x.trajectory[i].state) - set(y.trajectory[i].state) == {fact}
+            if i:
+                assert fact not in y.trajectory[i - 1].next_state
+    dropped = sum(len(e.extra["missing_facts"]) for e in noisy)
+    assert dropped == round(0.1 * len(_steps(clean)))
+    assert [s.affordance for s in _steps(clean)] == [s.affordance for s in _steps(noisy)]
+
+
+def test_an_unknown_noise_kind_is_refused():
+    with pytest.raises(
+        UsageError, match=r"unknown --noise-kind 'blur': choose from flip, next-state, missing-fact"
+    ):
+        collect("household", "static", episodes=1, noise=0.1, noise_kind="blur")
 
 
 def test_omitted_actions_never_appear():

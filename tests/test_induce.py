@@ -15,9 +15,11 @@ def test_learns_the_golden_preconditions_and_effects(runner, tmp_path):
     out = tmp_path / "rules.lp"
     result = runner.invoke(app, ["induce", str(GOLDEN / "examples.jsonl"), "-o", str(out)])
     assert result.exit_code == 0, result.stderr
-    # one failure while holding something is not evidence enough for a rule about any held object
+    # one failure while holding something is not evidence enough for a rule about any held object; open's
+    # two successes, at two receptacles the robot stood at, keep that precondition though no failure shows it
     assert _rules(out.read_text()) == sorted(
         [
+            ":- action(open(A),T), not holds(robot_at(A),T).",
             ":- action(pick_up(O,B),T), holds(locked(B),T).",
             ":- action(pick_up(O,B),T), not holds(at(O,B),T).",
             "holds(holding(O),T+1) :- action(pick_up(O,B),T).",

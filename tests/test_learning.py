@@ -24,7 +24,7 @@ def test_two_trajectories_give_exact_preconditions_where_no_near_miss_shows_them
     """Two trajectories hold about thirty transitions: most preconditions of these domains are never
     violated by a failure, so the search alone admits most inapplicable actions (precision 0.14 and 0.33
     before the Bayes factor of induction/evidence.py)."""
-    rules, transitions = learn(env_name(domain), 2, 0.0, seed=0)
+    rules, transitions = learn(env_name(domain), 2, ("flip", 0.0), seed=0)
     assert transitions < 40
     for problem in ("problem.pddl", "problem2.pddl"):
         assert precision_recall(rules, held_out(env_name(domain, problem))) == (1.0, 1.0)
@@ -43,3 +43,25 @@ def test_bench_learning_names_the_domains_it_knows(runner):
     result = runner.invoke(app, ["bench", "learning", "-d", "sokoban"])
     assert result.exit_code == 2
     assert "unknown domain or noise sokoban: choose from depot, driverlog," in result.stderr
+
+
+def test_bench_learning_measures_each_kind_of_perception_noise(runner):
+    result = runner.invoke(
+        app,
+        [
+            "bench",
+            "learning",
+            "-d",
+            "grippers",
+            "-n",
+            "2",
+            "--noise",
+            "next-state",
+            "--noise",
+            "missing-fact",
+        ],
+    )
+    assert result.exit_code == 0, result.output
+    rows = [json.loads(line) for line in result.stdout.splitlines()]
+    assert [r["noise"] for r in rows] == ["next-state", "missing-fact"]
+    assert all(r["transitions"] > 10 for r in rows)

@@ -20,7 +20,13 @@ class SpeedOptions:
     anytime: bool = False  # nesyc's anytime mode in the planning-scale entry
 
 
-NOISES = {"clean": 0.0, "flipped": 0.1}  # share of affordance labels flipped
+# (collect's noise kind, share of steps): flipped affordance labels, and perception's two errors
+NOISES = {
+    "clean": ("flip", 0.0),
+    "flipped": ("flip", 0.1),
+    "next-state": ("next-state", 0.1),
+    "missing-fact": ("missing-fact", 0.1),
+}
 
 
 @dataclass(frozen=True)

@@ -69,13 +69,17 @@ def precision_recall(program: asp.Program, examples: Sequence[Example]) -> tuple
     return (tp / (tp + fp) if tp + fp else 1.0), (tp / (tp + fn) if tp + fn else 1.0)
 
 
-def learn(env: str, trajectories: int, noise: float, seed: int) -> tuple[asp.Program, int]:
-    """Rules learned from the first `trajectories` episodes, and the number of transitions they hold."""
+def learn(env: str, trajectories: int, noise: tuple[str, float], seed: int) -> tuple[asp.Program, int]:
+    """Rules learned from the first `trajectories` episodes, with `noise` (kind, share) as collect makes
+    it, and the number of transitions they hold."""
     from nesyc_cli.envs.collect import collect
     from nesyc_cli.induction import InductionConfig, induce, render
     from nesyc_cli.parsers import parse_episodes
 
-    episodes = collect(env, episodes=trajectories, seed=seed, fail_rate=FAIL_RATE, noise=noise)
+    kind, share = noise
+    episodes = collect(
+        env, episodes=trajectories, seed=seed, fail_rate=FAIL_RATE, noise=share, noise_kind=kind
+    )
     examples = parse_episodes(episodes, "facts")
     result = induce(examples, InductionConfig(seed=seed))
     return asp.load_rules(render(result)), len(examples)

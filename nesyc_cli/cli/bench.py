@@ -314,7 +314,8 @@ def learning(
     noise: list[str] = typer.Option(
         list(LearningOptions.noises),
         "--noise",
-        help=f"Kinds of noise (repeatable): {', '.join(NOISES)}.",
+        help=f"Kinds of noise (repeatable): {', '.join(NOISES)}; each but clean makes 10 % of the steps "
+        "wrong (collect --noise-kind).",
     ),
     seed: int = options.SEED,
     output: str = options.OUTPUT,

@@ -27,7 +27,13 @@ def collect(
         "--noise",
         min=0.0,
         max=1.0,
-        help="Share of all affordance labels to flip (a noisy experience set).",
+        help="Share of all steps to make wrong, as --noise-kind says (a noisy experience set).",
+    ),
+    noise_kind: str = typer.Option(
+        "flip",
+        "--noise-kind",
+        help="flip: the affordance label is flipped; next-state: the next state misses one of its facts "
+        "or gains a spurious one; missing-fact: an observed state misses one fact.",
     ),
     omit_actions: str = typer.Option(
         "",
@@ -62,6 +68,7 @@ def collect(
     \b
       nesyc collect --env household --episodes 10 --fail-rate 0.6 --explore 0.3 -o complete.jsonl
       nesyc collect --env household --noise 0.1 -o noisy.jsonl
+      nesyc collect --env household --noise 0.1 --noise-kind missing-fact -o unseen.jsonl
       nesyc collect --env crafting --omit-actions recall,craftplank -o imperfect.jsonl
       nesyc collect --env pddl:tests/data/blocksworld/domain.pddl:tests/data/blocksworld/problem.pddl
     """
@@ -90,6 +97,7 @@ def collect(
             max_steps,
             progress=lambda items: track(items, "collecting", total=episodes),
             explore=explore,
+            noise_kind=noise_kind,
         )
     write_output(output, dumps_jsonl(e.to_json() for e in records))
     steps = sum(len(e.trajectory) for e in records)

@@ -37,16 +37,21 @@ def collect(
     max_steps: int | None = None,
     progress=None,
     explore: float | None = None,
+    noise_kind: str = "flip",
 ) -> list[Episode]:
     """Episodes of the exploring expert; episode i resets the env with seed `seed + j` for the j-th try.
 
     `omit_actions` keeps only episodes whose plans never use those action types (and never tries them),
-    so the set is imperfect on purpose. `noise` flips that share of all affordance labels. `explore` is
+    so the set is imperfect on purpose. `noise` is the share of steps made wrong, in the way `noise_kind`
+    names (NOISE_KINDS): a flipped affordance label, a next state with a fact missed or a spurious one,
+    or an observed state with a fact missing. `explore` is
     the chance per step of starting a detour (see `_detour`); the default is 0.3 for a user PDDL
     problem, whose episodes would otherwise all be alike, and 0 for the generated worlds.
     """
     if not 0.0 <= noise <= 1.0 or not 0.0 <= fail_rate <= 1.0:
         raise UsageError("--noise and --fail-rate must lie between 0 and 1")
+    if noise_kind not in NOISE_KINDS:
+        raise UsageError(f"unknown --noise-kind {noise_kind!r}: choose from {', '.join(NOISE_KINDS)}")
     from nesyc_cli.envs import make_env
 
     env = make_env(name, setting, seed=seed, max_steps=max_steps)
@@ -87,7 +92,7 @@ def collect(
                 break
     _check_collected(name, out)
     if noise:
-        _flip(out, noise, rng)
+        NOISE_KINDS[noise_kind](out, noise, rng)
     return out
 
 
@@ -306,16 +311,66 @@ def _violated(task, action, state) -> tuple[str, str, tuple[str, ...], bool]:
     return action.name, fact.split("(")[0], (), bool(missing)
 
 
+def _choose(episodes: list[Episode], share: float, rng, usable) -> list[tuple[int, int]]:
+    """A `share` of all steps, drawn among those `usable(step)` admits, in file order."""
+    where = [(e, i) for e, ep in enumerate(episodes) for i, step in enumerate(ep.trajectory) if usable(step)]
+    total = sum(len(ep.trajectory) for ep in episodes)
+    k = min(len(where), round(share * total))
+    return (
+        [where[j] for j in sorted(int(j) for j in rng.choice(len(where), size=k, replace=False))] if k else []
+    )
+
+
 def _flip(episodes: list[Episode], share: float, rng) -> None:
-    where = [(e, i) for e, episode in enumerate(episodes) for i in range(len(episode.trajectory))]
-    k = round(share * len(where))
-    chosen = sorted(int(j) for j in rng.choice(len(where), size=k, replace=False)) if k else []
     flipped: dict[int, list[int]] = {}
-    for j in chosen:
-        e, i = where[j]
+    for e, i in _choose(episodes, share, rng, lambda _step: True):
         step = episodes[e].trajectory[i]
         step.affordance = not step.affordance
         flipped.setdefault(e, []).append(i)
     for e, episode in enumerate(episodes):
         episode.extra["label_noise"] = share
         episode.extra["flipped_steps"] = flipped.get(e, [])
+
+
+def _wrong_next_state(episodes: list[Episode], share: float, rng) -> None:
+    """Perception that misreads a transition's outcome: its next state misses one of its facts, or gains
+    one seen elsewhere in the episode that was not true then (half each). The next step's own state is
+    read rightly, so the error is in one transition only."""
+    changed: dict[int, list[list]] = {}
+    for e, i in _choose(episodes, share, rng, lambda step: step.next_state is not None):
+        step = episodes[e].trajectory[i]
+        after = set(step.next_state or [])
+        seen = {f for s in episodes[e].trajectory for f in (s.state or [])} - after
+        if after and (not seen or rng.random() < 0.5):
+            fact = sorted(after)[int(rng.integers(len(after)))]
+            after.discard(fact)
+            changed.setdefault(e, []).append([i, "missed", fact])
+        elif seen:
+            fact = sorted(seen)[int(rng.integers(len(seen)))]
+            after.add(fact)
+            changed.setdefault(e, []).append([i, "spurious", fact])
+        step.next_state = sorted(after)
+    for e, episode in enumerate(episodes):
+        episode.extra["next_state_noise"] = share
+        episode.extra["wrong_next_states"] = changed.get(e, [])
+
+
+def _missing_fact(episodes: list[Episode], share: float, rng) -> None:
+    """Perception that misses a fact in an observed state: step i's state lacks it, and so does step i−1's
+    next state, which is the same observation."""
+    dropped: dict[int, list[list]] = {}
+    for e, i in _choose(episodes, share, rng, lambda step: bool(step.state)):
+        trajectory = episodes[e].trajectory
+        facts = sorted(trajectory[i].state or [])
+        fact = facts[int(rng.integers(len(facts)))]
+        trajectory[i].state = [f for f in facts if f != fact]
+        before = trajectory[i - 1] if i else None
+        if before is not None and before.next_state is not None and before.next_state == facts:
+            before.next_state = list(trajectory[i].state)
+        dropped.setdefault(e, []).append([i, fact])
+    for e, episode in enumerate(episodes):
+        episode.extra["missing_fact_noise"] = share
+        episode.extra["missing_facts"] = dropped.get(e, [])
+
+
+NOISE_KINDS = {"flip": _flip, "next-state": _wrong_next_state, "missing-fact": _missing_fact}

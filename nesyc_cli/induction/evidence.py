@@ -61,6 +61,10 @@ def prior(unit: Unit, candidates: int, missing: float, deleted: set[Term]) -> fl
     return min(0.5, missing * SHAPES[shape] / max(candidates, 1))
 
 
+def _is_static(unit: Unit) -> bool:
+    return unit.literals[0].fluent is None
+
+
 def _is_type(unit: Unit) -> bool:
     literal = unit.literals[0]
     return literal.fluent is None and len(literal.atom.args) == 1
@@ -179,10 +183,14 @@ def _evidence(unit: Unit, state: SchemaState, positives: np.ndarray, examples: S
     return len(seen), len(seen - refuted), fixed, positions
 
 
-def _rate(blocks: np.ndarray, admitted: np.ndarray, within: np.ndarray) -> float:
+def _rate(blocks: np.ndarray, admits: tuple[np.ndarray, np.ndarray], within: np.ndarray) -> float:
     """q: how often the literal holds among the sampled groundings that test it and that the rules admit,
-    shrunk towards how often it holds among all that test it."""
-    overall = (int((within & ~blocks).sum()) + 1) / (int(within.sum()) + 2)
+    shrunk towards how often it holds among those the static constraints admit. A swapped object is
+    seldom held or at hand, so fluent constraints can block nearly every swap; the statics' rate is then
+    the measure of how common the literal is among objects of the right kinds."""
+    admitted, by_statics = admits
+    typed = within & by_statics
+    overall = (int((typed & ~blocks).sum()) + 1) / (int(typed.sum()) + 2)
     base = within & admitted
     return (int((base & ~blocks).sum()) + SHRINK * overall) / (int(base.sum()) + SHRINK)
 
@@ -225,35 +233,56 @@ def with_evidence(
         offsets[s] = (start, start + len(d))
         start += len(d)
     admitted = {s: np.ones(len(d), dtype=bool) for s, d in drawn.items()}
+    by_statics = {s: np.ones(len(d), dtype=bool) for s, d in drawn.items()}
     sampled: dict[Schema, dict[Unit, np.ndarray]] = {s: {} for s in drawn}
-    for (s, unit, _), cover in zip(jobs, covers, strict=True):
+    for (s, unit, candidate), cover in zip(jobs, covers, strict=True):
         low, high = offsets[s]
         if unit is None:
             admitted[s] &= ~cover[low:high]
+            if not _names_fluent(candidate):
+                by_statics[s] &= ~cover[low:high]
         else:
             sampled[s][unit] = cover[low:high]
     out = dict(choice)
     varying = _varying(examples)
     for s in drawn:
         kinds = np.array([_kind(e.id) for e in drawn[s]], dtype=int)
-        deleted = {e.fluent for e, _ in effects.get(s, []) if e.kind == asp.DELETE}
+        deleted = {e.fluent for e, stats in effects.get(s, []) if e.kind == asp.DELETE and stats.support > 1}
+        admits = (admitted[s], by_statics[s])
         out[s] = _add(
-            list(choice.get(s, [])), states[s], sampled[s], admitted[s], examples, varying, kinds, deleted
+            list(choice.get(s, [])), states[s], sampled[s], admits, examples, varying, kinds, deleted
         )
     return out
+
+
+def _uncontrasted(unit: Unit, blocks: np.ndarray, count: tuple, kinds: np.ndarray) -> bool:
+    """A relation between the action's objects that held in every success and in every grounding the
+    problem offers: the data cannot say it is irrelevant, and where there is only one satellite, an
+    instrument on board it is a coincidence of this problem only if the relation is no precondition.
+    The safe choice keeps it, so the rules carry to problems with more objects."""
+    literal = unit.literals[0]
+    if literal.fluent is not None or not literal.negated or _is_type(unit):
+        return False
+    k, m, fixed, positions = count
+    return m == k and not (blocks & _testing(kinds, fixed, positions)).any()
+
+
+def _names_fluent(candidate: Candidate) -> bool:
+    return any(literal.fluent is not None for unit in candidate.body for literal in unit.literals)
 
 
 def _add(
     chosen: list[Candidate],
     state: SchemaState,
     sampled: dict[Unit, np.ndarray],
-    admitted: np.ndarray,
+    admits: tuple[np.ndarray, np.ndarray],
     examples: Sequence[Example],
     varying: set[str],
     kinds: np.ndarray,
     deleted: set[Term],
 ) -> list[Candidate]:
     """Add the unit of the highest posterior log odds while it is positive; re-estimate q after each."""
+    admitted, by_statics = admits
     labels = np.array([bool(e.label) for e in examples])
     positives = mask(state.members, len(examples)) & labels
     if not positives.any():
@@ -264,13 +293,17 @@ def _add(
     relations = sum(1 for u in sampled if not _is_type(u))
     priors = {u: prior(u, relations, missing, deleted) for u in sampled}
     odds = {u: math.log(p / (1 - p)) for u, p in priors.items()}
+    for unit in sorted(u for u in sampled if _uncontrasted(u, sampled[u], counts[u], kinds)):
+        chosen.append(Candidate(state.units[unit].body, state.units[unit].covers, evidence=True))
+        blocks = sampled.pop(unit)
+        admitted, by_statics = admitted & ~blocks, by_statics & ~blocks
     while True:
         best, best_score = None, 0.0
         for unit, blocks in sampled.items():
             k, m, fixed, positions = counts[unit]
             if m * 2 <= k:
                 continue
-            q = _rate(blocks, admitted, _testing(kinds, fixed, positions))
+            q = _rate(blocks, (admitted, by_statics), _testing(kinds, fixed, positions))
             score = odds[unit] + log_factor(k, m, q)
             if score > best_score + 1e-9:
                 best, best_score = unit, score
@@ -278,4 +311,7 @@ def _add(
             return chosen
         full = state.units[best]
         chosen.append(Candidate(full.body, full.covers, evidence=True))
-        admitted = admitted & ~sampled.pop(best)
+        blocks = sampled.pop(best)
+        admitted = admitted & ~blocks
+        if _is_static(best):
+            by_statics = by_statics & ~blocks
