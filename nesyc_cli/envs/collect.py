@@ -363,10 +363,11 @@ def _missing_fact(episodes: list[Episode], share: float, rng) -> None:
         trajectory = episodes[e].trajectory
         facts = sorted(trajectory[i].state or [])
         fact = facts[int(rng.integers(len(facts)))]
-        trajectory[i].state = [f for f in facts if f != fact]
+        seen = [f for f in facts if f != fact]
+        trajectory[i].state = seen
         before = trajectory[i - 1] if i else None
-        if before is not None and before.next_state is not None and before.next_state == facts:
-            before.next_state = list(trajectory[i].state)
+        if before is not None and before.next_state == facts:
+            before.next_state = list(seen)
         dropped.setdefault(e, []).append([i, fact])
     for e, episode in enumerate(episodes):
         episode.extra["missing_fact_noise"] = share
