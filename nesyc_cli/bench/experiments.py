@@ -30,7 +30,7 @@ PAPERS = {
 ABLATIONS: dict[str, dict] = {
     "nesyc": {},
     "w/o label repair": {"trust_labels": True},
-    "w/o STRIPS typing prior": {"typing": False},
+    "w/o STRIPS priors": {"strips_priors": False},
     "safe bias": {"bias": "safe"},
 }
 
@@ -148,7 +148,8 @@ def ablations_markdown(rows: list[dict]) -> str:
         )
     out.append(
         "\nVariants: without label repair = `--trust-labels` (no example set aside as mislabelled); without "
-        "the STRIPS typing prior = `typing=False` (the deleted-precondition prior has no switch and stays); "
+        "the STRIPS priors = no argument types, no preconditions implied by deletes and none added by "
+        "their Bayes factor (InductionConfig typing, deleted, evidence = False); "
         "safe bias = `--bias safe`. SR/GC: the learned rules kept fixed on static episodes. The paper's "
         "Table 5 ablates l_sub and the ASP planner with LLM prompting, which needs a model."
     )

@@ -38,7 +38,7 @@ def default_params(env: str, **overrides) -> dict:
         "llm": None,
         "itermax": 8,
         "bias": "general",
-        "typing": True,
+        "strips_priors": True,  # typing, deleted and evidence (InductionConfig)
         "trust_labels": False,
         "examples": None,  # learn from only the first N examples of the seed set
         "episodes": 3,  # static episodes to measure SR/GC of the fixed rules
@@ -65,7 +65,9 @@ def quality_cell(params: dict) -> dict:
         generator=params["generator"],
         bias=params["bias"],
         itermax=params["itermax"],
-        typing=params["typing"],
+        typing=params["strips_priors"],
+        deleted=params["strips_priors"],
+        evidence=params["strips_priors"],
         trust_labels=params["trust_labels"],
         seed=seed,
     )

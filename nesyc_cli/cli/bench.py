@@ -465,7 +465,7 @@ def ablations(
     output: str = ROWS_OUTPUT,
 ) -> None:
     """Ablations of the learner (paper Table 5's layout): without label repair, without the STRIPS
-    typing prior, the safe bias against the general one; rule quality and SR/GC of the fixed rules.
+    priors (types, deletes, the Bayes factor), the safe bias against the general one; rule quality and SR/GC of the fixed rules.
 
     \b
       nesyc bench ablations --results results/

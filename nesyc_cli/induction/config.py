@@ -23,7 +23,9 @@ class InductionConfig:
     significance: float = 0.05
     effect_precision: float = 0.9
     max_existentials: int = 1
-    typing: bool = True
+    # the STRIPS priors of the general bias (induction/priors.py, induction/evidence.py)
+    typing: bool = True  # a type for each argument
+    deleted: bool = True  # what the action always deletes, it needs
     evidence: bool = True  # add preconditions no failure showed, by their Bayes factor
     trust_labels: bool = False
 

@@ -143,10 +143,11 @@ def induce(
     effect_rules, effects = _learn_effects(states, examples, example_set, config, old)
     effect_rules += _model_effects(states, examples, example_set, config, effects)
     if config.bias == "general" and best_choice:
-        best_choice = {
-            sch: priors.with_deleted(chosen, states[sch], effects.get(sch, []), objective)
-            for sch, chosen in best_choice.items()
-        }
+        if config.deleted:
+            best_choice = {
+                sch: priors.with_deleted(chosen, states[sch], effects.get(sch, []), objective)
+                for sch, chosen in best_choice.items()
+            }
         if config.evidence:
             best_choice = evidence.with_evidence(best_choice, states, examples, effects, config.seed)
     if best_choice and old is not None:
