@@ -76,3 +76,24 @@ def test_ray_gives_the_results_of_local_processes(tmp_path):
     there = run_sweep(cells, quality_cell, tmp_path / "ray", Executor("ray", 2))
     assert [r.pop("timings") and r for r in here] == [r.pop("timings") and r for r in there]
     assert here[0]["rule_file"] != here[1]["rule_file"]
+
+
+def test_a_terminal_sees_cells_done_left_and_the_time_left(tmp_path, monkeypatch):
+    import io
+
+    from rich.console import Console
+
+    from nesyc_cli import console
+
+    screen = io.StringIO()
+    monkeypatch.setattr(console, "err", Console(file=screen, force_terminal=True, width=100))
+    cells = [Cell("toy", {"x": x}) for x in (1, 2, 3)]
+    run_sweep(cells[:1], lambda p: {"y": p["x"]}, tmp_path)
+    monkeypatch.setattr(console, "show_progress", lambda: False)
+    run_sweep(cells, lambda p: {"y": p["x"]}, tmp_path / "quiet")
+    assert screen.getvalue() == ""
+    monkeypatch.setattr(console, "show_progress", lambda: True)
+    run_sweep(cells, lambda p: {"y": p["x"]}, tmp_path)
+    drawn = screen.getvalue()
+    assert "toy cells" in drawn and "1/3" in drawn and "2 left, ETA" in drawn
+    assert "3/3" in drawn and "0 left" in drawn
