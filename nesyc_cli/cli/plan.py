@@ -165,7 +165,7 @@ def _problem_task(problem: str, domain: str | None):
             f"{problem}: negative goals ({', '.join(pddl_problem.goal_negative)}) are not supported by plan; "
             "give the goal with --goal"
         )
-    task = Task(pddl_domain, pddl_problem)
+    task = Task(pddl_domain, pddl_problem, agent_actions=[])  # the init and statics; no action is grounded
     return planner.PlanningTask(task.facts(task.init), sorted(task.statics), sorted(pddl_problem.goal))
 
 
