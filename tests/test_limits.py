@@ -299,3 +299,26 @@ def test_plan_says_when_the_state_is_empty_the_goal_is_empty_or_names_unknown_ob
         "the goal names sofa, watch, which no state or static fact mentions; "
         "check the spelling (a plan can only use objects of the state)"
     )
+
+
+def test_an_isolated_plan_whose_grounding_never_outputs_is_a_timeout_not_an_exit():
+    """The agent plans isolated: the watchdog would end the whole run, the child alone is ended."""
+    rules = asp.Program([*asp.load_rule_file(str(BLOCKS)).rules, *asp.load_rules(SILENT).rules])
+    state = ["ontable(a)", "clear(a)", "ontable(b)", "clear(b)", "handempty"]
+    result = planner.plan(
+        rules,
+        state,
+        ["block(a)", "block(b)"],
+        ["on(a,b)"],
+        timeout=1,
+        timeout_option="--plan-timeout",
+        isolate=True,
+    )
+    assert (result.status, result.reason) == (
+        "timeout",
+        "no plan found within --plan-timeout 1s (grounding or solving was still running); raise --plan-timeout",
+    )
+    found = planner.plan(
+        asp.load_rule_file(str(BLOCKS)), state, ["block(a)", "block(b)"], ["on(a,b)"], isolate=True
+    )
+    assert found.actions == ["pick_up(a)", "stack(a,b)"]

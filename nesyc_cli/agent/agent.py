@@ -374,6 +374,7 @@ class Agent:
                 self.config.max_horizon,
                 self.config.plan_timeout,
                 timeout_option="--plan-timeout",
+                isolate=True,
             )
         episode.replans += 1
         if not result.found and self.learns:
@@ -424,6 +425,8 @@ class Agent:
                     episode.goal,
                     self.config.max_horizon,
                     self.config.plan_timeout,
+                    timeout_option="--plan-timeout",
+                    isolate=True,
                 )
                 if not result.found or not result.actions:
                     continue  # no plan, or the assumption alone meets the goal: nothing to go and see
@@ -491,6 +494,8 @@ class Agent:
                 goal,
                 self.config.max_horizon,
                 self.config.plan_timeout,
+                timeout_option="--plan-timeout",
+                isolate=True,
             )
             if result.found and result.actions:
                 self.say(STEPS, f"  searching: {' '.join(goal)}")
@@ -650,6 +655,7 @@ class Agent:
                 self.config.max_horizon,
                 self.config.plan_timeout,
                 timeout_option="--plan-timeout",
+                isolate=True,
             )
             if result.found:
                 self.say(STEPS, f"  exploring without: {rule.text}")

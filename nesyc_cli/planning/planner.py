@@ -37,7 +37,7 @@ import re
 import time
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
-from functools import lru_cache
+from functools import lru_cache, partial
 from typing import TYPE_CHECKING
 
 from nesyc_cli.errors import InputError, LimitError, PlanningError, UsageError
@@ -383,6 +383,7 @@ def plan(
     ground_limit: int | None = None,
     mode: str = OPTIMAL,
     timeout_option: str = "--timeout",
+    isolate: bool = False,
 ) -> PlanResult:
     """The shortest plan from `state` (fluents) and `statics` to a state where every `goal` atom holds.
 
@@ -396,6 +397,9 @@ def plan(
     go to clingo after the planner's own (`-t 1`). Raises InputError for atoms that do not parse or an
     empty goal, PlanningError for rules the planner cannot place in time, and LimitError past the
     ground limit.
+    `isolate` runs the search in a forked child that is ended at the deadline: a
+    grounding that outputs nothing cannot be stopped from inside, and the agent must go on (a timeout)
+    where a one-shot command may end.
     """
 
     started = time.perf_counter()
@@ -437,6 +441,11 @@ def plan(
 
     try:
         search = _Search(tr, mode, deadline, limits, started, result)
+        if isolate and deadline is not None:
+            from nesyc_cli.asp.limits import run_in_child
+
+            run = partial(search.run, state, statics, goal, max_horizon, options)
+            return run_in_child(run, time.monotonic() + (deadline - time.perf_counter()), limits)
         return search.run(state, statics, goal, max_horizon, options)
     except LimitError as exc:
         if exc.kind != "time":
