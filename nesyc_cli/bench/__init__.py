@@ -1,4 +1,5 @@
-"""Benchmarks. `nesyc bench speed` runs the entries of SPEED_ENTRIES; `nesyc bench tasks` lays out Table 1.
+"""Benchmarks. `nesyc bench speed` runs the entries of SPEED_ENTRIES; `nesyc bench tasks` lays out Table 1;
+`nesyc bench learning` draws learning curves (LearningOptions).
 
 Each entry measures one thing (data, for the JSON line) and says it for a human (lines for stderr). The
 measuring modules are imported only when an entry runs, so listing the entries is cheap.
@@ -17,6 +18,25 @@ class SpeedOptions:
     seed: int = 0
     plan_timeout: float = 10.0  # CPU seconds per problem and planner for the planning-scale entry
     anytime: bool = False  # nesyc's anytime mode in the planning-scale entry
+
+
+# (collect's noise kind, share of steps): flipped affordance labels, and perception's two errors
+NOISES = {
+    "clean": ("flip", 0.0),
+    "flipped": ("flip", 0.1),
+    "next-state": ("next-state", 0.1),
+    "missing-fact": ("missing-fact", 0.1),
+}
+
+
+@dataclass(frozen=True)
+class LearningOptions:
+    """`nesyc bench learning` (bench/learning.py): learning curves on the STRIPS domains of envs/strips."""
+
+    domains: tuple[str, ...] = ()  # empty: every shipped domain
+    counts: tuple[int, ...] = (1, 2, 5, 10)
+    noises: tuple[str, ...] = tuple(NOISES)
+    seed: int = 0
 
 
 @dataclass(frozen=True)

@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from nesyc_cli.data import data_path
-from nesyc_cli.envs.collect import flip_labels
+from nesyc_cli.envs.collect import NOISE_KINDS
 from nesyc_cli.envs.tabletop.env import TabletopEnv
 from nesyc_cli.envs.tabletop.tasks import TASKS, reference_plan
 from nesyc_cli.errors import UsageError
@@ -112,7 +112,7 @@ def collect_episodes(
     finally:
         env.close()
     if noise:
-        flip_labels(out, noise, rng)
+        NOISE_KINDS["flip"](out, noise, rng)
     return out
 
 
