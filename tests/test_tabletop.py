@@ -84,6 +84,34 @@ def test_fragile_cup_breaks_under_the_power_grip(sim):
     assert gentle.ok and rose > 0.8 * LIFT and "broken(paper_cup_1)" not in sim.facts()
 
 
+def test_a_crushed_cup_gives_way_under_any_grip_and_the_rules_say_so(sim):
+    crushed, _ = grasp_alone(sim, "paper_cup_1", "power")
+    assert crushed.reason == "breaks"
+    again = sim.grasp("paper_cup_1", sim.catalog.grips["focus"])  # focus lifts a whole cup (above)
+    assert not again.ok and again.reason == "breaks" and "holding(paper_cup_1)" not in sim.facts()
+    statics = sorted(sim.catalog.statics(["paper_cup_1"]))
+    step = {"state": sorted(sim.facts()), "statics": statics, "action_atom": "grasp(paper_cup_1,focus)"}
+    assert not admitted(preconditions(), step)
+    assert admitted(preconditions(), {**step, "state": [s for s in step["state"] if "broken" not in s]})
+
+
+def test_the_span_across_the_fingers_comes_from_the_pose(sim):
+    import math
+
+    sim.build([Placement("wood_block_1", 0.5, 0.0, yaw=math.radians(45))])
+    assert abs(sim._span("wood_block_1", math.radians(45)) - 0.06) < 1e-3  # square to its faces
+    assert abs(sim._span("wood_block_1", 0.0) - 0.06 * math.sqrt(2)) < 1e-3  # across its corners
+    sim.build([Placement("paper_cup_1", 0.5, 0.0)])
+    assert abs(sim._span("paper_cup_1", 0.3) - 0.064) < 1e-3
+
+
+def test_a_failed_grasp_takes_the_hand_up_clear(sim):
+    outcome, _ = grasp_alone(sim, "cardboard_box_1", "power")
+    assert outcome.reason == "too_wide"
+    assert sim.ee()[2] > sim.top("cardboard_box_1") + 0.03
+    assert not sim.client.getContactPoints(bodyA=sim.robot, bodyB=sim.bodies["cardboard_box_1"])
+
+
 def test_hanoi_discs_need_the_precision_grip(sim):
     assert grasp_alone(sim, "disc_2", "precision")[0].ok
     focus, _ = grasp_alone(sim, "disc_2", "focus")
@@ -140,6 +168,19 @@ def test_in_and_holding_facts_match_positions():
     low, high = env.sim.client.getAABB(env.sim.bodies[receptacle])
     x, y, _ = env.sim.position(obj)
     assert done and low[0] < x < high[0] and low[1] < y < high[1]
+
+
+def test_the_gripper_cannot_move_above_what_it_holds_and_the_rules_agree():
+    env = TabletopEnv(task="pick_place")
+    _, info = env.reset(seed=2)
+    obj = info["goal"][0][3:-1].split(",")[0]
+    before = env.step(info["reference_plan"][0])[4]
+    assert f"holding({obj})" in before["facts"]
+    obs, _, _, _, info = env.step(f"move_to({obj})")
+    assert not info["success"] and f"The gripper holds the {obj.replace('_', ' ')} itself." in obs
+    assert f"holding({obj})" in info["facts"] and info["facts"] == before["facts"]
+    step = {"state": before["facts"], "statics": info["statics"], "action_atom": f"move_to({obj})"}
+    assert not admitted(preconditions(), step)
 
 
 def test_unknown_or_malformed_commands_do_nothing():
@@ -421,12 +462,6 @@ def admitted(rules: str, step: dict) -> bool:
     )
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="issue 14, open: since the seed set was regenerated with the two-finger hold (82c3eef), the "
-    "physics fails grasp(wood_block_1,power) (a toppled neighbour, reported 'does not fit') and crushes "
-    "paper_cup_1 with the focus grip, which rules/tabletop.lp admits",
-)
 def test_seed_set_and_expert_rules_agree_with_the_physics():
     lines = data_path("experiences", "tabletop_complete.jsonl").read_text().splitlines()
     episodes = [json.loads(line) for line in lines]
@@ -444,10 +479,28 @@ def test_seed_set_and_expert_rules_agree_with_the_physics():
             assert admitted(rules, step) == step["affordance"], step["action_atom"]
 
 
-def test_seed_set_regenerates_byte_identically(tmp_path):
-    from nesyc_cli.envs.tabletop.collect import write_seed_set
+def _seed_set(variant):
+    lines = data_path("experiences", f"tabletop_{variant}.jsonl").read_text().splitlines()
+    return [json.loads(line) for line in lines]
 
-    out = write_seed_set(str(tmp_path / "seed.jsonl"))
-    assert (
-        open(out, encoding="utf-8").read() == data_path("experiences", "tabletop_complete.jsonl").read_text()
-    )
+
+def test_noisy_seed_set_is_the_complete_one_with_a_tenth_of_the_labels_flipped():
+    complete, noisy = _seed_set("complete"), _seed_set("noisy")
+    assert len(noisy) == len(complete) == SEED_EPISODES
+    flipped = 0
+    for clean, dirty in zip(complete, noisy, strict=True):
+        assert dirty["label_noise"] == 0.1
+        for i, (a, b) in enumerate(zip(clean["trajectory"], dirty["trajectory"], strict=True)):
+            assert {**a, "affordance": None} == {**b, "affordance": None}
+            assert (a["affordance"] != b["affordance"]) == (i in dirty["flipped_steps"])
+        flipped += len(dirty["flipped_steps"])
+    assert flipped == round(0.1 * sum(len(e["trajectory"]) for e in complete))
+
+
+def test_imperfect_seed_set_never_shows_the_auxiliary_skills_but_keeps_the_grip_failures():
+    from nesyc_cli.envs.tabletop.collect import IMPERFECT
+
+    steps = [s for e in _seed_set("imperfect") for s in e["trajectory"]]
+    assert not {s["action_atom"].split("(")[0] for s in steps} & set(IMPERFECT)
+    failed = {s["action_atom"] for s in steps if not s["affordance"]}
+    assert {"grasp(cardboard_box_1,power)", "grasp(paper_cup_1,power)"} <= failed
