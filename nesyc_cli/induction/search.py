@@ -20,6 +20,9 @@ from nesyc_cli.induction.pool import Candidate
 from nesyc_cli.scoring import SOURCES
 
 EPSILON = 1e-9
+# the search ranks by gains summed in another order than Objective.gain sums them, and sums exactly every
+# candidate within TOLERANCE of the best: far above that rounding error, so the choice is the exact one
+TOLERANCE = 1e-7
 
 
 class Objective:
@@ -81,13 +84,77 @@ def select(
     labels = objective.labels
     if settings.bias == "safe":
         return [u for u in units if u.body[0].size == 1 and not (u.covers & members & labels).any()]
-    pool = [u for u in units if (u.covers & members & ~labels).any()]
+    columns = np.flatnonzero(members)
+    rows = _rows(units, columns)
+    failing = (rows & ~labels[columns]).any(axis=1)
+    pool = [u for u, keep in zip(units, failing, strict=True) if keep]
+    rows = rows[failing]
     if settings.max_units > 1:
-        pool += _conjunctions(pool, members, labels, settings.max_pair_pool)
+        pairs, pair_rows = _conjunctions(pool, rows, labels[columns], settings.max_pair_pool)
+        pool, rows = pool + pairs, np.concatenate([rows, pair_rows])
     kinds = [_kind(c) for c in pool]
     settings = replace(settings, tests={k: kinds.count(k) for k in set(kinds)})
-    chosen = _greedy(pool, objective, members, settings, list(start or []))
-    return _improve(chosen, pool, objective, members, settings, list(start or []))
+    matrix = _Matrix(pool, rows, kinds, objective, columns)
+    everything = np.arange(len(pool))
+    chosen = _greedy(matrix, everything, settings, list(start or []))
+    return _improve(chosen, matrix, everything, settings, list(start or []))
+
+
+def _rows(candidates: Sequence[Candidate], columns: np.ndarray) -> np.ndarray:
+    """The candidates' coverage restricted to `columns`, one row each."""
+    if not candidates:
+        return np.zeros((0, len(columns)), dtype=bool)
+    return np.stack([c.covers[columns] for c in candidates])
+
+
+class _Matrix:
+    """A schema's pool as a matrix, candidates × the schema's examples, so that one greedy step scores the
+    whole pool in a few array operations. The counts it ranks by are exact integers; gains are ranked
+    approximately and recomputed as `Objective.gain` sums them for the few candidates that tie for the
+    best, so that the choice is the one a per-candidate loop makes."""
+
+    def __init__(
+        self,
+        pool: list[Candidate],
+        rows: np.ndarray,
+        kinds: list[str],
+        objective: Objective,
+        columns: np.ndarray,
+    ):
+        self.pool, self.rows, self.kinds = pool, rows, kinds
+        self.labels = objective.labels[columns]
+        self.value = objective.value[columns]
+        self.memory_failures = (objective.memory & ~objective.labels)[columns]
+        self.columns = columns
+        self.conjunction = np.array([len(c.body) > 1 for c in pool], dtype=int)
+        self.failures = (rows & ~self.labels).sum(axis=1)
+        self._tails: dict[int, tuple] = {}
+
+    def row(self, candidate: Candidate) -> np.ndarray:
+        return candidate.covers[self.columns]
+
+    def blocked_by(self, chosen: Sequence[Candidate]) -> np.ndarray:
+        blocked = np.zeros(len(self.columns), dtype=bool)
+        for rule in chosen:
+            blocked |= self.row(rule)
+        return blocked
+
+    def gain(self, newly_blocked: np.ndarray) -> float:
+        # the same elements in the same order as Objective.gain sums: the same float
+        return float(self.value[newly_blocked].sum())
+
+    def tail(self, index: int) -> tuple:
+        """The tie-breaks after the gain: simpler, then the rule that rejects more failures in all (more
+        evidence for it), then the lexicographically smallest body."""
+        if index not in self._tails:
+            candidate = self.pool[index]
+            self._tails[index] = (
+                -candidate.size,
+                -sum(u.existentials for u in candidate.body),
+                int(self.failures[index]),
+                _sort_text(candidate),
+            )
+        return self._tails[index]
 
 
 def rule_set_value(chosen: list[Candidate], objective: Objective, members: np.ndarray) -> tuple[float, int]:
@@ -98,20 +165,24 @@ def rule_set_value(chosen: list[Candidate], objective: Objective, members: np.nd
     return round(objective.gain(blocked), 9), -int((blocked & objective.labels).sum())
 
 
-def _improve(chosen, pool, objective, members, settings, start, rounds: int = 3) -> list[Candidate]:
+def _set_value(chosen: list[Candidate], matrix: _Matrix) -> tuple[float, int]:
+    blocked = matrix.blocked_by(chosen)
+    return round(matrix.gain(blocked), 9), -int((blocked & matrix.labels).sum())
+
+
+def _improve(chosen, matrix: _Matrix, active, settings, start, rounds: int = 3) -> list[Candidate]:
     """Local search: drop one chosen rule from the pool and re-run the greedy; keep what scores higher."""
-    best, best_value = chosen, rule_set_value(chosen, objective, members)
+    best, best_value = chosen, _set_value(chosen, matrix)
     for _ in range(rounds):
         improved = False
         for rule in list(best):
             if rule.old:
                 continue
-            same = rule.covers & members
-            rest = [c for c in pool if not np.array_equal(c.covers & members, same)]
-            alternative = _greedy(rest, objective, members, settings, list(start))
-            value = rule_set_value(alternative, objective, members)
+            rest = active[~(matrix.rows[active] == matrix.row(rule)).all(axis=1)]
+            alternative = _greedy(matrix, rest, settings, list(start))
+            value = _set_value(alternative, matrix)
             if value > best_value:
-                best, best_value, pool, improved = alternative, value, rest, True
+                best, best_value, active, improved = alternative, value, rest, True
                 break
         if not improved:
             break
@@ -135,42 +206,35 @@ def fisher_p(hits: int, fired: int, negatives: int, total: int) -> float:
 
 
 def _significant(
-    candidate: Candidate,
-    objective: Objective,
-    unexplained: np.ndarray,
-    new: np.ndarray,
-    settings: SearchSettings,
+    kind: str, new: np.ndarray, matrix: _Matrix, failures: int, total: int, settings: SearchSettings
 ) -> bool:
     """Evidence from the experience set must beat chance, unless the rule is one literal over the action's
     own arguments (the simplest kind, plausible a priori); a failure in working memory is trusted as is.
 
     The test asks whether the rule separates the failures that the rules chosen so far leave unexplained
-    from the successes better than a random rule would: a static that covers the five failures nothing
-    else explains is significant even where most failures have other causes. The level is corrected by
-    the square root of the number of candidates of the kind: the candidates are strongly correlated (a
-    literal and its negation, one predicate on each argument), so a full Bonferroni would over-correct."""
-    if (new & ~objective.labels & objective.memory).any():
+    (`failures` of the `total` unexplained examples) from the successes better than a random rule would:
+    a static that covers the five failures nothing else explains is significant even where most failures
+    have other causes. The level is corrected by the square root of the number of candidates of the kind:
+    the candidates are strongly correlated (a literal and its negation, one predicate on each argument),
+    so a full Bonferroni would over-correct."""
+    if (new & matrix.memory_failures).any():
         return True
-    kind = _kind(candidate)
     if kind == "fluent":
         return True
-    fired = candidate.covers & unexplained
-    negatives = unexplained & ~objective.labels
-    p = fisher_p(
-        int((fired & negatives).sum()), int(fired.sum()), int(negatives.sum()), int(unexplained.sum())
-    )
+    p = fisher_p(int((new & ~matrix.labels).sum()), int(new.sum()), failures, total)
     return p <= settings.significance / math.sqrt(max(settings.tests.get(kind, 1), 1))
 
 
 def _needs_both(
-    candidate: Candidate, objective: Objective, unexplained: np.ndarray, settings: SearchSettings
+    candidate: Candidate, matrix: _Matrix, unexplained: np.ndarray, settings: SearchSettings
 ) -> bool:
     """A conjunction earns its second literal only if each part alone would also block significantly
     more successes: otherwise it is carving around a few mislabelled examples."""
-    labels = objective.labels
-    inside = candidate.covers & unexplained
+    labels = matrix.labels
+    covers = matrix.row(candidate)
+    inside = covers & unexplained
     for part in candidate.parts:
-        extra = part.covers & unexplained & ~candidate.covers
+        extra = matrix.row(part) & unexplained & ~covers
         union = inside | extra
         positives = int((union & labels).sum())
         p = fisher_p(int((extra & labels).sum()), int(extra.sum()), positives, int(union.sum()))
@@ -195,41 +259,59 @@ def _kind(candidate: Candidate) -> str:
     return "complex"
 
 
-def _greedy(pool, objective, members, settings, chosen: list[Candidate]) -> list[Candidate]:
-    labels = objective.labels
-    blocked = np.zeros_like(members)
-    for rule in chosen:
-        blocked |= rule.covers & members
+def _greedy(matrix: _Matrix, active: np.ndarray, settings: SearchSettings, chosen: list[Candidate]):
+    """Add the best constraint until none gains; the counts of what each candidate would newly block are
+    kept up to date by subtracting the columns each choice blocks."""
+    blocked = matrix.blocked_by(chosen)
+    rows = matrix.rows[active]
+    new = rows & ~blocked
+    fired, hits, gains = new.sum(axis=1), (new & ~matrix.labels).sum(axis=1), new @ matrix.value
+    # a conjunction fits more by chance than a single unit, so it needs more evidence
+    needed = settings.min_support + matrix.conjunction[active]
     while True:
-        best, best_key = None, None
-        for candidate in pool:
-            new = candidate.covers & members & ~blocked
-            new_negatives = int((new & ~labels).sum())
-            # a conjunction fits more by chance than a single unit, so it needs more evidence
-            if new_negatives < settings.min_support + (len(candidate.body) > 1):
-                continue
-            if new_negatives < settings.min_purity * int(new.sum()):
-                continue
-            gain = objective.gain(new)
-            if gain <= EPSILON or not _significant(candidate, objective, members & ~blocked, new, settings):
-                continue
-            if candidate.parts and not _needs_both(candidate, objective, members & ~blocked, settings):
-                continue
-            # on ties: simpler, then the rule that rejects more failures in all (more evidence for it)
-            key = (
-                round(gain, 12),
-                -candidate.size,
-                -sum(u.existentials for u in candidate.body),
-                int((candidate.covers & members & ~labels).sum()),
-                _sort_text(candidate),
-            )
-            if best_key is None or key > best_key:
-                best, best_key = candidate, key
+        eligible = (hits >= needed) & (hits >= settings.min_purity * fired) & (gains > EPSILON - TOLERANCE)
+        best = _best(matrix, active, np.flatnonzero(eligible), gains, blocked, settings)
         if best is None:
             break
-        chosen.append(best)
-        blocked |= best.covers & members
-    return _prune(chosen, objective, members)
+        chosen.append(matrix.pool[best])
+        newly = matrix.rows[best] & ~blocked
+        blocked |= newly
+        lost = rows[:, newly]
+        fired -= lost.sum(axis=1)
+        hits -= lost[:, ~matrix.labels[newly]].sum(axis=1)
+        gains -= lost @ matrix.value[newly]
+    return _prune(chosen, matrix)
+
+
+def _best(
+    matrix: _Matrix,
+    active: np.ndarray,
+    eligible: np.ndarray,
+    gains: np.ndarray,
+    blocked: np.ndarray,
+    settings: SearchSettings,
+) -> int | None:
+    """The candidate with the highest (gain, tie-breaks) that passes the tests, earlier in the pool on a
+    full tie. Candidates are tried by falling approximate gain, so only those that tie for the best
+    are tested and summed exactly."""
+    unexplained = ~blocked
+    failures, total = int((unexplained & ~matrix.labels).sum()), int(unexplained.sum())
+    best, best_key = None, None
+    for position in eligible[np.argsort(-gains[eligible], kind="stable")]:
+        if best_key is not None and gains[position] < best_key[0] - TOLERANCE:
+            break
+        index = int(active[position])
+        new = matrix.rows[index] & unexplained
+        gain = matrix.gain(new)
+        if gain <= EPSILON or not _significant(matrix.kinds[index], new, matrix, failures, total, settings):
+            continue
+        candidate = matrix.pool[index]
+        if candidate.parts and not _needs_both(candidate, matrix, unexplained, settings):
+            continue
+        key = (round(gain, 12), *matrix.tail(index), -int(position))
+        if best_key is None or key > best_key:
+            best, best_key = index, key
+    return best
 
 
 def _sort_text(candidate: Candidate) -> tuple:
@@ -238,34 +320,39 @@ def _sort_text(candidate: Candidate) -> tuple:
 
 
 def _conjunctions(
-    pool: list[Candidate], members: np.ndarray, labels: np.ndarray, limit: int
-) -> list[Candidate]:
-    """Pairs of units whose conjunction blocks fewer positives than either alone."""
-    impure = [u for u in pool if (u.covers & members & labels).any()]
-    impure.sort(key=lambda u: (-int((u.covers & members & ~labels).sum()), u.body))
-    impure = impure[:limit]
-    out = []
-    for i, a in enumerate(impure):
-        for b in impure[i + 1 :]:
-            both = a.covers & b.covers
-            if not (both & members & ~labels).any():
-                continue
-            if (both & members & labels).sum() < min(
-                (a.covers & members & labels).sum(), (b.covers & members & labels).sum()
-            ):
-                out.append(Candidate(a.body + b.body, both, parts=(a, b)))
-    return out
+    pool: list[Candidate], rows: np.ndarray, labels: np.ndarray, limit: int
+) -> tuple[list[Candidate], np.ndarray]:
+    """Pairs of units whose conjunction blocks fewer positives than either alone, with their rows; the
+    counts of every pair come from two matrix products."""
+    positives, failures = rows & labels, rows & ~labels
+    admitted, rejected = positives.sum(axis=1), failures.sum(axis=1)
+    impure = np.array(
+        sorted(np.flatnonzero(admitted > 0), key=lambda i: (-int(rejected[i]), pool[i].body))[:limit],
+        dtype=int,
+    )
+    shown = positives[impure].astype(float)
+    failed = failures[impure].astype(float)
+    fewer = shown @ shown.T < np.minimum.outer(admitted[impure], admitted[impure])
+    later = np.triu(np.ones((len(impure), len(impure)), dtype=bool), 1)
+    first, second = np.nonzero(later & (failed @ failed.T > 0) & fewer)
+    a_rows, b_rows = impure[first], impure[second]
+    pairs = [
+        Candidate(pool[a].body + pool[b].body, pool[a].covers & pool[b].covers, parts=(pool[a], pool[b]))
+        for a, b in zip(a_rows, b_rows, strict=True)
+    ]
+    return pairs, rows[a_rows] & rows[b_rows]
 
 
-def _prune(chosen: list[Candidate], objective: Objective, members: np.ndarray) -> list[Candidate]:
+def _prune(chosen: list[Candidate], matrix: _Matrix) -> list[Candidate]:
     """Drop rules whose examples are all blocked by the others anyway."""
+    rows = {id(rule): matrix.row(rule) for rule in chosen}
     kept = list(chosen)
     for rule in reversed(chosen):
-        others = np.zeros_like(members)
+        others = np.zeros(len(matrix.columns), dtype=bool)
         for other in kept:
             if other is not rule:
-                others |= other.covers & members
-        gain = objective.gain(rule.covers & members & ~others)
+                others |= rows[id(other)]
+        gain = matrix.gain(rows[id(rule)] & ~others)
         # a rule carried over is kept unless the evidence now refutes it; a new one must earn its place
         if gain < -EPSILON if rule.old else gain <= EPSILON:
             kept.remove(rule)
