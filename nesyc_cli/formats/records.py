@@ -15,6 +15,7 @@ import sys
 import tempfile
 from collections.abc import Iterable, Iterator
 from dataclasses import asdict, dataclass, field
+from functools import lru_cache
 from pathlib import Path
 from typing import Any, Literal, overload
 
@@ -288,15 +289,22 @@ class Fields:
 
     def check_atom(self, key: str, text: str) -> None:
         try:
-            atom = parse_atom(text)
+            variable = _first_variable(text)
         except TermSyntaxError as exc:
             raise self.fail(f'field "{key}": {exc}') from None
-        variables = [str(c) for c in constants(atom) if isinstance(c, Term) and c.is_variable]
-        if variables:
+        if variable is not None:
             raise self.fail(
-                f'field "{key}": atom {text!r} has the variable {variables[0]}; these atoms are ground: '
+                f'field "{key}": atom {text!r} has the variable {variable}; these atoms are ground: '
                 "write names in lowercase, without _"
             )
+
+
+@lru_cache(maxsize=200_000)
+def _first_variable(text: str) -> str | None:
+    """The first variable among an atom's arguments; cached, as examples repeat their statics and most
+    of their state."""
+    atom = parse_atom(text)
+    return next((str(c) for c in constants(atom) if isinstance(c, Term) and c.is_variable), None)
 
 
 _JSON_NAMES = {list: "array", dict: "object", str: "string", int: "number", float: "number", bool: "boolean"}
