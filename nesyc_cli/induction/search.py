@@ -14,6 +14,7 @@ from dataclasses import dataclass, field, replace
 from functools import lru_cache
 
 import numpy as np
+from threadpoolctl import ThreadpoolController
 
 from nesyc_cli.formats.records import Example
 from nesyc_cli.induction.pool import Candidate
@@ -84,6 +85,13 @@ def select(
     labels = objective.labels
     if settings.bias == "safe":
         return [u for u in units if u.body[0].size == 1 and not (u.covers & members & labels).any()]
+    # the matrix products are small: BLAS threads would spend more CPU waiting than they save
+    with _blas().limit(limits=1, user_api="blas"):
+        return _select(units, objective, members, settings, start or [])
+
+
+def _select(units, objective, members, settings, start) -> list[Candidate]:
+    labels = objective.labels
     columns = np.flatnonzero(members)
     rows = _rows(units, columns)
     failing = (rows & ~labels[columns]).any(axis=1)
@@ -96,8 +104,13 @@ def select(
     settings = replace(settings, tests={k: kinds.count(k) for k in set(kinds)})
     matrix = _Matrix(pool, rows, kinds, objective, columns)
     everything = np.arange(len(pool))
-    chosen = _greedy(matrix, everything, settings, list(start or []))
-    return _improve(chosen, matrix, everything, settings, list(start or []))
+    chosen = _greedy(matrix, everything, settings, list(start))
+    return _improve(chosen, matrix, everything, settings, list(start))
+
+
+@lru_cache(maxsize=1)
+def _blas() -> ThreadpoolController:
+    return ThreadpoolController()
 
 
 def _rows(candidates: Sequence[Candidate], columns: np.ndarray) -> np.ndarray:
@@ -128,7 +141,15 @@ class _Matrix:
         self.columns = columns
         self.conjunction = np.array([len(c.body) > 1 for c in pool], dtype=int)
         self.failures = (rows & ~self.labels).sum(axis=1)
+        self.dense = rows.astype(float)  # for matrix products; counts of 0/1 entries are exact in floats
         self._tails: dict[int, tuple] = {}
+
+    def scores(self, blocked: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Per candidate, of the examples it would newly block: how many, how many failures, their gain."""
+        open_ = ~blocked
+        weights = np.stack([open_, open_ & ~self.labels, np.where(open_, self.value, 0.0)], axis=1)
+        fired, hits, gains = (self.dense @ weights).T
+        return fired, hits, gains
 
     def row(self, candidate: Candidate) -> np.ndarray:
         return candidate.covers[self.columns]
@@ -260,26 +281,18 @@ def _kind(candidate: Candidate) -> str:
 
 
 def _greedy(matrix: _Matrix, active: np.ndarray, settings: SearchSettings, chosen: list[Candidate]):
-    """Add the best constraint until none gains; the counts of what each candidate would newly block are
-    kept up to date by subtracting the columns each choice blocks."""
+    """Add the best constraint until none gains."""
     blocked = matrix.blocked_by(chosen)
-    rows = matrix.rows[active]
-    new = rows & ~blocked
-    fired, hits, gains = new.sum(axis=1), (new & ~matrix.labels).sum(axis=1), new @ matrix.value
     # a conjunction fits more by chance than a single unit, so it needs more evidence
     needed = settings.min_support + matrix.conjunction[active]
     while True:
+        fired, hits, gains = (score[active] for score in matrix.scores(blocked))
         eligible = (hits >= needed) & (hits >= settings.min_purity * fired) & (gains > EPSILON - TOLERANCE)
         best = _best(matrix, active, np.flatnonzero(eligible), gains, blocked, settings)
         if best is None:
             break
         chosen.append(matrix.pool[best])
-        newly = matrix.rows[best] & ~blocked
-        blocked |= newly
-        lost = rows[:, newly]
-        fired -= lost.sum(axis=1)
-        hits -= lost[:, ~matrix.labels[newly]].sum(axis=1)
-        gains -= lost @ matrix.value[newly]
+        blocked |= matrix.rows[best]
     return _prune(chosen, matrix)
 
 
@@ -324,21 +337,22 @@ def _conjunctions(
 ) -> tuple[list[Candidate], np.ndarray]:
     """Pairs of units whose conjunction blocks fewer positives than either alone, with their rows; the
     counts of every pair come from two matrix products."""
-    positives, failures = rows & labels, rows & ~labels
-    admitted, rejected = positives.sum(axis=1), failures.sum(axis=1)
+    admitted, rejected = (rows & labels).sum(axis=1), (rows & ~labels).sum(axis=1)
     impure = np.array(
         sorted(np.flatnonzero(admitted > 0), key=lambda i: (-int(rejected[i]), pool[i].body))[:limit],
         dtype=int,
     )
-    shown = positives[impure].astype(float)
-    failed = failures[impure].astype(float)
+    shown = rows[impure][:, labels].astype(np.float32)  # counts below 2**24 are exact
+    failed = rows[impure][:, ~labels].astype(np.float32)
     fewer = shown @ shown.T < np.minimum.outer(admitted[impure], admitted[impure])
     later = np.triu(np.ones((len(impure), len(impure)), dtype=bool), 1)
     first, second = np.nonzero(later & (failed @ failed.T > 0) & fewer)
     a_rows, b_rows = impure[first], impure[second]
+    covers = np.stack([c.covers for c in pool]) if pool else np.zeros((0, 0), dtype=bool)
+    both = covers[a_rows] & covers[b_rows]
     pairs = [
-        Candidate(pool[a].body + pool[b].body, pool[a].covers & pool[b].covers, parts=(pool[a], pool[b]))
-        for a, b in zip(a_rows, b_rows, strict=True)
+        Candidate(pool[a].body + pool[b].body, cover, parts=(pool[a], pool[b]))
+        for a, b, cover in zip(a_rows, b_rows, both, strict=True)
     ]
     return pairs, rows[a_rows] & rows[b_rows]
 
