@@ -129,6 +129,10 @@ def test_bench_scaling_learns_better_rules_from_more_examples(results):
     small, large, whole = _rows(results, "scaling")  # past the set's 87 examples, one row of them all
     assert (small["examples"], large["examples"], whole["examples"]) == (20, 80, 87)
     assert large["f1"]["f1"] > small["f1"]["f1"] and small["induction_cpu_seconds"] > 0
+    # timed as `bench speed --only scale` times: a fresh `nesyc induce` per size, with its own peak memory
+    assert all(10 < r["peak_mb"] < 150 for r in (small, large, whole))
+    assert isinstance(whole["exponent"], float) and small["exponent"] == whole["exponent"]
+    assert f"examples^k with k crafting {whole['exponent']}." in (results / "scaling.md").read_text()
 
 
 def test_bench_phases_carries_rules_across_drifting_phases(results):

@@ -2,13 +2,13 @@
 
 import pytest
 
-from nesyc_cli.bench import speed
+from nesyc_cli.bench import scaling, speed
 
 
 def test_growth_exponent_is_the_log_log_slope():
     points = [{"examples": n, "cpu_seconds": 0.1 * n**0.5} for n in (10, 40, 160)]
-    assert speed.growth_exponent(points) == pytest.approx(0.5)
-    assert speed.growth_exponent(points[:1]) is None
+    assert scaling.growth_exponent(points) == pytest.approx(0.5)
+    assert scaling.growth_exponent(points[:1]) is None
 
 
 def test_the_induction_scale_curve_runs_nesyc_induce_on_growing_collected_sets():

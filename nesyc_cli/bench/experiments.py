@@ -164,25 +164,45 @@ def ablations_chart(rows: list[dict], path: Path) -> None:
 def run_scaling(
     envs: Sequence[str], sizes: Sequence[int], seed: int, results: Path, executor, stats
 ) -> list[dict]:
+    """Rule quality from the cells; CPU seconds and peak MB from `scaling.curve` (a fresh `nesyc induce`
+    per size, as `bench speed --only scale` measures), so both commands time induction one way."""
+    from nesyc_cli.agent.runner import seed_examples
+    from nesyc_cli.bench.robustness import experience_file
+    from nesyc_cli.bench.scaling import curve
+
     grid = [(env, n) for env in envs for n in sizes]
     params = [default_params(env, examples=n, episodes=0, seed=seed) for env, n in grid]
     done = _sweep(params, results, executor, stats)
     rows = {(p["env"], r["examples"]): _row(p, r) for p, r in zip(params, done, strict=True)}
-    return list(rows.values())  # sizes past a seed set's end all learn from the whole set: one row
+    for env in envs:  # sizes past a seed set's end all learn from the whole set: one row
+        mine = [row for (name, _), row in rows.items() if name == env]
+        examples = seed_examples(env, experience_file(env, "complete"))
+        timing = curve((({}, examples[: row["examples"]]) for row in mine), seed)
+        for row, point in zip(mine, timing["points"], strict=True):
+            row.update(induction_cpu_seconds=point["cpu_seconds"], peak_mb=point["peak_mb"])
+            row["exponent"] = timing["exponent"]
+    return list(rows.values())
 
 
 def scaling_markdown(rows: list[dict]) -> str:
     out = [
-        "| Env | examples | induction CPU s | rounds | rules | held-out F1 | HI | rule F1 |",
-        "|" + "---|" * 8,
+        "| Env | examples | induction CPU s | peak MB | rounds | rules | held-out F1 | HI | rule F1 |",
+        "|" + "---|" * 9,
     ]
     for r in rows:
         h = r["held_out"]
         out.append(
-            f"| {r['env']} | {r['examples']} | {r['induction_cpu_seconds']} | {r['rounds']} | {r['rules']} | "
-            f"{h['f1']} | {h['hi']:.3f} | {100 * r['f1']['f1']:.1f} |"
+            f"| {r['env']} | {r['examples']} | {r['induction_cpu_seconds']} | {r['peak_mb']} | {r['rounds']} | "
+            f"{r['rules']} | {h['f1']} | {h['hi']:.3f} | {100 * r['f1']['f1']:.1f} |"
         )
-    out.append("\nThe first N examples of each env's complete seed set; CPU time of the induction alone.")
+    growth = {r["env"]: r["exponent"] for r in rows}
+    out.append(
+        "\nThe first N examples of each env's complete seed set. CPU seconds (with the forked solver "
+        "children) and peak MB of `nesyc induce` alone, in a fresh process, as `nesyc bench speed --only "
+        "scale` measures; CPU grows as examples^k with k "
+        + ", ".join(f"{env} {k}" for env, k in growth.items())
+        + "."
+    )
     return "\n".join(out) + "\n"
 
 

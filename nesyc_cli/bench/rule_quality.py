@@ -19,7 +19,6 @@ from __future__ import annotations
 import functools
 import json
 import tempfile
-import time
 from pathlib import Path
 
 from nesyc_cli.formats.records import Example
@@ -55,6 +54,7 @@ def quality_cell(params: dict) -> dict:
     from nesyc_cli import asp
     from nesyc_cli.agent.runner import seed_examples
     from nesyc_cli.bench.robustness import experience_file
+    from nesyc_cli.bench.speed import cpu_seconds
     from nesyc_cli.induction import InductionConfig, induce, render
 
     env, seed = params["env"], params["seed"]
@@ -70,9 +70,9 @@ def quality_cell(params: dict) -> dict:
         seed=seed,
     )
     proposer, client = _proposer(params, examples)
-    cpu = time.process_time()
+    cpu = cpu_seconds()  # with the forked children that solve the batches
     result = induce(examples, config, proposer=proposer)
-    seconds = time.process_time() - cpu
+    seconds = cpu_seconds() - cpu
     text = render(result)
     learned = asp.load_rules(text, f"<rules learned for {env}>")
     held_out = held_out_examples(env, params["held_out"], seed)

@@ -2,22 +2,14 @@
 
 from __future__ import annotations
 
-import atexit
-import math
-import os
 import random
 import resource
 import statistics
-import subprocess
-import sys
-import tempfile
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from functools import partial
-from pathlib import Path
 from typing import TypeVar
 
-from nesyc_cli.errors import NesycError
 from nesyc_cli.formats.records import Example
 
 T = TypeVar("T")
@@ -160,88 +152,21 @@ SCALE_COLLECT = {"fail_rate": 0.6, "explore": 0.3}  # as the shipped complete se
 def induction_scale(
     envs: Sequence[str] = SCALE_ENVS, episodes: Sequence[int] = SCALE_EPISODES, seed: int = 0
 ) -> dict:
-    """`nesyc induce` on growing collected sets: CPU seconds, wall seconds and peak MB per point, each in a
-    fresh process, and the exponent of CPU time against examples (log-log least squares)."""
+    """`nesyc induce` on growing collected sets (`scaling.curve`): CPU seconds, wall seconds and peak MB
+    per point, each in a fresh process, and the exponent of CPU time against examples."""
+    from nesyc_cli.bench.scaling import curve
     from nesyc_cli.envs.collect import collect
-    from nesyc_cli.formats.records import dumps_jsonl
     from nesyc_cli.parsers import parse_episodes
 
-    out: dict = {"collect": {**SCALE_COLLECT, "seed": seed}, "envs": {}}
-    with tempfile.TemporaryDirectory(prefix="nesyc-scale-") as folder:
-        for env in envs:
-            points = []
-            for n in episodes:
-                collected = collect(env, episodes=n, seed=seed, **SCALE_COLLECT)  # type: ignore[arg-type]
-                examples = parse_episodes(collected, "facts", None, f"<{env}, {n} episodes>")
-                path = Path(folder) / f"{env}-{n}.jsonl"
-                path.write_text(dumps_jsonl(e.to_json() for e in examples))
-                points.append({"episodes": n, "examples": len(examples), **_induce_process(path, seed)})
-            out["envs"][env] = {"points": points, "exponent": growth_exponent(points)}
-    return out
+    def collected(env: str) -> Iterator[tuple[dict, list[Example]]]:
+        for n in episodes:
+            runs = collect(env, episodes=n, seed=seed, **SCALE_COLLECT)  # type: ignore[arg-type]
+            yield {"episodes": n}, parse_episodes(runs, "facts", None, f"<{env}, {n} episodes>")
 
-
-def _induce_process(path: Path, seed: int) -> dict:
-    """CPU seconds (with its forked children), wall seconds and peak MB of one `nesyc induce`."""
-    with tempfile.NamedTemporaryFile("r", suffix=".peak") as peak:
-        run = "from nesyc_cli.bench.speed import measured_main; measured_main()"
-        argv = [
-            sys.executable,
-            "-c",
-            run,
-            peak.name,
-            "induce",
-            str(path),
-            "--seed",
-            str(seed),
-            "-o",
-            os.devnull,
-        ]
-        started = time.perf_counter()
-        process = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-        assert process.stderr is not None
-        error = process.stderr.read()
-        _, status, usage = os.wait4(process.pid, 0)
-        process.returncode = os.waitstatus_to_exitcode(status)
-        if process.returncode:
-            raise NesycError(f"nesyc induce {path.name} failed: {error.decode().strip()}")
-        peak_kb = int(peak.read() or 0)
     return {
-        "cpu_seconds": round(usage.ru_utime + usage.ru_stime, 3),
-        "seconds": round(time.perf_counter() - started, 3),
-        "peak_mb": round(peak_kb / 1024, 1),
+        "collect": {**SCALE_COLLECT, "seed": seed},
+        "envs": {env: curve(collected(env), seed) for env in envs},
     }
-
-
-def measured_main() -> None:
-    """`nesyc ARGS` (sys.argv[2:]) that writes its peak resident KB, its own or a forked child's, to the
-    file sys.argv[1]. The process's own high-water mark is read from /proc where it exists: ru_maxrss
-    would also count the memory of the process that spawned it."""
-    out, sys.argv = sys.argv[1], ["nesyc", *sys.argv[2:]]
-
-    def report() -> None:
-        peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
-        try:
-            with open("/proc/self/status") as status:
-                own = next(int(line.split()[1]) for line in status if line.startswith("VmHWM:"))
-        except (OSError, StopIteration):
-            own = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-        Path(out).write_text(str(max(peak, own)))
-
-    atexit.register(report)
-    from nesyc_cli.cli import main
-
-    main()
-
-
-def growth_exponent(points: Sequence[dict], x: str = "examples", y: str = "cpu_seconds") -> float | None:
-    """The slope of log y against log x: 1 is linear growth, below 1 slower."""
-    pairs = [(math.log(p[x]), math.log(p[y])) for p in points if p[x] > 0 and p[y] > 0]
-    if len(pairs) < 2 or len({a for a, _ in pairs}) < 2:
-        return None
-    mean_x = sum(a for a, _ in pairs) / len(pairs)
-    mean_y = sum(b for _, b in pairs) / len(pairs)
-    slope = sum((a - mean_x) * (b - mean_y) for a, b in pairs) / sum((a - mean_x) ** 2 for a, _ in pairs)
-    return round(slope, 2)
 
 
 def env_speed(seed: int = 0, steps: int = 2000) -> dict:
