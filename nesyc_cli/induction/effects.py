@@ -226,10 +226,14 @@ def _relates_arguments(literal: Literal) -> bool:
 def _linked_conditions(examples: Sequence[tuple[int, Example]], variables: list[str]) -> list[Literal]:
     """Literals over Y1, the object an effect is bound to through the state, and the action's arguments:
     `not holds(holding(Y1),T)`, `holds(on(Y1,O),T)`. Both signs, from the facts of the positives."""
-    out: set[Literal] = set()
+    by_binding: dict[tuple, set[tuple[str, bool]]] = {}  # examples of one binding share most facts
     for _, example in examples:
-        binding = _binding(example, variables)
-        facts = [(f, True) for f in example.state] + [(f, False) for f in example.statics]
+        facts = by_binding.setdefault(tuple(_binding(example, variables).items()), set())
+        facts.update((f, True) for f in example.state)
+        facts.update((f, False) for f in example.statics)
+    out: set[Literal] = set()
+    for key, facts in by_binding.items():
+        binding = dict(key)
         for fact, fluent in facts:
             fresh: list[str] = []
             lifted = lift_fact(fact, binding, fresh)
