@@ -42,13 +42,14 @@ def _reference(units, objective, members, settings, start):
     tests = {k: kinds.count(k) for k in set(kinds)}
 
     def significant(c, unexplained, new):
-        if (new & ~labels & objective.memory).any() or _kind(c) == "fluent":
+        if (new & ~labels & objective.memory).any():
             return True
         fired, failures = c.covers & unexplained, unexplained & ~labels
-        p = fisher_p(
-            int((fired & failures).sum()), int(fired.sum()), int(failures.sum()), int(unexplained.sum())
-        )
-        return p <= settings.significance / math.sqrt(max(tests.get(_kind(c), 1), 1))
+        level = settings.significance / math.sqrt(max(tests.get(_kind(c), 1), 1))
+        n, total = int(failures.sum()), int(unexplained.sum())
+        if _kind(c) == "fluent" and fisher_p(n, n, n, total) > level:
+            return True
+        return fisher_p(int((fired & failures).sum()), int(fired.sum()), n, total) <= level
 
     def needs_both(c, unexplained):
         inside = c.covers & unexplained

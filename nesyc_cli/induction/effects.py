@@ -1,8 +1,13 @@
 """Effect learning: lifted add and delete lists from positive transitions, conditional where needed.
 
 A change whose fluent mentions only action arguments lifts directly (`holding(O)`). A change that
-mentions another constant is bound through the state: `go_to(L)` deletes `robot_at(Y1)` where
-`holds(robot_at(Y1),T)` held, `Y1 != L`. Candidates are scored by one batch solve; each is kept when
+mentions one other constant is bound through the state: `go_to(L)` deletes `robot_at(Y1)` where
+`holds(robot_at(Y1),T)` held, `Y1 != L`. Effects are lifted only: a change over constants that neither
+the action nor the state ties to the action's objects (an exogenous event in the same step) is none of
+the action's, and a change tied to the action's objects by neither its fluent nor a condition (`move_to(R)` dropping
+what was held, Y1 bound by holding(Y1) alone) needs two transitions that show it: in one, the object may
+have changed on its own. A change that names the action's objects is the action's from its first
+success (a seed set may show `heat`, or `close` emptying what it closes, once). Candidates are scored by one batch solve; each is kept when
 its predicted changes are right often enough, and otherwise refined by one condition literal.
 Positives with no change at all are left out of the precision estimate: they are most often failed
 actions recorded as successes (label noise), and an action that never changes anything has no
@@ -21,7 +26,7 @@ from nesyc_cli.induction.lifting import Vocabulary, existential, existential_ind
 from nesyc_cli.induction.pool import as_record
 from nesyc_cli.logic import rules, terms
 from nesyc_cli.logic.rules import Literal, comparison, holds
-from nesyc_cli.logic.terms import Term, parse_atom, rename, substitute, unify
+from nesyc_cli.logic.terms import Term, parse_atom, substitute, unify
 
 # literals tying a new constant to the action's arguments kept per constant: bounds the effect search
 MAX_TIE_LITERALS = 6
@@ -32,7 +37,6 @@ class EffectCandidate:
     kind: str  # asp.ADD or asp.DELETE
     fluent: Term
     conditions: tuple[Literal, ...] = ()
-    constants: int = 0  # non-argument constants kept in the fluent; fewer is more general
 
     def rule(self, action: Term) -> rules.Rule:
         return rules.effect(action, self.fluent, self.kind == asp.DELETE, self.conditions)
@@ -40,7 +44,7 @@ class EffectCandidate:
     @cached_property
     def sort_key(self) -> tuple:
         """Candidates sort as their text does, so ties break the same way in every run."""
-        return self.kind, str(self.fluent), tuple(str(c) for c in self.conditions), self.constants
+        return self.kind, str(self.fluent), tuple(str(c) for c in self.conditions)
 
     def __lt__(self, other: EffectCandidate) -> bool:
         return self.sort_key < other.sort_key
@@ -49,6 +53,12 @@ class EffectCandidate:
     def unconditional(self) -> bool:
         """No condition but, for a delete, that the fluent held."""
         return self.conditions in ((), (holds(self.fluent),))
+
+    def detached(self, variables: Sequence[str]) -> bool:
+        """Whether neither the fluent nor a condition names one of the action's arguments: a change tied to
+        the action's objects by nothing but that it happened in the same step."""
+        named = terms.variables(self.fluent).union(*(c.variables for c in self.conditions))
+        return bool(terms.variables(self.fluent)) and not named & set(variables)
 
     @property
     def existential(self) -> bool:
@@ -66,6 +76,11 @@ class EffectStats:
     @property
     def correct(self) -> int:
         return len(self.hits)
+
+    @property
+    def support(self) -> int:
+        """The transitions that showed a predicted change: one is a coincidence as often as an effect."""
+        return len({position for position, _ in self.hits})
 
     @property
     def precision(self) -> float:
@@ -92,9 +107,8 @@ def propose(example: Example, vocabulary: Vocabulary) -> set[EffectCandidate]:
             if not fresh:
                 out.add(EffectCandidate(kind, lifted))
                 continue
-            out.add(EffectCandidate(kind, _ground_rest(lifted, fresh), constants=len(fresh)))
             if len(fresh) != 1:
-                continue
+                continue  # effects are lifted: a change over other constants is not the action's
             binders = (
                 [holds(lifted)]
                 if kind == asp.DELETE
@@ -109,13 +123,6 @@ def propose(example: Example, vocabulary: Vocabulary) -> set[EffectCandidate]:
 
 def _apart(variable: str) -> Literal:
     return comparison(existential(1), "!=", Term(variable))
-
-
-def _ground_rest(lifted: Term, fresh: list[str]) -> Term:
-    """Keep non-argument constants as they are (e.g. a fixed `agent` or `table`)."""
-    grounded = rename(lifted, {str(existential(i + 1)): Term(c) for i, c in enumerate(fresh)})
-    assert isinstance(grounded, Term)
-    return grounded
 
 
 def _binders(constant: str, facts, binding: dict[str, str], variables: list[str]) -> list[Literal]:
@@ -168,7 +175,7 @@ def evaluate_rules(
 @dataclass
 class EffectSettings:
     min_precision: float = 0.9
-    min_support: int = 1
+    min_support: int = 2  # transitions showing a change that names none of the action's objects
 
 
 def learn(
@@ -192,7 +199,7 @@ def learn(
         }
     )
     pool += list(zip(refined, evaluate(refined, vocabulary.action, facts, with_next), strict=True))
-    return _guard_toggles(_choose(pool, with_next, settings), by_position)
+    return _guard_toggles(_choose(pool, with_next, settings, vocabulary.variables), by_position)
 
 
 MAX_CONDITIONS = 3  # condition literals an effect may gain
@@ -262,9 +269,7 @@ def _refine(
         for current, kept in frontier:
             ranked = _rank_conditions(current, kept, options, by_position, variables)
             for score, condition, survivors in ranked[: FIRST_CHOICES if depth == 0 else 1]:
-                refined = EffectCandidate(
-                    current.kind, current.fluent, current.conditions + (condition,), current.constants
-                )
+                refined = EffectCandidate(current.kind, current.fluent, current.conditions + (condition,))
                 out.append(refined)
                 if score[0] < settings.min_precision:
                     following.append((refined, survivors))
@@ -316,10 +321,13 @@ def _holds(condition: Literal, pattern: Term, prediction, by_position, variables
     return (substitute(atom, binding) in set(facts)) != condition.negated
 
 
-def _choose(pool, examples, settings: EffectSettings):
+def _choose(pool, examples, settings: EffectSettings, variables: Sequence[str]):
     """Greedy cover of the observed changes by precise candidates: most new changes first, simplest on ties."""
     good = [
-        (c, s) for c, s in pool if s.correct >= settings.min_support and s.precision >= settings.min_precision
+        (c, s)
+        for c, s in pool
+        if s.support >= (settings.min_support if c.detached(variables) else 1)
+        and s.precision >= settings.min_precision
     ]
     chosen: list[tuple[EffectCandidate, EffectStats]] = []
     explained: set = set()
@@ -328,9 +336,9 @@ def _choose(pool, examples, settings: EffectSettings):
         best_key: tuple = ()  # below every key
         for candidate, stat in good:
             new = len(stat.hits - explained)
-            if new < settings.min_support:
+            if new < 1:
                 continue
-            key = (new, -candidate.constants, -len(candidate.conditions), stat.precision)
+            key = (new, -len(candidate.conditions), stat.precision)
             if key > best_key or (best is not None and key == best_key and candidate < best[0]):
                 best, best_key = (candidate, stat), key
         if best is None:
@@ -360,9 +368,7 @@ def _guard_toggles(chosen, by_position: dict):
         ):
             guard = holds(candidate.fluent, negated=candidate.kind == asp.ADD)
             if guard not in candidate.conditions:
-                candidate = EffectCandidate(
-                    candidate.kind, candidate.fluent, candidate.conditions + (guard,), candidate.constants
-                )
+                candidate = EffectCandidate(candidate.kind, candidate.fluent, candidate.conditions + (guard,))
         out.append((candidate, stat))
     return out
 

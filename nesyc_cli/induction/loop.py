@@ -25,7 +25,7 @@ import numpy as np
 from nesyc_cli import asp, scoring
 from nesyc_cli.errors import UsageError
 from nesyc_cli.formats.records import Example
-from nesyc_cli.induction import continual, priors
+from nesyc_cli.induction import continual, evidence, priors
 from nesyc_cli.induction import effects as effect_learning
 from nesyc_cli.induction.config import InductionConfig
 from nesyc_cli.induction.labels import contradicted
@@ -143,10 +143,15 @@ def induce(
     effect_rules, effects = _learn_effects(states, examples, example_set, config, old)
     effect_rules += _model_effects(states, examples, example_set, config, effects)
     if config.bias == "general" and best_choice:
-        best_choice = {
-            sch: priors.with_deleted(chosen, states[sch], effects.get(sch, []), objective)
-            for sch, chosen in best_choice.items()
-        }
+        if config.deleted:
+            best_choice = {
+                sch: priors.with_deleted(chosen, states[sch], effects.get(sch, []), objective)
+                for sch, chosen in best_choice.items()
+            }
+        if config.evidence:
+            best_choice = evidence.with_evidence(best_choice, states, examples, effects, config.seed)
+    if best_choice and old is not None:
+        best_choice = {s: _admitting(chosen, states[s], len(examples)) for s, chosen in best_choice.items()}
     learned = _precondition_rules(states, best_choice, examples, config) + effect_rules
     learned += continual.untouched_old_rules(old, states)
     learned += [LearnedRule(r, "background", "% model") for r in bk_rules if r.origin == MODEL_BACKGROUND]
@@ -231,6 +236,19 @@ def _next_batch(
     if not chosen:
         chosen = rng.sample(order, min(size, len(order)))
     return chosen
+
+
+def _admitting(chosen: list[Candidate], state: SchemaState, n: int) -> list[Candidate]:
+    """A refinement that leaves the action no admissible example in T ∪ M is refused: its new constraints
+    forbid the action outright (`O != R` where every example has O != R), which no failure can justify,
+    and the agent would never try the action again to find out."""
+    members = mask(state.members, n)
+    blocked = np.zeros(n, dtype=bool)
+    for candidate in chosen:
+        blocked |= candidate.covers
+    if (members & ~blocked).any():
+        return chosen
+    return [c for c in chosen if c.old]
 
 
 def _precondition_rules(

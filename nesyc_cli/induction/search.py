@@ -229,21 +229,23 @@ def fisher_p(hits: int, fired: int, negatives: int, total: int) -> float:
 def _significant(
     kind: str, new: np.ndarray, matrix: _Matrix, failures: int, total: int, settings: SearchSettings
 ) -> bool:
-    """Evidence from the experience set must beat chance, unless the rule is one literal over the action's
-    own arguments (the simplest kind, plausible a priori); a failure in working memory is trusted as is.
+    """Evidence from the experience set must beat chance; a failure in working memory is trusted as is.
 
     The test asks whether the rule separates the failures that the rules chosen so far leave unexplained
     (`failures` of the `total` unexplained examples) from the successes better than a random rule would:
     a static that covers the five failures nothing else explains is significant even where most failures
     have other causes. The level is corrected by the square root of the number of candidates of the kind:
     the candidates are strongly correlated (a literal and its negation, one predicate on each argument),
-    so a full Bonferroni would over-correct."""
+    so a full Bonferroni would over-correct. One fluent literal over the action's own arguments (the
+    simplest kind, plausible a priori) is held to the test only once the data allow it, that is once a
+    rule firing on exactly the unexplained failures would pass: before that it is accepted on its HI gain
+    alone."""
     if (new & matrix.memory_failures).any():
         return True
-    if kind == "fluent":
+    level = settings.significance / math.sqrt(max(settings.tests.get(kind, 1), 1))
+    if kind == "fluent" and fisher_p(failures, failures, failures, total) > level:
         return True
-    p = fisher_p(int((new & ~matrix.labels).sum()), int(new.sum()), failures, total)
-    return p <= settings.significance / math.sqrt(max(settings.tests.get(kind, 1), 1))
+    return fisher_p(int((new & ~matrix.labels).sum()), int(new.sum()), failures, total) <= level
 
 
 def _needs_both(
