@@ -83,33 +83,37 @@ def log_factor(k: int, m: int, q: float) -> float:
     return m * math.log((1 - MISLABELLED) / q) + (k - m) * math.log(MISLABELLED / (1 - q))
 
 
-def samples(examples: Sequence[Example], state: SchemaState, rng: random.Random) -> list[Example]:
+def samples(
+    examples: Sequence[Example], state: SchemaState, rng: random.Random, situations: list[tuple] | None = None
+) -> list[Example]:
     """Groundings like the successes: each success's objects in another observed state ("moved"), and its
     state with one object swapped for another seen in that position ("swapped"). H0 asks how often a
     literal holds among such groundings that the rules admit; groundings drawn at random would seldom be
     admitted at all. A literal is tested by swaps of the objects it names, and a fluent also by moves; a
     static, or a fluent that never changed, cannot differ between states."""
-    situations = sorted({(tuple(e.state), tuple(e.statics)) for e in examples})
+    situations = situations if situations is not None else observed_situations(examples)
     columns = [sorted(c) for c in _seen_constants(examples, state)]
-    moved: set[tuple] = set()  # the same objects elsewhere
+    successes: set[tuple] = set()  # their objects, to be moved to every situation
     swapped: set[tuple] = set()  # other objects in the same state
     for i in state.members:
         e = examples[i]
         if not e.label:
             continue
         args = tuple(str(a) for a in parse_atom(e.action).args)
-        moved |= {(args, situation) for situation in situations}
+        successes.add(args)
         for position, column in enumerate(columns):
             for constant in column:
                 other = args[:position] + (constant,) + args[position + 1 :]
                 if other != args:
                     swapped.add((position, other, (tuple(e.state), tuple(e.statics))))
     out = []
-    ordered = sorted(moved)
-    for args, (facts, statics) in (
-        ordered if len(ordered) <= SAMPLES // 2 else rng.sample(ordered, SAMPLES // 2)
-    ):
-        out.append(("moved", args, facts, statics))
+    # the moves are every success's objects in every situation: in sorted order, move p is objects
+    # p // len(situations) in situation p % len(situations), so a sample of positions draws the moves
+    # without listing them (millions, on a large set)
+    objects, total = sorted(successes), len(successes) * len(situations)
+    for p in range(total) if total <= SAMPLES // 2 else rng.sample(range(total), SAMPLES // 2):
+        facts, statics = situations[p % len(situations)]
+        out.append(("moved", objects[p // len(situations)], facts, statics))
     others = sorted(swapped)
     for position, args, (facts, statics) in (
         others if len(others) <= SAMPLES // 2 else rng.sample(others, SAMPLES // 2)
@@ -122,6 +126,11 @@ def samples(examples: Sequence[Example], state: SchemaState, rng: random.Random)
         )
         for index, (kind, args, facts, statics) in enumerate(out)
     ]
+
+
+def observed_situations(examples: Sequence[Example]) -> list[tuple]:
+    """The distinct (state, statics) of the examples, sorted."""
+    return sorted({(tuple(e.state), tuple(e.statics)) for e in examples})
 
 
 MOVED = -1  # the kind of a moved sample; a swapped one's kind is the position swapped
@@ -217,7 +226,8 @@ def with_evidence(
 ) -> dict[Schema, list[Candidate]]:
     """Each schema's constraints with the literals the Bayes factor keeps added (marked `evidence`)."""
     rng = random.Random(seed)
-    drawn = {s: samples(examples, st, rng) for s, st in states.items()}
+    situations = observed_situations(examples)
+    drawn = {s: samples(examples, st, rng, situations) for s, st in states.items()}
     drawn = {s: d for s, d in drawn.items() if d}
     if not drawn:
         return choice
