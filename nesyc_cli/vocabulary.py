@@ -43,6 +43,11 @@ class Generator(StrEnum):
     HYBRID = "hybrid"
 
 
+class HypothesisPrompt(StrEnum):
+    SUBSUMPTION = "subsumption"  # the paper's l_sub: background knowledge, then θ-subsumption CoT
+    SIMPLE = "simple"  # Table 5's "w/o l_sub": one plain request for rules
+
+
 class Bias(StrEnum):
     GENERAL = "general"
     SAFE = "safe"

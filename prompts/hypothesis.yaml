@@ -1,6 +1,9 @@
 # Prompts of the LLM hypothesis generator (paper appendix C.3, Prompt 1 and Prompt 2; the repair turn
-# follows Prompt 2 in the same conversation). Placeholders: {predicates}, {examples}, {max_rules},
-# {previous}, {score}, {feedback}, {background_knowledge}, {target}, {errors}.
+# follows Prompt 2 in the same conversation). `simple` is Table 5's "w/o l_sub" (tab:ana:ab): l_sub, the
+# subsumption CoT that derives the background knowledge (prompt 1) and orders rules by θ-subsumption, is
+# # replaced by one plain request; the previous hypothesis and the feedback (Algorithm 1) stay.
+# Placeholders: {predicates}, {examples}, {max_rules}, {previous}, {score}, {feedback},
+# {background_knowledge}, {target}, {errors}.
 system: |
   You are an inductive logic programming agent using Answer Set Programming (clingo).
 lfi_concept: |
@@ -91,3 +94,32 @@ repair: |
   {errors}
   Rewrite all rules for {target} so that clingo accepts them and they use only the predicates listed
   above, with their arities. Put all rules in one ```asp code block.
+simple: |
+  Write ASP rules (clingo) for the action below from the examples.
+
+  ASP rule formats:
+  - A precondition is an integrity constraint that forbids the action when its body holds:
+      :- action(pick_up(O,L),T), not holds(at(O,L),T).
+  - An effect rule says what the action makes true (add) or false (delete) at T+1:
+      holds(holding(O),T+1) :- action(pick_up(O,L),T).
+      -holds(at(O,L),T+1) :- action(pick_up(O,L),T).
+  - Fluents are written holds(F,T); static facts carry no time, e.g. openable(L).
+
+  Predicates:
+  {predicates}
+
+  Previous hypothesis for the target action:
+  {previous}
+
+  Its score: {score}
+
+  Feedback on the previous hypothesis:
+  {feedback}
+
+  Positive/Negative examples:
+  {examples}
+
+  Target action predicate:
+  {target}
+
+  Put all rules in one ```asp code block.

@@ -234,3 +234,30 @@ def test_a_background_rule_reaches_the_planner():
     )
     assert planner.plan(rules, [], ["object(a)"], ["holding(a)"]).actions == ["pick_up(a)"]
     assert planner.plan(rules, [], ["receptacle(a)"], ["holding(a)"]).status == "unreachable"
+
+
+def test_without_l_sub_the_generator_asks_one_plain_prompt(llm_server, tmp_path):
+    llm_server.responder = Competent("household")
+    examples = _examples()
+    counts = {}
+    for prompt in ("subsumption", "simple"):
+        llm_server.requests.clear()
+        generator = LLMGenerator(_client(llm_server, tmp_path / prompt), examples, prompt=prompt)
+        result = induce(examples, InductionConfig("llm"), proposer=generator)
+        counts[prompt] = llm_server.prompts()
+        texts = {r.text for r in result.rules}
+        assert ":- action(pick_up(O,R),T), not holds(at(O,R),T)." in texts
+    targets = [p.split("Target action predicate:\n")[1] for p in counts["subsumption"] if "Target" in p]
+    schemas = {t.split("(")[0] for t in targets}
+    background = [p for p in counts["subsumption"] if "Make background knowledge." in p]
+    assert len(background) == len(schemas) > 0  # l_sub: one background prompt per schema
+    assert len(counts["simple"]) == len(counts["subsumption"]) - len(background)
+    assert not any("subsumption" in p or "Background knowledge" in p for p in counts["simple"])
+
+
+def test_the_prompt_variant_needs_the_model_generator(runner, tmp_path):
+    examples = tmp_path / "e.jsonl"
+    examples.write_text(runner.invoke(app, ["parse", _two_episodes(tmp_path)]).stdout)
+    result = runner.invoke(app, ["induce", str(examples), "--prompt", "simple"])
+    assert result.exit_code == 2
+    assert result.stderr == "nesyc: error: --prompt simple is the model generator's: add --generator llm|hybrid\n"

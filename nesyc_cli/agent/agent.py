@@ -24,12 +24,12 @@ from nesyc_cli.envs import load_templates
 from nesyc_cli.errors import EnvError, UsageError
 from nesyc_cli.formats.records import Episode, Example, Step
 from nesyc_cli.induction import InductionConfig, induce, render
-from nesyc_cli.induction.llm_generator import model_generator
+from nesyc_cli.induction.llm_generator import check_prompt, model_generator
 from nesyc_cli.logic.rules import comment_fields
 from nesyc_cli.logic.terms import named_constants
 from nesyc_cli.planning import planner
 from nesyc_cli.templates import TemplateSet
-from nesyc_cli.vocabulary import Generator, Method, Parser, choose
+from nesyc_cli.vocabulary import Generator, HypothesisPrompt, Method, Parser, choose
 
 _NEW_TASK = re.compile(r"\s*Your (?:new )?task is to:?\s*(.+?[.!?])(?=\s|$)", re.I)
 
@@ -69,12 +69,14 @@ class AgentConfig:
     search_steps: int = 6  # plans to an unsearched place when nothing is lost but no plan is found
     # who proposes rules when the agent re-learns (all but symbolic need a model)
     generator: str = Generator.SYMBOLIC
+    prompt: str = HypothesisPrompt.SUBSUMPTION  # the model generator's prompt (simple: w/o l_sub)
     parser: str = Parser.TEMPLATE  # how the agent reads observations and instructions: template or llm
     clear_memory: bool = False  # Algorithm 2 as written: after a refinement M joins T and is emptied
 
     def validate(self) -> None:
         choose(Method, self.method, "method")
         choose(Generator, self.generator, "generator")
+        check_prompt(self.generator, self.prompt)
         if self.parser not in (Parser.TEMPLATE, Parser.LLM):
             raise UsageError("the agent reads text: --parser template or --parser llm")
 
@@ -302,7 +304,9 @@ class Agent:
         proposer = None
         if self.config.generator != Generator.SYMBOLIC:
             vocabulary = self.templates.signatures()
-            proposer = model_generator(self.config.generator, self.llm_client, examples, vocabulary)
+            proposer = model_generator(
+                self.config.generator, self.llm_client, examples, vocabulary, prompt=self.config.prompt
+            )
         result = induce(examples, induction, old=self.rules, proposer=proposer)
         self.rules_text = render(result)
         self.rules = asp.load_rules(self.rules_text, "<refined>")

@@ -5,7 +5,7 @@ from __future__ import annotations
 import typer
 
 from nesyc_cli.cli import options
-from nesyc_cli.vocabulary import Bias, Generator
+from nesyc_cli.vocabulary import Bias, Generator, HypothesisPrompt
 
 
 def induce(
@@ -14,6 +14,7 @@ def induce(
     ),
     output: str = options.OUTPUT,
     generator: Generator = options.GENERATOR,
+    prompt: HypothesisPrompt = options.HYPOTHESIS_PROMPT,
     rules: str = typer.Option(
         None,
         "--rules",
@@ -110,7 +111,7 @@ def induce(
         else None
     )
     model = None
-    if generator != "symbolic":
+    if generator != "symbolic" or prompt != HypothesisPrompt.SUBSUMPTION:
         from nesyc_cli.envs import load_templates
         from nesyc_cli.induction.llm_generator import model_generator
 
@@ -118,7 +119,7 @@ def induce(
             llm, no_cache, llm_timeout, api_base, llm_option, llm_max_calls, llm_max_seconds
         )
         model = model_generator(
-            generator, client, data, load_templates(env).signatures() if env else None, bk
+            generator, client, data, load_templates(env).signatures() if env else None, bk, prompt
         )
     result = run_induction(data, config, old=old, background=bk, proposer=model, progress=info)
     if model is not None:

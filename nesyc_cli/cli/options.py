@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import typer
 
-from nesyc_cli.vocabulary import Bias, Generator, Method, Observability, Parser, Setting
+from nesyc_cli.vocabulary import Bias, Generator, HypothesisPrompt, Method, Observability, Parser, Setting
 
 OUTPUT = typer.Option(
     None, "-o", "--output", metavar="FILE", help="Write here (atomically) instead of stdout."
@@ -101,6 +101,12 @@ GENERATOR = typer.Option(
     "-g",
     help="symbolic: ILP search over lifted bottom clauses (offline); llm: the "
     "paper's prompted generator (needs --llm); hybrid: both pooled.",
+)
+HYPOTHESIS_PROMPT = typer.Option(
+    HypothesisPrompt.SUBSUMPTION,
+    "--prompt",
+    help="The model generator's prompt: subsumption (the paper's l_sub: background knowledge first, "
+    "then θ-subsumption steps) or simple (Table 5's 'w/o l_sub': one plain request for rules).",
 )
 BIAS = typer.Option(
     Bias.GENERAL,

@@ -5,7 +5,7 @@ from __future__ import annotations
 import typer
 
 from nesyc_cli.cli import options
-from nesyc_cli.vocabulary import Generator, Parser
+from nesyc_cli.vocabulary import Generator, HypothesisPrompt, Parser
 
 
 def refine(
@@ -29,6 +29,7 @@ def refine(
     lam: float = options.LAMBDA,
     itermax: int = options.ITERMAX,
     generator: Generator = options.GENERATOR,
+    prompt: HypothesisPrompt = options.HYPOTHESIS_PROMPT,
     seed: int = options.SEED,
     trust_labels: bool = options.TRUST_LABELS,
     llm: str = options.LLM_MODEL,
@@ -81,7 +82,7 @@ def refine(
         generator, alpha=alpha, lam=lam, itermax=itermax, seed=seed, trust_labels=trust_labels
     )
     vocabulary = load_templates(env).signatures() if env and generator != Generator.SYMBOLIC else None
-    proposer = model_generator(generator, client, examples, vocabulary)
+    proposer = model_generator(generator, client, examples, vocabulary, prompt=prompt)
     result = induce(examples, config, old=old, proposer=proposer, progress=info)
     text = render(result)
     write_output(output, text)

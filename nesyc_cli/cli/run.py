@@ -7,7 +7,7 @@ import json
 import typer
 
 from nesyc_cli.cli import options
-from nesyc_cli.vocabulary import OFFLINE_METHODS, Generator, Method, Observability, Parser, Setting
+from nesyc_cli.vocabulary import OFFLINE_METHODS, Generator, HypothesisPrompt, Method, Observability, Parser, Setting
 
 
 def run(
@@ -81,6 +81,7 @@ def run(
     ),
     verbose: int = options.VERBOSE,
     generator: Generator = options.GENERATOR,
+    prompt: HypothesisPrompt = options.HYPOTHESIS_PROMPT,
     parser: Parser = typer.Option(
         Parser.TEMPLATE,
         "--parser",
@@ -160,6 +161,7 @@ def run(
             max_horizon=max_horizon,
             plan_timeout=plan_timeout,
             generator=generator,
+            prompt=prompt,
             parser=parser,
             clear_memory=clear_memory,
         ),

@@ -9,6 +9,9 @@ positive literals only). Rules that fail go back to the model once more, as a fo
 conversation; what is still broken is reported and dropped, never written. Background knowledge comes
 back as text for later prompts and as ASP rules: those that only define new static predicates (so they
 change nothing the examples already say) are kept, up to a budget, and reach the scorer and the planner.
+
+`prompt="simple"` is the paper's "w/o l_sub" ablation (Table 5): no background-knowledge prompt and no
+θ-subsumption steps, one plain request per schema and round.
 """
 
 from __future__ import annotations
@@ -29,6 +32,7 @@ from nesyc_cli.llm import Client, Message, extract_code
 from nesyc_cli.logic import rules
 from nesyc_cli.logic.rules import TIME
 from nesyc_cli.logic.terms import Term, constant_names, parse_atom
+from nesyc_cli.vocabulary import HypothesisPrompt, choose
 
 MAX_EXAMPLES_SHOWN = 12
 REPAIR_ATTEMPTS = 1
@@ -193,10 +197,12 @@ class LLMGenerator:
         examples: Sequence[Example],
         background: asp.Program | None = None,
         vocabulary: dict[str, dict[str, int]] | None = None,
+        prompt: str = HypothesisPrompt.SUBSUMPTION,
     ):
         if client is None:
             raise LLMError("the llm generator needs a model: pass --llm MODEL")
         self.client = client
+        self.prompt = choose(HypothesisPrompt, prompt, "prompt")
         self.prompts = _load_prompts()
         self.signature = Signature(examples, vocabulary)
         self.background: dict[str, str] = {}
@@ -258,16 +264,22 @@ class LLMGenerator:
         previous = guidance.previous.get(schema, [])
         with_effects = any(":-" in r and not r.lstrip().startswith(":-") for r in previous)
         score = "none yet" if guidance.hi is None else f"HI {guidance.hi:.4f} over all examples (at most 1)"
-        prompt = self.prompts["hypothesis"].format(
-            lfi_concept=self.prompts["lfi_concept"],
+        fields = dict(
             predicates=self.signature.describe(),
             previous="\n".join(previous) or "none yet",
             score=score,
             feedback=_own_feedback(schema, guidance, with_effects) if guidance.hi is not None else "none yet",
             examples=format_examples(examples),
-            background_knowledge=self._background(schema, examples),
             target=target,
         )
+        if self.prompt == HypothesisPrompt.SIMPLE:
+            prompt = self.prompts["simple"].format(**fields)
+        else:
+            prompt = self.prompts["hypothesis"].format(
+                lfi_concept=self.prompts["lfi_concept"],
+                background_knowledge=self._background(schema, examples),
+                **fields,
+            )
         turns: list[Message] = [{"role": "user", "content": prompt}]
         reply = self._ask(turns)
         good, bad = self._validate(reply, schema)
@@ -316,13 +328,21 @@ def model_generator(
     examples: Sequence[Example],
     vocabulary: dict[str, dict[str, int]] | None = None,
     background: asp.Program | None = None,
+    prompt: str = HypothesisPrompt.SUBSUMPTION,
 ) -> LLMGenerator | None:
     """The model-backed generator that `--generator` asks for (None for symbolic)."""
+    check_prompt(generator, prompt)
     if generator == "symbolic":
         return None
     if client is None:
         raise UsageError(f"--generator {generator} needs a model: pass --llm MODEL")
-    return LLMGenerator(client, examples, background, vocabulary)
+    return LLMGenerator(client, examples, background, vocabulary, prompt)
+
+
+def check_prompt(generator: str, prompt: str) -> None:
+    """Refuse a prompt variant that nothing would send."""
+    if choose(HypothesisPrompt, prompt, "prompt") != HypothesisPrompt.SUBSUMPTION and generator == "symbolic":
+        raise UsageError(f"--prompt {prompt} is the model generator's: add --generator llm|hybrid")
 
 
 def _defined(statements: list[str]) -> set[str]:
