@@ -260,4 +260,39 @@ def test_the_prompt_variant_needs_the_model_generator(runner, tmp_path):
     examples.write_text(runner.invoke(app, ["parse", _two_episodes(tmp_path)]).stdout)
     result = runner.invoke(app, ["induce", str(examples), "--prompt", "simple"])
     assert result.exit_code == 2
-    assert result.stderr == "nesyc: error: --prompt simple is the model generator's: add --generator llm|hybrid\n"
+    assert (
+        result.stderr
+        == "nesyc: error: --prompt simple is the model generator's: add --generator llm|hybrid\n"
+    )
+
+
+def test_bench_ablations_with_a_model_runs_table_5s_rows(runner, llm_server, tmp_path, monkeypatch):
+    from llm_server import Competent as Actor
+
+    from nesyc_cli.bench import experiments
+
+    rules, actor = Competent("crafting"), Actor("crafting")
+    llm_server.responder = lambda r: (
+        actor(r) if "Action rules (ASP" in r["messages"][-1]["content"] else rules(r)
+    )
+    assert list(experiments.LLM_ABLATIONS) == [
+        "nesyc (llm)",
+        "w/o l_sub",
+        "ASP sol. → SymbCoT",
+        "ASP sol. → CoT",
+        "w/o ASP sol.",
+        "w/o l_sub & ASP sol.",
+    ]
+    both = "w/o l_sub & ASP sol."  # one cell of the model's (the sweep runs each the same way)
+    monkeypatch.setattr(experiments, "ABLATIONS", {})
+    monkeypatch.setattr(experiments, "LLM_ABLATIONS", {both: experiments.LLM_ABLATIONS[both]})
+    args = ["bench", "ablations", "--env", "crafting", "--experiences", "complete", "-n", "1"]
+    result = runner.invoke(app, [*args, "--results", str(tmp_path / "r"), *_llm_args(llm_server)[:4]])
+    assert result.exit_code == 0, result.stderr
+    (row,) = map(json.loads, result.stdout.splitlines())
+    assert row["ablation"] == both and row["run"]["episodes"] == 1
+    prompts = llm_server.prompts()
+    assert not any("Make background knowledge." in p or "θ-subsumption" in p for p in prompts)
+    planned = [p for p in prompts if "Action rules (ASP" in p]
+    assert planned and ":- action(pick(A,O,L),T), not holds(at(O,L),T)." in planned[0]  # its rules, planned
+    assert row["tokens"]["prompt_tokens"] > 0

@@ -21,8 +21,8 @@ PAPERS = {
     "first interpretation step (B) against the final one (A)",
     "categories": "Figure fig:ana:cat and appendix tab:comprehensive-scores: rule F1 per dynamics-predicate "
     "category (tab:ana:cat), initial against updated",
-    "ablations": "Table 5 (tab:ana:ab): ablations (here: the learner's own switches; the LLM ablations need "
-    "--llm and the baselines' planners)",
+    "ablations": "Table 5 (tab:ana:ab): ablations (the learner's own switches; with --llm also w/o l_sub "
+    "and the LLM planners in place of the ASP solver)",
     "scaling": "no paper table: induction CPU time and rule quality against the number of examples",
 }
 
@@ -32,6 +32,16 @@ ABLATIONS: dict[str, dict] = {
     "w/o label repair": {"trust_labels": True},
     "w/o STRIPS typing prior": {"typing": False},
     "safe bias": {"bias": "safe"},
+}
+# Table 5's rows, with a model: NeSyC's generator with and without l_sub, and LLM prompting in place of
+# the ASP solver in Ψ_plan
+LLM_ABLATIONS: dict[str, dict] = {
+    "nesyc (llm)": {"generator": "llm"},
+    "w/o l_sub": {"generator": "llm", "prompt": "simple"},
+    "ASP sol. → SymbCoT": {"generator": "llm", "planner": "symbcot"},
+    "ASP sol. → CoT": {"generator": "llm", "planner": "cot"},
+    "w/o ASP sol.": {"generator": "llm", "planner": "naive"},
+    "w/o l_sub & ASP sol.": {"generator": "llm", "prompt": "simple", "planner": "naive"},
 }
 
 
@@ -44,7 +54,8 @@ def _sweep(params: list[dict], results: Path, executor: Executor, stats: SweepSt
 def _row(params: dict, result: dict, **labels) -> dict:
     keep = ("examples", "rounds", "rules", "held_out", "f1", "f1_by_category", "run")
     row = {**labels, "env": params["env"], "seed": params["seed"], **{k: result[k] for k in keep}}
-    return {**row, "induction_cpu_seconds": result["timings"]["induction_cpu_seconds"]}
+    row["induction_cpu_seconds"] = result["timings"]["induction_cpu_seconds"]
+    return {**row, **({"tokens": result["tokens"]} if "tokens" in result else {})}
 
 
 def generators(llm: str | None) -> list[tuple[str, str | None]]:
@@ -122,11 +133,23 @@ def categories_chart(rows: list[dict], path: Path) -> None:
 
 
 def run_ablations(
-    envs: Sequence[str], qualities: Sequence[str], episodes: int, seed: int, results: Path, executor, stats
+    envs: Sequence[str],
+    qualities: Sequence[str],
+    episodes: int,
+    seed: int,
+    results: Path,
+    executor,
+    stats,
+    llm: str | None = None,
+    api_base: str | None = None,
 ) -> list[dict]:
-    grid = [(env, q, name) for env in envs for q in qualities for name in ABLATIONS]
+    variants = {
+        **ABLATIONS,
+        **({k: {**v, "llm": llm, "api_base": api_base} for k, v in LLM_ABLATIONS.items()} if llm else {}),
+    }
+    grid = [(env, q, name) for env in envs for q in qualities for name in variants]
     params = [
-        default_params(env, experiences=q, episodes=episodes, seed=seed, **ABLATIONS[name])
+        default_params(env, experiences=q, episodes=episodes, seed=seed, **variants[name])
         for env, q, name in grid
     ]
     done = _sweep(params, results, executor, stats)
@@ -149,8 +172,12 @@ def ablations_markdown(rows: list[dict]) -> str:
     out.append(
         "\nVariants: without label repair = `--trust-labels` (no example set aside as mislabelled); without "
         "the STRIPS typing prior = `typing=False` (the deleted-precondition prior has no switch and stays); "
-        "safe bias = `--bias safe`. SR/GC: the learned rules kept fixed on static episodes. The paper's "
-        "Table 5 ablates l_sub and the ASP planner with LLM prompting, which needs a model."
+        "safe bias = `--bias safe`. SR/GC: the learned rules kept fixed on static episodes. With --llm, "
+        "Table 5's rows: nesyc (llm) = `--generator llm`; w/o l_sub = `--prompt simple` (one plain prompt, "
+        "no background knowledge, no θ-subsumption steps); ASP sol. → SymbCoT / CoT and w/o ASP sol. = "
+        "`--method nesyc-symbcot / nesyc-cot / nesyc-naive` on the model's rules (these agents refine, "
+        "as in the paper). Paper (ALFWorld static SR): 82.9, w/o l_sub 41.5, SymbCoT 71.5, CoT 69.1, "
+        "w/o ASP sol. 48.8, w/o both 25.2."
     )
     return "\n".join(out) + "\n"
 

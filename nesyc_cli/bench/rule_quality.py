@@ -36,6 +36,9 @@ def default_params(env: str, **overrides) -> dict:
         "experiences": "complete",
         "generator": "symbolic",
         "llm": None,
+        "api_base": None,
+        "prompt": "subsumption",  # the model generator's prompt; simple is Table 5's "w/o l_sub"
+        "planner": "asp",  # Ψ_plan of the runs: the ASP solver, or a model (naive, cot, symbcot)
         "itermax": 8,
         "bias": "general",
         "typing": True,
@@ -69,7 +72,8 @@ def quality_cell(params: dict) -> dict:
         trust_labels=params["trust_labels"],
         seed=seed,
     )
-    proposer, client = _proposer(params, examples)
+    client = _client(params)
+    proposer = _proposer(params, examples, client)
     cpu = time.process_time()
     result = induce(examples, config, proposer=proposer)
     seconds = time.process_time() - cpu
@@ -82,7 +86,7 @@ def quality_cell(params: dict) -> dict:
         "rules": len(learned.of_kind(asp.PRECONDITION, asp.ADD, asp.DELETE)),
         "held_out": precondition_quality(learned, held_out),
         **reference_f1(env, learned, held_out, seed),
-        "run": fixed_rule_run(env, text, params["episodes"], seed),
+        "run": fixed_rule_run(env, text, params["episodes"], seed, params["planner"], client),
         "rule_file": text,
         "timings": {"induction_cpu_seconds": round(seconds, 3)},
     }
@@ -91,14 +95,20 @@ def quality_cell(params: dict) -> dict:
     return out
 
 
-def _proposer(params: dict, examples: list[Example]):
-    if params["generator"] == "symbolic":
-        return None, None
-    from nesyc_cli.induction.llm_generator import LLMGenerator
+def _client(params: dict):
+    if params["generator"] == "symbolic" and params["planner"] == "asp":
+        return None
     from nesyc_cli.llm import Client, LLMConfig
 
-    client = Client(LLMConfig(model=params["llm"]))
-    return LLMGenerator(client, examples, None).propose, client
+    return Client(LLMConfig(model=params["llm"], api_base=params["api_base"]))
+
+
+def _proposer(params: dict, examples: list[Example], client):
+    if params["generator"] == "symbolic":
+        return None
+    from nesyc_cli.induction.llm_generator import LLMGenerator
+
+    return LLMGenerator(client, examples, None, prompt=params["prompt"])
 
 
 @functools.lru_cache(maxsize=8)
@@ -186,8 +196,9 @@ def rule_categories(rule, categories: dict[str, str]) -> set[str]:
     return found
 
 
-def fixed_rule_run(env: str, text: str, episodes: int, seed: int) -> dict:
-    """SR and GC (percent) of the rules kept fixed (the norefine agent) on static episodes."""
+def fixed_rule_run(env: str, text: str, episodes: int, seed: int, planner: str = "asp", client=None) -> dict:
+    """SR and GC (percent) of the rules kept fixed (the norefine agent) on static episodes; with a model
+    planner, the Table 5 agent nesyc-PLANNER (which refines its rules, as in the paper)."""
     from nesyc_cli.agent.agent import AgentConfig
     from nesyc_cli.agent.runner import RunConfig, run
     from nesyc_cli.vocabulary import Method
@@ -198,8 +209,8 @@ def fixed_rule_run(env: str, text: str, episodes: int, seed: int) -> dict:
         path = Path(scratch) / "rules.lp"
         path.write_text(text, encoding="utf-8")
         config = RunConfig(env, "static", episodes, seed, 1, rules=str(path))
-        config.agent = AgentConfig(method=Method.NOREFINE)
-        summary = run(config).summary()
+        config.agent = AgentConfig(method=Method.NOREFINE if planner == "asp" else Method(f"nesyc-{planner}"))
+        summary = run(config, None, client if planner != "asp" else None).summary()
     return {"sr": summary["sr"]["mean"], "gc": summary["gc"]["mean"], "episodes": episodes}
 
 

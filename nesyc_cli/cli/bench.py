@@ -415,13 +415,23 @@ def ablations(
     address: str = ADDRESS,
     workers: int = WORKERS,
     output: str = ROWS_OUTPUT,
+    llm: str = typer.Option(
+        None,
+        "--llm",
+        metavar="MODEL",
+        help="Also Table 5's model rows with this litellm model: the llm generator with and without "
+        "l_sub, and the LLM planners in place of the ASP solver.",
+    ),
+    api_base: str = options.API_BASE,
 ) -> None:
-    """Ablations of the learner (paper Table 5's layout): without label repair, without the STRIPS
-    typing prior, the safe bias against the general one; rule quality and SR/GC of the fixed rules.
+    """Ablations (paper Table 5's layout): without label repair, without the STRIPS typing prior, the
+    safe bias against the general one; with --llm also w/o l_sub and the LLM planners in place of the
+    ASP solver. Rule quality and SR/GC on static episodes.
 
     \b
       nesyc bench ablations --results results/
       nesyc bench ablations --env household --experiences noisy -n 5
+      nesyc bench ablations --env household --experiences complete --llm openai/gpt-4o
     """
     from nesyc_cli.bench import experiments
     from nesyc_cli.bench.robustness import experience_file
@@ -430,7 +440,9 @@ def ablations(
         for quality in experiences:
             experience_file(name, quality)
     folder, run_on, stats = _setup(output, results, executor, workers, address)
-    rows = experiments.run_ablations(env, experiences, episodes, seed, folder, run_on, stats)
+    rows = experiments.run_ablations(
+        env, experiences, episodes, seed, folder, run_on, stats, llm=llm, api_base=api_base
+    )
     _finish("ablations", rows, folder, seed, stats, run_on, output)
 
 

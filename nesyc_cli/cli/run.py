@@ -7,7 +7,15 @@ import json
 import typer
 
 from nesyc_cli.cli import options
-from nesyc_cli.vocabulary import OFFLINE_METHODS, Generator, HypothesisPrompt, Method, Observability, Parser, Setting
+from nesyc_cli.vocabulary import (
+    OFFLINE_METHODS,
+    Generator,
+    HypothesisPrompt,
+    Method,
+    Observability,
+    Parser,
+    Setting,
+)
 
 
 def run(
