@@ -296,3 +296,28 @@ def test_bench_ablations_with_a_model_runs_table_5s_rows(runner, llm_server, tmp
     planned = [p for p in prompts if "Action rules (ASP" in p]
     assert planned and ":- action(pick(A,O,L),T), not holds(at(O,L),T)." in planned[0]  # its rules, planned
     assert row["tokens"]["prompt_tokens"] > 0
+
+
+def _flips():
+    """A switch lights a lamp through a circuit: the lamp is tied to the switch only through a third
+    object, which the symbolic effect learner (one binding literal per new constant) cannot reach."""
+    out = []
+    for i in range(1, 5):
+        statics = [f"switch(s{i})", f"wired(s{i},c{i})", f"powers(c{i},l{i})", f"lamp(l{i})"]
+        out.append(Example(f"f{i}", 1, f"flip(s{i})", [f"off(l{i})"], statics, [f"lit(l{i})"]))
+    return out
+
+
+def test_a_model_effect_is_kept_where_the_symbolic_effects_cannot_explain_the_change(llm_server, tmp_path):
+    effect = "holds(lit(L),T+1) :- action(flip(S),T), wired(S,C), powers(C,L)."
+    llm_server.responder = lambda request: reply(
+        f"```asp\n{effect}\n```" if "Target action predicate:" in request["messages"][-1]["content"] else "1."
+    )
+    examples = _flips()
+    symbolic = {r.text for r in induce(examples, InductionConfig("symbolic")).rules}
+    assert not any(t.startswith("holds(lit(") for t in symbolic)  # no ground guess is precise enough
+    result = induce(
+        examples, InductionConfig("llm"), proposer=LLMGenerator(_client(llm_server, tmp_path), examples)
+    )
+    kept = [r for r in result.rules if r.text == effect]
+    assert len(kept) == 1 and kept[0].comment.endswith(" model")
