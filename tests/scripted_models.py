@@ -56,8 +56,9 @@ class Competent:
                 lines.append(self.templates.parse_action(text) or "nothing")
             else:
                 parsed = self.templates.apply(text, state, statics)
+                lines += sorted(parsed.state - state) + [f"-{a}" for a in sorted(state - parsed.state)]
+                lines += [f"static {s}" for s in sorted(parsed.statics - statics)]
                 state, statics = parsed.state, parsed.statics
-                lines += _atoms(state, statics)
         return _fenced(lines)
 
 

@@ -321,3 +321,32 @@ def test_a_model_effect_is_kept_where_the_symbolic_effects_cannot_explain_the_ch
     )
     kept = [r for r in result.rules if r.text == effect]
     assert len(kept) == 1 and kept[0].comment.endswith(" model")
+
+
+def test_the_batched_parser_applies_the_changes_the_model_reads(llm_server, tmp_path):
+    from nesyc_cli.parsers.llm_parser import LLMParser
+    from nesyc_cli.parsers.transitions import ParseContext
+
+    episode = read_episodes(HOUSEHOLD)[0]
+    episode.trajectory = episode.trajectory[:2]
+    changes = ["robot_at(fridge_1)", "-robot_at(countertop_1)", "static openable(fridge_1)", "wings(robot)"]
+    llm_server.responder = lambda request: reply(
+        "```asp\n% observation 0\nrobot_at(countertop_1)\nstatic receptacle(fridge_1)\n% action 1\n"
+        "go_to(fridge_1)\n% observation 1\n" + "\n".join(changes) + "\n% action 2\nopen(fridge_1)\n"
+        "% observation 2\n```"
+    )
+    warnings = []
+    parser = LLMParser(_client(llm_server, tmp_path), load_templates("household"), warnings.append)
+    first, second = parser.transitions(episode, ParseContext("x", 1, "e"))
+    assert (first.state, first.statics, first.next_state) == (
+        ["robot_at(countertop_1)"],
+        ["receptacle(fridge_1)"],
+        ["robot_at(fridge_1)"],
+    )
+    assert (second.statics, second.next_state) == (
+        ["openable(fridge_1)", "receptacle(fridge_1)"],
+        ["robot_at(fridge_1)"],
+    )
+    (warning,) = warnings
+    assert warning.startswith("warning: dropped 1 of the model's atoms for observation 'You arrive at")
+    assert warning.endswith(": wings(robot) (unknown predicate wings/1)")

@@ -1,6 +1,7 @@
 """The LLM backend of the semantic parser: one model call per episode (per MAX_STEPS_PER_REQUEST steps
-for long ones) reads every observation and command of it; the agent, which sees one observation at a
-time, asks once per observation.
+for long ones) reads every observation and command of it, and answers with each observation's changes
+(added atoms, `-` removed ones, new statics), so the reply grows with what happens, not with the state;
+the agent, which sees one observation at a time, asks once per observation for the whole state.
 
 What the model says is checked before it becomes an example: atoms must be ground, bare (no
 `holds(..., T)`), and use the env's predicates and actions with the right arity when the env is known.
@@ -141,6 +142,32 @@ class LLMParser:
         self._drop(what, dropped)
         return new_state, new_statics
 
+    def _changes_from(
+        self, lines: list[str], text: str, state: set[str], statics: set[str], first: bool
+    ) -> tuple[set[str], set[str]]:
+        """The state after an observation from the changes the model read in it (the first
+        observation's changes are the whole state, so it must say something)."""
+        removed = [line[1:].strip() for line in lines if line.startswith("-")]
+        added = [line.removeprefix("+").strip() for line in lines if not line.startswith("-")]
+        if first:
+            return self._state_from(added, text, statics)
+        new_state, new_statics = set(state), set(statics)
+        dropped = []
+        for line in added[:MAX_ATOMS_PER_REPLY] + [f"-{atom}" for atom in removed[:MAX_ATOMS_PER_REPLY]]:
+            is_static, gone = line.startswith("static "), line.startswith("-")
+            atom = line.removeprefix("static ").removeprefix("-").strip()
+            problem = self._problem(atom, self.predicate_signatures, "predicate")
+            if problem == "not an atom":
+                continue  # prose around the atoms
+            if problem:
+                dropped.append(f"{atom[:80]} ({problem})")
+            elif gone:
+                new_state.discard(atom)
+            else:
+                (new_statics if is_static else new_state).add(atom)
+        self._drop(f"observation {_quote(text)}", dropped)
+        return new_state, new_statics
+
     def _action_from(self, lines: list[str], command: str) -> str:
         dropped = []
         for line in lines:
@@ -172,8 +199,8 @@ class LLMParser:
                     if kind == "action":
                         action = self._action_from(sections.get((kind, number), []), text)
                         continue
-                    next_state, next_statics = self._state_from(
-                        sections.get((kind, number), []), text, statics
+                    next_state, next_statics = self._changes_from(
+                        sections.get((kind, number), []), text, state, statics, number == 0
                     )
                 except UnparsedText as exc:
                     raise ctx.fail(f"{where}: {exc}") from None
