@@ -11,6 +11,7 @@ from llm_server import Play, reply
 from nesyc_cli import asp
 from nesyc_cli.envs import load_templates
 from nesyc_cli.envs.ground_truth import expert_rules
+from nesyc_cli.parsers.goal_parser import goal_parser
 
 BACKGROUND = "1. Only objects can be moved.\n```asp\nthing(X) :- object(X).\n```"
 
@@ -27,6 +28,7 @@ class Competent:
     def __init__(self, env: str):
         self.templates = load_templates(env)
         self.rules = asp.load_rules(expert_rules(env, "static", 0)).rules
+        self.goals = goal_parser(env)
 
     def __call__(self, request: dict) -> Play:
         first = _user_messages(request)[0]
@@ -37,6 +39,10 @@ class Competent:
             return reply(_fenced([r.text for r in self.rules if r.action == target.group(1)]))
         if "% observation N" in first:
             return reply(self._episode(first))
+        if "List the goal atoms." in first:
+            known = first.split("Known constants: ")[1].split("\n")[0].split(", ")
+            instruction = first.split("Instruction:\n")[1].split("\n\n")[0]
+            return reply(_fenced(self.goals.parse(instruction, [f"c({k})" for k in known]) or ["nothing"]))
         if "Translate this command into one ground action atom:\n" in first:  # the unbatched parser
             return reply(self.templates.parse_action(first.strip().rsplit("\n", 1)[-1]) or "nothing")
         if "Observation:\n" in first:

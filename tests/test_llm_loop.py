@@ -350,3 +350,36 @@ def test_the_batched_parser_applies_the_changes_the_model_reads(llm_server, tmp_
     (warning,) = warnings
     assert warning.startswith("warning: dropped 1 of the model's atoms for observation 'You arrive at")
     assert warning.endswith(": wings(robot) (unknown predicate wings/1)")
+
+
+def test_the_agent_reads_several_steps_per_request_while_its_plan_runs_as_predicted(
+    runner, llm_server, tmp_path
+):
+    llm_server.responder = Competent("household")
+    args = ["run", "--env", "household", "-n", "2", "--json"]
+    logs, requests = [], []
+    for extra in (
+        [],
+        ["-p", "llm", *_llm_args(llm_server)],
+        ["-p", "llm", "--parse-batch", "5", *_llm_args(llm_server)],
+    ):
+        log = tmp_path / f"run{len(logs)}.jsonl"
+        before = len(llm_server.requests)
+        result = runner.invoke(app, [*args, *extra, "-o", str(log)])
+        assert result.exit_code == 0, result.stderr
+        logs.append(
+            [[s["action"] for s in json.loads(line)["trajectory"]] for line in log.read_text().splitlines()]
+        )
+        requests.append(len(llm_server.requests) - before)
+    assert logs[0] == logs[1] == logs[2] and sum(map(len, logs[0])) > 4  # the same episodes, step by step
+    steps = sum(map(len, logs[0]))
+    assert requests[1] == steps + 2 * 2  # one per step, plus the first observation and the goal of each
+    assert requests[2] < requests[1] - steps // 2
+
+
+def test_reading_ahead_needs_the_model_parser(runner):
+    result = runner.invoke(app, ["run", "--env", "household", "-n", "1", "--parse-batch", "3"])
+    assert result.exit_code == 2
+    assert (
+        result.stderr == "nesyc: error: --parse-batch reads observations with the model: add --parser llm\n"
+    )

@@ -72,6 +72,7 @@ class AgentConfig:
     prompt: str = HypothesisPrompt.SUBSUMPTION  # the model generator's prompt (simple: w/o l_sub)
     parser: str = Parser.TEMPLATE  # how the agent reads observations and instructions: template or llm
     clear_memory: bool = False  # Algorithm 2 as written: after a refinement M joins T and is emptied
+    parse_batch: int = 1  # --parser llm: observations read per request while the plan runs as predicted
 
     def validate(self) -> None:
         choose(Method, self.method, "method")
@@ -79,6 +80,8 @@ class AgentConfig:
         check_prompt(self.generator, self.prompt)
         if self.parser not in (Parser.TEMPLATE, Parser.LLM):
             raise UsageError("the agent reads text: --parser template or --parser llm")
+        if self.parse_batch != 1 and self.parser != Parser.LLM:
+            raise UsageError("--parse-batch reads observations with the model: add --parser llm")
 
 
 @dataclass
@@ -210,6 +213,7 @@ class Transition:
     ended: bool
     revealed: set[str] = field(default_factory=set)  # changes the observation showed, not the action made
     closures: set[str] = field(default_factory=set)  # wildcard facts the observation stated in full
+    statics: set[str] | None = None  # read ahead (lookahead.py): the statics after this step
 
 
 @dataclass
@@ -276,10 +280,14 @@ class Agent:
         self._priors: tuple[int, Priors] | None = None
         self.read_state = self._template_state
         self.llm_client = llm_client
+        self.read_steps = None  # with --parse-batch: the parser that reads several steps per request
         if config.parser == Parser.LLM:
             from nesyc_cli.parsers.llm_parser import LLMParser
 
-            self.read_state = LLMParser(llm_client, self.templates).read_state
+            parser = LLMParser(llm_client, self.templates)
+            self.read_state = parser.read_state
+            if config.parse_batch > 1 and not config.partial:  # partial: each view is searched at once
+                self.read_steps = parser.read_steps
 
     @property
     def learns(self) -> bool:
@@ -313,17 +321,25 @@ class Agent:
 
     def run_episode(self, env, seed: int, episode_id: str) -> EpisodeResult:
         episode = self.perceive(env, seed, episode_id)
-        for _ in range(self.config.max_steps):
+        while len(episode.steps) < self.config.max_steps:
             if episode.goal_reached or not (episode.plan or self.plan(episode)):
                 break
-            transition = self.act(env, episode)
-            surprised = self.observe(episode, transition)
-            self.refine(episode, transition, surprised)
+            for transition in self._act(env, episode):
+                episode.statics = episode.statics if transition.statics is None else transition.statics
+                surprised = self.observe(episode, transition)
+                self.refine(episode, transition, surprised)
             if transition.ended:
                 break
         if self.learns:
             self.experience += episode.memory  # T <- T ∪ M once the episode is over
         return self._result(episode)
+
+    def _act(self, env, episode: EpisodeState) -> list[Transition]:
+        if self.read_steps is None:
+            return [self.act(env, episode)]
+        from nesyc_cli.agent.lookahead import act_ahead
+
+        return act_ahead(self, env, episode, self.config.parse_batch, self.read_steps)
 
     def perceive(self, env, seed: int, episode_id: str) -> EpisodeState:
         """Φ_sem on the first observation: the state, and the goal of the instruction."""

@@ -97,6 +97,14 @@ def run(
         help="How the agent reads observations and instructions: template (the env's templates) or llm "
         "(the model given by --llm).",
     ),
+    parse_batch: int = typer.Option(
+        1,
+        "--parse-batch",
+        min=1,
+        metavar="K",
+        help="With --parser llm: read up to K observations in one request while the plan runs as the "
+        "rules predict (the agent then notices a surprise up to K-1 steps late); 1 asks once per step.",
+    ),
     llm: str = typer.Option(
         None,
         "--llm",
@@ -172,6 +180,7 @@ def run(
             prompt=prompt,
             parser=parser,
             clear_memory=clear_memory,
+            parse_batch=parse_batch,
         ),
         observability=observability,
     )

@@ -209,6 +209,25 @@ class LLMParser:
                 state, statics = next_state, next_statics
         return out
 
+    def read_steps(
+        self, state: set[str], statics: set[str], steps: list[tuple[str, str]]
+    ) -> list[tuple[set[str], set[str]]]:
+        """The state after each (command, observation) of an agent's steps, from one request."""
+        texts = [
+            (i + 1, kind, text)
+            for i, (command, observation) in enumerate(steps)
+            for kind, text in (("action", command), ("observation", observation))
+        ]
+        sections = self._ask_sections(state, statics, texts)
+        out = []
+        for number, kind, text in texts:
+            if kind == "observation":
+                state, statics = self._changes_from(
+                    sections.get((kind, number), []), text, state, statics, False
+                )
+                out.append((state, statics))
+        return out
+
     def _ask_sections(
         self, state: set[str], statics: set[str], texts: list[tuple[int, str, str]]
     ) -> dict[tuple[str, int], list[str]]:
