@@ -29,6 +29,7 @@ class Competent:
         self.templates = load_templates(env)
         self.rules = asp.load_rules(expert_rules(env, "static", 0)).rules
         self.goals = goal_parser(env)
+        self.known: set[str] = set()  # the facts of the last observation read: the goal prompt names no types
 
     def __call__(self, request: dict) -> Play:
         first = _user_messages(request)[0]
@@ -40,9 +41,8 @@ class Competent:
         if "% observation N" in first:
             return reply(self._episode(first))
         if "List the goal atoms." in first:
-            known = first.split("Known constants: ")[1].split("\n")[0].split(", ")
             instruction = first.split("Instruction:\n")[1].split("\n\n")[0]
-            return reply(_fenced(self.goals.parse(instruction, [f"c({k})" for k in known]) or ["nothing"]))
+            return reply(_fenced(self.goals.parse(instruction, self.known) or ["nothing"]))
         if "Translate this command into one ground action atom:\n" in first:  # the unbatched parser
             return reply(self.templates.parse_action(first.strip().rsplit("\n", 1)[-1]) or "nothing")
         if "Observation:\n" in first:
@@ -50,6 +50,7 @@ class Competent:
                 first.split("The state before this observation was:\n")[1].split("\n\n")[0]
             )
             parsed = self.templates.apply(first.split("Observation:\n")[1], state, statics)
+            self.known = parsed.state | parsed.statics
             return reply(_fenced(_atoms(parsed.state, parsed.statics)))
         return reply("I cannot help with that.")
 
@@ -65,6 +66,7 @@ class Competent:
                 lines += sorted(parsed.state - state) + [f"-{a}" for a in sorted(state - parsed.state)]
                 lines += [f"static {s}" for s in sorted(parsed.statics - statics)]
                 state, statics = parsed.state, parsed.statics
+        self.known = state | statics
         return _fenced(lines)
 
 
