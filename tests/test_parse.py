@@ -113,13 +113,13 @@ def test_llm_backend_reads_replies_with_prose_and_fences(runner, tmp_path):
     replies.write_text(
         "\n".join(
             json.dumps(r)
-            for r in [  # one reply per episode, batched: prose around fences, a fence without a language
+            for r in [  # one reply per episode, batched, as changes: prose around fences, a fence without a language
                 "Sure! Here is the episode:\n```asp\n% observation 0\nrobot_at(countertop_1)\n"
                 "at(mug_1,countertop_1)\nstatic openable(fridge_1)\n% action 1\npick_up(mug_1,countertop_1)\n"
-                "% observation 1\nholding(mug_1)\nrobot_at(countertop_1)\n% action 2\nput(mug_1,fridge_1)\n"
-                "% observation 2\nholding(mug_1)\nrobot_at(countertop_1)\n```\nThe mug is now held.",
+                "% observation 1\nholding(mug_1)\n-at(mug_1,countertop_1)\n% action 2\nput(mug_1,fridge_1)\n"
+                "% observation 2\n```\nThe mug is now held.",
                 "```\n% observation 0\nrobot_at(fridge_1)\n% action 1\nopen(fridge_1)\n% observation 1\n"
-                "robot_at(fridge_1)\nopened(fridge_1)\n```",
+                "opened(fridge_1)\n```",
             ]
         )
         + "\n"
