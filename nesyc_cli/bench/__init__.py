@@ -1,4 +1,5 @@
-"""Benchmarks. `nesyc bench speed` runs the entries of SPEED_ENTRIES; `nesyc bench tasks` lays out Table 1.
+"""Benchmarks. `nesyc bench speed` runs the entries of SPEED_ENTRIES; `nesyc bench tasks` lays out Table 1;
+`nesyc bench learning` draws learning curves (LearningOptions).
 
 Each entry measures one thing (data, for the JSON line) and says it for a human (lines for stderr). The
 measuring modules are imported only when an entry runs, so listing the entries is cheap.
@@ -17,6 +18,25 @@ class SpeedOptions:
     seed: int = 0
     plan_timeout: float = 10.0  # CPU seconds per problem and planner for the planning-scale entry
     anytime: bool = False  # nesyc's anytime mode in the planning-scale entry
+
+
+# (collect's noise kind, share of steps): flipped affordance labels, and perception's two errors
+NOISES = {
+    "clean": ("flip", 0.0),
+    "flipped": ("flip", 0.1),
+    "next-state": ("next-state", 0.1),
+    "missing-fact": ("missing-fact", 0.1),
+}
+
+
+@dataclass(frozen=True)
+class LearningOptions:
+    """`nesyc bench learning` (bench/learning.py): learning curves on the STRIPS domains of envs/strips."""
+
+    domains: tuple[str, ...] = ()  # empty: every shipped domain
+    counts: tuple[int, ...] = (1, 2, 5, 10)
+    noises: tuple[str, ...] = tuple(NOISES)
+    seed: int = 0
 
 
 @dataclass(frozen=True)
@@ -138,10 +158,24 @@ def _tabletop(options: SpeedOptions) -> dict:
 
 
 def _describe_tabletop(r: dict, verbose: int) -> list[str]:
-    return [
-        f"tabletop: {r['sim_steps_per_s']:,} sim steps/s; pick-and-place {r['pick_and_place_s']:.3f} s; "
-        + ", ".join(f"{k} {v:.3f} s" for k, v in r["seconds_per_skill"].items())
+    runs = r["pick_and_place_runs"]
+    lines = [
+        f"tabletop: {r['sim_steps_per_s']:,} sim steps/s wall, {r['sim_steps_per_cpu_s']:,} per CPU s; "
+        f"pick-and-place median {r['pick_and_place_s']:.3f} s wall, {r['pick_and_place_cpu_s']:.3f} s CPU "
+        f"(max {r['pick_and_place_cpu_max_s']:.3f}; {r['pick_and_place_under_target']}/{len(runs)} under "
+        f"{r['pick_and_place_target_s']:g} s CPU)",
+        "  skills (wall/CPU s): "
+        + ", ".join(
+            f"{k} {v:.3f}/{r['cpu_seconds_per_skill'][k]:.3f}" for k, v in r["seconds_per_skill"].items()
+        ),
     ]
+    if verbose:
+        lines += [
+            f"  seed {x['seed']} {x['object']}: {x['wall_s']:.3f} s wall, {x['cpu_s']:.3f} s CPU, "
+            f"{x['sim_steps']} sim steps, {'ok' if x['succeeded'] else 'FAILED'}"
+            for x in runs
+        ]
+    return lines
 
 
 SPEED_ENTRIES: dict[str, SpeedEntry] = {
