@@ -11,6 +11,7 @@ from llm_server import Play, reply
 from nesyc_cli import asp
 from nesyc_cli.envs import load_templates
 from nesyc_cli.envs.ground_truth import expert_rules
+from nesyc_cli.parsers.goal_parser import goal_parser
 
 BACKGROUND = "1. Only objects can be moved.\n```asp\nthing(X) :- object(X).\n```"
 
@@ -27,6 +28,8 @@ class Competent:
     def __init__(self, env: str):
         self.templates = load_templates(env)
         self.rules = asp.load_rules(expert_rules(env, "static", 0)).rules
+        self.goals = goal_parser(env)
+        self.known: set[str] = set()  # the facts of the last observation read: the goal prompt names no types
 
     def __call__(self, request: dict) -> Play:
         first = _user_messages(request)[0]
@@ -37,6 +40,9 @@ class Competent:
             return reply(_fenced([r.text for r in self.rules if r.action == target.group(1)]))
         if "% observation N" in first:
             return reply(self._episode(first))
+        if "List the goal atoms." in first:
+            instruction = first.split("Instruction:\n")[1].split("\n\n")[0]
+            return reply(_fenced(self.goals.parse(instruction, self.known) or ["nothing"]))
         if "Translate this command into one ground action atom:\n" in first:  # the unbatched parser
             return reply(self.templates.parse_action(first.strip().rsplit("\n", 1)[-1]) or "nothing")
         if "Observation:\n" in first:
@@ -44,6 +50,7 @@ class Competent:
                 first.split("The state before this observation was:\n")[1].split("\n\n")[0]
             )
             parsed = self.templates.apply(first.split("Observation:\n")[1], state, statics)
+            self.known = parsed.state | parsed.statics
             return reply(_fenced(_atoms(parsed.state, parsed.statics)))
         return reply("I cannot help with that.")
 
@@ -56,8 +63,10 @@ class Competent:
                 lines.append(self.templates.parse_action(text) or "nothing")
             else:
                 parsed = self.templates.apply(text, state, statics)
+                lines += sorted(parsed.state - state) + [f"-{a}" for a in sorted(state - parsed.state)]
+                lines += [f"static {s}" for s in sorted(parsed.statics - statics)]
                 state, statics = parsed.state, parsed.statics
-                lines += _atoms(state, statics)
+        self.known = state | statics
         return _fenced(lines)
 
 

@@ -7,7 +7,15 @@ import json
 import typer
 
 from nesyc_cli.cli import options
-from nesyc_cli.vocabulary import OFFLINE_METHODS, Generator, Method, Observability, Parser, Setting
+from nesyc_cli.vocabulary import (
+    OFFLINE_METHODS,
+    Generator,
+    HypothesisPrompt,
+    Method,
+    Observability,
+    Parser,
+    Setting,
+)
 
 
 def run(
@@ -81,12 +89,21 @@ def run(
     ),
     verbose: int = options.VERBOSE,
     generator: Generator = options.GENERATOR,
+    prompt: HypothesisPrompt = options.HYPOTHESIS_PROMPT,
     parser: Parser = typer.Option(
         Parser.TEMPLATE,
         "--parser",
         "-p",
         help="How the agent reads observations and instructions: template (the env's templates) or llm "
         "(the model given by --llm).",
+    ),
+    parse_batch: int = typer.Option(
+        1,
+        "--parse-batch",
+        min=1,
+        metavar="K",
+        help="With --parser llm: read up to K observations in one request while the plan runs as the "
+        "rules predict (the agent then notices a surprise up to K-1 steps late); 1 asks once per step.",
     ),
     llm: str = typer.Option(
         None,
@@ -160,8 +177,10 @@ def run(
             max_horizon=max_horizon,
             plan_timeout=plan_timeout,
             generator=generator,
+            prompt=prompt,
             parser=parser,
             clear_memory=clear_memory,
+            parse_batch=parse_batch,
         ),
         observability=observability,
     )
