@@ -191,8 +191,12 @@ def test_refine_with_the_llm_generator(runner, llm_server, tmp_path):
     args = ["refine", str(rules), str(log), "--generator", "llm", "--env", "household", "--itermax", "2"]
     result = runner.invoke(app, args + _llm_args(llm_server))
     assert result.exit_code == 0, result.stderr
-    assert ":- action(clean(O,R),T), not can_clean(R)." in result.stdout.splitlines()
-    assert "thing(X) :- object(X)." in result.stdout.splitlines()
+    lines = result.stdout.splitlines()
+    assert ":- action(put(O,R),T), holds(is_closed(R),T)." in lines
+    # the log shows clean only failing: a constraint from it would leave clean no admissible example in
+    # T ∪ M, and such a refinement is refused (issue 16), whatever generator proposed it
+    assert not [line for line in lines if line.startswith(":- action(clean(")]
+    assert "thing(X) :- object(X)." in lines
     assert "model openai/test: " in result.stderr
 
 
