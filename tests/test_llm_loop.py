@@ -191,8 +191,12 @@ def test_refine_with_the_llm_generator(runner, llm_server, tmp_path):
     args = ["refine", str(rules), str(log), "--generator", "llm", "--env", "household", "--itermax", "2"]
     result = runner.invoke(app, args + _llm_args(llm_server))
     assert result.exit_code == 0, result.stderr
-    assert ":- action(clean(O,R),T), not can_clean(R)." in result.stdout.splitlines()
-    assert "thing(X) :- object(X)." in result.stdout.splitlines()
+    lines = result.stdout.splitlines()
+    assert ":- action(put(O,R),T), holds(is_closed(R),T)." in lines
+    # the log shows clean only failing: a constraint from it would leave clean no admissible example in
+    # T ∪ M, and such a refinement is refused (issue 16), whatever generator proposed it
+    assert not [line for line in lines if line.startswith(":- action(clean(")]
+    assert "thing(X) :- object(X)." in lines
     assert "model openai/test: " in result.stderr
 
 
@@ -234,3 +238,152 @@ def test_a_background_rule_reaches_the_planner():
     )
     assert planner.plan(rules, [], ["object(a)"], ["holding(a)"]).actions == ["pick_up(a)"]
     assert planner.plan(rules, [], ["receptacle(a)"], ["holding(a)"]).status == "unreachable"
+
+
+def test_without_l_sub_the_generator_asks_one_plain_prompt(llm_server, tmp_path):
+    llm_server.responder = Competent("household")
+    examples = _examples()
+    counts = {}
+    for prompt in ("subsumption", "simple"):
+        llm_server.requests.clear()
+        generator = LLMGenerator(_client(llm_server, tmp_path / prompt), examples, prompt=prompt)
+        result = induce(examples, InductionConfig("llm"), proposer=generator)
+        counts[prompt] = llm_server.prompts()
+        texts = {r.text for r in result.rules}
+        assert ":- action(pick_up(O,R),T), not holds(at(O,R),T)." in texts
+    targets = [p.split("Target action predicate:\n")[1] for p in counts["subsumption"] if "Target" in p]
+    schemas = {t.split("(")[0] for t in targets}
+    background = [p for p in counts["subsumption"] if "Make background knowledge." in p]
+    assert len(background) == len(schemas) > 0  # l_sub: one background prompt per schema
+    assert len(counts["simple"]) == len(counts["subsumption"]) - len(background)
+    assert not any("subsumption" in p or "Background knowledge" in p for p in counts["simple"])
+
+
+def test_the_prompt_variant_needs_the_model_generator(runner, tmp_path):
+    examples = tmp_path / "e.jsonl"
+    examples.write_text(runner.invoke(app, ["parse", _two_episodes(tmp_path)]).stdout)
+    result = runner.invoke(app, ["induce", str(examples), "--prompt", "simple"])
+    assert result.exit_code == 2
+    assert (
+        result.stderr
+        == "nesyc: error: --prompt simple is the model generator's: add --generator llm|hybrid\n"
+    )
+
+
+def test_bench_ablations_with_a_model_runs_table_5s_rows(runner, llm_server, tmp_path, monkeypatch):
+    from llm_server import Competent as Actor
+
+    from nesyc_cli.bench import experiments
+
+    rules, actor = Competent("crafting"), Actor("crafting")
+    llm_server.responder = lambda r: (
+        actor(r) if "Action rules (ASP" in r["messages"][-1]["content"] else rules(r)
+    )
+    assert list(experiments.LLM_ABLATIONS) == [
+        "nesyc (llm)",
+        "w/o l_sub",
+        "ASP sol. → SymbCoT",
+        "ASP sol. → CoT",
+        "w/o ASP sol.",
+        "w/o l_sub & ASP sol.",
+    ]
+    both = "w/o l_sub & ASP sol."  # one cell of the model's (the sweep runs each the same way)
+    monkeypatch.setattr(experiments, "ABLATIONS", {})
+    monkeypatch.setattr(experiments, "LLM_ABLATIONS", {both: experiments.LLM_ABLATIONS[both]})
+    args = ["bench", "ablations", "--env", "crafting", "--experiences", "complete", "-n", "1"]
+    result = runner.invoke(app, [*args, "--results", str(tmp_path / "r"), *_llm_args(llm_server)[:4]])
+    assert result.exit_code == 0, result.stderr
+    (row,) = map(json.loads, result.stdout.splitlines())
+    assert row["ablation"] == both and row["run"]["episodes"] == 1
+    prompts = llm_server.prompts()
+    assert not any("Make background knowledge." in p or "θ-subsumption" in p for p in prompts)
+    planned = [p for p in prompts if "Action rules (ASP" in p]
+    assert planned and ":- action(pick(A,O,L),T), not holds(at(O,L),T)." in planned[0]  # its rules, planned
+    assert row["tokens"]["prompt_tokens"] > 0
+
+
+def _flips():
+    """A switch lights a lamp through a circuit: the lamp is tied to the switch only through a third
+    object, which the symbolic effect learner (one binding literal per new constant) cannot reach."""
+    out = []
+    for i in range(1, 5):
+        statics = [f"switch(s{i})", f"wired(s{i},c{i})", f"powers(c{i},l{i})", f"lamp(l{i})"]
+        out.append(Example(f"f{i}", 1, f"flip(s{i})", [f"off(l{i})"], statics, [f"lit(l{i})"]))
+    return out
+
+
+def test_a_model_effect_is_kept_where_the_symbolic_effects_cannot_explain_the_change(llm_server, tmp_path):
+    effect = "holds(lit(L),T+1) :- action(flip(S),T), wired(S,C), powers(C,L)."
+    llm_server.responder = lambda request: reply(
+        f"```asp\n{effect}\n```" if "Target action predicate:" in request["messages"][-1]["content"] else "1."
+    )
+    examples = _flips()
+    symbolic = {r.text for r in induce(examples, InductionConfig("symbolic")).rules}
+    assert not any(t.startswith("holds(lit(") for t in symbolic)  # no ground guess is precise enough
+    result = induce(
+        examples, InductionConfig("llm"), proposer=LLMGenerator(_client(llm_server, tmp_path), examples)
+    )
+    kept = [r for r in result.rules if r.text == effect]
+    assert len(kept) == 1 and kept[0].comment.endswith(" model")
+
+
+def test_the_batched_parser_applies_the_changes_the_model_reads(llm_server, tmp_path):
+    from nesyc_cli.parsers.llm_parser import LLMParser
+    from nesyc_cli.parsers.transitions import ParseContext
+
+    episode = read_episodes(HOUSEHOLD)[0]
+    episode.trajectory = episode.trajectory[:2]
+    changes = ["robot_at(fridge_1)", "-robot_at(countertop_1)", "static openable(fridge_1)", "wings(robot)"]
+    llm_server.responder = lambda request: reply(
+        "```asp\n% observation 0\nrobot_at(countertop_1)\nstatic receptacle(fridge_1)\n% action 1\n"
+        "go_to(fridge_1)\n% observation 1\n" + "\n".join(changes) + "\n% action 2\nopen(fridge_1)\n"
+        "% observation 2\n```"
+    )
+    warnings = []
+    parser = LLMParser(_client(llm_server, tmp_path), load_templates("household"), warnings.append)
+    first, second = parser.transitions(episode, ParseContext("x", 1, "e"))
+    assert (first.state, first.statics, first.next_state) == (
+        ["robot_at(countertop_1)"],
+        ["receptacle(fridge_1)"],
+        ["robot_at(fridge_1)"],
+    )
+    assert (second.statics, second.next_state) == (
+        ["openable(fridge_1)", "receptacle(fridge_1)"],
+        ["robot_at(fridge_1)"],
+    )
+    (warning,) = warnings
+    assert warning.startswith("warning: dropped 1 of the model's atoms for observation 'You arrive at")
+    assert warning.endswith(": wings(robot) (unknown predicate wings/1)")
+
+
+def test_the_agent_reads_several_steps_per_request_while_its_plan_runs_as_predicted(
+    runner, llm_server, tmp_path
+):
+    llm_server.responder = Competent("household")
+    args = ["run", "--env", "household", "-n", "2", "--json"]
+    logs, requests = [], []
+    for extra in (
+        [],
+        ["-p", "llm", *_llm_args(llm_server)],
+        ["-p", "llm", "--parse-batch", "5", *_llm_args(llm_server)],
+    ):
+        log = tmp_path / f"run{len(logs)}.jsonl"
+        before = len(llm_server.requests)
+        result = runner.invoke(app, [*args, *extra, "-o", str(log)])
+        assert result.exit_code == 0, result.stderr
+        logs.append(
+            [[s["action"] for s in json.loads(line)["trajectory"]] for line in log.read_text().splitlines()]
+        )
+        requests.append(len(llm_server.requests) - before)
+    assert logs[0] == logs[1] == logs[2] and sum(map(len, logs[0])) > 4  # the same episodes, step by step
+    steps = sum(map(len, logs[0]))
+    assert requests[1] == steps + 2 * 2  # one per step, plus the first observation and the goal of each
+    assert requests[2] < requests[1] - steps // 2
+
+
+def test_reading_ahead_needs_the_model_parser(runner):
+    result = runner.invoke(app, ["run", "--env", "household", "-n", "1", "--parse-batch", "3"])
+    assert result.exit_code == 2
+    assert (
+        result.stderr == "nesyc: error: --parse-batch reads observations with the model: add --parser llm\n"
+    )

@@ -95,3 +95,24 @@ def test_bench_tasks_refuses_partial_observability_where_no_env_has_it(tmp_path)
         tasks.run_table(
             ["tabletop"], ["static"], ["clmasp"], 1, 1, 0, results=tmp_path, observability=["partial"]
         )
+
+
+def test_a_terminal_sees_cells_done_left_and_the_time_left(tmp_path, monkeypatch):
+    import io
+
+    from rich.console import Console
+
+    from nesyc_cli import console
+
+    screen = io.StringIO()
+    monkeypatch.setattr(console, "err", Console(file=screen, force_terminal=True, width=100))
+    cells = [Cell("toy", {"x": x}) for x in (1, 2, 3)]
+    run_sweep(cells[:1], lambda p: {"y": p["x"]}, tmp_path)
+    monkeypatch.setattr(console, "show_progress", lambda: False)
+    run_sweep(cells, lambda p: {"y": p["x"]}, tmp_path / "quiet")
+    assert screen.getvalue() == ""
+    monkeypatch.setattr(console, "show_progress", lambda: True)
+    run_sweep(cells, lambda p: {"y": p["x"]}, tmp_path)
+    drawn = screen.getvalue()
+    assert "toy cells" in drawn and "1/3" in drawn and "2 left, ETA" in drawn
+    assert "3/3" in drawn and "0 left" in drawn

@@ -25,12 +25,12 @@ from nesyc_cli.envs import load_templates
 from nesyc_cli.errors import EnvError, UsageError
 from nesyc_cli.formats.records import Episode, Example, Step
 from nesyc_cli.induction import InductionConfig, induce, render
-from nesyc_cli.induction.llm_generator import model_generator
+from nesyc_cli.induction.llm_generator import check_prompt, model_generator
 from nesyc_cli.logic.rules import comment_fields
 from nesyc_cli.logic.terms import named_constants, parse_atom
 from nesyc_cli.planning import planner
 from nesyc_cli.templates import TemplateSet
-from nesyc_cli.vocabulary import Generator, Method, Parser, choose
+from nesyc_cli.vocabulary import Generator, HypothesisPrompt, Method, Parser, choose
 
 _NEW_TASK = re.compile(r"\s*Your (?:new )?task is to:?\s*(.+?[.!?])(?=\s|$)", re.I)
 
@@ -71,14 +71,19 @@ class AgentConfig:
     search_steps: int = 6  # plans to an unsearched place when nothing is lost but no plan is found
     # who proposes rules when the agent re-learns (all but symbolic need a model)
     generator: str = Generator.SYMBOLIC
+    prompt: str = HypothesisPrompt.SUBSUMPTION  # the model generator's prompt (simple: w/o l_sub)
     parser: str = Parser.TEMPLATE  # how the agent reads observations and instructions: template or llm
     clear_memory: bool = False  # Algorithm 2 as written: after a refinement M joins T and is emptied
+    parse_batch: int = 1  # --parser llm: observations read per request while the plan runs as predicted
 
     def validate(self) -> None:
         choose(Method, self.method, "method")
         choose(Generator, self.generator, "generator")
+        check_prompt(self.generator, self.prompt)
         if self.parser not in (Parser.TEMPLATE, Parser.LLM):
             raise UsageError("the agent reads text: --parser template or --parser llm")
+        if self.parse_batch != 1 and self.parser != Parser.LLM:
+            raise UsageError("--parse-batch reads observations with the model: add --parser llm")
 
 
 @dataclass
@@ -195,6 +200,11 @@ def _support(rule: asp.Rule) -> int:
         return 1_000_000
 
 
+def _uncontrasted(rule: asp.Rule) -> bool:
+    """A constraint the learner kept on its literal's Bayes factor, though no failure contrasted it."""
+    return "evidence" in comment_fields(rule.comment or "")
+
+
 @dataclass
 class Transition:
     """One executed action: what the rules expected of it and what the world answered."""
@@ -210,6 +220,7 @@ class Transition:
     ended: bool
     revealed: set[str] = field(default_factory=set)  # changes the observation showed, not the action made
     closures: set[str] = field(default_factory=set)  # wildcard facts the observation stated in full
+    statics: set[str] | None = None  # read ahead (lookahead.py): the statics after this step
 
 
 @dataclass
@@ -277,10 +288,14 @@ class Agent:
         self._priors: tuple[int, Priors] | None = None
         self.read_state = self._template_state
         self.llm_client = llm_client
+        self.read_steps = None  # with --parse-batch: the parser that reads several steps per request
         if config.parser == Parser.LLM:
             from nesyc_cli.parsers.llm_parser import LLMParser
 
-            self.read_state = LLMParser(llm_client, self.templates).read_state
+            parser = LLMParser(llm_client, self.templates)
+            self.read_state = parser.read_state
+            if config.parse_batch > 1 and not config.partial:  # partial: each view is searched at once
+                self.read_steps = parser.read_steps
 
     @property
     def learns(self) -> bool:
@@ -305,24 +320,34 @@ class Agent:
         proposer = None
         if self.config.generator != Generator.SYMBOLIC:
             vocabulary = self.templates.signatures()
-            proposer = model_generator(self.config.generator, self.llm_client, examples, vocabulary)
+            proposer = model_generator(
+                self.config.generator, self.llm_client, examples, vocabulary, prompt=self.config.prompt
+            )
         result = induce(examples, induction, old=self.rules, proposer=proposer)
         self.rules_text = render(result)
         self.rules = asp.load_rules(self.rules_text, "<refined>")
 
     def run_episode(self, env, seed: int, episode_id: str) -> EpisodeResult:
         episode = self.perceive(env, seed, episode_id)
-        for _ in range(self.config.max_steps):
+        while len(episode.steps) < self.config.max_steps:
             if episode.goal_reached or not (episode.plan or self.plan(episode)):
                 break
-            transition = self.act(env, episode)
-            surprised = self.observe(episode, transition)
-            self.refine(episode, transition, surprised)
+            for transition in self._act(env, episode):
+                episode.statics = episode.statics if transition.statics is None else transition.statics
+                surprised = self.observe(episode, transition)
+                self.refine(episode, transition, surprised)
             if transition.ended:
                 break
         if self.learns:
             self.experience += episode.memory  # T <- T ∪ M once the episode is over
         return self._result(episode)
+
+    def _act(self, env, episode: EpisodeState) -> list[Transition]:
+        if self.read_steps is None:
+            return [self.act(env, episode)]
+        from nesyc_cli.agent.lookahead import act_ahead
+
+        return act_ahead(self, env, episode, self.config.parse_batch, self.read_steps)
 
     def perceive(self, env, seed: int, episode_id: str) -> EpisodeState:
         """Φ_sem on the first observation: the state, and the goal of the instruction."""
@@ -372,6 +397,7 @@ class Agent:
                 self.config.max_horizon,
                 self.config.plan_timeout,
                 timeout_option="--plan-timeout",
+                isolate=True,
             )
         episode.replans += 1
         if result.found and self.learns:
@@ -434,6 +460,8 @@ class Agent:
                     episode.goal,
                     self.config.max_horizon,
                     self.config.plan_timeout,
+                    timeout_option="--plan-timeout",
+                    isolate=True,
                 )
                 if not result.found or not result.actions:
                     continue  # no plan, or the assumption alone meets the goal: nothing to go and see
@@ -494,6 +522,8 @@ class Agent:
                 goal,
                 self.config.max_horizon,
                 self.config.plan_timeout,
+                timeout_option="--plan-timeout",
+                isolate=True,
             )
             if result.found and result.actions:
                 self.say(STEPS, f"  searching: {' '.join(goal)}")
@@ -686,9 +716,10 @@ class Agent:
         Constraints learned from one or two failures are the likeliest to be too general, and so are
         those that explain none of this episode's failures: the world may have changed since they were
         learned. If the action they forbid then succeeds, the refinement that follows drops them."""
-        # a constraint that rejected nothing (a type, say) is no obstacle worth a try
+        # a constraint that rejected nothing (a type, say) is no obstacle worth a try, unless the learner
+        # added it for want of a contrast (`evidence`): then trying the action is the experiment it lacks
         ranked = sorted(
-            (r for r in self.rules.of_kind(asp.PRECONDITION) if _support(r) > 0),
+            (r for r in self.rules.of_kind(asp.PRECONDITION) if _support(r) > 0 or _uncontrasted(r)),
             key=lambda r: (_support(r), r.sort_key),
         )
         weak = ranked[: self.config.explore_tries]
@@ -703,6 +734,7 @@ class Agent:
                 self.config.max_horizon,
                 self.config.plan_timeout,
                 timeout_option="--plan-timeout",
+                isolate=True,
             )
             if result.found:
                 self.say(STEPS, f"  exploring without: {rule.text}")

@@ -21,8 +21,8 @@ PAPERS = {
     "first interpretation step (B) against the final one (A)",
     "categories": "Figure fig:ana:cat and appendix tab:comprehensive-scores: rule F1 per dynamics-predicate "
     "category (tab:ana:cat), initial against updated",
-    "ablations": "Table 5 (tab:ana:ab): ablations (here: the learner's own switches; the LLM ablations need "
-    "--llm and the baselines' planners)",
+    "ablations": "Table 5 (tab:ana:ab): ablations (the learner's own switches; with --llm also w/o l_sub "
+    "and the LLM planners in place of the ASP solver)",
     "scaling": "no paper table: induction CPU time and rule quality against the number of examples",
 }
 
@@ -30,8 +30,18 @@ PAPERS = {
 ABLATIONS: dict[str, dict] = {
     "nesyc": {},
     "w/o label repair": {"trust_labels": True},
-    "w/o STRIPS typing prior": {"typing": False},
+    "w/o STRIPS priors": {"strips_priors": False},
     "safe bias": {"bias": "safe"},
+}
+# Table 5's rows, with a model: NeSyC's generator with and without l_sub, and LLM prompting in place of
+# the ASP solver in Ψ_plan
+LLM_ABLATIONS: dict[str, dict] = {
+    "nesyc (llm)": {"generator": "llm"},
+    "w/o l_sub": {"generator": "llm", "prompt": "simple"},
+    "ASP sol. → SymbCoT": {"generator": "llm", "planner": "symbcot"},
+    "ASP sol. → CoT": {"generator": "llm", "planner": "cot"},
+    "w/o ASP sol.": {"generator": "llm", "planner": "naive"},
+    "w/o l_sub & ASP sol.": {"generator": "llm", "prompt": "simple", "planner": "naive"},
 }
 
 
@@ -44,7 +54,8 @@ def _sweep(params: list[dict], results: Path, executor: Executor, stats: SweepSt
 def _row(params: dict, result: dict, **labels) -> dict:
     keep = ("examples", "rounds", "rules", "held_out", "f1", "f1_by_category", "run")
     row = {**labels, "env": params["env"], "seed": params["seed"], **{k: result[k] for k in keep}}
-    return {**row, "induction_cpu_seconds": result["timings"]["induction_cpu_seconds"]}
+    row["induction_cpu_seconds"] = result["timings"]["induction_cpu_seconds"]
+    return {**row, **({"tokens": result["tokens"]} if "tokens" in result else {})}
 
 
 def generators(llm: str | None) -> list[tuple[str, str | None]]:
@@ -122,11 +133,23 @@ def categories_chart(rows: list[dict], path: Path) -> None:
 
 
 def run_ablations(
-    envs: Sequence[str], qualities: Sequence[str], episodes: int, seed: int, results: Path, executor, stats
+    envs: Sequence[str],
+    qualities: Sequence[str],
+    episodes: int,
+    seed: int,
+    results: Path,
+    executor,
+    stats,
+    llm: str | None = None,
+    api_base: str | None = None,
 ) -> list[dict]:
-    grid = [(env, q, name) for env in envs for q in qualities for name in ABLATIONS]
+    variants = {
+        **ABLATIONS,
+        **({k: {**v, "llm": llm, "api_base": api_base} for k, v in LLM_ABLATIONS.items()} if llm else {}),
+    }
+    grid = [(env, q, name) for env in envs for q in qualities for name in variants]
     params = [
-        default_params(env, experiences=q, episodes=episodes, seed=seed, **ABLATIONS[name])
+        default_params(env, experiences=q, episodes=episodes, seed=seed, **variants[name])
         for env, q, name in grid
     ]
     done = _sweep(params, results, executor, stats)
@@ -148,9 +171,14 @@ def ablations_markdown(rows: list[dict]) -> str:
         )
     out.append(
         "\nVariants: without label repair = `--trust-labels` (no example set aside as mislabelled); without "
-        "the STRIPS typing prior = `typing=False` (the deleted-precondition prior has no switch and stays); "
-        "safe bias = `--bias safe`. SR/GC: the learned rules kept fixed on static episodes. The paper's "
-        "Table 5 ablates l_sub and the ASP planner with LLM prompting, which needs a model."
+        "the STRIPS priors = no argument types, no preconditions implied by deletes and none added by "
+        "their Bayes factor (InductionConfig typing, deleted, evidence = False); "
+        "safe bias = `--bias safe`. SR/GC: the learned rules kept fixed on static episodes. With --llm, "
+        "Table 5's rows: nesyc (llm) = `--generator llm`; w/o l_sub = `--prompt simple` (one plain prompt, "
+        "no background knowledge, no θ-subsumption steps); ASP sol. → SymbCoT / CoT and w/o ASP sol. = "
+        "`--method nesyc-symbcot / nesyc-cot / nesyc-naive` on the model's rules (these agents refine, "
+        "as in the paper). Paper (ALFWorld static SR): 82.9, w/o l_sub 41.5, SymbCoT 71.5, CoT 69.1, "
+        "w/o ASP sol. 48.8, w/o both 25.2."
     )
     return "\n".join(out) + "\n"
 
@@ -164,25 +192,45 @@ def ablations_chart(rows: list[dict], path: Path) -> None:
 def run_scaling(
     envs: Sequence[str], sizes: Sequence[int], seed: int, results: Path, executor, stats
 ) -> list[dict]:
+    """Rule quality from the cells; CPU seconds and peak MB from `scaling.curve` (a fresh `nesyc induce`
+    per size, as `bench speed --only scale` measures), so both commands time induction one way."""
+    from nesyc_cli.agent.runner import seed_examples
+    from nesyc_cli.bench.robustness import experience_file
+    from nesyc_cli.bench.scaling import curve
+
     grid = [(env, n) for env in envs for n in sizes]
     params = [default_params(env, examples=n, episodes=0, seed=seed) for env, n in grid]
     done = _sweep(params, results, executor, stats)
     rows = {(p["env"], r["examples"]): _row(p, r) for p, r in zip(params, done, strict=True)}
-    return list(rows.values())  # sizes past a seed set's end all learn from the whole set: one row
+    for env in envs:  # sizes past a seed set's end all learn from the whole set: one row
+        mine = [row for (name, _), row in rows.items() if name == env]
+        examples = seed_examples(env, experience_file(env, "complete"))
+        timing = curve((({}, examples[: row["examples"]]) for row in mine), seed)
+        for row, point in zip(mine, timing["points"], strict=True):
+            row.update(induction_cpu_seconds=point["cpu_seconds"], peak_mb=point["peak_mb"])
+            row["exponent"] = timing["exponent"]
+    return list(rows.values())
 
 
 def scaling_markdown(rows: list[dict]) -> str:
     out = [
-        "| Env | examples | induction CPU s | rounds | rules | held-out F1 | HI | rule F1 |",
-        "|" + "---|" * 8,
+        "| Env | examples | induction CPU s | peak MB | rounds | rules | held-out F1 | HI | rule F1 |",
+        "|" + "---|" * 9,
     ]
     for r in rows:
         h = r["held_out"]
         out.append(
-            f"| {r['env']} | {r['examples']} | {r['induction_cpu_seconds']} | {r['rounds']} | {r['rules']} | "
-            f"{h['f1']} | {h['hi']:.3f} | {100 * r['f1']['f1']:.1f} |"
+            f"| {r['env']} | {r['examples']} | {r['induction_cpu_seconds']} | {r['peak_mb']} | {r['rounds']} | "
+            f"{r['rules']} | {h['f1']} | {h['hi']:.3f} | {100 * r['f1']['f1']:.1f} |"
         )
-    out.append("\nThe first N examples of each env's complete seed set; CPU time of the induction alone.")
+    growth = {r["env"]: r["exponent"] for r in rows}
+    out.append(
+        "\nThe first N examples of each env's complete seed set. CPU seconds (with the forked solver "
+        "children) and peak MB of `nesyc induce` alone, in a fresh process, as `nesyc bench speed --only "
+        "scale` measures; CPU grows as examples^k with k "
+        + ", ".join(f"{env} {k}" for env, k in growth.items())
+        + "."
+    )
     return "\n".join(out) + "\n"
 
 

@@ -1,0 +1,327 @@
+"""Preconditions that no near miss separates: a Bayesian keep-or-drop choice per literal.
+
+The search adds a constraint only where a failure shows it, so with thin data a true precondition
+that no failure violated is missing and the rules admit actions that cannot run. Each one-literal unit
+over the action's arguments that held in the successes is weighed by two hypotheses:
+
+- H1, the literal is a precondition: every success satisfies it, but for a mislabelled one (rate ε);
+- H0, it is irrelevant: a success satisfies it as often as an action the rules already admit would,
+  q, estimated on sampled groundings of the action in the observed states.
+
+The log Bayes factor is m·log((1−ε)/q) + (k−m)·log(ε/(1−q)) over the k successes, m of which satisfy
+the literal; with the log prior odds of the literal's shape it decides. Literals are added one at a time,
+strongest first, and q is re-estimated among the groundings the rules then admit, so a literal implied by
+those already kept (q near 1) earns nothing: the choice is safe where the data say nothing else (few
+successes, a literal rare among admitted groundings is kept) and general where they do (a literal that
+holds anyway, or that successes contradict, is dropped).
+"""
+
+from __future__ import annotations
+
+import math
+import random
+from collections.abc import Sequence
+
+import numpy as np
+
+from nesyc_cli import asp, scoring
+from nesyc_cli.formats.records import Example
+from nesyc_cli.induction.effects import EffectCandidate, EffectStats
+from nesyc_cli.induction.lifting import Schema, Unit
+from nesyc_cli.induction.pool import Candidate, SchemaState, coverage, mask
+from nesyc_cli.logic.terms import Term, parse_atom, substitute
+
+MISLABELLED = 0.001  # ε: the share of successes left mislabelled after label repair (labels.py)
+SAMPLES = 600  # sampled groundings per action schema
+# prior probability that a one-literal unit of each shape is a precondition (positive: the literal must
+# hold; negative: it must not)
+# shape weights of the prior: negative preconditions are rarer than positive ones, and a fluent over none
+# of the action's objects (`hand_empty`) says least about them; a fluent the action deletes held before it
+SHAPES = {"fluent": 1.0, "not fluent": 0.5, "static": 1.0, "not static": 0.5, "global": 0.25, "deleted": 4.0}
+SHAPES["type"] = 0.25  # a property of one argument beyond the type that with_typing gave it
+SHRINK = (
+    4.0  # pseudo-groundings: where the rules admit few sampled groundings, q is mostly the rate among all
+)
+
+
+def prior(unit: Unit, candidates: int, missing: float, deleted: set[Term]) -> float:
+    """The prior that the precondition a one-literal constraint states (its literal, negated) is one: of
+    the candidates, `missing` are expected to be, so each is less likely the more there are (the MDL cost
+    of naming one), weighted by its shape."""
+    literal = unit.literals[0]
+    fluent = literal.fluent
+    if fluent is None:
+        shape = "not static" if not literal.negated else "type" if _is_type(unit) else "static"
+    elif fluent in deleted and literal.negated:
+        shape = "deleted"
+    elif not fluent.args:
+        shape = "global"
+    else:
+        shape = "fluent" if literal.negated else "not fluent"
+    return min(0.5, missing * SHAPES[shape] / max(candidates, 1))
+
+
+def _is_static(unit: Unit) -> bool:
+    return unit.literals[0].fluent is None
+
+
+def _is_type(unit: Unit) -> bool:
+    literal = unit.literals[0]
+    return literal.fluent is None and len(literal.atom.args) == 1
+
+
+def expected_missing(state: SchemaState, chosen: list[Candidate]) -> float:
+    """Preconditions the search is expected to have missed: a STRIPS action has about one per argument and
+    one more; those it found are not missing. Where no failure showed any, all are: the choice is safe
+    where evidence is absent, and general where the near misses already explain the action."""
+    found = sum(1 for c in chosen if not c.typing)
+    return max(1.0, 1.0 + state.schema.arity - found)
+
+
+def log_factor(k: int, m: int, q: float) -> float:
+    """log P(successes | precondition) / P(successes | irrelevant)."""
+    return m * math.log((1 - MISLABELLED) / q) + (k - m) * math.log(MISLABELLED / (1 - q))
+
+
+def samples(
+    examples: Sequence[Example], state: SchemaState, rng: random.Random, situations: list[tuple] | None = None
+) -> list[Example]:
+    """Groundings like the successes: each success's objects in another observed state ("moved"), and its
+    state with one object swapped for another seen in that position ("swapped"). H0 asks how often a
+    literal holds among such groundings that the rules admit; groundings drawn at random would seldom be
+    admitted at all. A literal is tested by swaps of the objects it names, and a fluent also by moves; a
+    static, or a fluent that never changed, cannot differ between states."""
+    situations = situations if situations is not None else observed_situations(examples)
+    columns = [sorted(c) for c in _seen_constants(examples, state)]
+    successes: set[tuple] = set()  # their objects, to be moved to every situation
+    swapped: set[tuple] = set()  # other objects in the same state
+    for i in state.members:
+        e = examples[i]
+        if not e.label:
+            continue
+        args = tuple(str(a) for a in parse_atom(e.action).args)
+        successes.add(args)
+        for position, column in enumerate(columns):
+            for constant in column:
+                other = args[:position] + (constant,) + args[position + 1 :]
+                if other != args:
+                    swapped.add((position, other, (tuple(e.state), tuple(e.statics))))
+    out = []
+    # the moves are every success's objects in every situation: in sorted order, move p is objects
+    # p // len(situations) in situation p % len(situations), so a sample of positions draws the moves
+    # without listing them (millions, on a large set)
+    objects, total = sorted(successes), len(successes) * len(situations)
+    for p in range(total) if total <= SAMPLES // 2 else rng.sample(range(total), SAMPLES // 2):
+        facts, statics = situations[p % len(situations)]
+        out.append(("moved", objects[p // len(situations)], facts, statics))
+    others = sorted(swapped)
+    for position, args, (facts, statics) in (
+        others if len(others) <= SAMPLES // 2 else rng.sample(others, SAMPLES // 2)
+    ):
+        out.append((f"swapped{position}_", args, facts, statics))
+    name = state.schema.name
+    return [
+        Example(
+            f"{kind}{index}", 0, f"{name}({','.join(args)})" if args else name, list(facts), list(statics)
+        )
+        for index, (kind, args, facts, statics) in enumerate(out)
+    ]
+
+
+def observed_situations(examples: Sequence[Example]) -> list[tuple]:
+    """The distinct (state, statics) of the examples, sorted."""
+    return sorted({(tuple(e.state), tuple(e.statics)) for e in examples})
+
+
+MOVED = -1  # the kind of a moved sample; a swapped one's kind is the position swapped
+
+
+def _kind(sample_id: str) -> int:
+    return MOVED if sample_id.startswith("moved") else int(sample_id.removeprefix("swapped").split("_")[0])
+
+
+def _seen_constants(examples: Sequence[Example], state: SchemaState) -> list[set[str]]:
+    columns: list[set[str]] = [set() for _ in range(state.schema.arity)]
+    for i in state.members:
+        for position, arg in enumerate(parse_atom(examples[i].action).args):
+            columns[position].add(str(arg))
+    return columns
+
+
+def candidates(state: SchemaState, chosen: list[Candidate], adds: set[Term]) -> list[Unit]:
+    """One literal over the action's arguments, not yet chosen. Left out: argument relations (`O != R`),
+    which depend on the grounding alone and which a collector's near misses test directly; and "what the
+    action adds must not hold yet", since successes where it already held would be actions that change
+    nothing, which an expert does not take whether or not they can run."""
+    bodies = {c.body for c in chosen}
+    return sorted(
+        u
+        for u in state.units
+        if len(u.literals) == 1
+        and not u.existentials
+        and not u.literals[0].is_comparison
+        and not (not u.literals[0].negated and u.literals[0].fluent in adds)
+        and (u,) not in bodies
+    )
+
+
+def _evidence(unit: Unit, state: SchemaState, positives: np.ndarray, examples: Sequence[Example], varying):
+    """(k, m, fixed, positions): the independent witnesses among the successes, those in which the literal
+    held, whether its facts were fixed (the same in every observed state), and the argument positions it
+    names.
+
+    Successes over the same objects are one witness where the literal's fact cannot differ between them:
+    a static, or a fluent that was the same in every observed state (a fridge that is always plugged in).
+    A fluent seen to change makes every success over it a witness of its own."""
+    blocked = state.units[unit].covers & positives
+    literal = unit.literals[0]
+    positions = [i for i, v in enumerate(state.variables) if v in literal.variables]
+
+    def key(i: int) -> tuple:
+        args = parse_atom(examples[i].action).args
+        objects = tuple(str(args[p]) for p in positions)
+        fluent = literal.fluent
+        if fluent is None:
+            return objects
+        ground = substitute(fluent, dict(zip(state.variables, (str(a) for a in args), strict=True)))
+        return (objects, i) if str(ground) in varying else objects
+
+    seen = {key(int(i)) for i in np.flatnonzero(positives)}
+    refuted = {key(int(i)) for i in np.flatnonzero(blocked)}
+    fixed = all(not (len(k) == 2 and isinstance(k[1], int)) for k in seen) if positions else False
+    return len(seen), len(seen - refuted), fixed, positions
+
+
+def _rate(blocks: np.ndarray, admits: tuple[np.ndarray, np.ndarray], within: np.ndarray) -> float:
+    """q: how often the literal holds among the sampled groundings that test it and that the rules admit,
+    shrunk towards how often it holds among those the static constraints admit. A swapped object is
+    seldom held or at hand, so fluent constraints can block nearly every swap; the statics' rate is then
+    the measure of how common the literal is among objects of the right kinds."""
+    admitted, by_statics = admits
+    typed = within & by_statics
+    overall = (int((typed & ~blocks).sum()) + 1) / (int(typed.sum()) + 2)
+    base = within & admitted
+    return (int((base & ~blocks).sum()) + SHRINK * overall) / (int(base.sum()) + SHRINK)
+
+
+def _testing(kinds: np.ndarray, fixed: bool, positions: list[int]) -> np.ndarray:
+    """The samples that test a literal: swaps of the objects it names, and moves unless it never changed."""
+    within = np.isin(kinds, positions)
+    return within | (kinds == MOVED) if not fixed else within
+
+
+def _varying(examples: Sequence[Example]) -> set[str]:
+    """The fluents true in some observed states and false in others."""
+    states = [set(e.state) for e in examples]
+    every = set.intersection(*states) if states else set()
+    return set().union(*states) - every if states else set()
+
+
+def with_evidence(
+    choice: dict[Schema, list[Candidate]],
+    states: dict[Schema, SchemaState],
+    examples: Sequence[Example],
+    effects: dict[Schema, list[tuple[EffectCandidate, EffectStats]]],
+    seed: int,
+) -> dict[Schema, list[Candidate]]:
+    """Each schema's constraints with the literals the Bayes factor keeps added (marked `evidence`)."""
+    rng = random.Random(seed)
+    situations = observed_situations(examples)
+    drawn = {s: samples(examples, st, rng, situations) for s, st in states.items()}
+    drawn = {s: d for s, d in drawn.items() if d}
+    if not drawn:
+        return choice
+    pool = [e for d in drawn.values() for e in d]
+    jobs: list[tuple[Schema, Unit | None, Candidate]] = []
+    for s in drawn:
+        jobs += [(s, None, c) for c in choice.get(s, [])]
+        adds = {e.fluent for e, _ in effects.get(s, []) if e.kind == asp.ADD}
+        jobs += [(s, u, states[s].units[u]) for u in candidates(states[s], choice.get(s, []), adds)]
+    covers = coverage([c.record(states[s].action) for s, _, c in jobs], scoring.ExampleSet(pool))
+    offsets, start = {}, 0
+    for s, d in drawn.items():
+        offsets[s] = (start, start + len(d))
+        start += len(d)
+    admitted = {s: np.ones(len(d), dtype=bool) for s, d in drawn.items()}
+    by_statics = {s: np.ones(len(d), dtype=bool) for s, d in drawn.items()}
+    sampled: dict[Schema, dict[Unit, np.ndarray]] = {s: {} for s in drawn}
+    for (s, unit, candidate), cover in zip(jobs, covers, strict=True):
+        low, high = offsets[s]
+        if unit is None:
+            admitted[s] &= ~cover[low:high]
+            if not _names_fluent(candidate):
+                by_statics[s] &= ~cover[low:high]
+        else:
+            sampled[s][unit] = cover[low:high]
+    out = dict(choice)
+    varying = _varying(examples)
+    for s in drawn:
+        kinds = np.array([_kind(e.id) for e in drawn[s]], dtype=int)
+        deleted = {e.fluent for e, stats in effects.get(s, []) if e.kind == asp.DELETE and stats.support > 1}
+        admits = (admitted[s], by_statics[s])
+        out[s] = _add(
+            list(choice.get(s, [])), states[s], sampled[s], admits, examples, varying, kinds, deleted
+        )
+    return out
+
+
+def _uncontrasted(unit: Unit, blocks: np.ndarray, count: tuple, kinds: np.ndarray) -> bool:
+    """A relation between the action's objects that held in every success and in every grounding the
+    problem offers: the data cannot say it is irrelevant, and where there is only one satellite, an
+    instrument on board it is a coincidence of this problem only if the relation is no precondition.
+    The safe choice keeps it, so the rules carry to problems with more objects."""
+    literal = unit.literals[0]
+    if literal.fluent is not None or not literal.negated or _is_type(unit):
+        return False
+    k, m, fixed, positions = count
+    return m == k and not (blocks & _testing(kinds, fixed, positions)).any()
+
+
+def _names_fluent(candidate: Candidate) -> bool:
+    return any(literal.fluent is not None for unit in candidate.body for literal in unit.literals)
+
+
+def _add(
+    chosen: list[Candidate],
+    state: SchemaState,
+    sampled: dict[Unit, np.ndarray],
+    admits: tuple[np.ndarray, np.ndarray],
+    examples: Sequence[Example],
+    varying: set[str],
+    kinds: np.ndarray,
+    deleted: set[Term],
+) -> list[Candidate]:
+    """Add the unit of the highest posterior log odds while it is positive; re-estimate q after each."""
+    admitted, by_statics = admits
+    labels = np.array([bool(e.label) for e in examples])
+    positives = mask(state.members, len(examples)) & labels
+    if not positives.any():
+        return chosen
+    counts = {u: _evidence(u, state, positives, examples, varying) for u in sampled}
+    missing = expected_missing(state, chosen)
+    # unary statics are argument types, which with_typing already weighs: they do not dilute the prior
+    relations = sum(1 for u in sampled if not _is_type(u))
+    priors = {u: prior(u, relations, missing, deleted) for u in sampled}
+    odds = {u: math.log(p / (1 - p)) for u, p in priors.items()}
+    for unit in sorted(u for u in sampled if _uncontrasted(u, sampled[u], counts[u], kinds)):
+        chosen.append(Candidate(state.units[unit].body, state.units[unit].covers, evidence=True))
+        blocks = sampled.pop(unit)
+        admitted, by_statics = admitted & ~blocks, by_statics & ~blocks
+    while True:
+        best, best_score = None, 0.0
+        for unit, blocks in sampled.items():
+            k, m, fixed, positions = counts[unit]
+            if m * 2 <= k:
+                continue
+            q = _rate(blocks, (admitted, by_statics), _testing(kinds, fixed, positions))
+            score = odds[unit] + log_factor(k, m, q)
+            if score > best_score + 1e-9:
+                best, best_score = unit, score
+        if best is None:
+            return chosen
+        full = state.units[best]
+        chosen.append(Candidate(full.body, full.covers, evidence=True))
+        blocks = sampled.pop(best)
+        admitted = admitted & ~blocks
+        if _is_static(best):
+            by_statics = by_statics & ~blocks
