@@ -18,6 +18,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 from nesyc_cli import asp
+from nesyc_cli.agent import vary
 from nesyc_cli.agent.metrics import goal_conditions, step_match
 from nesyc_cli.agent.search import Priors, Search, Senses, revealed
 from nesyc_cli.envs import load_templates
@@ -26,7 +27,7 @@ from nesyc_cli.formats.records import Episode, Example, Step
 from nesyc_cli.induction import InductionConfig, induce, render
 from nesyc_cli.induction.llm_generator import check_prompt, model_generator
 from nesyc_cli.logic.rules import comment_fields
-from nesyc_cli.logic.terms import named_constants
+from nesyc_cli.logic.terms import named_constants, parse_atom
 from nesyc_cli.planning import planner
 from nesyc_cli.templates import TemplateSet
 from nesyc_cli.vocabulary import Generator, HypothesisPrompt, Method, Parser, choose
@@ -35,6 +36,7 @@ _NEW_TASK = re.compile(r"\s*Your (?:new )?task is to:?\s*(.+?[.!?])(?=\s|$)", re
 
 
 ASSUMPTION_ROUNDS = 4  # places given up (the thing not seen there) before planning falls back to search
+ENDING_GOALS = 3  # plans tried to end one suspect fluent of an action that keeps failing
 STALE_TRIES_PER_TRY = 3  # constraints that explain no failure of this episode tried per weak one
 
 # verbosity levels of what the agent says: a line per episode; every plan, action and refinement
@@ -249,6 +251,7 @@ class EpisodeState:
     experiments: int = 0
     searches: int = 0
     search: Search | None = None  # partial observability: the places searched, the things lost
+    varied: set[tuple[str, str]] = field(default_factory=set)  # (failing action, fluent ended for it)
     note: str = ""
 
     @property
@@ -397,6 +400,8 @@ class Agent:
                 isolate=True,
             )
         episode.replans += 1
+        if result.found and self.learns:
+            result = self._vary(episode, result.actions, tabu) or result
         if not result.found and self.learns:
             failures = [m for m in episode.memory if not m.label]
             result = self._explore(episode.state, episode.statics, episode.goal, tabu, failures) or result
@@ -428,16 +433,26 @@ class Agent:
 
     def _plan_assuming(self, episode: EpisodeState, tabu: set[str]) -> planner.PlanResult | None:
         """A plan under the first assumption about where the lost goal things are that admits one, cut
-        before its first action on a lost thing: only what is seen may be acted on. A plan that starts
-        with such an action where the thing is assumed means the agent cannot see it there: it tries to
-        uncover the place, else gives it up for now and tries the next assumption. One that starts
-        with it elsewhere (the rules let the agent act from afar) is replaced by a plan to go there."""
+        before its first action on a lost thing: only what is seen may be acted on. Standing at a place
+        where a thing is assumed, the agent cannot see it there: it tries to uncover the place first
+        (whatever the plan would do next), else gives it up for now and tries the next assumption. A
+        plan that starts with an action on the thing from afar (the rules allow it) is replaced by a
+        plan to go where it is assumed."""
         search = episode.search
         assert search is not None
         program = _without(self.rules, tabu)
         for _ in range(ASSUMPTION_ROUNDS):
             lost = set(search.lost(episode.goal, episode.state, episode.statics))
             for assumption in search.assumptions(episode.goal, episode.state, episode.statics):
+                here = search.places_here(assumption.places, episode.state)
+                if here:
+                    # standing where it assumes a lost thing and not seeing it: look inside, or give up
+                    uncover = self._uncover(episode, here, tabu)
+                    if uncover is not None:
+                        self.say(STEPS, f"  cannot see in here; uncovering it: {uncover}")
+                        return planner.PlanResult([uncover], 1, 0.0)
+                    search.give_up(assumption.at(here))
+                    break
                 result = planner.plan(
                     program,
                     episode.state | assumption.fluents,
@@ -451,20 +466,13 @@ class Agent:
                 if not result.found or not result.actions:
                     continue  # no plan, or the assumption alone meets the goal: nothing to go and see
                 blind = next((i for i, a in enumerate(result.actions) if named_constants([a]) & lost), None)
-                if blind == 0 and not search.at_any(assumption.places, episode.state):
+                if blind == 0:
                     # the rules let it act on the thing from afar: go where it is assumed, and look
                     there = self._plan_to(episode, tabu, search.goals_at(assumption.places, episode.state))
                     if there is not None:
                         self.say(STEPS, f"  searching, assuming {assumption.text}")
                         return there
                     blind = 1  # nowhere to go: test the rules that allow it
-                if blind == 0:
-                    uncover = self._uncover(episode, assumption.places, tabu)
-                    if uncover is not None:
-                        self.say(STEPS, f"  cannot see in there; uncovering it: {uncover}")
-                        return planner.PlanResult([uncover], 1, 0.0)
-                    search.give_up(assumption)
-                    break
                 self.say(STEPS, f"  searching, assuming {assumption.text}")
                 result.actions = result.actions[:blind]
                 return result
@@ -521,6 +529,57 @@ class Agent:
                 self.say(STEPS, f"  searching: {' '.join(goal)}")
                 return result
         return None
+
+    def _vary(self, episode: EpisodeState, actions: list[str], tabu: set[str]) -> planner.PlanResult | None:
+        """A plan that ends a suspect fluent of an action of `actions` that keeps failing (see
+        `agent/vary.py`), each suspect once an episode; None when there is none left to try."""
+        for action, shared in vary.stubborn(actions, episode.memory):
+            # the failing action waits until the suspect is ended: it is no step of the plan that ends it
+            never = asp.load_rules(f":- action({action},T).", "<varying>")
+            program = asp.Program(_without(self.rules, tabu).rules + never.rules)
+            for fluent in vary.suspects(action, shared, self.rules, episode.goal):
+                if (action, fluent) in episode.varied or fluent not in episode.state:
+                    continue
+                episode.varied.add((action, fluent))
+                for goal in self._ending_goals(episode, fluent, parse_atom(action).name):
+                    result = planner.plan(
+                        program,
+                        episode.state,
+                        episode.statics,
+                        goal,
+                        self.config.max_horizon,
+                        self.config.plan_timeout,
+                    )
+                    if result.found and result.actions:
+                        self.say(STEPS, f"  {action} keeps failing; ending {fluent} before trying it again")
+                        return result
+        return None
+
+    def _ending_goals(self, episode: EpisodeState, fluent: str, skip: str) -> list[list[str]]:
+        """The effects of actions that, the rules say, end `fluent` here: goals that get it ended. When
+        no rule ends it, the effects of actions (of other kinds than `skip`) on its objects."""
+        slots, types = self.templates.action_slots(), self._slot_types()
+        kinds: dict[str, set[str]] = {}
+        for fact in episode.statics:
+            name, _, rest = fact.partition("(")
+            if rest and "," not in rest:
+                kinds.setdefault(rest.rstrip(")"), set()).add(name)
+        known = sorted(named_constants(episode.state | episode.statics))
+
+        def fill(name: str, arity: int, position: int) -> list[str]:
+            names = slots.get((name, arity), ())
+            need = types.get(names[position], set()) if position < len(names) else set()
+            return [c for c in known if need <= kinds.get(c, set())]
+
+        goals: list[list[str]] = []
+        enders = vary.enders(fluent, self.rules, fill)
+        tries = enders or vary.touching(fluent, slots, fill, skip)
+        for ender in tries:
+            _admitted, after = _predict(self.rules, episode.state, episode.statics, ender)
+            adds = sorted(after - episode.state)
+            if (fluent not in after or not enders) and adds and adds not in goals:
+                goals.append(adds)
+        return goals[:ENDING_GOALS]
 
     def act(self, env, episode: EpisodeState) -> Transition:
         """Φ_exe: execute the plan's next action; Φ_err: read its affordance and the next state."""
