@@ -389,16 +389,7 @@ class Agent:
         if lost:
             result = self._plan_assuming(episode, tabu) or self._plan_search(episode, tabu)
         else:
-            result = planner.plan(
-                _without(self.rules, tabu),
-                episode.state,
-                episode.statics,
-                episode.goal,
-                self.config.max_horizon,
-                self.config.plan_timeout,
-                timeout_option="--plan-timeout",
-                isolate=True,
-            )
+            result = self._plan(_without(self.rules, tabu), episode.state, episode.statics, episode.goal)
         episode.replans += 1
         if result.found and self.learns:
             result = self._vary(episode, result.actions, tabu) or result
@@ -453,15 +444,11 @@ class Agent:
                         return planner.PlanResult([uncover], 1, 0.0)
                     search.give_up(assumption.at(here))
                     break
-                result = planner.plan(
+                result = self._plan(
                     program,
                     episode.state | assumption.fluents,
                     episode.statics | assumption.statics,
                     episode.goal,
-                    self.config.max_horizon,
-                    self.config.plan_timeout,
-                    timeout_option="--plan-timeout",
-                    isolate=True,
                 )
                 if not result.found or not result.actions:
                     continue  # no plan, or the assumption alone meets the goal: nothing to go and see
@@ -509,22 +496,27 @@ class Agent:
             return found
         return planner.PlanResult([], 0, 0.0, planner.UNREACHABLE, "no unsearched place is reachable")
 
+    def _plan(self, program: asp.Program, state, statics, goal) -> planner.PlanResult:
+        """The planner under the run's horizon and time limit, in a child process: a grounding that
+        outputs nothing is then a timeout of this plan, not the end of the run."""
+        return planner.plan(
+            program,
+            state,
+            statics,
+            goal,
+            self.config.max_horizon,
+            self.config.plan_timeout,
+            timeout_option="--plan-timeout",
+            isolate=True,
+        )
+
     def _plan_to(
         self, episode: EpisodeState, tabu: set[str], goals: list[list[str]]
     ) -> planner.PlanResult | None:
         """A plan to the first of these goals (places to look at) that the rules reach."""
         program = _without(self.rules, tabu)
         for goal in goals:
-            result = planner.plan(
-                program,
-                episode.state,
-                episode.statics,
-                goal,
-                self.config.max_horizon,
-                self.config.plan_timeout,
-                timeout_option="--plan-timeout",
-                isolate=True,
-            )
+            result = self._plan(program, episode.state, episode.statics, goal)
             if result.found and result.actions:
                 self.say(STEPS, f"  searching: {' '.join(goal)}")
                 return result
@@ -542,14 +534,7 @@ class Agent:
                     continue
                 episode.varied.add((action, fluent))
                 for goal in self._ending_goals(episode, fluent, parse_atom(action).name):
-                    result = planner.plan(
-                        program,
-                        episode.state,
-                        episode.statics,
-                        goal,
-                        self.config.max_horizon,
-                        self.config.plan_timeout,
-                    )
+                    result = self._plan(program, episode.state, episode.statics, goal)
                     if result.found and result.actions:
                         self.say(STEPS, f"  {action} keeps failing; ending {fluent} before trying it again")
                         return result
@@ -726,16 +711,7 @@ class Agent:
         stale = [r for r in ranked if r not in weak and not _explains(r, failures)]
         for rule in weak + stale[: STALE_TRIES_PER_TRY * self.config.explore_tries]:
             relaxed = _without(asp.Program([r for r in self.rules.rules if r is not rule]), tabu)
-            result = planner.plan(
-                relaxed,
-                state,
-                statics,
-                goal,
-                self.config.max_horizon,
-                self.config.plan_timeout,
-                timeout_option="--plan-timeout",
-                isolate=True,
-            )
+            result = self._plan(relaxed, state, statics, goal)
             if result.found:
                 self.say(STEPS, f"  exploring without: {rule.text}")
                 return result
