@@ -66,8 +66,7 @@ def _is_static(unit: Unit) -> bool:
 
 
 def _is_type(unit: Unit) -> bool:
-    literal = unit.literals[0]
-    return literal.fluent is None and len(literal.atom.args) == 1
+    return _is_static(unit) and len(unit.literals[0].atom.args) == 1
 
 
 def expected_missing(state: SchemaState, chosen: list[Candidate]) -> float:
@@ -270,8 +269,7 @@ def _uncontrasted(unit: Unit, blocks: np.ndarray, count: tuple, kinds: np.ndarra
     problem offers: the data cannot say it is irrelevant, and where there is only one satellite, an
     instrument on board it is a coincidence of this problem only if the relation is no precondition.
     The safe choice keeps it, so the rules carry to problems with more objects."""
-    literal = unit.literals[0]
-    if literal.fluent is not None or not literal.negated or _is_type(unit):
+    if not _is_static(unit) or not unit.literals[0].negated or _is_type(unit):
         return False
     k, m, fixed, positions = count
     return m == k and not (blocks & _testing(kinds, fixed, positions)).any()
