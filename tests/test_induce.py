@@ -1,6 +1,6 @@
 import json
 
-from nesyc_cli import asp
+from nesyc_cli import asp, scoring
 from nesyc_cli.cli import app
 from nesyc_cli.formats.records import Example, read_examples
 from nesyc_cli.induction import InductionConfig, induce, render
@@ -235,3 +235,45 @@ def test_trust_labels_keeps_every_example(runner, tmp_path):
     assert "set_aside" not in kept.stdout
     assert "set_aside=1" in aside.stdout
     assert "set aside 1 examples whose next state contradicts their label: b3" in aside.stderr
+
+
+def _loads(kinds_allowed=("truck", "van")):
+    """load(C,V): fragile cargo rides only on a truck or a van, other cargo on anything; every vehicle
+    kind has members of both sizes, so no size stands in for the kind."""
+    vehicles = {f"{kind}_{i}": kind for kind in ("truck", "van", "boat", "cart") for i in (1, 2)}
+    out = []
+    for c in range(6):
+        cargo, fragile = f"crate_{c}", c < 3
+        for n, (vehicle, kind) in enumerate(sorted(vehicles.items())):
+            size = "big" if (n + c) % 2 else "small"
+            statics = [f"cargo({cargo})", f"vehicle({vehicle})", f"{kind}({vehicle})", f"{size}({vehicle})"]
+            statics += [f"fragile({cargo})"] if fragile else [f"sturdy({cargo})"]
+            label = int(not fragile or kind in kinds_allowed)
+            state = [f"at({cargo},dock)", f"at({vehicle},dock)"]
+            out.append(Example(f"l{c}_{n}", label, f"load({cargo},{vehicle})", state, sorted(statics)))
+    return out
+
+
+TYPES = {":- action(load(C,V),T), not cargo(C).", ":- action(load(C,V),T), not vehicle(V)."}
+
+
+def test_a_type_of_one_argument_and_two_types_the_other_is_not():
+    """No literal or pair separates the failures but one per excluded kind (`fragile(C), boat(V)`, ...):
+    the learner writes the conjunction of three, a type of the cargo and the two kinds the vehicle is
+    not, which also forbids a kind of vehicle it has never seen."""
+    result = induce(_loads(), InductionConfig())
+    texts = {r.text for r in result.rules if r.kind == "precondition"}
+    assert texts == TYPES | {":- action(load(C,V),T), fragile(C), not truck(V), not van(V)."}
+    assert result.summary["tpr"] == 1.0 and result.summary["fpr"] == 0.0
+    plane = Example(
+        "p", 0, "load(crate_0,plane_1)", [], ["cargo(crate_0)", "fragile(crate_0)", "vehicle(plane_1)"]
+    )
+    program = asp.Program([r.record for r in result.rules])
+    assert not scoring.evaluate(program, scoring.ExampleSet([plane]))[0].admitted
+
+
+def test_no_triple_where_a_pair_explains_the_failures():
+    """Fragile cargo only on trucks: `fragile(C), not truck(V)` says it, and no third literal is added."""
+    result = induce(_loads(("truck",)), InductionConfig())
+    texts = {r.text for r in result.rules if r.kind == "precondition"}
+    assert texts == TYPES | {":- action(load(C,V),T), fragile(C), not truck(V)."}

@@ -9,9 +9,11 @@ that action's examples, so each action schema is searched on its own.
 from __future__ import annotations
 
 import math
+from collections import defaultdict
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from functools import lru_cache
+from itertools import combinations
 
 import numpy as np
 from threadpoolctl import ThreadpoolController
@@ -70,7 +72,7 @@ class SearchSettings:
     min_purity: float = 0.75
     significance: float = 0.05
     tests: dict = field(default_factory=dict)  # candidates of each kind in the pool, set per search
-    max_units: int = 2
+    max_units: int = 3
     max_pair_pool: int = 400
 
 
@@ -97,9 +99,13 @@ def _select(units, objective, members, settings, start) -> list[Candidate]:
     failing = (rows & ~labels[columns]).any(axis=1)
     pool = [u for u, keep in zip(units, failing, strict=True) if keep]
     rows = rows[failing]
+    singles, single_rows = pool, rows
     if settings.max_units > 1:
         pairs, pair_rows = _conjunctions(pool, rows, labels[columns], settings.max_pair_pool)
         pool, rows = pool + pairs, np.concatenate([rows, pair_rows])
+    if settings.max_units > 2:
+        triples, triple_rows = _exclusions(singles, single_rows, labels[columns], settings)
+        pool, rows = pool + triples, np.concatenate([rows, triple_rows])
     kinds = [_kind(c) for c in pool]
     settings = replace(settings, tests={k: kinds.count(k) for k in set(kinds)})
     matrix = _Matrix(pool, rows, kinds, objective, columns)
@@ -139,7 +145,7 @@ class _Matrix:
         self.value = objective.value[columns]
         self.memory_failures = (objective.memory & ~objective.labels)[columns]
         self.columns = columns
-        self.conjunction = np.array([len(c.body) > 1 for c in pool], dtype=int)
+        self.conjunction = np.array([len(c.body) - 1 for c in pool], dtype=int)
         self.failures = (rows & ~self.labels).sum(axis=1)
         self.dense = rows.astype(float)  # for matrix products; counts of 0/1 entries are exact in floats
         self._tails: dict[int, tuple] = {}
@@ -268,7 +274,10 @@ def _needs_both(
 
 def _kind(candidate: Candidate) -> str:
     """fluent: one fluent literal over the action's own arguments; static: one static literal; global: one
-    fluent without arguments (`hand_empty`), which says nothing about the action's objects; else complex."""
+    fluent without arguments (`hand_empty`), which says nothing about the action's objects; exclusion: a
+    type of one argument and types another is not (`_exclusions`), a family of its own; else complex."""
+    if len(candidate.body) > 2:
+        return "exclusion"
     unit = candidate.body[0]
     if len(candidate.body) == 1 and unit.size == 1 and not unit.existentials:
         if not unit.literals:  # a rule from outside that forbids the action outright
@@ -357,6 +366,61 @@ def _conjunctions(
         for a, b, cover in zip(a_rows, b_rows, both, strict=True)
     ]
     return pairs, rows[a_rows] & rows[b_rows]
+
+
+def _unary_static(candidate: Candidate) -> tuple[str, bool] | None:
+    """(V, negated) for a single static literal over one argument variable, such as `not peg(B)`."""
+    unit = candidate.body[0]
+    if len(candidate.body) > 1 or unit.size > 1 or unit.existentials or len(unit.literals) != 1:
+        return None
+    literal = unit.literals[0]
+    if literal.is_comparison or literal.fluent is not None or len(literal.atom.args) != 1:
+        return None
+    (variable,) = literal.variables or {""}
+    return (variable, literal.negated) if variable else None
+
+
+def _exclusions(
+    pool: list[Candidate], rows: np.ndarray, labels: np.ndarray, settings: SearchSettings
+) -> tuple[list[Candidate], np.ndarray]:
+    """Triples `p(V), not q(W), not r(W)`: a type of one argument and two types that another argument is
+    not ("a piece goes onto a peg or a piece": the rule forbids what is neither). Only triples that
+    block enough failures, purely enough, and fewer successes than each pair of their literals: every
+    literal must be needed. Their parts are those three pairs, which `_needs_both` tests."""
+    typed: dict[tuple[str, bool], list[int]] = defaultdict(list)
+    for index, candidate in enumerate(pool):
+        if (key := _unary_static(candidate)) is not None:
+            typed[key].append(index)
+    covers = np.stack([c.covers for c in pool]) if pool else np.zeros((0, 0), dtype=bool)
+    found: list[tuple[int, int, int]] = []
+    for (variable, negated), excluded in sorted(typed.items()):
+        if not negated:
+            continue
+        types = [i for (v, neg), idx in sorted(typed.items()) if v != variable and not neg for i in idx]
+        if not types:
+            continue
+        type_rows = rows[types]
+        for a, b in combinations(excluded, 2):
+            neither = rows[a] & rows[b]
+            if not (neither & ~labels).any():
+                continue
+            both = type_rows & neither
+            hits, admitted = (both & ~labels).sum(axis=1), (both & labels).sum(axis=1)
+            fewer = np.minimum.reduce(
+                [(type_rows & rows[a] & labels).sum(axis=1), (type_rows & rows[b] & labels).sum(axis=1)]
+            )
+            fewer = np.minimum(fewer, int((neither & labels).sum()))
+            keep = (hits >= settings.min_support + 2) & (hits >= settings.min_purity * (hits + admitted))
+            found += [(types[k], a, b) for k in np.flatnonzero(keep & (admitted < fewer))]
+    triples = []
+    for k, a, b in found:
+        parts = tuple(
+            Candidate(pool[x].body + pool[y].body, covers[x] & covers[y]) for x, y in ((k, a), (k, b), (a, b))
+        )
+        body = pool[k].body + tuple(sorted(pool[a].body + pool[b].body))
+        triples.append(Candidate(body, parts[0].covers & covers[b], parts=parts))
+    out_rows = np.stack([rows[k] & rows[a] & rows[b] for k, a, b in found]) if found else rows[:0]
+    return triples, out_rows
 
 
 def _prune(chosen: list[Candidate], matrix: _Matrix) -> list[Candidate]:
