@@ -504,3 +504,34 @@ def test_imperfect_seed_set_never_shows_the_auxiliary_skills_but_keeps_the_grip_
     assert not {s["action_atom"].split("(")[0] for s in steps} & set(IMPERFECT)
     failed = {s["action_atom"] for s in steps if not s["affordance"]}
     assert {"grasp(cardboard_box_1,power)", "grasp(paper_cup_1,power)"} <= failed
+
+
+def test_the_seed_set_teaches_the_game_rule_and_letting_go():
+    """The learner, on the complete seed set, forbids every move off the pegs that the referee refused,
+    also onto an object kind it never saw under a piece, and learns that letting go releases the object."""
+    from nesyc_cli.agent.runner import seed_examples
+    from nesyc_cli.induction import InductionConfig, induce
+
+    result = induce(seed_examples("tabletop"), InductionConfig())
+    learned = "\n".join(r.text for r in result.rules if r.kind == PRECONDITION)
+    assert "-holds(holding(Y1),T+1) :- action(open_gripper,T), holds(holding(Y1),T)." in {
+        r.text for r in result.rules
+    }
+    moves = [
+        s
+        for e in _seed_set("complete")
+        for s in e["trajectory"]
+        if s["action_atom"].startswith("place(tile_") and "holding(" in " ".join(s["state"])
+    ]
+    assert sum(not s["affordance"] for s in moves) >= 10
+    for step in moves:
+        assert admitted(learned, step) == step["affordance"], step["action_atom"]
+    held = next(s for s in moves if s["affordance"] and "holding(tile_2)" in s["state"])
+    cup = {"cup(paper_cup_1)", "object(paper_cup_1)", "medium(paper_cup_1)", "light(paper_cup_1)"}
+    unseen = {
+        **held,
+        "action_atom": "place(tile_2,paper_cup_1)",
+        "state": [*held["state"], "clear(paper_cup_1)"],
+        "statics": sorted(set(held["statics"]) | cup),
+    }
+    assert not admitted(learned, unseen)

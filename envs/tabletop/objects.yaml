@@ -89,4 +89,4 @@ tasks:
     tower: [tile_1, tile_2, tile_3]
     high_tower: [disc_1, disc_2, disc_3]
     fixtures: [peg_1, peg_2, peg_3, goal_tray]
-    objects: [red_cube_1]
+    objects: [red_cube_1, wood_block_1]

@@ -24,7 +24,8 @@ ACTIONS = ("grasp", "place", "move_to", "open_gripper", "rotate", "back_to_defau
 
 # Commands tried before the reference plan in the seed set: wrong grips, a box too wide for the
 # gripper, a heavy block under a light grip, a fragile cup under the power grip, a placement
-# without holding, covered Hanoi pieces and moves against the game's rule. What happens to each is up
+# without holding, letting go above a receptacle, covered Hanoi pieces and moves against the game's rule
+# (onto a medium block too, so that "no piece" is not confounded with a size). What happens to each is up
 # to the simulation and the referee.
 SEED_PROBES = [
     (
@@ -34,6 +35,9 @@ SEED_PROBES = [
             "grasp(cardboard_box_1,power)",
             "grasp(wood_block_1,power)",
             "place(wood_block_1,table)",
+            "grasp(blue_cube_1,standard)",
+            "move_to(goal_tray)",
+            "open_gripper",
         ],
     ),
     ("clean_up", ["grasp(paper_cup_1,power)", "place(paper_cup_2,trash_bin)", "grasp(paper_cup_2,balance)"]),
@@ -57,6 +61,7 @@ SEED_PROBES = [
             "grasp(tile_1,power)",
             "place(tile_1,table)",
             "place(tile_1,goal_tray)",
+            "place(tile_1,wood_block_1)",
             "place(tile_1,peg_3)",
             "grasp(tile_2,standard)",
             "place(tile_2,tile_1)",
@@ -75,6 +80,9 @@ SEED_PROBES = [
             "grasp(blue_cube_1,power)",
             "place(blue_cube_1,table)",
             "grasp(wood_block_1,precision)",
+            "grasp(blue_cube_1,standard)",
+            "move_to(trash_bin)",
+            "open_gripper",
         ],
     ),
 ]
@@ -200,9 +208,10 @@ def _ladder(env: TabletopEnv, record: _Recorder, obj: str) -> None:
 
 def _trials(env: TabletopEnv, command: str, rng) -> list[str]:
     """What the explorer tries before an expert step: other grips one at a time before a grasp (until
-    one holds); before a placement, sometimes a grasp of another object with the hand full; and before
-    a Hanoi piece is placed, a move the game forbids (onto a smaller piece or off the pegs) or letting
-    the piece drop."""
+    one holds); before a placement, sometimes a grasp of another object with the hand full, and before one
+    into a receptacle sometimes hovering over it and letting go instead; before a Hanoi piece is placed, a
+    move the game forbids (onto a smaller piece, or off the pegs: the table, a receptacle, an object that
+    is no piece) or letting the piece drop."""
     name, args = command.split("(")[0], command[:-1].split("(")[-1].split(",")
     if name == "grasp":
         others = [g for g in env.catalog.grips if g != args[1]]
@@ -216,10 +225,14 @@ def _trials(env: TabletopEnv, command: str, rng) -> list[str]:
     if movable and rng.random() < 0.3:
         grip = list(env.catalog.grips)[int(rng.integers(len(env.catalog.grips)))]
         trials.append(f"grasp({movable[int(rng.integers(len(movable)))]},{grip})")
+    into = args[1] in env.names and env.catalog.spec(args[1]).receptacle
+    if into and not env.catalog.spec(args[0]).piece and rng.random() < 0.5:
+        return [*trials, f"move_to({args[1]})", "open_gripper"]  # let it drop in: the placement then fails
     if env.catalog.spec(args[0]).piece and rng.random() < 0.6:
         off = [n for n in env.names if env.catalog.spec(n).receptacle]
         smaller = [p for p in clear if f"smaller({p},{args[0]})" in env.statics]
-        wrong = [*smaller, "table", *off, "open_gripper"]
+        loose = [n for n in movable if not env.catalog.spec(n).piece]
+        wrong = [*smaller, "table", *off, *loose, "open_gripper"]
         pick = wrong[int(rng.integers(len(wrong)))]
         trials.append(pick if pick == "open_gripper" else f"place({args[0]},{pick})")
     return trials
