@@ -11,6 +11,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
+from nesyc_cli.bench.charts import bar_chart, markdown_table, pyplot, save_figure
 from nesyc_cli.bench.rule_quality import CATEGORIES, default_params, quality_cell, save
 from nesyc_cli.bench.sweep import Cell, Executor, SweepStats, run_sweep
 
@@ -79,15 +80,17 @@ def run_rule_quality(
 
 
 def rule_quality_markdown(rows: list[dict]) -> str:
-    head = "| Env | Generator | Step | TP | FP | TN | FN | Prec | Rec | F1 | Spec | Acc | HI | rule F1 | SR | GC |"
-    out = [head, "|" + "---|" * (head.count("|") - 1)]
-    for r in rows:
-        h, run = r["held_out"], r["run"]
-        out.append(
-            f"| {r['env']} | {r['generator']} | {r['step']} | {h['tp']} | {h['fp']} | {h['tn']} | {h['fn']} | "
-            f"{h['precision']} | {h['recall']} | {h['f1']} | {h['specificity']} | {h['accuracy']} | "
-            f"{h['hi']:.3f} | {100 * r['f1']['f1']:.1f} | {run.get('sr', '-')} | {run.get('gc', '-')} |"
-        )
+    header = "Env Generator Step TP FP TN FN Prec Rec F1 Spec Acc HI".split() + ["rule F1", "SR", "GC"]
+    held = ("tp", "fp", "tn", "fn", "precision", "recall", "f1", "specificity", "accuracy")
+    out = markdown_table(
+        header,
+        (
+            [r["env"], r["generator"], r["step"], *(r["held_out"][k] for k in held)]
+            + [f"{r['held_out']['hi']:.3f}", f"{100 * r['f1']['f1']:.1f}"]
+            + [r["run"].get("sr", "-"), r["run"].get("gc", "-")]
+            for r in rows
+        ),
+    )
     out.append(
         "\nHeld-out: preconditions on episodes the exploring expert collected under other seeds (admit = "
         "predict success). rule F1: behavioural match against the env's true rules. SR/GC: the learned "
@@ -100,20 +103,19 @@ def rule_quality_markdown(rows: list[dict]) -> str:
 
 def rule_quality_chart(rows: list[dict], path: Path) -> None:
     labels = [f"{r['env']}\n{r['generator']}\n{r['step']}" for r in rows]
-    _bars(path, labels, {"held-out F1": [r["held_out"]["f1"] for r in rows],
+    bar_chart(path, labels, {"held-out F1": [r["held_out"]["f1"] for r in rows],
                          "rule F1": [100 * r["f1"]["f1"] for r in rows]}, "%")  # fmt: skip
 
 
 def categories_markdown(rows: list[dict]) -> str:
-    out = ["| Env | Generator | Step | " + " | ".join(c.title() for c in CATEGORIES) + " | all |"]
-    out.append("|" + "---|" * (4 + len(CATEGORIES)))
-    for r in rows:
-        cells = [_f1_cell(r["f1_by_category"][c]) for c in CATEGORIES]
-        out.append(
-            f"| {r['env']} | {r['generator']} | {r['step']} | "
-            + " | ".join(cells)
-            + f" | {_f1_cell(r['f1'])} |"
-        )
+    out = markdown_table(
+        ["Env", "Generator", "Step", *(c.title() for c in CATEGORIES), "all"],
+        (
+            [r["env"], r["generator"], r["step"], *(_f1_cell(r["f1_by_category"][c]) for c in CATEGORIES)]
+            + [_f1_cell(r["f1"])]
+            for r in rows
+        ),
+    )
     out.append(
         "\nRule F1 (%) against the true rules of the rules that test (preconditions) or change (effects) a "
         "predicate of the category; (matched/reference). Categories: `predicate_categories` in each env.yaml. "
@@ -129,7 +131,7 @@ def _f1_cell(f1: dict) -> str:
 def categories_chart(rows: list[dict], path: Path) -> None:
     labels = [f"{r['env']}\n{r['generator']}\n{r['step']}" for r in rows]
     series = {c.title(): [100 * r["f1_by_category"][c]["f1"] for r in rows] for c in CATEGORIES}
-    _bars(path, labels, series, "rule F1 (%)")
+    bar_chart(path, labels, series, "rule F1 (%)")
 
 
 def run_ablations(
@@ -159,16 +161,15 @@ def run_ablations(
 
 
 def ablations_markdown(rows: list[dict]) -> str:
-    out = [
-        "| Env | Experiences | Variant | SR | GC | held-out F1 | HI | rule F1 | rules | CPU s |",
-        "|" + "---|" * 10,
-    ]
-    for r in rows:
-        run, h = r["run"], r["held_out"]
-        out.append(
-            f"| {r['env']} | {r['experiences']} | {r['ablation']} | {run.get('sr', '-')} | {run.get('gc', '-')} | "
-            f"{h['f1']} | {h['hi']:.3f} | {100 * r['f1']['f1']:.1f} | {r['rules']} | {r['induction_cpu_seconds']} |"
-        )
+    out = markdown_table(
+        ["Env", "Experiences", "Variant", "SR", "GC", "held-out F1", "HI", "rule F1", "rules", "CPU s"],
+        (
+            [r["env"], r["experiences"], r["ablation"], r["run"].get("sr", "-"), r["run"].get("gc", "-")]
+            + [r["held_out"]["f1"], f"{r['held_out']['hi']:.3f}", f"{100 * r['f1']['f1']:.1f}"]
+            + [r["rules"], r["induction_cpu_seconds"]]
+            for r in rows
+        ),
+    )
     out.append(
         "\nVariants: without label repair = `--trust-labels` (no example set aside as mislabelled); without "
         "the STRIPS priors = no argument types, no preconditions implied by deletes and none added by "
@@ -185,7 +186,7 @@ def ablations_markdown(rows: list[dict]) -> str:
 
 def ablations_chart(rows: list[dict], path: Path) -> None:
     labels = [f"{r['env']} {r['experiences']}\n{r['ablation']}" for r in rows]
-    _bars(path, labels, {"held-out F1": [r["held_out"]["f1"] for r in rows],
+    bar_chart(path, labels, {"held-out F1": [r["held_out"]["f1"] for r in rows],
                          "rule F1": [100 * r["f1"]["f1"] for r in rows]}, "%")  # fmt: skip
 
 
@@ -213,16 +214,15 @@ def run_scaling(
 
 
 def scaling_markdown(rows: list[dict]) -> str:
-    out = [
-        "| Env | examples | induction CPU s | peak MB | rounds | rules | held-out F1 | HI | rule F1 |",
-        "|" + "---|" * 9,
-    ]
-    for r in rows:
-        h = r["held_out"]
-        out.append(
-            f"| {r['env']} | {r['examples']} | {r['induction_cpu_seconds']} | {r['peak_mb']} | {r['rounds']} | "
-            f"{r['rules']} | {h['f1']} | {h['hi']:.3f} | {100 * r['f1']['f1']:.1f} |"
-        )
+    columns = ("env", "examples", "induction_cpu_seconds", "peak_mb", "rounds", "rules")
+    out = markdown_table(
+        ["Env", "examples", "induction CPU s", "peak MB", "rounds", "rules", "held-out F1", "HI", "rule F1"],
+        (
+            [*(r[k] for k in columns), r["held_out"]["f1"]]
+            + [f"{r['held_out']['hi']:.3f}", f"{100 * r['f1']['f1']:.1f}"]
+            for r in rows
+        ),
+    )
     growth = {r["env"]: r["exponent"] for r in rows}
     out.append(
         "\nThe first N examples of each env's complete seed set. CPU seconds (with the forked solver "
@@ -235,12 +235,7 @@ def scaling_markdown(rows: list[dict]) -> str:
 
 
 def scaling_chart(rows: list[dict], path: Path) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, (left, right) = plt.subplots(1, 2, figsize=(10, 3.6))
+    fig, (left, right) = pyplot().subplots(1, 2, figsize=(10, 3.6))
     for env in dict.fromkeys(r["env"] for r in rows):
         mine = [r for r in rows if r["env"] == env]
         xs = [r["examples"] for r in mine]
@@ -250,27 +245,7 @@ def scaling_chart(rows: list[dict], path: Path) -> None:
     right.set(xlabel="examples", ylabel="rule F1 (%)", title="quality", ylim=(0, 100))
     left.legend(frameon=False)
     fig.tight_layout()
-    fig.savefig(path, dpi=110, metadata={"Software": None})
-    plt.close(fig)
-
-
-def _bars(path: Path, labels: list[str], series: dict[str, list[float]], ylabel: str) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(max(5.0, 0.9 * len(labels) + 2), 3.8))
-    width = 0.8 / max(len(series), 1)
-    for i, (name, values) in enumerate(series.items()):
-        ax.bar([x + i * width for x in range(len(labels))], values, width, label=name)
-    ax.set_xticks([x + width * (len(series) - 1) / 2 for x in range(len(labels))], labels, fontsize=7)
-    ax.set_ylim(0, 105)
-    ax.set_ylabel(ylabel)
-    ax.legend(frameon=False, ncol=len(series), loc="upper center", bbox_to_anchor=(0.5, 1.15))
-    fig.tight_layout()
-    fig.savefig(path, dpi=110, metadata={"Software": None})
-    plt.close(fig)
+    save_figure(fig, path)
 
 
 SAVERS = {

@@ -14,6 +14,7 @@ from collections.abc import Callable, Sequence
 
 from nesyc_cli import asp, scoring
 from nesyc_cli.bench import NOISES, LearningOptions
+from nesyc_cli.bench.charts import markdown_table
 from nesyc_cli.data import data_path
 from nesyc_cli.formats.records import Example
 
@@ -126,13 +127,8 @@ def _means(rows: list[dict]) -> list[dict]:
 
 def table(result: dict) -> list[str]:
     """The mean learning curve as markdown lines."""
-    lines = [
-        "| noise | trajectories | P (same) | R (same) | P (other) | R (other) |",
-        "|---|---|---|---|---|---|",
-    ]
-    for m in result["mean"]:
-        lines.append(
-            f"| {m['noise']} | {m['trajectories']} | {m['same_precision']:.3f} | {m['same_recall']:.3f} | "
-            f"{m['other_precision']:.3f} | {m['other_recall']:.3f} |"
-        )
-    return lines
+    fields = ("same_precision", "same_recall", "other_precision", "other_recall")
+    return markdown_table(
+        ["noise", "trajectories", "P (same)", "R (same)", "P (other)", "R (other)"],
+        ([m["noise"], m["trajectories"], *(f"{m[f]:.3f}" for f in fields)] for m in result["mean"]),
+    )

@@ -22,6 +22,8 @@ import json
 import tempfile
 from pathlib import Path
 
+from nesyc_cli.bench.charts import markdown_table, pyplot, save_figure
+
 PHASES = 8
 PAPER = (
     "appendix tab:continual:alf / tab:continual:rl (SR, GC, Δ, F1 per phase) and tab:continual:alf2 / "
@@ -129,8 +131,6 @@ def markdown(rows: list[dict]) -> str:
     for env in dict.fromkeys(r["env"] for r in rows):
         mine = [r for r in rows if r["env"] == env]
         out.append(f"### {env}\n")
-        out.append("| Metric | " + " | ".join(f"Phase {r['phase']}" for r in mine) + " |")
-        out.append("|---|" + "---|" * len(mine))
         lines = {
             "shift": [r["shift"] or "static" for r in mine],
             "SR": [r["sr"] for r in mine],
@@ -141,7 +141,8 @@ def markdown(rows: list[dict]) -> str:
             "F1": [round(100 * r["f1"]["f1"], 1) for r in mine],
             "rules": [r["rules"] for r in mine],
         }
-        out += [f"| {name} | " + " | ".join(str(v) for v in values) + " |" for name, values in lines.items()]
+        header = ["Metric"] + [f"Phase {r['phase']}" for r in mine]
+        out += markdown_table(header, ([name, *values] for name, values in lines.items()))
         out.append("")
     out.append(
         "Paper, ALFWorld (8 phases): SR 1.0 and GC 1.0 in every phase; Δ (%) 150, 0, 200, 67, 40, 0, 0, 0; "
@@ -152,12 +153,7 @@ def markdown(rows: list[dict]) -> str:
 
 
 def chart(rows: list[dict], path: Path) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, (left, right) = plt.subplots(1, 2, figsize=(10, 3.6))
+    fig, (left, right) = pyplot().subplots(1, 2, figsize=(10, 3.6))
     for env in dict.fromkeys(r["env"] for r in rows):
         mine = [r for r in rows if r["env"] == env]
         xs = [r["phase"] for r in mine]
@@ -171,8 +167,7 @@ def chart(rows: list[dict], path: Path) -> None:
     left.legend(frameon=False, fontsize=7)
     right.legend(frameon=False, fontsize=7)
     fig.tight_layout()
-    fig.savefig(path, dpi=110, metadata={"Software": None})
-    plt.close(fig)
+    save_figure(fig, path)
 
 
 def save(rows: list[dict], directory: Path) -> list[Path]:

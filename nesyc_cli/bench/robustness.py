@@ -16,6 +16,7 @@ import json
 
 import numpy as np
 
+from nesyc_cli.bench.charts import markdown_table, mean_std, method_grid, sr_panels
 from nesyc_cli.errors import UsageError
 
 QUALITIES = ("complete", "noisy", "imperfect")
@@ -81,22 +82,11 @@ def _drawn(count: int, share: float, seed: int) -> set[int]:
 
 def markdown(rows: list[dict]) -> str:
     out = [f"Paper: {PAPER_TABLE}.\n"]
-    for env in dict.fromkeys(r["env"] for r in rows):
-        sets = list(dict.fromkeys(r["experiences"] for r in rows if r["env"] == env))
-        out.append(f"### {env} ({', '.join(dict.fromkeys(r['setting'] for r in rows if r['env'] == env))})\n")
-        out.append("| Method | " + " | ".join(f"{q} {m}" for q in sets for m in ("SR", "GC", "Step")) + " |")
-        out.append("|---|" + "---|" * (3 * len(sets)))
-        for method in dict.fromkeys(r["method"] for r in rows if r["env"] == env):
-            cells = []
-            for q in sets:
-                row = next(
-                    (r for r in rows if (r["env"], r["method"], r["experiences"]) == (env, method, q)), None
-                )
-                cells += [
-                    f"{row[k]['mean']:.1f} ± {row[k]['std']:.1f}" if row else "-"
-                    for k in ("sr", "gc", "step")
-                ]
-            out.append(f"| {method} | " + " | ".join(cells) + " |")
+    for env, section in _by_env(rows).items():
+        sets = list(dict.fromkeys(r["experiences"] for r in section))
+        out.append(f"### {env} ({', '.join(dict.fromkeys(r['setting'] for r in section))})\n")
+        header = ["Method"] + [f"{q} {m}" for q in sets for m in ("SR", "GC", "Step")]
+        out += markdown_table(header, method_grid(section, sets, _cells))
         out.append("")
     out.append(
         "Paper (ALFWorld, SR complete / noisy / imperfect): NeSyC 90.9 / 90.9 / 84.9, CLMASP 97.0 / 69.7 / "
@@ -106,41 +96,24 @@ def markdown(rows: list[dict]) -> str:
     return "\n".join(out)
 
 
+def _by_env(rows: list[dict]) -> dict[str, list[dict]]:
+    out: dict[str, list[dict]] = {}
+    for r in rows:
+        out.setdefault(r["env"], []).append(r)
+    return out
+
+
+def _cells(rows: list[dict], experiences) -> list[str]:
+    row = next((r for r in rows if r["experiences"] == experiences), None)
+    return [mean_std(row, k) for k in ("sr", "gc", "step")]
+
+
 def chart(rows: list[dict], path) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    envs = list(dict.fromkeys(r["env"] for r in rows))
-    fig, axes = plt.subplots(1, len(envs), figsize=(5 * len(envs), 3.6), squeeze=False)
-    for ax, env in zip(axes[0], envs, strict=True):
-        subset = [r for r in rows if r["env"] == env]
-        sets = list(dict.fromkeys(r["experiences"] for r in subset))
-        methods = list(dict.fromkeys(r["method"] for r in subset))
-        width = 0.8 / max(len(methods), 1)
-        for i, method in enumerate(methods):
-            found = [
-                next((r for r in subset if (r["experiences"], r["method"]) == (q, method)), None)
-                for q in sets
-            ]
-            ax.bar(
-                [x + i * width for x in range(len(sets))],
-                [r["sr"]["mean"] if r else 0 for r in found],
-                width,
-                yerr=[r["sr"]["std"] if r else 0 for r in found],
-                label=method,
-                capsize=3,
-            )
-        ax.set_xticks([x + width * (len(methods) - 1) / 2 for x in range(len(sets))], sets)
-        ax.set_ylim(0, 100)
-        ax.set_title(f"{env}: SR by experience set")
-        ax.set_ylabel("SR (%)")
-    handles, labels = axes[0][0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="upper center", ncol=len(labels), frameon=False)
-    fig.tight_layout(rect=(0, 0, 1, 0.9))
-    fig.savefig(path, dpi=110, metadata={"Software": None})
-    plt.close(fig)
+    sr_panels(
+        {f"{env}: SR by experience set": section for env, section in _by_env(rows).items()},
+        "experiences",
+        path,
+    )
 
 
 def save(rows: list[dict], directory) -> list:

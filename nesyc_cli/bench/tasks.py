@@ -8,6 +8,7 @@ import tempfile
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
+from nesyc_cli.bench.charts import markdown_table, mean_std, method_grid, sr_panels
 from nesyc_cli.bench.sweep import Cell, Executor, SweepStats, run_sweep
 from nesyc_cli.vocabulary import Observability
 
@@ -169,16 +170,8 @@ def markdown(rows: list[dict]) -> str:
     for (env, view), section in _sections(rows).items():
         settings = list(dict.fromkeys(r["setting"] for r in section))
         out.append(f"### {env}, {view} observability\n")
-        out.append(
-            "| Method | " + " | ".join(f"{s} {label}" for s in settings for _, label in METRICS) + " |"
-        )
-        out.append("|---|" + "---|" * (len(settings) * len(METRICS)))
-        for method in dict.fromkeys(r["method"] for r in section):
-            cells = []
-            for s in settings:
-                row = next((r for r in section if (r["setting"], r["method"]) == (s, method)), None)
-                cells += [f"{row[k]['mean']:.1f} ± {row[k]['std']:.1f}" if row else "-" for k, _ in METRICS]
-            out.append(f"| {method} | " + " | ".join(cells) + " |")
+        header = ["Method"] + [f"{s} {label}" for s in settings for _, label in METRICS]
+        out += markdown_table(header, method_grid(section, settings, _cells))
         out.append(f"\n{STEP_LEGEND}")
         goal_parse = next((r["goal_parse"] for r in section if "goal_parse" in r), None)
         if goal_parse:
@@ -194,44 +187,15 @@ def markdown(rows: list[dict]) -> str:
     return "\n".join(out)
 
 
+def _cells(rows: list[dict], setting) -> list[str]:
+    row = next((r for r in rows if r["setting"] == setting), None)
+    return [mean_std(row, k) for k, _ in METRICS]
+
+
 def chart(rows: list[dict], path: Path) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    sections = _sections(rows)
-    fig, axes = plt.subplots(1, len(sections), figsize=(5 * len(sections), 3.6), squeeze=False)
-    for ax, ((env, view), subset) in zip(axes[0], sections.items(), strict=True):
-        settings = list(dict.fromkeys(r["setting"] for r in subset))
-        methods = list(dict.fromkeys(r["method"] for r in subset))
-        width = 0.8 / max(len(methods), 1)
-        for i, method in enumerate(methods):
-            values = [
-                next((r["sr"]["mean"] for r in subset if (r["setting"], r["method"]) == (s, method)), 0)
-                for s in settings
-            ]
-            errors = [
-                next((r["sr"]["std"] for r in subset if (r["setting"], r["method"]) == (s, method)), 0)
-                for s in settings
-            ]
-            ax.bar(
-                [x + i * width for x in range(len(settings))],
-                values,
-                width,
-                yerr=errors,
-                label=method,
-                capsize=3,
-            )
-        ax.set_xticks([x + width * (len(methods) - 1) / 2 for x in range(len(settings))], settings)
-        ax.set_ylim(0, 100)
-        ax.set_title(f"{env}, {view} observability")
-        ax.set_ylabel("SR (%)")
-    handles, labels = axes[0][0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="upper center", ncol=len(labels), frameon=False)
-    fig.tight_layout(rect=(0, 0, 1, 0.9))
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    sr_panels(
+        {f"{env}, {view} observability": s for (env, view), s in _sections(rows).items()}, "setting", path
+    )
 
 
 def save(rows: list[dict], directory: Path) -> list[Path]:
