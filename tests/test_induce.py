@@ -277,3 +277,15 @@ def test_no_triple_where_a_pair_explains_the_failures():
     result = induce(_loads(("truck",)), InductionConfig())
     texts = {r.text for r in result.rules if r.kind == "precondition"}
     assert texts == TYPES | {":- action(load(C,V),T), fragile(C), not truck(V)."}
+
+
+def test_an_action_without_arguments_learns_a_condition_on_what_is_held():
+    """`drop` names nothing, so what the hand holds is the only thing its failures can be about."""
+    examples = []
+    for i in range(10):
+        thing, glass = f"thing_{i}", i % 3 == 0
+        statics = [f"item({thing})"] + ([f"glass({thing})"] if glass else [])
+        examples.append(Example(f"d{i}", int(not glass), "drop", [f"holding({thing})"], statics))
+    result = induce(examples, InductionConfig())
+    texts = {r.text for r in result.rules if r.kind == "precondition"}
+    assert texts == {":- action(drop,T), holds(holding(Y1),T), glass(Y1)."}

@@ -153,7 +153,9 @@ class Vocabulary:
                 joined = mentions(lifted, self.variables)
                 if fluent or joined:
                     self.units.add(Unit.of([wrap(lifted, fluent)], len(fresh)))
-                if len(fresh) == 1 and joined:  # joined to the action's arguments
+                # joined to the action's arguments; an action without arguments has nothing to join, so
+                # its fluents anchor (`holds(holding(Y1),T), piece(Y1)` for letting go)
+                if len(fresh) == 1 and (joined or (fluent and not self.variables)):
                     anchors[fresh[0]].append(wrap(lifted, fluent))
         for constant, anchor_literals in anchors.items():
             self._linked_pairs(constant, anchor_literals, facts, binding)
