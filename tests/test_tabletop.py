@@ -508,7 +508,8 @@ def test_imperfect_seed_set_never_shows_the_auxiliary_skills_but_keeps_the_grip_
 
 def test_the_seed_set_teaches_the_game_rule_and_letting_go():
     """The learner, on the complete seed set, forbids every move off the pegs that the referee refused,
-    also onto an object kind it never saw under a piece, and learns that letting go releases the object."""
+    also onto an object kind it never saw under a piece, and every drop of a piece; and it learns that
+    letting go releases the object."""
     from nesyc_cli.agent.runner import seed_examples
     from nesyc_cli.induction import InductionConfig, induce
 
@@ -535,3 +536,6 @@ def test_the_seed_set_teaches_the_game_rule_and_letting_go():
         "statics": sorted(set(held["statics"]) | cup),
     }
     assert not admitted(learned, unseen)
+    drops = [s for e in _seed_set("complete") for s in e["trajectory"] if s["action_atom"] == "open_gripper"]
+    assert sum(not s["affordance"] for s in drops) >= 3 and sum(s["affordance"] for s in drops) >= 10
+    assert all(admitted(learned, s) == s["affordance"] for s in drops)

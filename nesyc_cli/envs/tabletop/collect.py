@@ -63,7 +63,10 @@ SEED_PROBES = [
             "place(tile_1,goal_tray)",
             "place(tile_1,wood_block_1)",
             "place(tile_1,peg_3)",
+            "grasp(red_cube_1,standard)",
+            "open_gripper",
             "grasp(tile_2,standard)",
+            "open_gripper",
             "place(tile_2,tile_1)",
             "place(tile_2,peg_2)",
             "rotate(left,90)",
@@ -138,7 +141,7 @@ def _episode(env: TabletopEnv, setting: str, task: str, seed: int, probe, rng, i
             kind = env.catalog.spec(_object(command)).kind if command.startswith("grasp(") else ""
             if probe is None and kind and kind not in laddered:
                 laddered.add(kind)
-                _ladder(env, record, _object(command))
+                _ladder(env, record, _object(command), omit)
             elif probe is None:
                 for trial in _trials(env, command, rng):
                     if command.startswith("grasp(") and _holding(env) or _spoilt(env, command):
@@ -192,10 +195,12 @@ class _Recorder:
         self.obs, self.over = obs, terminated or truncated
 
 
-def _ladder(env: TabletopEnv, record: _Recorder, obj: str) -> None:
+def _ladder(env: TabletopEnv, record: _Recorder, obj: str, omit: set[str]) -> None:
     """Try every grip on `obj` in turn, gentle to strong, putting it back where it lay after each grasp
-    that holds: one grip varied at a time, the rest of the scene the same, so that which grips a kind of
-    object takes is not confounded with anything else (until a grip spoils the object)."""
+    that holds (or, every second time for a box on the table, opening the hand: what letting go does):
+    one grip varied at a time, the rest of the scene the same, so that which grips a kind of object
+    takes is not confounded with anything else (until a grip spoils the object)."""
+    holds = 0
     for grip in sorted(env.catalog.grips, key=lambda g: env.catalog.grips[g].force):
         if _spoilt(env, obj) or _holding(env) or record.over:
             return
@@ -203,7 +208,10 @@ def _ladder(env: TabletopEnv, record: _Recorder, obj: str) -> None:
         back = back or next((f[:-1].split(",")[1] for f in env.facts if f.startswith(f"in({obj},")), "table")
         record.run(f"grasp({obj},{grip})")
         if f"holding({obj})" in env.facts:
-            record.run(f"place({obj},{back})")
+            holds += 1
+            # every second hold of a box-shaped object on the table is let go where it is lifted
+            drop = back == "table" and env.catalog.spec(obj).shape == "box" and holds % 2 == 0
+            record.run("open_gripper" if drop and "open_gripper" not in omit else f"place({obj},{back})")
 
 
 def _trials(env: TabletopEnv, command: str, rng) -> list[str]:
