@@ -17,7 +17,6 @@ delete rules join them where they predict changes the learned ones miss, precise
 
 from __future__ import annotations
 
-import math
 import random
 from collections.abc import Callable, Sequence
 
@@ -132,10 +131,7 @@ def induce(
             f"FPR {summary['fpr']:.3f}), {rounds[-1]['rules']} constraints, {len(seen)}/{len(examples)} "
             "examples seen"
         )
-        # on a tie the shorter hypothesis: a later round, with more of the pool, may say the same in less
-        improved = summary["hi"] > best_hi + EPSILON or (
-            summary["hi"] > best_hi - EPSILON and _length(choice) < _length(best_choice)
-        )
+        improved = summary["hi"] > best_hi + EPSILON
         if improved:
             best_hi, best_choice = summary["hi"], choice
             if proposer is not None:
@@ -170,11 +166,6 @@ def induce(
         header(config, examples, summary, len(rounds), len(set_aside)),
         set_aside,
     )
-
-
-def _length(choice: dict[Schema, list[Candidate]] | None) -> float:
-    """The literals of a hypothesis' constraints."""
-    return math.inf if choice is None else sum(c.size for chosen in choice.values() for c in chosen)
 
 
 def _select(
