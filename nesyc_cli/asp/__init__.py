@@ -31,7 +31,16 @@ from nesyc_cli.asp.program import (
     load_rule_file,
     load_rules,
 )
-from nesyc_cli.asp.shape import Relaxed, RuleShape, relax, rule_shape, substitute, substitute_literal
+from nesyc_cli.asp.shape import (
+    Relaxed,
+    RuleShape,
+    Symbols,
+    relax,
+    rule_shape,
+    rule_symbols,
+    substitute,
+    substitute_literal,
+)
 from nesyc_cli.asp.solver import Solver, SolveResult, solve_text, symbol_value
 
 __all__ = [
@@ -48,6 +57,7 @@ __all__ = [
     "Relaxed",
     "Rule",
     "RuleShape",
+    "Symbols",
     "SolveResult",
     "Solver",
     "add_wins_text",
@@ -62,6 +72,7 @@ __all__ = [
     "limits",
     "load_rules",
     "relax",
+    "rule_symbols",
     "rule_shape",
     "solve_text",
     "substitute",

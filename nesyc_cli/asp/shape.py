@@ -266,3 +266,61 @@ def relax(rule: Rule, atom: str) -> Relaxed | None:
     if any(re.search(rf"\b{v}\b", text) for v in times for text in body if not text.startswith(f"{atom}(")):
         return None  # time reaches into another predicate: its relaxation is not this rule's
     return Relaxed(action, head, deletes, tuple(body), tuple(positive), tuple(negative))
+
+
+# ---- what keeps objects from being interchangeable (the planner's symmetry reduction)
+
+
+@dataclass(frozen=True)
+class Symbols:
+    """The constants a rule names (names of zero-arity terms and strings) and whether it orders terms
+    (`<`, `>=`, #min, #max), which a permutation of objects does not preserve."""
+
+    constants: frozenset[str]
+    ordered: bool
+
+
+_ORDERED_AGGREGATES = {cast.AggregateFunction.Min, cast.AggregateFunction.Max}
+
+
+class _Symbols(cast.Transformer):
+    def __init__(self) -> None:
+        self.constants: set[str] = set()
+        self.ordered = False
+
+    def _symbol(self, symbol: clingo.Symbol) -> None:
+        if symbol.type == clingo.SymbolType.Function:
+            if not symbol.arguments:
+                self.constants.add(symbol.name)
+            for argument in symbol.arguments:
+                self._symbol(argument)
+        elif symbol.type == clingo.SymbolType.String:
+            self.constants.add(str(symbol))
+
+    def visit_SymbolicTerm(self, node: cast.AST) -> cast.AST:
+        self._symbol(node.symbol)
+        return node
+
+    def visit_Function(self, node: cast.AST) -> cast.AST:
+        if not node.arguments:
+            self.constants.add(node.name)
+        return node.update(**self.visit_children(node))
+
+    def visit_Guard(self, node: cast.AST) -> cast.AST:
+        if node.comparison not in (cast.ComparisonOperator.Equal, cast.ComparisonOperator.NotEqual):
+            self.ordered = True
+        return node.update(**self.visit_children(node))
+
+    def _aggregate(self, node: cast.AST) -> cast.AST:
+        self.ordered |= node.function in _ORDERED_AGGREGATES
+        return node.update(**self.visit_children(node))
+
+    visit_BodyAggregate = visit_HeadAggregate = _aggregate
+
+
+def rule_symbols(rule: Rule) -> Symbols:
+    """The constants of a rule and whether it compares terms by order."""
+    visitor = _Symbols()
+    for statement in parse_statements(rule.text, rule.origin):
+        visitor(statement)
+    return Symbols(frozenset(visitor.constants), visitor.ordered)

@@ -42,6 +42,7 @@ from typing import TYPE_CHECKING
 
 from nesyc_cli.errors import InputError, LimitError, PlanningError, UsageError
 from nesyc_cli.logic.terms import Term, TermSyntaxError, constants, parse_atom
+from nesyc_cli.planning import symmetry
 
 if TYPE_CHECKING:
     from nesyc_cli.asp.limits import Limits
@@ -106,6 +107,7 @@ class Translation:
     check: str
     fluents: frozenset[tuple[str, int]]
     actions: tuple[tuple[str, int], ...]
+    pinned: frozenset[str] | None = None  # the constants the rules name; None when rules order terms
     sources: dict[str, tuple[str, str]] = field(default_factory=dict, compare=False)  # -> (FILE:LINE, rule)
 
     def step_text(self, mode: str) -> str:
@@ -128,6 +130,13 @@ _MUST_CHANGE = ":- not __changed(t)."
 _IDLE_MAY_KEEP = ":- __acted(t-1), not __changed(t)."
 # a step that leaves the state as it was (`move(a,a)`) is never part of a shortest plan; without this, a
 # no-op could stall a plan until an action forbidden at the first step is allowed again
+# symmetry reduction (planning/symmetry.py): of interchangeable objects, __symnext(P,O) says P comes before
+# O, and O is first an action's argument no earlier than P is
+_FIRST_USE = (
+    "__touched(O,t-1) :- __touch(O,t-1).",
+    "__touched(O,t-1) :- __touched(O,t-2).",
+    ":- __touch(O,t-1), __symnext(P,O), not __touched(P,t-1).",
+)
 _PROGRESS = (
     "__changed(t) :- holds(F,t), not holds(F,t-1).",
     "__changed(t) :- holds(F,t-1), not holds(F,t).",
@@ -194,6 +203,13 @@ def _rule_parts(rule):
     return shape, tuple(step), tuple(base)
 
 
+@lru_cache(maxsize=4096)
+def _rule_symbols(rule):
+    from nesyc_cli import asp
+
+    return asp.rule_symbols(rule)
+
+
 @lru_cache(maxsize=64)
 def _translate(rules: tuple) -> Translation:
     from nesyc_cli import asp
@@ -210,8 +226,11 @@ def _translate(rules: tuple) -> Translation:
     sources: dict[str, tuple[str, str]] = {}
     relaxed: list[str] | None = []  # None once a rule does not fit the relaxation
     free_heads = False  # fluents made true without an action (derived or by a timed rule)
+    pinned: set[str] | None = set()
     for rule in rules:
         shape, rule_step, rule_base = _rule_parts(rule)
+        symbols = _rule_symbols(rule)
+        pinned = None if pinned is None or symbols.ordered else pinned | symbols.constants
         if shape.statement == "show":
             continue
         if shape.statement == "rule" and relaxed is not None:
@@ -247,6 +266,7 @@ def _translate(rules: tuple) -> Translation:
     for name, arity in sorted(signatures & acting):
         variables = [f"NESYC_A{i}" for i in range(arity)]
         term = f"{name}({','.join(variables)})" if arity else name
+        step += [f"__touch({v},t-1) :- action({term},t-1), __sym({v})." for v in variables]
         body = sorted(necessary.get((name, arity), ()))
         domain = [f"__dom({v})" for i, v in enumerate(variables) if i not in bound.get((name, arity), ())]
         if relaxed is None:
@@ -268,13 +288,14 @@ def _translate(rules: tuple) -> Translation:
     for name, arity in sorted(derived - effects):
         fluent = f"{name}({','.join(f'NESYC_A{i}' for i in range(arity))})" if arity else name
         step.append(f"__derived({fluent},t) :- holds({fluent},t-1).")
-    step += [_INERTIA, _ADD_WINS, _CHOICE, *_PROGRESS]
+    step += [_INERTIA, _ADD_WINS, _CHOICE, *_PROGRESS, *_FIRST_USE]
     return Translation(
         base="\n".join(sorted(base + (relaxed or []))) + "\n#show action/2.\n",
         step="\n".join(sorted(step)) + "\n",
         check=_CHECK,
         fluents=frozenset(fluents),
         actions=tuple(sorted(signatures)),
+        pinned=None if pinned is None else frozenset(pinned),
         sources=sources,
     )
 
@@ -369,6 +390,18 @@ def _facts(state: Iterable[str], statics: Iterable[str], goal: Iterable[str]) ->
     return "\n".join(lines) + "\n"
 
 
+def _symmetry_facts(
+    tr: Translation, state: Sequence[str], statics: Sequence[str], goal: Sequence[str]
+) -> str:
+    if tr.pinned is None:
+        return ""
+    lines = []
+    for names in symmetry.classes((state, statics, goal), tr.pinned):
+        lines += [f"__sym({n})." for n in names]
+        lines += [f"__symnext({a},{b})." for a, b in zip(names, names[1:], strict=False)]
+    return "\n".join(lines) + "\n" if lines else ""
+
+
 # ---------------------------------------------------------------- planning
 
 
@@ -384,6 +417,7 @@ def plan(
     mode: str = OPTIMAL,
     timeout_option: str = "--timeout",
     isolate: bool = False,
+    symmetry: bool = True,
 ) -> PlanResult:
     """The shortest plan from `state` (fluents) and `statics` to a state where every `goal` atom holds.
 
@@ -400,6 +434,8 @@ def plan(
     `isolate` runs the search in a forked child that is ended at the deadline: a
     grounding that outputs nothing cannot be stopped from inside, and the agent must go on (a timeout)
     where a one-shot command may end.
+    `symmetry` keeps one plan of each set that differs only by a permutation of interchangeable objects
+    (planning/symmetry.py); plans stay shortest.
     """
 
     started = time.perf_counter()
@@ -440,7 +476,7 @@ def plan(
         return PlanResult([], horizon, time.perf_counter() - started, status, reason, list(unreachable))
 
     try:
-        search = _Search(tr, mode, deadline, limits, started, result)
+        search = _Search(tr, mode, deadline, limits, started, result, symmetry)
         if isolate and deadline is not None:
             from nesyc_cli.asp.limits import run_in_child
 
@@ -498,6 +534,7 @@ class _Search:
     limits: Limits
     started: float
     result: Callable[..., PlanResult]
+    symmetry: bool = True
 
     def timed_out(self, horizon: int) -> PlanResult:
         return self.result(
@@ -516,6 +553,8 @@ class _Search:
         tr = self.tr
         solver = asp.Solver((*_SOLVER_OPTIONS, *options), self.limits)
         base = tr.base + _facts(state, statics, goal)
+        if self.symmetry:
+            base += _symmetry_facts(tr, state, statics, goal)
         solver.add(
             base, "base", origin="<planner base>", describe=_describer(base, tr.sources, "<planner base>")
         )

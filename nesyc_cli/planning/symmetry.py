@@ -1,0 +1,69 @@
+"""Interchangeable objects of a planning task, for the planner's symmetry reduction.
+
+Objects a and b are interchangeable when swapping them maps the state, the statics and the goal each
+onto itself, and the rules name neither. Then swapping them in any plan gives a plan of the same length,
+and, since swaps compose, the objects fall into classes where any permutation does the same. The planner
+keeps one plan of each class of plans: the one whose objects are first used in the order of their names.
+"""
+
+from __future__ import annotations
+
+import re
+from collections import defaultdict
+from collections.abc import Iterable, Sequence
+
+from nesyc_cli.logic.terms import Term, parse_atom
+
+_NAME = re.compile(r"^[a-z][A-Za-z0-9_]*$")
+
+
+def _swapped(term: Term | int, a: str, b: str) -> Term | int:
+    if isinstance(term, int):
+        return term
+    if not term.args:
+        return Term(b) if term.name == a else Term(a) if term.name == b else term
+    return Term(term.name, tuple(_swapped(x, a, b) for x in term.args))
+
+
+def _objects(term: Term | int) -> Iterable[str]:
+    if isinstance(term, int):
+        return
+    for x in term.args:
+        if isinstance(x, Term) and not x.args:
+            yield x.name
+        else:
+            yield from _objects(x)
+
+
+def classes(fact_sets: Sequence[Iterable[str]], pinned: Iterable[str] = ()) -> list[list[str]]:
+    """The classes (two or more objects, sorted by name) of interchangeable objects of the fact sets.
+
+    `pinned` are the names no object may be swapped for (the constants the rules name)."""
+    sets = [frozenset(parse_atom(a) for a in facts) for facts in fact_sets]
+    mentions: dict[str, list[tuple[int, Term]]] = defaultdict(list)
+    for index, facts in enumerate(sets):
+        for fact in facts:
+            for name in set(_objects(fact)):
+                mentions[name].append((index, fact))
+    pinned = set(pinned)
+    # a profile (each fact with the object blanked out) is the same for interchangeable objects
+    groups: dict[tuple, list[str]] = defaultdict(list)
+    for name in sorted(mentions):
+        if _NAME.match(name) and name not in pinned:
+            profile = sorted((i, str(_swapped(f, name, "\0"))) for i, f in mentions[name])
+            groups[tuple(profile)].append(name)
+    out = []
+    for names in groups.values():
+        found: list[list[str]] = []
+        for name in names:
+            home = next((c for c in found if _swap_keeps(sets, mentions, c[0], name)), None)
+            if home is None:
+                found.append([name])
+            else:
+                home.append(name)
+        out += [c for c in found if len(c) > 1]
+    return sorted(out)
+
+
+def _swap_keeps(sets: list[frozenset], mentions: dict, a: str, b: str) -> bool:
+    return all(_swapped(f, a, b) in sets[i] for i, f in (*mentions[a], *mentions[b]))

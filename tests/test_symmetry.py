@@ -1,0 +1,100 @@
+"""The planner's symmetry reduction: which objects are interchangeable, and plans that stay valid and
+shortest (against breadth-first search in the simulator) with it."""
+
+from __future__ import annotations
+
+import random
+
+import pytest
+
+from nesyc_cli import asp
+from nesyc_cli.bench import problems
+from nesyc_cli.bench.planning import scale_domain, task_of
+from nesyc_cli.envs import ground_truth
+from nesyc_cli.envs.pddl_engine import Problem, Task
+from nesyc_cli.planning import planner, symmetry
+from tests.test_planner_scale import _breadth_first, _simulate
+
+BALLS = [f"ball{i}" for i in range(4)]
+STATE = ["at_robby(rooma)", "free(left)", "free(right)", *(f"at({b},rooma)" for b in BALLS)]
+STATICS = ["room(rooma)", "room(roomb)", "gripper(left)", "gripper(right)", *(f"ball({b})" for b in BALLS)]
+GOAL = [f"at({b},roomb)" for b in BALLS]
+
+
+def test_objects_that_every_fact_treats_alike_form_a_class():
+    assert symmetry.classes([STATE, STATICS, GOAL]) == [BALLS, ["left", "right"]]
+
+
+def test_a_fact_or_a_goal_that_tells_objects_apart_splits_their_class():
+    assert symmetry.classes([STATE, STATICS, GOAL[:2]]) == [
+        ["ball0", "ball1"],
+        ["ball2", "ball3"],
+        ["left", "right"],
+    ]
+    assert symmetry.classes([[*STATE, "on(ball0,ball1)"], STATICS, GOAL]) == [
+        ["ball2", "ball3"],
+        ["left", "right"],
+    ]
+    # on(a,b) and on(b,a) are swapped into each other, but the blanked profiles differ: kept apart (sound)
+    assert symmetry.classes([["on(a,b)", "on(b,a)", "on(c,d)"], [], []]) == []
+
+
+def test_the_rules_constants_are_pinned():
+    assert symmetry.classes([STATE, STATICS, GOAL], pinned={"left"}) == [BALLS]
+
+
+def test_rules_that_order_terms_turn_the_reduction_off_and_constants_are_pinned():
+    ordered = asp.load_rules("holds(p(X),T+1) :- action(a(X,Y),T), X < Y.")
+    assert planner.translate(ordered).pinned is None
+    named = asp.load_rules("holds(p(X),T+1) :- action(a(X),T), X != c.\n:- action(a(X),T), holds(q(d),T).")
+    assert planner.translate(named).pinned == frozenset({"c", "d"})
+
+
+def _gripper():
+    domain, actions, types, _ = scale_domain("gripper")
+    program = asp.load_rules(ground_truth.domain_rules(domain, actions, types), "<gripper>")
+    return domain, actions, types, program
+
+
+def test_the_symmetric_gripper_plan_is_the_shortest_and_uses_balls_in_order():
+    domain, actions, types, program = _gripper()
+    problem = problems.gripper(4, random.Random(0)).problem
+    state, statics = task_of(domain, problem, types)
+    plain = planner.plan(program, state, statics, problem.goal, symmetry=False)
+    reduced = planner.plan(program, state, statics, problem.goal)
+    assert reduced.found and plain.found
+    _simulate(domain, actions, problem, reduced.actions)
+    assert len(reduced.actions) == len(plain.actions) == _breadth_first(Task(domain, problem, actions)) == 11
+    first = [next(i for i, a in enumerate(reduced.actions) if f"ball{n}," in a) for n in range(4)]
+    assert first == sorted(first)  # balls are first picked in the order of their names
+    assert next(a for a in reduced.actions if a.startswith("pick")).endswith(",left)")
+
+
+@pytest.mark.parametrize("goal_balls", [1, 3])
+def test_partly_symmetric_tasks_stay_shortest(goal_balls):
+    domain, actions, types, program = _gripper()
+    objects = {"rooma": "room", "roomb": "room", "left": "gripper", "right": "gripper"}
+    objects |= dict.fromkeys(BALLS, "ball")
+    init = {"at_robby(roomb)", "free(left)", "free(right)", "at(ball0,roomb)"}
+    init |= {f"at({b},rooma)" for b in BALLS[1:]}
+    goal = [f"at({b},roomb)" for b in BALLS[-goal_balls:]] + ["at(ball0,rooma)"]
+    problem = Problem("partly", objects, init, goal)
+    state, statics = task_of(domain, problem, types)
+    result = planner.plan(program, state, statics, problem.goal)
+    assert result.found
+    _simulate(domain, actions, problem, result.actions)
+    assert len(result.actions) == _breadth_first(Task(domain, problem, actions))
+
+
+def test_the_base_program_orders_each_class():
+    _, _, _, program = _gripper()
+    facts = planner._symmetry_facts(planner.translate(program), STATE, STATICS, GOAL)
+    assert facts.splitlines() == [
+        *(f"__sym({b})." for b in BALLS),
+        "__symnext(ball0,ball1).",
+        "__symnext(ball1,ball2).",
+        "__symnext(ball2,ball3).",
+        "__sym(left).",
+        "__sym(right).",
+        "__symnext(left,right).",
+    ]
