@@ -124,7 +124,7 @@ def test_bench_ablations_label_repair_helps_on_noisy_labels(results):
 
 
 def test_bench_scaling_learns_better_rules_from_more_examples(results):
-    args = ["bench", "scaling", "--env", "crafting", "--examples", "20", "--examples", "80"]
+    args = ["bench", "scaling", "--env", "crafting", "--examples", "20", "--examples", "80", "--no-planning"]
     _invoke(*args, "--examples", "1000", "--examples", "2000", "--results", str(results))
     small, large, whole = _rows(results, "scaling")  # past the set's 87 examples, one row of them all
     assert (small["examples"], large["examples"], whole["examples"]) == (20, 80, 87)
@@ -133,6 +133,32 @@ def test_bench_scaling_learns_better_rules_from_more_examples(results):
     assert all(10 < r["peak_mb"] < 150 for r in (small, large, whole))
     assert isinstance(whole["exponent"], float) and small["exponent"] == whole["exponent"]
     assert f"examples^k with k crafting {whole['exponent']}." in (results / "scaling.md").read_text()
+
+
+def test_bench_scaling_draws_the_planning_curves_of_each_planner(tmp_path):
+    from nesyc_cli.bench import PLANNING_DOMAINS
+    from nesyc_cli.bench.problems import SUITE
+
+    assert PLANNING_DOMAINS == tuple(SUITE)
+    args = ["bench", "scaling", "--env", "crafting", "--examples", "20", "--results", str(tmp_path)]
+    _invoke(*args, "--planning-domain", "gripper", "--plan-timeout", "3")
+    rows = _rows(tmp_path, "planning_scaling")
+    planners = {r["planner"] for r in rows}
+    assert {"nesyc", "pyperplan"} <= planners and {r["domain"] for r in rows} == {"gripper"}
+    by = {(r["size"], r["planner"]): r for r in rows}
+    for size in (
+        "balls=2",
+        "balls=4",
+        "balls=6",
+    ):  # the symmetry reduction solves gripper 6 in well under 3 s
+        ours = by[(size, "nesyc")]
+        assert ours["status"] == "found" and ours["optimal"] and ours["cpu_s"] > 0
+        assert all(
+            by[(size, p)]["length"] == ours["length"] for p in planners if by[(size, p)]["status"] == "found"
+        )
+    assert [by[(s, "nesyc")]["objects"] for s in ("balls=2", "balls=4")] == [6, 8]
+    markdown = (tmp_path / "planning_scaling.md").read_text()
+    assert "| domain | size | objects | nesyc | pyperplan |" in markdown and "nesyc solved " in markdown
 
 
 def test_bench_phases_carries_rules_across_drifting_phases(results):

@@ -10,6 +10,9 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 
+# the domains of bench/problems.py's SUITE, named here so that the CLI need not import the generators
+PLANNING_DOMAINS = ("blocksworld", "gripper", "logistics", "miconic", "sokoban", "household")
+
 
 @dataclass(frozen=True)
 class SpeedOptions:

@@ -11,6 +11,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
+from nesyc_cli.bench.planning import curves_chart, curves_markdown
 from nesyc_cli.bench.rule_quality import CATEGORIES, default_params, quality_cell, save
 from nesyc_cli.bench.sweep import Cell, Executor, SweepStats, run_sweep
 
@@ -24,6 +25,8 @@ PAPERS = {
     "ablations": "Table 5 (tab:ana:ab): ablations (the learner's own switches; with --llm also w/o l_sub "
     "and the LLM planners in place of the ASP solver)",
     "scaling": "no paper table: induction CPU time and rule quality against the number of examples",
+    "planning_scaling": "no paper table: planning CPU time against objects and plan length on generated "
+    "problems (bench/problems.py), nesyc beside pyperplan and Fast Downward (A* with LM-cut)",
 }
 
 # ablation name -> the induction settings it changes
@@ -212,6 +215,14 @@ def run_scaling(
     return list(rows.values())
 
 
+def run_planning_scaling(domains: Sequence[str], timeout: float, seed: int) -> list[dict]:
+    """The planning curves: `bench speed --only planning-scale`'s measurements, a row per problem and
+    planner."""
+    from nesyc_cli.bench.planning import bench_scale, curve_rows
+
+    return curve_rows(bench_scale(seed=seed, timeout=timeout, domains=tuple(domains)))
+
+
 def scaling_markdown(rows: list[dict]) -> str:
     out = [
         "| Env | examples | induction CPU s | peak MB | rounds | rules | held-out F1 | HI | rule F1 |",
@@ -278,6 +289,7 @@ SAVERS = {
     "categories": (categories_markdown, categories_chart),
     "ablations": (ablations_markdown, ablations_chart),
     "scaling": (scaling_markdown, scaling_chart),
+    "planning_scaling": (curves_markdown, curves_chart),
 }
 
 

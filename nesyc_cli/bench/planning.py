@@ -412,3 +412,85 @@ def _scale_summary(rows: list[dict]) -> dict:
             "time_vs_length": [(r["domain"], r[name]["length"], r[name]["cpu_s"]) for r in solved],
         }
     return out
+
+
+# ---------------------------------------------------------------- the planning curves of `bench scaling`
+
+
+def curve_rows(result: dict) -> list[dict]:
+    """bench_scale's problems as one row per problem and planner (timeouts at the limit, labelled)."""
+    rows = []
+    for problem in result["problems"]:
+        for name in PLANNERS:
+            cell = problem.get(name)
+            if cell is None:
+                continue
+            row = {k: problem[k] for k in ("domain", "size", "objects")} | {"planner": name, **cell}
+            rows.append({"length": None, "optimal": None, **row})
+    return rows
+
+
+def curves_markdown(rows: list[dict]) -> str:
+    names = [p for p in PLANNERS if any(r["planner"] == p for r in rows)]
+    out = ["| domain | size | objects | " + " | ".join(names) + " |", "|" + "---|" * (3 + len(names))]
+    problems = dict.fromkeys((r["domain"], r["size"], r["objects"]) for r in rows)
+    for key in problems:
+        cells = {r["planner"]: r for r in rows if (r["domain"], r["size"], r["objects"]) == key}
+        out.append(
+            "| "
+            + " | ".join(map(str, key))
+            + " | "
+            + " | ".join(_md_cell(cells.get(n)) for n in names)
+            + " |"
+        )
+    out.append(
+        "\nCPU seconds (steps) per problem and planner, each in its own process under a CPU limit; "
+        "T is the limit, * a plan not proved shortest, – a planner that cannot read the domain. "
+        + "; ".join(_median_line(rows, n) for n in names)
+        + "."
+    )
+    return "\n".join(out) + "\n"
+
+
+def _md_cell(row: dict | None) -> str:
+    if row is None:
+        return "–"
+    if row["status"] != "found":
+        return f"T ({row['cpu_s']:.2f})" if row["status"] == "timeout" else row["status"]
+    return f"{row['cpu_s']:.2f} ({row['length']}{'' if row['optimal'] else '*'})"
+
+
+def _median_line(rows: list[dict], name: str) -> str:
+    mine = [r for r in rows if r["planner"] == name]
+    solved = sum(r["status"] == "found" for r in mine)
+    median = statistics.median(r["cpu_s"] for r in mine)
+    return f"{name} solved {solved}/{len(mine)}, median {median:.3f} s"
+
+
+def curves_chart(rows: list[dict], path: Path) -> None:
+    """CPU seconds against objects and against plan length, one series per planner (x: a timeout)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (left, right) = plt.subplots(1, 2, figsize=(10, 3.6), sharey=True)
+    for index, name in enumerate(p for p in PLANNERS if any(r["planner"] == p for r in rows)):
+        colour = f"C{index}"
+        mine = [r for r in rows if r["planner"] == name]
+        found = [r for r in mine if r["status"] == "found"]
+        ended = [r for r in mine if r["status"] != "found"]
+        left.scatter(
+            [r["objects"] for r in found], [r["cpu_s"] for r in found], color=colour, label=name, s=18
+        )
+        left.scatter([r["objects"] for r in ended], [r["cpu_s"] for r in ended], color=colour, marker="x")
+        ordered = sorted(found, key=lambda r: r["length"])
+        right.plot([r["length"] for r in ordered], [r["cpu_s"] for r in ordered], "o-", color=colour, ms=4)
+    left.set(
+        xlabel="objects", ylabel="CPU s", yscale="log", title="time against objects (x: no plan in time)"
+    )
+    right.set(xlabel="plan length", title="time against plan length (solved)")
+    left.legend(frameon=False)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110, metadata={"Software": None})
+    plt.close(fig)

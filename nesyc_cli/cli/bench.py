@@ -7,13 +7,14 @@ from enum import StrEnum
 
 import typer
 
-from nesyc_cli.bench import NOISES, SPEED_ENTRIES, LearningOptions, SpeedOptions
+from nesyc_cli.bench import NOISES, PLANNING_DOMAINS, SPEED_ENTRIES, LearningOptions, SpeedOptions
 from nesyc_cli.cli import options
 from nesyc_cli.vocabulary import OFFLINE_METHODS, Method, Observability, Setting
 
 app = typer.Typer(no_args_is_help=True, help="Benchmarks: speed ratios from one run, and task tables.")
 
 Entry = StrEnum("Entry", {name: name for name in SPEED_ENTRIES})  # type: ignore[misc]
+PlanningDomain = StrEnum("PlanningDomain", {name: name for name in PLANNING_DOMAINS})  # type: ignore[misc]
 
 
 @app.command("speed")
@@ -511,6 +512,20 @@ def scaling(
         min=1,
         help="Numbers of seed-set examples to learn from (repeatable).",
     ),
+    planning: bool = typer.Option(
+        True,
+        "--planning/--no-planning",
+        help="Also the planning curves (planning_scaling.json, .md, .png): CPU time against objects and "
+        "plan length, nesyc beside pyperplan and Fast Downward; minutes at the default --plan-timeout.",
+    ),
+    planning_domain: list[PlanningDomain] = typer.Option(
+        list(PlanningDomain),
+        "--planning-domain",
+        help="Domains of the planning curves (repeatable; default all).",
+    ),
+    plan_timeout: float = typer.Option(
+        10.0, "--plan-timeout", metavar="S", min=0.1, help="CPU seconds per problem and planner."
+    ),
     seed: int = options.SEED,
     results: str = RESULTS,
     executor: str = EXECUTOR,
@@ -518,17 +533,31 @@ def scaling(
     workers: int = WORKERS,
     output: str = ROWS_OUTPUT,
 ) -> None:
-    """Induction CPU time and rule quality against the number of examples (a table and a plot).
+    """Induction CPU time and rule quality against the number of examples, and planning time against
+    objects and plan length (tables and plots).
 
     \b
       nesyc bench scaling --results results/
-      nesyc bench scaling --env household --examples 50 --examples 200
+      nesyc bench scaling --env household --examples 50 --examples 200 --no-planning
+      nesyc bench scaling --planning-domain gripper --plan-timeout 5
     """
     from nesyc_cli.bench import experiments
 
     folder, run_on, stats = _setup(output, results, executor, workers, address)
     rows = experiments.run_scaling(env, sizes, seed, folder, run_on, stats)
+    if planning:
+        curves = experiments.run_planning_scaling(planning_domain, plan_timeout, seed)
+        _save_only("planning_scaling", curves, folder)
     _finish("scaling", rows, folder, seed, stats, run_on, output)
+
+
+def _save_only(name: str, rows: list[dict], folder) -> None:
+    from nesyc_cli.bench.experiments import save_experiment
+    from nesyc_cli.console import info
+
+    for path in save_experiment(name, rows, folder):
+        info(f"wrote {path}")
+    info((folder / f"{name}.md").read_text(encoding="utf-8"))
 
 
 @app.command("phases")
