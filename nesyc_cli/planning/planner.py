@@ -108,6 +108,7 @@ class Translation:
     fluents: frozenset[tuple[str, int]]
     actions: tuple[tuple[str, int], ...]
     pinned: frozenset[str] | None = None  # the constants the rules name; None when rules order terms
+    first_use: str = ""  # the symmetry reduction's step part, grounded only for tasks with symmetric objects
     sources: dict[str, tuple[str, str]] = field(default_factory=dict, compare=False)  # -> (FILE:LINE, rule)
 
     def step_text(self, mode: str) -> str:
@@ -227,6 +228,7 @@ def _translate(rules: tuple) -> Translation:
     relaxed: list[str] | None = []  # None once a rule does not fit the relaxation
     free_heads = False  # fluents made true without an action (derived or by a timed rule)
     pinned: set[str] | None = set()
+    touches: list[str] = []
     for rule in rules:
         shape, rule_step, rule_base = _rule_parts(rule)
         symbols = _rule_symbols(rule)
@@ -266,7 +268,7 @@ def _translate(rules: tuple) -> Translation:
     for name, arity in sorted(signatures & acting):
         variables = [f"NESYC_A{i}" for i in range(arity)]
         term = f"{name}({','.join(variables)})" if arity else name
-        step += [f"__touch({v},t-1) :- action({term},t-1), __sym({v})." for v in variables]
+        touches += [f"__touch({v},t-1) :- action({term},t-1), __sym({v})." for v in variables]
         body = sorted(necessary.get((name, arity), ()))
         domain = [f"__dom({v})" for i, v in enumerate(variables) if i not in bound.get((name, arity), ())]
         if relaxed is None:
@@ -288,7 +290,7 @@ def _translate(rules: tuple) -> Translation:
     for name, arity in sorted(derived - effects):
         fluent = f"{name}({','.join(f'NESYC_A{i}' for i in range(arity))})" if arity else name
         step.append(f"__derived({fluent},t) :- holds({fluent},t-1).")
-    step += [_INERTIA, _ADD_WINS, _CHOICE, *_PROGRESS, *_FIRST_USE]
+    step += [_INERTIA, _ADD_WINS, _CHOICE, *_PROGRESS]
     return Translation(
         base="\n".join(sorted(base + (relaxed or []))) + "\n#show action/2.\n",
         step="\n".join(sorted(step)) + "\n",
@@ -296,6 +298,7 @@ def _translate(rules: tuple) -> Translation:
         fluents=frozenset(fluents),
         actions=tuple(sorted(signatures)),
         pinned=None if pinned is None else frozenset(pinned),
+        first_use="\n".join(sorted(touches + list(_FIRST_USE))) + "\n",
         sources=sources,
     )
 
@@ -553,8 +556,8 @@ class _Search:
         tr = self.tr
         solver = asp.Solver((*_SOLVER_OPTIONS, *options), self.limits)
         base = tr.base + _facts(state, statics, goal)
-        if self.symmetry:
-            base += _symmetry_facts(tr, state, statics, goal)
+        symmetric = _symmetry_facts(tr, state, statics, goal) if self.symmetry else ""
+        base += symmetric
         solver.add(
             base, "base", origin="<planner base>", describe=_describer(base, tr.sources, "<planner base>")
         )
@@ -567,6 +570,10 @@ class _Search:
             describe=_describer(step, tr.sources, "<planner step>"),
         )
         solver.add(tr.check, "check", ["t"], origin="<planner check>")
+        parts = ["step", "check"]
+        if symmetric:
+            solver.add(tr.first_use, "first_use", ["t"], origin="<planner symmetry>")
+            parts.append("first_use")
         solver.ground([("base", []), ("check", [0])], origin="<planner base>")
         goal_atoms = [f"holds({g},{{t}})" for g in goal]
         if all(solver.grounded_atoms([a.format(t=0) for a in goal_atoms])):
@@ -584,7 +591,7 @@ class _Search:
                     break
                 return self.timed_out(t)
             t += 1
-            solver.ground([("step", [t]), ("check", [t])], origin="<planner step>")
+            solver.ground([(part, [t]) for part in parts], origin="<planner step>")
             solver.set_external(f"query({t - 1})", None)
             present = solver.grounded_atoms([a.format(t=t) for a in goal_atoms])
             missing = [g for g, ok in zip(goal, present, strict=True) if not ok]
