@@ -222,3 +222,7 @@ def test_bench_scale_puts_the_three_planners_side_by_side():
     assert result["summary"]["nesyc"]["time_vs_objects"][0][:2] == ("gripper", 6)
     lines = SPEED_ENTRIES["planning-scale"].describe(result, 0)
     assert lines[-2].startswith("  gripper balls=2 (6 objects): nesyc: 5 steps in ")
+    table = SPEED_ENTRIES["planning-scale"].describe(result, 1)[len(lines) :]
+    assert table[0].startswith("| domain | size | objects | nesyc | pyperplan |")
+    assert table[2].startswith("| gripper | balls=2 | 6 | ") and " (5) |" in table[2]
+    assert table[3].startswith("| household | k=1,m=1 | ") and table[3].count(" – ") == 1  # no pyperplan

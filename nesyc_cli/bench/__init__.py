@@ -151,6 +151,10 @@ def _describe_planning_scale(r: dict, verbose: int) -> list[str]:
     for row in r["problems"]:
         cells = "; ".join(_cell(row, p) for p in PLANNERS)
         lines.append(f"  {row['domain']} {row['size']} ({row['objects']} objects): {cells}")
+    if verbose:  # the same table as `bench scaling`'s planning_scaling.md
+        from nesyc_cli.bench.planning import curve_rows, curves_markdown
+
+        lines += curves_markdown(curve_rows(r)).splitlines()
     return lines
 
 
