@@ -431,18 +431,14 @@ def curve_rows(result: dict) -> list[dict]:
 
 
 def curves_markdown(rows: list[dict]) -> str:
+    from nesyc_cli.bench.charts import markdown_table
+
     names = [p for p in PLANNERS if any(r["planner"] == p for r in rows)]
-    out = ["| domain | size | objects | " + " | ".join(names) + " |", "|" + "---|" * (3 + len(names))]
-    problems = dict.fromkeys((r["domain"], r["size"], r["objects"]) for r in rows)
-    for key in problems:
-        cells = {r["planner"]: r for r in rows if (r["domain"], r["size"], r["objects"]) == key}
-        out.append(
-            "| "
-            + " | ".join(map(str, key))
-            + " | "
-            + " | ".join(_md_cell(cells.get(n)) for n in names)
-            + " |"
-        )
+    cells: dict[tuple, dict[str, dict]] = {}
+    for r in rows:
+        cells.setdefault((r["domain"], r["size"], r["objects"]), {})[r["planner"]] = r
+    table = [(*key, *(_md_cell(mine.get(n)) for n in names)) for key, mine in cells.items()]
+    out = markdown_table(["domain", "size", "objects", *names], table)
     out.append(
         "\nCPU seconds (steps) per problem and planner, each in its own process under a CPU limit; "
         "T is the limit, * a plan not proved shortest, – a planner that cannot read the domain. "
@@ -469,12 +465,9 @@ def _median_line(rows: list[dict], name: str) -> str:
 
 def curves_chart(rows: list[dict], path: Path) -> None:
     """CPU seconds against objects and against plan length, one series per planner (x: a timeout)."""
-    import matplotlib
+    from nesyc_cli.bench.charts import pyplot, save_figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, (left, right) = plt.subplots(1, 2, figsize=(10, 3.6), sharey=True)
+    fig, (left, right) = pyplot().subplots(1, 2, figsize=(10, 3.6), sharey=True)
     for index, name in enumerate(p for p in PLANNERS if any(r["planner"] == p for r in rows)):
         colour = f"C{index}"
         mine = [r for r in rows if r["planner"] == name]
@@ -492,5 +485,4 @@ def curves_chart(rows: list[dict], path: Path) -> None:
     right.set(xlabel="plan length", title="time against plan length (solved)")
     left.legend(frameon=False)
     fig.tight_layout()
-    fig.savefig(path, dpi=110, metadata={"Software": None})
-    plt.close(fig)
+    save_figure(fig, path)
