@@ -226,3 +226,17 @@ def test_bench_scale_puts_the_three_planners_side_by_side():
     assert table[0].startswith("| domain | size | objects | nesyc | pyperplan |")
     assert table[2].startswith("| gripper | balls=2 | 6 | ") and " (5) |" in table[2]
     assert table[3].startswith("| household | k=1,m=1 | ") and table[3].count(" – ") == 1  # no pyperplan
+
+
+def test_bench_scale_runs_the_planner_before_symmetry_beside_it():
+    from nesyc_cli.bench import SPEED_ENTRIES
+    from nesyc_cli.bench.planning import BASELINE, bench_scale
+
+    sizes = {"gripper": [(4,)]}
+    result = bench_scale(domains=("gripper",), sizes=sizes, timeout=120, planners=("nesyc",), baseline=True)
+    (row,) = result["problems"]
+    assert result["baseline"] == BASELINE and row[BASELINE]["length"] == row["nesyc"]["length"] == 11
+    assert result["summary"][BASELINE]["solved"] == result["summary"]["nesyc"]["solved"] == 1
+    line = SPEED_ENTRIES["planning-scale"].describe(result, 0)[-1]
+    assert line.startswith("  gripper balls=4 (8 objects): nesyc w/o symmetry: 11 steps in ")
+    assert "; nesyc: 11 steps in " in line and "pyperplan: -" in line

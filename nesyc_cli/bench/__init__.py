@@ -21,6 +21,7 @@ class SpeedOptions:
     seed: int = 0
     plan_timeout: float = 10.0  # CPU seconds per problem and planner for the planning-scale entry
     anytime: bool = False  # nesyc's anytime mode in the planning-scale entry
+    baseline: bool = False  # planning-scale: also nesyc without its symmetry reduction, in the same run
 
 
 # (collect's noise kind, share of steps): flipped affordance labels, and perception's two errors
@@ -129,7 +130,7 @@ def _planning_scale(options: SpeedOptions) -> dict:
     from nesyc_cli.bench.planning import bench_scale
 
     mode = "anytime" if options.anytime else "optimal"
-    return bench_scale(seed=options.seed, timeout=options.plan_timeout, mode=mode)
+    return bench_scale(seed=options.seed, timeout=options.plan_timeout, mode=mode, baseline=options.baseline)
 
 
 def _cell(row: dict, planner: str) -> str:
@@ -143,13 +144,13 @@ def _cell(row: dict, planner: str) -> str:
 
 
 def _describe_planning_scale(r: dict, verbose: int) -> list[str]:
-    from nesyc_cli.bench.planning import PLANNERS
+    from nesyc_cli.bench.planning import BASELINE, COLUMNS
 
     lines = [f"planning at scale (CPU seconds, limit {r['timeout_s']:g} s CPU, nesyc {r['mode']}):"]
     for name, s in r["summary"].items():
         lines.append(f"  {name}: solved {s['solved']}/{s['ran']}, median {s['median_cpu_s']:.3f} s")
     for row in r["problems"]:
-        cells = "; ".join(_cell(row, p) for p in PLANNERS)
+        cells = "; ".join(_cell(row, p) for p in COLUMNS if p != BASELINE or p in row)
         lines.append(f"  {row['domain']} {row['size']} ({row['objects']} objects): {cells}")
     if verbose:  # the same table as `bench scaling`'s planning_scaling.md
         from nesyc_cli.bench.planning import curve_rows, curves_markdown

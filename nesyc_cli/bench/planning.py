@@ -183,6 +183,10 @@ def bench_planning(
 # ---------------------------------------------------------------- scaled problems, three planners
 
 PLANNERS = ("nesyc", "pyperplan", "fast-downward")
+# nesyc as it planned before the symmetry reduction, run beside it problem by problem (`--baseline`), so
+# that the machine's load falls on both sides
+BASELINE = "nesyc w/o symmetry"
+COLUMNS = (BASELINE, *PLANNERS)
 # pyperplan reads typed STRIPS only: no negative preconditions, conditional effects or forall
 _PYPERPLAN_DOMAINS = ("blocksworld", "gripper", "logistics", "miconic", "sokoban")
 
@@ -303,7 +307,7 @@ def _fast_downward() -> str | None:
     return str(driver) if driver.is_file() else None
 
 
-def _ours(program, state, statics, goal, timeout: float, max_horizon: int, mode: str) -> dict:
+def _ours(program, state, statics, goal, timeout: float, max_horizon: int, mode: str, **options) -> dict:
     """nesyc's planner in a child process (as the others), so a grounding that overruns ends only it."""
     from nesyc_cli.asp.limits import current, run_in_child
     from nesyc_cli.errors import LimitError
@@ -314,7 +318,7 @@ def _ours(program, state, statics, goal, timeout: float, max_horizon: int, mode:
     def work() -> planner.PlanResult:
         _cpu_limit(timeout)
         return planner.plan(
-            program, state, statics, goal, max_horizon=max_horizon, timeout=wall_limit, mode=mode
+            program, state, statics, goal, max_horizon=max_horizon, timeout=wall_limit, mode=mode, **options
         )
 
     cpu, wall = _child_cpu(), time.perf_counter()
@@ -341,8 +345,10 @@ def bench_scale(
     mode: str = "optimal",
     max_horizon: int = 60,
     sizes: dict[str, list[tuple[int, ...]]] | None = None,
+    baseline: bool = False,
 ) -> dict:
-    """nesyc against pyperplan and Fast Downward (both A* with LM-cut) on the generated suite.
+    """nesyc against pyperplan and Fast Downward (both A* with LM-cut) on the generated suite; with
+    `baseline`, also nesyc without its symmetry reduction, just before nesyc on each problem.
 
     Each planner runs in child processes under a limit of `timeout` CPU seconds. Times are their CPU
     seconds (pyperplan's and Fast Downward's include start-up and PDDL translation, nesyc's its grounding)
@@ -372,8 +378,11 @@ def bench_scale(
             domain_path, problem_path = Path(tmp, f"{name}.pddl"), Path(tmp, f"{problem.name}.pddl")
             problem_path.write_text(problem_to_pddl(domain, problem), encoding="utf-8")
             row: dict = {"domain": name, "size": generated.size, "objects": len(problem.objects)}
+            task = (program, state, statics, problem.goal, timeout, max_horizon, mode)
+            if baseline and "nesyc" in planners:
+                row[BASELINE] = _ours(*task, symmetry=False)
             if "nesyc" in planners:
-                row["nesyc"] = _ours(program, state, statics, problem.goal, timeout, max_horizon, mode)
+                row["nesyc"] = _ours(*task)
             if "pyperplan" in planners and name in _PYPERPLAN_DOMAINS:
                 command = [sys.executable, "-m", "pyperplan", "-l", "error", "-H", "lmcut", "-s", "astar"]
                 plan_file = Path(f"{problem_path}.soln")
@@ -392,13 +401,19 @@ def bench_scale(
                 ]
                 row["fast-downward"] = _external([*command, "--search", "astar(lmcut())"], timeout, plan_file)
             rows.append(row)
-    return {"timeout_s": timeout, "mode": mode, "problems": rows, "summary": _scale_summary(rows)}
+    return {
+        "timeout_s": timeout,
+        "mode": mode,
+        "baseline": BASELINE if baseline else None,
+        "problems": rows,
+        "summary": _scale_summary(rows),
+    }
 
 
 def _scale_summary(rows: list[dict]) -> dict:
     """Per planner: problems solved, median CPU seconds (a timeout counts as the limit), curves."""
     out = {}
-    for name in PLANNERS:
+    for name in COLUMNS:
         ran = [r for r in rows if name in r]
         if not ran:
             continue
@@ -421,7 +436,7 @@ def curve_rows(result: dict) -> list[dict]:
     """bench_scale's problems as one row per problem and planner (timeouts at the limit, labelled)."""
     rows = []
     for problem in result["problems"]:
-        for name in PLANNERS:
+        for name in COLUMNS:
             cell = problem.get(name)
             if cell is None:
                 continue
@@ -433,7 +448,7 @@ def curve_rows(result: dict) -> list[dict]:
 def curves_markdown(rows: list[dict]) -> str:
     from nesyc_cli.bench.charts import markdown_table
 
-    names = [p for p in PLANNERS if any(r["planner"] == p for r in rows)]
+    names = [p for p in COLUMNS if any(r["planner"] == p for r in rows)]
     cells: dict[tuple, dict[str, dict]] = {}
     for r in rows:
         cells.setdefault((r["domain"], r["size"], r["objects"]), {})[r["planner"]] = r
@@ -468,7 +483,7 @@ def curves_chart(rows: list[dict], path: Path) -> None:
     from nesyc_cli.bench.charts import pyplot, save_figure
 
     fig, (left, right) = pyplot().subplots(1, 2, figsize=(10, 3.6), sharey=True)
-    for index, name in enumerate(p for p in PLANNERS if any(r["planner"] == p for r in rows)):
+    for index, name in enumerate(p for p in COLUMNS if any(r["planner"] == p for r in rows)):
         colour = f"C{index}"
         mine = [r for r in rows if r["planner"] == name]
         found = [r for r in mine if r["status"] == "found"]

@@ -44,6 +44,12 @@ def speed(
         "--anytime",
         help="planning-scale: nesyc in its anytime mode (plans labelled when not proved shortest).",
     ),
+    baseline: bool = typer.Option(
+        False,
+        "--baseline",
+        help="planning-scale: also nesyc without its symmetry reduction (the planner before it), just "
+        "before nesyc on each problem, so both sides meet the same machine load.",
+    ),
     seed: int = options.SEED,
     output: str = options.OUTPUT,
     verbose: int = options.VERBOSE,
@@ -56,12 +62,13 @@ def speed(
       nesyc bench speed --only planning -v
       nesyc bench speed --only scale  # induce on 5..80 collected episodes: CPU, peak MB, growth
       nesyc bench speed --only planning-scale --plan-timeout 10 -o scale.jsonl
+      nesyc bench speed --only planning-scale --baseline -v  # before/after beside pyperplan and FD
     """
     from nesyc_cli.console import info, status
     from nesyc_cli.formats.records import check_writable, write_output
 
     check_writable(output)
-    settings = SpeedOptions(examples, rules, seed, plan_timeout, anytime)
+    settings = SpeedOptions(examples, rules, seed, plan_timeout, anytime, baseline)
     lines = []
     for name, entry in SPEED_ENTRIES.items():
         if only and name not in only:
