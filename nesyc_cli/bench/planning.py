@@ -492,10 +492,13 @@ def curves_chart(rows: list[dict], path: Path) -> None:
             [r["objects"] for r in found], [r["cpu_s"] for r in found], color=colour, label=name, s=18
         )
         left.scatter([r["objects"] for r in ended], [r["cpu_s"] for r in ended], color=colour, marker="x")
-        ordered = sorted(found, key=lambda r: r["length"])
-        right.plot([r["length"] for r in ordered], [r["cpu_s"] for r in ordered], "o-", color=colour, ms=4)
+        right.scatter([r["length"] for r in found], [r["cpu_s"] for r in found], color=colour, s=18)
     left.set(
-        xlabel="objects", ylabel="CPU s", yscale="log", title="time against objects (x: no plan in time)"
+        xlabel="objects",
+        xscale="log",
+        ylabel="CPU s",
+        yscale="log",
+        title="time against objects (x: timeout)",
     )
     right.set(xlabel="plan length", title="time against plan length (solved)")
     left.legend(frameon=False)
