@@ -183,6 +183,10 @@ def bench_planning(
 # ---------------------------------------------------------------- scaled problems, three planners
 
 PLANNERS = ("nesyc", "pyperplan", "fast-downward")
+# nesyc as it planned before the symmetry reduction, run beside it problem by problem (`--baseline`), so
+# that the machine's load falls on both sides
+BASELINE = "nesyc w/o symmetry"
+COLUMNS = (BASELINE, *PLANNERS)
 # pyperplan reads typed STRIPS only: no negative preconditions, conditional effects or forall
 _PYPERPLAN_DOMAINS = ("blocksworld", "gripper", "logistics", "miconic", "sokoban")
 
@@ -303,7 +307,7 @@ def _fast_downward() -> str | None:
     return str(driver) if driver.is_file() else None
 
 
-def _ours(program, state, statics, goal, timeout: float, max_horizon: int, mode: str) -> dict:
+def _ours(program, state, statics, goal, timeout: float, max_horizon: int, mode: str, **options) -> dict:
     """nesyc's planner in a child process (as the others), so a grounding that overruns ends only it."""
     from nesyc_cli.asp.limits import current, run_in_child
     from nesyc_cli.errors import LimitError
@@ -314,7 +318,7 @@ def _ours(program, state, statics, goal, timeout: float, max_horizon: int, mode:
     def work() -> planner.PlanResult:
         _cpu_limit(timeout)
         return planner.plan(
-            program, state, statics, goal, max_horizon=max_horizon, timeout=wall_limit, mode=mode
+            program, state, statics, goal, max_horizon=max_horizon, timeout=wall_limit, mode=mode, **options
         )
 
     cpu, wall = _child_cpu(), time.perf_counter()
@@ -341,8 +345,10 @@ def bench_scale(
     mode: str = "optimal",
     max_horizon: int = 60,
     sizes: dict[str, list[tuple[int, ...]]] | None = None,
+    baseline: bool = False,
 ) -> dict:
-    """nesyc against pyperplan and Fast Downward (both A* with LM-cut) on the generated suite.
+    """nesyc against pyperplan and Fast Downward (both A* with LM-cut) on the generated suite; with
+    `baseline`, also nesyc without its symmetry reduction, just before nesyc on each problem.
 
     Each planner runs in child processes under a limit of `timeout` CPU seconds. Times are their CPU
     seconds (pyperplan's and Fast Downward's include start-up and PDDL translation, nesyc's its grounding)
@@ -372,8 +378,11 @@ def bench_scale(
             domain_path, problem_path = Path(tmp, f"{name}.pddl"), Path(tmp, f"{problem.name}.pddl")
             problem_path.write_text(problem_to_pddl(domain, problem), encoding="utf-8")
             row: dict = {"domain": name, "size": generated.size, "objects": len(problem.objects)}
+            task = (program, state, statics, problem.goal, timeout, max_horizon, mode)
+            if baseline and "nesyc" in planners:
+                row[BASELINE] = _ours(*task, symmetry=False)
             if "nesyc" in planners:
-                row["nesyc"] = _ours(program, state, statics, problem.goal, timeout, max_horizon, mode)
+                row["nesyc"] = _ours(*task)
             if "pyperplan" in planners and name in _PYPERPLAN_DOMAINS:
                 command = [sys.executable, "-m", "pyperplan", "-l", "error", "-H", "lmcut", "-s", "astar"]
                 plan_file = Path(f"{problem_path}.soln")
@@ -392,13 +401,19 @@ def bench_scale(
                 ]
                 row["fast-downward"] = _external([*command, "--search", "astar(lmcut())"], timeout, plan_file)
             rows.append(row)
-    return {"timeout_s": timeout, "mode": mode, "problems": rows, "summary": _scale_summary(rows)}
+    return {
+        "timeout_s": timeout,
+        "mode": mode,
+        "baseline": BASELINE if baseline else None,
+        "problems": rows,
+        "summary": _scale_summary(rows),
+    }
 
 
 def _scale_summary(rows: list[dict]) -> dict:
     """Per planner: problems solved, median CPU seconds (a timeout counts as the limit), curves."""
     out = {}
-    for name in PLANNERS:
+    for name in COLUMNS:
         ran = [r for r in rows if name in r]
         if not ran:
             continue
@@ -412,3 +427,80 @@ def _scale_summary(rows: list[dict]) -> dict:
             "time_vs_length": [(r["domain"], r[name]["length"], r[name]["cpu_s"]) for r in solved],
         }
     return out
+
+
+# ---------------------------------------------------------------- the planning curves of `bench scaling`
+
+
+def curve_rows(result: dict) -> list[dict]:
+    """bench_scale's problems as one row per problem and planner (timeouts at the limit, labelled)."""
+    rows = []
+    for problem in result["problems"]:
+        for name in COLUMNS:
+            cell = problem.get(name)
+            if cell is None:
+                continue
+            row = {k: problem[k] for k in ("domain", "size", "objects")} | {"planner": name, **cell}
+            rows.append({"length": None, "optimal": None, **row})
+    return rows
+
+
+def curves_markdown(rows: list[dict]) -> str:
+    from nesyc_cli.bench.charts import markdown_table
+
+    names = [p for p in COLUMNS if any(r["planner"] == p for r in rows)]
+    cells: dict[tuple, dict[str, dict]] = {}
+    for r in rows:
+        cells.setdefault((r["domain"], r["size"], r["objects"]), {})[r["planner"]] = r
+    table = [(*key, *(_md_cell(mine.get(n)) for n in names)) for key, mine in cells.items()]
+    out = markdown_table(["domain", "size", "objects", *names], table)
+    out.append(
+        "\nCPU seconds (steps) per problem and planner, each in its own process under a CPU limit; "
+        "T is the limit, * a plan not proved shortest, – a planner that cannot read the domain. "
+        + "; ".join(_median_line(rows, n) for n in names)
+        + "."
+    )
+    return "\n".join(out) + "\n"
+
+
+def _md_cell(row: dict | None) -> str:
+    if row is None:
+        return "–"
+    if row["status"] != "found":
+        return f"T ({row['cpu_s']:.2f})" if row["status"] == "timeout" else row["status"]
+    return f"{row['cpu_s']:.2f} ({row['length']}{'' if row['optimal'] else '*'})"
+
+
+def _median_line(rows: list[dict], name: str) -> str:
+    mine = [r for r in rows if r["planner"] == name]
+    solved = sum(r["status"] == "found" for r in mine)
+    median = statistics.median(r["cpu_s"] for r in mine)
+    return f"{name} solved {solved}/{len(mine)}, median {median:.3f} s"
+
+
+def curves_chart(rows: list[dict], path: Path) -> None:
+    """CPU seconds against objects and against plan length, one series per planner (x: a timeout)."""
+    from nesyc_cli.bench.charts import pyplot, save_figure
+
+    fig, (left, right) = pyplot().subplots(1, 2, figsize=(10, 3.6), sharey=True)
+    for index, name in enumerate(p for p in COLUMNS if any(r["planner"] == p for r in rows)):
+        colour = f"C{index}"
+        mine = [r for r in rows if r["planner"] == name]
+        found = [r for r in mine if r["status"] == "found"]
+        ended = [r for r in mine if r["status"] != "found"]
+        left.scatter(
+            [r["objects"] for r in found], [r["cpu_s"] for r in found], color=colour, label=name, s=18
+        )
+        left.scatter([r["objects"] for r in ended], [r["cpu_s"] for r in ended], color=colour, marker="x")
+        right.scatter([r["length"] for r in found], [r["cpu_s"] for r in found], color=colour, s=18)
+    left.set(
+        xlabel="objects",
+        xscale="log",
+        ylabel="CPU s",
+        yscale="log",
+        title="time against objects (x: timeout)",
+    )
+    right.set(xlabel="plan length", title="time against plan length (solved)")
+    left.legend(frameon=False)
+    fig.tight_layout()
+    save_figure(fig, path)

@@ -7,13 +7,14 @@ from enum import StrEnum
 
 import typer
 
-from nesyc_cli.bench import NOISES, SPEED_ENTRIES, LearningOptions, SpeedOptions
+from nesyc_cli.bench import NOISES, PLANNING_DOMAINS, SPEED_ENTRIES, LearningOptions, SpeedOptions
 from nesyc_cli.cli import options
 from nesyc_cli.vocabulary import OFFLINE_METHODS, Method, Observability, Setting
 
 app = typer.Typer(no_args_is_help=True, help="Benchmarks: speed ratios from one run, and task tables.")
 
 Entry = StrEnum("Entry", {name: name for name in SPEED_ENTRIES})  # type: ignore[misc]
+PlanningDomain = StrEnum("PlanningDomain", {name: name for name in PLANNING_DOMAINS})  # type: ignore[misc]
 
 
 @app.command("speed")
@@ -43,6 +44,12 @@ def speed(
         "--anytime",
         help="planning-scale: nesyc in its anytime mode (plans labelled when not proved shortest).",
     ),
+    baseline: bool = typer.Option(
+        False,
+        "--baseline",
+        help="planning-scale: also nesyc without its symmetry reduction (the planner before it), just "
+        "before nesyc on each problem, so both sides meet the same machine load.",
+    ),
     seed: int = options.SEED,
     output: str = options.OUTPUT,
     verbose: int = options.VERBOSE,
@@ -55,12 +62,13 @@ def speed(
       nesyc bench speed --only planning -v
       nesyc bench speed --only scale  # induce on 5..80 collected episodes: CPU, peak MB, growth
       nesyc bench speed --only planning-scale --plan-timeout 10 -o scale.jsonl
+      nesyc bench speed --only planning-scale --baseline -v  # before/after beside pyperplan and FD
     """
     from nesyc_cli.console import info, status
     from nesyc_cli.formats.records import check_writable, write_output
 
     check_writable(output)
-    settings = SpeedOptions(examples, rules, seed, plan_timeout, anytime)
+    settings = SpeedOptions(examples, rules, seed, plan_timeout, anytime, baseline)
     lines = []
     for name, entry in SPEED_ENTRIES.items():
         if only and name not in only:
@@ -511,6 +519,20 @@ def scaling(
         min=1,
         help="Numbers of seed-set examples to learn from (repeatable).",
     ),
+    planning: bool = typer.Option(
+        True,
+        "--planning/--no-planning",
+        help="Also the planning curves (planning_scaling.json, .md, .png): CPU time against objects and "
+        "plan length, nesyc beside pyperplan and Fast Downward; minutes at the default --plan-timeout.",
+    ),
+    planning_domain: list[PlanningDomain] = typer.Option(
+        list(PlanningDomain),
+        "--planning-domain",
+        help="Domains of the planning curves (repeatable; default all).",
+    ),
+    plan_timeout: float = typer.Option(
+        10.0, "--plan-timeout", metavar="S", min=0.1, help="CPU seconds per problem and planner."
+    ),
     seed: int = options.SEED,
     results: str = RESULTS,
     executor: str = EXECUTOR,
@@ -518,17 +540,31 @@ def scaling(
     workers: int = WORKERS,
     output: str = ROWS_OUTPUT,
 ) -> None:
-    """Induction CPU time and rule quality against the number of examples (a table and a plot).
+    """Induction CPU time and rule quality against the number of examples, and planning time against
+    objects and plan length (tables and plots).
 
     \b
       nesyc bench scaling --results results/
-      nesyc bench scaling --env household --examples 50 --examples 200
+      nesyc bench scaling --env household --examples 50 --examples 200 --no-planning
+      nesyc bench scaling --planning-domain gripper --plan-timeout 5
     """
     from nesyc_cli.bench import experiments
 
     folder, run_on, stats = _setup(output, results, executor, workers, address)
     rows = experiments.run_scaling(env, sizes, seed, folder, run_on, stats)
+    if planning:
+        curves = experiments.run_planning_scaling(planning_domain, plan_timeout, seed)
+        _save_only("planning_scaling", curves, folder)
     _finish("scaling", rows, folder, seed, stats, run_on, output)
+
+
+def _save_only(name: str, rows: list[dict], folder) -> None:
+    from nesyc_cli.bench.experiments import save_experiment
+    from nesyc_cli.console import info
+
+    for path in save_experiment(name, rows, folder):
+        info(f"wrote {path}")
+    info((folder / f"{name}.md").read_text(encoding="utf-8"))
 
 
 @app.command("phases")
