@@ -14,6 +14,7 @@ from nesyc_cli.asp.batch import (
     delete_to_aux,
     evaluate_batch,
     evaluate_one,
+    evaluate_variants,
     example_facts,
 )
 from nesyc_cli.asp.limits import Limits
@@ -57,6 +58,7 @@ __all__ = [
     "delete_to_aux",
     "evaluate_batch",
     "evaluate_one",
+    "evaluate_variants",
     "example_facts",
     "load_rule_file",
     "limits",

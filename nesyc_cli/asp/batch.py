@@ -360,12 +360,52 @@ def evaluate_batch(
     that ends at the time limit or on Ctrl-C. Raises RuleError when a constraint that no example can change
     is violated or when no answer set exists, and LimitError past the limits.
     """
-    limits = current()
-    template = _template(facts, tuple(options))
     text, owners = _batch_text(rules, facts)
     if only is not None:  # the other examples' atoms are grounded but no rule is instantiated for them
         text = text.replace(f"__ex({EXAMPLE_VAR})", f"__only({EXAMPLE_VAR})")
         text += "\n" + " ".join(f"__only({i})." for i in sorted(set(only)))
+    return _in_child(
+        rules, facts, tuple(options), text, owners, facts.size if isinstance(facts, Facts) else 0
+    )
+
+
+VARIANT_VAR = "NESYC_V"
+
+
+def evaluate_variants(
+    rules: Sequence[Rule], facts: Facts, variants: Sequence[tuple[int, str]], options: Iterable[str] = ()
+) -> dict[int, set[int]]:
+    """Per precondition rule, the variants it blocks. Variant v = (example, action) is that example's
+    state and statics with another action: it is read from the example set's grounding, so hypothetical
+    groundings (induction/evidence.py) cost no second example set. Raises ValueError for other rules:
+    a variant defines no atoms of its own, and only a precondition's action literal binds it."""
+    if any(rule.kind != PRECONDITION for rule in rules):
+        raise ValueError("variants are evaluated with precondition rules only")
+    text, owners = _batch_text(rules, facts)
+    stride = len(variants)
+    # a variant's action and its example in one atom: a join of two atoms per rule grounds 30 times slower
+    body = [
+        line.replace(f"__ex({EXAMPLE_VAR}); ", "")
+        .replace(f"action({EXAMPLE_VAR},", f"__variant({VARIANT_VAR},{EXAMPLE_VAR},")
+        .replace(f"__viol({EXAMPLE_VAR},", f"__viol({VARIANT_VAR},")
+        for line in text.split("\n")[: len(owners)]
+    ]
+    shown = (
+        f"#show. #show NESYC_I*{stride}+{VARIANT_VAR} : __viol({VARIANT_VAR},NESYC_I)."
+        if len(rules) * stride < 2**31
+        else "#show __viol/2."
+    )
+    links = " ".join(f"__variant({v},{e},{a},0)." for v, (e, a) in enumerate(variants))
+    text = "\n".join([*body, shown, links])
+    return _in_child(rules, facts, tuple(options), text, owners, stride).violations
+
+
+def _in_child(
+    rules: Sequence[Rule], facts: str, options: tuple[str, ...], text: str, owners: list[int], stride: int
+) -> BatchOutcome:
+    """The outcome of the rules' batch text, grounded in a forked child on top of the facts' grounding."""
+    limits = current()
+    template = _template(facts, options)
 
     def describe(line: int) -> tuple[str, str]:
         rule = rules[owners[line - 1]]
@@ -375,7 +415,7 @@ def evaluate_batch(
         template.restart(limits)
         template.add(text, origin="<rules>", describe=describe)
         template.ground([("base", [])])
-        return _outcome(rules, template.symbols(models=1), facts.size if isinstance(facts, Facts) else 0)
+        return _outcome(rules, template.symbols(models=1), stride)
 
     deadline = None if limits.seconds is None else time.monotonic() + limits.seconds
     return run_in_child(work, deadline, limits)

@@ -28,7 +28,7 @@ from nesyc_cli import asp, scoring
 from nesyc_cli.formats.records import Example
 from nesyc_cli.induction.effects import EffectCandidate, EffectStats
 from nesyc_cli.induction.lifting import Schema, Unit
-from nesyc_cli.induction.pool import Candidate, SchemaState, coverage, mask
+from nesyc_cli.induction.pool import Candidate, SchemaState, mask
 from nesyc_cli.logic.terms import Term, parse_atom, substitute
 
 MISLABELLED = 0.001  # ε: the share of successes left mislabelled after label repair (labels.py)
@@ -83,14 +83,14 @@ def log_factor(k: int, m: int, q: float) -> float:
 
 
 def samples(
-    examples: Sequence[Example], state: SchemaState, rng: random.Random, situations: list[tuple] | None = None
-) -> list[Example]:
+    examples: Sequence[Example], state: SchemaState, rng: random.Random, situations: Situations
+) -> list[Sample]:
     """Groundings like the successes: each success's objects in another observed state ("moved"), and its
     state with one object swapped for another seen in that position ("swapped"). H0 asks how often a
     literal holds among such groundings that the rules admit; groundings drawn at random would seldom be
     admitted at all. A literal is tested by swaps of the objects it names, and a fluent also by moves; a
     static, or a fluent that never changed, cannot differ between states."""
-    situations = situations if situations is not None else observed_situations(examples)
+    of, count = situations
     columns = [sorted(c) for c in _seen_constants(examples, state)]
     successes: set[tuple] = set()  # their objects, to be moved to every situation
     swapped: set[tuple] = set()  # other objects in the same state
@@ -104,39 +104,36 @@ def samples(
             for constant in column:
                 other = args[:position] + (constant,) + args[position + 1 :]
                 if other != args:
-                    swapped.add((position, other, (tuple(e.state), tuple(e.statics))))
-    out = []
+                    swapped.add((position, other, of[i]))
+    out: list[Sample] = []
     # the moves are every success's objects in every situation: in sorted order, move p is objects
-    # p // len(situations) in situation p % len(situations), so a sample of positions draws the moves
-    # without listing them (millions, on a large set)
-    objects, total = sorted(successes), len(successes) * len(situations)
+    # p // count in situation p % count, so a sample of positions draws the moves without listing them
+    # (millions, on a large set)
+    objects, total = sorted(successes), len(successes) * count
     for p in range(total) if total <= SAMPLES // 2 else rng.sample(range(total), SAMPLES // 2):
-        facts, statics = situations[p % len(situations)]
-        out.append(("moved", objects[p // len(situations)], facts, statics))
-    others = sorted(swapped)
-    for position, args, (facts, statics) in (
-        others if len(others) <= SAMPLES // 2 else rng.sample(others, SAMPLES // 2)
-    ):
-        out.append((f"swapped{position}_", args, facts, statics))
-    name = state.schema.name
-    return [
-        Example(
-            f"{kind}{index}", 0, f"{name}({','.join(args)})" if args else name, list(facts), list(statics)
-        )
-        for index, (kind, args, facts, statics) in enumerate(out)
-    ]
+        out.append((MOVED, objects[p // count], p % count))
+    others = sorted(swapped)  # situations are numbered in their sorted order, so this is the order of states
+    out += others if len(others) <= SAMPLES // 2 else rng.sample(others, SAMPLES // 2)
+    return out
 
 
-def observed_situations(examples: Sequence[Example]) -> list[tuple]:
-    """The distinct (state, statics) of the examples, sorted."""
-    return sorted({(tuple(e.state), tuple(e.statics)) for e in examples})
+Sample = tuple[int, tuple[str, ...], int]  # (kind, the action's objects, situation)
+Situations = tuple[list[int], int]  # each example's situation, and how many there are
+
+
+def observed_situations(examples: Sequence[Example]) -> tuple[Situations, list[int]]:
+    """The distinct (state, statics) of the examples, numbered in sorted order: each example's number, how
+    many there are, and for each number the first example in that situation."""
+    keys = [(tuple(e.state), tuple(e.statics)) for e in examples]
+    number = {key: n for n, key in enumerate(sorted(set(keys)))}
+    of = [number[key] for key in keys]
+    first = [0] * len(number)
+    for i in reversed(range(len(of))):
+        first[of[i]] = i
+    return (of, len(number)), first
 
 
 MOVED = -1  # the kind of a moved sample; a swapped one's kind is the position swapped
-
-
-def _kind(sample_id: str) -> int:
-    return MOVED if sample_id.startswith("moved") else int(sample_id.removeprefix("swapped").split("_")[0])
 
 
 def _seen_constants(examples: Sequence[Example], state: SchemaState) -> list[set[str]]:
@@ -219,24 +216,37 @@ def _varying(examples: Sequence[Example]) -> set[str]:
 def with_evidence(
     choice: dict[Schema, list[Candidate]],
     states: dict[Schema, SchemaState],
-    examples: Sequence[Example],
+    example_set: scoring.ExampleSet,
     effects: dict[Schema, list[tuple[EffectCandidate, EffectStats]]],
     seed: int,
 ) -> dict[Schema, list[Candidate]]:
     """Each schema's constraints with the literals the Bayes factor keeps added (marked `evidence`)."""
+    examples = example_set.examples
     rng = random.Random(seed)
-    situations = observed_situations(examples)
+    situations, first = observed_situations(examples)
     drawn = {s: samples(examples, st, rng, situations) for s, st in states.items()}
     drawn = {s: d for s, d in drawn.items() if d}
     if not drawn:
         return choice
-    pool = [e for d in drawn.values() for e in d]
+    labels = np.array([bool(e.label) for e in examples])
+    varying = _varying(examples)
+    counts: dict[Schema, dict[Unit, tuple]] = {}
     jobs: list[tuple[Schema, Unit | None, Candidate]] = []
     for s in drawn:
-        jobs += [(s, None, c) for c in choice.get(s, [])]
+        positives = mask(states[s].members, len(examples)) & labels
         adds = {e.fluent for e, _ in effects.get(s, []) if e.kind == asp.ADD}
-        jobs += [(s, u, states[s].units[u]) for u in candidates(states[s], choice.get(s, []), adds)]
-    covers = coverage([c.record(states[s].action) for s, _, c in jobs], scoring.ExampleSet(pool))
+        units = candidates(states[s], choice.get(s, []), adds)
+        counts[s] = {u: _evidence(u, states[s], positives, examples, varying) for u in units}
+        jobs += [(s, None, c) for c in choice.get(s, [])]
+        jobs += [(s, u, states[s].units[u]) for u in units if _weighed(counts[s][u])]
+    variants = [
+        (first[where], f"{s.name}({','.join(args)})" if args else s.name)
+        for s, d in drawn.items()
+        for _, args, where in d
+    ]
+    violations = asp.evaluate_variants(
+        [c.record(states[s].action) for s, _, c in jobs], example_set.facts, variants
+    )
     offsets, start = {}, 0
     for s, d in drawn.items():
         offsets[s] = (start, start + len(d))
@@ -244,24 +254,30 @@ def with_evidence(
     admitted = {s: np.ones(len(d), dtype=bool) for s, d in drawn.items()}
     by_statics = {s: np.ones(len(d), dtype=bool) for s, d in drawn.items()}
     sampled: dict[Schema, dict[Unit, np.ndarray]] = {s: {} for s in drawn}
-    for (s, unit, candidate), cover in zip(jobs, covers, strict=True):
+    for index, (s, unit, candidate) in enumerate(jobs):
         low, high = offsets[s]
+        cover = np.zeros(high - low, dtype=bool)
+        cover[[v - low for v in violations[index]]] = True
         if unit is None:
-            admitted[s] &= ~cover[low:high]
+            admitted[s] &= ~cover
             if not _names_fluent(candidate):
-                by_statics[s] &= ~cover[low:high]
+                by_statics[s] &= ~cover
         else:
-            sampled[s][unit] = cover[low:high]
+            sampled[s][unit] = cover
     out = dict(choice)
-    varying = _varying(examples)
     for s in drawn:
-        kinds = np.array([_kind(e.id) for e in drawn[s]], dtype=int)
+        kinds = np.array([kind for kind, _, _ in drawn[s]], dtype=int)
         deleted = {e.fluent for e, stats in effects.get(s, []) if e.kind == asp.DELETE and stats.support > 1}
         admits = (admitted[s], by_statics[s])
-        out[s] = _add(
-            list(choice.get(s, [])), states[s], sampled[s], admits, examples, varying, kinds, deleted
-        )
+        out[s] = _add(list(choice.get(s, [])), states[s], sampled[s], admits, counts[s], kinds, deleted)
     return out
+
+
+def _weighed(count: tuple) -> bool:
+    """Whether a literal of these counts can be kept: one that most witnesses contradict is not (see
+    _add), so its samples need no solving."""
+    k, m, _, _ = count
+    return m * 2 > k
 
 
 def _uncontrasted(unit: Unit, blocks: np.ndarray, count: tuple, kinds: np.ndarray) -> bool:
@@ -284,21 +300,16 @@ def _add(
     state: SchemaState,
     sampled: dict[Unit, np.ndarray],
     admits: tuple[np.ndarray, np.ndarray],
-    examples: Sequence[Example],
-    varying: set[str],
+    counts: dict[Unit, tuple],
     kinds: np.ndarray,
     deleted: set[Term],
 ) -> list[Candidate]:
-    """Add the unit of the highest posterior log odds while it is positive; re-estimate q after each."""
+    """Add the unit of the highest posterior log odds while it is positive; re-estimate q after each.
+    `counts` holds every candidate unit, `sampled` those that can be kept, with the samples they block."""
     admitted, by_statics = admits
-    labels = np.array([bool(e.label) for e in examples])
-    positives = mask(state.members, len(examples)) & labels
-    if not positives.any():
-        return chosen
-    counts = {u: _evidence(u, state, positives, examples, varying) for u in sampled}
     missing = expected_missing(state, chosen)
     # unary statics are argument types, which with_typing already weighs: they do not dilute the prior
-    relations = sum(1 for u in sampled if not _is_type(u))
+    relations = sum(1 for u in counts if not _is_type(u))
     priors = {u: prior(u, relations, missing, deleted) for u in sampled}
     odds = {u: math.log(p / (1 - p)) for u, p in priors.items()}
     for unit in sorted(u for u in sampled if _uncontrasted(u, sampled[u], counts[u], kinds)):
@@ -309,8 +320,6 @@ def _add(
         best, best_score = None, 0.0
         for unit, blocks in sampled.items():
             k, m, fixed, positions = counts[unit]
-            if m * 2 <= k:
-                continue
             q = _rate(blocks, (admitted, by_statics), _testing(kinds, fixed, positions))
             score = odds[unit] + log_factor(k, m, q)
             if score > best_score + 1e-9:

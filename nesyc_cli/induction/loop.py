@@ -149,7 +149,7 @@ def induce(
                 for sch, chosen in best_choice.items()
             }
         if config.evidence:
-            best_choice = evidence.with_evidence(best_choice, states, examples, effects, config.seed)
+            best_choice = evidence.with_evidence(best_choice, states, example_set, effects, config.seed)
     if best_choice and old is not None:
         best_choice = {s: _admitting(chosen, states[s], len(examples)) for s, chosen in best_choice.items()}
     learned = _precondition_rules(states, best_choice, examples, config) + effect_rules
