@@ -239,9 +239,19 @@ def _linked_conditions(examples: Sequence[tuple[int, Example]], variables: list[
         facts.update((f, True) for f in example.state)
         facts.update((f, False) for f in example.statics)
     out: set[Literal] = set()
+    names: dict[str, tuple[str, ...]] = {}  # each fact's constants, the candidates for Y1
+    lifted_as: set[tuple] = set()  # (fact, its constants' variables): the same lifted literals
     for key, facts in by_binding.items():
         binding = dict(key)
         for fact, fluent in facts:
+            if fact not in names:
+                names[fact] = tuple(
+                    sorted({c.name for c in terms.constants(parse_atom(fact)) if isinstance(c, Term)})
+                )
+            bound = tuple(binding.get(c) for c in names[fact])
+            if bound.count(None) != 1 or (fact, fluent, bound) in lifted_as:  # no Y1, or a Y2 too
+                continue
+            lifted_as.add((fact, fluent, bound))
             fresh: list[str] = []
             lifted = lift_fact(fact, binding, fresh)
             if len(fresh) == 1:

@@ -21,6 +21,7 @@ from __future__ import annotations
 import math
 import random
 from collections.abc import Sequence
+from functools import lru_cache
 
 import numpy as np
 
@@ -174,18 +175,23 @@ def _evidence(unit: Unit, state: SchemaState, positives: np.ndarray, examples: S
     positions = [i for i, v in enumerate(state.variables) if v in literal.variables]
 
     def key(i: int) -> tuple:
-        args = parse_atom(examples[i].action).args
-        objects = tuple(str(args[p]) for p in positions)
+        args = _objects(examples[i].action)
+        objects = tuple(args[p] for p in positions)
         fluent = literal.fluent
         if fluent is None:
             return objects
-        ground = substitute(fluent, dict(zip(state.variables, (str(a) for a in args), strict=True)))
+        ground = substitute(fluent, dict(zip(state.variables, args, strict=True)))
         return (objects, i) if str(ground) in varying else objects
 
     seen = {key(int(i)) for i in np.flatnonzero(positives)}
     refuted = {key(int(i)) for i in np.flatnonzero(blocked)}
     fixed = all(not (len(k) == 2 and isinstance(k[1], int)) for k in seen) if positions else False
     return len(seen), len(seen - refuted), fixed, positions
+
+
+@lru_cache(maxsize=100_000)
+def _objects(action: str) -> tuple[str, ...]:
+    return tuple(str(a) for a in parse_atom(action).args)
 
 
 def _rate(blocks: np.ndarray, admits: tuple[np.ndarray, np.ndarray], within: np.ndarray) -> float:
