@@ -149,26 +149,44 @@ def evaluate_rules(
     records: Sequence[asp.Rule], facts: str, examples: Sequence[tuple[int, Example]]
 ) -> list[EffectStats]:
     """The same for add and delete rules as records (the learner's own or a model's)."""
+    return _evaluate_groups([(list(records), examples)], facts)[0]
+
+
+def _evaluate_groups(
+    groups: Sequence[tuple[list[asp.Rule], Sequence[tuple[int, Example]]]], facts: str
+) -> list[list[EffectStats]]:
+    """Each group's rules over its own transitions, all groups in one batch solve."""
+    records = [record for group, _ in groups for record in group]
     if not records:
-        return []
-    outcome = asp.evaluate_batch(list(records), facts, only=[position for position, _ in examples])
-    stats = [EffectStats() for _ in records]
-    for index, record in enumerate(records):
-        predictions = (outcome.adds if record.kind == asp.ADD else outcome.deletes).get(index, {})
-        for position, example in examples:
-            state, after = set(example.state), set(example.next_state or ())
-            stats[index].on_held |= {(position, f) for f in predictions.get(position, ()) if f in state}
-            if state == after:
-                continue
-            for fluent in predictions.get(position, ()):
-                if (record.kind == asp.ADD) == (fluent in state):
-                    continue  # no change predicted
-                truly = fluent in after if record.kind == asp.ADD else fluent not in after
-                if truly:
-                    stats[index].hits.add((position, fluent))
-                else:
-                    stats[index].wrong += 1
-                    stats[index].misses.append((position, fluent))
+        return [[] for _ in groups]
+    only = {position for _, examples in groups for position, _ in examples}
+    outcome = asp.evaluate_batch(records, facts, only=only)
+    out, offset = [], 0
+    for group, examples in groups:
+        out.append([_stats(record, offset + i, outcome, examples) for i, record in enumerate(group)])
+        offset += len(group)
+    return out
+
+
+def _stats(
+    record: asp.Rule, index: int, outcome: asp.BatchOutcome, examples: Sequence[tuple[int, Example]]
+) -> EffectStats:
+    stats = EffectStats()
+    predictions = (outcome.adds if record.kind == asp.ADD else outcome.deletes).get(index, {})
+    for position, example in examples:
+        state, after = set(example.state), set(example.next_state or ())
+        stats.on_held |= {(position, f) for f in predictions.get(position, ()) if f in state}
+        if state == after:
+            continue
+        for fluent in predictions.get(position, ()):
+            if (record.kind == asp.ADD) == (fluent in state):
+                continue  # no change predicted
+            truly = fluent in after if record.kind == asp.ADD else fluent not in after
+            if truly:
+                stats.hits.add((position, fluent))
+            else:
+                stats.wrong += 1
+                stats.misses.append((position, fluent))
     return stats
 
 
@@ -182,24 +200,53 @@ def learn(
     vocabulary: Vocabulary, positives: Sequence[tuple[int, Example]], facts: str, settings: EffectSettings
 ) -> list[tuple[EffectCandidate, EffectStats]]:
     """The effect rules of one action schema."""
-    with_next = [(i, e) for i, e in positives if e.next_state is not None]
-    candidates: set[EffectCandidate] = set()
-    for _, example in with_next:
-        candidates |= propose(example, vocabulary)
-    ordered = sorted(candidates)
-    stats = evaluate(ordered, vocabulary.action, facts, with_next)
-    pool = list(zip(ordered, stats, strict=True))
+    return learn_all([(vocabulary, positives)], facts, settings)[0]
+
+
+def learn_all(
+    schemas: Sequence[tuple[Vocabulary, Sequence[tuple[int, Example]]]], facts: str, settings: EffectSettings
+) -> list[list[tuple[EffectCandidate, EffectStats]]]:
+    """The effect rules of each (vocabulary, positives): the candidates of all schemas are scored in one
+    batch solve, and so are their refinements."""
+    withs = [[(i, e) for i, e in positives if e.next_state is not None] for _, positives in schemas]
+    ordered = [
+        sorted(set().union(*(propose(e, vocabulary) for _, e in with_next)))
+        for (vocabulary, _), with_next in zip(schemas, withs, strict=True)
+    ]
+    stats = _evaluate_candidates(ordered, schemas, withs, facts)
+    pools = [list(zip(o, st, strict=True)) for o, st in zip(ordered, stats, strict=True)]
+    refined = [
+        _refinements(vocabulary, with_next, pool, settings)
+        for (vocabulary, _), with_next, pool in zip(schemas, withs, pools, strict=True)
+    ]
+    more = _evaluate_candidates(refined, schemas, withs, facts)
+    out = []
+    for (vocabulary, _), with_next, pool, r, st in zip(schemas, withs, pools, refined, more, strict=True):
+        pool += list(zip(r, st, strict=True))
+        out.append(_guard_toggles(_choose(pool, with_next, settings, vocabulary.variables), dict(with_next)))
+    return out
+
+
+def _evaluate_candidates(candidates, schemas, withs, facts: str) -> list[list[EffectStats]]:
+    groups = [
+        ([as_record(c.rule(vocabulary.action)) for c in chosen], with_next)
+        for chosen, (vocabulary, _), with_next in zip(candidates, schemas, withs, strict=True)
+    ]
+    return _evaluate_groups(groups, facts)
+
+
+def _refinements(
+    vocabulary: Vocabulary, with_next: list[tuple[int, Example]], pool: list, settings: EffectSettings
+) -> list[EffectCandidate]:
     conditions = _bound_conditions(vocabulary) + _linked_conditions(with_next, vocabulary.variables)
     by_position = dict(with_next)
-    refined = sorted(
+    return sorted(
         {
             r
             for c, st in _weakest(pool, settings)
             for r in _refine(c, st, conditions, by_position, vocabulary.variables, settings)
         }
     )
-    pool += list(zip(refined, evaluate(refined, vocabulary.action, facts, with_next), strict=True))
-    return _guard_toggles(_choose(pool, with_next, settings, vocabulary.variables), by_position)
 
 
 MAX_CONDITIONS = 3  # condition literals an effect may gain

@@ -275,13 +275,15 @@ def _learn_effects(
 ) -> tuple[list[LearnedRule], dict]:
     """The effect rules, and per schema the learned effects themselves with their statistics."""
     settings = effect_learning.EffectSettings(min_precision=config.effect_precision)
-    out, learned = [], {}
+    positives = {s: [(i, examples[i]) for i in st.members if examples[i].label] for s, st in states.items()}
+    observed = [s for s, p in positives.items() if any(e.next_state is not None for _, e in p)]
+    jobs = [(states[s].vocabulary, positives[s]) for s in observed]
+    learned = dict(zip(observed, effect_learning.learn_all(jobs, example_set.facts, settings), strict=True))
+    out = []
     for schema, state in states.items():
-        positives = [(i, examples[i]) for i in state.members if examples[i].label]
-        if not any(e.next_state is not None for _, e in positives):
+        if schema not in learned:
             out += continual.old_effects(old, schema)
             continue
-        learned[schema] = effect_learning.learn(state.vocabulary, positives, example_set.facts, settings)
         for candidate, stat in learned[schema]:
             out.append(
                 LearnedRule(as_record(candidate.rule(state.action)), str(schema), effect_comment(stat))
