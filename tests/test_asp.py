@@ -143,3 +143,44 @@ def test_statics_stored_once_per_scene_give_the_same_answers_as_one_solve_per_ex
         admitted, adds, _ = asp.evaluate_one(program.text, state, action, statics)
         assert (i not in blocked, added.get(i, set())) == (admitted, adds), i
     assert outcome.violations == {0: set(), 1: {2, 5}, 2: {4}, 3: {0, 1, 2}, 4: set()}
+
+
+VARIANT_RULES = """
+:- action(put(O,R),T), not container(R).
+:- action(put(O,R),T), not holds(holding(O),T), not lit.
+:- action(put(O,R),T), -fragile(O), #count { Y : container(Y) } < 2.
+:- action(put(O,R),T), holds(at(Y,R),T), Y != O.
+:- action(take(O),T), not holds(at(O,_),T).
+"""
+
+
+def test_variants_answer_as_examples_with_the_base_state_and_another_action():
+    program = asp.load_rules(VARIANT_RULES, "variants.lp")
+    kitchen = ["container(box)", "-fragile(cup)", "lit"]
+    shed = ["container(box)", "container(bin)", "-fragile(cup)"]
+    rows = [
+        (["holding(cup)"], "put(cup,box)", kitchen),
+        (["at(pen,bin)"], "take(pen)", shed),
+        ([], "put(cup,box)", shed),
+    ]
+    facts = asp.batch_facts(rows)
+    variants = [
+        (0, "put(cup,bin)"),
+        (1, "put(cup,bin)"),
+        (1, "put(cup,box)"),
+        (1, "take(pen)"),
+        (2, "take(cup)"),
+    ]
+    got = asp.evaluate_variants(program.rules, facts, variants)
+    as_examples = [(rows[e][0], action, rows[e][2]) for e, action in variants]
+    assert got == asp.evaluate_batch(program.rules, asp.batch_facts(as_examples)).violations
+    for v, (state, action, statics) in enumerate(as_examples):
+        admitted, _, _ = asp.evaluate_one(program.text, state, action, statics)
+        assert admitted == (v not in set().union(*got.values())), v
+    assert got == {0: {0}, 1: {1, 2}, 2: {0}, 3: {1}, 4: {4}}
+
+
+def test_variants_refuse_rules_other_than_preconditions():
+    program = asp.load_rules("holds(at(O,R),T+1) :- action(put(O,R),T).", "effects.lp")
+    with pytest.raises(ValueError, match="precondition rules only"):
+        asp.evaluate_variants(program.rules, asp.batch_facts([([], "put(a,b)", [])]), [(0, "put(a,c)")])
