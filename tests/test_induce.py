@@ -4,7 +4,7 @@ from nesyc_cli import asp
 from nesyc_cli.cli import app
 from nesyc_cli.formats.records import Example, read_examples
 from nesyc_cli.induction import InductionConfig, induce, render
-from tests.conftest import GOLDEN
+from tests.conftest import GOLDEN, ROOT
 
 
 def _rules(text):
@@ -235,3 +235,25 @@ def test_trust_labels_keeps_every_example(runner, tmp_path):
     assert "set_aside" not in kept.stdout
     assert "set_aside=1" in aside.stdout
     assert "set aside 1 examples whose next state contradicts their label: b3" in aside.stderr
+
+
+def test_effects_of_all_schemas_in_one_solve_are_each_schemas_own():
+    from nesyc_cli import scoring
+    from nesyc_cli.formats.records import read_episodes
+    from nesyc_cli.induction import effects
+    from nesyc_cli.induction.lifting import Vocabulary, group_by_schema, variable_names
+    from nesyc_cli.parsers import parse_episodes
+
+    path = str(ROOT / "experiences" / "household_complete.jsonl")
+    examples = parse_episodes(read_episodes(path), "facts", source_file=path)
+    facts = scoring.ExampleSet(examples).facts
+    jobs = []
+    for schema, members in group_by_schema(examples).items():
+        vocabulary = Vocabulary(schema, variable_names(schema, [examples[i] for i in members]))
+        for i in members:
+            vocabulary.add_example(examples[i])
+        jobs.append((vocabulary, [(i, examples[i]) for i in members if examples[i].label]))
+    settings = effects.EffectSettings()
+    together = effects.learn_all(jobs, facts, settings)
+    assert together == [effects.learn(v, positives, facts, settings) for v, positives in jobs]
+    assert sum(len(learned) for learned in together) >= 10
