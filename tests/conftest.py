@@ -28,6 +28,8 @@ def llm_server(monkeypatch):
 
     monkeypatch.setenv("NESYC_LLM_BACKOFF", "0")
     monkeypatch.setenv("OPENAI_API_KEY", "dummy")
-    server = LLMServer(lifetime=120.0, hang_limit=10.0).start()
+    # teardown stops it; the lifetime only ends a server a killed run left behind. 120 s was shorter than
+    # the tabletop baselines test under load, which then failed with 'connection refused'
+    server = LLMServer(lifetime=1800.0, hang_limit=10.0).start()
     yield server
     server.stop()
