@@ -261,4 +261,32 @@ def test_an_action_that_keeps_failing_gets_a_shared_fluent_ended_before_it_is_tr
     assert agent.plan(episode) and episode.plan == ["put(mug_1,drawer_3)"]  # one failure: try again
     episode.memory, episode.plan = failed, []
     assert agent.plan(episode) and episode.plan == ["go_to(fridge_1)", "cool(mug_1,fridge_1)"]
+    assert agent.plan(episode) and episode.plan == ["go_to(fridge_1)", "cool(mug_1,fridge_1)"]  # pending
+    episode.ending = None  # given up: no plan reached its goal
     assert agent.plan(episode) and episode.plan == ["put(mug_1,drawer_3)"]  # each suspect once
+
+
+def test_a_replan_midway_keeps_ending_the_suspect_until_it_is_ended():
+    # household high seed 4 (hot_objects): after going to the fridge the observation shows more than the
+    # rules expected and the agent replans; that replan must still cool the mug before it puts it down
+    from nesyc_cli.agent.agent import Agent, EpisodeState
+    from nesyc_cli.envs.ground_truth import expert_rules
+    from nesyc_cli.formats.records import Example
+
+    agent = Agent("household", expert_rules("household", "static", 0), [], AgentConfig("nesyc"))
+    statics = {"receptacle(drawer_3)", "receptacle(fridge_1)", "can_cool(fridge_1)", "coolable(mug_1)"}
+    statics |= {"object(mug_1)", "pickupable(mug_1)"}
+    state = {"robot_at(drawer_3)", "holding(mug_1)", "is_hot(mug_1)"}
+    failed = [
+        Example(f"f{i}", 0, "put(mug_1,drawer_3)", sorted(state), sorted(statics), sorted(state))
+        for i in (1, 2)
+    ]
+    goal = ["at(mug_1,drawer_3)"]
+    episode = EpisodeState("e", 0, "", "", state, statics, goal, [], {}, 0.0, 0, memory=failed)
+    assert agent.plan(episode) and episode.plan == ["go_to(fridge_1)", "cool(mug_1,fridge_1)"]
+    episode.state = {"robot_at(fridge_1)", "holding(mug_1)", "is_hot(mug_1)", "is_closed(fridge_1)"}
+    episode.plan = []  # the replan after an unexpected observation
+    assert agent.plan(episode) and episode.plan == ["cool(mug_1,fridge_1)"]
+    episode.state = {"robot_at(fridge_1)", "holding(mug_1)", "is_cool(mug_1)", "is_closed(fridge_1)"}
+    assert agent.plan(episode) and episode.plan == ["go_to(drawer_3)", "put(mug_1,drawer_3)"]
+    assert episode.ending is None

@@ -252,6 +252,7 @@ class EpisodeState:
     searches: int = 0
     search: Search | None = None  # partial observability: the places searched, the things lost
     varied: set[tuple[str, str]] = field(default_factory=set)  # (failing action, fluent ended for it)
+    ending: tuple[str, str, list[str]] | None = None  # (failing action, suspect, goal) being ended now
     note: str = ""
 
     @property
@@ -525,10 +526,11 @@ class Agent:
     def _vary(self, episode: EpisodeState, actions: list[str], tabu: set[str]) -> planner.PlanResult | None:
         """A plan that ends a suspect fluent of an action of `actions` that keeps failing (see
         `agent/vary.py`), each suspect once an episode; None when there is none left to try."""
+        resumed = self._resume_ending(episode, tabu)
+        if resumed is not None:
+            return resumed
         for action, shared in vary.stubborn(actions, episode.memory):
-            # the failing action waits until the suspect is ended: it is no step of the plan that ends it
-            never = asp.load_rules(f":- action({action},T).", "<varying>")
-            program = asp.Program(_without(self.rules, tabu).rules + never.rules)
+            program = self._waiting(action, tabu)
             for fluent in vary.suspects(action, shared, self.rules, episode.goal):
                 if (action, fluent) in episode.varied or fluent not in episode.state:
                     continue
@@ -537,8 +539,30 @@ class Agent:
                     result = self._plan(program, episode.state, episode.statics, goal)
                     if result.found and result.actions:
                         self.say(STEPS, f"  {action} keeps failing; ending {fluent} before trying it again")
+                        episode.ending = (action, fluent, goal)
                         return result
         return None
+
+    def _resume_ending(self, episode: EpisodeState, tabu: set[str]) -> planner.PlanResult | None:
+        """A new plan to the goal that ends a suspect, when a replan cut the old one short: until the
+        suspect is ended or its goal met, the failing action waits. None when nothing is pending."""
+        if episode.ending is None:
+            return None
+        action, fluent, goal = episode.ending
+        if fluent not in episode.state or set(goal) <= episode.state:
+            episode.ending = None
+            return None
+        result = self._plan(self._waiting(action, tabu), episode.state, episode.statics, goal)
+        if not (result.found and result.actions):
+            episode.ending = None
+            return None
+        self.say(STEPS, f"  {action} keeps failing; still ending {fluent} before trying it again")
+        return result
+
+    def _waiting(self, action: str, tabu: set[str]) -> asp.Program:
+        """The rules, with the failing action no step of the plan that ends its suspect."""
+        never = asp.load_rules(f":- action({action},T).", "<varying>")
+        return asp.Program(_without(self.rules, tabu).rules + never.rules)
 
     def _ending_goals(self, episode: EpisodeState, fluent: str, skip: str) -> list[list[str]]:
         """The effects of actions that, the rules say, end `fluent` here: goals that get it ended. When
