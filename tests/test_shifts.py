@@ -138,3 +138,17 @@ def test_static_worlds_draw_no_shift():
         env = make_env(name, "static")
         info, _ = _follow(env, 0)
         assert not _shifts(info) and not info["bitten"]
+
+
+@pytest.mark.parametrize("seed", [12, 15, 44, 50, 70])
+def test_no_goal_is_met_only_by_unmaking_what_the_instruction_names(seed):
+    # craft_in_place: logs cannot be picked up, but planks are crafted from a log on the ground, which
+    # then is no log. A goal "take the log" (a goal change, or the first goal) is then refused with the
+    # shift: these seeds drew it before, and were met by crafting the log into planks, then taking it
+    env = make_env("crafting", "high")
+    _, first = env.reset(seed=seed)
+    logs = {f[len("islog(") : -1] for f in first["facts"] if f.startswith("islog(")}
+    info, reward = _follow(env, seed)
+    assert reward == 1.0
+    taken = {g[g.index("(") + 1 : -1].split(",")[0] for g in info["goal"]} & logs
+    assert all(f"islog({log})" in info["facts"] for log in taken)

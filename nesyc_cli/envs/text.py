@@ -38,7 +38,7 @@ from nesyc_cli.envs.pddl_engine import (
 from nesyc_cli.envs.visibility import Sensor
 from nesyc_cli.errors import EnvError
 from nesyc_cli.paraphrases import load_bank
-from nesyc_cli.templates import TemplateSet
+from nesyc_cli.templates import TemplateSet, fill_slots
 from nesyc_cli.vocabulary import Observability, choose
 
 CHARSET = string.ascii_letters + string.digits + " .,;:!?'\"()[]{}<>-_/=+*&%$#@|~^`\\\n\t"
@@ -109,6 +109,9 @@ class Scenario:
     fixed_task: Task | None = None  # the task under the unshifted rules, which a fixed-rule planner keeps
     bitten: bool = False  # some shift made the fixed-rule plan from its step invalid under the true rules
     goal_change_step: int | None = None
+    # fluents the task's slots were drawn by ("the log": islog) that its plan under the unshifted rules
+    # leaves true: a shift or a new goal is accepted only if the true rules reach the goal keeping them
+    kept: list[str] = field(default_factory=list)
 
 
 class TextEnv(gym.Env):
@@ -257,6 +260,7 @@ class TextEnv(gym.Env):
         if steps is None:
             return None
         scenario = Scenario(task, goal, self._instruction(spec, scene), spec.task_type, scene)
+        scenario.kept = self._kept(task, task.init, spec, steps)
         self._perturbations: list[dict] = []
         scenario.shift_steps = self._shift_schedule(len(steps))
         if scenario.shift_steps:
@@ -331,7 +335,7 @@ class TextEnv(gym.Env):
             state = true_task.state_of(shifted)
             if not self._bites(true_task, state, fixed.state_of(shifted)):
                 continue
-            if self._search(true_task, state, scenario.goal) is None:
+            if self._search(true_task, state, scenario.goal + scenario.kept) is None:
                 continue
             scenario.task, self._state, self._facts = true_task, state, set(true_task.facts(state))
             self._plan = self._make_plan()
@@ -490,9 +494,14 @@ class TextEnv(gym.Env):
             known,
             avoid=scenario.goal,
         )
-        if spec is None or self._search(task, self._state, spec.goal) is None:
+        if spec is None:
             return []
-        scenario.goal, scenario.task_type = sorted(spec.goal), spec.task_type
+        fixed = scenario.fixed_task or task
+        fixed_state = fixed.state_of(self._facts)
+        kept = self._kept(fixed, fixed_state, spec, self._search(fixed, fixed_state, spec.goal) or [])
+        if self._search(task, self._state, spec.goal + kept) is None:
+            return []
+        scenario.goal, scenario.task_type, scenario.kept = sorted(spec.goal), spec.task_type, kept
         scenario.instruction = self._instruction(spec, scene)
         self._plan = []
         self._perturbations.append(
@@ -508,6 +517,19 @@ class TextEnv(gym.Env):
         )
         text = self.world.render.get("new_task", "Your new task is to: {instruction}")
         return [text.format(instruction=scenario.instruction)]
+
+    def _kept(
+        self, task: Task, state: frozenset[int], spec: gen.TaskSpec, steps: list[GroundAction]
+    ) -> list[str]:
+        """The fluents the task's slots were drawn by that these steps leave true. Under a shift that
+        lets planks be crafted from a log on the ground but no log be picked up, "take the log" could
+        otherwise be met by crafting the log into planks first, then taking what is no longer a log."""
+        slots = self.world.config["tasks"][spec.task_type]["slots"]
+        named = {fill_slots(w, spec.binding) for slot in slots.values() for w in slot.get("where", [])}
+        for ga in steps:
+            state = task.apply(ga, state)
+        left = set(task.facts(state))
+        return sorted(f for f in named if f in left and f not in task.statics)
 
     # ---------------------------------------------------------------- reference plans
 
