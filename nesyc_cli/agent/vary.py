@@ -5,8 +5,9 @@ fluent that held at every failure, say a hot mug or hands that hold a tool) is o
 of, for the seed set never showed it mattering. The agent then treats each fluent that all of the
 action's failures in this episode shared, about the action's own objects and not required by the rules'
 preconditions of the action, as a suspect: it ends it (plans to the effects of an action the rules say
-ends it) and tries the action again. Success or failure, the transitions go to working memory, and
-the refinement that follows learns from the contrast.
+ends it) and tries the action again; a replan before the suspect is ended (an observation showed more
+than the rules expected, say) plans to the same ending again. Success or failure, the transitions go
+to working memory, and the refinement that follows learns from the contrast.
 """
 
 from __future__ import annotations
