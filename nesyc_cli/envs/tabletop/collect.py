@@ -24,7 +24,8 @@ ACTIONS = ("grasp", "place", "move_to", "open_gripper", "rotate", "back_to_defau
 
 # Commands tried before the reference plan in the seed set: wrong grips, a box too wide for the
 # gripper, a heavy block under a light grip, a fragile cup under the power grip, a placement
-# without holding, covered Hanoi pieces and moves against the game's rule. What happens to each is up
+# without holding, letting go above a receptacle, covered Hanoi pieces and moves against the game's rule
+# (onto a medium block too, so that "no piece" is not confounded with a size). What happens to each is up
 # to the simulation and the referee.
 SEED_PROBES = [
     (
@@ -34,6 +35,9 @@ SEED_PROBES = [
             "grasp(cardboard_box_1,power)",
             "grasp(wood_block_1,power)",
             "place(wood_block_1,table)",
+            "grasp(blue_cube_1,standard)",
+            "move_to(goal_tray)",
+            "open_gripper",
         ],
     ),
     ("clean_up", ["grasp(paper_cup_1,power)", "place(paper_cup_2,trash_bin)", "grasp(paper_cup_2,balance)"]),
@@ -57,8 +61,12 @@ SEED_PROBES = [
             "grasp(tile_1,power)",
             "place(tile_1,table)",
             "place(tile_1,goal_tray)",
+            "place(tile_1,wood_block_1)",
             "place(tile_1,peg_3)",
+            "grasp(red_cube_1,standard)",
+            "open_gripper",
             "grasp(tile_2,standard)",
+            "open_gripper",
             "place(tile_2,tile_1)",
             "place(tile_2,peg_2)",
             "rotate(left,90)",
@@ -75,6 +83,9 @@ SEED_PROBES = [
             "grasp(blue_cube_1,power)",
             "place(blue_cube_1,table)",
             "grasp(wood_block_1,precision)",
+            "grasp(blue_cube_1,standard)",
+            "move_to(trash_bin)",
+            "open_gripper",
         ],
     ),
 ]
@@ -130,7 +141,7 @@ def _episode(env: TabletopEnv, setting: str, task: str, seed: int, probe, rng, i
             kind = env.catalog.spec(_object(command)).kind if command.startswith("grasp(") else ""
             if probe is None and kind and kind not in laddered:
                 laddered.add(kind)
-                _ladder(env, record, _object(command))
+                _ladder(env, record, _object(command), omit)
             elif probe is None:
                 for trial in _trials(env, command, rng):
                     if command.startswith("grasp(") and _holding(env) or _spoilt(env, command):
@@ -184,10 +195,12 @@ class _Recorder:
         self.obs, self.over = obs, terminated or truncated
 
 
-def _ladder(env: TabletopEnv, record: _Recorder, obj: str) -> None:
+def _ladder(env: TabletopEnv, record: _Recorder, obj: str, omit: set[str]) -> None:
     """Try every grip on `obj` in turn, gentle to strong, putting it back where it lay after each grasp
-    that holds: one grip varied at a time, the rest of the scene the same, so that which grips a kind of
-    object takes is not confounded with anything else (until a grip spoils the object)."""
+    that holds (or, every second time for a box on the table, opening the hand: what letting go does):
+    one grip varied at a time, the rest of the scene the same, so that which grips a kind of object
+    takes is not confounded with anything else (until a grip spoils the object)."""
+    holds = 0
     for grip in sorted(env.catalog.grips, key=lambda g: env.catalog.grips[g].force):
         if _spoilt(env, obj) or _holding(env) or record.over:
             return
@@ -195,14 +208,18 @@ def _ladder(env: TabletopEnv, record: _Recorder, obj: str) -> None:
         back = back or next((f[:-1].split(",")[1] for f in env.facts if f.startswith(f"in({obj},")), "table")
         record.run(f"grasp({obj},{grip})")
         if f"holding({obj})" in env.facts:
-            record.run(f"place({obj},{back})")
+            holds += 1
+            # every second hold of a box-shaped object on the table is let go where it is lifted
+            drop = back == "table" and env.catalog.spec(obj).shape == "box" and holds % 2 == 0
+            record.run("open_gripper" if drop and "open_gripper" not in omit else f"place({obj},{back})")
 
 
 def _trials(env: TabletopEnv, command: str, rng) -> list[str]:
     """What the explorer tries before an expert step: other grips one at a time before a grasp (until
-    one holds); before a placement, sometimes a grasp of another object with the hand full; and before
-    a Hanoi piece is placed, a move the game forbids (onto a smaller piece or off the pegs) or letting
-    the piece drop."""
+    one holds); before a placement, sometimes a grasp of another object with the hand full, and before one
+    into a receptacle sometimes hovering over it and letting go instead; before a Hanoi piece is placed, a
+    move the game forbids (onto a smaller piece, or off the pegs: the table, a receptacle, an object that
+    is no piece) or letting the piece drop."""
     name, args = command.split("(")[0], command[:-1].split("(")[-1].split(",")
     if name == "grasp":
         others = [g for g in env.catalog.grips if g != args[1]]
@@ -216,10 +233,14 @@ def _trials(env: TabletopEnv, command: str, rng) -> list[str]:
     if movable and rng.random() < 0.3:
         grip = list(env.catalog.grips)[int(rng.integers(len(env.catalog.grips)))]
         trials.append(f"grasp({movable[int(rng.integers(len(movable)))]},{grip})")
+    into = args[1] in env.names and env.catalog.spec(args[1]).receptacle
+    if into and not env.catalog.spec(args[0]).piece and rng.random() < 0.5:
+        return [*trials, f"move_to({args[1]})", "open_gripper"]  # let it drop in: the placement then fails
     if env.catalog.spec(args[0]).piece and rng.random() < 0.6:
         off = [n for n in env.names if env.catalog.spec(n).receptacle]
         smaller = [p for p in clear if f"smaller({p},{args[0]})" in env.statics]
-        wrong = [*smaller, "table", *off, "open_gripper"]
+        loose = [n for n in movable if not env.catalog.spec(n).piece]
+        wrong = [*smaller, "table", *off, *loose, "open_gripper"]
         pick = wrong[int(rng.integers(len(wrong)))]
         trials.append(pick if pick == "open_gripper" else f"place({args[0]},{pick})")
     return trials
