@@ -240,10 +240,9 @@ def test_standing_where_a_lost_thing_is_assumed_the_agent_looks_in_before_anythi
     assert agent.plan(episode) and episode.plan == ["go_to(sink_basin_1)"]
 
 
-def test_an_action_that_keeps_failing_gets_a_shared_fluent_ended_before_it_is_tried_again():
-    # after hot_objects, put fails while the mug is hot; the rules blame nothing, so the agent ends what
-    # every failure shared about the mug and the drawer (not the goal, not what put requires)
-    from nesyc_cli.agent.agent import Agent, EpisodeState
+def _hot_mug_in_hand():
+    """The nesyc agent with the expert rules, at drawer 3 with a hot mug that put has failed on twice."""
+    from nesyc_cli.agent.agent import Agent
     from nesyc_cli.envs.ground_truth import expert_rules
     from nesyc_cli.formats.records import Example
 
@@ -255,6 +254,15 @@ def test_an_action_that_keeps_failing_gets_a_shared_fluent_ended_before_it_is_tr
         Example(f"f{i}", 0, "put(mug_1,drawer_3)", sorted(state), sorted(statics), sorted(state))
         for i in (1, 2)
     ]
+    return agent, statics, state, failed
+
+
+def test_an_action_that_keeps_failing_gets_a_shared_fluent_ended_before_it_is_tried_again():
+    # after hot_objects, put fails while the mug is hot; the rules blame nothing, so the agent ends what
+    # every failure shared about the mug and the drawer (not the goal, not what put requires)
+    from nesyc_cli.agent.agent import EpisodeState
+
+    agent, statics, state, failed = _hot_mug_in_hand()
     episode = EpisodeState(
         "e", 0, "", "", state, statics, ["at(mug_1,drawer_3)"], [], {}, 0.0, 0, memory=failed[:1]
     )
@@ -269,18 +277,9 @@ def test_an_action_that_keeps_failing_gets_a_shared_fluent_ended_before_it_is_tr
 def test_a_replan_midway_keeps_ending_the_suspect_until_it_is_ended():
     # household high seed 4 (hot_objects): after going to the fridge the observation shows more than the
     # rules expected and the agent replans; that replan must still cool the mug before it puts it down
-    from nesyc_cli.agent.agent import Agent, EpisodeState
-    from nesyc_cli.envs.ground_truth import expert_rules
-    from nesyc_cli.formats.records import Example
+    from nesyc_cli.agent.agent import EpisodeState
 
-    agent = Agent("household", expert_rules("household", "static", 0), [], AgentConfig("nesyc"))
-    statics = {"receptacle(drawer_3)", "receptacle(fridge_1)", "can_cool(fridge_1)", "coolable(mug_1)"}
-    statics |= {"object(mug_1)", "pickupable(mug_1)"}
-    state = {"robot_at(drawer_3)", "holding(mug_1)", "is_hot(mug_1)"}
-    failed = [
-        Example(f"f{i}", 0, "put(mug_1,drawer_3)", sorted(state), sorted(statics), sorted(state))
-        for i in (1, 2)
-    ]
+    agent, statics, state, failed = _hot_mug_in_hand()
     goal = ["at(mug_1,drawer_3)"]
     episode = EpisodeState("e", 0, "", "", state, statics, goal, [], {}, 0.0, 0, memory=failed)
     assert agent.plan(episode) and episode.plan == ["go_to(fridge_1)", "cool(mug_1,fridge_1)"]
