@@ -87,8 +87,6 @@ def _flush_stdout(report: bool) -> None:
     """Flush before Python exits, so a write error is one line of ours (or none, if already reported)."""
     import sys
 
-    from nesyc_cli.formats.records import cannot_write
-
     if sys.stdout is None:
         return
     try:
@@ -98,6 +96,9 @@ def _flush_stdout(report: bool) -> None:
     except OSError as exc:
         _drop_stdout()
         if report:
+            # imported on error only: every exit, --help too, passes here
+            from nesyc_cli.formats.records import cannot_write
+
             typer.echo(f"nesyc: error: {cannot_write('<stdout>', exc)}", err=True)
             raise SystemExit(1) from None
 
