@@ -138,17 +138,11 @@ def _binders(constant: str, facts, binding: dict[str, str], variables: list[str]
     return sorted(out, key=str)[:MAX_TIE_LITERALS]
 
 
-def evaluate(
-    candidates: Sequence[EffectCandidate], action: Term, facts: str, examples: Sequence[tuple[int, Example]]
-) -> list[EffectStats]:
-    """Right and wrong predicted changes of each candidate over positive transitions (one batch solve)."""
-    return evaluate_rules([as_record(c.rule(action)) for c in candidates], facts, examples)
-
-
 def evaluate_rules(
     records: Sequence[asp.Rule], facts: str, examples: Sequence[tuple[int, Example]]
 ) -> list[EffectStats]:
-    """The same for add and delete rules as records (the learner's own or a model's)."""
+    """Right and wrong predicted changes of each add or delete rule (the learner's own or a model's) over
+    positive transitions, in one batch solve."""
     return _evaluate_groups([(list(records), examples)], facts)[0]
 
 
@@ -287,7 +281,7 @@ def _linked_conditions(examples: Sequence[tuple[int, Example]], variables: list[
         facts.update((f, False) for f in example.statics)
     out: set[Literal] = set()
     names: dict[str, tuple[str, ...]] = {}  # each fact's constants, the candidates for Y1
-    lifted_as: set[tuple] = set()  # (fact, its constants' variables): the same lifted literals
+    lifted_as: set[tuple] = set()  # (fact, fluent?, its constants' variables): the same lifted literals
     for key, facts in by_binding.items():
         binding = dict(key)
         for fact, fluent in facts:

@@ -12,7 +12,7 @@ import re
 from collections import defaultdict
 from collections.abc import Iterable, Sequence
 
-from nesyc_cli.logic.terms import Term, parse_atom
+from nesyc_cli.logic.terms import Term, constants, parse_atom
 
 _NAME = re.compile(r"^[a-z][A-Za-z0-9_]*$")
 
@@ -25,14 +25,8 @@ def _swapped(term: Term | int, a: str, b: str) -> Term | int:
     return Term(term.name, tuple(_swapped(x, a, b) for x in term.args))
 
 
-def _objects(term: Term | int) -> Iterable[str]:
-    if isinstance(term, int):
-        return
-    for x in term.args:
-        if isinstance(x, Term) and not x.args:
-            yield x.name
-        else:
-            yield from _objects(x)
+def _objects(term: Term | int) -> set[str]:
+    return {c.name for c in constants(term) if isinstance(c, Term)}
 
 
 def classes(fact_sets: Sequence[Iterable[str]], pinned: Iterable[str] = ()) -> list[list[str]]:
@@ -43,7 +37,7 @@ def classes(fact_sets: Sequence[Iterable[str]], pinned: Iterable[str] = ()) -> l
     mentions: dict[str, list[tuple[int, Term]]] = defaultdict(list)
     for index, facts in enumerate(sets):
         for fact in facts:
-            for name in set(_objects(fact)):
+            for name in _objects(fact):
                 mentions[name].append((index, fact))
     pinned = set(pinned)
     # a profile (each fact with the object blanked out) is the same for interchangeable objects
