@@ -59,6 +59,12 @@ class Parser(StrEnum):
     LLM = "llm"
 
 
+class PlanMode(StrEnum):
+    OPTIMAL = "optimal"  # horizons one at a time: the first plan is a shortest one
+    ANYTIME = "anytime"  # horizons that grow by half, then the plan shortened until the time limit
+    AUTO = "auto"  # optimal for half the time limit, then anytime from the last horizon proved
+
+
 class Source(StrEnum):
     T = "T"
     M = "M"

@@ -159,20 +159,75 @@ def test_the_horizon_lower_bound_counts_goal_atoms_per_step():
     assert solver.grounded_numbers("__gk") == [1]  # a drop delivers one ball
 
 
-def test_an_anytime_plan_is_labelled_when_its_improvement_runs_out():
-    class Stopped:
-        def solve(self, models, timeout):
-            return asp.SolveResult(None, [["action(b,0)"]], timed_out=True)
+class _Stopped:
+    """A solver whose every solve runs out of time, with the models given."""
 
+    def __init__(self, models):
+        self.models = models
+
+    def solve(self, models, timeout, clock):
+        return asp.SolveResult(None, self.models, timed_out=True)
+
+
+def test_an_anytime_plan_is_labelled_when_its_improvement_runs_out():
     search = planner._Search(None, planner.ANYTIME, None, None, 0.0, None)  # type: ignore[arg-type]
-    result = search.improve(Stopped(), ["action(a,0)", "action(b,1)"], 2)
-    assert result.found and not result.optimal and result.actions == ["b"]
+    result = search.improve(
+        _Stopped([["action(b,0)", "action(c,1)"]]), ["action(a,0)", "action(b,1)", "action(c,2)"]
+    )
+    assert result.found and not result.optimal and result.actions == ["b", "c"]
     assert result.to_json()["optimal"] is False
+
+
+def test_a_plan_one_step_longer_than_a_horizon_proved_impossible_is_shortest():
+    search = planner._Search(None, planner.AUTO, None, None, 0.0, None, known=1)  # type: ignore[arg-type]
+    result = search.improve(_Stopped([]), ["action(a,0)", "action(b,1)"])
+    assert result.actions == ["a", "b"] and result.optimal
+    search.known = 0
+    assert not search.improve(_Stopped([]), ["action(a,0)", "action(b,1)"]).optimal
+
+
+def _gripper4():
+    domain, actions, types, _, program = _setup("gripper")
+    problem = problems.gripper(4, random.Random(0)).problem
+    return domain, actions, problem, program, *task_of(domain, problem, types)
+
+
+@pytest.mark.parametrize("improved", [True, False])
+def test_auto_mode_goes_on_as_anytime_when_the_proof_runs_out(monkeypatch, improved):
+    domain, actions, problem, program, state, statics = _gripper4()
+    real, horizons = planner._Search.solve, []
+
+    def solve(self, solver, models, share=1.0):
+        # the proof of horizons 4 to 7 (4 balls, one delivered a step) finishes, that of 8 runs out
+        if not self.satisficing:
+            horizons.append(share)
+            if len(horizons) == 5:
+                return asp.SolveResult(None, [], timed_out=True)
+        elif models == 0 and not improved:
+            return asp.SolveResult(None, [], timed_out=True)
+        return real(self, solver, models, share)
+
+    monkeypatch.setattr(planner._Search, "solve", solve)
+    result = planner.plan(program, state, statics, problem.goal, timeout=600, mode=planner.AUTO)
+    assert horizons == [planner._PROVE_SHARE] * 5  # the proof had half the time limit
+    assert result.found, result.reason
+    _simulate(domain, actions, problem, result.actions)
+    if improved:  # the optimization finished: shortest, as breadth-first search says
+        assert result.optimal and len(result.actions) == 11
+    else:  # the first plan of horizon 12 (8 * 1.5), not proved shortest
+        assert not result.optimal and 11 <= len(result.actions) <= 12
+
+
+def test_auto_mode_with_time_to_spare_proves_the_plan_shortest():
+    domain, actions, problem, program, state, statics = _gripper4()
+    auto = planner.plan(program, state, statics, problem.goal, timeout=600, mode=planner.AUTO)
+    _simulate(domain, actions, problem, auto.actions)
+    assert auto.optimal and len(auto.actions) == 11
 
 
 def test_unknown_mode_is_refused():
     program = asp.load_rules("holds(p,T+1) :- action(a,T).")
-    with pytest.raises(Exception, match="unknown planning mode 'fast': choose optimal or anytime"):
+    with pytest.raises(Exception, match="unknown planning mode 'fast': choose optimal, anytime or auto"):
         planner.plan(program, ["q"], [], ["p"], mode="fast")
 
 
@@ -194,14 +249,15 @@ def test_run_takes_plan_timeout_and_max_horizon(runner):
     assert "no plan within --max-horizon 1 steps; raise it" in result.stderr
 
 
-def test_plan_anytime_says_whether_the_plan_is_proved_shortest(runner, tmp_path):
+@pytest.mark.parametrize("mode", ["anytime", "auto"])
+def test_plan_modes_say_whether_the_plan_is_proved_shortest(runner, tmp_path, mode):
     rules = tmp_path / "g.lp"
     domain, actions, types, _, _ = _setup("gripper")
     rules.write_text(ground_truth.domain_rules(domain, actions, types))
     problem = tmp_path / "p.pddl"
     problem.write_text(problem_to_pddl(domain, problems.gripper(2, random.Random(0)).problem))
     (tmp_path / "domain.pddl").write_text(scale_domain("gripper")[3])
-    result = runner.invoke(app, ["plan", "--rules", str(rules), "--problem", str(problem), "--anytime"])
+    result = runner.invoke(app, ["plan", "--rules", str(rules), "--problem", str(problem), "--mode", mode])
     assert result.exit_code == 0, result.stderr
     assert len(result.stdout.splitlines()) == 5 and "plan: 5 steps (shortest)" in result.stderr
 
@@ -228,7 +284,7 @@ def test_bench_scale_puts_the_three_planners_side_by_side():
     assert table[3].startswith("| household | k=1,m=1 | ") and table[3].count(" – ") == 1  # no pyperplan
 
 
-def test_bench_scale_runs_the_planner_before_symmetry_beside_it():
+def test_bench_scale_runs_the_optimal_mode_beside_auto():
     from nesyc_cli.bench import SPEED_ENTRIES
     from nesyc_cli.bench.planning import BASELINE, bench_scale
 
@@ -237,6 +293,7 @@ def test_bench_scale_runs_the_planner_before_symmetry_beside_it():
     (row,) = result["problems"]
     assert result["baseline"] == BASELINE and row[BASELINE]["length"] == row["nesyc"]["length"] == 11
     assert result["summary"][BASELINE]["solved"] == result["summary"]["nesyc"]["solved"] == 1
+    assert result["mode"] == "auto" and row["nesyc"]["optimal"] and row[BASELINE]["optimal"]
     line = SPEED_ENTRIES["planning-scale"].describe(result, 0)[-1]
-    assert line.startswith("  gripper balls=4 (8 objects): nesyc w/o symmetry: 11 steps in ")
+    assert line.startswith("  gripper balls=4 (8 objects): nesyc optimal: 11 steps in ")
     assert "; nesyc: 11 steps in " in line and "pyperplan: -" in line

@@ -140,11 +140,18 @@ class Solver:
         else:
             self._control.assign_external(symbol, value)
 
-    def solve(self, models: int = 1, timeout: float | None = None, shown_only: bool = True) -> SolveResult:
-        """Solve; past `timeout` seconds the result says timed_out, past the time limit LimitError."""
+    def solve(
+        self,
+        models: int = 1,
+        timeout: float | None = None,
+        shown_only: bool = True,
+        clock: Callable[[], float] = time.monotonic,
+    ) -> SolveResult:
+        """Solve; past `timeout` seconds of `clock` the result says timed_out, past the time limit
+        LimitError."""
         self._models(models)
         found: list[list[str]] = []
-        stop = None if timeout is None else time.monotonic() + timeout
+        stop = None if timeout is None else clock() + timeout
 
         def on_model(model: clingo.Model) -> None:
             found.append(sorted(str(s) for s in model.symbols(shown=shown_only, atoms=not shown_only)))
@@ -152,11 +159,10 @@ class Solver:
         with self._control.solve(on_model=on_model, async_=True) as handle:
             # short waits return to Python, so Ctrl-C and the clock are seen while clingo searches
             while not handle.wait(_WAIT):
-                now = time.monotonic()
-                if stop is not None and now >= stop:
+                if stop is not None and clock() >= stop:
                     handle.cancel()
                     return SolveResult(None, found, timed_out=True)
-                if self._deadline is not None and now >= self._deadline:
+                if self._deadline is not None and time.monotonic() >= self._deadline:
                     handle.cancel()
                     raise limit_error(self.limits, "time", "solving")
             outcome = handle.get()

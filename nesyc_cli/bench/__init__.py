@@ -20,8 +20,8 @@ class SpeedOptions:
     rules: int = 40  # generated rules for the scoring entry
     seed: int = 0
     plan_timeout: float = 10.0  # CPU seconds per problem and planner for the planning-scale entry
-    anytime: bool = False  # nesyc's anytime mode in the planning-scale entry
-    baseline: bool = False  # planning-scale: also nesyc without its symmetry reduction, in the same run
+    mode: str = "auto"  # nesyc's planning mode in the planning-scale entry (planner.MODES)
+    baseline: bool = False  # planning-scale: also nesyc in its optimal mode, in the same run
 
 
 # (collect's noise kind, share of steps): flipped affordance labels, and perception's two errors
@@ -129,8 +129,9 @@ def _describe_planning(r: dict, verbose: int) -> list[str]:
 def _planning_scale(options: SpeedOptions) -> dict:
     from nesyc_cli.bench.planning import bench_scale
 
-    mode = "anytime" if options.anytime else "optimal"
-    return bench_scale(seed=options.seed, timeout=options.plan_timeout, mode=mode, baseline=options.baseline)
+    return bench_scale(
+        seed=options.seed, timeout=options.plan_timeout, mode=options.mode, baseline=options.baseline
+    )
 
 
 def _cell(row: dict, planner: str) -> str:

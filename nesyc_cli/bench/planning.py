@@ -183,9 +183,9 @@ def bench_planning(
 # ---------------------------------------------------------------- scaled problems, three planners
 
 PLANNERS = ("nesyc", "pyperplan", "fast-downward")
-# nesyc as it planned before the symmetry reduction, run beside it problem by problem (`--baseline`), so
-# that the machine's load falls on both sides
-BASELINE = "nesyc w/o symmetry"
+# nesyc in its optimal mode (the planner before the auto mode), run beside it problem by problem
+# (`--baseline`), so that the machine's load falls on both sides
+BASELINE = "nesyc optimal"
 COLUMNS = (BASELINE, *PLANNERS)
 # pyperplan reads typed STRIPS only: no negative preconditions, conditional effects or forall
 _PYPERPLAN_DOMAINS = ("blocksworld", "gripper", "logistics", "miconic", "sokoban")
@@ -252,6 +252,7 @@ def _child_cpu() -> float:
 # the limit is on CPU seconds (RLIMIT_CPU in each planner's processes), so the machine's load does not
 # decide what finishes; wall time gets this many times more, as a safety net
 _WALL_PER_CPU = 20
+_CPU_MARGIN = 1.0  # nesyc's hard CPU limit is this much above its own, so it can answer with what it has
 
 
 def _cpu_limit(seconds: float) -> None:
@@ -316,9 +317,9 @@ def _ours(program, state, statics, goal, timeout: float, max_horizon: int, mode:
     wall_limit = timeout * _WALL_PER_CPU
 
     def work() -> planner.PlanResult:
-        _cpu_limit(timeout)
+        _cpu_limit(timeout + _CPU_MARGIN)  # the planner's own limit ends it first, with its best plan
         return planner.plan(
-            program, state, statics, goal, max_horizon=max_horizon, timeout=wall_limit, mode=mode, **options
+            program, state, statics, goal, max_horizon, timeout, mode=mode, cpu_clock=True, **options
         )
 
     cpu, wall = _child_cpu(), time.perf_counter()
@@ -342,17 +343,19 @@ def bench_scale(
     timeout: float = 10.0,
     domains: tuple[str, ...] | None = None,
     planners: tuple[str, ...] = PLANNERS,
-    mode: str = "optimal",
+    mode: str = "auto",
     max_horizon: int = 60,
     sizes: dict[str, list[tuple[int, ...]]] | None = None,
     baseline: bool = False,
 ) -> dict:
     """nesyc against pyperplan and Fast Downward (both A* with LM-cut) on the generated suite; with
-    `baseline`, also nesyc without its symmetry reduction, just before nesyc on each problem.
+    `baseline`, also nesyc in its optimal mode, just before nesyc on each problem.
 
     Each planner runs in child processes under a limit of `timeout` CPU seconds. Times are their CPU
     seconds (pyperplan's and Fast Downward's include start-up and PDDL translation, nesyc's its grounding)
-    and wall seconds.
+    and wall seconds. nesyc's `mode` is a policy for every problem alike: in "auto" (the default) it proves
+    horizons for half the limit, then searches as "anytime", and a plan it could not prove shortest is
+    labelled (`optimal` false).
     """
     import sys
 
@@ -378,11 +381,11 @@ def bench_scale(
             domain_path, problem_path = Path(tmp, f"{name}.pddl"), Path(tmp, f"{problem.name}.pddl")
             problem_path.write_text(problem_to_pddl(domain, problem), encoding="utf-8")
             row: dict = {"domain": name, "size": generated.size, "objects": len(problem.objects)}
-            task = (program, state, statics, problem.goal, timeout, max_horizon, mode)
+            task = (program, state, statics, problem.goal, timeout, max_horizon)
             if baseline and "nesyc" in planners:
-                row[BASELINE] = _ours(*task, symmetry=False)
+                row[BASELINE] = _ours(*task, "optimal")
             if "nesyc" in planners:
-                row["nesyc"] = _ours(*task)
+                row["nesyc"] = _ours(*task, mode)
             if "pyperplan" in planners and name in _PYPERPLAN_DOMAINS:
                 command = [sys.executable, "-m", "pyperplan", "-l", "error", "-H", "lmcut", "-s", "astar"]
                 plan_file = Path(f"{problem_path}.soln")

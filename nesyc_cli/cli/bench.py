@@ -9,7 +9,7 @@ import typer
 
 from nesyc_cli.bench import NOISES, PLANNING_DOMAINS, SPEED_ENTRIES, LearningOptions, SpeedOptions
 from nesyc_cli.cli import options
-from nesyc_cli.vocabulary import OFFLINE_METHODS, Method, Observability, Setting
+from nesyc_cli.vocabulary import OFFLINE_METHODS, Method, Observability, PlanMode, Setting
 
 app = typer.Typer(no_args_is_help=True, help="Benchmarks: speed ratios from one run, and task tables.")
 
@@ -39,16 +39,17 @@ def speed(
         help="CPU seconds per problem and planner in the planning-scale entry (a CPU limit, so the "
         "machine's load does not decide what finishes).",
     ),
-    anytime: bool = typer.Option(
-        False,
-        "--anytime",
-        help="planning-scale: nesyc in its anytime mode (plans labelled when not proved shortest).",
+    mode: PlanMode = typer.Option(
+        PlanMode(SpeedOptions.mode),
+        "--mode",
+        help="planning-scale: nesyc's planning mode (see nesyc plan --help); auto proves shortest where "
+        "it can in half the limit and labels the plans it could not prove.",
     ),
     baseline: bool = typer.Option(
         False,
         "--baseline",
-        help="planning-scale: also nesyc without its symmetry reduction (the planner before it), just "
-        "before nesyc on each problem, so both sides meet the same machine load.",
+        help="planning-scale: also nesyc in its optimal mode (the planner before auto), just before nesyc "
+        "on each problem, so both sides meet the same machine load.",
     ),
     seed: int = options.SEED,
     output: str = options.OUTPUT,
@@ -62,13 +63,13 @@ def speed(
       nesyc bench speed --only planning -v
       nesyc bench speed --only scale  # induce on 5..80 collected episodes: CPU, peak MB, growth
       nesyc bench speed --only planning-scale --plan-timeout 10 -o scale.jsonl
-      nesyc bench speed --only planning-scale --baseline -v  # before/after beside pyperplan and FD
+      nesyc bench speed --only planning-scale --baseline -v  # optimal beside auto, pyperplan and FD
     """
     from nesyc_cli.console import info, status
     from nesyc_cli.formats.records import check_writable, write_output
 
     check_writable(output)
-    settings = SpeedOptions(examples, rules, seed, plan_timeout, anytime, baseline)
+    settings = SpeedOptions(examples, rules, seed, plan_timeout, mode.value, baseline)
     lines = []
     for name, entry in SPEED_ENTRIES.items():
         if only and name not in only:

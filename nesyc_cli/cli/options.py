@@ -9,7 +9,16 @@ from __future__ import annotations
 
 import typer
 
-from nesyc_cli.vocabulary import Bias, Generator, HypothesisPrompt, Method, Observability, Parser, Setting
+from nesyc_cli.vocabulary import (
+    Bias,
+    Generator,
+    HypothesisPrompt,
+    Method,
+    Observability,
+    Parser,
+    PlanMode,
+    Setting,
+)
 
 OUTPUT = typer.Option(
     None, "-o", "--output", metavar="FILE", help="Write here (atomically) instead of stdout."
@@ -79,6 +88,13 @@ SETTING = typer.Option(
     Setting.STATIC,
     "--setting",
     help="static; low: objects move during the episode; high: also rule shifts and new tasks.",
+)
+PLAN_MODE = typer.Option(
+    PlanMode.OPTIMAL,
+    "--mode",
+    help="optimal: a shortest plan, or none within --timeout; anytime: a first plan of a growing horizon, "
+    "shortened until --timeout; auto: optimal for half of --timeout, then anytime. The stderr line says "
+    "whether the plan was proved shortest.",
 )
 OBSERVABILITY = typer.Option(
     Observability.FULL,

@@ -7,6 +7,7 @@ from pathlib import Path
 import typer
 
 from nesyc_cli.cli import options
+from nesyc_cli.vocabulary import PlanMode
 
 
 def plan(
@@ -49,12 +50,7 @@ def plan(
         help="Give up after this many seconds of grounding and solving; 0 for no limit.",
     ),
     ground_limit: int = options.GROUND_LIMIT,
-    anytime: bool = typer.Option(
-        False,
-        "--anytime",
-        help="Trade the proof of optimality for speed: take the first plan of a growing horizon, then "
-        "shorten it until --timeout; the stderr line says whether it was proved shortest.",
-    ),
+    mode: PlanMode = options.PLAN_MODE,
     text: bool = typer.Option(
         False,
         "--text",
@@ -93,7 +89,7 @@ def plan(
       nesyc plan --rules learned.lp --state episode.jsonl --text --env household
       nesyc parse exp.jsonl | nesyc plan --rules r.lp --state - --line 3 --goal "holding(book_1)"
       nesyc plan --rules gripper.lp --problem tests/data/gripper/problem.pddl
-      nesyc plan --rules gripper.lp --problem p.pddl --anytime --timeout 10
+      nesyc plan --rules gripper.lp --problem p.pddl --mode auto --timeout 10
     """
     from nesyc_cli import asp
     from nesyc_cli.console import info
@@ -130,7 +126,7 @@ def plan(
         goal_atoms,
         max_horizon=max_horizon,
         timeout=timeout or None,
-        mode=planner.ANYTIME if anytime else planner.OPTIMAL,
+        mode=mode.value,
     )
     if not result.found:
         raise PlanningError(result.reason)

@@ -43,14 +43,17 @@ from typing import TYPE_CHECKING
 from nesyc_cli.errors import InputError, LimitError, PlanningError, UsageError
 from nesyc_cli.logic.terms import Term, TermSyntaxError, constants, parse_atom
 from nesyc_cli.planning import symmetry
+from nesyc_cli.vocabulary import PlanMode
 
 if TYPE_CHECKING:
     from nesyc_cli.asp.limits import Limits
 
 DEFAULT_MAX_HORIZON = 30
-OPTIMAL, ANYTIME = "optimal", "anytime"
-MODES = (OPTIMAL, ANYTIME)
+OPTIMAL, ANYTIME, AUTO = PlanMode.OPTIMAL.value, PlanMode.ANYTIME.value, PlanMode.AUTO.value
+MODES = (OPTIMAL, ANYTIME, AUTO)
+_PROVE_SHARE = 0.5  # auto mode: the share of the time limit spent proving horizons before the anytime search
 _JUMP = 1.5  # anytime mode: the next horizon tried is this many times the last
+_WALL_PER_CPU = 20  # cpu_clock: the wall-time safety net, in multiples of the CPU time limit
 _EXTRA_RELAXED_STEPS = 20  # after the horizon: grounding-only steps spent deciding unreachability
 # jumpy restarts measured 0.23x (miconic 6/5), 0.72x (blocks 8), 0.87x (household k2 m3) of clingo's default
 _SOLVER_OPTIONS = ("-t", "1", "--configuration=jumpy")
@@ -114,7 +117,8 @@ class Translation:
     def step_text(self, mode: str) -> str:
         if mode == OPTIMAL:
             return self.step
-        return self.step.replace(_CHOICE, _IDLE_CHOICE).replace(_MUST_CHANGE, _IDLE_MAY_KEEP)
+        idle = self.step.replace(_CHOICE, _IDLE_CHOICE).replace(_MUST_CHANGE, _IDLE_MAY_KEEP)
+        return idle + "\n".join(_SATISFICING) + "\n"
 
 
 _CHECK = "#external query(t).\n:- query(t), __goal(F), not holds(F,t).\n"
@@ -128,6 +132,12 @@ _IDLE_CHOICE = (
     ":- __acted(t-1), not __acted(t-2), t > 1.\n:~ __acted(t-1). [1@0,t]"
 )
 _MUST_CHANGE = ":- not __changed(t)."
+# anytime and auto modes: idle steps only once `__satisficing` is true (auto mode proves the first horizons
+# with every step acting, as in optimal mode), and then clingo's domain heuristic tries goal atoms true first
+_SATISFICING = (
+    ":- not __acted(t-1), not __satisficing.",
+    "#heuristic holds(F,t) : __goal(F), __satisficing. [t, true]",
+)
 _IDLE_MAY_KEEP = ":- __acted(t-1), not __changed(t)."
 # a step that leaves the state as it was (`move(a,a)`) is never part of a shortest plan; without this, a
 # no-op could stall a plan until an action forbidden at the first step is allowed again
@@ -421,12 +431,16 @@ def plan(
     timeout_option: str = "--timeout",
     isolate: bool = False,
     symmetry: bool = True,
+    cpu_clock: bool = False,
 ) -> PlanResult:
     """The shortest plan from `state` (fluents) and `statics` to a state where every `goal` atom holds.
 
-    `timeout_option` is the caller's name for `timeout`, for the hints in messages. `mode` "anytime" trades the proof of optimality for speed: it tries horizons that grow by half each
-    time (a plan may end early, with idle steps), then shortens the first plan found by optimization until
-    the time limit; the result says `optimal` only when the optimization finished.
+    `timeout_option` is the caller's name for `timeout`, for the hints in messages. `mode` "anytime" trades
+    the proof of optimality for speed: it tries horizons that grow by half each time (a plan may end early,
+    with idle steps), then shortens the first plan found by optimization until the time limit. "auto"
+    proves horizons one at a time as "optimal" does for half the time limit, then goes on as "anytime"
+    from the last horizon proved. The result says `optimal` when the optimization finished, or when the
+    plan is one step longer than a horizon proved to have none.
 
     Never raises for an unsolvable task: the result's status says which limit was hit (`reason` is the
     message for a user). `timeout` bounds grounding and solving together (default: the time limit in
@@ -439,6 +453,8 @@ def plan(
     where a one-shot command may end.
     `symmetry` keeps one plan of each set that differs only by a permutation of interchangeable objects
     (planning/symmetry.py); plans stay shortest.
+    `cpu_clock` counts `timeout` in this process's CPU seconds (as a benchmark under a CPU limit does);
+    the wall clock then allows _WALL_PER_CPU times as much, as a safety net.
     """
 
     started = time.perf_counter()
@@ -453,16 +469,19 @@ def plan(
     if not goal:
         raise InputError('the goal is empty: give at least one goal atom, e.g. --goal "on(a,b)"')
     if mode not in MODES:
-        raise UsageError(f"unknown planning mode {mode!r}: choose {' or '.join(MODES)}")
+        raise UsageError(f"unknown planning mode {mode!r}: choose {', '.join(MODES[:-1])} or {MODES[-1]}")
     tr = translate(program)
     if set(goal) <= set(state):
         return PlanResult([], 0, time.perf_counter() - started)
     unfit = _unfit_task(state, statics, goal)
     if unfit is not None:
         return PlanResult([], 0, time.perf_counter() - started, *unfit)
-    limits = _limits(timeout, ground_limit, timeout_option)
-    timeout = limits.seconds
-    deadline = None if timeout is None else started + timeout
+    clock = time.process_time if cpu_clock else time.perf_counter
+    wall = timeout * _WALL_PER_CPU if cpu_clock and timeout is not None else timeout
+    limits = _limits(wall, ground_limit, timeout_option)
+    timeout = timeout if cpu_clock else limits.seconds
+    deadline = None if timeout is None else clock() + timeout
+    mode = OPTIMAL if mode == AUTO and timeout is None else mode  # with no time to run out, a proof
 
     def result(status: str, horizon: int, reason: str, unreachable: Sequence[str] = ()) -> PlanResult:
         if status != TIMEOUT and not _consistent(tr, state, statics, options):
@@ -479,12 +498,13 @@ def plan(
         return PlanResult([], horizon, time.perf_counter() - started, status, reason, list(unreachable))
 
     try:
-        search = _Search(tr, mode, deadline, limits, started, result, symmetry)
+        search = _Search(tr, mode, deadline, limits, started, result, symmetry, clock, timeout)
         if isolate and deadline is not None:
             from nesyc_cli.asp.limits import run_in_child
 
             run = partial(search.run, state, statics, goal, max_horizon, options)
-            return run_in_child(run, time.monotonic() + (deadline - time.perf_counter()), limits)
+            left = (limits.seconds or 0) if cpu_clock else deadline - clock()
+            return run_in_child(run, time.monotonic() + left, limits)
         return search.run(state, statics, goal, max_horizon, options)
     except LimitError as exc:
         if exc.kind != "time":
@@ -533,60 +553,52 @@ class _Search:
 
     tr: Translation
     mode: str
-    deadline: float | None
+    deadline: float | None  # on `clock`
     limits: Limits
     started: float
     result: Callable[..., PlanResult]
     symmetry: bool = True
+    clock: Callable[[], float] = time.perf_counter
+    timeout: float | None = None
+    known: int = 0  # the largest horizon known to have no plan
+    satisficing: bool = False  # idle steps allowed: the anytime search (auto mode's second phase)
+    symmetry_part: bool = False  # the task has symmetric objects, so the first_use part is grounded
 
     def timed_out(self, horizon: int) -> PlanResult:
         return self.result(
             TIMEOUT,
             horizon,
-            f"no plan found within {self.limits.time_option} {self.limits.seconds:g}s (searched up to "
+            f"no plan found within {self.limits.time_option} {self.timeout:g}s (searched up to "
             f"horizon {horizon}); raise {self.limits.time_option}",
         )
 
-    def remaining(self) -> float | None:
-        return None if self.deadline is None else max(self.deadline - time.perf_counter(), 0.001)
+    def remaining(self, share: float = 1.0) -> float | None:
+        """Seconds left on `clock`, up to the point `share` of the time limit."""
+        if self.deadline is None or self.timeout is None:
+            return None
+        return max(self.deadline - (1 - share) * self.timeout - self.clock(), 0.001)
+
+    def solve(self, solver, models: int, share: float = 1.0):
+        return solver.solve(models=models, timeout=self.remaining(share), clock=self.clock)
 
     def run(self, state, statics, goal, max_horizon, options) -> PlanResult:
-        from nesyc_cli import asp
-
-        tr = self.tr
-        solver = asp.Solver((*_SOLVER_OPTIONS, *options), self.limits)
-        base = tr.base + _facts(state, statics, goal)
-        symmetric = _symmetry_facts(tr, state, statics, goal) if self.symmetry else ""
-        base += symmetric
-        solver.add(
-            base, "base", origin="<planner base>", describe=_describer(base, tr.sources, "<planner base>")
-        )
-        step = tr.step_text(self.mode)
-        solver.add(
-            step,
-            "step",
-            ["t"],
-            origin="<planner step>",
-            describe=_describer(step, tr.sources, "<planner step>"),
-        )
-        solver.add(tr.check, "check", ["t"], origin="<planner check>")
-        parts = ["step", "check"]
-        if symmetric:
-            solver.add(tr.first_use, "first_use", ["t"], origin="<planner symmetry>")
-            parts.append("first_use")
-        solver.ground([("base", []), ("check", [0])], origin="<planner base>")
+        solver = self.solver(state, statics, goal, options)
+        parts = ["step", "check", *(["first_use"] if self.symmetry_part else [])]
         goal_atoms = [f"holds({g},{{t}})" for g in goal]
         if all(solver.grounded_atoms([a.format(t=0) for a in goal_atoms])):
             solver.set_external("query(0)", True)
             if solver.solve(models=1).satisfiable:
                 return PlanResult([], 0, time.perf_counter() - self.started)
+        if self.mode == ANYTIME:
+            self.satisfice(solver)
         count, growth = solver.grounded_count(), None
         per_step = max(solver.grounded_numbers("__gk"), default=0)
         false_goals = len(set(goal) - set(state))
         t, target = 0, -(-false_goals // per_step) if per_step else 0
+        self.known = max(target - 1, 0)
         missing: list[str] = list(goal)
         while t < max_horizon + (_EXTRA_RELAXED_STEPS if missing else 0):
-            if self.deadline is not None and time.perf_counter() >= self.deadline:
+            if self.deadline is not None and self.clock() >= self.deadline:
                 if t >= max_horizon:
                     break
                 return self.timed_out(t)
@@ -605,6 +617,8 @@ class _Search:
                     missing,
                 )
             growth = new_growth
+            if missing and t <= max_horizon:
+                self.known = t
             if t > max_horizon:
                 if not missing:
                     break
@@ -612,23 +626,64 @@ class _Search:
             if missing or (t < target and t < max_horizon):
                 continue
             solver.set_external(f"query({t})", True)
-            outcome = solver.solve(models=1, timeout=self.remaining())
+            proving = self.mode == AUTO and not self.satisficing
+            outcome = self.solve(solver, 1, _PROVE_SHARE if proving else 1.0)
+            if outcome.timed_out and proving:
+                self.satisfice(solver)
+                target = max(t + 1, int(t * _JUMP + 0.5))
+                continue
             if outcome.timed_out:
-                return self.timed_out(t - 1)
+                return self.timed_out(self.known)
             if outcome.satisfiable:
-                if self.mode == ANYTIME:
-                    return self.improve(solver, outcome.models[0], t)
+                if self.satisficing:
+                    return self.improve(solver, outcome.models[0])
                 return PlanResult(_actions(outcome.models[0]), t, time.perf_counter() - self.started)
-            target = max(t + 1, int(t * _JUMP + 0.5)) if self.mode == ANYTIME else 0
+            self.known = t
+            target = max(t + 1, int(t * _JUMP + 0.5)) if self.satisficing else 0
         return self.result(
             HORIZON, max_horizon, f"no plan within --max-horizon {max_horizon} steps; raise it"
         )
 
-    def improve(self, solver, first: Sequence[str], horizon: int) -> PlanResult:
-        """Anytime mode: shorten the plan by optimization (one cost per action) until the time runs out."""
-        outcome = solver.solve(models=0, timeout=self.remaining())
+    def solver(self, state, statics, goal, options):
+        """A Solver with the encoding's parts added and the base grounded."""
+        from nesyc_cli import asp
+
+        tr = self.tr
+        heuristic = () if self.mode == OPTIMAL else ("--heuristic=Domain",)
+        solver = asp.Solver((*_SOLVER_OPTIONS, *heuristic, *options), self.limits)
+        base = tr.base + _facts(state, statics, goal)
+        symmetric = _symmetry_facts(tr, state, statics, goal) if self.symmetry else ""
+        base += symmetric + ("" if self.mode == OPTIMAL else "#external __satisficing.\n")
+        solver.add(
+            base, "base", origin="<planner base>", describe=_describer(base, tr.sources, "<planner base>")
+        )
+        step = tr.step_text(self.mode)
+        solver.add(
+            step,
+            "step",
+            ["t"],
+            origin="<planner step>",
+            describe=_describer(step, tr.sources, "<planner step>"),
+        )
+        solver.add(tr.check, "check", ["t"], origin="<planner check>")
+        self.symmetry_part = bool(symmetric)
+        if symmetric:
+            solver.add(tr.first_use, "first_use", ["t"], origin="<planner symmetry>")
+        solver.ground([("base", []), ("check", [0])], origin="<planner base>")
+        return solver
+
+    def satisfice(self, solver) -> None:
+        """From here on, steps may be idle and goal atoms are tried true first (the anytime search)."""
+        solver.set_external("__satisficing", True)
+        self.satisficing = True
+
+    def improve(self, solver, first: Sequence[str]) -> PlanResult:
+        """Shorten the plan by optimization (one cost per action) until the time runs out; the plan is
+        shortest when the optimization finished or no shorter horizon has a plan."""
+        outcome = self.solve(solver, 0)
         best = _actions(outcome.models[-1] if outcome.models else first)
-        return PlanResult(best, len(best), time.perf_counter() - self.started, optimal=not outcome.timed_out)
+        optimal = not outcome.timed_out or len(best) == self.known + 1
+        return PlanResult(best, len(best), time.perf_counter() - self.started, optimal=optimal)
 
 
 def _describer(text: str, sources: dict[str, tuple[str, str]], origin: str):
