@@ -198,10 +198,10 @@ def test_auto_mode_goes_on_as_anytime_when_the_proof_runs_out(monkeypatch, impro
     real, horizons = planner._Search.solve, []
 
     def solve(self, solver, models, share=1.0):
-        # the proof of horizons 4 to 7 (4 balls, one delivered a step) finishes, that of 8 runs out
+        # the proofs of the horizons before 10 finish (the shortest plan has 11 steps), that of 10 runs out
         if not self.satisficing:
-            horizons.append(share)
-            if len(horizons) == 5:
+            horizons.append((self.known + 1, share))
+            if self.known + 1 == 10:
                 return asp.SolveResult(None, [], timed_out=True)
         elif models == 0 and not improved:
             return asp.SolveResult(None, [], timed_out=True)
@@ -209,13 +209,13 @@ def test_auto_mode_goes_on_as_anytime_when_the_proof_runs_out(monkeypatch, impro
 
     monkeypatch.setattr(planner._Search, "solve", solve)
     result = planner.plan(program, state, statics, problem.goal, timeout=600, mode=planner.AUTO)
-    assert horizons == [planner._PROVE_SHARE] * 5  # the proof had half the time limit
+    assert horizons[-1] == (10, planner._PROVE_SHARE)  # the proof had half the time limit
     assert result.found, result.reason
     _simulate(domain, actions, problem, result.actions)
     if improved:  # the optimization finished: shortest, as breadth-first search says
         assert result.optimal and len(result.actions) == 11
-    else:  # the first plan of horizon 12 (8 * 1.5), not proved shortest
-        assert not result.optimal and 11 <= len(result.actions) <= 12
+    else:  # the first plan of horizon 15 (10 * 1.5), not proved shortest
+        assert not result.optimal and 11 <= len(result.actions) <= 15
 
 
 def test_auto_mode_with_time_to_spare_proves_the_plan_shortest():
@@ -295,5 +295,5 @@ def test_bench_scale_runs_the_optimal_mode_beside_auto():
     assert result["summary"][BASELINE]["solved"] == result["summary"]["nesyc"]["solved"] == 1
     assert result["mode"] == "auto" and row["nesyc"]["optimal"] and row[BASELINE]["optimal"]
     line = SPEED_ENTRIES["planning-scale"].describe(result, 0)[-1]
-    assert line.startswith("  gripper balls=4 (8 objects): nesyc optimal: 11 steps in ")
+    assert line.startswith("  gripper balls=4 (8 objects): nesyc optimal w/o LM-cut: 11 steps in ")
     assert "; nesyc: 11 steps in " in line and "pyperplan: -" in line

@@ -206,6 +206,13 @@ class Solver:
             if atom.symbol.arguments[0].type == clingo.SymbolType.Number
         ]
 
+    def grounded_args(self, name: str, arity: int) -> list[tuple[str, ...]]:
+        """The arguments, as text, of every ground atom name/arity."""
+        return [
+            tuple(str(a) for a in atom.symbol.arguments)
+            for atom in self._control.symbolic_atoms.by_signature(name, arity)
+        ]
+
     def grounded_at(self, name: str, arity: int, time: int, positive: bool = True) -> set[str]:
         """First arguments of the ground atoms name(X,...,time) (classically negated with positive=False)."""
         out = set()

@@ -42,7 +42,7 @@ from typing import TYPE_CHECKING
 
 from nesyc_cli.errors import InputError, LimitError, PlanningError, UsageError
 from nesyc_cli.logic.terms import Term, TermSyntaxError, constants, parse_atom
-from nesyc_cli.planning import symmetry
+from nesyc_cli.planning import bounds, symmetry
 from nesyc_cli.vocabulary import PlanMode
 
 if TYPE_CHECKING:
@@ -113,12 +113,12 @@ class Translation:
     pinned: frozenset[str] | None = None  # the constants the rules name; None when rules order terms
     first_use: str = ""  # the symmetry reduction's step part, grounded only for tasks with symmetric objects
     sources: dict[str, tuple[str, str]] = field(default_factory=dict, compare=False)  # -> (FILE:LINE, rule)
+    bounded: bool = False  # actions are the only way to make fluents true, so the horizon bounds hold
 
-    def step_text(self, mode: str) -> str:
-        if mode == OPTIMAL:
-            return self.step
-        idle = self.step.replace(_CHOICE, _IDLE_CHOICE).replace(_MUST_CHANGE, _IDLE_MAY_KEEP)
-        return idle + "\n".join(_SATISFICING) + "\n"
+    @property
+    def idle_step(self) -> str:
+        """The step part of the anytime search: the step may be idle."""
+        return self.step.replace(_CHOICE, _IDLE_CHOICE).replace(_MUST_CHANGE, _IDLE_MAY_KEEP) + _GOAL_FIRST
 
 
 _CHECK = "#external query(t).\n:- query(t), __goal(F), not holds(F,t).\n"
@@ -126,18 +126,15 @@ _CHECK = "#external query(t).\n:- query(t), __goal(F), not holds(F,t).\n"
 _INERTIA = "holds(F,t) :- holds(F,t-1), not -holds(F,t), not __del(F,t), not __derived(F,t)."
 _ADD_WINS = "-holds(F,t) :- __del(F,t), not holds(F,t)."
 _CHOICE = "1 { action(A,t-1) : __cand(A,t-1) } 1."
-# anytime mode: a step may be idle, idle steps come last, and every action costs 1
+# the anytime search's steps (idle_step): a step may be idle, idle steps come last, and every action costs 1.
+# Steps grounded before (auto mode's proof) all act, so a plan's idle steps are all among these.
 _IDLE_CHOICE = (
     "0 { action(A,t-1) : __cand(A,t-1) } 1.\n__acted(t-1) :- action(A,t-1).\n"
-    ":- __acted(t-1), not __acted(t-2), t > 1.\n:~ __acted(t-1). [1@0,t]"
+    "__idle(t-1) :- not __acted(t-1).\n:- __acted(t-1), __idle(t-2).\n:~ __acted(t-1). [1@0,t]"
 )
 _MUST_CHANGE = ":- not __changed(t)."
-# anytime and auto modes: idle steps only once `__satisficing` is true (auto mode proves the first horizons
-# with every step acting, as in optimal mode), and then clingo's domain heuristic tries goal atoms true first
-_SATISFICING = (
-    ":- not __acted(t-1), not __satisficing.",
-    "#heuristic holds(F,t) : __goal(F), __satisficing. [t, true]",
-)
+# the anytime search: clingo's domain heuristic tries goal atoms true first, the latest steps first
+_GOAL_FIRST = "#heuristic holds(F,t) : __goal(F). [t, true]\n"
 _IDLE_MAY_KEEP = ":- __acted(t-1), not __changed(t)."
 # a step that leaves the state as it was (`move(a,a)`) is never part of a shortest plan; without this, a
 # no-op could stall a plan until an action forbidden at the first step is allowed again
@@ -292,11 +289,11 @@ def _translate(rules: tuple) -> Translation:
         relaxed_body = [literal for literal in relaxed_body if "holds(" not in literal] + domain
         relaxed.append(f"__ra({term}) :- {', '.join(relaxed_body)}." if relaxed_body else f"__ra({term}).")
         fluent_body = [literal for literal in body if "holds(" in literal]  # __rela binds the rest
+        relaxed += [f"__rpre({term},{f}) :- __rela({term})." for f in _needed_fluents(body, variables)]
         step.append(f"__cand({term},t-1) :- {', '.join([f'__rela({term})', *fluent_body])}.")
+    bounded = relaxed is not None and not free_heads and not derived
     if relaxed is not None:
-        relaxed += _RELEVANCE
-        if not free_heads and not derived:
-            relaxed += _GOAL_COUNT
+        relaxed += _RELEVANCE + (_GOAL_COUNT if bounded else [])
     for name, arity in sorted(derived - effects):
         fluent = f"{name}({','.join(f'NESYC_A{i}' for i in range(arity))})" if arity else name
         step.append(f"__derived({fluent},t) :- holds({fluent},t-1).")
@@ -310,7 +307,18 @@ def _translate(rules: tuple) -> Translation:
         pinned=None if pinned is None else frozenset(pinned),
         first_use="\n".join(sorted(touches + list(_FIRST_USE))) + "\n",
         sources=sources,
+        bounded=bounded,
     )
+
+
+def _needed_fluents(body: Iterable[str], variables: Sequence[str]) -> list[str]:
+    """The fluents a precondition needs true, of those the action's own arguments name (for the bound)."""
+    out = []
+    for literal in body:
+        match = _RELAXED_HOLDS.match(literal)
+        if match and set(re.findall(r"\b[A-Z_][A-Za-z0-9_]*", match[1])) <= set(variables):
+            out.append(match[1])
+    return out
 
 
 _RELAXED_HOLDS = re.compile(r"^holds\((.*),\(?t-1\)?\)$")
@@ -432,6 +440,7 @@ def plan(
     isolate: bool = False,
     symmetry: bool = True,
     cpu_clock: bool = False,
+    landmarks: bool = True,
 ) -> PlanResult:
     """The shortest plan from `state` (fluents) and `statics` to a state where every `goal` atom holds.
 
@@ -453,6 +462,8 @@ def plan(
     where a one-shot command may end.
     `symmetry` keeps one plan of each set that differs only by a permutation of interchangeable objects
     (planning/symmetry.py); plans stay shortest.
+    `landmarks` starts at the LM-cut bound of the relaxed task (planning/bounds.py), not only at the
+    goal count; plans stay shortest.
     `cpu_clock` counts `timeout` in this process's CPU seconds (as a benchmark under a CPU limit does);
     the wall clock then allows _WALL_PER_CPU times as much, as a safety net.
     """
@@ -499,6 +510,7 @@ def plan(
 
     try:
         search = _Search(tr, mode, deadline, limits, started, result, symmetry, clock, timeout)
+        search.landmarks = landmarks
         if isolate and deadline is not None:
             from nesyc_cli.asp.limits import run_in_child
 
@@ -563,6 +575,7 @@ class _Search:
     known: int = 0  # the largest horizon known to have no plan
     satisficing: bool = False  # idle steps allowed: the anytime search (auto mode's second phase)
     symmetry_part: bool = False  # the task has symmetric objects, so the first_use part is grounded
+    landmarks: bool = True  # the LM-cut bound on the first horizon (planning/bounds.py)
 
     def timed_out(self, horizon: int) -> PlanResult:
         return self.result(
@@ -583,18 +596,16 @@ class _Search:
 
     def run(self, state, statics, goal, max_horizon, options) -> PlanResult:
         solver = self.solver(state, statics, goal, options)
-        parts = ["step", "check", *(["first_use"] if self.symmetry_part else [])]
+        parts = ["check", *(["first_use"] if self.symmetry_part else [])]
         goal_atoms = [f"holds({g},{{t}})" for g in goal]
         if all(solver.grounded_atoms([a.format(t=0) for a in goal_atoms])):
             solver.set_external("query(0)", True)
             if solver.solve(models=1).satisfiable:
                 return PlanResult([], 0, time.perf_counter() - self.started)
         if self.mode == ANYTIME:
-            self.satisfice(solver)
+            self.satisfice()
         count, growth = solver.grounded_count(), None
-        per_step = max(solver.grounded_numbers("__gk"), default=0)
-        false_goals = len(set(goal) - set(state))
-        t, target = 0, -(-false_goals // per_step) if per_step else 0
+        t, target = 0, self.lower_bound(solver, state, goal)
         self.known = max(target - 1, 0)
         missing: list[str] = list(goal)
         while t < max_horizon + (_EXTRA_RELAXED_STEPS if missing else 0):
@@ -603,7 +614,8 @@ class _Search:
                     break
                 return self.timed_out(t)
             t += 1
-            solver.ground([(part, [t]) for part in parts], origin="<planner step>")
+            step = "idle_step" if self.satisficing else "step"
+            solver.ground([(part, [t]) for part in (step, *parts)], origin="<planner step>")
             solver.set_external(f"query({t - 1})", None)
             present = solver.grounded_atoms([a.format(t=t) for a in goal_atoms])
             missing = [g for g, ok in zip(goal, present, strict=True) if not ok]
@@ -629,7 +641,7 @@ class _Search:
             proving = self.mode == AUTO and not self.satisficing
             outcome = self.solve(solver, 1, _PROVE_SHARE if proving else 1.0)
             if outcome.timed_out and proving:
-                self.satisfice(solver)
+                self.satisfice()
                 target = max(t + 1, int(t * _JUMP + 0.5))
                 continue
             if outcome.timed_out:
@@ -644,6 +656,26 @@ class _Search:
             HORIZON, max_horizon, f"no plan within --max-horizon {max_horizon} steps; raise it"
         )
 
+    def lower_bound(self, solver, state, goal) -> int:
+        """The first horizon worth solving: a step makes at most __gk goal atoms true, and LM-cut on the
+        relaxed task of the relevant actions."""
+        if not self.tr.bounded:
+            return 0
+        per_step = max(solver.grounded_numbers("__gk"), default=0)
+        count = -(-len(set(goal) - set(state)) // per_step) if per_step else 0
+        if not self.landmarks:
+            return count
+        pre: dict[str, list[str]] = {a: [] for (a,) in solver.grounded_args("__rela", 1)}
+        add: dict[str, list[str]] = {}
+        for action, fluent in solver.grounded_args("__rpre", 2):
+            pre[action].append(fluent)
+        for action, fluent in solver.grounded_args("__radd", 2):
+            if action in pre:
+                add.setdefault(action, []).append(fluent)
+        init = solver.grounded_at("holds", 2, 0)
+        goals = [g for (g,) in solver.grounded_args("__goal", 1) if g not in init]
+        return max(count, bounds.lm_cut(init, goals, pre, add) or 0)
+
     def solver(self, state, statics, goal, options):
         """A Solver with the encoding's parts added and the base grounded."""
         from nesyc_cli import asp
@@ -653,18 +685,18 @@ class _Search:
         solver = asp.Solver((*_SOLVER_OPTIONS, *heuristic, *options), self.limits)
         base = tr.base + _facts(state, statics, goal)
         symmetric = _symmetry_facts(tr, state, statics, goal) if self.symmetry else ""
-        base += symmetric + ("" if self.mode == OPTIMAL else "#external __satisficing.\n")
+        base += symmetric
         solver.add(
             base, "base", origin="<planner base>", describe=_describer(base, tr.sources, "<planner base>")
         )
-        step = tr.step_text(self.mode)
-        solver.add(
-            step,
-            "step",
-            ["t"],
-            origin="<planner step>",
-            describe=_describer(step, tr.sources, "<planner step>"),
-        )
+        for name, step in (("step", tr.step), ("idle_step", tr.idle_step)):
+            solver.add(
+                step,
+                name,
+                ["t"],
+                origin="<planner step>",
+                describe=_describer(step, tr.sources, "<planner step>"),
+            )
         solver.add(tr.check, "check", ["t"], origin="<planner check>")
         self.symmetry_part = bool(symmetric)
         if symmetric:
@@ -672,9 +704,9 @@ class _Search:
         solver.ground([("base", []), ("check", [0])], origin="<planner base>")
         return solver
 
-    def satisfice(self, solver) -> None:
-        """From here on, steps may be idle and goal atoms are tried true first (the anytime search)."""
-        solver.set_external("__satisficing", True)
+    def satisfice(self) -> None:
+        """The steps grounded from here on may be idle, and goal atoms are tried true first (the anytime
+        search)."""
         self.satisficing = True
 
     def improve(self, solver, first: Sequence[str]) -> PlanResult:
