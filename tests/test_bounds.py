@@ -61,10 +61,10 @@ def test_the_bound_is_never_above_the_shortest_plan(name, size):
     program = asp.load_rules(ground_truth.domain_rules(domain, actions, types), f"<{name}>")
     state, statics = task_of(domain, problem, types)
     count, landmarks = _bound(program, state, statics, problem.goal)
-    shortest = planner.plan(program, state, statics, problem.goal, max_horizon=40, landmarks=False)
+    shortest = planner.plan(program, state, statics, problem.goal, max_horizon=40)
     assert shortest.found and shortest.optimal
     assert count <= landmarks <= len(shortest.actions)
-    with_bound = planner.plan(program, state, statics, problem.goal, max_horizon=40)
+    with_bound = planner.plan(program, state, statics, problem.goal, max_horizon=40, landmarks=True)
     assert len(with_bound.actions) == len(shortest.actions)
 
 

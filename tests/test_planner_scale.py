@@ -295,5 +295,5 @@ def test_bench_scale_runs_the_optimal_mode_beside_auto():
     assert result["summary"][BASELINE]["solved"] == result["summary"]["nesyc"]["solved"] == 1
     assert result["mode"] == "auto" and row["nesyc"]["optimal"] and row[BASELINE]["optimal"]
     line = SPEED_ENTRIES["planning-scale"].describe(result, 0)[-1]
-    assert line.startswith("  gripper balls=4 (8 objects): nesyc optimal w/o LM-cut: 11 steps in ")
+    assert line.startswith("  gripper balls=4 (8 objects): nesyc optimal: 11 steps in ")
     assert "; nesyc: 11 steps in " in line and "pyperplan: -" in line

@@ -183,9 +183,9 @@ def bench_planning(
 # ---------------------------------------------------------------- scaled problems, three planners
 
 PLANNERS = ("nesyc", "pyperplan", "fast-downward")
-# nesyc as it planned before the auto mode and the LM-cut bound, run beside it problem by problem
+# nesyc in its optimal mode (the planner before the auto mode), run beside it problem by problem
 # (`--baseline`), so that the machine's load falls on both sides
-BASELINE = "nesyc optimal w/o LM-cut"
+BASELINE = "nesyc optimal"
 COLUMNS = (BASELINE, *PLANNERS)
 # pyperplan reads typed STRIPS only: no negative preconditions, conditional effects or forall
 _PYPERPLAN_DOMAINS = ("blocksworld", "gripper", "logistics", "miconic", "sokoban")
@@ -349,7 +349,7 @@ def bench_scale(
     baseline: bool = False,
 ) -> dict:
     """nesyc against pyperplan and Fast Downward (both A* with LM-cut) on the generated suite; with
-    `baseline`, also nesyc in its optimal mode without the LM-cut bound, just before nesyc on each problem.
+    `baseline`, also nesyc in its optimal mode, just before nesyc on each problem.
 
     Each planner runs in child processes under a limit of `timeout` CPU seconds. Times are their CPU
     seconds (pyperplan's and Fast Downward's include start-up and PDDL translation, nesyc's its grounding)
@@ -383,7 +383,7 @@ def bench_scale(
             row: dict = {"domain": name, "size": generated.size, "objects": len(problem.objects)}
             task = (program, state, statics, problem.goal, timeout, max_horizon)
             if baseline and "nesyc" in planners:
-                row[BASELINE] = _ours(*task, "optimal", landmarks=False)
+                row[BASELINE] = _ours(*task, "optimal")
             if "nesyc" in planners:
                 row["nesyc"] = _ours(*task, mode)
             if "pyperplan" in planners and name in _PYPERPLAN_DOMAINS:

@@ -71,7 +71,7 @@ def _cut(init, pres, adds, costs, chosen) -> list[int]:
     """The actions of the cut between the goal zone (the fluents that reach the goal through zero-cost
     actions) and what the initial state reaches without entering it."""
     into: dict = {}
-    for index, fluent in chosen.items():
+    for index in chosen:
         for added in adds[index]:
             into.setdefault(added, []).append(index)
     zone, stack = {_GOAL}, [_GOAL]

@@ -114,6 +114,7 @@ class Translation:
     first_use: str = ""  # the symmetry reduction's step part, grounded only for tasks with symmetric objects
     sources: dict[str, tuple[str, str]] = field(default_factory=dict, compare=False)  # -> (FILE:LINE, rule)
     bounded: bool = False  # actions are the only way to make fluents true, so the horizon bounds hold
+    landmark_part: str = ""  # grounded only for the LM-cut bound
 
     @property
     def idle_step(self) -> str:
@@ -236,6 +237,7 @@ def _translate(rules: tuple) -> Translation:
     free_heads = False  # fluents made true without an action (derived or by a timed rule)
     pinned: set[str] | None = set()
     touches: list[str] = []
+    needs: list[str] = []  # the LM-cut bound's part: each relevant action's precondition fluents
     for rule in rules:
         shape, rule_step, rule_base = _rule_parts(rule)
         symbols = _rule_symbols(rule)
@@ -289,7 +291,7 @@ def _translate(rules: tuple) -> Translation:
         relaxed_body = [literal for literal in relaxed_body if "holds(" not in literal] + domain
         relaxed.append(f"__ra({term}) :- {', '.join(relaxed_body)}." if relaxed_body else f"__ra({term}).")
         fluent_body = [literal for literal in body if "holds(" in literal]  # __rela binds the rest
-        relaxed += [f"__rpre({term},{f}) :- __rela({term})." for f in _needed_fluents(body, variables)]
+        needs += [f"__rpre({term},{f}) :- __rela({term})." for f in _needed_fluents(body, variables)]
         step.append(f"__cand({term},t-1) :- {', '.join([f'__rela({term})', *fluent_body])}.")
     bounded = relaxed is not None and not free_heads and not derived
     if relaxed is not None:
@@ -308,6 +310,7 @@ def _translate(rules: tuple) -> Translation:
         first_use="\n".join(sorted(touches + list(_FIRST_USE))) + "\n",
         sources=sources,
         bounded=bounded,
+        landmark_part="\n".join(sorted(needs)) + "\n",
     )
 
 
@@ -440,7 +443,7 @@ def plan(
     isolate: bool = False,
     symmetry: bool = True,
     cpu_clock: bool = False,
-    landmarks: bool = True,
+    landmarks: bool = False,
 ) -> PlanResult:
     """The shortest plan from `state` (fluents) and `statics` to a state where every `goal` atom holds.
 
@@ -463,7 +466,9 @@ def plan(
     `symmetry` keeps one plan of each set that differs only by a permutation of interchangeable objects
     (planning/symmetry.py); plans stay shortest.
     `landmarks` starts at the LM-cut bound of the relaxed task (planning/bounds.py), not only at the
-    goal count; plans stay shortest.
+    goal count; plans stay shortest. It is off by default: the proofs of the horizons it skips teach the
+    solver what the later proofs need, and LM-cut costs seconds on big scenes (measured: blocks 8 4.7 ->
+    3.2 s, but gripper 8 3.6 -> 5.9 s and blocks 10 1.8 -> 3.1 s, household k8 m2 2.1 s for the bound).
     `cpu_clock` counts `timeout` in this process's CPU seconds (as a benchmark under a CPU limit does);
     the wall clock then allows _WALL_PER_CPU times as much, as a safety net.
     """
@@ -575,7 +580,7 @@ class _Search:
     known: int = 0  # the largest horizon known to have no plan
     satisficing: bool = False  # idle steps allowed: the anytime search (auto mode's second phase)
     symmetry_part: bool = False  # the task has symmetric objects, so the first_use part is grounded
-    landmarks: bool = True  # the LM-cut bound on the first horizon (planning/bounds.py)
+    landmarks: bool = False  # the LM-cut bound on the first horizon (planning/bounds.py)
 
     def timed_out(self, horizon: int) -> PlanResult:
         return self.result(
@@ -665,6 +670,8 @@ class _Search:
         count = -(-len(set(goal) - set(state)) // per_step) if per_step else 0
         if not self.landmarks:
             return count
+        solver.add(self.tr.landmark_part, "landmarks", origin="<planner bound>")
+        solver.ground([("landmarks", [])], origin="<planner bound>")
         pre: dict[str, list[str]] = {a: [] for (a,) in solver.grounded_args("__rela", 1)}
         add: dict[str, list[str]] = {}
         for action, fluent in solver.grounded_args("__rpre", 2):
