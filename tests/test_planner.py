@@ -302,8 +302,7 @@ def test_timeout_is_named(blocks):
     result = planner.plan(blocks, SUSSMAN_STATE, SUSSMAN_STATICS, SUSSMAN_GOAL, timeout=1e-9)
     assert result.status == "timeout"
     assert (
-        result.reason
-        == "no plan found within --timeout 1e-09s (grounding or solving was still running); raise --timeout"
+        result.reason == "no plan found within --timeout 1e-09s (searched up to horizon 0); raise --timeout"
     )
 
 

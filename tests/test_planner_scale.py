@@ -295,5 +295,13 @@ def test_bench_scale_runs_the_optimal_mode_beside_auto():
     assert result["summary"][BASELINE]["solved"] == result["summary"]["nesyc"]["solved"] == 1
     assert result["mode"] == "auto" and row["nesyc"]["optimal"] and row[BASELINE]["optimal"]
     line = SPEED_ENTRIES["planning-scale"].describe(result, 0)[-1]
-    assert line.startswith("  gripper balls=4 (8 objects): nesyc optimal: 11 steps in ")
+    assert line.startswith("  gripper balls=4 (8 objects): nesyc before: 11 steps in ")
     assert "; nesyc: 11 steps in " in line and "pyperplan: -" in line
+
+
+def test_clingo_options_replace_the_planners_own_of_the_same_name():
+    domain, actions, problem, program, state, statics = _gripper4()
+    for options in ((), ("--sat-prepro=no", "--configuration=trendy")):  # twice, clingo would refuse them
+        result = planner.plan(program, state, statics, problem.goal, options=options)
+        assert result.found and len(result.actions) == 11
+    assert planner._solver_options(["-t", "1", "--eq=3"], ["--eq=0"]) == ["-t", "1", "--eq=0"]

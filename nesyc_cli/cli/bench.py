@@ -48,8 +48,9 @@ def speed(
     baseline: bool = typer.Option(
         False,
         "--baseline",
-        help="planning-scale: also nesyc in its optimal mode (the planner before auto), just before nesyc "
-        "on each problem, so both sides meet the same machine load.",
+        help="planning-scale: also nesyc as it planned before the auto mode (optimal, clingo's "
+        "preprocessing on programs of any size), just before nesyc on each problem, so both sides meet the "
+        "same machine load.",
     ),
     seed: int = options.SEED,
     output: str = options.OUTPUT,

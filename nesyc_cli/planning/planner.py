@@ -56,7 +56,9 @@ _JUMP = 1.5  # anytime mode: the next horizon tried is this many times the last
 _WALL_PER_CPU = 20  # cpu_clock: the wall-time safety net, in multiples of the CPU time limit
 _EXTRA_RELAXED_STEPS = 20  # after the horizon: grounding-only steps spent deciding unreachability
 # jumpy restarts measured 0.23x (miconic 6/5), 0.72x (blocks 8), 0.87x (household k2 m3) of clingo's default
-_SOLVER_OPTIONS = ("-t", "1", "--configuration=jumpy")
+# SatELite-like preprocessing (jumpy's, but skipped above 200k clauses instead of 4M): on household k8 m1
+# it took 12 of the 12.4 s of a satisfiable solve with 238 choices; smaller programs keep it
+_SOLVER_OPTIONS = ("-t", "1", "--configuration=jumpy", "--sat-prepro=2,iter=20,occ=25,time=240,size=200")
 
 FOUND, UNREACHABLE, HORIZON, TIMEOUT, INCONSISTENT, EMPTY_STATE, UNKNOWN_OBJECT = (
     "found",
@@ -457,7 +459,7 @@ def plan(
     Never raises for an unsolvable task: the result's status says which limit was hit (`reason` is the
     message for a user). `timeout` bounds grounding and solving together (default: the time limit in
     force, see asp.limits), `ground_limit` the ground rules (default: the size limit in force). `options`
-    go to clingo after the planner's own (`-t 1`). Raises InputError for atoms that do not parse or an
+    go to clingo after the planner's own (`-t 1`, jumpy), and replace those of the same name. Raises InputError for atoms that do not parse or an
     empty goal, PlanningError for rules the planner cannot place in time, and LimitError past the
     ground limit.
     `isolate` runs the search in a forked child that is ended at the deadline: a
@@ -689,7 +691,7 @@ class _Search:
 
         tr = self.tr
         heuristic = () if self.mode == OPTIMAL else ("--heuristic=Domain",)
-        solver = asp.Solver((*_SOLVER_OPTIONS, *heuristic, *options), self.limits)
+        solver = asp.Solver(_solver_options((*_SOLVER_OPTIONS, *heuristic), options), self.limits)
         base = tr.base + _facts(state, statics, goal)
         symmetric = _symmetry_facts(tr, state, statics, goal) if self.symmetry else ""
         base += symmetric
@@ -741,10 +743,16 @@ def _consistent(
 ) -> bool:
     from nesyc_cli import asp
 
-    solver = asp.Solver((*_SOLVER_OPTIONS, *options))
+    solver = asp.Solver(_solver_options(_SOLVER_OPTIONS, options))
     solver.add(tr.base + _facts(state, statics, ()), "base", origin="<planner base>")
     solver.ground([("base", [])], origin="<planner base>")
     return bool(solver.solve(models=1).satisfiable)
+
+
+def _solver_options(own: Sequence[str], options: Sequence[str]) -> list[str]:
+    """The planner's clingo options, then the caller's, which replace the planner's of the same name."""
+    names = {o.split("=")[0] for o in options}
+    return [o for o in own if o.split("=")[0] not in names] + list(options)
 
 
 def _settled(solver, t: int) -> bool:
