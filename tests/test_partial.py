@@ -199,6 +199,31 @@ def test_search_assumes_the_likeliest_unsearched_place_and_looks_again_when_all_
     assert [p for _, p in search.candidates("mug_1", state, statics)] == ["drawer_1"]  # look again
 
 
+def test_every_cell_of_a_grid_is_one_kind_of_place_though_t_saw_things_in_one_row_only():
+    from nesyc_cli.agent.search import Priors, Search, kind
+    from nesyc_cli.formats.records import Example
+
+    assert (kind("loc_2_1"), kind("mug_12"), kind("steve")) == ("loc", "mug", "steve")
+    senses = Senses.of(load_templates("crafting"))
+    seen = [Example("t", 1, "pick(steve,log_0,loc_0_1)", ["at(log_0,loc_0_1)"], ["static(loc_0_1)"])]
+    search = Search(senses, Priors.of(senses, seen))
+    statics = {f"static(loc_{r}_{c})" for r in range(2) for c in range(2)}
+    state = {"agentat(loc_0_0)"}
+    search.observe({"at(_,loc_0_0)", "at(_,loc_0_1)"}, state, state)
+    assert sorted(p for _, p in search.candidates("", state, statics)) == ["loc_1_0", "loc_1_1"]
+    assert search.unsearched(state, statics)
+    search.observe({"at(_,loc_1_0)", "at(_,loc_1_1)"}, state, state)
+    assert not search.unsearched(state, statics)
+
+
+def test_with_nothing_lost_the_agent_searches_every_place_once_before_it_gives_up():
+    # planks need a log that neither the instruction names nor the agent has seen; seed 1's second
+    # episode has it in the seventh place the search reaches, past the six searches of search_steps
+    config = RunConfig("crafting", "static", 3, seed=1, agent=AgentConfig("clmasp"), observability="partial")
+    report = run(config)
+    assert [r.success for r in report.episodes] == [True] * 3
+
+
 def test_what_a_closure_shows_is_revealed_and_what_the_rules_predict_is_an_effect():
     from nesyc_cli.agent.search import revealed
 

@@ -68,7 +68,9 @@ class AgentConfig:
     explore_tries: int = 4
     experiments: int = 5
     partial: bool = False  # observations show only what is in view: plan over assumptions, search
-    search_steps: int = 6  # plans to an unsearched place when nothing is lost but no plan is found
+    # when nothing is lost but no plan is found: plans to each unsearched place, and after every place
+    # was searched (events may have moved what it needs) this many searches in all
+    search_steps: int = 6
     # who proposes rules when the agent re-learns (all but symbolic need a model)
     generator: str = Generator.SYMBOLIC
     prompt: str = HypothesisPrompt.SUBSUMPTION  # the model generator's prompt (simple: w/o l_sub)
@@ -411,7 +413,15 @@ class Agent:
                 episode.experiments += 1
                 self.say(STEPS, f"  no plan; trying an action whose effects are unknown: {trial}")
                 result = planner.PlanResult([trial], 1, 0.0)
-        if not result.found and search and not lost and episode.searches < self.config.search_steps:
+        if (
+            not result.found
+            and search
+            and not lost
+            and (
+                episode.searches < self.config.search_steps
+                or search.unsearched(episode.state, episode.statics)
+            )
+        ):
             searched = self._plan_search(episode, tabu)
             episode.searches += searched.found
             result = searched if searched.found else result

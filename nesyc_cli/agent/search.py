@@ -31,8 +31,9 @@ ASSUMPTION_TRIES = 3  # places tried, each as one planning call, before a plain 
 
 
 def kind(constant: str) -> str:
-    """`mug_2` -> `mug`: the name a thing shares with others like it."""
-    return re.sub(r"_\d+$", "", constant)
+    """`mug_2` -> `mug`, `loc_2_1` -> `loc`: the name a thing shares with others like it (every index goes,
+    or each row of a grid would be a kind of its own, and a row where T saw nothing never searched)."""
+    return re.sub(r"(_\d+)+$", "", constant)
 
 
 def _split(atom: str) -> tuple[str, tuple[str, ...]]:
@@ -131,16 +132,23 @@ class Search:
             c for c in named_constants(goal) if c not in located and (c not in known or c in self.refuted)
         )
 
-    def candidates(self, thing: str, state: set[str], statics: set[str]) -> list[tuple[str, str]]:
-        """(predicate, place) where `thing` may be, best first; searched places are left out."""
-        counts = self.priors.places.get(kind(thing), Counter())
+    def _places(self, state: set[str], statics: set[str]) -> set[tuple[str, str]]:
         things = self.senses.located_things(state)
-        places = {
+        return {
             (pred, p)
             for p in named_constants(statics | state) - things
             for pred in self.senses.located
             if self.priors.place_kinds[(pred, kind(p))] or not self.priors.place_kinds
         }
+
+    def unsearched(self, state: set[str], statics: set[str]) -> bool:
+        """Whether some place has not been searched since the last time every place was."""
+        return any(pp not in self.searched for pp in self._places(state, statics))
+
+    def candidates(self, thing: str, state: set[str], statics: set[str]) -> list[tuple[str, str]]:
+        """(predicate, place) where `thing` may be, best first; searched places are left out."""
+        counts = self.priors.places.get(kind(thing), Counter())
+        places = self._places(state, statics)
         fresh = [pp for pp in places if pp not in self.searched]
         if not fresh:  # all searched: events may have moved it since, so look again
             self.searched = {pp for pp in self.searched if self._here(pp[1], state)}
