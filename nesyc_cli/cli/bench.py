@@ -42,8 +42,9 @@ def speed(
     mode: PlanMode = typer.Option(
         PlanMode(SpeedOptions.mode),
         "--mode",
-        help="planning-scale: nesyc's planning mode (see nesyc plan --help); auto proves shortest where "
-        "it can in half the limit and labels the plans it could not prove.",
+        help="planning-scale: nesyc's planning mode (see nesyc plan --help); auto (not plan's optimal, on "
+        "purpose: every problem gets an answer within the limit) proves shortest where it can in half the "
+        "limit and labels the plans it could not prove.",
     ),
     baseline: bool = typer.Option(
         False,
