@@ -11,14 +11,13 @@ episode, to score it.
 
 from __future__ import annotations
 
-import itertools
 import re
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 from nesyc_cli import asp
-from nesyc_cli.agent import vary
+from nesyc_cli.agent import experiment, vary
 from nesyc_cli.agent.metrics import goal_conditions, step_match
 from nesyc_cli.agent.search import Priors, Search, Senses, revealed
 from nesyc_cli.envs import load_templates
@@ -66,7 +65,7 @@ class AgentConfig:
     itermax: int = InductionConfig.itermax
     max_refinements: int = 20
     explore_tries: int = 4
-    experiments: int = 5
+    experiments: int = 8  # trials of actions whose effects are unknown, per episode (agent/experiment.py)
     partial: bool = False  # observations show only what is in view: plan over assumptions, search
     search_steps: int = 6  # plans to an unsearched place when nothing is lost but no plan is found
     # who proposes rules when the agent re-learns (all but symbolic need a model)
@@ -252,6 +251,8 @@ class EpisodeState:
     searches: int = 0
     search: Search | None = None  # partial observability: the places searched, the things lost
     varied: set[tuple[str, str]] = field(default_factory=set)  # (failing action, fluent ended for it)
+    staged: set[tuple[str, tuple[str, ...]]] = field(default_factory=set)  # (trial, staging goal) tried
+    staging: tuple[str, tuple[str, ...]] | None = None  # the staged trial planned, until it is tried
     ending: tuple[str, str, list[str]] | None = None  # (failing action, suspect, goal) being ended now
     note: str = ""
 
@@ -398,19 +399,13 @@ class Agent:
             failures = [m for m in episode.memory if not m.label]
             result = self._explore(episode.state, episode.statics, episode.goal, tabu, failures) or result
         if not result.found and self.learns and episode.experiments < self.config.experiments:
-            trial = self._experiment(
-                episode.state,
-                episode.statics,
-                episode.goal,
-                episode.executed,
-                episode.tried | set(episode.executed),
-                [m.action for m in episode.memory if not m.label],
-                episode.memory,
-            )
+            pending = episode.staging
+            trial = self._experiment(episode, tabu)
             if trial is not None:
-                episode.experiments += 1
-                self.say(STEPS, f"  no plan; trying an action whose effects are unknown: {trial}")
-                result = planner.PlanResult([trial], 1, 0.0)
+                # a staging cut short by a replan and planned again is the same experiment
+                episode.experiments += pending is None or pending != episode.staging
+                self.say(STEPS, f"  no plan; trying an action whose effects are unknown: {trial.actions[-1]}")
+                result = trial
         if not result.found and search and not lost and episode.searches < self.config.search_steps:
             searched = self._plan_search(episode, tabu)
             episode.searches += searched.found
@@ -648,6 +643,9 @@ class Agent:
             )
         )
         episode.executed.append(t.action)
+        if episode.staging is not None and (episode.staging[0] == t.action or not t.success):
+            episode.staged.add(episode.staging)  # tried there, or the way there failed: not again
+            episode.staging = None
         self.say(STEPS, f"  {len(episode.steps):>2}. {t.command} -> {'ok' if t.success else 'FAILED'}")
         episode.observation = t.observation
         if t.announced:
@@ -683,6 +681,7 @@ class Agent:
         if t.success:
             changed = episode.state ^ t.next_state
             episode.tried = {a for a in episode.tried if not _touches(a, changed)}
+            episode.staged = {s for s in episode.staged if not _touches(s[0], changed)}
         episode.state = t.next_state
 
     def _result(self, episode: EpisodeState) -> EpisodeResult:
@@ -741,48 +740,41 @@ class Agent:
                 return result
         return None
 
-    def _experiment(
-        self,
-        state: set[str],
-        statics: set[str],
-        goal: list[str],
-        executed: list[str],
-        tried: set[str],
-        failures: list[str],
-        memory: list[Example],
-    ) -> str | None:
-        """An admissible action of a kind whose effects the rules do not know, on the objects of the goal or
-        of the last action: trying it is how the agent learns what, say, `unlock` does."""
-        from nesyc_cli.logic.terms import constants, parse_atom
+    def _experiment(self, episode: EpisodeState, tabu: set[str]) -> planner.PlanResult | None:
+        """A plan that ends in an action of a kind whose effects the rules do not know, tried where a
+        known action of similar arguments could act (`agent/experiment.py`): trying it is how the agent
+        learns what, say, `unlock` does. None when no trial is left."""
+        from nesyc_cli.logic.terms import constants
 
         known_effects = {r.action for r in self.rules.of_kind(asp.ADD, asp.DELETE)}
+        succeeded = {e.action.split("(")[0] for e in [*self.experience, *episode.memory] if e.label}
+        signatures = experiment.Signature.all_of(self.templates)
+        # effects already learned, or seen to succeed and change nothing
+        unknown = {s.name for s in signatures} - known_effects - succeeded
+        failures = [m.action for m in episode.memory if not m.label]
         # the objects of the last action, then of the failures so far (latest first), then of the goal
-        recent = [*executed[-1:], *reversed(failures), *goal]
+        recent = [*episode.executed[-1:], *reversed(failures), *episode.goal]
         focus = list(dict.fromkeys(str(c) for atom in recent for c in constants(parse_atom(atom))))
+        described = experiment.descriptors(episode.state, episode.statics)
+        missing = experiment.unexplained(episode.goal, episode.state, self.rules)
         slot_types = self._slot_types()
-        succeeded = {e.action.split("(")[0] for e in [*self.experience, *memory] if e.label}
-        kinds: dict[str, set[str]] = {}
-        for fact in statics:
-            name, _, rest = fact.partition("(")
-            if rest and "," not in rest:
-                kinds.setdefault(rest.rstrip(")"), set()).add(name)
-        candidates = []
-        for order, ((name, arity), slots) in enumerate(self.templates.action_slots().items()):
-            if name in known_effects or name in succeeded:
-                continue  # effects already learned, or seen to succeed and change nothing
-            # what filled a slot elsewhere (the {r} of "take {o} from {r}") says what may fill it here
-            choices = [
-                [c for c in focus if slot_types.get(slot, set()) <= kinds.get(c, set())] for slot in slots
-            ]
-            for args in itertools.product(*choices):
-                closest = min((focus.index(a) for a in args), default=-1)  # simplest, then nearest first
-                candidates.append(
-                    (arity, closest, order, f"{name}({','.join(args)})" if args else name, name)
-                )
-        for *_, atom, _name in sorted(candidates):
-            # rules for an action never seen to succeed are guesses; the experiment is what tests them
-            if atom not in tried:
-                return atom
+        tried = episode.tried
+        episode.staging = None
+        program, plans = _without(self.rules, tabu), experiment.STAGING_PLANS
+        for trial in experiment.trials(signatures, unknown, slot_types, described, focus, missing):
+            goals = experiment.stagings(trial, signatures, unknown, self.rules, slot_types, described)
+            if trial not in tried and (not goals or any(set(g) <= episode.state for g in goals)):
+                return planner.PlanResult([trial], 1, 0.0)
+            fresh = [g for g in goals if not set(g) <= episode.state and (trial, tuple(g)) not in episode.staged]
+            for goal in fresh[: max(plans, 0)]:
+                plans -= 1
+                staged = self._plan(program, episode.state, episode.statics, goal)
+                if staged.found and staged.actions:
+                    episode.staging = (trial, tuple(goal))
+                    self.say(STEPS, f"  staging {trial}: {' '.join(goal)}")
+                    return planner.PlanResult([*staged.actions, trial], len(staged.actions) + 1, 0.0)
+            if trial not in tried:
+                return planner.PlanResult([trial], 1, 0.0)
         return None
 
     def _slot_types(self) -> dict[str, set[str]]:
