@@ -30,6 +30,23 @@ def test_a_rerun_computes_only_the_cells_not_yet_kept(tmp_path):
     assert record["params"] == {"x": 1} and record["executor"] == "local" and record["cpu_seconds"] >= 0
 
 
+def _busy_child(params):
+    """A cell whose work is done by a child process it waits for, as the planner's forks are."""
+    import subprocess
+    import sys
+
+    loop = f"import time\nfor i in range({params['n']}): pass\nprint(time.process_time())"
+    child = subprocess.run([sys.executable, "-c", loop], capture_output=True, text=True, check=True)
+    return {"child_cpu": float(child.stdout)}
+
+
+def test_a_cells_cpu_seconds_count_the_children_it_waited_for(tmp_path):
+    (record,) = run_sweep([Cell("child", {"n": 3_000_000})], _busy_child, tmp_path)
+    kept = json.loads(Cell("child", {"n": 3_000_000}).path(tmp_path).read_text())
+    assert record["child_cpu"] > 0.01
+    assert kept["cpu_seconds"] >= round(record["child_cpu"], 3)
+
+
 def test_cells_with_other_parameters_are_other_cells():
     assert Cell("t", {"x": 1, "n": 2}).key != Cell("t", {"x": 1, "n": 3}).key
     assert Cell("t", {"x": 1, "n": 2}).key == Cell("t", {"n": 2, "x": 1}).key

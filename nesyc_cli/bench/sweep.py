@@ -67,15 +67,18 @@ class SweepStats:
 
 
 def timed(function: Callable[[dict], dict], params: dict) -> dict:
-    """Run one cell; the worker's own CPU time is measured there, so load from others does not count.
-    A result's `timings` (measurements that differ run to run) are kept beside it, not in it."""
-    cpu, wall = time.process_time(), time.perf_counter()
+    """Run one cell; the worker's own CPU time, with the children it waited for (the planner's and the
+    scorer's forks), is measured there, so load from others does not count. A result's `timings`
+    (measurements that differ run to run) are kept beside it, not in it."""
+    from nesyc_cli.bench.speed import cpu_seconds
+
+    cpu, wall = cpu_seconds(), time.perf_counter()
     result = function(params)
     timings = result.pop("timings", None)
     return {
         "result": result,
         **({"timings": timings} if timings is not None else {}),
-        "cpu_seconds": round(time.process_time() - cpu, 3),
+        "cpu_seconds": round(cpu_seconds() - cpu, 3),
         "wall_seconds": round(time.perf_counter() - wall, 3),
     }
 
