@@ -1,0 +1,77 @@
+"""Experiments with actions the seed set never showed succeeding (agent/experiment.py), in real envs."""
+
+import pytest
+
+from nesyc_cli import asp
+from nesyc_cli.agent import agent, experiment, runner
+from nesyc_cli.data import data_path
+from nesyc_cli.envs import load_templates
+
+
+def _imperfect(env, method="nesyc", episodes=2):
+    path = str(data_path("experiences", f"{env}_imperfect.jsonl"))
+    config = runner.RunConfig(env, episodes=episodes, experiences=path, agent=agent.AgentConfig(method=method))
+    return runner.run(config)
+
+
+@pytest.mark.parametrize(
+    ("env", "action", "learned"),
+    [("crafting", "craftplank", "isplanks"), ("household", "clean", "is_clean")],
+)
+def test_an_action_the_seed_set_never_showed_is_recovered_within_the_episode(env, action, learned):
+    # episode 1 of seed 0 needs the action; the imperfect seed set never shows it succeeding
+    ours = _imperfect(env)
+    episode = ours.episodes[1]
+    assert episode.success, episode.note
+    tried = [s.action_atom for s in episode.log.trajectory if s.action_atom.startswith(f"{action}(")]
+    assert tried and episode.log.trajectory[-1].affordance
+    adds = [r.fluent for r in ours.final_rules.of_kind(asp.ADD) if r.action == action]
+    assert any(f.startswith(f"{learned}(") for f in adds), adds
+    baseline = _imperfect(env, "norefine")
+    assert not baseline.episodes[1].success
+
+
+def _crafting_scene():
+    state = {"agentat(loc_2_1)", "at(log_0,loc_0_2)", "at(grass_0,loc_1_0)", "handsfree(steve)"}
+    state |= {"hypothetical(new_0)", "islog(log_0)"}
+    statics = {"agent(steve)", "moveable(new_0)", "moveable(log_0)", "moveable(grass_0)", "isgrass(grass_0)"}
+    statics |= {f"static(loc_{i}_{j})" for i in range(3) for j in range(3)}
+    return state, statics
+
+
+def test_trials_fill_every_slot_from_known_constants_and_the_agent_from_the_template():
+    # the goal names only new_0: the log and the agent come from the scene and the template
+    state, statics = _crafting_scene()
+    signatures = experiment.Signature.all_of(load_templates("crafting"))
+    slot_types = {"o": {"moveable"}, "l": {"static"}, "from": {"static"}, "to": {"static"}, "": {"agent"}}
+    described = experiment.descriptors(state, statics)
+    missing = ["isplanks(new_0)"]
+    trials = experiment.trials(signatures, {"craftplank", "recall"}, slot_types, described, ["new_0"], missing)
+    assert trials[0] == "craftplank(steve,new_0,log_0)"
+    assert all("steve" not in t.split(",", 1)[1] for t in trials if t.startswith("craftplank"))
+    assert all(len(set(t[t.index("(") + 1 : -1].split(","))) == t.count(",") + 1 for t in trials)
+
+
+def test_a_trial_is_staged_where_a_known_action_of_fitting_arguments_could_act():
+    state, statics = _crafting_scene()
+    rules = asp.load_rules(
+        ":- action(equip(A,I),T), not holds(handsfree(A),T).\n"
+        ":- action(equip(A,I),T), not holds(inventory(I),T).\n"
+        ":- action(pick(A,M,S),T), not holds(at(M,S),T).\n",
+        "<test>",
+    )
+    signatures = experiment.Signature.all_of(load_templates("crafting"))
+    slot_types = {"o": {"moveable"}, "l": {"static"}, "": {"agent"}}
+    described = experiment.descriptors(state, statics)
+    goals = experiment.stagings(
+        "craftplank(steve,new_0,log_0)", signatures, {"craftplank"}, rules, slot_types, described
+    )
+    # equip's preconditions with its item mapped onto either moveable argument; pick's place maps to none
+    assert goals[:2] == [["handsfree(steve)", "inventory(new_0)"], ["handsfree(steve)", "inventory(log_0)"]]
+    assert all("at(" not in g for goal in goals for g in goal)
+
+
+def test_names_alike_share_a_word():
+    assert experiment.named_alike("clean", "is_clean") and experiment.named_alike("craftplank", "isplanks")
+    assert experiment.named_alike("log", "islog")
+    assert not experiment.named_alike("recall", "isplanks") and not experiment.named_alike("heat", "is_hot")
