@@ -251,6 +251,7 @@ class EpisodeState:
     searches: int = 0
     search: Search | None = None  # partial observability: the places searched, the things lost
     varied: set[tuple[str, str]] = field(default_factory=set)  # (failing action, fluent ended for it)
+    explored: dict[str, int] = field(default_factory=dict)  # constraint planned without -> len(memory) then
     staged: set[tuple[str, tuple[str, ...]]] = field(default_factory=set)  # (trial, staging goal) tried
     staging: tuple[str, tuple[str, ...]] | None = None  # the staged trial planned, until it is tried
     ending: tuple[str, str, list[str]] | None = None  # (failing action, suspect, goal) being ended now
@@ -396,8 +397,7 @@ class Agent:
         if result.found and self.learns:
             result = self._vary(episode, result.actions, tabu) or result
         if not result.found and self.learns:
-            failures = [m for m in episode.memory if not m.label]
-            result = self._explore(episode.state, episode.statics, episode.goal, tabu, failures) or result
+            result = self._explore(episode, tabu) or result
         if not result.found and self.learns and episode.experiments < self.config.experiments:
             pending = episode.staging
             trial = self._experiment(episode, tabu)
@@ -716,14 +716,14 @@ class Agent:
             ),
         )
 
-    def _explore(
-        self, state: set[str], statics: set[str], goal: list[str], tabu: set[str], failures: list[Example]
-    ):
+    def _explore(self, episode: EpisodeState, tabu: set[str]):
         """No plan under the rules: try without one weakly supported constraint that stands in the way.
 
         Constraints learned from one or two failures are the likeliest to be too general, and so are
         those that explain none of this episode's failures: the world may have changed since they were
-        learned. If the action they forbid then succeeds, the refinement that follows drops them."""
+        learned. If the action they forbid then succeeds, the refinement that follows drops them; if a
+        failure since it was last tried without shows it right, it is not tried without again."""
+        failures = [m for m in episode.memory if not m.label]
         # a constraint that rejected nothing (a type, say) is no obstacle worth a try, unless the learner
         # added it for want of a contrast (`evidence`): then trying the action is the experiment it lacks
         ranked = sorted(
@@ -733,9 +733,13 @@ class Agent:
         weak = ranked[: self.config.explore_tries]
         stale = [r for r in ranked if r not in weak and not _explains(r, failures)]
         for rule in weak + stale[: STALE_TRIES_PER_TRY * self.config.explore_tries]:
+            since = episode.explored.get(rule.text)
+            if since is not None and _explains(rule, [m for m in episode.memory[since:] if not m.label]):
+                continue
             relaxed = _without(asp.Program([r for r in self.rules.rules if r is not rule]), tabu)
-            result = self._plan(relaxed, state, statics, goal)
+            result = self._plan(relaxed, episode.state, episode.statics, episode.goal)
             if result.found:
+                episode.explored[rule.text] = len(episode.memory)
                 self.say(STEPS, f"  exploring without: {rule.text}")
                 return result
         return None
@@ -755,12 +759,13 @@ class Agent:
         # the objects of the last action, then of the failures so far (latest first), then of the goal
         recent = [*episode.executed[-1:], *reversed(failures), *episode.goal]
         focus = list(dict.fromkeys(str(c) for atom in recent for c in constants(parse_atom(atom))))
+        focus = experiment.related(focus, episode.state)
         described = experiment.descriptors(episode.state, episode.statics)
         missing = experiment.unexplained(episode.goal, episode.state, self.rules)
         slot_types = self._slot_types()
         tried = episode.tried
         episode.staging = None
-        program, plans = _without(self.rules, tabu), experiment.STAGING_PLANS
+        program, plans, here = _without(self.rules, tabu), experiment.STAGING_PLANS, None
         for trial in experiment.trials(signatures, unknown, slot_types, described, focus, missing):
             goals = experiment.stagings(trial, signatures, unknown, self.rules, slot_types, described)
             if trial not in tried and (not goals or any(set(g) <= episode.state for g in goals)):
@@ -773,9 +778,8 @@ class Agent:
                     episode.staging = (trial, tuple(goal))
                     self.say(STEPS, f"  staging {trial}: {' '.join(goal)}")
                     return planner.PlanResult([*staged.actions, trial], len(staged.actions) + 1, 0.0)
-            if trial not in tried:
-                return planner.PlanResult([trial], 1, 0.0)
-        return None
+            here = here or (trial if trial not in tried else None)
+        return None if here is None else planner.PlanResult([here], 1, 0.0)
 
     def _slot_types(self) -> dict[str, set[str]]:
         """Per template slot, the unary statics that every constant seen in it (in admissible actions) has."""

@@ -17,7 +17,8 @@ what, and where:
 - *Where*: an unknown action likely needs what a known action of similar arguments needs. The positive
   preconditions of each known action, its arguments mapped onto the trial's by kind, are *staging*
   goals; the agent plans to one with its rules and then tries the action there. Already met, the
-  action is tried here.
+  action is tried here; where no trial can be staged (the rules block the way: a closed drawer holds
+  the mug), the first untried one is tried here.
 """
 
 from __future__ import annotations
@@ -34,9 +35,9 @@ from nesyc_cli.logic.terms import Term, constants, named_constants, parse_atom, 
 from nesyc_cli.templates import TemplateSet
 
 PER_SLOT = 3  # constants kept per open slot of a trial
-TRIALS = 8  # trial actions ranked per call
+TRIALS = 8  # trial actions ranked per call, of those that may make a missing goal atom and of the rest
 STAGINGS = 3  # staging goals tried per trial action
-STAGING_PLANS = 6  # plans to staging goals per call, over all trials
+STAGING_PLANS = 10  # plans to staging goals per call, over all trials
 SHARED_NAME = 4  # characters two names share (or a whole word of the shorter) to be named alike
 
 
@@ -82,6 +83,12 @@ def descriptors(state: Iterable[str], statics: Iterable[str]) -> dict[str, set[s
     return out
 
 
+def related(focus: Sequence[str], state: Iterable[str]) -> list[str]:
+    """The focus, then the constants a fluent binds to a focus constant (the drawer a lost mug is in)."""
+    near = [c for fact in sorted(state) if named_constants([fact]) & set(focus) for c in _ordered(fact)]
+    return list(dict.fromkeys([*focus, *near]))
+
+
 def unexplained(goal: Iterable[str], state: set[str], rules: asp.Program) -> list[str]:
     """Goal atoms not yet true whose predicate no add rule makes true."""
     added = {parse_atom(r.fluent).name for r in rules.of_kind(asp.ADD) if r.fluent}
@@ -114,16 +121,18 @@ def trials(
                 continue
             # first the trials that may make a missing goal atom: on its objects, best in its order
             makes = [m for m, r in zip(missing, required, strict=True) if r <= set(args)]
-            ordered = any(_in_order(named_constants_ordered(m), args) for m in makes)
+            ordered = any(_in_order(_ordered(m), args) for m in makes)
             alike = any(named_alike(sig.name, parse_atom(m).name) for m in makes)
             fitting = sum(_alike(sig, slot, described.get(a, set())) for slot, a in zip(sig.slots, args, strict=True))
             outside = sum(a not in focus and a not in own for a in args)
             atom = f"{sig.name}({','.join(args)})" if args else sig.name
-            scored.append((not makes, not alike, not ordered, -fitting, outside, len(args), order, atom))
-    return [atom for *_, atom in sorted(scored)[:TRIALS]]
+            scored.append((not (makes and ordered), not alike, -fitting, outside, len(args), order, atom))
+    ranked = sorted(scored)
+    first = [atom for key, *_, atom in ranked if not key][:TRIALS]
+    return first + [atom for key, *_, atom in ranked if key][:TRIALS]
 
 
-def named_constants_ordered(atom: str) -> list[str]:
+def _ordered(atom: str) -> list[str]:
     return [str(c) for c in constants(parse_atom(atom))]
 
 
