@@ -10,7 +10,9 @@ from nesyc_cli.envs import load_templates
 
 def _imperfect(env, method="nesyc", episodes=2):
     path = str(data_path("experiences", f"{env}_imperfect.jsonl"))
-    config = runner.RunConfig(env, episodes=episodes, experiences=path, agent=agent.AgentConfig(method=method))
+    config = runner.RunConfig(
+        env, episodes=episodes, experiences=path, agent=agent.AgentConfig(method=method)
+    )
     return runner.run(config)
 
 
@@ -46,7 +48,9 @@ def test_trials_fill_every_slot_from_known_constants_and_the_agent_from_the_temp
     slot_types = {"o": {"moveable"}, "l": {"static"}, "from": {"static"}, "to": {"static"}, "": {"agent"}}
     described = experiment.descriptors(state, statics)
     missing = ["isplanks(new_0)"]
-    trials = experiment.trials(signatures, {"craftplank", "recall"}, slot_types, described, ["new_0"], missing)
+    trials = experiment.trials(
+        signatures, {"craftplank", "recall"}, slot_types, described, ["new_0"], missing
+    )
     assert trials[0] == "craftplank(steve,new_0,log_0)"
     assert all("steve" not in t.split(",", 1)[1] for t in trials if t.startswith("craftplank"))
     assert all(len(set(t[t.index("(") + 1 : -1].split(","))) == t.count(",") + 1 for t in trials)
@@ -75,3 +79,45 @@ def test_names_alike_share_a_word():
     assert experiment.named_alike("clean", "is_clean") and experiment.named_alike("craftplank", "isplanks")
     assert experiment.named_alike("log", "islog")
     assert not experiment.named_alike("recall", "isplanks") and not experiment.named_alike("heat", "is_hot")
+
+
+DOUBT = "% hi=0.00 tpr=1.00 fpr=1.00 pos=3 neg=0 rejects=0 evidence\n:- action(pick(A,M,S),T), not holds(handsfree(A),T).\n"
+
+
+def _holding_grass(ask):
+    """A crafting agent (the expert's rules and a wrong, never contrasted `pick` precondition) that has
+    equipped the grass and stands at the log, asked to take the log."""
+    from nesyc_cli.agent.runner import seed_examples
+    from nesyc_cli.envs import make_env
+    from nesyc_cli.envs.ground_truth import expert_rules
+
+    me = agent.Agent(
+        "crafting", expert_rules("crafting") + DOUBT, seed_examples("crafting"), agent.AgentConfig(ask=ask)
+    )
+    env = make_env("crafting", "static")
+    episode = me.perceive(env, 0, "ask")
+    episode.plan = ["move(steve,loc_2_0,loc_1_0)", "pick(steve,grass_0,loc_1_0)", "equip(steve,grass_0)"]
+    episode.plan.append("move(steve,loc_1_0,loc_0_1)")
+    while episode.plan:
+        t = me.act(env, episode)
+        assert t.success, t.action
+        me.refine(episode, t, me.observe(episode, t))
+    episode.goal = ["inventory(log_0)"]
+    return me, env, episode
+
+
+def test_an_agent_that_asks_tests_a_doubtful_precondition_and_drops_it():
+    me, env, episode = _holding_grass(ask=True)
+    assert DOUBT.splitlines()[1] in me.rules.text
+    assert me.plan(episode) and episode.plan == ["pick(steve,log_0,loc_0_1)"]
+    t = me.act(env, episode)
+    assert t.success and not t.admitted  # the world answers: the rules were wrong
+    me.refine(episode, t, me.observe(episode, t))
+    assert DOUBT.splitlines()[1] not in me.rules.text
+    # one question an episode per constraint
+    assert episode.asked == {DOUBT.splitlines()[1]}
+
+
+def test_an_agent_that_does_not_ask_works_around_the_doubt():
+    me, _env, episode = _holding_grass(ask=False)
+    assert me.plan(episode) and episode.plan[0] == "recall(steve,grass_0)"

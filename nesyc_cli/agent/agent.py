@@ -36,6 +36,7 @@ _NEW_TASK = re.compile(r"\s*Your (?:new )?task is to:?\s*(.+?[.!?])(?=\s|$)", re
 
 ASSUMPTION_ROUNDS = 4  # places given up (the thing not seen there) before planning falls back to search
 ENDING_GOALS = 3  # plans tried to end one suspect fluent of an action that keeps failing
+ASK_TRIES = 2  # doubtful constraints planned without, per plan, when asking
 STALE_TRIES_PER_TRY = 3  # constraints that explain no failure of this episode tried per weak one
 
 # verbosity levels of what the agent says: a line per episode; every plan, action and refinement
@@ -65,6 +66,7 @@ class AgentConfig:
     itermax: int = InductionConfig.itermax
     max_refinements: int = 20
     explore_tries: int = 4
+    ask: bool = False  # test a doubtful precondition when the plan without it is shorter (`_ask`)
     experiments: int = 8  # trials of actions whose effects are unknown, per episode (agent/experiment.py)
     partial: bool = False  # observations show only what is in view: plan over assumptions, search
     search_steps: int = 6  # plans to an unsearched place when nothing is lost but no plan is found
@@ -199,6 +201,14 @@ def _support(rule: asp.Rule) -> int:
         return 1_000_000
 
 
+def _successes(rule: asp.Rule) -> int:
+    """The successes a learned constraint admitted, from its provenance comment (`pos`)."""
+    try:
+        return int(float(comment_fields(rule.comment)["pos"]))
+    except (KeyError, ValueError, OverflowError):
+        return 1_000_000
+
+
 def _uncontrasted(rule: asp.Rule) -> bool:
     """A constraint the learner kept on its literal's Bayes factor, though no failure contrasted it."""
     return "evidence" in comment_fields(rule.comment or "")
@@ -251,6 +261,7 @@ class EpisodeState:
     searches: int = 0
     search: Search | None = None  # partial observability: the places searched, the things lost
     varied: set[tuple[str, str]] = field(default_factory=set)  # (failing action, fluent ended for it)
+    asked: set[str] = field(default_factory=set)  # doubtful constraints tested (`Agent._ask`)
     explored: dict[str, int] = field(default_factory=dict)  # constraint planned without -> len(memory) then
     staged: set[tuple[str, tuple[str, ...]]] = field(default_factory=set)  # (trial, staging goal) tried
     staging: tuple[str, tuple[str, ...]] | None = None  # the staged trial planned, until it is tried
@@ -396,6 +407,8 @@ class Agent:
         episode.replans += 1
         if result.found and self.learns:
             result = self._vary(episode, result.actions, tabu) or result
+        if result.found and self.learns and self.config.ask and not lost:
+            result = self._ask(episode, result, tabu) or result
         if not result.found and self.learns:
             result = self._explore(episode, tabu) or result
         if not result.found and self.learns and episode.experiments < self.config.experiments:
@@ -744,6 +757,27 @@ class Agent:
                 return result
         return None
 
+    def _ask(
+        self, episode: EpisodeState, result: planner.PlanResult, tabu: set[str]
+    ) -> planner.PlanResult | None:
+        """The agent that asks: a precondition the learner kept on its Bayes factor alone, no failure
+        having contrasted it (`induction/evidence.py`), is a guess. Where the plan without it is
+        shorter, that plan is the experiment that answers it: the action it forbids succeeds (the
+        refinement drops it) or fails (the failure contrasts it, and it is no longer a guess). Each
+        constraint is asked once an episode, the weakest evidence (fewest successes) first."""
+        doubtful = sorted(
+            (r for r in self.rules.of_kind(asp.PRECONDITION) if _uncontrasted(r) and _support(r) == 0),
+            key=lambda r: (_successes(r), r.sort_key),
+        )
+        for rule in [r for r in doubtful if r.text not in episode.asked][:ASK_TRIES]:
+            episode.asked.add(rule.text)
+            relaxed = _without(asp.Program([r for r in self.rules.rules if r is not rule]), tabu)
+            shorter = self._plan(relaxed, episode.state, episode.statics, episode.goal)
+            if shorter.found and len(shorter.actions) < len(result.actions):
+                self.say(STEPS, f"  asking: is {rule.text} needed? the plan without it is shorter")
+                return shorter
+        return None
+
     def _experiment(self, episode: EpisodeState, tabu: set[str]) -> planner.PlanResult | None:
         """A plan that ends in an action of a kind whose effects the rules do not know, tried where a
         known action of similar arguments could act (`agent/experiment.py`): trying it is how the agent
@@ -770,7 +804,9 @@ class Agent:
             goals = experiment.stagings(trial, signatures, unknown, self.rules, slot_types, described)
             if trial not in tried and (not goals or any(set(g) <= episode.state for g in goals)):
                 return planner.PlanResult([trial], 1, 0.0)
-            fresh = [g for g in goals if not set(g) <= episode.state and (trial, tuple(g)) not in episode.staged]
+            fresh = [
+                g for g in goals if not set(g) <= episode.state and (trial, tuple(g)) not in episode.staged
+            ]
             for goal in fresh[: max(plans, 0)]:
                 plans -= 1
                 staged = self._plan(program, episode.state, episode.statics, goal)

@@ -53,7 +53,7 @@ class Signature:
     def all_of(cls, templates: TemplateSet) -> list[Signature]:
         import re
 
-        plain = {}
+        plain: dict[tuple[str, int], Term] = {}
         for template in templates.actions:
             atom = parse_atom(re.sub(r"\{(\w+)\}", r"\1", template.action_atom))
             plain.setdefault(atom.signature, atom)
@@ -113,7 +113,9 @@ def trials(
         if sig.name not in unknown:
             continue
         choices = [
-            [fixed] if fixed else _fillers(sig, slot, described, slot_types, focus, own | needed, rarity, needed)
+            [fixed]
+            if fixed
+            else _fillers(sig, slot, described, slot_types, focus, own | needed, rarity, needed)
             for slot, fixed in zip(sig.slots, sig.fixed, strict=True)
         ]
         for args in itertools.product(*choices):
@@ -123,7 +125,9 @@ def trials(
             makes = [m for m, r in zip(missing, required, strict=True) if r <= set(args)]
             ordered = any(_in_order(_ordered(m), args) for m in makes)
             alike = any(named_alike(sig.name, parse_atom(m).name) for m in makes)
-            fitting = sum(_alike(sig, slot, described.get(a, set())) for slot, a in zip(sig.slots, args, strict=True))
+            fitting = sum(
+                _alike(sig, slot, described.get(a, set())) for slot, a in zip(sig.slots, args, strict=True)
+            )
             outside = sum(a not in focus and a not in own for a in args)
             atom = f"{sig.name}({','.join(args)})" if args else sig.name
             scored.append((not (makes and ordered), not alike, -fitting, outside, len(args), order, atom))
@@ -163,7 +167,13 @@ def _fillers(
     def rank(c: str) -> tuple:
         ds = described[c] - need
         at = focus.index(c) if c in focus else len(focus)
-        return (c not in needed, not _alike(sig, slot, ds), at, min((rarity[d] for d in ds), default=len(described)), c)
+        return (
+            c not in needed,
+            not _alike(sig, slot, ds),
+            at,
+            min((rarity[d] for d in ds), default=len(described)),
+            c,
+        )
 
     return sorted(fits, key=rank)[:PER_SLOT]
 

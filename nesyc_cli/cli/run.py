@@ -68,6 +68,12 @@ def run(
         help="Algorithm 2 as written: after each refinement working memory M joins T and starts empty. "
         "Off by default: M keeps the whole episode at weight 1-λ (measured in docs/architecture.md).",
     ),
+    ask: bool = typer.Option(
+        False,
+        "--ask",
+        help="Test doubtful preconditions (kept on evidence, never contrasted by a failure) when the plan "
+        "without one is shorter: the agent that asks. Off by default: a wrong answer can cost a step.",
+    ),
     max_horizon: int = typer.Option(
         25,
         "--max-horizon",
@@ -180,6 +186,7 @@ def run(
             prompt=prompt,
             parser=parser,
             clear_memory=clear_memory,
+            ask=ask,
             parse_batch=parse_batch,
         ),
         observability=observability,
