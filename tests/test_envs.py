@@ -267,3 +267,7 @@ def test_metrics():
     assert goal_conditions(["a", "b", "b"], ["b", "c"]) == (1, 2)
     assert goal_conditions([], ["x"]) == (0, 0)
     assert step_match(["x", "y", "q"], ["x", "y", "z", "w"]) == 0.5
+    # search steps off the reference are passed over; one on it counts; any other deviation ends it
+    assert step_match(["s", "x", "s2", "y", "q", "z"], ["x", "y", "z", "w"], {0, 2}) == 0.5
+    assert step_match(["s", "x", "y", "z", "w"], ["x", "y", "z", "w"], {0, 1}) == 1.0
+    assert step_match(["s", "x"], ["x", "y"], set()) == 0.0

@@ -262,6 +262,8 @@ class EpisodeState:
     search: Search | None = None  # partial observability: the places searched, the things lost
     varied: set[tuple[str, str]] = field(default_factory=set)  # (failing action, fluent ended for it)
     asked: set[str] = field(default_factory=set)  # doubtful constraints tested (`Agent._ask`)
+    searching: set[int] = field(default_factory=set)  # indices of `executed` planned to search (Step)
+    search_plan: bool = False  # the current plan searches: it goes to find a lost or unseen thing
     explored: dict[str, int] = field(default_factory=dict)  # constraint planned without -> len(memory) then
     staged: set[tuple[str, tuple[str, ...]]] = field(default_factory=set)  # (trial, staging goal) tried
     staging: tuple[str, tuple[str, ...]] | None = None  # the staged trial planned, until it is tried
@@ -404,6 +406,7 @@ class Agent:
             result = self._plan_assuming(episode, tabu) or self._plan_search(episode, tabu)
         else:
             result = self._plan(_without(self.rules, tabu), episode.state, episode.statics, episode.goal)
+        episode.search_plan = bool(lost) and result.found
         episode.replans += 1
         if result.found and self.learns:
             result = self._vary(episode, result.actions, tabu) or result
@@ -422,6 +425,7 @@ class Agent:
         if not result.found and search and not lost and episode.searches < self.config.search_steps:
             searched = self._plan_search(episode, tabu)
             episode.searches += searched.found
+            episode.search_plan = searched.found
             result = searched if searched.found else result
         if not result.found:
             episode.note = result.reason
@@ -655,6 +659,8 @@ class Agent:
                 sorted(episode.statics),
             )
         )
+        if episode.search_plan:
+            episode.searching.add(len(episode.executed))
         episode.executed.append(t.action)
         if episode.staging is not None and (episode.staging[0] == t.action or not t.success):
             episode.staged.add(episode.staging)  # tried there, or the way there failed: not again
@@ -708,7 +714,7 @@ class Agent:
             seed=episode.seed,
             success=reached[1] > 0 and reached[0] == reached[1],
             goal_conditions=met / total if total else 0.0,
-            step_score=step_match(episode.executed, episode.reference),
+            step_score=step_match(episode.executed, episode.reference, episode.searching),
             steps=len(steps),
             failed_actions=episode.failed,
             refinements=episode.refinements,

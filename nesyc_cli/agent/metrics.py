@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Sequence, Set
 
 
 def goal_conditions(goal: Iterable[str], facts: Iterable[str]) -> tuple[int, int]:
@@ -11,13 +11,20 @@ def goal_conditions(goal: Iterable[str], facts: Iterable[str]) -> tuple[int, int
     return sum(g in facts for g in goal), len(goal)
 
 
-def step_match(actions: Sequence[str], reference: Sequence[str]) -> float:
-    """Share of the reference plan that the action sequence matches from the start."""
+def step_match(actions: Sequence[str], reference: Sequence[str], searching: Set[int] = frozenset()) -> float:
+    """Share of the reference plan that the action sequence matches from the start.
+
+    Under partial observability the agent must search where the omniscient reference never does: a
+    search step (its index in `searching`) that is not the reference's next action is passed over,
+    not a deviation; one that is (going where the thing is) counts as matched."""
     if not reference:
         return 1.0
     matched = 0
-    for done, expected in zip(actions, reference, strict=False):
-        if done != expected:
+    for index, done in enumerate(actions):
+        if matched == len(reference):
             break
-        matched += 1
+        if done == reference[matched]:
+            matched += 1
+        elif index not in searching:
+            break
     return matched / len(reference)

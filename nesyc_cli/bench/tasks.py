@@ -15,7 +15,8 @@ from nesyc_cli.vocabulary import Observability
 METRICS = (("sr", "SR"), ("gc", "GC"), ("step", "Step"))
 STEP_LEGEND = (
     "SR: episodes whose goal holds (%); GC: goal conditions met (%); Step: the share of the reference "
-    "action sequence matched from the start, as the paper defines it (%); mean ± std over seeds."
+    "action sequence matched from the start, as the paper defines it, where under partial observability "
+    "a search step that is not the reference's next action is passed over (%); mean ± std over seeds."
 )
 
 
