@@ -159,6 +159,14 @@ def test_the_agent_finds_hidden_things_and_acts_only_on_what_it_has_seen(method)
             if method == "clmasp":
                 assert named_constants([step.action_atom]) <= named_constants(step.state + step.statics)
     assert searched == 3  # every goal started out of sight
+    # Step passes over the search steps that the omniscient reference never takes
+    env = make_env("household", "static", observability="partial")
+    first_off = 0
+    for result in report.episodes:
+        reference = env.reset(seed=result.seed)[1]["reference_plan_atoms"]
+        first_off += result.log.trajectory[0].action_atom != reference[0]
+        assert result.step_score > 0
+    assert first_off  # a search step first, which the old Step counted as a deviation (Step 0)
 
 
 def test_what_an_observation_reveals_is_no_effect_of_the_action():
