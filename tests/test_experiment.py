@@ -48,10 +48,11 @@ def test_trials_fill_every_slot_from_known_constants_and_the_agent_from_the_temp
     slot_types = {"o": {"moveable"}, "l": {"static"}, "from": {"static"}, "to": {"static"}, "": {"agent"}}
     described = experiment.descriptors(state, statics)
     missing = ["isplanks(new_0)"]
-    trials = experiment.trials(
+    makes, rest = experiment.trials(
         signatures, {"craftplank", "recall"}, slot_types, described, ["new_0"], missing
     )
-    assert trials[0] == "craftplank(steve,new_0,log_0)"
+    trials = makes + rest
+    assert makes[0] == "craftplank(steve,new_0,log_0)" and "recall(steve,new_0)" in makes
     assert all("steve" not in t.split(",", 1)[1] for t in trials if t.startswith("craftplank"))
     assert all(len(set(t[t.index("(") + 1 : -1].split(","))) == t.count(",") + 1 for t in trials)
 
@@ -121,3 +122,13 @@ def test_an_agent_that_asks_tests_a_doubtful_precondition_and_drops_it():
 def test_an_agent_that_does_not_ask_works_around_the_doubt():
     me, _env, episode = _holding_grass(ask=False)
     assert me.plan(episode) and episode.plan[0] == "recall(steve,grass_0)"
+
+
+def test_what_blocked_a_failure_is_a_fluent_a_precondition_of_its_kind_forbids():
+    rules = asp.load_rules(
+        ":- action(put_back(O,S),T), holds(locked(S),T).\n:- action(put_back(O,S),T), not holds(holding(O),T).\n",
+        "<test>",
+    )
+    state = {"locked(coffee_table_1)", "locked(fridge_1)", "holding(newspaper_1)", "close_to(coffee_table_1)"}
+    failed = ["put_back(newspaper_1,coffee_table_1)"]
+    assert experiment.blockers(failed, state, rules) == ["locked(coffee_table_1)"]

@@ -576,9 +576,8 @@ class Agent:
         never = asp.load_rules(f":- action({action},T).", "<varying>")
         return asp.Program(_without(self.rules, tabu).rules + never.rules)
 
-    def _ending_goals(self, episode: EpisodeState, fluent: str, skip: str) -> list[list[str]]:
-        """The effects of actions that, the rules say, end `fluent` here: goals that get it ended. When
-        no rule ends it, the effects of actions (of other kinds than `skip`) on its objects."""
+    def _filler(self, episode: EpisodeState) -> Callable[[str, int, int], list[str]]:
+        """fill(action name, arity, position): the known constants of the kinds that slot takes."""
         slots, types = self.templates.action_slots(), self._slot_types()
         kinds: dict[str, set[str]] = {}
         for fact in episode.statics:
@@ -592,6 +591,12 @@ class Agent:
             need = types.get(names[position], set()) if position < len(names) else set()
             return [c for c in known if need <= kinds.get(c, set())]
 
+        return fill
+
+    def _ending_goals(self, episode: EpisodeState, fluent: str, skip: str) -> list[list[str]]:
+        """The effects of actions that, the rules say, end `fluent` here: goals that get it ended. When
+        no rule ends it, the effects of actions (of other kinds than `skip`) on its objects."""
+        slots, fill = self.templates.action_slots(), self._filler(episode)
         goals: list[list[str]] = []
         enders = vary.enders(fluent, self.rules, fill)
         tries = enders or vary.touching(fluent, slots, fill, skip)
@@ -806,7 +811,8 @@ class Agent:
         tried = episode.tried
         episode.staging = None
         program, plans, here = _without(self.rules, tabu), experiment.STAGING_PLANS, None
-        for trial in experiment.trials(signatures, unknown, slot_types, described, focus, missing):
+        makes, rest = experiment.trials(signatures, unknown, slot_types, described, focus, missing)
+        for trial in [*makes, *self._enders(episode, failures), *rest]:
             goals = experiment.stagings(trial, signatures, unknown, self.rules, slot_types, described)
             if trial not in tried and (not goals or any(set(g) <= episode.state for g in goals)):
                 return planner.PlanResult([trial], 1, 0.0)
@@ -822,6 +828,19 @@ class Agent:
                     return planner.PlanResult([*staged.actions, trial], len(staged.actions) + 1, 0.0)
             here = here or (trial if trial not in tried else None)
         return None if here is None else planner.PlanResult([here], 1, 0.0)
+
+    def _enders(self, episode: EpisodeState, failures: list[str]) -> list[str]:
+        """Known actions that the rules say end a fluent that blocked a failed action (`unlock` for a
+        locked table), where the rules forbid them here: their own preconditions may be too narrow
+        (learned on the lockable things of the seed set), and trying one is the experiment."""
+        out: list[str] = []
+        fill = self._filler(episode)
+        for fluent in experiment.blockers(reversed(failures), episode.state, self.rules):
+            for ender in vary.enders(fluent, self.rules, fill)[: experiment.PER_SLOT]:
+                admitted, after = _predict(self.rules, episode.state, episode.statics, ender)
+                if not admitted and fluent not in after and ender not in out:
+                    out.append(ender)
+        return out[: experiment.TRIALS]
 
     def _slot_types(self) -> dict[str, set[str]]:
         """Per template slot, the unary statics that every constant seen in it (in admissible actions) has."""

@@ -14,6 +14,9 @@ what, and where:
   descriptors (a unary static or fluent few constants have), then the name. Each slot keeps
   PER_SLOT constants and each call TRIALS actions, in that fixed order: no sampling, same inputs, same
   experiment.
+- *Known actions too*: a fluent that holds and that a precondition of a failed action forbids (a
+  locked table) is ended by a known action (`unlock`) that the rules may forbid here only because the
+  seed set showed it on other things; such actions are tried after those that may make a goal atom.
 - *Where*: an unknown action likely needs what a known action of similar arguments needs. The positive
   preconditions of each known action, its arguments mapped onto the trial's by kind, are *staging*
   goals; the agent plans to one with its rules and then tries the action there. Already met, the
@@ -102,8 +105,9 @@ def trials(
     described: dict[str, set[str]],
     focus: Sequence[str],
     missing: Sequence[str],
-) -> list[str]:
-    """The trial actions, best first (see the module docstring)."""
+) -> tuple[list[str], list[str]]:
+    """The trial actions, best first (see the module docstring): those that may make a missing goal
+    atom, and the rest."""
     own = {c for s in signatures for c in s.fixed if c}
     required = [named_constants([m]) for m in missing]
     needed = set().union(*required)
@@ -132,8 +136,31 @@ def trials(
             atom = f"{sig.name}({','.join(args)})" if args else sig.name
             scored.append((not (makes and ordered), not alike, -fitting, outside, len(args), order, atom))
     ranked = sorted(scored)
-    first = [atom for key, *_, atom in ranked if not key][:TRIALS]
-    return first + [atom for key, *_, atom in ranked if key][:TRIALS]
+    return [atom for key, *_, atom in ranked if not key][:TRIALS], [atom for key, *_, atom in ranked if key][
+        :TRIALS
+    ]
+
+
+def blockers(failures: Iterable[str], state: set[str], rules: asp.Program) -> list[str]:
+    """Fluents that hold now, are about a failed action's objects, and that a precondition of its kind
+    forbids (`:- action(put_back(O,S),T), holds(locked(S),T).`): what stood in the way."""
+    out: list[str] = []
+    for action in failures:
+        atom = parse_atom(action)
+        forbidding = set()
+        for rule in rules.of_kind(asp.PRECONDITION):
+            if rule.action != atom.name:
+                continue
+            try:
+                conditions = parse_rule(rule.text).conditions
+            except RuleSyntaxError:
+                continue
+            forbidding |= {c.fluent.name for c in conditions if not c.negated and c.fluent is not None}
+        objects = named_constants([action])
+        for fact in sorted(state):
+            if parse_atom(fact).name in forbidding and named_constants([fact]) & objects and fact not in out:
+                out.append(fact)
+    return out
 
 
 def _ordered(atom: str) -> list[str]:
