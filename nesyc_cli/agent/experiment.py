@@ -8,10 +8,11 @@ what, and where:
   action's objects), else one of the focus (the last action's, the failures', the goal's objects).
 - *On what*: every known constant of a fitting kind fills a slot (the unary statics every constant seen
   in that slot had, `slot_types`); a slot the data never showed takes any constant. The template's own
-  constants (the agent) fill only the slots they name, and the arguments are distinct. The focus comes
-  first; then names are the cheapest prior, as they are a language model's: an action named like the
-  goal's fluent (`clean`, `is_clean`), a constant with a descriptor named like the action; then rarer
-  descriptors (a unary static or fluent few constants have), then the name. Each slot keeps
+  constants (the agent) fill only the slots they name, and the arguments are distinct. A missing goal
+  atom's objects come first; then names are the cheapest prior, as they are a language model's: an
+  action named like the goal's fluent (`clean`, `is_clean`), a constant with a descriptor named like
+  the action or the slot (`islog` for `{log}`); then the focus, then rarer descriptors (a unary static
+  or fluent few constants have), then the name. Each slot keeps
   PER_SLOT constants and each call TRIALS actions, in that fixed order: no sampling, same inputs, same
   experiment.
 - *Known actions too*: a fluent that holds and that a precondition of a failed action forbids (a
@@ -27,6 +28,7 @@ what, and where:
 from __future__ import annotations
 
 import itertools
+import re
 from collections import Counter
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
@@ -54,8 +56,6 @@ class Signature:
 
     @classmethod
     def all_of(cls, templates: TemplateSet) -> list[Signature]:
-        import re
-
         plain: dict[tuple[str, int], Term] = {}
         for template in templates.actions:
             atom = parse_atom(re.sub(r"\{(\w+)\}", r"\1", template.action_atom))
@@ -136,9 +136,9 @@ def trials(
             atom = f"{sig.name}({','.join(args)})" if args else sig.name
             scored.append((not (makes and ordered), not alike, -fitting, outside, len(args), order, atom))
     ranked = sorted(scored)
-    return [atom for key, *_, atom in ranked if not key][:TRIALS], [atom for key, *_, atom in ranked if key][
-        :TRIALS
-    ]
+    makes_first = [atom for key, *_, atom in ranked if not key]
+    others = [atom for key, *_, atom in ranked if key]
+    return makes_first[:TRIALS], others[:TRIALS]
 
 
 def blockers(failures: Iterable[str], state: set[str], rules: asp.Program) -> list[str]:
