@@ -420,7 +420,7 @@ class Agent:
             if trial is not None:
                 # a staging cut short by a replan and planned again is the same experiment
                 episode.experiments += pending is None or pending != episode.staging
-                self.say(STEPS, f"  no plan; trying an action whose effects are unknown: {trial.actions[-1]}")
+                self.say(STEPS, f"  no plan; experimenting with {trial.actions[-1]}")
                 result = trial
         if not result.found and search and not lost and episode.searches < self.config.search_steps:
             searched = self._plan_search(episode, tabu)
