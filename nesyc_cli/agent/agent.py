@@ -69,7 +69,9 @@ class AgentConfig:
     ask: bool = False  # test a doubtful precondition when the plan without it is shorter (`_ask`)
     experiments: int = 8  # trials of actions whose effects are unknown, per episode (agent/experiment.py)
     partial: bool = False  # observations show only what is in view: plan over assumptions, search
-    search_steps: int = 6  # plans to an unsearched place when nothing is lost but no plan is found
+    # when nothing is lost but no plan is found: plans to each unsearched place, and after every place
+    # was searched (events may have moved what it needs) this many searches in all
+    search_steps: int = 6
     # who proposes rules when the agent re-learns (all but symbolic need a model)
     generator: str = Generator.SYMBOLIC
     prompt: str = HypothesisPrompt.SUBSUMPTION  # the model generator's prompt (simple: w/o l_sub)
@@ -422,7 +424,15 @@ class Agent:
                 episode.experiments += pending is None or pending != episode.staging
                 self.say(STEPS, f"  no plan; experimenting with {trial.actions[-1]}")
                 result = trial
-        if not result.found and search and not lost and episode.searches < self.config.search_steps:
+        if (
+            not result.found
+            and search
+            and not lost
+            and (
+                episode.searches < self.config.search_steps
+                or search.unsearched(episode.state, episode.statics)
+            )
+        ):
             searched = self._plan_search(episode, tabu)
             episode.searches += searched.found
             episode.search_plan = searched.found
