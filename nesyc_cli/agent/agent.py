@@ -11,14 +11,13 @@ episode, to score it.
 
 from __future__ import annotations
 
-import itertools
 import re
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 from nesyc_cli import asp
-from nesyc_cli.agent import vary
+from nesyc_cli.agent import experiment, vary
 from nesyc_cli.agent.metrics import goal_conditions, step_match
 from nesyc_cli.agent.search import Priors, Search, Senses, revealed
 from nesyc_cli.envs import load_templates
@@ -37,6 +36,7 @@ _NEW_TASK = re.compile(r"\s*Your (?:new )?task is to:?\s*(.+?[.!?])(?=\s|$)", re
 
 ASSUMPTION_ROUNDS = 4  # places given up (the thing not seen there) before planning falls back to search
 ENDING_GOALS = 3  # plans tried to end one suspect fluent of an action that keeps failing
+ASK_TRIES = 2  # doubtful constraints planned without, per plan, when asking
 STALE_TRIES_PER_TRY = 3  # constraints that explain no failure of this episode tried per weak one
 
 # verbosity levels of what the agent says: a line per episode; every plan, action and refinement
@@ -66,7 +66,8 @@ class AgentConfig:
     itermax: int = InductionConfig.itermax
     max_refinements: int = 20
     explore_tries: int = 4
-    experiments: int = 5
+    ask: bool = False  # test a doubtful precondition when the plan without it is shorter (`_ask`)
+    experiments: int = 8  # trials of actions whose effects are unknown, per episode (agent/experiment.py)
     partial: bool = False  # observations show only what is in view: plan over assumptions, search
     # when nothing is lost but no plan is found: plans to each unsearched place, and after every place
     # was searched (events may have moved what it needs) this many searches in all
@@ -202,6 +203,14 @@ def _support(rule: asp.Rule) -> int:
         return 1_000_000
 
 
+def _successes(rule: asp.Rule) -> int:
+    """The successes a learned constraint admitted, from its provenance comment (`pos`)."""
+    try:
+        return int(float(comment_fields(rule.comment)["pos"]))
+    except (KeyError, ValueError, OverflowError):
+        return 1_000_000
+
+
 def _uncontrasted(rule: asp.Rule) -> bool:
     """A constraint the learner kept on its literal's Bayes factor, though no failure contrasted it."""
     return "evidence" in comment_fields(rule.comment or "")
@@ -254,6 +263,12 @@ class EpisodeState:
     searches: int = 0
     search: Search | None = None  # partial observability: the places searched, the things lost
     varied: set[tuple[str, str]] = field(default_factory=set)  # (failing action, fluent ended for it)
+    asked: set[str] = field(default_factory=set)  # doubtful constraints tested (`Agent._ask`)
+    searching: set[int] = field(default_factory=set)  # indices of `executed` planned to search (Step)
+    search_plan: bool = False  # the current plan searches: it goes to find a lost or unseen thing
+    explored: dict[str, int] = field(default_factory=dict)  # constraint planned without -> len(memory) then
+    staged: set[tuple[str, tuple[str, ...]]] = field(default_factory=set)  # (trial, staging goal) tried
+    staging: tuple[str, tuple[str, ...]] | None = None  # the staged trial planned, until it is tried
     ending: tuple[str, str, list[str]] | None = None  # (failing action, suspect, goal) being ended now
     note: str = ""
 
@@ -393,26 +408,22 @@ class Agent:
             result = self._plan_assuming(episode, tabu) or self._plan_search(episode, tabu)
         else:
             result = self._plan(_without(self.rules, tabu), episode.state, episode.statics, episode.goal)
+        episode.search_plan = bool(lost) and result.found
         episode.replans += 1
         if result.found and self.learns:
             result = self._vary(episode, result.actions, tabu) or result
+        if result.found and self.learns and self.config.ask and not lost:
+            result = self._ask(episode, result, tabu) or result
         if not result.found and self.learns:
-            failures = [m for m in episode.memory if not m.label]
-            result = self._explore(episode.state, episode.statics, episode.goal, tabu, failures) or result
+            result = self._explore(episode, tabu) or result
         if not result.found and self.learns and episode.experiments < self.config.experiments:
-            trial = self._experiment(
-                episode.state,
-                episode.statics,
-                episode.goal,
-                episode.executed,
-                episode.tried | set(episode.executed),
-                [m.action for m in episode.memory if not m.label],
-                episode.memory,
-            )
+            pending = episode.staging
+            trial = self._experiment(episode, tabu)
             if trial is not None:
-                episode.experiments += 1
-                self.say(STEPS, f"  no plan; trying an action whose effects are unknown: {trial}")
-                result = planner.PlanResult([trial], 1, 0.0)
+                # a staging cut short by a replan and planned again is the same experiment
+                episode.experiments += pending is None or pending != episode.staging
+                self.say(STEPS, f"  no plan; experimenting with {trial.actions[-1]}")
+                result = trial
         if (
             not result.found
             and search
@@ -424,6 +435,7 @@ class Agent:
         ):
             searched = self._plan_search(episode, tabu)
             episode.searches += searched.found
+            episode.search_plan = searched.found
             result = searched if searched.found else result
         if not result.found:
             episode.note = result.reason
@@ -574,9 +586,8 @@ class Agent:
         never = asp.load_rules(f":- action({action},T).", "<varying>")
         return asp.Program(_without(self.rules, tabu).rules + never.rules)
 
-    def _ending_goals(self, episode: EpisodeState, fluent: str, skip: str) -> list[list[str]]:
-        """The effects of actions that, the rules say, end `fluent` here: goals that get it ended. When
-        no rule ends it, the effects of actions (of other kinds than `skip`) on its objects."""
+    def _filler(self, episode: EpisodeState) -> Callable[[str, int, int], list[str]]:
+        """fill(action name, arity, position): the known constants of the kinds that slot takes."""
         slots, types = self.templates.action_slots(), self._slot_types()
         kinds: dict[str, set[str]] = {}
         for fact in episode.statics:
@@ -590,6 +601,12 @@ class Agent:
             need = types.get(names[position], set()) if position < len(names) else set()
             return [c for c in known if need <= kinds.get(c, set())]
 
+        return fill
+
+    def _ending_goals(self, episode: EpisodeState, fluent: str, skip: str) -> list[list[str]]:
+        """The effects of actions that, the rules say, end `fluent` here: goals that get it ended. When
+        no rule ends it, the effects of actions (of other kinds than `skip`) on its objects."""
+        slots, fill = self.templates.action_slots(), self._filler(episode)
         goals: list[list[str]] = []
         enders = vary.enders(fluent, self.rules, fill)
         tries = enders or vary.touching(fluent, slots, fill, skip)
@@ -657,7 +674,12 @@ class Agent:
                 sorted(episode.statics),
             )
         )
+        if episode.search_plan:
+            episode.searching.add(len(episode.executed))
         episode.executed.append(t.action)
+        if episode.staging is not None and (episode.staging[0] == t.action or not t.success):
+            episode.staged.add(episode.staging)  # tried there, or the way there failed: not again
+            episode.staging = None
         self.say(STEPS, f"  {len(episode.steps):>2}. {t.command} -> {'ok' if t.success else 'FAILED'}")
         episode.observation = t.observation
         if t.announced:
@@ -693,6 +715,7 @@ class Agent:
         if t.success:
             changed = episode.state ^ t.next_state
             episode.tried = {a for a in episode.tried if not _touches(a, changed)}
+            episode.staged = {s for s in episode.staged if not _touches(s[0], changed)}
         episode.state = t.next_state
 
     def _result(self, episode: EpisodeState) -> EpisodeResult:
@@ -706,7 +729,7 @@ class Agent:
             seed=episode.seed,
             success=reached[1] > 0 and reached[0] == reached[1],
             goal_conditions=met / total if total else 0.0,
-            step_score=step_match(episode.executed, episode.reference),
+            step_score=step_match(episode.executed, episode.reference, episode.searching),
             steps=len(steps),
             failed_actions=episode.failed,
             refinements=episode.refinements,
@@ -727,14 +750,14 @@ class Agent:
             ),
         )
 
-    def _explore(
-        self, state: set[str], statics: set[str], goal: list[str], tabu: set[str], failures: list[Example]
-    ):
+    def _explore(self, episode: EpisodeState, tabu: set[str]):
         """No plan under the rules: try without one weakly supported constraint that stands in the way.
 
         Constraints learned from one or two failures are the likeliest to be too general, and so are
         those that explain none of this episode's failures: the world may have changed since they were
-        learned. If the action they forbid then succeeds, the refinement that follows drops them."""
+        learned. If the action they forbid then succeeds, the refinement that follows drops them; if a
+        failure since it was last tried without shows it right, it is not tried without again."""
+        failures = [m for m in episode.memory if not m.label]
         # a constraint that rejected nothing (a type, say) is no obstacle worth a try, unless the learner
         # added it for want of a contrast (`evidence`): then trying the action is the experiment it lacks
         ranked = sorted(
@@ -744,56 +767,90 @@ class Agent:
         weak = ranked[: self.config.explore_tries]
         stale = [r for r in ranked if r not in weak and not _explains(r, failures)]
         for rule in weak + stale[: STALE_TRIES_PER_TRY * self.config.explore_tries]:
+            since = episode.explored.get(rule.text)
+            if since is not None and _explains(rule, [m for m in episode.memory[since:] if not m.label]):
+                continue
             relaxed = _without(asp.Program([r for r in self.rules.rules if r is not rule]), tabu)
-            result = self._plan(relaxed, state, statics, goal)
+            result = self._plan(relaxed, episode.state, episode.statics, episode.goal)
             if result.found:
+                episode.explored[rule.text] = len(episode.memory)
                 self.say(STEPS, f"  exploring without: {rule.text}")
                 return result
         return None
 
-    def _experiment(
-        self,
-        state: set[str],
-        statics: set[str],
-        goal: list[str],
-        executed: list[str],
-        tried: set[str],
-        failures: list[str],
-        memory: list[Example],
-    ) -> str | None:
-        """An admissible action of a kind whose effects the rules do not know, on the objects of the goal or
-        of the last action: trying it is how the agent learns what, say, `unlock` does."""
-        from nesyc_cli.logic.terms import constants, parse_atom
+    def _ask(
+        self, episode: EpisodeState, result: planner.PlanResult, tabu: set[str]
+    ) -> planner.PlanResult | None:
+        """The agent that asks: a precondition the learner kept on its Bayes factor alone, no failure
+        having contrasted it (`induction/evidence.py`), is a guess. Where the plan without it is
+        shorter, that plan is the experiment that answers it: the action it forbids succeeds (the
+        refinement drops it) or fails (the failure contrasts it, and it is no longer a guess). Each
+        constraint is asked once an episode, the weakest evidence (fewest successes) first."""
+        doubtful = sorted(
+            (r for r in self.rules.of_kind(asp.PRECONDITION) if _uncontrasted(r) and _support(r) == 0),
+            key=lambda r: (_successes(r), r.sort_key),
+        )
+        for rule in [r for r in doubtful if r.text not in episode.asked][:ASK_TRIES]:
+            episode.asked.add(rule.text)
+            relaxed = _without(asp.Program([r for r in self.rules.rules if r is not rule]), tabu)
+            shorter = self._plan(relaxed, episode.state, episode.statics, episode.goal)
+            if shorter.found and len(shorter.actions) < len(result.actions):
+                self.say(STEPS, f"  asking: is {rule.text} needed? the plan without it is shorter")
+                return shorter
+        return None
+
+    def _experiment(self, episode: EpisodeState, tabu: set[str]) -> planner.PlanResult | None:
+        """A plan that ends in an action of a kind whose effects the rules do not know, tried where a
+        known action of similar arguments could act (`agent/experiment.py`): trying it is how the agent
+        learns what, say, `unlock` does. None when no trial is left."""
+        from nesyc_cli.logic.terms import constants
 
         known_effects = {r.action for r in self.rules.of_kind(asp.ADD, asp.DELETE)}
+        succeeded = {e.action.split("(")[0] for e in [*self.experience, *episode.memory] if e.label}
+        signatures = experiment.Signature.all_of(self.templates)
+        # effects already learned, or seen to succeed and change nothing
+        unknown = {s.name for s in signatures} - known_effects - succeeded
+        failures = [m.action for m in episode.memory if not m.label]
         # the objects of the last action, then of the failures so far (latest first), then of the goal
-        recent = [*executed[-1:], *reversed(failures), *goal]
+        recent = [*episode.executed[-1:], *reversed(failures), *episode.goal]
         focus = list(dict.fromkeys(str(c) for atom in recent for c in constants(parse_atom(atom))))
+        focus = experiment.related(focus, episode.state)
+        described = experiment.descriptors(episode.state, episode.statics)
+        missing = experiment.unexplained(episode.goal, episode.state, self.rules)
         slot_types = self._slot_types()
-        succeeded = {e.action.split("(")[0] for e in [*self.experience, *memory] if e.label}
-        kinds: dict[str, set[str]] = {}
-        for fact in statics:
-            name, _, rest = fact.partition("(")
-            if rest and "," not in rest:
-                kinds.setdefault(rest.rstrip(")"), set()).add(name)
-        candidates = []
-        for order, ((name, arity), slots) in enumerate(self.templates.action_slots().items()):
-            if name in known_effects or name in succeeded:
-                continue  # effects already learned, or seen to succeed and change nothing
-            # what filled a slot elsewhere (the {r} of "take {o} from {r}") says what may fill it here
-            choices = [
-                [c for c in focus if slot_types.get(slot, set()) <= kinds.get(c, set())] for slot in slots
+        tried = episode.tried
+        episode.staging = None
+        program, plans, here = _without(self.rules, tabu), experiment.STAGING_PLANS, None
+        makes, rest = experiment.trials(signatures, unknown, slot_types, described, focus, missing)
+        for trial in [*makes, *self._enders(episode, failures), *rest]:
+            goals = experiment.stagings(trial, signatures, unknown, self.rules, slot_types, described)
+            if trial not in tried and (not goals or any(set(g) <= episode.state for g in goals)):
+                return planner.PlanResult([trial], 1, 0.0)
+            fresh = [
+                g for g in goals if not set(g) <= episode.state and (trial, tuple(g)) not in episode.staged
             ]
-            for args in itertools.product(*choices):
-                closest = min((focus.index(a) for a in args), default=-1)  # simplest, then nearest first
-                candidates.append(
-                    (arity, closest, order, f"{name}({','.join(args)})" if args else name, name)
-                )
-        for *_, atom, _name in sorted(candidates):
-            # rules for an action never seen to succeed are guesses; the experiment is what tests them
-            if atom not in tried:
-                return atom
-        return None
+            for goal in fresh[: max(plans, 0)]:
+                plans -= 1
+                staged = self._plan(program, episode.state, episode.statics, goal)
+                if staged.found and staged.actions:
+                    episode.staging = (trial, tuple(goal))
+                    self.say(STEPS, f"  staging {trial}: {' '.join(goal)}")
+                    return planner.PlanResult([*staged.actions, trial], len(staged.actions) + 1, 0.0)
+            here = here or (trial if trial not in tried else None)
+        return None if here is None else planner.PlanResult([here], 1, 0.0)
+
+    def _enders(self, episode: EpisodeState, failures: list[str]) -> list[str]:
+        """Known actions that the rules say end a fluent that blocked a failed action (`unlock` for a
+        locked table), where the rules forbid them here: their own preconditions may be too narrow
+        (learned on the lockable things of the seed set), and trying one is the experiment."""
+        out: list[str] = []
+        fill = self._filler(episode)
+        for fluent in experiment.blockers(reversed(failures), episode.state, self.rules):
+            for ender in vary.enders(fluent, self.rules, fill)[: experiment.PER_SLOT]:
+                admitted, after = _predict(self.rules, episode.state, episode.statics, ender)
+                if not admitted and fluent not in after and ender not in out:
+                    out.append(ender)
+        return out[: experiment.TRIALS]
 
     def _slot_types(self) -> dict[str, set[str]]:
         """Per template slot, the unary statics that every constant seen in it (in admissible actions) has."""
