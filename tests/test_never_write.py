@@ -6,7 +6,7 @@
 - `make run`'s failed episode: a fluent that happened to hold in every success (a plugged-in fridge).
 """
 
-from nesyc_cli import asp
+from nesyc_cli import asp, scoring
 from nesyc_cli.formats.records import Example
 from nesyc_cli.induction import InductionConfig, induce, render
 
@@ -101,3 +101,33 @@ def test_a_fluent_literal_needs_significance_once_the_data_allow_it():
     assert rule in thin
     plenty = {r.text for r in _rules(_use_steps(30, 9), evidence=False).of_kind(asp.PRECONDITION)}
     assert rule not in plenty
+
+
+def test_a_literal_many_clean_successes_contradict_is_no_precondition():
+    """The tabletop's `:- place(O,B), not holds(clear(B),T).`: onto a peg, `clear(peg)` held every time and
+    varied, but 12 placements onto the table, where `clear(table)` never holds, succeeded all the same.
+    Merged into one witness those 12 looked like one mislabelled success; each is a contradiction."""
+    statics = [
+        "object(block_1)",
+        "object(block_2)",
+        "peg(peg_1)",
+        "peg(peg_2)",
+        "peg(peg_3)",
+        "surface(table)",
+    ]
+    examples = []
+    for i in range(24):
+        block, peg = f"block_{1 + i % 2}", f"peg_{1 + i % 3}"
+        target = "table" if i % 2 else peg
+        state = {f"holding({block})", *(f"clear(peg_{p})" for p in (1, 2, 3) if p != 1 + (i // 3) % 3)}
+        if target != "table":
+            state.add(f"clear({target})")
+        after = (state - {f"holding({block})", f"clear({target})"}) | {f"on({block},{target})"}
+        examples.append(_step(i, f"place({block},{target})", 1, state, after, statics=statics))
+    blocked = {"holding(block_1)", "clear(peg_2)", "clear(peg_3)", "on(block_2,peg_1)"}
+    examples.append(_step(30, "place(block_1,peg_1)", 0, blocked, statics=statics))
+    rules = asp.load_rules(render(induce(examples, InductionConfig())))
+    texts = {r.text for r in rules.of_kind(asp.PRECONDITION)}
+    assert ":- action(place(O,B),T), not holds(clear(B),T)." not in texts
+    results = scoring.evaluate(rules, scoring.ExampleSet(examples))
+    assert all(r.admitted for r, e in zip(results, examples, strict=True) if e.label)

@@ -186,7 +186,9 @@ def _evidence(unit: Unit, state: SchemaState, positives: np.ndarray, examples: S
     seen = {key(int(i)) for i in np.flatnonzero(positives)}
     refuted = {key(int(i)) for i in np.flatnonzero(blocked)}
     fixed = all(not (len(k) == 2 and isinstance(k[1], int)) for k in seen) if positions else False
-    return len(seen), len(seen - refuted), fixed, positions
+    # each contradicting success is a mislabelling of its own under H1, so contradictions do not merge
+    supported = len(seen - refuted)
+    return supported + int(blocked.sum()), supported, fixed, positions
 
 
 @lru_cache(maxsize=100_000)
