@@ -169,7 +169,8 @@ def _evidence(unit: Unit, state: SchemaState, positives: np.ndarray, examples: S
 
     Successes over the same objects are one witness where the literal's fact cannot differ between them:
     a static, or a fluent that was the same in every observed state (a fridge that is always plugged in).
-    A fluent seen to change makes every success over it a witness of its own."""
+    A fluent seen to change makes every success over it a witness of its own. A success that contradicts
+    the literal always counts alone: under H1 each such success is a mislabelling of its own."""
     blocked = state.units[unit].covers & positives
     literal = unit.literals[0]
     positions = [i for i, v in enumerate(state.variables) if v in literal.variables]
@@ -186,7 +187,6 @@ def _evidence(unit: Unit, state: SchemaState, positives: np.ndarray, examples: S
     seen = {key(int(i)) for i in np.flatnonzero(positives)}
     refuted = {key(int(i)) for i in np.flatnonzero(blocked)}
     fixed = all(not (len(k) == 2 and isinstance(k[1], int)) for k in seen) if positions else False
-    # each contradicting success is a mislabelling of its own under H1, so contradictions do not merge
     supported = len(seen - refuted)
     return supported + int(blocked.sum()), supported, fixed, positions
 
