@@ -21,6 +21,7 @@ from __future__ import annotations
 import math
 import random
 from collections.abc import Sequence
+from dataclasses import dataclass, field
 from functools import lru_cache
 
 import numpy as np
@@ -40,6 +41,12 @@ SAMPLES = 600  # sampled groundings per action schema
 # of the action's objects (`hand_empty`) says least about them; a fluent the action deletes held before it
 SHAPES = {"fluent": 1.0, "not fluent": 0.5, "static": 1.0, "not static": 0.5, "global": 0.25, "deleted": 4.0}
 SHAPES["type"] = 0.25  # a property of one argument beyond the type that with_typing gave it
+# a literal that successes contradict, required only of one type of object: it names a type as well, and
+# the contradictions make a precondition of it less likely to begin with
+SHAPES["guarded"] = 0.25
+# contradicting successes before a literal is weighed under a guard: one may be a mislabelling that label
+# repair missed, and a guard around it would carve the rule around noise
+CONTRADICTIONS = 2
 SHRINK = (
     4.0  # pseudo-groundings: where the rules admit few sampled groundings, q is mostly the rate among all
 )
@@ -63,7 +70,7 @@ def prior(unit: Unit, candidates: int, missing: float, deleted: set[Term]) -> fl
 
 
 def _is_static(unit: Unit) -> bool:
-    return unit.literals[0].fluent is None
+    return all(literal.fluent is None for literal in unit.literals)
 
 
 def _is_type(unit: Unit) -> bool:
@@ -239,14 +246,17 @@ def with_evidence(
     labels = np.array([bool(e.label) for e in examples])
     varying = _varying(examples)
     counts: dict[Schema, dict[Unit, tuple]] = {}
+    guards: dict[Schema, dict[Unit, Guard]] = {}
     jobs: list[tuple[Schema, Unit | None, Candidate]] = []
     for s in drawn:
         positives = mask(states[s].members, len(examples)) & labels
         adds = {e.fluent for e, _ in effects.get(s, []) if e.kind == asp.ADD}
         units = candidates(states[s], choice.get(s, []), adds)
         counts[s] = {u: _evidence(u, states[s], positives, examples, varying) for u in units}
+        guards[s] = guarded(units, states[s], positives, examples, varying, counts[s], choice.get(s, []))
+        bases = {g.base for g in guards[s].values()}
         jobs += [(s, None, c) for c in choice.get(s, [])]
-        jobs += [(s, u, states[s].units[u]) for u in units if _weighed(counts[s][u])]
+        jobs += [(s, u, states[s].units[u]) for u in units if _weighed(counts[s][u]) or u in bases]
     variants = [
         (first[where], f"{s.name}({','.join(args)})" if args else s.name)
         for s, d in drawn.items()
@@ -273,12 +283,82 @@ def with_evidence(
         else:
             sampled[s][unit] = cover
     out = dict(choice)
+    statics = [frozenset(examples[i].statics) for i in first]
     for s in drawn:
         kinds = np.array([kind for kind, _, _ in drawn[s]], dtype=int)
         deleted = {e.fluent for e, stats in effects.get(s, []) if e.kind == asp.DELETE and stats.support > 1}
         admits = (admitted[s], by_statics[s])
-        out[s] = _add(list(choice.get(s, [])), states[s], sampled[s], admits, counts[s], kinds, deleted)
+        for unit, guard in guards[s].items():
+            guard.holds = _guard_holds(guard, states[s], drawn[s], statics)
+            sampled[s][unit] = sampled[s][guard.base] & guard.holds
+            counts[s][unit] = guard.count
+        weighed = {u: b for u, b in sampled[s].items() if u in guards[s] or _weighed(counts[s][u])}
+        chosen = list(choice.get(s, []))
+        out[s] = _add(chosen, states[s], weighed, admits, counts[s], kinds, deleted, guards[s])
     return out
+
+
+@dataclass
+class Guard:
+    """A fluent literal required only of the objects of one type: `peg(B), not holds(clear(B),T)` where
+    successes onto the table, which is never clear, contradict `not holds(clear(B),T)` alone. It is
+    weighed among the successes and samples where the guard holds; naming the guard costs the log of the
+    number of guards the literal was offered (its prior is divided by them)."""
+
+    base: Unit  # the one-literal unit
+    guard: Unit  # a type of one of its variables: `peg(B)`
+    count: tuple  # the evidence among the successes where the guard holds
+    choices: int
+    holds: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=bool))  # per sample
+
+    @property
+    def unit(self) -> Unit:
+        return Unit.of(self.guard.literals + self.base.literals)
+
+    def prior(self, candidates: int, missing: float, deleted: set[Term]) -> float:
+        return prior(self.base, candidates, missing, deleted) * SHAPES["guarded"] / self.choices
+
+    def candidate(self, state: SchemaState) -> Candidate:
+        return Candidate((self.unit,), state.units[self.base].covers & state.units[self.guard].covers)
+
+
+def guarded(
+    units: list[Unit],
+    state: SchemaState,
+    positives: np.ndarray,
+    examples: Sequence[Example],
+    varying: set[str],
+    counts: dict[Unit, tuple],
+    chosen: list[Candidate],
+) -> dict[Unit, Guard]:
+    """The guarded versions of each fluent literal that some successes contradict: one per type of one of
+    its variables under which fewer successes contradict it and most satisfy it. Every type over its
+    variables is a choice the guard names, whether or not the data favour it."""
+    bodies = {c.body for c in chosen}
+    types = [u for u in sorted(state.units) if _is_type(u) and not u.literals[0].negated and not u.existentials]
+    out: dict[Unit, Guard] = {}
+    for base in units:
+        k, m, _, _ = counts[base]
+        if _is_static(base) or k - m < CONTRADICTIONS:
+            continue
+        over = [t for t in types if t.literals[0].variables <= base.literals[0].variables]
+        for guard in over:
+            count = _evidence(base, state, positives & state.units[guard].covers, examples, varying)
+            g = Guard(base, guard, count, len(over))
+            if count[0] - count[1] < k - m and _weighed(count) and (g.unit,) not in bodies:
+                out[g.unit] = g
+    return out
+
+
+def _guard_holds(
+    guard: Guard, state: SchemaState, drawn: list[Sample], statics: list[frozenset[str]]
+) -> np.ndarray:
+    """Per sample, whether the guard's type holds of its object in the sample's situation."""
+    literal = guard.guard.literals[0]
+    (variable,) = literal.variables
+    atom = literal.atom
+    position = state.variables.index(variable)
+    return np.array([f"{atom.name}({args[position]})" in statics[where] for _, args, where in drawn], dtype=bool)
 
 
 def _weighed(count: tuple) -> bool:
@@ -311,15 +391,21 @@ def _add(
     counts: dict[Unit, tuple],
     kinds: np.ndarray,
     deleted: set[Term],
+    guards: dict[Unit, Guard],
 ) -> list[Candidate]:
     """Add the unit of the highest posterior log odds while it is positive; re-estimate q after each.
-    `counts` holds every candidate unit, `sampled` those that can be kept, with the samples they block."""
+    `counts` holds every candidate unit, `sampled` those that can be kept, with the samples they block.
+    A guarded literal is weighed where its guard holds: its witnesses, and q among those samples."""
     admitted, by_statics = admits
     missing = expected_missing(state, chosen)
     # unary statics are argument types, which with_typing already weighs: they do not dilute the prior
-    relations = sum(1 for u in counts if not _is_type(u))
-    priors = {u: prior(u, relations, missing, deleted) for u in sampled}
+    relations = sum(1 for u in counts if not _is_type(u) and u not in guards)
+    priors = {
+        u: prior(u, relations, missing, deleted) if u not in guards else guards[u].prior(relations, missing, deleted)
+        for u in sampled
+    }
     odds = {u: math.log(p / (1 - p)) for u, p in priors.items()}
+    samples_in = {u: guards[u].holds for u in guards}
     for unit in sorted(u for u in sampled if _uncontrasted(u, sampled[u], counts[u], kinds)):
         chosen.append(Candidate(state.units[unit].body, state.units[unit].covers, evidence=True))
         blocks = sampled.pop(unit)
@@ -328,13 +414,14 @@ def _add(
         best, best_score = None, 0.0
         for unit, blocks in sampled.items():
             k, m, fixed, positions = counts[unit]
-            q = _rate(blocks, (admitted, by_statics), _testing(kinds, fixed, positions))
+            within = _testing(kinds, fixed, positions)
+            q = _rate(blocks, (admitted, by_statics), within & samples_in[unit] if unit in guards else within)
             score = odds[unit] + log_factor(k, m, q)
             if score > best_score + 1e-9:
                 best, best_score = unit, score
         if best is None:
             return chosen
-        full = state.units[best]
+        full = guards[best].candidate(state) if best in guards else state.units[best]
         chosen.append(Candidate(full.body, full.covers, evidence=True))
         blocks = sampled.pop(best)
         admitted = admitted & ~blocks
