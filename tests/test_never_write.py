@@ -103,31 +103,47 @@ def test_a_fluent_literal_needs_significance_once_the_data_allow_it():
     assert rule not in plenty
 
 
-def test_a_literal_many_clean_successes_contradict_is_no_precondition():
-    """The tabletop's `:- place(O,B), not holds(clear(B),T).`: onto a peg, `clear(peg)` held every time and
-    varied, but 12 placements onto the table, where `clear(table)` never holds, succeeded all the same.
-    Merged into one witness those 12 looked like one mislabelled success; each is a contradiction."""
-    statics = [
-        "object(block_1)",
-        "object(block_2)",
-        "peg(peg_1)",
-        "peg(peg_2)",
-        "peg(peg_3)",
-        "surface(table)",
-    ]
+PLACE_STATICS = ["object(block_1)", "object(block_2)", "peg(peg_1)", "peg(peg_2)", "peg(peg_3)", "surface(table)"]
+
+
+def _placements(count: int = 24) -> list[Example]:
+    """place(O,B) onto a peg, which must be clear, or onto the table, where `clear(table)` never holds; one
+    peg in turn is covered."""
     examples = []
-    for i in range(24):
+    for i in range(count):
         block, peg = f"block_{1 + i % 2}", f"peg_{1 + i % 3}"
         target = "table" if i % 2 else peg
         state = {f"holding({block})", *(f"clear(peg_{p})" for p in (1, 2, 3) if p != 1 + (i // 3) % 3)}
         if target != "table":
             state.add(f"clear({target})")
         after = (state - {f"holding({block})", f"clear({target})"}) | {f"on({block},{target})"}
-        examples.append(_step(i, f"place({block},{target})", 1, state, after, statics=statics))
-    blocked = {"holding(block_1)", "clear(peg_2)", "clear(peg_3)", "on(block_2,peg_1)"}
-    examples.append(_step(30, "place(block_1,peg_1)", 0, blocked, statics=statics))
+        examples.append(_step(i, f"place({block},{target})", 1, state, after, statics=PLACE_STATICS))
+    return examples
+
+
+COVERED = {"holding(block_1)", "clear(peg_2)", "clear(peg_3)", "on(block_2,peg_1)"}
+
+
+def test_a_literal_many_clean_successes_contradict_is_no_precondition():
+    """The tabletop's `:- place(O,B), not holds(clear(B),T).`: onto a peg, `clear(peg)` held every time and
+    varied, but 12 placements onto the table, where `clear(table)` never holds, succeeded all the same.
+    Merged into one witness those 12 looked like one mislabelled success; each is a contradiction."""
+    examples = [*_placements(), _step(30, "place(block_1,peg_1)", 0, COVERED, statics=PLACE_STATICS)]
     rules = asp.load_rules(render(induce(examples, InductionConfig())))
     texts = {r.text for r in rules.of_kind(asp.PRECONDITION)}
     assert ":- action(place(O,B),T), not holds(clear(B),T)." not in texts
     results = scoring.evaluate(rules, scoring.ExampleSet(examples))
     assert all(r.admitted for r, e in zip(results, examples, strict=True) if e.label)
+
+
+def test_a_literal_that_holds_wherever_its_argument_has_a_type_is_a_precondition_of_that_type():
+    """No failure shows it, and the table's placements contradict `clear(B)`, but every placement onto a peg
+    had it, though other pegs were often covered: the learner writes it guarded by `peg(B)`. The rules
+    admit every placement the data hold and refuse one onto a covered peg."""
+    examples = _placements()
+    rules = asp.load_rules(render(induce(examples, InductionConfig())))
+    texts = {r.text for r in rules.of_kind(asp.PRECONDITION)}
+    assert ":- action(place(O,B),T), peg(B), not holds(clear(B),T)." in texts
+    covered = _step(30, "place(block_1,peg_1)", 1, COVERED, statics=PLACE_STATICS)
+    results = scoring.evaluate(rules, scoring.ExampleSet([*examples, covered]))
+    assert [r.admitted for r in results] == [True] * len(examples) + [False]
