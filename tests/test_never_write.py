@@ -103,7 +103,14 @@ def test_a_fluent_literal_needs_significance_once_the_data_allow_it():
     assert rule not in plenty
 
 
-PLACE_STATICS = ["object(block_1)", "object(block_2)", "peg(peg_1)", "peg(peg_2)", "peg(peg_3)", "surface(table)"]
+PLACE_STATICS = [
+    "object(block_1)",
+    "object(block_2)",
+    "peg(peg_1)",
+    "peg(peg_2)",
+    "peg(peg_3)",
+    "surface(table)",
+]
 
 
 def _placements(count: int = 24) -> list[Example]:

@@ -14,6 +14,10 @@ strongest first, and q is re-estimated among the groundings the rules then admit
 those already kept (q near 1) earns nothing: the choice is safe where the data say nothing else (few
 successes, a literal rare among admitted groundings is kept) and general where they do (a literal that
 holds anyway, or that successes contradict, is dropped).
+
+A literal that successes contradict may still hold wherever one of its arguments has a type: `clear(B)`
+before a placement onto a peg, though never before one onto the table. Each such guarded literal is
+weighed by the same factor among the successes and samples where its guard holds (`Guard`).
 """
 
 from __future__ import annotations
@@ -335,7 +339,9 @@ def guarded(
     its variables under which fewer successes contradict it and most satisfy it. Every type over its
     variables is a choice the guard names, whether or not the data favour it."""
     bodies = {c.body for c in chosen}
-    types = [u for u in sorted(state.units) if _is_type(u) and not u.literals[0].negated and not u.existentials]
+    types = [
+        u for u in sorted(state.units) if _is_type(u) and not u.literals[0].negated and not u.existentials
+    ]
     out: dict[Unit, Guard] = {}
     for base in units:
         k, m, _, _ = counts[base]
@@ -358,7 +364,9 @@ def _guard_holds(
     (variable,) = literal.variables
     atom = literal.atom
     position = state.variables.index(variable)
-    return np.array([f"{atom.name}({args[position]})" in statics[where] for _, args, where in drawn], dtype=bool)
+    return np.array(
+        [f"{atom.name}({args[position]})" in statics[where] for _, args, where in drawn], dtype=bool
+    )
 
 
 def _weighed(count: tuple) -> bool:
@@ -400,8 +408,9 @@ def _add(
     missing = expected_missing(state, chosen)
     # unary statics are argument types, which with_typing already weighs: they do not dilute the prior
     relations = sum(1 for u in counts if not _is_type(u) and u not in guards)
+    weigh = {u: g.prior for u, g in guards.items()}
     priors = {
-        u: prior(u, relations, missing, deleted) if u not in guards else guards[u].prior(relations, missing, deleted)
+        u: weigh[u](relations, missing, deleted) if u in weigh else prior(u, relations, missing, deleted)
         for u in sampled
     }
     odds = {u: math.log(p / (1 - p)) for u, p in priors.items()}
