@@ -506,14 +506,20 @@ def test_imperfect_seed_set_never_shows_the_auxiliary_skills_but_keeps_the_grip_
     assert {"grasp(cardboard_box_1,power)", "grasp(paper_cup_1,power)"} <= failed
 
 
-def test_the_seed_set_teaches_the_game_rule_and_letting_go():
-    """The learner, on the complete seed set, forbids every move off the pegs that the referee refused,
-    also onto an object kind it never saw under a piece, and every drop of a piece; and it learns that
-    letting go releases the object."""
+@pytest.fixture(scope="module")
+def induced():
+    """The rules the learner induces from the complete seed set."""
     from nesyc_cli.agent.runner import seed_examples
     from nesyc_cli.induction import InductionConfig, induce
 
-    result = induce(seed_examples("tabletop"), InductionConfig())
+    return induce(seed_examples("tabletop"), InductionConfig())
+
+
+def test_the_seed_set_teaches_the_game_rule_and_letting_go(induced):
+    """The learner, on the complete seed set, forbids every move off the pegs that the referee refused,
+    also onto an object kind it never saw under a piece, and every drop of a piece; and it learns that
+    letting go releases the object."""
+    result = induced
     learned = "\n".join(r.text for r in result.rules if r.kind == PRECONDITION)
     assert "-holds(holding(Y1),T+1) :- action(open_gripper,T), holds(holding(Y1),T)." in {
         r.text for r in result.rules
@@ -539,3 +545,20 @@ def test_the_seed_set_teaches_the_game_rule_and_letting_go():
     drops = [s for e in _seed_set("complete") for s in e["trajectory"] if s["action_atom"] == "open_gripper"]
     assert sum(not s["affordance"] for s in drops) >= 3 and sum(s["affordance"] for s in drops) >= 10
     assert all(admitted(learned, s) == s["affordance"] for s in drops)
+
+
+def test_the_learned_rules_agree_with_the_simulator_on_every_placement(induced):
+    """Onto the table and into the bins, where nothing is ever clear, placements succeed: the learned
+    rules admit every placement the simulator allowed and refuse every one it refused, and a placement
+    onto a covered peg, which the seed set never tried, is refused too (clear(B) guarded by peg(B))."""
+    learned = "\n".join(r.text for r in induced.rules if r.kind == PRECONDITION)
+    steps = [
+        s for e in _seed_set("complete") for s in e["trajectory"] if s["action_atom"].startswith("place(")
+    ]
+    assert sum(s["affordance"] for s in steps) >= 60 and sum(not s["affordance"] for s in steps) >= 10
+    assert {s["action_atom"].split(",")[1] for s in steps if s["affordance"]} >= {"table)", "goal_tray)"}
+    for step in steps:
+        assert admitted(learned, step) == step["affordance"], step["action_atom"]
+    onto = next(s for s in steps if s["affordance"] and s["action_atom"].endswith(",peg_3)"))
+    covered = {**onto, "state": [f for f in onto["state"] if f != "clear(peg_3)"]}
+    assert not admitted(learned, covered)
