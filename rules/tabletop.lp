@@ -1,8 +1,8 @@
 % Expert rules of the PyBullet tabletop for the original objects (cubes, blocks, boxes, cups, tiles).
 % They state what the simulation does; the physics behind each is noted. Grip classes are statics:
 % firm_grip(standard;balance;power), strong_grip(balance;power), gentle_grip(precision), max_grip(power).
-% Not covered on purpose (the high setting's new objects): thin discs crush under any grip but
-% precision, and very heavy blocks slip out of every grip but power.
+% Not covered on purpose (the high setting's new objects): thin discs spring out of any grip but
+% precision (unharmed: the next grip can be tried), and very heavy blocks slip out of every grip but power.
 
 % ---- grasp(O,G)
 % Only movable objects, and only with the gripper open and empty.

@@ -113,9 +113,13 @@ def test_a_failed_grasp_takes_the_hand_up_clear(sim):
 
 
 def test_hanoi_discs_need_the_precision_grip(sim):
+    """A firmer grip squeezes the thin disc out of the fingers; it is unharmed, so the next grip can
+    be tried (a new kind of object teaches its grip by failing, not by being destroyed)."""
     assert grasp_alone(sim, "disc_2", "precision")[0].ok
     focus, _ = grasp_alone(sim, "disc_2", "focus")
-    assert not focus.ok and focus.reason == "breaks"
+    assert not focus.ok and focus.reason == "springs_out"
+    assert "broken(disc_2)" not in sim.facts()
+    assert sim.grasp("disc_2", sim.catalog.grips["precision"]).ok
 
 
 # ---------------------------------------------------------------- the Gymnasium env

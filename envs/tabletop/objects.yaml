@@ -26,7 +26,7 @@ kinds:
   cup:   {shape: cylinder, radius: 0.032, height: 0.09, mass: 0.03, friction: 0.5, break_force: 30,
           fragile: true, grip: focus}
   tile:  {shape: box, size: [0.05, 0.05, 0.025], mass: 0.1, friction: 0.8, grip: standard, hole: 0.012}
-  disc:  {shape: cylinder, radius: 0.03, height: 0.016, mass: 0.03, friction: 0.6, break_force: 13.5,
+  disc:  {shape: cylinder, radius: 0.03, height: 0.016, mass: 0.03, friction: 0.6, spring_force: 13.5,
           grip: precision, hole: 0.012}
 
 # Fixed furniture. Receptacles are built from boxes: a floor and walls of the given height. A peg is a

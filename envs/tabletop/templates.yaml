@@ -90,6 +90,7 @@ observations:
   - pattern: "The fingers close on nothing."
   - pattern: "The {o} slips out of the gripper."
   - pattern: "The {o} gives way under the fingers."
+  - pattern: "The {o} springs out of the fingers."
   - pattern: "You are not holding the {o}."
   - pattern: "The gripper holds the {x} itself."
   - pattern: "The {o} does not stay at the {x}."

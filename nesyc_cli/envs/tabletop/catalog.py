@@ -47,6 +47,7 @@ class Spec:
     mass: float = 0.0
     friction: float = 0.8
     break_force: float | None = None
+    spring_force: float | None = None  # a thin piece squeezed harder springs out of the fingers, unharmed
     fragile: bool = False
     grip: str | None = None
     wall: float = 0.0

@@ -482,6 +482,8 @@ class Sim:
             self.broken.add(name)
             self.client.changeVisualShape(body, -1, rgbaColor=BROKEN_RGBA)
             return self._release(Outcome(False, "breaks", detail))
+        if spec.spring_force is not None and peak[0] > spec.spring_force:
+            return self._release(Outcome(False, "springs_out", detail))
         if not gripped:
             wide = on_top and span > FINGER_OPEN * 2
             return self._release(Outcome(False, "too_wide" if wide else "closes_on_nothing", detail))

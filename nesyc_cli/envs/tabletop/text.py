@@ -81,6 +81,7 @@ REASONS = {
     "closes_on_nothing": "The fingers close on nothing.",
     "slips": "The {0} slips out of the gripper.",
     "breaks": "The {0} gives way under the fingers.",
+    "springs_out": "The {0} springs out of the fingers.",
     "not_held": "You are not holding the {0}.",
     "in_hand": "The gripper holds the {0} itself.",
     "misplaced": "The {0} does not stay at the {1}.",
