@@ -307,7 +307,7 @@ class Guard:
     """A fluent literal required only of the objects of one type: `peg(B), not holds(clear(B),T)` where
     successes onto the table, which is never clear, contradict `not holds(clear(B),T)` alone. It is
     weighed among the successes and samples where the guard holds; naming the guard costs the log of the
-    number of guards the literal was offered (its prior is divided by them)."""
+    number of types over the literal's variables (its prior is divided by them)."""
 
     base: Unit  # the one-literal unit
     guard: Unit  # a type of one of its variables: `peg(B)`
@@ -414,7 +414,6 @@ def _add(
         for u in sampled
     }
     odds = {u: math.log(p / (1 - p)) for u, p in priors.items()}
-    samples_in = {u: guards[u].holds for u in guards}
     for unit in sorted(u for u in sampled if _uncontrasted(u, sampled[u], counts[u], kinds)):
         chosen.append(Candidate(state.units[unit].body, state.units[unit].covers, evidence=True))
         blocks = sampled.pop(unit)
@@ -424,7 +423,9 @@ def _add(
         for unit, blocks in sampled.items():
             k, m, fixed, positions = counts[unit]
             within = _testing(kinds, fixed, positions)
-            q = _rate(blocks, (admitted, by_statics), within & samples_in[unit] if unit in guards else within)
+            q = _rate(
+                blocks, (admitted, by_statics), within & guards[unit].holds if unit in guards else within
+            )
             score = odds[unit] + log_factor(k, m, q)
             if score > best_score + 1e-9:
                 best, best_score = unit, score
