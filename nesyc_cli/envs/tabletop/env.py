@@ -352,7 +352,11 @@ class TabletopEnv(gym.Env):
 
     def _shift_able(self, obj: str) -> bool:
         spec = self.catalog.spec(obj)
-        return spec.break_force is None and spec.spring_force is None and f"very_heavy({obj})" not in self.statics
+        return (
+            spec.break_force is None
+            and spec.spring_force is None
+            and f"very_heavy({obj})" not in self.statics
+        )
 
     def _shift(self, kind: str, obj: str):
         """Apply a change of dynamics; returns what undoes it."""
