@@ -107,7 +107,7 @@ def collect_episodes(
 ) -> list[Episode]:
     """Run `episodes` episodes (tasks in turn, seeds seed, seed+1, ...). Each runs its probing commands
     (from `probes` while they last, then random wrong grips before each expert grasp) and then the
-    reference plan, lifting each object it stacks onto another off once and setting it back. Commands of the `omit` action types are never tried; `noise` flips that share of
+    reference plan. Commands of the `omit` action types are never tried; `noise` flips that share of
     all labels afterwards (recorded per episode)."""
     unknown = set(omit) - set(ACTIONS)
     if unknown:
@@ -156,10 +156,6 @@ def _episode(env: TabletopEnv, setting: str, task: str, seed: int, probe, rng, i
             record.run(command)
             if spoilt and record.steps and not record.steps[-1].affordance:
                 lost.add(_object(command))
-            if probe is None and _stacked(env, command, record):
-                obj = _object(command)
-                record.run(f"grasp({obj},{env.catalog.spec(obj).grip})")
-                record.run(command)
     return Episode(
         episode=f"tabletop/{setting}/{index:04d}",
         instruction=record.info["instruction"],
@@ -248,16 +244,6 @@ def _trials(env: TabletopEnv, command: str, rng) -> list[str]:
         pick = wrong[int(rng.integers(len(wrong)))]
         trials.append(pick if pick == "open_gripper" else f"place({args[0]},{pick})")
     return trials
-
-
-def _stacked(env: TabletopEnv, command: str, record: _Recorder) -> bool:
-    """`command` just set an object onto another loose object that is no Hanoi piece: lifting it off
-    again shows that what lay below is clear once more, for objects as for pieces."""
-    if not command.startswith("place(") or not record.steps or not record.steps[-1].affordance:
-        return False
-    target = command[:-1].split(",")[1]
-    spec = env.catalog.spec(target) if target in env.names else None
-    return spec is not None and spec.movable and not spec.piece
 
 
 def _object(command: str) -> str:
