@@ -145,6 +145,56 @@ def test_statics_stored_once_per_scene_give_the_same_answers_as_one_solve_per_ex
     assert outcome.violations == {0: set(), 1: {2, 5}, 2: {4}, 3: {0, 1, 2}, 4: set()}
 
 
+STATE_RULES = """
+:- action(put(O,R),T), not holds(holding(O),T).
+:- action(put(O,R),T), #count { Y : holds(at(Y,R),T) } >= 1.
+:- action(read(B),T), not holds(lit,T).
+:- not action(read(B),T), holds(at(B,shelf),T), book(B).
+holds(at(O,R),T+1) :- action(put(O,R),T), not holds(at(O,R),T).
+-holds(holding(O),T+1) :- action(put(O,R),T), holds(holding(O),T).
+"""
+
+
+@pytest.mark.parametrize("background", ["", "holds(lit,T) :- holds(lamp_on,T), action(A,T)."])
+def test_fluents_stored_once_per_state_give_the_same_answers_as_one_solve_per_example(background):
+    program = asp.load_rules(STATE_RULES + background, "state.lp")
+    holding, lamp = ["holding(cup)", "lamp_on"], ["at(book,shelf)", "lamp_on"]
+    rows = [
+        (holding, "put(cup,box)", ["book(book)"]),
+        (holding, "put(cup,shelf)", []),
+        (holding, "read(book)", ["book(book)"]),
+        (lamp, "read(book)", ["book(book)"]),
+        (lamp, "put(book,box)", ["book(book)"]),
+        (["at(pen,box)", "holding(cup)"], "put(cup,box)", []),
+        (["lit"], "read(book)", []),
+    ]
+    facts = asp.batch_facts(rows)
+    assert str(facts).count("holding(cup)") == 2  # two states hold it, each written once
+    outcome = asp.evaluate_batch(program.rules, facts)
+    blocked = {e for hits in outcome.violations.values() for e in hits} | outcome.background_violations
+    added = {e: fluents for per in outcome.adds.values() for e, fluents in per.items()}
+    deleted = {e: fluents for per in outcome.deletes.values() for e, fluents in per.items()}
+    for i, (state, action, statics) in enumerate(rows):
+        admitted, adds, deletes = asp.evaluate_one(program.text, state, action, statics)
+        assert (i not in blocked, added.get(i, set()), deleted.get(i, set())) == (admitted, adds, deletes), i
+    assert [r.kind for r in program.rules[:4]] == ["precondition"] * 3 + ["background"]
+    assert [outcome.violations[r] for r in range(3)] == [{4}, {5}, set() if background else {2, 3}]
+    assert outcome.background_violations == {4}
+    assert outcome.adds[4] == {
+        0: {"at(cup,box)"},
+        1: {"at(cup,shelf)"},
+        4: {"at(book,box)"},
+        5: {"at(cup,box)"},
+    }
+    variants = [(0, "read(book)"), (3, "read(book)"), (3, "put(book,shelf)"), (6, "put(cup,box)")]
+    preconditions = asp.Program(program.of_kind(asp.PRECONDITION))
+    got = asp.evaluate_variants(preconditions.rules, facts, variants)
+    for v, (e, action) in enumerate(variants):
+        admitted, _, _ = asp.evaluate_one(preconditions.text, rows[e][0], action, rows[e][2])
+        assert admitted == (v not in set().union(*got.values())), v
+    assert got == {0: {2, 3}, 1: {2}, 2: {0, 1}}
+
+
 VARIANT_RULES = """
 :- action(put(O,R),T), not container(R).
 :- action(put(O,R),T), not holds(holding(O),T), not lit.

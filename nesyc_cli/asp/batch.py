@@ -21,6 +21,7 @@ from nesyc_cli.asp.program import (
     function_of,
     load_rules,
     parse_statements,
+    positive_atom,
 )
 from nesyc_cli.asp.solver import Solver, solve_text
 from nesyc_cli.errors import RuleError
@@ -31,18 +32,18 @@ from nesyc_cli.logic.terms import Term, TermSyntaxError
 class _AddExampleArgument(cast.Transformer):
     """Give the atoms of example-dependent predicates an example argument, so one program evaluates all
     examples at once. Atoms of the other predicates mean the same in every example and stay as they are.
-    Atoms of `scene` predicates (statics, stored once per scene) get the scene variable instead, under
-    their scene name; `used_scene` says whether the statement needs the example's scene link."""
+    Atoms of `shared` predicates (statics, stored once per scene; fluents, once per state) get the
+    variable of their scene or state instead, under their stored name; `links` collects the links of the
+    example to them that the statement needs."""
 
     def __init__(
         self,
         variable: cast.AST,
         dependent: frozenset[tuple[str, int]] | None,
-        scene: frozenset[tuple[str, int]] = frozenset(),
+        shared: Shared = frozenset(),
     ):
-        self.variable, self.dependent, self.scene = variable, dependent, scene
-        self.scene_variable = variable.update(name=SCENE_VAR)
-        self.used_scene = False
+        self.variable, self.dependent, self.shared = variable, dependent, dict(shared)
+        self.links: set[str] = set()
 
     def visit_SymbolicAtom(self, node: cast.AST) -> cast.AST:
         term = node.symbol
@@ -66,9 +67,13 @@ class _AddExampleArgument(cast.Transformer):
         return self.dependent is None or (name, arity) in self.dependent
 
     def _extend(self, fn: cast.AST) -> cast.AST:
-        if (fn.name, len(fn.arguments)) in self.scene:
-            self.used_scene = True
-            return fn.update(name=SCENE_PREFIX + fn.name, arguments=[self.scene_variable, *fn.arguments])
+        link = self.shared.get((fn.name, len(fn.arguments)))
+        if link is not None:
+            self.links.add(link)
+            prefix, variable, _ = _LINKS[link]
+            return fn.update(
+                name=prefix + fn.name, arguments=[self.variable.update(name=variable), *fn.arguments]
+            )
         return fn.update(arguments=[self.variable, *fn.arguments])
 
 
@@ -93,32 +98,46 @@ class Facts(str):
     """The facts text of a set of examples, knowing which predicates its statics use, and keeping the
     solvers that have grounded it (one per clingo option set), so each batch starts from them.
 
-    Statics are stored once per scene (a distinct set of statics), as `__s_NAME(SCENE,...)`, and each
-    example links to its scene with `__scene(EXAMPLE,SCENE)`."""
+    Statics are stored once per scene (a distinct set of statics), as `__s_NAME(SCENE,...)`, and fluents
+    once per state (a distinct set of fluents), as `__t_holds(STATE,F,0)`; each example links to its
+    scene with `__scene(EXAMPLE,SCENE)` and to its state with `__state(EXAMPLE,STATE)`."""
 
     signatures: frozenset[tuple[str, int]] = frozenset()
     solvers: dict[tuple[str, ...], Solver]
     size: int = 0  # examples
+    links: list[tuple[int, int]]  # per example, its state and its scene
 
 
 _EXAMPLE_PREDICATES = frozenset({("holds", 2), ("action", 2)})
+_FLUENTS = ("holds", 2)
 SCENE_VAR = "NESYC_S"
 SCENE_PREFIX = "__s_"
+STATE_VAR = "NESYC_ST"
+STATE_PREFIX = "__t_"
+# per kind of shared facts: the prefix of their stored name, the variable of the scene or state, the link
+_LINKS = {"scene": (SCENE_PREFIX, SCENE_VAR, "__scene"), "state": (STATE_PREFIX, STATE_VAR, "__state")}
+Shared = frozenset[tuple[tuple[str, int], str]]  # (name, arity) of a predicate stored shared, its kind
 
 
 def batch_facts(examples: Iterable[tuple[Iterable[str], str | None, Iterable[str]]]) -> Facts:
-    """The facts of (state, action, statics) transitions, example i with example argument i and a link to
-    the scene of its statics."""
+    """The facts of (state, action, statics) transitions, example i with example argument i and links to
+    the scene of its statics and to its state."""
     scenes: dict[frozenset[str], int] = {}
+    states: dict[frozenset[str], int] = {}
     parts = []
+    links = []
     for i, (state, action, statics) in enumerate(examples):
-        key = frozenset(statics)
+        key, fluents = frozenset(statics), frozenset(state)
         if key not in scenes:
             scenes[key] = len(scenes)
             parts.append(scene_facts(scenes[key], sorted(key)))
-        parts.append(example_facts(i, state, action, scene=scenes[key]))
+        if fluents not in states:
+            states[fluents] = len(states)
+            parts.append(state_facts(states[fluents], sorted(fluents)))
+        parts.append(example_facts(i, (), action, scene=scenes[key], state_id=states[fluents]))
+        links.append((states[fluents], scenes[key]))
     facts = Facts("\n".join(parts))
-    facts.size = len(parts) - len(scenes)
+    facts.size, facts.links = len(links), links
     signatures = set()
     for text in set().union(*scenes):
         symbol = clingo.parse_term(text)
@@ -138,6 +157,11 @@ def scene_facts(scene: int, statics: Iterable[str]) -> str:
             f"{sign}{SCENE_PREFIX}{name}({scene},{rest}." if rest else f"{sign}{SCENE_PREFIX}{name}({scene})."
         )
     return " ".join(parts)
+
+
+def state_facts(state: int, fluents: Iterable[str]) -> str:
+    """The fluents of one state at time 0, with the state argument added."""
+    return " ".join(f"{STATE_PREFIX}holds({state},{f},0)." for f in fluents)
 
 
 @lru_cache(maxsize=1024)
@@ -170,35 +194,46 @@ def dependent_predicates(rules: Sequence[Rule], facts: str) -> frozenset[tuple[s
     return frozenset(dependent)
 
 
-_INDEX = "__NESYC_INDEX__"
-
-
-def _scene_layout(
-    rules: Sequence[Rule], facts: str
-) -> tuple[frozenset[tuple[str, int]], list[tuple[str, int, int]]]:
-    """The static predicates read from the scene facts, and (name, arity, rule index) of those that
-    background rules also derive: they stay per example, copied from the scene by a bridge rule."""
+def _shared_layout(rules: Sequence[Rule], facts: str) -> tuple[Shared, list[tuple[str, int, str, int]]]:
+    """The predicates read from the shared facts (statics per scene, fluents per state), and (name, arity,
+    kind, rule index) of those that background rules also derive: they stay per example, copied from the
+    scene or state by a bridge rule."""
     if not isinstance(facts, Facts):
         return frozenset(), []
+    stored = {signature: "scene" for signature in facts.signatures}
+    stored[_FLUENTS] = "state"
     derived: dict[tuple[str, int], int] = {}
     for index, rule in enumerate(rules):
         if rule.kind == BACKGROUND:
-            for signature in _rule_signatures(rule.text, rule.origin)[0] & facts.signatures:
+            for signature in _rule_signatures(rule.text, rule.origin)[0] & stored.keys():
                 derived.setdefault(signature, index)
-    bridges = [(name, arity, index) for (name, arity), index in sorted(derived.items())]
-    return frozenset(facts.signatures - derived.keys()), bridges
+    bridges = [(name, arity, stored[name, arity], index) for (name, arity), index in sorted(derived.items())]
+    return frozenset((sig, kind) for sig, kind in stored.items() if sig not in derived), bridges
 
 
-def _bridge(name: str, arity: int) -> str:
-    """The rule that copies a scene's static into each of its examples."""
+_ACTION_SIGNATURE = ("action", 2)
+
+
+def _derived(rules: Sequence[Rule], signature: tuple[str, int]) -> bool:
+    """Whether a background rule derives atoms of this predicate."""
+    return any(signature in _rule_signatures(r.text, r.origin)[0] for r in rules if r.kind == BACKGROUND)
+
+
+def _bridge(name: str, arity: int, kind: str) -> str:
+    """The rule that copies a scene's static or a state's fluent into each of its examples."""
+    prefix, variable, link = _LINKS[kind]
     args = "".join(f",NESYC_X{i}" for i in range(arity))
     return (
-        f"{name}({EXAMPLE_VAR}{args}) :- __ex({EXAMPLE_VAR}); __scene({EXAMPLE_VAR},{SCENE_VAR}); "
-        f"{SCENE_PREFIX}{name}({SCENE_VAR}{args})."
+        f"{name}({EXAMPLE_VAR}{args}) :- __ex({EXAMPLE_VAR}); {link}({EXAMPLE_VAR},{variable}); "
+        f"{prefix}{name}({variable}{args})."
     )
 
 
 _INDEX = "__NESYC_INDEX__"
+
+
+def _link_literals(links: Iterable[str]) -> list[str]:
+    return [f"{_LINKS[k][2]}({EXAMPLE_VAR},{_LINKS[k][1]})" for k in sorted(links)]
 
 
 @lru_cache(maxsize=100_000)
@@ -208,11 +243,12 @@ def _batch_statements(
     kind: str,
     fluent: str | None,
     dependent: frozenset[tuple[str, int]] | None,
-    scene: frozenset[tuple[str, int]],
+    shared: Shared,
+    linked_action: bool,
 ) -> tuple[str, ...]:
     """One rule rewritten for batch evaluation, with a placeholder for its index (cached by text)."""
     if kind != BACKGROUND:
-        body = _plain_body(text, dependent, scene)
+        body = _plain_body(text, dependent, shared, linked_action)
         if body is not None:
             head = f"__viol({EXAMPLE_VAR},{_INDEX})" if kind == PRECONDITION else _effect_head(kind, fluent)
             return (f"{head} :- {body}.",)
@@ -234,11 +270,15 @@ def _batch_statements(
             body = "; ".join(str(b) for b in statement.body)
             out.append(f"__global_viol({_INDEX}) :- {body}." if constraint else str(statement))
             continue
-        transformer = _AddExampleArgument(variable, dependent, scene)
-        literals = [str(transformer(b)) for b in statement.body]
+        transformer = _AddExampleArgument(variable, dependent, shared)
+        body_asts = [transformer(b) for b in statement.body]
+        actions = [i for i, b in enumerate(body_asts) if positive_atom(b, "action", 3) is not None]
         new_head = None if constraint or kind != BACKGROUND else str(transformer(head))
-        link = [f"__scene({EXAMPLE_VAR},{SCENE_VAR})"] if transformer.used_scene else []
-        body = "; ".join([f"__ex({EXAMPLE_VAR})", *link, *literals])
+        body = _joined(
+            [str(b) for b in body_asts],
+            transformer.links,
+            actions[0] if actions and linked_action else None,
+        )
         if kind == PRECONDITION:
             out.append(f"__viol({EXAMPLE_VAR},{_INDEX}) :- {body}.")
         elif kind in (ADD, DELETE):
@@ -255,7 +295,7 @@ def _effect_head(kind: str, fluent: str | None) -> str:
 
 
 def _plain_body(
-    text: str, dependent: frozenset[tuple[str, int]] | None, scene: frozenset[tuple[str, int]]
+    text: str, dependent: frozenset[tuple[str, int]] | None, shared: Shared, linked_action: bool
 ) -> str | None:
     """The batch body of a rule in the plain subset (the learner's rules: atoms, `not`, comparisons),
     rewritten as data, ten times faster than through clingo's AST; None for any other rule."""
@@ -263,47 +303,71 @@ def _plain_body(
         rule = parse_rule(text)
     except TermSyntaxError:
         return None
-    linked = False
-    literals = []
+    stored = dict(shared)
+    links: set[str] = set()
+    literals: list[str] = []
+    action_at = None
     for literal in rule.body:
         if not literal.is_comparison:
-            atom, in_scene = _with_example(literal.atom, dependent, scene)
+            atom, link = _with_example(literal.atom, dependent, stored)
             literal = Literal(atom, literal.negated)
-            linked |= in_scene
+            if link is not None:
+                links.add(link)
+            if action_at is None and not literal.negated and atom.name == "action" and len(atom.args) == 3:
+                action_at = len(literals)
         literals.append(str(literal))
-    link = [f"__scene({EXAMPLE_VAR},{SCENE_VAR})"] if linked else []
-    return "; ".join([f"__ex({EXAMPLE_VAR})", *link, *literals])
+    return _joined(literals, links, action_at if linked_action else None)
+
+
+_ACTION = f"action({EXAMPLE_VAR},"
+LINKED_ACTION = "__act"  # __act(EXAMPLE,STATE,SCENE,ACTION,0): an example's action with its links
+
+
+def _joined(literals: list[str], links: set[str], action_at: int | None) -> str:
+    """A batch body: the example, the links it needs to its scene and state, then its literals. The
+    example's action atom, where the body has one, carries both links: one join fewer, and the grounder
+    starts from the action rather than from a state's fluents shared by many examples."""
+    if action_at is None:
+        return "; ".join([f"__ex({EXAMPLE_VAR})", *_link_literals(links), *literals])
+    action = literals[action_at]
+    assert action.startswith(_ACTION), action
+    linked = f"{LINKED_ACTION}({EXAMPLE_VAR},{STATE_VAR},{SCENE_VAR},{action[len(_ACTION) :]}"
+    return "; ".join([f"__ex({EXAMPLE_VAR})", linked, *literals[:action_at], *literals[action_at + 1 :]])
 
 
 def _with_example(
-    atom: Term, dependent: frozenset[tuple[str, int]] | None, scene: frozenset[tuple[str, int]]
-) -> tuple[Term, bool]:
-    """The atom as _AddExampleArgument rewrites it, and whether it reads a scene."""
+    atom: Term, dependent: frozenset[tuple[str, int]] | None, stored: dict[tuple[str, int], str]
+) -> tuple[Term, str | None]:
+    """The atom as _AddExampleArgument rewrites it, and the kind of shared facts it reads, if any."""
     negated = atom.name == "-" and len(atom.args) == 1 and isinstance(atom.args[0], Term)
     fn = atom.args[0] if negated else atom
     if dependent is not None and fn.signature not in dependent:
-        return atom, False
-    in_scene = fn.signature in scene
-    if in_scene:
-        fn = Term(SCENE_PREFIX + fn.name, (Term(SCENE_VAR), *fn.args))
+        return atom, None
+    link = stored.get(fn.signature)
+    if link is not None:
+        prefix, variable, _ = _LINKS[link]
+        fn = Term(prefix + fn.name, (Term(variable), *fn.args))
     else:
         fn = Term(fn.name, (Term(EXAMPLE_VAR), *fn.args))
-    return (Term("-", (fn,)) if negated else fn), in_scene
+    return (Term("-", (fn,)) if negated else fn), link
 
 
 def _batch_text(rules: Sequence[Rule], facts: str) -> tuple[str, list[int]]:
     """Rules rewritten so that violations and effects are reported per example and per rule index, and
     for each line of the text, the index of its rule."""
     dependent = dependent_predicates(rules, facts)
-    scene, bridges = _scene_layout(rules, facts)
+    shared, bridges = _shared_layout(rules, facts)
+    linked_action = bool(shared) and not _derived(rules, _ACTION_SIGNATURE)
     out: list[str] = []
     owners: list[int] = []
     for index, rule in enumerate(rules):
-        for statement in _batch_statements(rule.text, rule.origin, rule.kind, rule.fluent, dependent, scene):
+        for statement in _batch_statements(
+            rule.text, rule.origin, rule.kind, rule.fluent, dependent, shared, linked_action
+        ):
             out.append(statement.replace(_INDEX, str(index)))
             owners.append(index)
-    for name, arity, index in bridges:
-        out.append(_bridge(name, arity))
+    for name, arity, kind, index in bridges:
+        out.append(_bridge(name, arity, kind))
         owners.append(index)
     out.append(f"{_show_violations(len(rules), facts)} #show __bgviol/2. #show __add/3. #show __delete/3.")
     out.append("#show __global_viol/1.")
@@ -325,15 +389,20 @@ def example_facts(
     action: str | None,
     statics: Iterable[str] = (),
     scene: int | None = None,
+    state_id: int | None = None,
 ) -> str:
-    """The interpretation of one transition, with the example argument added: its statics inline, or a
-    link to its scene."""
+    """The interpretation of one transition, with the example argument added: its fluents and statics
+    inline, or links to its state and scene."""
     parts = [f"__ex({index})."]
     if scene is not None:
         parts.append(f"__scene({index},{scene}).")
+    if state_id is not None:
+        parts.append(f"__state({index},{state_id}).")
     parts += [f"holds({index},{f},0)." for f in state]
     if action is not None:
         parts.append(f"action({index},{action},0).")
+        if scene is not None and state_id is not None:
+            parts.append(f"{LINKED_ACTION}({index},{state_id},{scene},{action},0).")
     for s in statics:
         name, _, rest = s.partition("(")
         parts.append(f"{name}({index},{rest}." if rest else f"{name}({index}).")
@@ -386,7 +455,8 @@ def evaluate_variants(
     # a variant's action and its example in one atom: a join of two atoms per rule grounds 30 times slower
     body = [
         line.replace(f"__ex({EXAMPLE_VAR}); ", "")
-        .replace(f"action({EXAMPLE_VAR},", f"__variant({VARIANT_VAR},{EXAMPLE_VAR},")
+        .replace(f"{LINKED_ACTION}({EXAMPLE_VAR},", f"__variant({VARIANT_VAR},{EXAMPLE_VAR},")
+        .replace(_ACTION, f"__variant({VARIANT_VAR},{EXAMPLE_VAR},_,_,")
         .replace(f"__viol({EXAMPLE_VAR},", f"__viol({VARIANT_VAR},")
         for line in text.split("\n")[: len(owners)]
     ]
@@ -395,7 +465,10 @@ def evaluate_variants(
         if len(rules) * stride < 2**31
         else "#show __viol/2."
     )
-    links = " ".join(f"__variant({v},{e},{a},0)." for v, (e, a) in enumerate(variants))
+    links = " ".join(
+        f"__variant({v},{e},{facts.links[e][0]},{facts.links[e][1]},{a},0)."
+        for v, (e, a) in enumerate(variants)
+    )
     text = "\n".join([*body, shown, links])
     return _in_child(rules, facts, tuple(options), text, owners, stride).violations
 
