@@ -205,6 +205,34 @@ def test_ctrl_c_stops_score_and_plan_within_two_seconds(tmp_path, program):
         assert seconds < 2.0, argv
 
 
+def test_ctrl_c_as_the_child_is_forked_still_ends_the_child(monkeypatch):
+    """The race that once left a `score` child grounding after Ctrl-C: SIGINT right after the fork."""
+    forked: list[int] = []
+    fork = os.fork
+
+    def fork_then_interrupt() -> int:
+        pid = fork()
+        if pid:
+            forked.append(pid)
+            signal.raise_signal(signal.SIGINT)
+        return pid
+
+    monkeypatch.setattr(os, "fork", fork_then_interrupt)
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            limits.run_in_child(lambda: time.sleep(60), None, limits.Limits())
+        assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+        with pytest.raises(ChildProcessError):  # ended and reaped
+            os.waitpid(forked[0], os.WNOHANG)
+    finally:
+        for pid in forked:
+            try:
+                os.kill(pid, signal.SIGKILL)
+                os.waitpid(pid, 0)
+            except (ProcessLookupError, ChildProcessError):
+                pass
+
+
 def test_a_grounding_that_never_outputs_still_stops_at_the_time_limit(tmp_path):
     rules = _lp(tmp_path, "r.lp", BLOCKS.read_text() + SILENT)
     env = dict(os.environ, LITELLM_LOCAL_MODEL_COST_MAP="True", PYTHONPATH=str(Path(__file__).parents[1]))

@@ -499,7 +499,8 @@ def _template(facts: str, options: tuple[str, ...]) -> Solver:
     templates = facts.solvers if isinstance(facts, Facts) else {}
     if options not in templates:
         solver = Solver(options, Limits(seconds=None, ground_rules=None))
-        solver.add_facts(facts, origin="<examples>")
+        # hidden: each batch shows its own answers, so solving the facts alone reads no symbols
+        solver.add_facts(facts + "\n#show.", origin="<examples>")
         solver.symbols(models=1)
         templates[options] = solver
     return templates[options]

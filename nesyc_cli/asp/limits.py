@@ -194,25 +194,26 @@ def run_in_child(work: Callable[[], T], deadline: float | None, limits: Limits) 
     if not hasattr(os, "fork"):
         return work()
     read_fd, write_fd = os.pipe()
-    pid = os.fork()
-    if pid == 0:  # the child: never returns
-        os.close(read_fd)
-        signal.signal(signal.SIGINT, signal.SIG_DFL)  # the parent reports the interrupt
-        try:
-            payload = pickle.dumps((True, work()))
-        except BaseException as exc:
-            payload = _pickled_error(exc)
-        try:
-            with os.fdopen(write_fd, "wb") as pipe:
-                pipe.write(payload)
-        finally:
-            os._exit(0)
-    os.close(write_fd)
+    pid = 0
+    # Ctrl-C from just before the fork until the parent holds the child's pid is raised once it does, so
+    # the cleanup below always ends the child
+    deferred = _DeferredInterrupt()
     try:
+        pid = os.fork()
+        if pid == 0:
+            _child(work, read_fd, write_fd, deferred)
+        os.close(write_fd)
+        deferred.restore()
         data = _read_until(read_fd, deadline, limits)
     finally:
-        os.close(read_fd)
-        _end(pid)
+        deferred.restore(raise_now=False)
+        cleanup = _DeferredInterrupt(deferred.interrupted)  # a later Ctrl-C waits until the child is ended
+        try:
+            if pid:
+                _end(pid)
+            os.close(read_fd)
+        finally:
+            cleanup.restore()
     if not data:
         raise LimitError(
             f"clingo's process ended without an answer (out of memory?); lower the examples or raise {limits.size_option}",
@@ -222,6 +223,49 @@ def run_in_child(work: Callable[[], T], deadline: float | None, limits: Limits) 
     if ok:
         return value
     raise value
+
+
+def _child(work: Callable[[], object], read_fd: int, write_fd: int, deferred: _DeferredInterrupt) -> None:
+    """The forked child: send work()'s result or exception up the pipe and exit; never returns."""
+    try:
+        signal.signal(signal.SIGINT, signal.SIG_DFL)  # the parent reports the interrupt
+        os.close(read_fd)
+        if deferred.interrupted:
+            os._exit(130)
+        try:
+            payload = pickle.dumps((True, work()))
+        except BaseException as exc:
+            payload = _pickled_error(exc)
+        with os.fdopen(write_fd, "wb") as pipe:
+            pipe.write(payload)
+    finally:
+        os._exit(0)
+
+
+class _DeferredInterrupt:
+    """From its creation, a SIGINT only sets `interrupted`; `restore` puts the handler back and then lets it
+    handle the SIGINT that was deferred (Python's raises KeyboardInterrupt). Outside the main thread, where
+    no handler runs, it does nothing."""
+
+    def __init__(self, interrupted: bool = False) -> None:
+        self.interrupted = interrupted
+        self.installed = threading.current_thread() is threading.main_thread()
+        if self.installed:
+            self.previous = signal.signal(signal.SIGINT, self._note)
+
+    def _note(self, signum: int, frame: object) -> None:
+        self.interrupted = True
+
+    def restore(self, raise_now: bool = True) -> None:
+        if self.installed:
+            self.installed = False
+            signal.signal(signal.SIGINT, self.previous)
+        if self.interrupted and raise_now:
+            self.interrupted = False
+            if callable(self.previous):  # Python's own handler raises KeyboardInterrupt
+                self.previous(signal.SIGINT, None)
+            elif self.previous == signal.SIG_DFL:
+                signal.raise_signal(signal.SIGINT)
 
 
 def _pickled_error(exc: BaseException) -> bytes:
