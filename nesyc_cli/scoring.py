@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 from nesyc_cli import asp
 from nesyc_cli.formats.records import Example
@@ -130,6 +131,7 @@ def _changes(before: Iterable[str], after: Iterable[str]) -> set[tuple[str, str]
     return {("+", f) for f in after - before} | {("-", f) for f in before - after}
 
 
+@lru_cache(maxsize=65536)
 def action_name(atom: str) -> str:
     return parse_atom(atom).name
 
@@ -196,8 +198,9 @@ def effect_quality(examples: Sequence[Example], results: Sequence[ExampleResult]
         if not example.label or example.next_state is None:
             continue
         scored += 1
-        truth = _changes(example.state, example.next_state)
-        guess = _changes(example.state, predicted_next_state(example, result))
+        state = set(example.state)
+        truth = _changes(state, example.next_state)
+        guess = _changes(state, (state - result.deletes) | result.adds)
         hits += len(truth & guess)
         predicted += len(guess)
         actual += len(truth)

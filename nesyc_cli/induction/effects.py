@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from functools import cached_property
+from functools import cached_property, lru_cache
 
 from nesyc_cli import asp
 from nesyc_cli.formats.records import Example
@@ -89,9 +89,14 @@ class EffectStats:
 
 def _binding(example: Example, variables: list[str]) -> dict[str, str]:
     binding: dict[str, str] = {}
-    for constant, variable in zip((str(a) for a in parse_atom(example.action).args), variables, strict=True):
+    for constant, variable in zip(_action_arguments(example.action), variables, strict=True):
         binding.setdefault(constant, variable)
     return binding
+
+
+@lru_cache(maxsize=65536)
+def _action_arguments(action: str) -> tuple[str, ...]:
+    return tuple(str(a) for a in parse_atom(action).args)
 
 
 def propose(example: Example, vocabulary: Vocabulary) -> set[EffectCandidate]:
@@ -274,30 +279,32 @@ def _relates_arguments(literal: Literal) -> bool:
 def _linked_conditions(examples: Sequence[tuple[int, Example]], variables: list[str]) -> list[Literal]:
     """Literals over Y1, the object an effect is bound to through the state, and the action's arguments:
     `not holds(holding(Y1),T)`, `holds(on(Y1,O),T)`. Both signs, from the facts of the positives."""
-    by_binding: dict[tuple, set[tuple[str, bool]]] = {}  # examples of one binding share most facts
+    by_binding: dict[tuple, tuple[set[str], set[str]]] = {}  # examples of one binding share most facts
     for _, example in examples:
-        facts = by_binding.setdefault(tuple(_binding(example, variables).items()), set())
-        facts.update((f, True) for f in example.state)
-        facts.update((f, False) for f in example.statics)
+        fluents, statics = by_binding.setdefault(tuple(_binding(example, variables).items()), (set(), set()))
+        fluents.update(example.state)
+        statics.update(example.statics)
     out: set[Literal] = set()
-    names: dict[str, tuple[str, ...]] = {}  # each fact's constants, the candidates for Y1
     lifted_as: set[tuple] = set()  # (fact, fluent?, its constants' variables): the same lifted literals
     for key, facts in by_binding.items():
         binding = dict(key)
-        for fact, fluent in facts:
-            if fact not in names:
-                names[fact] = tuple(
-                    sorted({c.name for c in terms.constants(parse_atom(fact)) if isinstance(c, Term)})
-                )
-            bound = tuple(binding.get(c) for c in names[fact])
-            if bound.count(None) != 1 or (fact, fluent, bound) in lifted_as:  # no Y1, or a Y2 too
-                continue
-            lifted_as.add((fact, fluent, bound))
-            fresh: list[str] = []
-            lifted = lift_fact(fact, binding, fresh)
-            if len(fresh) == 1:
-                out |= {wrap(lifted, fluent), wrap(lifted, fluent, negated=True)}
+        for fluent, known in zip((True, False), facts, strict=True):
+            for fact in known:
+                bound = tuple(binding.get(c) for c in _constant_names(fact))
+                if bound.count(None) != 1 or (fact, fluent, bound) in lifted_as:  # no Y1, or a Y2 too
+                    continue
+                lifted_as.add((fact, fluent, bound))
+                fresh: list[str] = []
+                lifted = lift_fact(fact, binding, fresh)
+                if len(fresh) == 1:
+                    out |= {wrap(lifted, fluent), wrap(lifted, fluent, negated=True)}
     return sorted(out, key=str)
+
+
+@lru_cache(maxsize=65536)
+def _constant_names(fact: str) -> tuple[str, ...]:
+    """The names of a fact's constants, the candidates for Y1."""
+    return tuple(sorted({c.name for c in terms.constants(parse_atom(fact)) if isinstance(c, Term)}))
 
 
 def _refine(
