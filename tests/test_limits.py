@@ -170,6 +170,12 @@ def test_limit_defaults_agree_between_the_cli_and_asp():
 # ---------------------------------------------------------------- Ctrl-C
 
 
+def _default_sigint() -> None:
+    # as a terminal starts it: a runner that started the suite in the background (`cmd &` without job
+    # control) ignores SIGINT, and Python keeps an ignored SIGINT ignored
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _interrupt(argv: list[str], tmp_path: Path) -> tuple[int, str, float]:
     """Start nesyc, let it get into clingo, send SIGINT, and measure how long it takes to exit."""
     env = dict(os.environ, LITELLM_LOCAL_MODEL_COST_MAP="True", PYTHONPATH=str(Path(__file__).parents[1]))
@@ -179,6 +185,7 @@ def _interrupt(argv: list[str], tmp_path: Path) -> tuple[int, str, float]:
         stderr=subprocess.PIPE,
         env=env,
         cwd=tmp_path,
+        preexec_fn=_default_sigint,
     )
     time.sleep(2.5)  # imports, reading, and well into grounding
     assert process.poll() is None, process.communicate()
@@ -218,6 +225,7 @@ def test_ctrl_c_as_the_child_is_forked_still_ends_the_child(monkeypatch):
         return pid
 
     monkeypatch.setattr(os, "fork", fork_then_interrupt)
+    outer = signal.signal(signal.SIGINT, signal.default_int_handler)  # even where the runner ignores it
     try:
         with pytest.raises(KeyboardInterrupt):
             limits.run_in_child(lambda: time.sleep(60), None, limits.Limits())
@@ -225,6 +233,7 @@ def test_ctrl_c_as_the_child_is_forked_still_ends_the_child(monkeypatch):
         with pytest.raises(ChildProcessError):  # ended and reaped
             os.waitpid(forked[0], os.WNOHANG)
     finally:
+        signal.signal(signal.SIGINT, outer)
         for pid in forked:
             try:
                 os.kill(pid, signal.SIGKILL)
