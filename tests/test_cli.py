@@ -13,7 +13,8 @@ def _commands(group, prefix=()):
     import typer.main
 
     command = typer.main.get_command(group) if not hasattr(group, "commands") else group
-    for name, sub in sorted(command.commands.items()):
+    for name in sorted(command.list_commands(None)):
+        sub = command.get_command(None, name)
         yield (*prefix, name), sub
         if hasattr(sub, "commands"):
             yield from _commands(sub, (*prefix, name))
@@ -41,6 +42,17 @@ def test_help_does_not_import_heavy_libraries():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
+
+
+def test_bench_is_built_only_when_named():
+    code = (
+        "import sys; from nesyc_cli.cli import app; from typer.testing import CliRunner; "
+        "r = CliRunner().invoke(app, ['score', '--help']); assert r.exit_code == 0; "
+        "print('nesyc_cli.cli.bench' in sys.modules, 'bench' in CliRunner().invoke(app, ['--help']).stdout, "
+        "'nesyc_cli.cli.bench' in sys.modules)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.split() == ["False", "True", "False"]
 
 
 def test_errors_are_one_line_and_leave_output_untouched(runner, tmp_path):

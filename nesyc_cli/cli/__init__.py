@@ -11,9 +11,43 @@ from typer.core import TyperGroup
 from nesyc_cli import __version__
 from nesyc_cli.errors import NesycError
 
+BENCH_HELP = "Benchmarks: speed ratios from one run, and task tables."
+# subcommand groups built only when named: `nesyc bench` declares dozens of options, and every other
+# command's start-up (its --help too) would pay for them
+LAZY_GROUPS = {"bench": ("nesyc_cli.cli.bench", BENCH_HELP)}
+
 
 class NesycGroup(TyperGroup):
-    """Turns every NesycError raised below into one stderr line and a non-zero exit."""
+    """Turns every NesycError raised below into one stderr line and a non-zero exit; builds the lazy
+    groups on first use."""
+
+    listing = False  # while the top-level help lists the commands: a lazy group shows its help only
+
+    def list_commands(self, ctx):
+        return [*super().list_commands(ctx), *(n for n in LAZY_GROUPS if n not in self.commands)]
+
+    def get_command(self, ctx, cmd_name):
+        command = super().get_command(ctx, cmd_name)
+        if command is not None or cmd_name not in LAZY_GROUPS:
+            return command
+        module, help_text = LAZY_GROUPS[cmd_name]
+        if self.listing:
+            return TyperGroup(name=cmd_name, help=help_text)
+        import importlib
+
+        import typer.main
+
+        command = typer.main.get_command(importlib.import_module(module).app)
+        command.name = cmd_name
+        self.add_command(command, cmd_name)
+        return command
+
+    def format_commands(self, ctx, formatter):
+        self.listing = True
+        try:
+            super().format_commands(ctx, formatter)
+        finally:
+            self.listing = False
 
     def invoke(self, ctx):
         try:
@@ -59,11 +93,10 @@ def _root(
 
 
 def _register() -> None:
-    from nesyc_cli.cli import bench, collect, export_rules, induce, parse, plan, refine, report, run, score
+    from nesyc_cli.cli import collect, export_rules, induce, parse, plan, refine, report, run, score
 
     for module in (parse, induce, plan, refine, run, score, collect, export_rules, report):
         module.register(app)
-    app.add_typer(bench.app, name="bench")
 
 
 _register()

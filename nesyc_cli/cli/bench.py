@@ -8,10 +8,10 @@ from enum import StrEnum
 import typer
 
 from nesyc_cli.bench import NOISES, PLANNING_DOMAINS, SPEED_ENTRIES, LearningOptions, SpeedOptions
-from nesyc_cli.cli import options
+from nesyc_cli.cli import BENCH_HELP, options
 from nesyc_cli.vocabulary import OFFLINE_METHODS, Method, Observability, PlanMode, Setting
 
-app = typer.Typer(no_args_is_help=True, help="Benchmarks: speed ratios from one run, and task tables.")
+app = typer.Typer(no_args_is_help=True, add_completion=False, rich_markup_mode=None, help=BENCH_HELP)
 
 Entry = StrEnum("Entry", {name: name for name in SPEED_ENTRIES})  # type: ignore[misc]
 PlanningDomain = StrEnum("PlanningDomain", {name: name for name in PLANNING_DOMAINS})  # type: ignore[misc]
