@@ -1,8 +1,11 @@
 % Expert rules of the PyBullet tabletop for the original objects (cubes, blocks, boxes, cups, tiles).
 % They state what the simulation does; the physics behind each is noted. Grip classes are statics:
 % firm_grip(standard;balance;power), strong_grip(balance;power), gentle_grip(precision), max_grip(power).
-% Not covered on purpose (the high setting's new objects): thin discs spring out of any grip but
-% precision (unharmed: the next grip can be tried), and very heavy blocks slip out of every grip but power.
+% The grips are the paper's Table 9 grab regions: each closes the hand at its share of the diameter off
+% the centre (precision 5 %, power 45 %), opened as wide as that needs (precision 5 cm, focus 7.5 cm, the
+% others 8 cm), with its force (5, 10, 20, 40, 80 N).
+% Not covered on purpose (the high setting's new objects): thin discs spring out of every firm grip
+% (unharmed: the next grip can be tried), and very heavy blocks slip out of every grip but power.
 
 % ---- grasp(O,G)
 % Only movable objects, and only with the gripper open and empty.
@@ -13,6 +16,10 @@
 :- action(grasp(O,G),T), not holds(gripper_open,T).
 % Wider than the 8 cm opening: the fingers land on top and close on nothing.
 :- action(grasp(O,G),T), large(O).
+% The precision pinch opens 5 cm: the fingertips land on anything wider.
+:- action(grasp(O,G),T), medium(O), gentle_grip(G).
+% The power grip closes at the rim, where a round side slopes away from the pads: it is pushed out.
+:- action(grasp(O,G),T), round(O), max_grip(G).
 % Too heavy for the grip force: the object slips when lifted.
 :- action(grasp(O,G),T), heavy(O), not strong_grip(G).
 % Fragile objects give way under strong grips.

@@ -60,7 +60,7 @@ def test_small_cube_is_grasped_and_lifted(sim):
 
 
 def test_oversized_box_is_not_grasped_and_physics_says_why(sim):
-    outcome, rose = grasp_alone(sim, "cardboard_box_1", "power")
+    outcome, rose = grasp_alone(sim, "cardboard_box_1", "balance")
     assert not outcome.ok and outcome.reason == "too_wide"
     assert outcome.detail["short_by"] > REACH  # the fingers stopped on the top face, short of the grasp point
     assert rose < 0.3 * LIFT
@@ -75,8 +75,8 @@ def test_heavy_block_slips_from_a_light_grip_but_not_a_strong_one(sim):
     assert strong.ok and rose_strong > 0.8 * LIFT
 
 
-def test_fragile_cup_breaks_under_the_power_grip(sim):
-    outcome, _ = grasp_alone(sim, "paper_cup_1", "power")
+def test_fragile_cup_breaks_under_the_balance_grip(sim):
+    outcome, _ = grasp_alone(sim, "paper_cup_1", "balance")
     assert not outcome.ok and outcome.reason == "breaks"
     assert outcome.detail["peak_force"] > sim.catalog.spec("paper_cup_1").break_force
     assert "broken(paper_cup_1)" in sim.facts()
@@ -85,7 +85,7 @@ def test_fragile_cup_breaks_under_the_power_grip(sim):
 
 
 def test_a_crushed_cup_gives_way_under_any_grip_and_the_rules_say_so(sim):
-    crushed, _ = grasp_alone(sim, "paper_cup_1", "power")
+    crushed, _ = grasp_alone(sim, "paper_cup_1", "balance")
     assert crushed.reason == "breaks"
     again = sim.grasp("paper_cup_1", sim.catalog.grips["focus"])  # focus lifts a whole cup (above)
     assert not again.ok and again.reason == "breaks" and "holding(paper_cup_1)" not in sim.facts()
@@ -106,20 +106,52 @@ def test_the_span_across_the_fingers_comes_from_the_pose(sim):
 
 
 def test_a_failed_grasp_takes_the_hand_up_clear(sim):
-    outcome, _ = grasp_alone(sim, "cardboard_box_1", "power")
+    outcome, _ = grasp_alone(sim, "cardboard_box_1", "balance")
     assert outcome.reason == "too_wide"
     assert sim.ee()[2] > sim.top("cardboard_box_1") + 0.03
     assert not sim.client.getContactPoints(bodyA=sim.robot, bodyB=sim.bodies["cardboard_box_1"])
 
 
-def test_hanoi_discs_need_the_precision_grip(sim):
-    """A firmer grip squeezes the thin disc out of the fingers; it is unharmed, so the next grip can
-    be tried (a new kind of object teaches its grip by failing, not by being destroyed)."""
-    assert grasp_alone(sim, "disc_2", "precision")[0].ok
-    focus, _ = grasp_alone(sim, "disc_2", "focus")
-    assert not focus.ok and focus.reason == "springs_out"
+def test_hanoi_discs_spring_out_of_a_firm_grip_unharmed(sim):
+    """A firm grip squeezes a thin disc out of the fingers; it is unharmed, so the next grip can be tried
+    (a new kind of object teaches its grip by failing, not by being destroyed)."""
+    firm, _ = grasp_alone(sim, "disc_2", "standard")
+    assert not firm.ok and firm.reason == "springs_out"
+    assert firm.detail["peak_force"] > sim.catalog.spec("disc_2").spring_force
     assert "broken(disc_2)" not in sim.facts()
-    assert sim.grasp("disc_2", sim.catalog.grips["precision"]).ok
+    assert sim.grasp("disc_2", sim.catalog.grips["focus"]).ok
+
+
+def test_a_grip_takes_only_what_fits_its_opening(sim):
+    """Table 9's grips open the hand as wide as their grab region needs: the precision pinch opens 5 cm,
+    so of two tiles alike but for their width it lifts the 4 cm one and lands on the 7 cm one, which the
+    wider focus grip (twice the force, still gentle) lifts."""
+    precision, focus = sim.catalog.grips["precision"], sim.catalog.grips["focus"]
+    assert sim.catalog.spec("tile_1").width < precision.opening < sim.catalog.spec("tile_3").width
+    small, rose = grasp_alone(sim, "tile_1", "precision")
+    assert small.ok and rose > 0.8 * LIFT
+    wide, rose = grasp_alone(sim, "tile_3", "precision")
+    assert not wide.ok and wide.reason == "too_wide" and rose < 0.01
+    assert grasp_alone(sim, "tile_3", "focus")[0].ok and focus.opening > sim.catalog.spec("tile_3").width
+
+
+def test_a_round_object_rolls_out_of_a_grip_at_its_rim(sim):
+    """Where the hand closes matters, not only how hard: the power grip closes 45 % of the diameter off
+    the centre, where a round cup's side slopes away from the pads, so the cup is pushed out of the
+    fingers; with the same force and opening at the centre it is lifted, and a square block as wide is
+    held at its rim."""
+    import dataclasses
+
+    power = sim.catalog.grips["power"]
+    assert grasp_alone(sim, "paper_cup_1", "power")[0].reason == "closes_on_nothing"
+    soft = dataclasses.replace(power, force=sim.catalog.grips["standard"].force)
+    sim.build([Placement("paper_cup_1", 0.5, 0.05)])
+    assert sim.grasp("paper_cup_1", soft).reason == "closes_on_nothing"
+    sim.build([Placement("paper_cup_1", 0.5, 0.05)])
+    assert sim.grasp("paper_cup_1", dataclasses.replace(soft, offset=0.05)).ok
+    assert "broken(paper_cup_1)" not in sim.facts()
+    block, rose = grasp_alone(sim, "wood_block_1", "power")
+    assert block.ok and rose > 0.8 * LIFT
 
 
 # ---------------------------------------------------------------- the Gymnasium env
@@ -359,6 +391,23 @@ def test_a_covered_object_cannot_be_lifted_alone():
     obs, _, _, _, info = env.step("grasp(tile_3,standard)")
     assert not info["success"] and "Something lies on the tile 3." in obs
     assert "holding(tile_3)" not in info["facts"] and "on(tile_3,peg_1)" in info["facts"]
+    for name, where in before.items():
+        assert np.allclose(env.sim.position(name), where, atol=0.002)
+
+
+def test_a_placement_onto_something_covered_fails_before_the_arm_moves():
+    """A legal Hanoi move in all but one thing: the larger piece (or the peg) has a piece on it already.
+    The hand keeps the piece and nothing moves; the expert rules and the sensed facts agree."""
+    env, _ = hanoi()
+    info = env.step("grasp(tile_1,standard)")[4]
+    before = {n: env.sim.position(n) for n in ("tile_2", "tile_3")}
+    for target, under in (("tile_3", "tile_2"), ("peg_1", "tile_3")):
+        state = info["facts"]
+        obs, _, _, _, info = env.step(f"place(tile_1,{target})")
+        assert not info["success"] and f"Something lies on the {target.replace('_', ' ')} already." in obs
+        assert "holding(tile_1)" in info["facts"] and f"on({under},{target})" in info["facts"]
+        step = {"state": state, "statics": info["statics"], "action_atom": f"place(tile_1,{target})"}
+        assert f"clear({target})" not in state and not admitted(preconditions(), step)
     for name, where in before.items():
         assert np.allclose(env.sim.position(name), where, atol=0.002)
 

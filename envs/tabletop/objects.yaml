@@ -2,14 +2,16 @@
 # The simulator uses these physical parameters; outcomes of grasps are not listed anywhere: PyBullet decides.
 
 # Paper Table 9: the grab region is an offset from the object's centre point, as a share of its diameter
-# (the grasp point is placed at the middle of the range). The force grows with the region, as a wider
-# grasp closes with more of the hand. `classes` are the grip's static facts the agent can see.
+# (the grasp point is placed at the middle of the range, across the fingers). `opening` is the finger gap
+# the hand opens to before it closes: the precision pinch opens only 5 cm. The force grows with the
+# region, as a wider grasp closes with more of the hand. `classes` are the grip's static facts the agent
+# can see.
 grips:
-  precision: {region: [0.0, 0.1], force: 5, classes: [gentle_grip]}
-  focus:     {region: [0.1, 0.2], force: 10, classes: []}
-  standard:  {region: [0.2, 0.3], force: 20, classes: [firm_grip]}
-  balance:   {region: [0.3, 0.4], force: 40, classes: [firm_grip, strong_grip]}
-  power:     {region: [0.4, 0.5], force: 80, classes: [firm_grip, strong_grip, max_grip]}
+  precision: {region: [0.0, 0.1], opening: 0.05, force: 5, classes: [gentle_grip]}
+  focus:     {region: [0.1, 0.2], opening: 0.078, force: 10, classes: []}
+  standard:  {region: [0.2, 0.3], opening: 0.08, force: 20, classes: [firm_grip]}
+  balance:   {region: [0.3, 0.4], opening: 0.08, force: 40, classes: [firm_grip, strong_grip]}
+  power:     {region: [0.4, 0.5], opening: 0.08, force: 80, classes: [firm_grip, strong_grip, max_grip]}
 
 # Size classes by the width the jaws must span (the gripper opens 8 cm), weight classes by mass,
 # "thin" by height. These are what the agent sees; break forces and friction stay hidden.
@@ -26,8 +28,8 @@ kinds:
   cup:   {shape: cylinder, radius: 0.032, height: 0.09, mass: 0.03, friction: 0.5, break_force: 30,
           fragile: true, grip: focus}
   tile:  {shape: box, size: [0.05, 0.05, 0.025], mass: 0.1, friction: 0.8, grip: standard, hole: 0.012}
-  disc:  {shape: cylinder, radius: 0.03, height: 0.016, mass: 0.03, friction: 0.6, spring_force: 13.5,
-          grip: precision, hole: 0.012}
+  disc:  {shape: cylinder, radius: 0.03, height: 0.016, mass: 0.03, friction: 0.6, spring_force: 20,
+          grip: focus, hole: 0.012}
 
 # Fixed furniture. Receptacles are built from boxes: a floor and walls of the given height. A peg is a
 # plate with a rod that collides; Hanoi pieces (tiles, discs) have a hole and slide down it.

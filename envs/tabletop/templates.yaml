@@ -80,6 +80,7 @@ observations:
   - pattern: "You move the arm back to its default pose."
   - pattern: "You rotate the gripper {d} by {n} degrees."
   - pattern: "Something lies on the {o}."
+  - pattern: "Something lies on the {x} already."
   - pattern: "The rules of the game forbid dropping a piece."
   - pattern: "The gripper is already holding something."
   - pattern: "The {o} falls out of the gripper on the way."

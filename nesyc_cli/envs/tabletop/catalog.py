@@ -28,8 +28,9 @@ PLURALS = {
 @dataclass(frozen=True)
 class Grip:
     name: str
-    offset: float  # grasp point offset from the centre, as a share of the diameter
+    offset: float  # grasp point offset from the centre, as a share of the diameter (Table 9's region)
     force: float
+    opening: float  # the finger gap the hand opens to before it closes: how wide a thing it takes
     classes: tuple[str, ...]
 
 
@@ -142,7 +143,13 @@ def load_catalog() -> Catalog:
     except (OSError, yaml.YAMLError) as exc:
         raise EnvError(f"{path}: cannot read the tabletop catalogue: {exc}") from None
     grips = {
-        name: Grip(name, (g["region"][0] + g["region"][1]) / 2, float(g["force"]), tuple(g["classes"]))
+        name: Grip(
+            name,
+            (g["region"][0] + g["region"][1]) / 2,
+            float(g["force"]),
+            float(g["opening"]),
+            tuple(g["classes"]),
+        )
         for name, g in raw["grips"].items()
     }
     specs = {name: _spec(name, entry, raw) for name, entry in raw["instances"].items()}

@@ -107,8 +107,9 @@ def collect_episodes(
 ) -> list[Episode]:
     """Run `episodes` episodes (tasks in turn, seeds seed, seed+1, ...). Each runs its probing commands
     (from `probes` while they last, then random wrong grips before each expert grasp) and then the
-    reference plan. Commands of the `omit` action types are never tried; `noise` flips that share of
-    all labels afterwards (recorded per episode)."""
+    reference plan, lifting each object it stacks onto another off once and setting it back. Commands of
+    the `omit` action types are never tried; `noise` flips that share of all labels afterwards (recorded
+    per episode)."""
     unknown = set(omit) - set(ACTIONS)
     if unknown:
         raise UsageError(f"--omit-actions names unknown tabletop actions: {', '.join(sorted(unknown))}")
@@ -156,6 +157,10 @@ def _episode(env: TabletopEnv, setting: str, task: str, seed: int, probe, rng, i
             record.run(command)
             if spoilt and record.steps and not record.steps[-1].affordance:
                 lost.add(_object(command))
+            if probe is None and _stacked(env, command, record):
+                obj = _object(command)
+                record.run(f"grasp({obj},{env.catalog.spec(obj).grip})")
+                record.run(command)
     return Episode(
         episode=f"tabletop/{setting}/{index:04d}",
         instruction=record.info["instruction"],
@@ -219,7 +224,7 @@ def _trials(env: TabletopEnv, command: str, rng) -> list[str]:
     one holds); before a placement, sometimes a grasp of another object with the hand full, and before one
     into a receptacle sometimes hovering over it and letting go instead; before a Hanoi piece is placed, a
     move the game forbids (onto a smaller piece, or off the pegs: the table, a receptacle, an object that
-    is no piece) or letting the piece drop."""
+    is no piece) or letting the piece drop; and sometimes a near miss, onto something covered."""
     name, args = command.split("(")[0], command[:-1].split("(")[-1].split(",")
     if name == "grasp":
         others = [g for g in env.catalog.grips if g != args[1]]
@@ -236,6 +241,9 @@ def _trials(env: TabletopEnv, command: str, rng) -> list[str]:
     into = args[1] in env.names and env.catalog.spec(args[1]).receptacle
     if into and not env.catalog.spec(args[0]).piece and rng.random() < 0.5:
         return [*trials, f"move_to({args[1]})", "open_gripper"]  # let it drop in: the placement then fails
+    covered = _covered_targets(env, args[0])
+    if covered and rng.random() < 0.5:
+        trials.append(f"place({args[0]},{covered[int(rng.integers(len(covered)))]})")
     if env.catalog.spec(args[0]).piece and rng.random() < 0.6:
         off = [n for n in env.names if env.catalog.spec(n).receptacle]
         smaller = [p for p in clear if f"smaller({p},{args[0]})" in env.statics]
@@ -244,6 +252,30 @@ def _trials(env: TabletopEnv, command: str, rng) -> list[str]:
         pick = wrong[int(rng.integers(len(wrong)))]
         trials.append(pick if pick == "open_gripper" else f"place({args[0]},{pick})")
     return trials
+
+
+def _covered_targets(env: TabletopEnv, obj: str) -> list[str]:
+    """Near misses: things `obj` could go onto but for what lies on them already (for a Hanoi piece,
+    a peg or a larger piece, so that the game allows the move and only the cover forbids it)."""
+    spec = env.catalog.spec(obj)
+    out = []
+    for name in env.names:
+        other = env.catalog.spec(name)
+        if name == obj or f"clear({name})" in env.facts or not (other.movable or other.kind == "peg"):
+            continue
+        if not spec.piece or other.kind == "peg" or (other.piece and f"smaller({obj},{name})" in env.statics):
+            out.append(name)
+    return out
+
+
+def _stacked(env: TabletopEnv, command: str, record: _Recorder) -> bool:
+    """`command` just set an object onto another loose object that is no Hanoi piece: lifting it off
+    again shows that what lay below is clear once more, for objects as for pieces."""
+    if not command.startswith("place(") or not record.steps or not record.steps[-1].affordance:
+        return False
+    target = command[:-1].split(",")[1]
+    spec = env.catalog.spec(target) if target in env.names else None
+    return spec is not None and spec.movable and not spec.piece
 
 
 def _object(command: str) -> str:

@@ -1,7 +1,8 @@
 """The PyBullet world: a Franka Panda at a table, skills run by inverse kinematics and motor control.
 
-Physics decides every outcome. A grasp closes the fingers with the grip's force at the grip's grab
-region (paper Table 9) and succeeds only if, after closing, both fingers touch the object from the side
+Physics decides every outcome. A grasp opens the fingers as wide as the grip takes, lowers them at the
+grip's grab region off the object's centre (paper Table 9), closes them with the grip's force, and
+succeeds only if, after closing, both fingers touch the object from the side
 and, after lifting, the object has risen with the hand. Too wide, too heavy, slipping and crushing all
 come out of the simulation; nothing here lists which grip suits which object.
 """
@@ -72,6 +73,7 @@ HOME = [0.0, -0.35, 0.0, -2.3, 0.0, 1.95, math.pi / 4]
 ARM_FORCES = [87.0] * 4 + [12.0] * 3
 FINGER_OPEN = 0.04
 OPEN_FORCE = 20.0
+SHAPE_FORCE = 60.0  # the fingers hold a grip's opening as the hand goes down: an edge does not wedge them
 HOVER = 0.24
 JOINT_SPEED = 1.2  # rad/s
 CARRY_SPEED = 0.4  # rad/s across the table with a heavy load, so that it is carried without jerks
@@ -85,7 +87,6 @@ FINGER_SPAN = 0.055
 PAD_TORSION = 0.1
 REACH = 0.01  # the hand must come this close to its grasp point before the fingers close
 TILT = math.radians(30)  # an object leaning further than this has fallen over
-PAD = 0.01  # half a finger pad: the fingers never aim beyond the object's edge
 BROKEN_RGBA = [0.35, 0.3, 0.3, 1.0]
 CAMERA_EYE, CAMERA_TARGET, CAMERA_FOV = [1.15, -0.5, 1.3], [0.35, 0.0, 0.85], 60  # arm and workspace
 
@@ -299,13 +300,15 @@ class Sim:
             )
 
     def _drive(self, q, cap: int = 120, tol: float = 2e-3, watch=None) -> bool:
-        """Drive the arm to joint angles `q`; False when it stalls or runs out of steps."""
+        """Drive the arm to joint angles `q`; False when it stalls, runs out of steps or `watch` says
+        stop (returns True)."""
         self._hold_arm(q)
         prev, still = None, 0
         for _ in range(cap):
             self._step()
-            if watch is not None:
-                watch()
+            if watch is not None and watch():
+                self._hold_arm(self._arm_q())
+                return False
             cur = np.array(self._arm_q())
             if np.max(np.abs(cur - q)) < tol:
                 return True
@@ -434,17 +437,17 @@ class Sim:
             ),
             face,
         )
-        offset = min(grip.offset * spec.width, spec.width / 2 - PAD)
+        offset = grip.offset * spec.width
         gx, gy = centre[0] + offset * math.cos(yaw), centre[1] + offset * math.sin(yaw)
         self.above = None
-        self._set_fingers(FINGER_OPEN, OPEN_FORCE)
+        self._set_fingers(grip.opening / 2, SHAPE_FORCE)
         self._travel(gx, gy, gz + 0.1)
         base = self.yaw
         turns = max(1, math.ceil(abs(yaw - base) / (math.pi / 6)))
         for i in range(1, turns + 1):  # turn the wrist above the object first, then go straight down
             self.yaw = base + (yaw - base) * i / turns
             self._go([gx, gy, gz + 0.1], cap=90, tol=3e-3 if i == turns else 2e-2)
-        self._go([gx, gy, gz], cap=90)
+        self._go([gx, gy, gz], cap=90, watch=lambda: self._top_contact(body))  # stop at a touch from above
         self.yaw = base
         here = self.ee()
         short = math.dist(here, [gx, gy, gz])
@@ -455,8 +458,9 @@ class Sim:
             )
         peak = [0.0]
 
-        def watch() -> None:
+        def watch() -> bool:
             peak[0] = max(peak[0], *self._finger_forces(body))
+            return False
 
         span = self._span(name, yaw)
         self._set_fingers(0.0, grip.force * self.grip_scale)
@@ -485,7 +489,7 @@ class Sim:
         if spec.spring_force is not None and peak[0] > spec.spring_force:
             return self._release(Outcome(False, "springs_out", detail))
         if not gripped:
-            wide = on_top and span > FINGER_OPEN * 2
+            wide = on_top and span > grip.opening
             return self._release(Outcome(False, "too_wide" if wide else "closes_on_nothing", detail))
         if rose < 0.6 * LIFT or not self.touches_both(body):
             return self._release(Outcome(False, "slips", detail))
@@ -578,6 +582,10 @@ class Sim:
     def place(self, name: str, target: str, spot: tuple[float, float]) -> Outcome:
         """Carry the held object over `spot`, lower it onto whatever lies there, and let go. The last
         stretch goes down in short legs, so that a piece's hole stays on a peg's rod."""
+        stack = target in self.bodies and not self.catalog.spec(target).receptacle
+        on_target = [o for o in self.resting_on(target) if o != name] if stack else []
+        if on_target:  # it would land on what lies there, not on the target
+            return Outcome(False, "target_covered", {"under": on_target[0]})
         body = self.bodies[name]
         low = self.client.getAABB(body)[0]
         hold = self.ee()[2] - low[2]

@@ -71,6 +71,7 @@ FAILURES = {
 }
 REASONS = {
     "covered": "Something lies on the {0}.",
+    "target_covered": "Something lies on the {1} already.",
     "drops_piece": "The rules of the game forbid dropping a piece.",
     "hand_full": "The gripper is already holding something.",
     "dropped": "The {0} falls out of the gripper on the way.",
