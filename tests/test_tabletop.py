@@ -532,6 +532,34 @@ def test_seed_set_and_expert_rules_agree_with_the_physics():
             assert admitted(rules, step) == step["affordance"], step["action_atom"]
 
 
+def test_seed_set_has_near_misses_onto_covered_things_and_unstacking_moves():
+    """Placements that the game allows but for something lying on the target already (a Hanoi peg or
+    piece, a cube), and lifts of an object off the one it was just
+    stacked on, so that what was below is seen clear again."""
+    episodes = _seed_set("complete")
+    covered = [
+        s
+        for e in episodes
+        for s in e["trajectory"]
+        if s["action_atom"].startswith("place(") and "already." in s["next_observation"]
+    ]
+    targets = {s["action_atom"][:-1].split(",")[1] for s in covered}
+    assert any(t.startswith(("peg_", "tile_")) for t in targets) and any("cube" in t for t in targets)
+    for step in covered:
+        target = step["action_atom"][:-1].split(",")[1]
+        assert not step["affordance"] and f"clear({target})" not in step["state"]
+        assert step["state"] == step["next_state"]
+    lifts = 0
+    for e in episodes:
+        for put, lift in zip(e["trajectory"], e["trajectory"][1:], strict=False):
+            obj, _, onto = put["action_atom"][len("place(") : -1].partition(",")
+            stacked = put["affordance"] and put["action_atom"].startswith("place(")
+            if stacked and f"object({onto})" in put["statics"] and f"piece({onto})" not in put["statics"]:
+                off = lift["affordance"] and lift["action_atom"].startswith(f"grasp({obj},")
+                lifts += off and f"clear({onto})" in lift["next_state"]
+    assert lifts >= 2
+
+
 def _seed_set(variant):
     lines = data_path("experiences", f"tabletop_{variant}.jsonl").read_text().splitlines()
     return [json.loads(line) for line in lines]

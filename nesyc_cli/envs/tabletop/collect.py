@@ -248,7 +248,8 @@ def _trials(env: TabletopEnv, command: str, rng) -> list[str]:
         off = [n for n in env.names if env.catalog.spec(n).receptacle]
         smaller = [p for p in clear if f"smaller({p},{args[0]})" in env.statics]
         loose = [n for n in movable if not env.catalog.spec(n).piece]
-        wrong = [*smaller, "table", *off, *loose, "open_gripper"]
+        kinds = [k for k in (smaller, ["table", *off, *loose], ["open_gripper"]) if k]  # each kind alike
+        wrong = kinds[int(rng.integers(len(kinds)))]
         pick = wrong[int(rng.integers(len(wrong)))]
         trials.append(pick if pick == "open_gripper" else f"place({args[0]},{pick})")
     return trials

@@ -73,6 +73,7 @@ HOME = [0.0, -0.35, 0.0, -2.3, 0.0, 1.95, math.pi / 4]
 ARM_FORCES = [87.0] * 4 + [12.0] * 3
 FINGER_OPEN = 0.04
 OPEN_FORCE = 20.0
+DESCENT_LEGS = 4
 SHAPE_FORCE = 60.0  # the fingers hold a grip's opening as the hand goes down: an edge does not wedge them
 HOVER = 0.24
 JOINT_SPEED = 1.2  # rad/s
@@ -442,12 +443,17 @@ class Sim:
         self.above = None
         self._set_fingers(grip.opening / 2, SHAPE_FORCE)
         self._travel(gx, gy, gz + 0.1)
+        touched = functools.partial(self._top_contact, body)
         base = self.yaw
         turns = max(1, math.ceil(abs(yaw - base) / (math.pi / 6)))
         for i in range(1, turns + 1):  # turn the wrist above the object first, then go straight down
             self.yaw = base + (yaw - base) * i / turns
             self._go([gx, gy, gz + 0.1], cap=90, tol=3e-3 if i == turns else 2e-2)
-        self._go([gx, gy, gz], cap=90, watch=lambda: self._top_contact(body))  # stop at a touch from above
+        for i in range(1, DESCENT_LEGS + 1):  # short legs keep the fingers on a vertical line
+            z = gz + 0.1 * (1 - i / DESCENT_LEGS)
+            self._go([gx, gy, z], cap=90, tol=2e-3 if i == DESCENT_LEGS else 5e-3, watch=touched)
+            if self._top_contact(body):  # a finger landed on the object: stop there, as a hand would
+                break
         self.yaw = base
         here = self.ee()
         short = math.dist(here, [gx, gy, gz])
