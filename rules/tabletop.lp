@@ -2,7 +2,7 @@
 % They state what the simulation does; the physics behind each is noted. Grip classes are statics:
 % firm_grip(standard;balance;power), strong_grip(balance;power), gentle_grip(precision), max_grip(power).
 % The grips are the paper's Table 9 grab regions: each closes the hand at its share of the diameter off
-% the centre (precision 5 %, power 45 %), opened as wide as that needs (precision 5 cm, focus 7.5 cm, the
+% the centre (precision 5 %, power 45 %), opened as wide as that needs (precision 5 cm, focus 7.8 cm, the
 % others 8 cm), with its force (5, 10, 20, 40, 80 N).
 % Not covered on purpose (the high setting's new objects): thin discs spring out of every firm grip
 % (unharmed: the next grip can be tried), and very heavy blocks slip out of every grip but power.

@@ -740,13 +740,13 @@ class Sim:
             for receptacle in (n for n, s in specs.items() if s.receptacle):
                 if self.inside(name, receptacle):
                     facts.add(f"in({name},{receptacle})")
-            if self.tilt(name) > TILT:
-                facts.add(f"tilted({name})")
-                continue
             below = self.support(name)
             if below is not None and not (below in specs and specs[below].receptacle):
+                covered.add(below)  # a fallen object still lies on what is below it
+            if self.tilt(name) > TILT:
+                facts.add(f"tilted({name})")
+            elif below in covered:
                 facts.add(f"on({name},{below})")
-                covered.add(below)
         for name, spec in specs.items():
             if (spec.movable or spec.kind == "peg") and name not in covered:
                 facts.add(f"clear({name})")
