@@ -117,7 +117,6 @@ class Translation:
     sources: dict[str, tuple[str, str]] = field(default_factory=dict, compare=False)  # -> (FILE:LINE, rule)
     bounded: bool = False  # actions are the only way to make fluents true, so the horizon bounds hold
     landmark_part: str = ""  # grounded only for the LM-cut bound
-    order_base: str = ""  # the canonical order's reads and writes of each relevant action; "" when unsound
 
     @property
     def idle_step(self) -> str:
@@ -148,21 +147,6 @@ _FIRST_USE = (
     "__touched(O,t-1) :- __touch(O,t-1).",
     "__touched(O,t-1) :- __touched(O,t-2).",
     ":- __touch(O,t-1), __symnext(P,O), not __touched(P,t-1).",
-)
-# canonical order (plan(canonical=True)): the action at t-1 may not rank below the one at t-2 unless the two
-# interfere (one writes a fluent the other reads or writes), since then they could swap. __cge(N,t) says
-# the action at t ranks N or more. Ranks tie objects of one symmetry class, so the two reductions agree.
-_WRITES = ["__rwr(A,F) :- __rela(A), __radd(A,F).", "__rwr(A,F) :- __rela(A), __rdel(A,F)."]
-_CANONICAL = (
-    "__cw(F,t-1) :- action(A,t-1), __rwr(A,F).\n"
-    "__cr(F,t-1) :- action(A,t-1), __rrd(A,F).\n"
-    "__clash(t-1) :- __cw(F,t-1), __cw(F,t-2).\n"
-    "__clash(t-1) :- __cw(F,t-1), __cr(F,t-2).\n"
-    "__clash(t-1) :- __cr(F,t-1), __cw(F,t-2).\n"
-    "__crk(N,t-1) :- action(A,t-1), __rank(A,N).\n"
-    "__cge(N,t-1) :- __crk(N,t-1).\n"
-    "__cge(N-1,t-1) :- __cge(N,t-1), N > 1.\n"
-    ":- __crk(M,t-1), __cge(M+1,t-2), not __clash(t-1).\n"
 )
 _PROGRESS = (
     "__changed(t) :- holds(F,t), not holds(F,t-1).",
@@ -256,8 +240,6 @@ def _translate(rules: tuple) -> Translation:
     pinned: set[str] | None = set()
     touches: list[str] = []
     needs: list[str] = []  # the LM-cut bound's part: each relevant action's precondition fluents
-    reads: list[str] = []  # the canonical order's part: the fluents each relevant action reads
-    actionless = False  # a timed rule without an action (a state constraint): no canonical order
     for rule in rules:
         shape, rule_step, rule_base = _rule_parts(rule)
         symbols = _rule_symbols(rule)
@@ -268,8 +250,6 @@ def _translate(rules: tuple) -> Translation:
             relaxed_rule = _relaxed_rules(rule)
             relaxed = None if relaxed_rule is None else relaxed + relaxed_rule
             free_heads |= relaxed_rule is not None and _makes_true_freely(rule)
-            reads += _read_rules(rule)
-        actionless |= shape.statement == "rule" and bool(shape.time_refs) and not shape.action_refs
         for statement in (*rule_step, *rule_base) if shape.statement == "rule" else (rule.text,):
             sources[statement] = (_where(rule), rule.text)
         if shape.statement == "other":
@@ -333,18 +313,7 @@ def _translate(rules: tuple) -> Translation:
         sources=sources,
         bounded=bounded,
         landmark_part="\n".join(sorted(needs)) + "\n",
-        order_base="\n".join(sorted(set(reads)) + _WRITES) + "\n" if bounded and not actionless else "",
     )
-
-
-def _read_rules(rule) -> list[str]:
-    """__rrd(A,F): relevant action A reads fluent F (in a precondition or an effect's condition)."""
-    from nesyc_cli import asp
-
-    r = asp.relax(rule, "__rh")
-    if r is None or r.action is None:
-        return []
-    return [f"__rrd({r.action},{f}) :- __rela({r.action}), __rh({f})." for f in (*r.positive, *r.negative)]
 
 
 def _needed_fluents(body: Iterable[str], variables: Sequence[str]) -> list[str]:
@@ -447,15 +416,13 @@ def _facts(state: Iterable[str], statics: Iterable[str], goal: Iterable[str]) ->
     return "\n".join(lines) + "\n"
 
 
-def _symmetry_classes(
+def _symmetry_facts(
     tr: Translation, state: Sequence[str], statics: Sequence[str], goal: Sequence[str]
-) -> list[list[str]]:
-    return [] if tr.pinned is None else symmetry.classes((state, statics, goal), tr.pinned)
-
-
-def _symmetry_facts(found: Sequence[Sequence[str]]) -> str:
+) -> str:
+    if tr.pinned is None:
+        return ""
     lines = []
-    for names in found:
+    for names in symmetry.classes((state, statics, goal), tr.pinned):
         lines += [f"__sym({n})." for n in names]
         lines += [f"__symnext({a},{b})." for a, b in zip(names, names[1:], strict=False)]
     return "\n".join(lines) + "\n" if lines else ""
@@ -479,7 +446,6 @@ def plan(
     symmetry: bool = True,
     cpu_clock: bool = False,
     landmarks: bool = False,
-    canonical: bool = False,
 ) -> PlanResult:
     """The shortest plan from `state` (fluents) and `statics` to a state where every `goal` atom holds.
 
@@ -551,7 +517,7 @@ def plan(
 
     try:
         search = _Search(tr, mode, deadline, limits, started, result, symmetry, clock, timeout)
-        search.landmarks, search.canonical = landmarks, canonical
+        search.landmarks = landmarks
         if isolate and deadline is not None:
             from nesyc_cli.asp.limits import run_in_child
 
@@ -617,8 +583,6 @@ class _Search:
     satisficing: bool = False  # idle steps allowed: the anytime search (auto mode's second phase)
     symmetry_part: bool = False  # the task has symmetric objects, so the first_use part is grounded
     landmarks: bool = False  # the LM-cut bound on the first horizon (planning/bounds.py)
-    canonical: bool = False  # independent adjacent actions in rank order only (_CANONICAL)
-    ordered: bool = False  # the canonical part is grounded for this task
 
     def timed_out(self, horizon: int) -> PlanResult:
         return self.result(
@@ -639,7 +603,7 @@ class _Search:
 
     def run(self, state, statics, goal, max_horizon, options) -> PlanResult:
         solver = self.solver(state, statics, goal, options)
-        parts = ["check", *(["first_use"] if self.symmetry_part else []), *(["canonical"] if self.ordered else [])]
+        parts = ["check", *(["first_use"] if self.symmetry_part else [])]
         goal_atoms = [f"holds({g},{{t}})" for g in goal]
         if all(solver.grounded_atoms([a.format(t=0) for a in goal_atoms])):
             solver.set_external("query(0)", True)
@@ -729,8 +693,7 @@ class _Search:
         heuristic = () if self.mode == OPTIMAL else ("--heuristic=Domain",)
         solver = asp.Solver(_solver_options((*_SOLVER_OPTIONS, *heuristic), options), self.limits)
         base = tr.base + _facts(state, statics, goal)
-        found = _symmetry_classes(tr, state, statics, goal) if self.symmetry else []
-        symmetric = _symmetry_facts(found)
+        symmetric = _symmetry_facts(tr, state, statics, goal) if self.symmetry else ""
         base += symmetric
         solver.add(
             base, "base", origin="<planner base>", describe=_describer(base, tr.sources, "<planner base>")
@@ -748,13 +711,6 @@ class _Search:
         if symmetric:
             solver.add(tr.first_use, "first_use", ["t"], origin="<planner symmetry>")
         solver.ground([("base", []), ("check", [0])], origin="<planner base>")
-        self.ordered = self.canonical and bool(tr.order_base)
-        if self.ordered:
-            solver.add(_CANONICAL, "canonical", ["t"], origin="<planner order>")
-            actions = [a for (a,) in solver.grounded_args("__rela", 1)]
-            ranks = "".join(f"__rank({a},{n}).\n" for a, n in symmetry.ranks(actions, found).items())
-            solver.add(tr.order_base + ranks, "order", origin="<planner order>")
-            solver.ground([("order", [])], origin="<planner order>")
         return solver
 
     def satisfice(self) -> None:

@@ -61,23 +61,3 @@ def classes(fact_sets: Sequence[Iterable[str]], pinned: Iterable[str] = ()) -> l
 
 def _swap_keeps(sets: list[frozenset], mentions: dict, a: str, b: str) -> bool:
     return all(_swapped(f, a, b) in sets[i] for i, f in (*mentions[a], *mentions[b]))
-
-
-
-def ranks(actions: Iterable[str], found: Sequence[Sequence[str]]) -> dict[str, int]:
-    """A rank (1, 2, ...) for each ground action, for the canonical order of independent actions.
-
-    Ranks follow the actions' text. The plan whose sequence of ranks comes first is then in canonical
-    order and uses the objects of each class in `found` first in the order of their names (swapping two
-    gives a plan that comes earlier), so both reductions keep it. That needs each object to be an
-    action's argument itself; when an argument is a compound term, objects of a class share one rank.
-    """
-    actions = list(actions)
-    keys = {a: a for a in actions}
-    if found and any("(" in a[a.find("(") + 1 :] for a in actions if "(" in a):
-        label = {name: f"\0{i}" for i, names in enumerate(found) for name in names}
-        names = "|".join(map(re.escape, sorted(label, key=len, reverse=True)))
-        pattern = re.compile(rf"(?<![A-Za-z0-9_\"])({names})(?![A-Za-z0-9_(\"])")
-        keys = {a: pattern.sub(lambda m: label[m[1]], a) for a in actions}
-    number = {key: i for i, key in enumerate(sorted(set(keys.values())), start=1)}
-    return {a: number[k] for a, k in keys.items()}
