@@ -250,6 +250,29 @@ def test_run_takes_plan_timeout_and_max_horizon(runner):
 
 
 @pytest.mark.parametrize("mode", ["anytime", "auto"])
+def test_run_plans_in_the_mode_of_plan_mode(runner, tmp_path, monkeypatch, mode):
+    import json
+    from pathlib import Path
+
+    data = Path(__file__).parent / "data" / "gripper"
+    domain, actions, types, _, _ = _setup("gripper")
+    rules = tmp_path / "g.lp"
+    rules.write_text(ground_truth.domain_rules(domain, actions, types))
+    modes, plan = [], planner.plan
+    monkeypatch.setattr(planner, "plan", lambda *a, **k: modes.append(k["mode"]) or plan(*a, **k))
+    env = f"pddl:{data / 'domain.pddl'}:{data / 'problem.pddl'}"
+    log = tmp_path / "run.jsonl"
+    run = ["run", "--env", env, "--rules", str(rules), "-n", "1", "--plan-mode", mode, "-o", str(log)]
+    result = runner.invoke(app, run)
+    assert result.exit_code == 0, result.stderr
+    assert modes and set(modes) == {mode}
+    (episode,) = [json.loads(line) for line in log.read_text().splitlines()]
+    steps = episode["trajectory"]
+    assert all(step["affordance"] for step in steps) and len(steps) >= 11  # 11: the shortest plan
+    assert "SUCCESS" in result.stderr and "0 failed" in result.stderr
+
+
+@pytest.mark.parametrize("mode", ["anytime", "auto"])
 def test_plan_modes_say_whether_the_plan_is_proved_shortest(runner, tmp_path, mode):
     rules = tmp_path / "g.lp"
     domain, actions, types, _, _ = _setup("gripper")

@@ -63,6 +63,7 @@ class AgentConfig:
     max_steps: int = 40
     max_horizon: int = 25
     plan_timeout: float = 10.0
+    plan_mode: str = planner.OPTIMAL  # planner.plan's mode: optimal, anytime or auto
     itermax: int = InductionConfig.itermax
     max_refinements: int = 20
     explore_tries: int = 4
@@ -529,6 +530,7 @@ class Agent:
             goal,
             self.config.max_horizon,
             self.config.plan_timeout,
+            mode=self.config.plan_mode,
             timeout_option="--plan-timeout",
             isolate=True,
         )

@@ -14,6 +14,7 @@ from nesyc_cli.vocabulary import (
     Method,
     Observability,
     Parser,
+    PlanMode,
     Setting,
 )
 
@@ -87,6 +88,13 @@ def run(
         metavar="S",
         help="Seconds each plan search may take (grounding and solving) before the agent gives up on it.",
     ),
+    plan_mode: PlanMode = typer.Option(
+        PlanMode.OPTIMAL,
+        "--plan-mode",
+        help="optimal: shortest plans, or none within --plan-timeout; anytime: a first plan, shortened "
+        "until --plan-timeout; auto: optimal for half of --plan-timeout, then anytime (see nesyc plan "
+        "--help).",
+    ),
     render_dir: str = typer.Option(
         None,
         "--render",
@@ -138,6 +146,7 @@ def run(
       nesyc run --env household --setting low -o run.jsonl --rules-out rules.lp
       nesyc run --env household --observability partial -v
       nesyc run --env pddl:ferry.pddl:p1.pddl --plan-timeout 30 --max-horizon 40
+      nesyc run --env pddl:sokoban.pddl:p1.pddl --plan-mode auto --plan-timeout 10
       nesyc refine rules.lp run.jsonl -o rules2.lp
       nesyc run --env virtualhome --method react --llm openai/gpt-4o-2024-08-06 --json
       nesyc run --env household --generator hybrid --llm gpt-4o --json > hybrid.json
@@ -182,6 +191,7 @@ def run(
             max_steps=max_steps,
             max_horizon=max_horizon,
             plan_timeout=plan_timeout,
+            plan_mode=plan_mode.value,
             generator=generator,
             prompt=prompt,
             parser=parser,
