@@ -171,6 +171,49 @@ def test_gripper_plan_is_valid_optimal_and_admitted_by_the_rules(gripper):
     assert set(goal) <= current
 
 
+def _search(program, mode=planner.ANYTIME, timeout=None):
+    clock = __import__("time").perf_counter
+    deadline = None if timeout is None else clock() + timeout
+    tr = planner.translate(program)
+    return planner._Search(tr, mode, deadline, asp.limits.current(), clock(), None, timeout=timeout)
+
+
+def test_quick_actions_leave_out_what_only_restores_a_fluent_the_state_has(gripper):
+    state = ["at_robby(ra)", "free(left)", "free(right)", "at(b1,ra)", "at(b2,ra)", "at(b3,ra)"]
+    statics = ["room(ra)", "room(rb)", "ball(b1)", "ball(b2)", "ball(b3)", "gripper(left)", "gripper(right)"]
+    search = _search(gripper)
+    full = search.solver(state, statics, ["at(b1,rb)"], ())
+    quick = search.quick_actions(full)
+    assert quick == [  # move(rb,rb) and pick(b1,rb,_) pass the delete relaxation
+        "drop(b1,rb,left)",
+        "drop(b1,rb,right)",
+        "move(ra,rb)",
+        "move(rb,rb)",
+        "pick(b1,ra,left)",
+        "pick(b1,ra,right)",
+        "pick(b1,rb,left)",
+        "pick(b1,rb,right)",
+    ]
+    relevant = {a for (a,) in full.grounded_args("__rela", 1)}
+    assert len(relevant) == 28 and {"drop(b2,ra,left)", "pick(b3,ra,right)"} <= relevant - set(quick)
+    result = planner.plan(gripper, state, statics, ["at(b1,rb)"], mode="anytime", timeout=60)
+    simulate(
+        gripper_ops(["ra", "rb"], ["b1", "b2", "b3"], ["left", "right"]), state, result.actions, ["at(b1,rb)"]
+    )
+    assert len(result.actions) == 3 and result.optimal
+
+
+def test_anytime_goes_on_with_every_action_when_the_quick_ones_have_no_plan(blocks):
+    # the hand, empty at the start, must be emptied again by putting c down: put_down(c) is not quick
+    search = _search(blocks, timeout=60)
+    full = search.solver(SUSSMAN_STATE, SUSSMAN_STATICS, SUSSMAN_GOAL, ())
+    assert "put_down(c)" not in search.quick_actions(full)
+    assert search.quick(full, (SUSSMAN_STATE, SUSSMAN_STATICS, SUSSMAN_GOAL, 30, ()), 1) is None
+    result = planner.plan(blocks, SUSSMAN_STATE, SUSSMAN_STATICS, SUSSMAN_GOAL, mode="anytime", timeout=60)
+    simulate(blocks_ops(["a", "b", "c"]), SUSSMAN_STATE, result.actions, SUSSMAN_GOAL)
+    assert len(result.actions) == 6 and result.optimal
+
+
 def test_planner_does_not_depend_on_predicate_or_variable_names(blocks):
     renamed = (BLOCKS_TEXT := (PLANNER / "blocksworld.lp").read_text())
     for old, new in (

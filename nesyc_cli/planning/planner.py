@@ -36,7 +36,7 @@ from __future__ import annotations
 import re
 import time
 from collections.abc import Callable, Iterable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import lru_cache, partial
 from typing import TYPE_CHECKING
 
@@ -117,11 +117,18 @@ class Translation:
     sources: dict[str, tuple[str, str]] = field(default_factory=dict, compare=False)  # -> (FILE:LINE, rule)
     bounded: bool = False  # actions are the only way to make fluents true, so the horizon bounds hold
     landmark_part: str = ""  # grounded only for the LM-cut bound
+    quick_base: str = ""  # the quick actions of the anytime search (_QUICK_RELEVANCE); "" without relaxation
+    plain_base: str = ""  # the base without the relaxation, for the quick search's own solver
 
     @property
     def idle_step(self) -> str:
         """The step part of the anytime search: the step may be idle."""
         return self.step.replace(_CHOICE, _IDLE_CHOICE).replace(_MUST_CHANGE, _IDLE_MAY_KEEP) + _GOAL_FIRST
+
+    @property
+    def quick_step(self) -> str:
+        """The idle step whose candidates are the quick actions."""
+        return self.idle_step.replace(":- __rela(", ":- __srela(")
 
 
 _CHECK = "#external query(t).\n:- query(t), __goal(F), not holds(F,t).\n"
@@ -298,6 +305,9 @@ def _translate(rules: tuple) -> Translation:
     bounded = relaxed is not None and not free_heads and not derived
     if relaxed is not None:
         relaxed += _RELEVANCE + (_GOAL_COUNT if bounded else [])
+    quick = [
+        line.replace("__rel", "__srel") for line in relaxed or () if line.startswith(("__relp(", "__reln("))
+    ]
     for name, arity in sorted(derived - effects):
         fluent = f"{name}({','.join(f'NESYC_A{i}' for i in range(arity))})" if arity else name
         step.append(f"__derived({fluent},t) :- holds({fluent},t-1).")
@@ -313,6 +323,8 @@ def _translate(rules: tuple) -> Translation:
         sources=sources,
         bounded=bounded,
         landmark_part="\n".join(sorted(needs)) + "\n",
+        quick_base="\n".join(sorted(quick) + _QUICK_RELEVANCE) + "\n" if relaxed is not None else "",
+        plain_base="\n".join(sorted(base)) + "\n#show action/2.\n",
     )
 
 
@@ -336,6 +348,14 @@ _RELEVANCE = [
     "__relp(F) :- __goal(F).",
     "__rela(A) :- __radd(A,F), __relp(F).",
     "__rela(A) :- __rdel(A,F), __reln(F).",
+]
+# the quick actions (__srela), a subset of the relevant ones: those that make true a needed fluent that is
+# false in the state, or false a needed one that is true; a fluent the state already has as needed is
+# taken to stay so. A plan that must restore such a fluent (a hand emptied again) may use none but
+# relevant actions, so the quick search is only a first try of the anytime search.
+_QUICK_RELEVANCE = [
+    "__srela(A) :- __radd(A,F), __srelp(F), not holds(F,0).",
+    "__srela(A) :- __rdel(A,F), __sreln(F), holds(F,0).",
 ]
 # a lower bound on the horizon: a step makes at most __gk goal atoms true (actions are the only way), so a
 # plan has at least (false goal atoms) / __gk steps; horizons below it are not solved
@@ -446,6 +466,7 @@ def plan(
     symmetry: bool = True,
     cpu_clock: bool = False,
     landmarks: bool = False,
+    quick: bool = True,
 ) -> PlanResult:
     """The shortest plan from `state` (fluents) and `statics` to a state where every `goal` atom holds.
 
@@ -517,7 +538,7 @@ def plan(
 
     try:
         search = _Search(tr, mode, deadline, limits, started, result, symmetry, clock, timeout)
-        search.landmarks = landmarks
+        search.landmarks, search.quick_first = landmarks, quick
         if isolate and deadline is not None:
             from nesyc_cli.asp.limits import run_in_child
 
@@ -537,8 +558,6 @@ def plan(
 
 
 def _limits(timeout: float | None, ground_limit: int | None, timeout_option: str):
-    from dataclasses import replace
-
     from nesyc_cli import asp
 
     limits = asp.limits.current()
@@ -583,8 +602,12 @@ class _Search:
     satisficing: bool = False  # idle steps allowed: the anytime search (auto mode's second phase)
     symmetry_part: bool = False  # the task has symmetric objects, so the first_use part is grounded
     landmarks: bool = False  # the LM-cut bound on the first horizon (planning/bounds.py)
+    quick_first: bool = True  # the anytime search tries the quick actions first (_QUICK_RELEVANCE)
+    best: PlanResult | None = None  # the quick search's plan, while the search over all actions goes on
 
     def timed_out(self, horizon: int) -> PlanResult:
+        if self.best is not None:
+            return replace(self.best, seconds=time.perf_counter() - self.started)
         return self.result(
             TIMEOUT,
             horizon,
@@ -614,15 +637,35 @@ class _Search:
         count, growth = solver.grounded_count(), None
         t, target = 0, self.lower_bound(solver, state, goal)
         self.known = max(target - 1, 0)
+        task = (state, statics, goal, max_horizon, options)
+        if self.satisficing:
+            found = self.anytime(solver, task, target)
+            if isinstance(found, PlanResult):
+                return found
+            target = found
         missing: list[str] = list(goal)
+        spent = 0.0  # the last step's grounding, on `clock`
         while t < max_horizon + (_EXTRA_RELAXED_STEPS if missing else 0):
+            if self.best is not None and len(self.best.actions) <= self.known + 1:
+                return replace(self.best, seconds=time.perf_counter() - self.started, optimal=True)
             if self.deadline is not None and self.clock() >= self.deadline:
                 if t >= max_horizon:
                     break
                 return self.timed_out(t)
+            if self.mode == AUTO and not self.satisficing and (self.remaining(_PROVE_SHARE) or 1) <= 0.001:
+                # the proof's share went on grounding
+                found = self.anytime(solver, task, max(t + 1, int(t * _JUMP + 0.5), target))
+                if isinstance(found, PlanResult):
+                    return found
+                target = found
+                continue
+            if self.best is not None and (self.remaining() or 0) < spent:
+                return self.timed_out(t)  # the next step would not be grounded in time: the quick plan
             t += 1
             step = "idle_step" if self.satisficing else "step"
+            spent = self.clock()
             solver.ground([(part, [t]) for part in (step, *parts)], origin="<planner step>")
+            spent = self.clock() - spent
             solver.set_external(f"query({t - 1})", None)
             present = solver.grounded_atoms([a.format(t=t) for a in goal_atoms])
             missing = [g for g, ok in zip(goal, present, strict=True) if not ok]
@@ -648,8 +691,10 @@ class _Search:
             proving = self.mode == AUTO and not self.satisficing
             outcome = self.solve(solver, 1, _PROVE_SHARE if proving else 1.0)
             if outcome.timed_out and proving:
-                self.satisfice()
-                target = max(t + 1, int(t * _JUMP + 0.5))
+                found = self.anytime(solver, task, max(t + 1, int(t * _JUMP + 0.5)))
+                if isinstance(found, PlanResult):
+                    return found
+                target = found
                 continue
             if outcome.timed_out:
                 return self.timed_out(self.known)
@@ -659,6 +704,10 @@ class _Search:
                 return PlanResult(_actions(outcome.models[0]), t, time.perf_counter() - self.started)
             self.known = t
             target = max(t + 1, int(t * _JUMP + 0.5)) if self.satisficing else 0
+            if self.best is not None:
+                target = min(target, len(self.best.actions) - 1)
+        if self.best is not None:
+            return self.best
         return self.result(
             HORIZON, max_horizon, f"no plan within --max-horizon {max_horizon} steps; raise it"
         )
@@ -685,20 +734,77 @@ class _Search:
         goals = [g for (g,) in solver.grounded_args("__goal", 1) if g not in init]
         return max(count, bounds.lm_cut(init, goals, pre, add) or 0)
 
-    def solver(self, state, statics, goal, options):
-        """A Solver with the encoding's parts added and the base grounded."""
+    def anytime(self, solver, task: tuple, target: int) -> int | PlanResult:
+        """Go on as the anytime search, the quick actions first: the horizon the search over all actions
+        solves next (one below the quick plan, to prove it shortest), or the answer."""
+        self.satisfice()
+        found = self.quick(solver, task, target)
+        if found is None:
+            return target
+        if found.optimal or not found.found:
+            return found
+        self.best = found
+        return len(found.actions) - 1
+
+    def quick(self, full, task: tuple, start: int) -> PlanResult | None:
+        """The anytime search over the quick actions only (read from `full`, the solver of all relevant
+        actions), from horizon `start`, until the time limit; None when it has no plan up to the horizon
+        limit. Its plans are shortest only next to a horizon proved."""
+        if not (self.quick_first and self.tr.quick_base) or self.deadline is None:
+            return None
+        state, statics, goal, max_horizon, options = task
+        solver = self.solver(state, statics, goal, options, self.quick_actions(full))
+        parts = ["idle_step", "check", *(["first_use"] if self.symmetry_part else [])]
+        goal_atoms = [f"holds({g},{{t}})" for g in goal]
+        t, target = 0, start
+        while t < max_horizon:
+            if self.clock() >= self.deadline:
+                return self.timed_out(self.known)
+            t += 1
+            solver.ground([(part, [t]) for part in parts], origin="<planner step>")
+            solver.set_external(f"query({t - 1})", None)
+            if not all(solver.grounded_atoms([a.format(t=t) for a in goal_atoms])):
+                if _settled(solver, t):
+                    return None
+                continue
+            if t < target and t < max_horizon:
+                continue
+            solver.set_external(f"query({t})", True)
+            outcome = self.solve(solver, 1)
+            if outcome.satisfiable:
+                return self.improve(solver, outcome.models[0], proved=False)
+            if outcome.timed_out:
+                return self.timed_out(self.known)
+            target = max(t + 1, int(t * _JUMP + 0.5))
+        return None
+
+    def quick_actions(self, full) -> list[str]:
+        """The quick actions of the task of `full`, a solver of all relevant actions."""
+        full.add(self.tr.quick_base, "quick", origin="<planner quick>")
+        full.ground([("quick", [])], origin="<planner quick>")
+        return sorted(a for (a,) in full.grounded_args("__srela", 1))
+
+    def solver(self, state, statics, goal, options, quick: Sequence[str] | None = None):
+        """A Solver with the encoding's parts added and the base grounded (with `quick`, the idle step
+        over these actions only)."""
         from nesyc_cli import asp
 
         tr = self.tr
         heuristic = () if self.mode == OPTIMAL else ("--heuristic=Domain",)
         solver = asp.Solver(_solver_options((*_SOLVER_OPTIONS, *heuristic), options), self.limits)
-        base = tr.base + _facts(state, statics, goal)
+        base = tr.base if quick is None else tr.plain_base + "".join(f"__srela({a}).\n" for a in quick)
+        base += _facts(state, statics, goal)
         symmetric = _symmetry_facts(tr, state, statics, goal) if self.symmetry else ""
         base += symmetric
         solver.add(
             base, "base", origin="<planner base>", describe=_describer(base, tr.sources, "<planner base>")
         )
-        for name, step in (("step", tr.step), ("idle_step", tr.idle_step)):
+        steps = (
+            (("step", tr.step), ("idle_step", tr.idle_step))
+            if quick is None
+            else (("idle_step", tr.quick_step),)
+        )
+        for name, step in steps:
             solver.add(
                 step,
                 name,
@@ -718,12 +824,13 @@ class _Search:
         search)."""
         self.satisficing = True
 
-    def improve(self, solver, first: Sequence[str]) -> PlanResult:
+    def improve(self, solver, first: Sequence[str], proved: bool = True) -> PlanResult:
         """Shorten the plan by optimization (one cost per action) until the time runs out; the plan is
-        shortest when the optimization finished or no shorter horizon has a plan."""
+        shortest when the optimization finished (over all actions: `proved`) or no shorter horizon has a
+        plan."""
         outcome = self.solve(solver, 0)
         best = _actions(outcome.models[-1] if outcome.models else first)
-        optimal = not outcome.timed_out or len(best) == self.known + 1
+        optimal = (proved and not outcome.timed_out) or len(best) == self.known + 1
         return PlanResult(best, len(best), time.perf_counter() - self.started, optimal=optimal)
 
 
