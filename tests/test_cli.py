@@ -55,6 +55,63 @@ def test_bench_is_built_only_when_named():
     assert out.stdout.split() == ["False", "True", "False"]
 
 
+# what a --help must not import: each costs its own milliseconds of start-up (pydantic: typer 0.29)
+HEAVY = (
+    "clingo",
+    "litellm",
+    "pybullet",
+    "gymnasium",
+    "numpy",
+    "yaml",
+    "pydantic",
+    "rich",
+    "matplotlib",
+    "PIL",
+)
+HELP_IMPORTS = (
+    "import sys; from nesyc_cli.cli import app; from typer.testing import CliRunner; "
+    "r = CliRunner().invoke(app, [*sys.argv[1:], '--help']); assert r.exit_code == 0, r.output; "
+    f"print(*sorted(m for m in sys.modules if m.split('.')[0] in {set(HEAVY)} or m.startswith('nesyc_cli.cli.')))"
+)
+
+
+@pytest.mark.parametrize("path", [(), *(path for path, _ in _commands(app))], ids=" ".join)
+def test_each_help_imports_its_own_command_module_only_and_no_heavy_library(path):
+    out = subprocess.run(
+        [sys.executable, "-c", HELP_IMPORTS, *path], capture_output=True, text=True, check=True
+    )
+    own = {"nesyc_cli.cli.options", f"nesyc_cli.cli.{path[0].replace('-', '_')}"} if path else set()
+    assert set(out.stdout.split()) <= own, path
+
+
+def test_the_listings_show_each_command_s_own_first_sentence():
+    """The top-level listing reads cli.COMMANDS, so that it builds no command: its sentences must be the
+    commands' own."""
+    import typer.main
+
+    root = typer.main.get_command(app)
+    for group in (root, typer.main.get_command(app).get_command(None, "bench")):
+        for name in group.list_commands(None):
+            group.listing = True
+            stand_in = group.get_command(None, name)
+            group.listing = False
+            real = group.get_command(None, name)
+            assert stand_in is not real, name
+            assert stand_in.get_short_help_str(10_000) == real.get_short_help_str(10_000), name
+    assert set(root.list_commands(None)) == {
+        "parse",
+        "induce",
+        "plan",
+        "refine",
+        "run",
+        "score",
+        "collect",
+        "export-rules",
+        "report",
+        "bench",
+    }
+
+
 def test_errors_are_one_line_and_leave_output_untouched(runner, tmp_path):
     target = tmp_path / "out.json"
     target.write_text("keep me\n")
