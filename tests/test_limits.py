@@ -242,6 +242,26 @@ def test_ctrl_c_as_the_child_is_forked_still_ends_the_child(monkeypatch):
                 pass
 
 
+def test_a_deferred_ctrl_c_is_raised_at_raise_now_or_at_the_exit_and_the_handler_comes_back():
+    outer = signal.signal(signal.SIGINT, signal.default_int_handler)  # even where the runner ignores it
+    body_ended = False
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            with limits._DeferredInterrupt() as interrupt:
+                signal.raise_signal(signal.SIGINT)  # deferred: nothing raised yet
+                with pytest.raises(KeyboardInterrupt):
+                    interrupt.raise_now()
+                with pytest.raises(KeyboardInterrupt):  # no longer deferred
+                    signal.raise_signal(signal.SIGINT)
+                interrupt.defer()
+                signal.raise_signal(signal.SIGINT)  # deferred again: raised by the exit
+                body_ended = True
+        assert body_ended
+        assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    finally:
+        signal.signal(signal.SIGINT, outer)
+
+
 def test_a_grounding_that_never_outputs_still_stops_at_the_time_limit(tmp_path):
     rules = _lp(tmp_path, "r.lp", BLOCKS.read_text() + SILENT)
     env = dict(os.environ, LITELLM_LOCAL_MODEL_COST_MAP="True", PYTHONPATH=str(Path(__file__).parents[1]))

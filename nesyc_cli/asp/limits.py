@@ -195,25 +195,21 @@ def run_in_child(work: Callable[[], T], deadline: float | None, limits: Limits) 
         return work()
     read_fd, write_fd = os.pipe()
     pid = 0
-    # Ctrl-C from just before the fork until the parent holds the child's pid is raised once it does, so
-    # the cleanup below always ends the child
-    deferred = _DeferredInterrupt()
-    try:
-        pid = os.fork()
-        if pid == 0:
-            _child(work, read_fd, write_fd, deferred)
-        os.close(write_fd)
-        deferred.restore()
-        data = _read_until(read_fd, deadline, limits)
-    finally:
-        deferred.restore(raise_now=False)
-        cleanup = _DeferredInterrupt(deferred.interrupted)  # a later Ctrl-C waits until the child is ended
+    # a Ctrl-C from just before the fork until the parent holds the child's pid, or while the child is
+    # being ended, waits: so the cleanup always ends the child
+    with _DeferredInterrupt() as interrupt:
         try:
+            pid = os.fork()
+            if pid == 0:
+                _child(work, read_fd, write_fd, interrupt)
+            os.close(write_fd)
+            interrupt.raise_now()  # the child can be ended now: Ctrl-C interrupts the wait below
+            data = _read_until(read_fd, deadline, limits)
+        finally:
+            interrupt.defer()
             if pid:
                 _end(pid)
             os.close(read_fd)
-        finally:
-            cleanup.restore()
     if not data:
         raise LimitError(
             f"clingo's process ended without an answer (out of memory?); lower the examples or raise {limits.size_option}",
@@ -225,12 +221,12 @@ def run_in_child(work: Callable[[], T], deadline: float | None, limits: Limits) 
     raise value
 
 
-def _child(work: Callable[[], object], read_fd: int, write_fd: int, deferred: _DeferredInterrupt) -> None:
+def _child(work: Callable[[], object], read_fd: int, write_fd: int, interrupt: _DeferredInterrupt) -> None:
     """The forked child: send work()'s result or exception up the pipe and exit; never returns."""
     try:
         signal.signal(signal.SIGINT, signal.SIG_DFL)  # the parent reports the interrupt
         os.close(read_fd)
-        if deferred.interrupted:
+        if interrupt.interrupted:
             os._exit(130)
         try:
             payload = pickle.dumps((True, work()))
@@ -243,24 +239,35 @@ def _child(work: Callable[[], object], read_fd: int, write_fd: int, deferred: _D
 
 
 class _DeferredInterrupt:
-    """From its creation, a SIGINT only sets `interrupted`; `restore` puts the handler back and then lets it
-    handle the SIGINT that was deferred (Python's raises KeyboardInterrupt). Outside the main thread, where
-    no handler runs, it does nothing."""
+    """A context in which SIGINT is deferred: a Ctrl-C only sets `interrupted`. `raise_now()`, and the
+    exit, put the handler back and let it take a Ctrl-C deferred (Python's raises KeyboardInterrupt there);
+    `defer()` defers again. Outside the main thread, where no handler runs, it does nothing."""
 
-    def __init__(self, interrupted: bool = False) -> None:
-        self.interrupted = interrupted
-        self.installed = threading.current_thread() is threading.main_thread()
-        if self.installed:
+    def __init__(self) -> None:
+        self.interrupted = False
+        self.deferring = False
+        self.previous: object = None
+
+    def __enter__(self) -> _DeferredInterrupt:
+        self.defer()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.raise_now()
+
+    def defer(self) -> None:
+        if not self.deferring and threading.current_thread() is threading.main_thread():
             self.previous = signal.signal(signal.SIGINT, self._note)
+            self.deferring = True
 
     def _note(self, signum: int, frame: object) -> None:
         self.interrupted = True
 
-    def restore(self, raise_now: bool = True) -> None:
-        if self.installed:
-            self.installed = False
-            signal.signal(signal.SIGINT, self.previous)
-        if self.interrupted and raise_now:
+    def raise_now(self) -> None:
+        if self.deferring:
+            self.deferring = False
+            signal.signal(signal.SIGINT, self.previous)  # type: ignore[arg-type]
+        if self.interrupted:
             self.interrupted = False
             if callable(self.previous):  # Python's own handler raises KeyboardInterrupt
                 self.previous(signal.SIGINT, None)

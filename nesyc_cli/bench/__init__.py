@@ -187,6 +187,22 @@ def _describe_tabletop(r: dict, verbose: int) -> list[str]:
     return lines
 
 
+def _startup(options: SpeedOptions) -> dict:
+    from nesyc_cli.bench import speed
+
+    return speed.startup_speed()
+
+
+def _describe_startup(r: dict, verbose: int) -> list[str]:
+    floor = r["floor"]
+    return [
+        f"start-up (median of {r['runs']} fresh processes, wall/CPU ms): {r['under_target']}/"
+        f"{len(r['commands'])} --help under {r['target_ms']} ms wall, slowest {r['slowest']}; floor "
+        f"(python -c 'import typer') {floor['wall_ms']}/{floor['cpu_ms']}",
+        *(f"  {c['command']}: {c['wall_ms']}/{c['cpu_ms']}" for c in r["commands"]),
+    ]
+
+
 SPEED_ENTRIES: dict[str, SpeedEntry] = {
     "scoring": SpeedEntry(_scoring, _describe_scoring),
     "induction": SpeedEntry(_induction, _describe_induction),
@@ -195,4 +211,5 @@ SPEED_ENTRIES: dict[str, SpeedEntry] = {
     "planning": SpeedEntry(_planning, _describe_planning),
     "planning-scale": SpeedEntry(_planning_scale, _describe_planning_scale),
     "tabletop": SpeedEntry(_tabletop, _describe_tabletop),
+    "startup": SpeedEntry(_startup, _describe_startup),
 }

@@ -5,6 +5,8 @@ from __future__ import annotations
 import random
 import resource
 import statistics
+import subprocess
+import sys
 import time
 from collections.abc import Callable, Iterator, Sequence
 from functools import partial
@@ -176,3 +178,68 @@ def env_speed(seed: int = 0, steps: int = 2000) -> dict:
         name: round(env_steps_per_second(name, steps=steps, seed=seed))
         for name in ("household", "virtualhome", "crafting")
     }
+
+
+STARTUP_RUNS = 11  # fresh processes per command; the median is reported
+STARTUP_TARGET_MS = 100
+
+
+def help_commands() -> list[tuple[str, ...]]:
+    """Every command and bench subcommand, as the CLI lists them."""
+    import typer.main
+
+    from nesyc_cli.cli import app
+
+    def walk(group, prefix: tuple[str, ...]) -> Iterator[tuple[str, ...]]:
+        for name in group.list_commands(None):
+            yield (*prefix, name)
+            sub = group.get_command(None, name)
+            if hasattr(sub, "list_commands"):
+                yield from walk(sub, (*prefix, name))
+
+    return list(walk(typer.main.get_command(app), ()))
+
+
+def startup_speed(runs: int = STARTUP_RUNS, commands: Sequence[tuple[str, ...]] | None = None) -> dict:
+    """Median wall and CPU milliseconds of `nesyc ... --help` in a fresh Python for each command (the
+    top level first), beside the floor: Python importing typer. The commands take turns, run by run,
+    so a change in the machine's load falls on all alike."""
+    paths = [(), *(help_commands() if commands is None else commands)]
+    argvs = {
+        "python -c 'import typer'": [sys.executable, "-c", "import typer"],
+        **{
+            " ".join(["nesyc", *p, "--help"]): [sys.executable, "-m", "nesyc_cli", *p, "--help"]
+            for p in paths
+        },
+    }
+    times: dict[str, list[tuple[float, float]]] = {name: [] for name in argvs}
+    for _ in range(runs):
+        for name, argv in argvs.items():
+            times[name].append(_child_ms(argv))
+    medians = {
+        name: {"wall_ms": _median_ms(t[0] for t in ts), "cpu_ms": _median_ms(t[1] for t in ts)}
+        for name, ts in times.items()
+    }
+    floor = medians.pop("python -c 'import typer'")
+    slowest = max(medians, key=lambda name: medians[name]["wall_ms"])
+    return {
+        "runs": runs,
+        "target_ms": STARTUP_TARGET_MS,
+        "floor": floor,
+        "commands": [{"command": name, **m} for name, m in medians.items()],
+        "slowest": slowest,
+        "under_target": sum(m["wall_ms"] < STARTUP_TARGET_MS for m in medians.values()),
+    }
+
+
+def _child_ms(argv: list[str]) -> tuple[float, float]:
+    """Wall and CPU milliseconds of one child process, run to its end with its output dropped."""
+    before, wall = resource.getrusage(resource.RUSAGE_CHILDREN), time.perf_counter()
+    subprocess.run(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True)
+    wall, after = time.perf_counter() - wall, resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime
+    return wall * 1000, cpu * 1000
+
+
+def _median_ms(values: Iterator[float]) -> float:
+    return round(statistics.median(values), 1)
