@@ -112,6 +112,17 @@ def test_the_listings_show_each_command_s_own_first_sentence():
     }
 
 
+def test_bench_startup_times_each_help_in_a_fresh_process():
+    from nesyc_cli.bench import speed
+
+    assert set(speed.help_commands()) == {path for path, _ in _commands(app)}
+    result = speed.startup_speed(runs=1, commands=[("score",)])
+    assert [c["command"] for c in result["commands"]] == ["nesyc --help", "nesyc score --help"]
+    assert all(c["cpu_ms"] > 0 and c["wall_ms"] > 0 for c in [result["floor"], *result["commands"]])
+    with pytest.raises(subprocess.CalledProcessError):  # a help that fails is no time
+        speed.startup_speed(runs=1, commands=[("no-such-command",)])
+
+
 def test_errors_are_one_line_and_leave_output_untouched(runner, tmp_path):
     target = tmp_path / "out.json"
     target.write_text("keep me\n")

@@ -116,7 +116,8 @@ GENERATOR = typer.Option(
     "--generator",
     "-g",
     help="symbolic: ILP search over lifted bottom clauses (offline); llm: the "
-    "paper's prompted generator (needs --llm); hybrid: both pooled.",
+    "paper's prompted generator (needs --llm; the typing, deletion and evidence priors pick from the "
+    "symbolic pool, so they add nothing here); hybrid: both pooled, the priors included.",
 )
 HYPOTHESIS_PROMPT = typer.Option(
     HypothesisPrompt.SUBSUMPTION,
