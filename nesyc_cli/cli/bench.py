@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 from enum import StrEnum
 
 import typer
@@ -67,6 +66,8 @@ def speed(
       nesyc bench speed --only planning-scale --plan-timeout 10 -o scale.jsonl
       nesyc bench speed --only planning-scale --baseline -v  # optimal beside auto, pyperplan and FD
     """
+    import json
+
     from nesyc_cli.console import info, status
     from nesyc_cli.formats.records import check_writable, write_output
 
@@ -303,6 +304,8 @@ def goals(
       nesyc bench goals
       nesyc bench goals --env household --scenes 50 -v
     """
+    import json
+
     from nesyc_cli.bench.goal_parse import accuracy
     from nesyc_cli.bench.tasks import describe_goal_parse
     from nesyc_cli.console import info

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import json
-
 import typer
 
 from nesyc_cli.cli import options
@@ -51,6 +49,8 @@ def parse(
       nesyc parse exp.jsonl --parser facts | nesyc score rules.lp -
       nesyc parse --instruction "Put a clean mug in the coffeemachine 1." --env household
     """
+    import json
+
     from nesyc_cli.console import info
     from nesyc_cli.errors import UsageError
     from nesyc_cli.formats.records import (

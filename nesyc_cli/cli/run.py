@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import json
-
 import typer
 
 from nesyc_cli.cli import options
@@ -142,6 +140,8 @@ def run(
       nesyc run --env virtualhome --method react --llm openai/gpt-4o-2024-08-06 --json
       nesyc run --env household --generator hybrid --llm gpt-4o --json > hybrid.json
     """
+    import json
+
     from nesyc_cli.agent import agent, runner
     from nesyc_cli.console import info
     from nesyc_cli.envs import env_id_and_kwargs

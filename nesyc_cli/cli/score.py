@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 from typing import TYPE_CHECKING
 
 import typer
@@ -66,6 +65,8 @@ def score(
       nesyc score learned.lp examples.jsonl --explain
       nesyc score learned.lp examples.jsonl -o scores.txt
     """
+    import json
+
     from nesyc_cli import asp, scoring
     from nesyc_cli.console import err
     from nesyc_cli.errors import UsageError
