@@ -242,11 +242,19 @@ class TemplateSet:
 
     def action_slots(self) -> dict[tuple[str, int], list[str]]:
         """For every action the templates can say, (name, arity) -> the slot name of each argument."""
-        out: dict[tuple[str, int], list[str]] = {}
+        return {sig: [slot for slot, _ in args] for sig, args in self.action_arguments().items()}
+
+    def action_arguments(self) -> dict[tuple[str, int], list[tuple[str, str | None]]]:
+        """(name, arity) -> (slot name, None) for each slot argument, ("", constant) where the template fixes one."""
+        out: dict[tuple[str, int], list[tuple[str, str | None]]] = {}
         for template in self.actions:
-            atom = parse_atom(_lift_slots(template.action_atom))
-            slots = [str(a)[: -len("SLOT")].lower() if str(a).endswith("SLOT") else "" for a in atom.args]
-            out.setdefault(atom.signature, slots)
+            lifted = parse_atom(_lift_slots(template.action_atom)).args
+            plain = parse_atom(unbrace(template.action_atom))
+            args: list[tuple[str, str | None]] = [
+                (str(a)[: -len("SLOT")].lower(), None) if str(a).endswith("SLOT") else ("", str(c))
+                for a, c in zip(lifted, plain.args, strict=True)
+            ]
+            out.setdefault(plain.signature, args)
         return out
 
     def signatures(self) -> dict[str, dict[str, int]]:
@@ -281,6 +289,11 @@ class TemplateSet:
 def fill_slots(pattern: str, values: dict[str, str]) -> str:
     """`at({o},{r})` with values {"o": "mug_1", "r": "sink_1"} -> `at(mug_1,sink_1)`."""
     return SLOT.sub(lambda m: values[m.group(1)], pattern)
+
+
+def unbrace(pattern: str) -> str:
+    """`pick_up({object},{place})` -> `pick_up(object,place)`: each slot as the plain word it names."""
+    return SLOT.sub(lambda m: m.group(1), pattern)
 
 
 def _lift_slots(pattern: str) -> str:

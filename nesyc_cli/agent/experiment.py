@@ -28,7 +28,6 @@ what, and where:
 from __future__ import annotations
 
 import itertools
-import re
 from collections import Counter
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
@@ -56,17 +55,10 @@ class Signature:
 
     @classmethod
     def all_of(cls, templates: TemplateSet) -> list[Signature]:
-        plain: dict[tuple[str, int], Term] = {}
-        for template in templates.actions:
-            atom = parse_atom(re.sub(r"\{(\w+)\}", r"\1", template.action_atom))
-            plain.setdefault(atom.signature, atom)
-        out = []
-        for signature, slots in templates.action_slots().items():
-            args = plain[signature].args
-            fixed = tuple(str(a) if not s else None for a, s in zip(args, slots, strict=True))
-            name = signature[0]
-            out.append(cls(name, tuple(slots), fixed))
-        return out
+        return [
+            cls(name, tuple(slot for slot, _ in args), tuple(fixed for _, fixed in args))
+            for (name, _), args in templates.action_arguments().items()
+        ]
 
 
 def named_alike(a: str, b: str) -> bool:

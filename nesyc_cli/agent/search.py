@@ -25,7 +25,7 @@ from functools import cached_property
 
 from nesyc_cli.formats.records import Example
 from nesyc_cli.logic.terms import named_constants, parse_atom
-from nesyc_cli.templates import TemplateSet
+from nesyc_cli.templates import TemplateSet, unbrace
 
 ASSUMPTION_TRIES = 3  # places tried, each as one planning call, before a plain search step
 
@@ -53,10 +53,10 @@ class Senses:
         located, position = set(), set()
         for t in templates.observations:
             for pattern in t.remove:
-                name, args = _split(re.sub(r"\{(\w+)\}", r"\1", pattern))
+                name, args = _split(unbrace(pattern))
                 if len(args) == 2 and args[0] == "_" and args[1] != "_":
                     located.add(name)
-                if args == ("_",) and any(_split(re.sub(r"\{(\w+)\}", r"\1", a))[0] == name for a in t.add):
+                if args == ("_",) and any(_split(unbrace(a))[0] == name for a in t.add):
                     position.add(name)
         return cls(frozenset(located), frozenset(position))
 
