@@ -232,6 +232,24 @@ def test_with_nothing_lost_the_agent_searches_every_place_once_before_it_gives_u
     assert [r.success for r in report.episodes] == [True] * 3
 
 
+def test_after_every_place_was_searched_the_agent_looks_again_where_an_event_may_have_moved_it():
+    # crafting low, episode seed 2002: a 4x4 grid, and the only log drifts (an event out of sight)
+    # into a cell the sweep had already seen empty; after 15 sweep steps the agent used to give up
+    from nesyc_cli.agent.agent import Agent
+    from nesyc_cli.agent.runner import seed_examples
+    from nesyc_cli.envs.ground_truth import expert_rules
+
+    config = AgentConfig("clmasp", partial=True)
+    agent = Agent("crafting", expert_rules("crafting", "static", 0), seed_examples("crafting"), config)
+    env = make_env("crafting", "low", observability="partial")
+    try:
+        result = agent.run_episode(env, 2002, "crafting/low/clmasp/s2/0002")
+    finally:
+        env.close()
+    assert result.success
+    assert result.steps > 16  # it swept the 15 other cells, then found the log on a second look
+
+
 def test_what_a_closure_shows_is_revealed_and_what_the_rules_predict_is_an_effect():
     from nesyc_cli.agent.search import revealed
 

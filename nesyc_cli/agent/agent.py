@@ -69,8 +69,8 @@ class AgentConfig:
     ask: bool = False  # test a doubtful precondition when the plan without it is shorter (`_ask`)
     experiments: int = 8  # trials of actions whose effects are unknown, per episode (agent/experiment.py)
     partial: bool = False  # observations show only what is in view: plan over assumptions, search
-    # when nothing is lost but no plan is found: plans to each unsearched place, and after every place
-    # was searched (events may have moved what it needs) this many searches in all
+    # when nothing is lost but no plan is found: plans to each unsearched place, and once every place
+    # was searched (events may have moved what it needs there since) this many searches more
     search_steps: int = 6
     # who proposes rules when the agent re-learns (all but symbolic need a model)
     generator: str = Generator.SYMBOLIC
@@ -260,7 +260,7 @@ class EpisodeState:
     refinements: int = 0
     replans: int = 0
     experiments: int = 0
-    searches: int = 0
+    searches: int = 0  # made after every place was searched (bounded by search_steps)
     search: Search | None = None  # partial observability: the places searched, the things lost
     varied: set[tuple[str, str]] = field(default_factory=set)  # (failing action, fluent ended for it)
     asked: set[str] = field(default_factory=set)  # doubtful constraints tested (`Agent._ask`)
@@ -424,17 +424,15 @@ class Agent:
                 episode.experiments += pending is None or pending != episode.staging
                 self.say(STEPS, f"  no plan; experimenting with {trial.actions[-1]}")
                 result = trial
+        sweeping = bool(search and search.unsearched(episode.state, episode.statics))
         if (
             not result.found
             and search
             and not lost
-            and (
-                episode.searches < self.config.search_steps
-                or search.unsearched(episode.state, episode.statics)
-            )
+            and (sweeping or episode.searches < self.config.search_steps)
         ):
             searched = self._plan_search(episode, tabu)
-            episode.searches += searched.found
+            episode.searches += searched.found and not sweeping
             episode.search_plan = searched.found
             result = searched if searched.found else result
         if not result.found:
