@@ -132,3 +132,47 @@ def test_what_blocked_a_failure_is_a_fluent_a_precondition_of_its_kind_forbids()
     state = {"locked(coffee_table_1)", "locked(fridge_1)", "holding(newspaper_1)", "close_to(coffee_table_1)"}
     failed = ["put_back(newspaper_1,coffee_table_1)"]
     assert experiment.blockers(failed, state, rules) == ["locked(coffee_table_1)"]
+
+
+def test_a_trial_named_like_what_blocked_a_failure_on_its_object_comes_first():
+    # open(kitchen_cabinet_1) failed where it is locked: of the unknown actions, unlock on the cabinet
+    # is the experiment that may end the blocker (virtualhome low, seed 0 episode 1)
+    signatures = experiment.Signature.all_of(load_templates("virtualhome"))
+    state = {
+        "close_to(kitchen_cabinet_1)",
+        "close_to(apple_1)",
+        "locked(kitchen_cabinet_1)",
+        "closed(kitchen_cabinet_1)",
+    }
+    state |= {"plugged_in(fridge_1)", "on(apple_1,kitchen_table_1)"}
+    statics = {
+        "can_open(kitchen_cabinet_1)",
+        "can_open(fridge_1)",
+        "grabbable(apple_1)",
+        "has_plug(fridge_1)",
+    }
+    described = experiment.descriptors(state, statics)
+    focus = ["kitchen_cabinet_1", "apple_1", "fridge_1"]
+    unknown = {"unlock", "plug_in", "close"}
+    args = (signatures, unknown, {}, described, focus, [])
+    _, plain = experiment.trials(*args)
+    _, rest = experiment.trials(*args, ["locked(kitchen_cabinet_1)"])
+    assert rest[0] == "unlock(kitchen_cabinet_1)"
+    assert plain[0] != "unlock(kitchen_cabinet_1)" and sorted(plain) == sorted(rest)
+
+
+def test_an_agent_that_finds_a_locked_cabinet_unlocks_it_by_experiment():
+    # the seed set never shows unlock succeeding; the mug is in a locked cabinet, the fridge locked too
+    from nesyc_cli.envs import make_env
+
+    examples = runner.seed_examples("virtualhome")
+    config = agent.AgentConfig(partial=True)
+    rules = runner.starting_rules("virtualhome", "nesyc", examples, None, 0, config, None)
+    me = agent.Agent("virtualhome", rules, examples, config)
+    env = make_env("virtualhome", "low", observability="partial")
+    try:
+        result = me.run_episode(env, 1, "virtualhome/low/nesyc/s0/0001")
+    finally:
+        env.close()
+    assert result.success, result.note
+    assert "unlock(kitchen_cabinet_1)" in [s.action_atom for s in result.log.trajectory if s.affordance]

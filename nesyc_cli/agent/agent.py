@@ -819,7 +819,8 @@ class Agent:
         tried = episode.tried
         episode.staging = None
         program, plans, here = _without(self.rules, tabu), experiment.STAGING_PLANS, None
-        makes, rest = experiment.trials(signatures, unknown, slot_types, described, focus, missing)
+        blocking = experiment.blockers(reversed(failures), episode.state, self.rules)
+        makes, rest = experiment.trials(signatures, unknown, slot_types, described, focus, missing, blocking)
         for trial in [*makes, *self._enders(episode, failures), *rest]:
             goals = experiment.stagings(trial, signatures, unknown, self.rules, slot_types, described)
             if trial not in tried and (not goals or any(set(g) <= episode.state for g in goals)):

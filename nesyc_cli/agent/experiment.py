@@ -10,11 +10,12 @@ what, and where:
   in that slot had, `slot_types`); a slot the data never showed takes any constant. The template's own
   constants (the agent) fill only the slots they name, and the arguments are distinct. A missing goal
   atom's objects come first; then names are the cheapest prior, as they are a language model's: an
-  action named like the goal's fluent (`clean`, `is_clean`), a constant with a descriptor named like
-  the action or the slot (`islog` for `{log}`); then the focus, then rarer descriptors (a unary static
-  or fluent few constants have), then the name. Each slot keeps
-  PER_SLOT constants and each call TRIALS actions, in that fixed order: no sampling, same inputs, same
-  experiment.
+  action named like the goal's fluent (`clean`, `is_clean`), an action named like a fluent that stood
+  in a failed action's way, on that fluent's objects (`unlock` a locked cabinet that would not open),
+  a constant with a descriptor named like the action or the slot (`islog` for `{log}`); then the
+  focus, then rarer descriptors (a unary static or fluent few constants have), then the name. Each
+  slot keeps PER_SLOT constants and each call TRIALS actions, in that fixed order: no sampling, same
+  inputs, same experiment.
 - *Known actions too*: a fluent that holds and that a precondition of a failed action forbids (a
   locked table) is ended by a known action (`unlock`) that the rules may forbid here only because the
   seed set showed it on other things; such actions are tried after those that may make a goal atom.
@@ -97,9 +98,10 @@ def trials(
     described: dict[str, set[str]],
     focus: Sequence[str],
     missing: Sequence[str],
+    blocking: Sequence[str] = (),
 ) -> tuple[list[str], list[str]]:
     """The trial actions, best first (see the module docstring): those that may make a missing goal
-    atom, and the rest."""
+    atom, and the rest. `blocking`: fluents that stood in a failed action's way (`blockers`)."""
     own = {c for s in signatures for c in s.fixed if c}
     required = [named_constants([m]) for m in missing]
     needed = set().union(*required)
@@ -121,12 +123,17 @@ def trials(
             makes = [m for m, r in zip(missing, required, strict=True) if r <= set(args)]
             ordered = any(_in_order(_ordered(m), args) for m in makes)
             alike = any(named_alike(sig.name, parse_atom(m).name) for m in makes)
+            unblocks = any(
+                named_constants([b]) <= set(args) and named_alike(sig.name, parse_atom(b).name)
+                for b in blocking
+            )
             fitting = sum(
                 _alike(sig, slot, described.get(a, set())) for slot, a in zip(sig.slots, args, strict=True)
             )
             outside = sum(a not in focus and a not in own for a in args)
             atom = f"{sig.name}({','.join(args)})" if args else sig.name
-            scored.append((not (makes and ordered), not alike, -fitting, outside, len(args), order, atom))
+            key = (not (makes and ordered), not alike, not unblocks, -fitting, outside, len(args), order)
+            scored.append((*key, atom))
     ranked = sorted(scored)
     makes_first = [atom for key, *_, atom in ranked if not key]
     others = [atom for key, *_, atom in ranked if key]
