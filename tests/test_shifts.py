@@ -85,6 +85,34 @@ def test_a_shift_breaks_the_fixed_rule_plan_and_changes_the_true_rules_at_its_st
     assert checked >= 5  # enough shifts came after the first observation
 
 
+@pytest.mark.parametrize("name", TEXT_ENVS)
+def test_a_goal_change_under_shifts_in_force_gives_a_task_they_still_break(name):
+    # a new goal the shifts leave alone would undo their bite: the fixed rules would plan right again
+    env = make_env(name, "high")
+    checked = 0
+    for seed in SEEDS:
+
+        def check(before: dict, after: dict) -> None:
+            nonlocal checked
+            changes = [p for p in after["perturbations"] if p["kind"] == "goal_change"]
+            if not changes or changes[-1]["step"] != after["step"] or not _shifts(before):
+                return
+            if _shifts(after) != _shifts(before):
+                return  # a shift in the same step, after the goal change, changed the facts again
+            fixed, true = _fixed_rules_task(env), env.unwrapped.task
+            goal, facts = after["goal"], after["facts"]
+            steps = reference_planner.plan(fixed, fixed.state_of(facts), fixed.state_of(goal))
+            if steps is not None:
+                mapped = [true.actions.get(ga.atom) for ga in steps]
+                assert None in mapped or not reference_planner.valid(
+                    true, true.state_of(facts), mapped, true.state_of(goal), frozenset()
+                ), goal
+            checked += 1
+
+        _follow(env, seed, check)
+    assert checked >= 2
+
+
 def test_a_mid_episode_shift_is_reported_in_the_observation():
     env = make_env("household", "high")
     for seed in SEEDS:

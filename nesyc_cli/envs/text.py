@@ -47,6 +47,7 @@ MAX_COMMAND = 512
 PLAN_EXPANSIONS = 3000
 RELAXATIONS_KEPT = 8  # planning heuristics kept: the true and the fixed-rule tasks, and shift trials
 TASK_DRAWS = 50  # random tasks drawn before a generator is called unable to make a solvable one
+GOAL_CHANGE_DRAWS = 8  # new tasks drawn, under shifts in force, for one whose fixed-rule plan they break
 
 
 @dataclass
@@ -345,9 +346,16 @@ class TextEnv(gym.Env):
             return True
         return False
 
-    def _bites(self, true_task: Task, state: frozenset[int], fixed_state: frozenset[int]) -> bool:
-        """Whether the plan of the fixed rules from here fails under the true rules (or they find none)."""
-        fixed, goal = self.scenario.fixed_task, self.scenario.goal
+    def _bites(
+        self,
+        true_task: Task,
+        state: frozenset[int],
+        fixed_state: frozenset[int],
+        goal: list[str] | None = None,
+    ) -> bool:
+        """Whether the plan of the fixed rules from here to the goal (the scenario's, unless given) fails
+        under the true rules (or they find none)."""
+        fixed, goal = self.scenario.fixed_task, goal or self.scenario.goal
         assert fixed is not None
         steps = self._search(fixed, fixed_state, goal)
         if steps is None:
@@ -480,26 +488,33 @@ class TextEnv(gym.Env):
         return touching or events
 
     def _goal_change(self) -> list[str]:
+        """A new task at the scheduled step. Under rule shifts already in force, only a task whose
+        fixed-rule plan they break: a new goal they leave alone would undo the shift's bite."""
         scenario = self.scenario
         scene = scenario.scene
         if scenario.goal_change_step != self._steps or scene is None:
             return []
         task = scenario.task
         known = self._facts | self._static_set
-        spec = gen.sample_task(
-            self.world.config,
-            scene,
-            lambda c: self.world.types_of(scene.objects[c]),
-            self.np_random,
-            known,
-            avoid=scenario.goal,
-        )
-        if spec is None:
-            return []
         fixed = scenario.fixed_task or task
         fixed_state = fixed.state_of(self._facts)
-        kept = self._kept(fixed, fixed_state, spec, self._search(fixed, fixed_state, spec.goal) or [])
-        if self._search(task, self._state, spec.goal + kept) is None:
+        for _ in range(GOAL_CHANGE_DRAWS if scenario.shifts else 1):
+            spec = gen.sample_task(
+                self.world.config,
+                scene,
+                lambda c: self.world.types_of(scene.objects[c]),
+                self.np_random,
+                known,
+                avoid=scenario.goal,
+            )
+            if spec is None:
+                return []
+            kept = self._kept(fixed, fixed_state, spec, self._search(fixed, fixed_state, spec.goal) or [])
+            if self._search(task, self._state, spec.goal + kept) is None:
+                return []
+            if not scenario.shifts or self._bites(task, self._state, fixed_state, spec.goal + kept):
+                break
+        else:
             return []
         scenario.goal, scenario.task_type, scenario.kept = sorted(spec.goal), spec.task_type, kept
         scenario.instruction = self._instruction(spec, scene)
