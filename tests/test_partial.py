@@ -250,6 +250,41 @@ def test_after_every_place_was_searched_the_agent_looks_again_where_an_event_may
     assert result.steps > 16  # it swept the 15 other cells, then found the log on a second look
 
 
+def test_a_place_that_would_not_open_is_searched_again_once_its_own_state_changes():
+    from nesyc_cli.agent.search import Priors, Search
+
+    senses = Senses.of(load_templates("household"))
+    search = Search(senses, Priors.of(senses, []))
+    here = {"robot_at(cabinet_1)", "is_closed(cabinet_1)", "is_locked(cabinet_1)"}
+    search.uncovered.add("cabinet_1")  # it tried to open it; it is locked
+    search.searched.add(("at", "cabinet_1"))  # and gave it up for now
+    search.observe(set(), here - {"robot_at(cabinet_1)"} | {"robot_at(shelf_1)"}, here)  # walking there
+    assert "cabinet_1" in search.uncovered and ("at", "cabinet_1") in search.searched
+    search.observe(set(), here, here - {"is_locked(cabinet_1)"})  # unlocked
+    assert "cabinet_1" not in search.uncovered and ("at", "cabinet_1") not in search.searched
+
+
+def test_a_lost_thing_behind_a_lock_is_sought_by_ending_the_lock_before_a_second_sweep():
+    # household high, episode seed 1000: the soap bar is in a locked cabinet; the seed set never shows
+    # unlock succeeding. After one sweep the agent unlocks it, opens it and finds the soap bar
+    from nesyc_cli.agent.agent import Agent
+    from nesyc_cli.agent.runner import seed_examples, starting_rules
+
+    examples = seed_examples("household")
+    config = AgentConfig(partial=True)
+    rules = starting_rules("household", "nesyc", examples, None, 1, config, None)
+    me = Agent("household", rules, examples, config, 1)
+    env = make_env("household", "high", observability="partial")
+    try:
+        result = me.run_episode(env, 1000, "household/high/nesyc/s1/0000")
+    finally:
+        env.close()
+    assert result.success, result.note
+    actions = [s.action_atom for s in result.log.trajectory]
+    unlocked = actions.index("unlock(cabinet_1)")
+    assert actions[unlocked + 1] == "open(cabinet_1)" and len(actions) < 25
+
+
 def test_what_a_closure_shows_is_revealed_and_what_the_rules_predict_is_an_effect():
     from nesyc_cli.agent.search import revealed
 

@@ -404,7 +404,12 @@ class Agent:
         tabu = set(episode.tried)
         search = episode.search
         lost = search.lost(episode.goal, episode.state, episode.statics) if search else []
-        if lost:
+        # every place searched and a fluent still blocks a failed action: ending it (an experiment)
+        # comes before searching the same places again
+        blocked = bool(lost) and self.learns and not self._sweeping(episode) and self._blocked(episode)
+        if blocked:
+            result = planner.PlanResult([], 0, 0.0, planner.UNREACHABLE, "every place was searched")
+        elif lost:
             result = self._plan_assuming(episode, tabu) or self._plan_search(episode, tabu)
         else:
             result = self._plan(_without(self.rules, tabu), episode.state, episode.statics, episode.goal)
@@ -424,7 +429,10 @@ class Agent:
                 episode.experiments += pending is None or pending != episode.staging
                 self.say(STEPS, f"  no plan; experimenting with {trial.actions[-1]}")
                 result = trial
-        sweeping = bool(search and search.unsearched(episode.state, episode.statics))
+        if not result.found and blocked:
+            result = self._plan_assuming(episode, tabu) or self._plan_search(episode, tabu)
+            episode.search_plan = result.found
+        sweeping = self._sweeping(episode)
         if (
             not result.found
             and search
@@ -442,6 +450,14 @@ class Agent:
         episode.plan = list(result.actions)
         self.say(STEPS, f"  plan: {' '.join(episode.plan)}")
         return True
+
+    def _sweeping(self, episode: EpisodeState) -> bool:
+        search = episode.search
+        return bool(search and search.unsearched(episode.state, episode.statics))
+
+    def _blocked(self, episode: EpisodeState) -> bool:
+        failures = [m.action for m in episode.memory if not m.label]
+        return bool(experiment.blockers(failures, episode.state, self.rules))
 
     def _plan_assuming(self, episode: EpisodeState, tabu: set[str]) -> planner.PlanResult | None:
         """A plan under the first assumption about where the lost goal things are that admits one, cut

@@ -117,7 +117,16 @@ class Search:
 
     def observe(self, closures: Iterable[str], before: set[str], after: set[str]) -> None:
         places = self.senses.places(closures)
-        self.searched |= places
+        # a place it tried to see into whose own state changed (unlocked, say) may open now: it is
+        # neither uncovered nor searched any more, unless its inside is in view
+        changed = {
+            args[0]
+            for name, args in map(_split, before ^ after)
+            if len(args) == 1 and name not in self.senses.position
+        }
+        reopened = (changed & self.uncovered) - {place for _, place in places}
+        self.uncovered -= changed
+        self.searched = {pp for pp in self.searched if pp[1] not in reopened} | places
         for fact in before - after:
             name, args = _split(fact)
             if (name, args[-1] if args else "") in places and len(args) == 2:
