@@ -70,8 +70,8 @@ class AgentConfig:
     ask: bool = False  # test a doubtful precondition when the plan without it is shorter (`_ask`)
     experiments: int = 8  # trials of actions whose effects are unknown, per episode (agent/experiment.py)
     partial: bool = False  # observations show only what is in view: plan over assumptions, search
-    # when nothing is lost but no plan is found: plans to each unsearched place, and after every place
-    # was searched (events may have moved what it needs) this many searches in all
+    # when nothing is lost but no plan is found: plans to each unsearched place, and once every place
+    # was searched (events may have moved what it needs there since) this many searches more
     search_steps: int = 6
     # who proposes rules when the agent re-learns (all but symbolic need a model)
     generator: str = Generator.SYMBOLIC
@@ -261,7 +261,7 @@ class EpisodeState:
     refinements: int = 0
     replans: int = 0
     experiments: int = 0
-    searches: int = 0
+    searches: int = 0  # made after every place was searched (bounded by search_steps)
     search: Search | None = None  # partial observability: the places searched, the things lost
     varied: set[tuple[str, str]] = field(default_factory=set)  # (failing action, fluent ended for it)
     asked: set[str] = field(default_factory=set)  # doubtful constraints tested (`Agent._ask`)
@@ -405,7 +405,12 @@ class Agent:
         tabu = set(episode.tried)
         search = episode.search
         lost = search.lost(episode.goal, episode.state, episode.statics) if search else []
-        if lost:
+        # every place searched and a fluent still blocks a failed action: ending it (an experiment)
+        # comes before searching the same places again
+        blocked = bool(lost) and self.learns and not self._sweeping(episode) and self._blocked(episode)
+        if blocked:
+            result = planner.PlanResult([], 0, 0.0, planner.UNREACHABLE, "every place was searched")
+        elif lost:
             result = self._plan_assuming(episode, tabu) or self._plan_search(episode, tabu)
         else:
             result = self._plan(_without(self.rules, tabu), episode.state, episode.statics, episode.goal)
@@ -425,17 +430,18 @@ class Agent:
                 episode.experiments += pending is None or pending != episode.staging
                 self.say(STEPS, f"  no plan; experimenting with {trial.actions[-1]}")
                 result = trial
+        if not result.found and blocked:
+            result = self._plan_assuming(episode, tabu) or self._plan_search(episode, tabu)
+            episode.search_plan = result.found
+        sweeping = self._sweeping(episode)
         if (
             not result.found
             and search
             and not lost
-            and (
-                episode.searches < self.config.search_steps
-                or search.unsearched(episode.state, episode.statics)
-            )
+            and (sweeping or episode.searches < self.config.search_steps)
         ):
             searched = self._plan_search(episode, tabu)
-            episode.searches += searched.found
+            episode.searches += searched.found and not sweeping
             episode.search_plan = searched.found
             result = searched if searched.found else result
         if not result.found:
@@ -445,6 +451,14 @@ class Agent:
         episode.plan = list(result.actions)
         self.say(STEPS, f"  plan: {' '.join(episode.plan)}")
         return True
+
+    def _sweeping(self, episode: EpisodeState) -> bool:
+        search = episode.search
+        return bool(search and search.unsearched(episode.state, episode.statics))
+
+    def _blocked(self, episode: EpisodeState) -> bool:
+        failures = [m.action for m in episode.memory if not m.label]
+        return bool(experiment.blockers(failures, episode.state, self.rules))
 
     def _plan_assuming(self, episode: EpisodeState, tabu: set[str]) -> planner.PlanResult | None:
         """A plan under the first assumption about where the lost goal things are that admits one, cut
@@ -823,7 +837,8 @@ class Agent:
         tried = episode.tried
         episode.staging = None
         program, plans, here = _without(self.rules, tabu), experiment.STAGING_PLANS, None
-        makes, rest = experiment.trials(signatures, unknown, slot_types, described, focus, missing)
+        blocking = experiment.blockers(reversed(failures), episode.state, self.rules)
+        makes, rest = experiment.trials(signatures, unknown, slot_types, described, focus, missing, blocking)
         for trial in [*makes, *self._enders(episode, failures), *rest]:
             goals = experiment.stagings(trial, signatures, unknown, self.rules, slot_types, described)
             if trial not in tried and (not goals or any(set(g) <= episode.state for g in goals)):

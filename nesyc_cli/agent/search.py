@@ -25,7 +25,7 @@ from functools import cached_property
 
 from nesyc_cli.formats.records import Example
 from nesyc_cli.logic.terms import named_constants, parse_atom
-from nesyc_cli.templates import TemplateSet
+from nesyc_cli.templates import TemplateSet, unbrace
 
 ASSUMPTION_TRIES = 3  # places tried, each as one planning call, before a plain search step
 
@@ -53,10 +53,10 @@ class Senses:
         located, position = set(), set()
         for t in templates.observations:
             for pattern in t.remove:
-                name, args = _split(re.sub(r"\{(\w+)\}", r"\1", pattern))
+                name, args = _split(unbrace(pattern))
                 if len(args) == 2 and args[0] == "_" and args[1] != "_":
                     located.add(name)
-                if args == ("_",) and any(_split(re.sub(r"\{(\w+)\}", r"\1", a))[0] == name for a in t.add):
+                if args == ("_",) and any(_split(unbrace(a))[0] == name for a in t.add):
                     position.add(name)
         return cls(frozenset(located), frozenset(position))
 
@@ -117,7 +117,16 @@ class Search:
 
     def observe(self, closures: Iterable[str], before: set[str], after: set[str]) -> None:
         places = self.senses.places(closures)
-        self.searched |= places
+        # a place it tried to see into whose own state changed (unlocked, say) may open now: it is
+        # neither uncovered nor searched any more, unless its inside is in view
+        changed = {
+            args[0]
+            for name, args in map(_split, before ^ after)
+            if len(args) == 1 and name not in self.senses.position
+        }
+        reopened = (changed & self.uncovered) - {place for _, place in places}
+        self.uncovered -= changed
+        self.searched = {pp for pp in self.searched if pp[1] not in reopened} | places
         for fact in before - after:
             name, args = _split(fact)
             if (name, args[-1] if args else "") in places and len(args) == 2:
