@@ -25,7 +25,7 @@ import numpy as np
 from nesyc_cli import asp, scoring
 from nesyc_cli.errors import UsageError
 from nesyc_cli.formats.records import Example
-from nesyc_cli.induction import continual, evidence, priors
+from nesyc_cli.induction import continual, evidence, possibility, priors
 from nesyc_cli.induction import effects as effect_learning
 from nesyc_cli.induction.config import InductionConfig
 from nesyc_cli.induction.labels import contradicted
@@ -86,6 +86,11 @@ def induce(
         for s, idx in group_by_schema(examples).items()
     }
     objective = Objective(examples, config.alpha, config.lam, [st.members for st in states.values()])
+    tables = {
+        s: possibility.Possible(st, example_set, config.seed)
+        for s, st in states.items()
+        if possibility.stale(st, examples)
+    }
     old_rules = continual.old_preconditions(old, states, example_set, bk_rules)
     settings = SearchSettings(
         bias=config.bias,
@@ -104,7 +109,15 @@ def induce(
         seen.update(batch)
         grow(states, batch, examples, example_set, config.generator, bk_rules, proposer, guidance)
         choice = {
-            s: _select(st, config.generator, objective, mask(st.members, len(examples)), settings, old_rules)
+            s: _select(
+                st,
+                config.generator,
+                objective,
+                mask(st.members, len(examples)),
+                settings,
+                old_rules,
+                tables.get(s),
+            )
             for s, st in states.items()
         }
         if config.typing and config.bias == "general":
@@ -151,7 +164,10 @@ def induce(
         if config.evidence:
             best_choice = evidence.with_evidence(best_choice, states, example_set, effects, config.seed)
     if best_choice and old is not None:
-        best_choice = {s: _admitting(chosen, states[s], len(examples)) for s, chosen in best_choice.items()}
+        best_choice = {
+            s: _admitting(chosen, states[s], len(examples), tables.get(s))
+            for s, chosen in best_choice.items()
+        }
     learned = _precondition_rules(states, best_choice, examples, config) + effect_rules
     learned += continual.untouched_old_rules(old, states)
     learned += [LearnedRule(r, "background", "% model") for r in bk_rules if r.origin == MODEL_BACKGROUND]
@@ -175,13 +191,15 @@ def _select(
     members: np.ndarray,
     settings: SearchSettings,
     old_rules: dict,
+    table: possibility.Possible | None = None,
 ) -> list[Candidate]:
     """The constraints of one schema; for hybrid the best of the union and of each pool alone."""
     pools = [state.candidates(generator)]
     if generator == "hybrid":
         pools += [state.candidates("symbolic"), state.candidates("llm")]
     options = [
-        select(pool, objective, members, settings, start=old_rules.get(state.schema)) for pool in pools
+        select(pool, objective, members, settings, start=old_rules.get(state.schema), possible=table)
+        for pool in pools
     ]
     return max(options, key=lambda chosen: rule_set_value(chosen, objective, members))  # the union on ties
 
@@ -238,15 +256,18 @@ def _next_batch(
     return chosen
 
 
-def _admitting(chosen: list[Candidate], state: SchemaState, n: int) -> list[Candidate]:
+def _admitting(
+    chosen: list[Candidate], state: SchemaState, n: int, table: possibility.Possible | None
+) -> list[Candidate]:
     """A refinement that leaves the action no admissible example in T ∪ M is refused: its new constraints
     forbid the action outright (`O != R` where every example has O != R), which no failure can justify,
-    and the agent would never try the action again to find out."""
+    and the agent would never try the action again to find out. For an action that M saw only fail
+    after T saw it succeed, a sampled grounding it admits will do (`induction/possibility.py`)."""
     members = mask(state.members, n)
     blocked = np.zeros(n, dtype=bool)
     for candidate in chosen:
         blocked |= candidate.covers
-    if (members & ~blocked).any():
+    if (members & ~blocked).any() or (table is not None and possibility.possible(chosen, table)):
         return chosen
     return [c for c in chosen if c.old]
 

@@ -20,6 +20,7 @@ from threadpoolctl import ThreadpoolController
 
 from nesyc_cli.formats.records import Example
 from nesyc_cli.induction.pool import Candidate
+from nesyc_cli.induction.possibility import Possible
 from nesyc_cli.scoring import SOURCES
 
 EPSILON = 1e-9
@@ -51,13 +52,18 @@ class Objective:
         for group in groups if groups is not None else [range(len(examples))]:
             inside = np.zeros(len(examples), dtype=bool)
             inside[list(group)] = True
+            tried = {s for s in SOURCES if (inside & (sources == s)).any()}
             for positive, scale in ((True, -alpha), (False, 1.0 - alpha)):
                 mask = inside & (self.labels == positive)
                 totals = {s: self.weights[mask & (sources == s)].sum() for s in SOURCES}
                 present = [s for s in SOURCES if totals[s] > 0]
-                norm = sum(share[s] for s in present)
+                # working memory that tried the action and saw it only fail keeps its share of f_TPR, at
+                # its vacuous 1: T's successes are evidence of a world that may have changed since
+                vacuous = {"M"} & tried - set(present) if positive else set()
+                heard = [*present, *sorted(vacuous)]
+                norm = sum(share[s] for s in heard)
                 for s in present:
-                    weight = share[s] / norm if len(present) > 1 and norm > 0 else 1.0 / len(present)
+                    weight = share[s] / norm if len(heard) > 1 and norm > 0 else 1.0 / len(present)
                     selected = mask & (sources == s)
                     self.value[selected] = scale * weight * self.weights[selected] / totals[s]
 
@@ -82,17 +88,20 @@ def select(
     members: np.ndarray,
     settings: SearchSettings,
     start: list[Candidate] | None = None,
+    possible: Possible | None = None,
 ) -> list[Candidate]:
-    """Choose constraints for one action schema; `members` masks that schema's examples."""
+    """Choose constraints for one action schema; `members` masks that schema's examples. With `possible`
+    (an action the world may have changed, `induction/possibility.py`), no constraint is added that
+    would leave the action no admitted example or sampled grounding."""
     labels = objective.labels
     if settings.bias == "safe":
         return [u for u in units if u.body[0].size == 1 and not (u.covers & members & labels).any()]
     # the matrix products are small: BLAS threads would spend more CPU waiting than they save
     with _blas().limit(limits=1, user_api="blas"):
-        return _select(units, objective, members, settings, start or [])
+        return _select(units, objective, members, settings, start or [], possible)
 
 
-def _select(units, objective, members, settings, start) -> list[Candidate]:
+def _select(units, objective, members, settings, start, possible) -> list[Candidate]:
     labels = objective.labels
     columns = np.flatnonzero(members)
     rows = _rows(units, columns)
@@ -109,6 +118,9 @@ def _select(units, objective, members, settings, start) -> list[Candidate]:
     kinds = [_kind(c) for c in pool]
     settings = replace(settings, tests={k: kinds.count(k) for k in set(kinds)})
     matrix = _Matrix(pool, rows, kinds, objective, columns)
+    if possible is not None:
+        matrix.possible = possible.rows(pool)
+        matrix.possible_start = possible.rows(start).any(axis=0)
     everything = np.arange(len(pool))
     chosen = _greedy(matrix, everything, settings, list(start))
     return _improve(chosen, matrix, everything, settings, list(start))
@@ -149,6 +161,19 @@ class _Matrix:
         self.failures = (rows & ~self.labels).sum(axis=1)
         self.dense = rows.astype(float)  # for matrix products; counts of 0/1 entries are exact in floats
         self._tails: dict[int, tuple] = {}
+        self.possible: np.ndarray | None = None  # candidates × (examples, sampled groundings) blocked
+        self.possible_start: np.ndarray | None = None  # those the rules the search starts from block
+
+    def leaves_possible(self, chosen: Sequence[Candidate], active: np.ndarray) -> np.ndarray:
+        """Per active candidate, whether adding it to `chosen` leaves something admitted."""
+        if self.possible is None or self.possible_start is None:
+            return np.ones(len(active), dtype=bool)
+        index = {id(c): i for i, c in enumerate(self.pool)}
+        blocked = self.possible_start.copy()
+        for rule in chosen:
+            if id(rule) in index:
+                blocked |= self.possible[index[id(rule)]]
+        return ~(self.possible[active] | blocked).all(axis=1)
 
     def scores(self, blocked: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Per candidate, of the examples it would newly block: how many, how many failures, their gain."""
@@ -299,6 +324,7 @@ def _greedy(matrix: _Matrix, active: np.ndarray, settings: SearchSettings, chose
     while True:
         fired, hits, gains = (score[active] for score in matrix.scores(blocked))
         eligible = (hits >= needed) & (hits >= settings.min_purity * fired) & (gains > EPSILON - TOLERANCE)
+        eligible &= matrix.leaves_possible(chosen, active)
         best = _best(matrix, active, np.flatnonzero(eligible), gains, blocked, settings)
         if best is None:
             break
