@@ -89,7 +89,7 @@ def induce(
     tables = {
         s: possibility.Possible(st, example_set, config.seed)
         for s, st in states.items()
-        if possibility.stale(st, examples)
+        if possibility.fresh(st, examples)
     }
     old_rules = continual.old_preconditions(old, states, example_set, bk_rules)
     settings = SearchSettings(
@@ -267,7 +267,9 @@ def _admitting(
     blocked = np.zeros(n, dtype=bool)
     for candidate in chosen:
         blocked |= candidate.covers
-    if (members & ~blocked).any() or (table is not None and possibility.possible(chosen, table)):
+    if (members & ~blocked).any() or (
+        table is not None and table.stale and possibility.possible(chosen, table)
+    ):
         return chosen
     return [c for c in chosen if c.old]
 

@@ -1,16 +1,26 @@
-"""Whether the rules of an action leave it possible somewhere, for actions the world may have changed.
+"""What a refinement must leave possible, when working memory M's fresh failures are its only evidence.
 
-An action that working memory M saw only fail, though the seed set T saw it succeed, may be one a shift
-gave a new precondition. T's successes are then evidence of the old world (`search.Objective` keeps
-M's share of f_TPR for it, at its vacuous 1), and every literal that held in all of them and in all of
-the fresh failures explains the failures equally well: `handsfree(A)`, but also `A != M2`, which
-forbids the action outright, or the negation of a precondition it already has. They differ in what
-they leave possible. A new precondition that a shift added is one some state of the world satisfies,
-so a constraint is refused when, with the rules chosen so far, it would block every example of the
-action and every sampled grounding: the objects of each of the action's examples in each observed
-situation (state and statics). The same test replaces, for such actions, the refusal of a refinement
-that admits no example of T ∪ M (`loop._admitting`), since a shift may well have made every one of
-those examples fail.
+A constraint that explains fresh failures is one of many that do, and the few failures cannot say
+which. Two tests, on the action's examples and on sampled groundings (an example's objects in another
+observed situation, or with one object swapped for another seen in that position), keep the ones a
+changed world can have made true:
+
+- **A way out for the failed objects.** A constraint supported by fresh failures alone (it blocks no
+  failure of the seed set T) must not forbid a failed action's objects outright along an argument it
+  does not name. After one failure of `grasp(disc_1,standard)`, `:- grasp(O,G), smaller(O,Y1), not
+  tile(Y1).` forbids every grip on discs, though only one was tried: some grounding that keeps the
+  objects of the arguments it names (`disc_1`) and varies the others or the state must stay admitted.
+  A constraint that names every argument generalises over none of them and is not tested.
+- **The action stays possible.** An action that M saw only fail, though T saw it succeed, may be one a
+  shift gave a new precondition. T's successes are then evidence of the old world (`search.Objective`
+  keeps M's share of f_TPR for it, at its vacuous 1), and every literal that held in all of them and in
+  all of the fresh failures explains the failures equally well: `handsfree(A)`, but also `A != M2`, or
+  the negation of a precondition the action already has. A new precondition that a shift added is one
+  some state satisfies, so no constraint may leave the action no admitted example or sampled grounding.
+  The same test replaces, for such actions, the refusal of a refinement that admits no example of
+  T ∪ M (`loop._admitting`), since a shift may have made every one of those examples fail.
+
+Offline (no M) neither test applies, so `nesyc induce` is unchanged.
 """
 
 from __future__ import annotations
@@ -27,7 +37,7 @@ from nesyc_cli.induction.lifting import Unit
 from nesyc_cli.induction.pool import Candidate, SchemaState
 from nesyc_cli.logic.terms import parse_atom
 
-SAMPLES = 600  # sampled groundings at most, beyond those of working memory in its own situations
+SAMPLES = 600  # sampled groundings over all observed situations, beyond those around M's own tries
 
 
 def stale(state: SchemaState, examples: Sequence[Example]) -> bool:
@@ -36,25 +46,39 @@ def stale(state: SchemaState, examples: Sequence[Example]) -> bool:
     return ("T", True) in seen and ("M", False) in seen and ("M", True) not in seen
 
 
+def fresh(state: SchemaState, examples: Sequence[Example]) -> bool:
+    """M saw the action fail."""
+    return any(examples[i].source == "M" and not examples[i].label for i in state.members)
+
+
 class Possible:
     """The action's examples and sampled groundings, and which of them each candidate blocks."""
 
     def __init__(self, state: SchemaState, example_set: scoring.ExampleSet, seed: int):
         examples = example_set.examples
         self.state, self.example_set = state, example_set
+        self.stale = stale(state, examples)
         self.members = np.zeros(len(examples), dtype=bool)
         self.members[state.members] = True
         (of, count), first = observed_situations(examples)
-        tuples = sorted({_objects(examples[i].action) for i in state.members})
-        # the current world first: the objects M tried the action with, in every situation M saw
+        mine = [i for i in state.members if examples[i].source == "M"]
+        columns = [
+            sorted(c) for c in zip(*(_objects(examples[i].action) for i in state.members), strict=True)
+        ]
+        around: list[tuple[tuple[str, ...], int]] = []
+        for i in mine:  # M's tries with one object swapped, in their own situation
+            args = _objects(examples[i].action)
+            around += [(args[:p] + (c,) + args[p + 1 :], of[i]) for p, col in enumerate(columns) for c in col]
         now = sorted({of[i] for i, e in enumerate(examples) if e.source == "M"})
-        tried = sorted({_objects(examples[i].action) for i in state.members if examples[i].source == "M"})
-        rng = random.Random(seed)
+        around += [(_objects(examples[i].action), where) for i in mine for where in now]
+        tuples = sorted({_objects(examples[i].action) for i in state.members})
         total = len(tuples) * count
-        drawn = range(total) if total <= SAMPLES else sorted(rng.sample(range(total), SAMPLES))
-        pairs = [(args, where) for args in tried for where in now]
-        pairs = list(dict.fromkeys(pairs + [(tuples[p // count], p % count) for p in drawn]))
+        drawn = (
+            range(total) if total <= SAMPLES else sorted(random.Random(seed).sample(range(total), SAMPLES))
+        )
+        pairs = list(dict.fromkeys(around + [(tuples[p // count], p % count) for p in drawn]))
         name = state.schema.name
+        self.args = [args for args, _ in pairs]
         self.variants = [
             (first[where], f"{name}({','.join(args)})" if args else name) for args, where in pairs
         ]
@@ -67,12 +91,31 @@ class Possible:
             for unit in c.body:
                 units.setdefault(unit, Candidate((unit,), np.zeros(0, dtype=bool)))
         self._evaluate([c for u, c in units.items() if u not in self._sampled])
-        out = np.ones((len(candidates), int(self.members.sum()) + len(self.variants)), dtype=bool)
+        size = int(self.members.sum())
+        out = np.ones((len(candidates), size + len(self.variants)), dtype=bool)
         for k, c in enumerate(candidates):
-            out[k, : int(self.members.sum())] = c.covers[self.members]
+            out[k, :size] = c.covers[self.members]
             for unit in c.body:
-                out[k, int(self.members.sum()) :] &= self._sampled[unit]
+                out[k, size:] &= self._sampled[unit]
         return out
+
+    def admits(self, candidate: Candidate, chosen: Sequence[Candidate], failed: Sequence[int]) -> bool:
+        """Whether adding `candidate` to `chosen` passes both tests; `failed` are the fresh failures it
+        newly blocks, by example index, when it blocks no failure of T."""
+        rows = self.rows([candidate, *chosen])
+        blocked = rows.any(axis=0)
+        if self.stale and blocked.all():
+            return False
+        named = _named(candidate, self.state.variables)
+        if not failed or len(named) == len(self.state.variables):
+            return True
+        sampled = blocked[int(self.members.sum()) :]
+        for i in failed:
+            args = _objects(self.example_set.examples[i].action)
+            keep = [all(a[p] == args[p] for p in named) for a in self.args]
+            if any(keep) and sampled[keep].all():
+                return False
+        return True
 
     def _evaluate(self, candidates: list[Candidate]) -> None:
         if not candidates:
@@ -88,6 +131,19 @@ class Possible:
 def possible(chosen: Sequence[Candidate], table: Possible) -> bool:
     """Whether the constraints together leave some example or sampled grounding of the action admitted."""
     return not chosen or not table.rows(chosen).any(axis=0).all()
+
+
+def _named(candidate: Candidate, variables: Sequence[str]) -> list[int]:
+    """The argument positions the constraint says something about; a comparison with an object the
+    action does not name (`Y1 != G`) says nothing about G's kind."""
+    names = {
+        v
+        for unit in candidate.body
+        for literal in unit.literals
+        if not literal.is_comparison or literal.variables <= set(variables)
+        for v in literal.variables
+    }
+    return [p for p, v in enumerate(variables) if v in names]
 
 
 def _objects(action: str) -> tuple[str, ...]:

@@ -118,9 +118,7 @@ def _select(units, objective, members, settings, start, possible) -> list[Candid
     kinds = [_kind(c) for c in pool]
     settings = replace(settings, tests={k: kinds.count(k) for k in set(kinds)})
     matrix = _Matrix(pool, rows, kinds, objective, columns)
-    if possible is not None:
-        matrix.possible = possible.rows(pool)
-        matrix.possible_start = possible.rows(start).any(axis=0)
+    matrix.table = possible
     everything = np.arange(len(pool))
     chosen = _greedy(matrix, everything, settings, list(start))
     return _improve(chosen, matrix, everything, settings, list(start))
@@ -161,19 +159,18 @@ class _Matrix:
         self.failures = (rows & ~self.labels).sum(axis=1)
         self.dense = rows.astype(float)  # for matrix products; counts of 0/1 entries are exact in floats
         self._tails: dict[int, tuple] = {}
-        self.possible: np.ndarray | None = None  # candidates × (examples, sampled groundings) blocked
-        self.possible_start: np.ndarray | None = None  # those the rules the search starts from block
+        self.table: Possible | None = None
 
-    def leaves_possible(self, chosen: Sequence[Candidate], active: np.ndarray) -> np.ndarray:
-        """Per active candidate, whether adding it to `chosen` leaves something admitted."""
-        if self.possible is None or self.possible_start is None:
-            return np.ones(len(active), dtype=bool)
-        index = {id(c): i for i, c in enumerate(self.pool)}
-        blocked = self.possible_start.copy()
-        for rule in chosen:
-            if id(rule) in index:
-                blocked |= self.possible[index[id(rule)]]
-        return ~(self.possible[active] | blocked).all(axis=1)
+    def admits(self, index: int, chosen: Sequence[Candidate], new: np.ndarray) -> bool:
+        """Whether the candidate leaves what `induction/possibility.py` asks possible."""
+        if self.table is None:
+            return True
+        fresh = new & self.memory_failures
+        if not fresh.any():
+            return not self.table.stale or self.table.admits(self.pool[index], chosen, [])
+        old_failures = new & ~self.labels & ~self.memory_failures
+        failed = [] if old_failures.any() else [int(c) for c in self.columns[fresh]]
+        return self.table.admits(self.pool[index], chosen, failed)
 
     def scores(self, blocked: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Per candidate, of the examples it would newly block: how many, how many failures, their gain."""
@@ -324,8 +321,7 @@ def _greedy(matrix: _Matrix, active: np.ndarray, settings: SearchSettings, chose
     while True:
         fired, hits, gains = (score[active] for score in matrix.scores(blocked))
         eligible = (hits >= needed) & (hits >= settings.min_purity * fired) & (gains > EPSILON - TOLERANCE)
-        eligible &= matrix.leaves_possible(chosen, active)
-        best = _best(matrix, active, np.flatnonzero(eligible), gains, blocked, settings)
+        best = _best(matrix, active, np.flatnonzero(eligible), gains, blocked, settings, chosen)
         if best is None:
             break
         chosen.append(matrix.pool[best])
@@ -340,6 +336,7 @@ def _best(
     gains: np.ndarray,
     blocked: np.ndarray,
     settings: SearchSettings,
+    chosen: Sequence[Candidate] = (),
 ) -> int | None:
     """The candidate with the highest (gain, tie-breaks) that passes the tests, earlier in the pool on a
     full tie. Candidates are tried by falling approximate gain, so only those that tie for the best
@@ -347,7 +344,11 @@ def _best(
     unexplained = ~blocked
     failures, total = int((unexplained & ~matrix.labels).sum()), int(unexplained.sum())
     best, best_key = None, None
-    for position in eligible[np.argsort(-gains[eligible], kind="stable")]:
+    ranked = eligible[np.argsort(-gains[eligible], kind="stable")]
+    if matrix.table is not None and len(ranked):  # the tied best in one solve
+        tied = ranked[gains[ranked] >= gains[ranked[0]] - TOLERANCE]
+        matrix.table.rows([matrix.pool[int(active[p])] for p in tied])
+    for position in ranked:
         if best_key is not None and gains[position] < best_key[0] - TOLERANCE:
             break
         index = int(active[position])
@@ -357,6 +358,8 @@ def _best(
             continue
         candidate = matrix.pool[index]
         if candidate.parts and not _needs_both(candidate, matrix, unexplained, settings):
+            continue
+        if not matrix.admits(index, chosen, new):
             continue
         key = (round(gain, 12), *matrix.tail(index), -int(position))
         if best_key is None or key > best_key:
