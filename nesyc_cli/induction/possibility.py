@@ -25,6 +25,7 @@ Offline (no M) neither test applies, so `nesyc induce` is unchanged.
 
 from __future__ import annotations
 
+import itertools
 import random
 from collections.abc import Sequence
 
@@ -35,9 +36,11 @@ from nesyc_cli.formats.records import Example
 from nesyc_cli.induction.evidence import observed_situations
 from nesyc_cli.induction.lifting import Unit
 from nesyc_cli.induction.pool import Candidate, SchemaState
-from nesyc_cli.logic.terms import parse_atom
+from nesyc_cli.logic.terms import named_constants, parse_atom
 
 SAMPLES = 600  # sampled groundings over all observed situations, beyond those around M's own tries
+PER_SITUATION = 200  # groundings of a stale action tried in one situation at most
+GROUNDINGS = 6000  # and in all
 
 
 def stale(state: SchemaState, examples: Sequence[Example]) -> bool:
@@ -71,12 +74,14 @@ class Possible:
             around += [(args[:p] + (c,) + args[p + 1 :], of[i]) for p, col in enumerate(columns) for c in col]
         now = sorted({of[i] for i, e in enumerate(examples) if e.source == "M"})
         around += [(_objects(examples[i].action), where) for i in mine for where in now]
-        tuples = sorted({_objects(examples[i].action) for i in state.members})
-        total = len(tuples) * count
-        drawn = (
-            range(total) if total <= SAMPLES else sorted(random.Random(seed).sample(range(total), SAMPLES))
-        )
-        pairs = list(dict.fromkeys(around + [(tuples[p // count], p % count) for p in drawn]))
+        if self.stale:
+            pairs = list(dict.fromkeys(around + _every_grounding(examples, first, columns)))
+        else:
+            tuples = sorted({_objects(examples[i].action) for i in state.members})
+            total = len(tuples) * count
+            rng = random.Random(seed)
+            drawn = range(total) if total <= SAMPLES else sorted(rng.sample(range(total), SAMPLES))
+            pairs = list(dict.fromkeys(around + [(tuples[p // count], p % count) for p in drawn]))
         name = state.schema.name
         self.args = [args for args, _ in pairs]
         self.variants = [
@@ -144,6 +149,22 @@ def _named(candidate: Candidate, variables: Sequence[str]) -> list[int]:
         for v in literal.variables
     }
     return [p for p, v in enumerate(variables) if v in names]
+
+
+def _every_grounding(
+    examples: Sequence[Example], first: list[int], columns: list[list[str]]
+) -> list[tuple[tuple[str, ...], int]]:
+    """Every grounding of the action over the constants seen in its positions that a situation names,
+    in every situation, up to GROUNDINGS: whether some state the agent has seen admits the action at all
+    is a question about all of them (the one state where a tool was held is enough)."""
+    out: list[tuple[tuple[str, ...], int]] = []
+    for where, i in enumerate(first):
+        named = named_constants([*examples[i].state, *examples[i].statics])
+        options = [[c for c in column if c in named] for column in columns]
+        out += [(args, where) for args in itertools.islice(itertools.product(*options), PER_SITUATION)]
+        if len(out) >= GROUNDINGS:
+            break
+    return out
 
 
 def _objects(action: str) -> tuple[str, ...]:
