@@ -35,6 +35,7 @@ from nesyc_cli.formats.records import Example
 from nesyc_cli.induction.effects import EffectCandidate, EffectStats
 from nesyc_cli.induction.lifting import Schema, Unit
 from nesyc_cli.induction.pool import Candidate, SchemaState, mask
+from nesyc_cli.logic.rules import Literal
 from nesyc_cli.logic.terms import Term, parse_atom, substitute
 
 MISLABELLED = 0.001  # ε: the share of successes left mislabelled after label repair (labels.py)
@@ -173,6 +174,14 @@ def candidates(state: SchemaState, chosen: list[Candidate], adds: set[Term]) -> 
     )
 
 
+def _complement(unit: Unit) -> Unit:
+    """The unit of the literal negated: never kept beside a constraint of it, since with both no state
+    would admit the action (a shift's new `:- holds(handsfree(A),T)` and the old successes'
+    `not holds(handsfree(A),T)`)."""
+    (literal,) = unit.literals
+    return Unit.of([Literal(literal.atom, not literal.negated)])
+
+
 def _evidence(unit: Unit, state: SchemaState, positives: np.ndarray, examples: Sequence[Example], varying):
     """(k, m, fixed, positions): the independent witnesses among the successes, those in which the literal
     held, whether its facts were fixed (the same in every observed state), and the argument positions it
@@ -297,6 +306,8 @@ def with_evidence(
             sampled[s][unit] = sampled[s][guard.base] & guard.holds
             counts[s][unit] = guard.count
         weighed = {u: b for u, b in sampled[s].items() if u in guards[s] or _weighed(counts[s][u])}
+        bodies = {c.body for c in choice.get(s, [])}
+        weighed = {u: b for u, b in weighed.items() if len(u.literals) > 1 or (_complement(u),) not in bodies}
         chosen = list(choice.get(s, []))
         out[s] = _add(chosen, states[s], weighed, admits, counts[s], kinds, deleted, guards[s])
     return out

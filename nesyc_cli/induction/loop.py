@@ -163,6 +163,10 @@ def induce(
             }
         if config.evidence:
             best_choice = evidence.with_evidence(best_choice, states, example_set, effects, config.seed)
+            best_choice = {
+                s: possibility.with_way_out(chosen, tables[s]) if s in tables else chosen
+                for s, chosen in best_choice.items()
+            }
     if best_choice and old is not None:
         best_choice = {
             s: _admitting(chosen, states[s], len(examples), tables.get(s))

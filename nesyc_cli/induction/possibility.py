@@ -84,6 +84,9 @@ class Possible:
             pairs = list(dict.fromkeys(around + [(tuples[p // count], p % count) for p in drawn]))
         name = state.schema.name
         self.args = [args for args, _ in pairs]
+        failed = {(_objects(examples[i].action), of[i]) for i in mine if not examples[i].label}
+        # a grounding M tried and saw fail is no way out
+        self.untried = np.array([pair not in failed for pair in pairs], dtype=bool)
         self.variants = [
             (first[where], f"{name}({','.join(args)})" if args else name) for args, where in pairs
         ]
@@ -106,7 +109,9 @@ class Possible:
 
     def admits(self, candidate: Candidate, chosen: Sequence[Candidate], failed: Sequence[int]) -> bool:
         """Whether adding `candidate` to `chosen` passes both tests; `failed` are the fresh failures it
-        newly blocks, by example index, when it blocks no failure of T."""
+        newly blocks, by example index, when it blocks no failure of T. A way out is a grounding that
+        keeps a failure's objects where the candidate names them, that the rules so far admit and M has
+        not seen fail: the candidate is refused if it blocks every one there is."""
         rows = self.rows([candidate, *chosen])
         blocked = rows.any(axis=0)
         if self.stale and blocked.all():
@@ -114,11 +119,13 @@ class Possible:
         named = _named(candidate, self.state.variables)
         if not failed or len(named) == len(self.state.variables):
             return True
-        sampled = blocked[int(self.members.sum()) :]
+        size = int(self.members.sum())
+        before = rows[1:].any(axis=0)[size:] if chosen else np.zeros(len(self.variants), dtype=bool)
+        ways = self.untried & ~before  # groundings the rules so far admit and M has not seen fail
         for i in failed:
             args = _objects(self.example_set.examples[i].action)
-            keep = [all(a[p] == args[p] for p in named) for a in self.args]
-            if any(keep) and sampled[keep].all():
+            keep = ways & [all(a[p] == args[p] for p in named) for a in self.args]
+            if keep.any() and rows[0, size:][keep].all():
                 return False
         return True
 
@@ -131,6 +138,27 @@ class Possible:
             sampled = np.zeros(len(self.variants), dtype=bool)
             sampled[sorted(blocked.get(index, ()))] = True
             self._sampled[c.body[0]] = sampled
+
+
+def with_way_out(chosen: list[Candidate], table: Possible) -> list[Candidate]:
+    """The constraints the evidence stage added (`evidence.py`) held to the way-out test too: the literal
+    that every success satisfied (`not disc(O)` where T never grasped a disc) blocks a fresh failure as
+    the search's constraints do."""
+    examples = table.example_set.examples
+    fresh = np.array([e.source == "M" and not e.label for e in examples], dtype=bool) & table.members
+    old_failures = np.array([e.source != "M" and not e.label for e in examples], dtype=bool) & table.members
+    kept = [c for c in chosen if not c.evidence]
+    for candidate in chosen:
+        if not candidate.evidence:
+            continue
+        blocked = np.zeros(len(examples), dtype=bool)
+        for other in kept:
+            blocked |= other.covers
+        new = candidate.covers & ~blocked
+        failed = [] if (new & old_failures).any() else [int(i) for i in np.flatnonzero(new & fresh)]
+        if not failed or table.admits(candidate, kept, failed):
+            kept.append(candidate)
+    return [c for c in chosen if any(c is k for k in kept)]
 
 
 def possible(chosen: Sequence[Candidate], table: Possible) -> bool:

@@ -48,6 +48,13 @@ class Objective:
         sources = np.array([e.source for e in examples])
         self.memory = sources == "M"
         self.value = np.zeros(len(examples))
+        # T's successes of an action M saw only fail are evidence of a world that may have changed. For a
+        # constraint that explains every fresh failure of the action (the precondition a shift added),
+        # working memory keeps its share of f_TPR at its vacuous 1, and those successes do not count
+        # against its purity (a guard against mislabelling); other constraints are valued as before,
+        # with the shares renormalised over the sources that have examples of each label
+        self.outdated = np.zeros(len(examples), dtype=bool)
+        self.renormalised = np.zeros(len(examples))
         share = {"T": lam, "M": 1.0 - lam}
         for group in groups if groups is not None else [range(len(examples))]:
             inside = np.zeros(len(examples), dtype=bool)
@@ -57,15 +64,15 @@ class Objective:
                 mask = inside & (self.labels == positive)
                 totals = {s: self.weights[mask & (sources == s)].sum() for s in SOURCES}
                 present = [s for s in SOURCES if totals[s] > 0]
-                # working memory that tried the action and saw it only fail keeps its share of f_TPR, at
-                # its vacuous 1: T's successes are evidence of a world that may have changed since
-                vacuous = {"M"} & tried - set(present) if positive else set()
-                heard = [*present, *sorted(vacuous)]
-                norm = sum(share[s] for s in heard)
+                vacuous = sorted({"M"} & tried - set(present)) if positive else []
+                if vacuous:
+                    self.outdated |= mask & (sources == "T")
                 for s in present:
-                    weight = share[s] / norm if len(heard) > 1 and norm > 0 else 1.0 / len(present)
                     selected = mask & (sources == s)
-                    self.value[selected] = scale * weight * self.weights[selected] / totals[s]
+                    for value, heard in ((self.value, present + vacuous), (self.renormalised, present)):
+                        norm = sum(share[h] for h in heard)
+                        weight = share[s] / norm if len(heard) > 1 and norm > 0 else 1.0 / len(present)
+                        value[selected] = scale * weight * self.weights[selected] / totals[s]
 
     def gain(self, newly_blocked: np.ndarray) -> float:
         return float(self.value[newly_blocked].sum())
@@ -153,7 +160,9 @@ class _Matrix:
         self.pool, self.rows, self.kinds = pool, rows, kinds
         self.labels = objective.labels[columns]
         self.value = objective.value[columns]
+        self.renormalised = objective.renormalised[columns]
         self.memory_failures = (objective.memory & ~objective.labels)[columns]
+        self.current = ~objective.outdated[columns]
         self.columns = columns
         self.conjunction = np.array([len(c.body) - 1 for c in pool], dtype=int)
         self.failures = (rows & ~self.labels).sum(axis=1)
@@ -173,11 +182,26 @@ class _Matrix:
         return self.table.admits(self.pool[index], chosen, failed)
 
     def scores(self, blocked: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Per candidate, of the examples it would newly block: how many, how many failures, their gain."""
+        """Per candidate, of the examples it would newly block: how many, how many failures, their gain;
+        a candidate that explains every fresh failure left counts and values T's outdated successes as
+        `Objective` says."""
         open_ = ~blocked
-        weights = np.stack([open_, open_ & ~self.labels, np.where(open_, self.value, 0.0)], axis=1)
-        fired, hits, gains = (self.dense @ weights).T
-        return fired, hits, gains
+        fresh = open_ & self.memory_failures
+        columns = [open_ & self.current, open_, open_ & ~self.labels]
+        columns += [np.where(open_, self.value, 0.0), np.where(open_, self.renormalised, 0.0), fresh]
+        current, fired, hits, gains, renormalised, explained = (self.dense @ np.stack(columns, axis=1)).T
+        shift = self._shift(explained, int(fresh.sum()))
+        return np.where(shift, current, fired), hits, np.where(shift, gains, renormalised)
+
+    @staticmethod
+    def _shift(explained, fresh: int):
+        return (explained >= fresh) & (fresh > 0)
+
+    def candidate_gain(self, new: np.ndarray, unexplained: np.ndarray) -> float:
+        fresh = int((unexplained & self.memory_failures).sum())
+        if self._shift(int((new & self.memory_failures).sum()), fresh):
+            return self.gain(new)
+        return float(self.renormalised[new].sum())
 
     def row(self, candidate: Candidate) -> np.ndarray:
         return candidate.covers[self.columns]
@@ -353,7 +377,7 @@ def _best(
             break
         index = int(active[position])
         new = matrix.rows[index] & unexplained
-        gain = matrix.gain(new)
+        gain = matrix.candidate_gain(new, unexplained)
         if gain <= EPSILON or not _significant(matrix.kinds[index], new, matrix, failures, total, settings):
             continue
         candidate = matrix.pool[index]

@@ -1,0 +1,138 @@
+"""Refinement when working memory M's fresh failures are thin evidence (issues 12, 14, 16;
+`induction/possibility.py`): the seed set T's successes weigh as old evidence once M saw the action only
+fail, no constraint leaves the action impossible everywhere, and one failure does not ban an object
+along an argument it never varied."""
+
+from nesyc_cli import asp, scoring
+from nesyc_cli.formats.records import Example
+from nesyc_cli.induction import InductionConfig, induce, render
+from nesyc_cli.induction.search import Objective
+
+CRAFT_STATICS = ["agent(steve)", "log(log_1)", "log(log_2)", "product(p_1)", "product(p_2)", "stick(stick_1)"]
+
+
+def _example(i, action, label, state, statics, source="T") -> Example:
+    return Example(
+        f"ep{i}#{source}", label, action, sorted(state), sorted(statics), sorted(state), source=source
+    )
+
+
+def _refine(seed_set: list[Example], memory: list[Example], old: asp.Program | None = None) -> asp.Program:
+    old = old or asp.load_rules(render(induce(seed_set, InductionConfig())))
+    return asp.load_rules(render(induce(seed_set + memory, InductionConfig(lam=0.3), old=old)))
+
+
+def _constraints(rules: asp.Program, action: str) -> set[str]:
+    return {r.text for r in rules.of_kind(asp.PRECONDITION) if r.action == action}
+
+
+def _admitted(rules: asp.Program, example: Example) -> bool:
+    return scoring.evaluate(rules, scoring.ExampleSet([example]))[0].admitted
+
+
+def test_working_memory_that_saw_an_action_only_fail_keeps_its_share_of_the_true_positive_rate():
+    """f_TPR's M term over no M success is vacuously 1, not dropped: blocking all three of T's successes
+    costs α·λ, not α, so fresh failures can outweigh successes of a world that may have changed."""
+    seed_set = [_example(i, "a(x)", 1, [], []) for i in range(3)]
+    memory = [_example(i, "a(x)", 0, [], [], source="M") for i in range(2)]
+    value = Objective(seed_set + memory, alpha=0.5, lam=0.3).value
+    assert list(value[:3]) == [-0.5 * 0.3 / 3] * 3
+    assert list(Objective(seed_set, alpha=0.5, lam=0.3).value) == [-0.5 / 3] * 3
+
+
+CRAFT_RULES = """
+:- action(craft(A,P,L),T), not agent(A).
+:- action(craft(A,P,L),T), not holds(inventory(L),T).
+:- action(craft(A,P,L),T), not holds(new(P),T).
+:- action(craft(A,P,L),T), not log(L).
+:- action(craft(A,P,L),T), not product(P).
+"""
+
+
+def _crafting() -> tuple[list[Example], list[Example]]:
+    """craft(A,P,L) turns log L into product P: T saw it succeed with hands free, and once saw a stick
+    held with a log at hand. Then the world changed: crafting needs something held, and M saw three
+    failures with hands free. Every literal of those failures also held in T's successes."""
+    seed_set, i = [], 0
+    for product in ("p_1", "p_2"):
+        for log in ("log_1", "log_2"):
+            ready = {"handsfree(steve)", f"inventory({log})", f"new({product})"}
+            seed_set.append(_example(i, f"craft(steve,{product},{log})", 1, ready, CRAFT_STATICS))
+            seed_set.append(
+                _example(
+                    i + 1, f"craft(steve,{product},{log})", 0, ready - {f"inventory({log})"}, CRAFT_STATICS
+                )
+            )
+            seed_set.append(
+                _example(
+                    i + 2, f"craft(steve,{product},{log})", 0, ready - {f"new({product})"}, CRAFT_STATICS
+                )
+            )
+            i += 3
+    # hands were free in nearly every state T saw: no evidence that crafting needs them free
+    for j, extra in enumerate(["log_1", "log_2", "p_1", "p_2", "stick_1", "steve"]):
+        state = {"handsfree(steve)", "inventory(log_1)", "inventory(log_2)", "new(p_1)", "new(p_2)"}
+        seed_set.append(_example(i + j, f"look({extra})", 1, state, CRAFT_STATICS))
+    held = {"equipped(stick_1,steve)", "inventory(log_1)", "new(p_1)"}
+    seed_set.append(_example(i + 9, "recall(steve,stick_1)", 1, held, CRAFT_STATICS))
+    failed = {"handsfree(steve)", "inventory(log_1)", "new(p_1)"}
+    memory = [_example(j, "craft(steve,p_1,log_1)", 0, failed, CRAFT_STATICS, source="M") for j in range(3)]
+    return seed_set, memory
+
+
+def test_fresh_failures_of_an_action_t_saw_succeed_teach_the_precondition_a_shift_added():
+    seed_set, memory = _crafting()
+    rules = _refine(seed_set, memory, asp.load_rules(CRAFT_RULES))
+    craft = _constraints(rules, "craft")
+    assert any("holds(handsfree(" in text and "not holds(handsfree(" not in text for text in craft), craft
+    # nothing that forbids crafting in every state: a comparison of its arguments, or a precondition negated
+    assert not any(
+        "!=" in text or "holds(new(P),T)." in text.replace("not holds(new(P),T).", "") for text in craft
+    )
+    ready = _example(
+        99,
+        "craft(steve,p_1,log_1)",
+        1,
+        {"equipped(stick_1,steve)", "inventory(log_1)", "new(p_1)"},
+        CRAFT_STATICS,
+    )
+    assert _admitted(rules, ready) and not _admitted(rules, memory[0])
+
+
+GRASP_STATICS = ["object(c_1)", "cube(c_1)", "object(b_1)", "block(b_1)", "object(d_1)", "disc(d_1)"]
+GRASP_STATICS += ["grip(soft)", "gentle(soft)", "grip(firm)", "firm(firm)"]
+
+
+def _grasps(failed_grips: list[str]) -> tuple[list[Example], list[Example]]:
+    """T grasped a cube and a block with every grip, and failed only where something lay on them; M grasped the disc,
+    which T never showed, and saw it fail with `failed_grips`."""
+    seed_set, i = [], 0
+    for cube in ("c_1", "b_1"):
+        for grip in ("soft", "firm"):
+            seed_set.append(
+                _example(i, f"grasp({cube},{grip})", 1, {f"clear({cube})", "open"}, GRASP_STATICS)
+            )
+            seed_set.append(_example(i + 1, f"grasp({cube},{grip})", 0, {"open"}, GRASP_STATICS))
+            i += 2
+    state = {"clear(d_1)", "open"}
+    memory = [
+        _example(j, f"grasp(d_1,{g})", 0, state, GRASP_STATICS, source="M")
+        for j, g in enumerate(failed_grips)
+    ]
+    return seed_set, memory
+
+
+def test_one_fresh_failure_does_not_ban_an_object_along_an_argument_it_never_varied():
+    """After grasp(d_1,firm) failed once, `:- action(grasp(O,G),T), disc(O).` would forbid every grip on
+    the disc though one was tried; the gentle grip stays admitted, to be tried next."""
+    seed_set, memory = _grasps(["firm"])
+    rules = _refine(seed_set, memory)
+    assert not any("disc(O)" in text for text in _constraints(rules, "grasp"))
+    assert _admitted(rules, _example(99, "grasp(d_1,soft)", 1, {"clear(d_1)", "open"}, GRASP_STATICS))
+
+
+def test_once_every_grip_failed_the_disc_may_be_banned():
+    seed_set, memory = _grasps(["firm", "soft"])
+    rules = _refine(seed_set, memory)
+    assert not _admitted(rules, _example(99, "grasp(d_1,soft)", 1, {"clear(d_1)", "open"}, GRASP_STATICS))
+    assert _admitted(rules, _example(98, "grasp(c_1,soft)", 1, {"clear(c_1)", "open"}, GRASP_STATICS))
