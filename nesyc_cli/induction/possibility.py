@@ -120,7 +120,9 @@ class Possible:
         if not failed or len(named) == len(self.state.variables):
             return True
         size = int(self.members.sum())
-        before = rows[1:].any(axis=0)[size:] if chosen else np.zeros(len(self.variants), dtype=bool)
+        before = np.zeros(len(self.variants), dtype=bool)
+        if chosen:
+            before |= rows[1:, size:].any(axis=0)
         ways = self.untried & ~before  # groundings the rules so far admit and M has not seen fail
         for i in failed:
             args = _objects(self.example_set.examples[i].action)
