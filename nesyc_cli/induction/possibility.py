@@ -5,12 +5,14 @@ which. Two tests, on the action's examples and on sampled groundings (an example
 observed situation, or with one object swapped for another seen in that position), keep the ones a
 changed world can have made true:
 
-- **A way out for the failed objects.** A constraint supported by fresh failures alone (it blocks no
-  failure of the seed set T) must not forbid a failed action's objects outright along an argument it
-  does not name. After one failure of `grasp(disc_1,standard)`, `:- grasp(O,G), smaller(O,Y1), not
+- **A way out for the failed objects.** A static constraint (one that names no fluent, so that no
+  action can lift it) supported by fresh failures alone (it blocks no failure of the seed set T) must
+  not forbid a failed action's objects outright along an argument it does not name. After one failure of `grasp(disc_1,standard)`, `:- grasp(O,G), smaller(O,Y1), not
   tile(Y1).` forbids every grip on discs, though only one was tried: some grounding that keeps the
-  objects of the arguments it names (`disc_1`) and varies the others or the state must stay admitted.
-  A constraint that names every argument generalises over none of them and is not tested.
+  objects of the arguments it names (`disc_1`) and varies the others must stay admitted. A constraint
+  that names every argument generalises over none of them and is not tested; nor is one that names a
+  fluent, whose way out is a change of state that M may never have seen (a drawer that stayed closed,
+  for `:- pick_up(O,R), holds(is_closed(R),T)`; hands kept free, for `holds(handsfree(A),T)`).
 - **The action stays possible.** An action that M saw only fail, though T saw it succeed, may be one a
   shift gave a new precondition. T's successes are then evidence of the old world (`search.Objective`
   keeps M's share of f_TPR for it, at its vacuous 1), and every literal that held in all of them and in
@@ -33,7 +35,7 @@ import numpy as np
 
 from nesyc_cli import asp, scoring
 from nesyc_cli.formats.records import Example
-from nesyc_cli.induction.evidence import observed_situations
+from nesyc_cli.induction.evidence import _names_fluent, observed_situations
 from nesyc_cli.induction.lifting import Unit
 from nesyc_cli.induction.pool import Candidate, SchemaState
 from nesyc_cli.logic.terms import named_constants, parse_atom
@@ -117,7 +119,7 @@ class Possible:
         if self.stale and blocked.all():
             return False
         named = _named(candidate, self.state.variables)
-        if not failed or len(named) == len(self.state.variables):
+        if not failed or len(named) == len(self.state.variables) or _names_fluent(candidate):
             return True
         size = int(self.members.sum())
         before = np.zeros(len(self.variants), dtype=bool)
