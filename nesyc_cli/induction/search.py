@@ -20,6 +20,7 @@ from threadpoolctl import ThreadpoolController
 
 from nesyc_cli.formats.records import Example
 from nesyc_cli.induction.pool import Candidate
+from nesyc_cli.induction.possibility import Possible
 from nesyc_cli.scoring import SOURCES
 
 EPSILON = 1e-9
@@ -47,19 +48,31 @@ class Objective:
         sources = np.array([e.source for e in examples])
         self.memory = sources == "M"
         self.value = np.zeros(len(examples))
+        # T's successes of an action M saw only fail are evidence of a world that may have changed. For a
+        # constraint that explains every fresh failure of the action (the precondition a shift added),
+        # working memory keeps its share of f_TPR at its vacuous 1, and those successes do not count
+        # against its purity (a guard against mislabelling); other constraints are valued as before,
+        # with the shares renormalised over the sources that have examples of each label
+        self.outdated = np.zeros(len(examples), dtype=bool)
+        self.renormalised = np.zeros(len(examples))
         share = {"T": lam, "M": 1.0 - lam}
         for group in groups if groups is not None else [range(len(examples))]:
             inside = np.zeros(len(examples), dtype=bool)
             inside[list(group)] = True
+            tried = {s for s in SOURCES if (inside & (sources == s)).any()}
             for positive, scale in ((True, -alpha), (False, 1.0 - alpha)):
                 mask = inside & (self.labels == positive)
                 totals = {s: self.weights[mask & (sources == s)].sum() for s in SOURCES}
                 present = [s for s in SOURCES if totals[s] > 0]
-                norm = sum(share[s] for s in present)
+                vacuous = sorted({"M"} & tried - set(present)) if positive else []
+                if vacuous:
+                    self.outdated |= mask & (sources == "T")
                 for s in present:
-                    weight = share[s] / norm if len(present) > 1 and norm > 0 else 1.0 / len(present)
                     selected = mask & (sources == s)
-                    self.value[selected] = scale * weight * self.weights[selected] / totals[s]
+                    for value, heard in ((self.value, present + vacuous), (self.renormalised, present)):
+                        norm = sum(share[h] for h in heard)
+                        weight = share[s] / norm if len(heard) > 1 and norm > 0 else 1.0 / len(present)
+                        value[selected] = scale * weight * self.weights[selected] / totals[s]
 
     def gain(self, newly_blocked: np.ndarray) -> float:
         return float(self.value[newly_blocked].sum())
@@ -82,17 +95,20 @@ def select(
     members: np.ndarray,
     settings: SearchSettings,
     start: list[Candidate] | None = None,
+    possible: Possible | None = None,
 ) -> list[Candidate]:
-    """Choose constraints for one action schema; `members` masks that schema's examples."""
+    """Choose constraints for one action schema; `members` masks that schema's examples. With `possible`
+    (an action the world may have changed, `induction/possibility.py`), no constraint is added that
+    would leave the action no admitted example or sampled grounding."""
     labels = objective.labels
     if settings.bias == "safe":
         return [u for u in units if u.body[0].size == 1 and not (u.covers & members & labels).any()]
     # the matrix products are small: BLAS threads would spend more CPU waiting than they save
     with _blas().limit(limits=1, user_api="blas"):
-        return _select(units, objective, members, settings, start or [])
+        return _select(units, objective, members, settings, start or [], possible)
 
 
-def _select(units, objective, members, settings, start) -> list[Candidate]:
+def _select(units, objective, members, settings, start, possible) -> list[Candidate]:
     labels = objective.labels
     columns = np.flatnonzero(members)
     rows = _rows(units, columns)
@@ -109,6 +125,7 @@ def _select(units, objective, members, settings, start) -> list[Candidate]:
     kinds = [_kind(c) for c in pool]
     settings = replace(settings, tests={k: kinds.count(k) for k in set(kinds)})
     matrix = _Matrix(pool, rows, kinds, objective, columns)
+    matrix.table = possible
     everything = np.arange(len(pool))
     chosen = _greedy(matrix, everything, settings, list(start))
     return _improve(chosen, matrix, everything, settings, list(start))
@@ -143,19 +160,48 @@ class _Matrix:
         self.pool, self.rows, self.kinds = pool, rows, kinds
         self.labels = objective.labels[columns]
         self.value = objective.value[columns]
+        self.renormalised = objective.renormalised[columns]
         self.memory_failures = (objective.memory & ~objective.labels)[columns]
+        self.current = ~objective.outdated[columns]
         self.columns = columns
         self.conjunction = np.array([len(c.body) - 1 for c in pool], dtype=int)
         self.failures = (rows & ~self.labels).sum(axis=1)
         self.dense = rows.astype(float)  # for matrix products; counts of 0/1 entries are exact in floats
         self._tails: dict[int, tuple] = {}
+        self.table: Possible | None = None
+
+    def admits(self, index: int, chosen: Sequence[Candidate], new: np.ndarray) -> bool:
+        """Whether the candidate leaves what `induction/possibility.py` asks possible."""
+        if self.table is None:
+            return True
+        fresh = new & self.memory_failures
+        if not fresh.any():
+            return not self.table.stale or self.table.admits(self.pool[index], chosen, [])
+        old_failures = new & ~self.labels & ~self.memory_failures
+        failed = [] if old_failures.any() else [int(c) for c in self.columns[fresh]]
+        return self.table.admits(self.pool[index], chosen, failed)
 
     def scores(self, blocked: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Per candidate, of the examples it would newly block: how many, how many failures, their gain."""
+        """Per candidate, of the examples it would newly block: how many, how many failures, their gain;
+        a candidate that explains every fresh failure left counts and values T's outdated successes as
+        `Objective` says."""
         open_ = ~blocked
-        weights = np.stack([open_, open_ & ~self.labels, np.where(open_, self.value, 0.0)], axis=1)
-        fired, hits, gains = (self.dense @ weights).T
-        return fired, hits, gains
+        fresh = open_ & self.memory_failures
+        columns = [open_ & self.current, open_, open_ & ~self.labels]
+        columns += [np.where(open_, self.value, 0.0), np.where(open_, self.renormalised, 0.0), fresh]
+        current, fired, hits, gains, renormalised, explained = (self.dense @ np.stack(columns, axis=1)).T
+        shift = self._shift(explained, int(fresh.sum()))
+        return np.where(shift, current, fired), hits, np.where(shift, gains, renormalised)
+
+    @staticmethod
+    def _shift(explained, fresh: int):
+        return (explained >= fresh) & (fresh > 0)
+
+    def candidate_gain(self, new: np.ndarray, unexplained: np.ndarray) -> float:
+        fresh = int((unexplained & self.memory_failures).sum())
+        if self._shift(int((new & self.memory_failures).sum()), fresh):
+            return self.gain(new)
+        return float(self.renormalised[new].sum())
 
     def row(self, candidate: Candidate) -> np.ndarray:
         return candidate.covers[self.columns]
@@ -299,7 +345,7 @@ def _greedy(matrix: _Matrix, active: np.ndarray, settings: SearchSettings, chose
     while True:
         fired, hits, gains = (score[active] for score in matrix.scores(blocked))
         eligible = (hits >= needed) & (hits >= settings.min_purity * fired) & (gains > EPSILON - TOLERANCE)
-        best = _best(matrix, active, np.flatnonzero(eligible), gains, blocked, settings)
+        best = _best(matrix, active, np.flatnonzero(eligible), gains, blocked, settings, chosen)
         if best is None:
             break
         chosen.append(matrix.pool[best])
@@ -314,6 +360,7 @@ def _best(
     gains: np.ndarray,
     blocked: np.ndarray,
     settings: SearchSettings,
+    chosen: Sequence[Candidate] = (),
 ) -> int | None:
     """The candidate with the highest (gain, tie-breaks) that passes the tests, earlier in the pool on a
     full tie. Candidates are tried by falling approximate gain, so only those that tie for the best
@@ -321,16 +368,22 @@ def _best(
     unexplained = ~blocked
     failures, total = int((unexplained & ~matrix.labels).sum()), int(unexplained.sum())
     best, best_key = None, None
-    for position in eligible[np.argsort(-gains[eligible], kind="stable")]:
+    ranked = eligible[np.argsort(-gains[eligible], kind="stable")]
+    if matrix.table is not None and len(ranked):  # the tied best in one solve
+        tied = ranked[gains[ranked] >= gains[ranked[0]] - TOLERANCE]
+        matrix.table.rows([matrix.pool[int(active[p])] for p in tied])
+    for position in ranked:
         if best_key is not None and gains[position] < best_key[0] - TOLERANCE:
             break
         index = int(active[position])
         new = matrix.rows[index] & unexplained
-        gain = matrix.gain(new)
+        gain = matrix.candidate_gain(new, unexplained)
         if gain <= EPSILON or not _significant(matrix.kinds[index], new, matrix, failures, total, settings):
             continue
         candidate = matrix.pool[index]
         if candidate.parts and not _needs_both(candidate, matrix, unexplained, settings):
+            continue
+        if not matrix.admits(index, chosen, new):
             continue
         key = (round(gain, 12), *matrix.tail(index), -int(position))
         if best_key is None or key > best_key:
