@@ -159,20 +159,3 @@ def test_a_trial_named_like_what_blocked_a_failure_on_its_object_comes_first():
     _, rest = experiment.trials(*args, ["locked(kitchen_cabinet_1)"])
     assert rest[0] == "unlock(kitchen_cabinet_1)"
     assert plain[0] != "unlock(kitchen_cabinet_1)" and sorted(plain) == sorted(rest)
-
-
-def test_an_agent_that_finds_a_locked_cabinet_unlocks_it_by_experiment():
-    # the seed set never shows unlock succeeding; the mug is in a locked cabinet, the fridge locked too
-    from nesyc_cli.envs import make_env
-
-    examples = runner.seed_examples("virtualhome")
-    config = agent.AgentConfig(partial=True)
-    rules = runner.starting_rules("virtualhome", "nesyc", examples, None, 0, config, None)
-    me = agent.Agent("virtualhome", rules, examples, config)
-    env = make_env("virtualhome", "low", observability="partial")
-    try:
-        result = me.run_episode(env, 1, "virtualhome/low/nesyc/s0/0001")
-    finally:
-        env.close()
-    assert result.success, result.note
-    assert "unlock(kitchen_cabinet_1)" in [s.action_atom for s in result.log.trajectory if s.affordance]

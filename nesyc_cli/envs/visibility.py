@@ -7,8 +7,9 @@
 
 A thing that is ever placed somewhere can be out of sight. It is in sight while it is at a place in view,
 carried, or handled by the agent's last action. A fact is observable when it places something at a place in view, or when every thing it
-names is in sight; facts that name no such thing (the rooms, the receptacles and their doors, where the
-agent stands) are always observable. The agent's view keeps what it saw last of everything else, so a
+names is in sight; facts that name no such thing (the rooms, the receptacles and their doors) and the
+facts of where the agent is (the positive `in_view` predicates: what it is close to, out of sight or
+not) are always observable. The agent's view keeps what it saw last of everything else, so a
 thing moved out of sight stays where it was seen, until the agent looks there again.
 """
 
@@ -99,11 +100,12 @@ class Sensor:
         `handled` by the agent's last action count as in sight (it knows where it put them)."""
         places = self.places_in_view(facts)
         visible = self.in_sight(facts, places) | set(handled)
+        position = {pred for pred, positive in self.in_view if positive}
 
         def observable(atom: str) -> bool:
             pred, args = split_atom(atom)
-            if pred in self.located and args[1] in places:
-                return True
+            if pred in position or (pred in self.located and args[1] in places):
+                return True  # where the agent is, and what is at a place in view
             return all(a in visible or a not in hideable for a in args)
 
         fluents = {f for f in seen if not observable(f)} | {f for f in facts if observable(f)}
