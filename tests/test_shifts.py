@@ -40,6 +40,19 @@ def _fixed_rules_task(env) -> Task:
     )
 
 
+def _assert_the_fixed_rule_plan_fails(env, facts, goal, true_state=None) -> None:
+    """The plan the unshifted rules make from these facts is invalid under the true rules (or they find none)."""
+    fixed, true = _fixed_rules_task(env), env.unwrapped.task
+    steps = reference_planner.plan(fixed, fixed.state_of(facts), fixed.state_of(goal))
+    if steps is None:
+        return
+    mapped = [true.actions.get(ga.atom) for ga in steps]
+    state = true.state_of(facts) if true_state is None else true_state
+    assert None in mapped or not reference_planner.valid(
+        true, state, mapped, true.state_of(goal), frozenset()
+    ), goal
+
+
 @pytest.mark.parametrize("name", TEXT_ENVS)
 def test_high_bite_rate_is_at_least_0_8_and_every_shifted_task_stays_solvable(name):
     env = make_env(name, "high")
@@ -70,15 +83,8 @@ def test_a_shift_breaks_the_fixed_rule_plan_and_changes_the_true_rules_at_its_st
             schemas = env.unwrapped.task.domain.schemas
             for action, literals in shift["detail"]["preconditions"].items():
                 assert all(parse_literal(text) in schemas[action].pre for text in literals)
-            fixed = _fixed_rules_task(env)
-            true = env.unwrapped.task
-            goal = after["goal"]  # a goal change in the same step comes before the shift
-            steps = reference_planner.plan(fixed, fixed.state_of(after["facts"]), fixed.state_of(goal))
-            if steps is not None:
-                mapped = [true.actions.get(ga.atom) for ga in steps]
-                assert None in mapped or not reference_planner.valid(
-                    true, env.unwrapped.state, mapped, true.state_of(goal), frozenset()
-                )
+            # a goal change in the same step comes before the shift
+            _assert_the_fixed_rule_plan_fails(env, after["facts"], after["goal"], env.unwrapped.state)
             checked += 1
 
         _follow(env, seed, check)
@@ -99,14 +105,7 @@ def test_a_goal_change_under_shifts_in_force_gives_a_task_they_still_break(name)
                 return
             if _shifts(after) != _shifts(before):
                 return  # a shift in the same step, after the goal change, changed the facts again
-            fixed, true = _fixed_rules_task(env), env.unwrapped.task
-            goal, facts = after["goal"], after["facts"]
-            steps = reference_planner.plan(fixed, fixed.state_of(facts), fixed.state_of(goal))
-            if steps is not None:
-                mapped = [true.actions.get(ga.atom) for ga in steps]
-                assert None in mapped or not reference_planner.valid(
-                    true, true.state_of(facts), mapped, true.state_of(goal), frozenset()
-                ), goal
+            _assert_the_fixed_rule_plan_fails(env, after["facts"], after["goal"])
             checked += 1
 
         _follow(env, seed, check)
