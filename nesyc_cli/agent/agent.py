@@ -405,9 +405,10 @@ class Agent:
         tabu = set(episode.tried)
         search = episode.search
         lost = search.lost(episode.goal, episode.state, episode.statics) if search else []
+        sweeping = bool(search and search.unsearched(episode.state, episode.statics))
         # every place searched and a fluent still blocks a failed action: ending it (an experiment)
         # comes before searching the same places again
-        blocked = bool(lost) and self.learns and not self._sweeping(episode) and self._blocked(episode)
+        blocked = bool(lost) and self.learns and not sweeping and bool(self._blockers(episode))
         if blocked:
             result = planner.PlanResult([], 0, 0.0, planner.UNREACHABLE, "every place was searched")
         elif lost:
@@ -433,7 +434,6 @@ class Agent:
         if not result.found and blocked:
             result = self._plan_assuming(episode, tabu) or self._plan_search(episode, tabu)
             episode.search_plan = result.found
-        sweeping = self._sweeping(episode)
         if (
             not result.found
             and search
@@ -452,13 +452,10 @@ class Agent:
         self.say(STEPS, f"  plan: {' '.join(episode.plan)}")
         return True
 
-    def _sweeping(self, episode: EpisodeState) -> bool:
-        search = episode.search
-        return bool(search and search.unsearched(episode.state, episode.statics))
-
-    def _blocked(self, episode: EpisodeState) -> bool:
+    def _blockers(self, episode: EpisodeState) -> list[str]:
+        """Fluents that hold and stood in the way of the episode's failed actions, latest first."""
         failures = [m.action for m in episode.memory if not m.label]
-        return bool(experiment.blockers(failures, episode.state, self.rules))
+        return experiment.blockers(reversed(failures), episode.state, self.rules)
 
     def _plan_assuming(self, episode: EpisodeState, tabu: set[str]) -> planner.PlanResult | None:
         """A plan under the first assumption about where the lost goal things are that admits one, cut
@@ -837,9 +834,9 @@ class Agent:
         tried = episode.tried
         episode.staging = None
         program, plans, here = _without(self.rules, tabu), experiment.STAGING_PLANS, None
-        blocking = experiment.blockers(reversed(failures), episode.state, self.rules)
+        blocking = self._blockers(episode)
         makes, rest = experiment.trials(signatures, unknown, slot_types, described, focus, missing, blocking)
-        for trial in [*makes, *self._enders(episode, failures), *rest]:
+        for trial in [*makes, *self._enders(episode, blocking), *rest]:
             goals = experiment.stagings(trial, signatures, unknown, self.rules, slot_types, described)
             if trial not in tried and (not goals or any(set(g) <= episode.state for g in goals)):
                 return planner.PlanResult([trial], 1, 0.0)
@@ -856,13 +853,13 @@ class Agent:
             here = here or (trial if trial not in tried else None)
         return None if here is None else planner.PlanResult([here], 1, 0.0)
 
-    def _enders(self, episode: EpisodeState, failures: list[str]) -> list[str]:
+    def _enders(self, episode: EpisodeState, blocking: list[str]) -> list[str]:
         """Known actions that the rules say end a fluent that blocked a failed action (`unlock` for a
         locked table), where the rules forbid them here: their own preconditions may be too narrow
         (learned on the lockable things of the seed set), and trying one is the experiment."""
         out: list[str] = []
         fill = self._filler(episode)
-        for fluent in experiment.blockers(reversed(failures), episode.state, self.rules):
+        for fluent in blocking:
             for ender in vary.enders(fluent, self.rules, fill)[: experiment.PER_SLOT]:
                 admitted, after = _predict(self.rules, episode.state, episode.statics, ender)
                 if not admitted and fluent not in after and ender not in out:

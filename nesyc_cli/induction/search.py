@@ -124,8 +124,7 @@ def _select(units, objective, members, settings, start, possible) -> list[Candid
         pool, rows = pool + triples, np.concatenate([rows, triple_rows])
     kinds = [_kind(c) for c in pool]
     settings = replace(settings, tests={k: kinds.count(k) for k in set(kinds)})
-    matrix = _Matrix(pool, rows, kinds, objective, columns)
-    matrix.table = possible
+    matrix = _Matrix(pool, rows, kinds, objective, columns, possible)
     everything = np.arange(len(pool))
     chosen = _greedy(matrix, everything, settings, list(start))
     return _improve(chosen, matrix, everything, settings, list(start))
@@ -156,6 +155,7 @@ class _Matrix:
         kinds: list[str],
         objective: Objective,
         columns: np.ndarray,
+        table: Possible | None = None,
     ):
         self.pool, self.rows, self.kinds = pool, rows, kinds
         self.labels = objective.labels[columns]
@@ -168,7 +168,7 @@ class _Matrix:
         self.failures = (rows & ~self.labels).sum(axis=1)
         self.dense = rows.astype(float)  # for matrix products; counts of 0/1 entries are exact in floats
         self._tails: dict[int, tuple] = {}
-        self.table: Possible | None = None
+        self.table = table
 
     def admits(self, index: int, chosen: Sequence[Candidate], new: np.ndarray) -> bool:
         """Whether the candidate leaves what `induction/possibility.py` asks possible."""
