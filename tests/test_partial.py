@@ -372,6 +372,24 @@ def test_an_action_that_keeps_failing_gets_a_shared_fluent_ended_before_it_is_tr
     assert agent.plan(episode) and episode.plan == ["put(mug_1,drawer_3)"]  # each suspect once
 
 
+def test_a_forbidden_action_whose_blocker_no_rule_ends_gets_it_ended_by_an_action_on_its_objects():
+    # make run's household high seed 0 episode 4: the refinement learned that put fails on a hot mug, but
+    # the seed set never showed cool ending is_hot, so there was no plan and the agent tried slicing the
+    # mug until the step limit; ending the suspect with an action on the mug is the experiment to make
+    from nesyc_cli.agent.agent import Agent, EpisodeState
+    from nesyc_cli.envs.ground_truth import expert_rules
+
+    _expert, statics, state, failed = _hot_mug_in_hand()
+    lines = expert_rules("household", "static", 0).splitlines()
+    lines = [line for line in lines if line != "-holds(is_hot(O),T+1) :- action(cool(O,R),T)."]
+    rules = "\n".join([*lines, ":- action(put(O,R),T), holds(is_hot(O),T)."])
+    agent = Agent("household", rules, [], AgentConfig("nesyc"))
+    goal = ["at(mug_1,drawer_3)"]
+    episode = EpisodeState("e", 0, "", "", state, statics, goal, [], {}, 0.0, 0, memory=failed)
+    assert agent.plan(episode) and episode.plan == ["go_to(fridge_1)", "cool(mug_1,fridge_1)"]
+    assert episode.ending == ("put(mug_1,drawer_3)", "is_hot(mug_1)", ["is_cool(mug_1)"])
+
+
 def test_a_replan_midway_keeps_ending_the_suspect_until_it_is_ended():
     # household high seed 4 (hot_objects): after going to the fridge the observation shows more than the
     # rules expected and the agent replans; that replan must still cool the mug before it puts it down

@@ -423,6 +423,11 @@ class Agent:
             result = self._ask(episode, result, tabu) or result
         if not result.found and self.learns:
             result = self._explore(episode, tabu) or result
+        if not result.found and self.learns:
+            # the rules now forbid an action that kept failing and none of them ends what forbids it:
+            # ending a suspect of its failures shows what does, as when a plan still held it
+            failed = [m.action for m in episode.memory if not m.label]
+            result = self._vary(episode, failed, tabu) or result
         if not result.found and self.learns and episode.experiments < self.config.experiments:
             pending = episode.staging
             trial = self._experiment(episode, tabu)
@@ -622,13 +627,23 @@ class Agent:
         slots, fill = self.templates.action_slots(), self._filler(episode)
         goals: list[list[str]] = []
         enders = vary.enders(fluent, self.rules, fill)
-        tries = enders or vary.touching(fluent, slots, fill, skip)
+        tries = enders or self._typed(episode, vary.touching(fluent, slots, fill, skip))
         for ender in tries:
             _admitted, after = _predict(self.rules, episode.state, episode.statics, ender)
             adds = sorted(after - episode.state)
             if (fluent not in after or not enders) and adds and adds not in goals:
                 goals.append(adds)
         return goals[:ENDING_GOALS]
+
+    def _typed(self, episode: EpisodeState, actions: list[str]) -> list[str]:
+        """The actions that the rules' preconditions on statics alone (the types) admit here."""
+        from nesyc_cli.scoring import ExampleSet, evaluate
+
+        static = asp.Program([r for r in self.rules.of_kind(asp.PRECONDITION) if "holds(" not in r.text])
+        state, statics = sorted(episode.state), sorted(episode.statics)
+        examples = [Example(f"typed#{i}", 1, a, state, statics) for i, a in enumerate(actions)]
+        results = evaluate(static, ExampleSet(examples)) if examples else []
+        return [a for a, result in zip(actions, results, strict=True) if result.admitted]
 
     def act(self, env, episode: EpisodeState) -> Transition:
         """Φ_exe: execute the plan's next action; Φ_err: read its affordance and the next state."""
