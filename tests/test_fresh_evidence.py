@@ -136,3 +136,31 @@ def test_once_every_grip_failed_the_disc_may_be_banned():
     rules = _refine(seed_set, memory)
     assert not _admitted(rules, _example(99, "grasp(d_1,soft)", 1, {"clear(d_1)", "open"}, GRASP_STATICS))
     assert _admitted(rules, _example(98, "grasp(c_1,soft)", 1, {"clear(c_1)", "open"}, GRASP_STATICS))
+
+
+def _opening() -> tuple[list[Example], list[Example]]:
+    """T: 600 tries of open(O) on ten containers; the successes all but one in ten holding something (the
+    expert's habit), the failures all on open ones. M: a closed, locked one fails with free hands."""
+    statics = [f"container(c_{i})" for i in range(10)]
+    seed_set = []
+    for i in range(600):
+        box, label = f"c_{i % 10}", i % 2
+        state = {f"closed({box})"} if label else set()
+        state |= {"hand_empty"} if (i // 2) % 10 == 0 or not label else {"holding(cup_1)"}
+        seed_set.append(_example(i, f"open({box})", label, state, statics))
+    fresh = _example(600, "open(c_3)", 0, {"closed(c_3)", "locked(c_3)", "hand_empty"}, statics, "M")
+    return seed_set, [fresh]
+
+
+def test_a_refinement_starts_from_what_the_rules_in_use_got_wrong():
+    """virtualhome low seed 0 episode 1: a locked cabinet would not open. The first batch of 64 of 301
+    examples (here 601) did not hold that failure, so `locked` never entered the pool, and `holds(hand_empty,T)`,
+    from T's failures, blocked it instead, at the price of every success with free hands (T's successes
+    of a stale action weigh little): the agent then grabbed a plate before each container it opened.
+    Algorithm 1 starts from the rules in use, whose feedback (the failure they admitted) leads the batch."""
+    seed_set, memory = _opening()
+    old = asp.load_rules(render(induce(seed_set, InductionConfig())))
+    assert _constraints(old, "open") >= {":- action(open(C),T), not holds(closed(C),T)."}
+    rules = _refine(seed_set, memory, old)
+    new = _constraints(rules, "open") - _constraints(old, "open")
+    assert new == {":- action(open(C),T), holds(locked(C),T)."}

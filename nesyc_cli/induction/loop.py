@@ -103,7 +103,10 @@ def induce(
     seen: set[int] = set()
     rounds: list[dict] = []
     best_hi, best_choice, guidance = -np.inf, None, Guidance()
-    wrong: list[int] = []
+    # a refinement starts from the rules in use (H_0): the first batch brings what they got wrong, the
+    # fresh surprises, into the pool (else a literal from T that happens to block them can stand in
+    # for the one that explains them)
+    wrong = _misclassified(old, examples, example_set) if old is not None else []
     for round_index in range(config.itermax):
         batch = _next_batch(order, seen, wrong, config.batch_size, rng)
         seen.update(batch)
@@ -126,9 +129,7 @@ def induce(
         program = hypothesis(states, choice, bk_rules)
         results = scoring.evaluate(program, example_set)
         summary = scoring.summarize(examples, results, config.alpha, config.lam)
-        wrong = [
-            i for i, (e, r) in enumerate(zip(examples, results, strict=True)) if bool(e.label) != r.admitted
-        ]
+        wrong = _misclassified(program, examples, example_set, results)
         rounds.append(
             {
                 "round": round_index + 1,
@@ -226,6 +227,17 @@ def _guidance(
         for s, chosen in choice.items()
     }
     return Guidance(hi, scoring.explain(program, example_set.examples, results), previous)
+
+
+def _misclassified(
+    program: asp.Program,
+    examples: Sequence[Example],
+    example_set: scoring.ExampleSet,
+    results: Sequence[scoring.ExampleResult] | None = None,
+) -> list[int]:
+    """The examples whose label the program's admission gets wrong."""
+    results = scoring.evaluate(program, example_set) if results is None else results
+    return [i for i, (e, r) in enumerate(zip(examples, results, strict=True)) if bool(e.label) != r.admitted]
 
 
 def _stratified_order(examples: Sequence[Example], rng: random.Random) -> list[int]:
