@@ -164,3 +164,32 @@ def test_a_refinement_starts_from_what_the_rules_in_use_got_wrong():
     rules = _refine(seed_set, memory, old)
     new = _constraints(rules, "open") - _constraints(old, "open")
     assert new == {":- action(open(C),T), holds(locked(C),T)."}
+
+
+def _picking() -> tuple[list[Example], list[Example]]:
+    """T: logs and grass picked up alike, failures where nothing lies. M, after a shift (logs too heavy):
+    grass is picked up, every log fails."""
+    items = [f"log_{i}" for i in range(5)] + [f"grass_{i}" for i in range(5)]
+    statics = [f"moveable({m})" for m in items]
+    seed_set = []
+    for i, item in enumerate(items * 3):
+        kind = {f"is{item.split('_')[0]}({item})"}
+        seed_set.append(_example(i, f"pick({item})", 1, {f"lying({item})"} | kind, statics))
+        seed_set.append(_example(100 + i, f"pick({item})", 0, kind, statics))
+    memory = [_example(200, "pick(grass_1)", 1, {"lying(grass_1)", "isgrass(grass_1)"}, statics, "M")]
+    memory += [
+        _example(201 + i, f"pick(log_{i})", 0, {f"lying(log_{i})", f"islog(log_{i})"}, statics, "M")
+        for i in range(3)
+    ]
+    return seed_set, memory
+
+
+def test_fresh_failures_outweigh_old_successes_that_no_success_in_memory_backs():
+    """crafting low seed 1 episode 1 (craft_in_place: logs can no longer be picked up): M saw grass picked
+    up, so pick is not stale, and T's log picks made `holds(islog(M),T)` impure (18 blocked, 3 of them
+    failures): nothing was learned and the agent tried the log for the rest of the episode. A constraint
+    that explains every fresh failure and blocks no success M saw is counted without T's successes."""
+    seed_set, memory = _picking()
+    rules = _refine(seed_set, memory)
+    assert _admitted(rules, memory[0])
+    assert not any(_admitted(rules, m) for m in memory[1:])

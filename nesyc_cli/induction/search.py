@@ -50,10 +50,10 @@ class Objective:
         self.value = np.zeros(len(examples))
         # T's successes of an action M saw only fail are evidence of a world that may have changed. For a
         # constraint that explains every fresh failure of the action (the precondition a shift added),
-        # working memory keeps its share of f_TPR at its vacuous 1, and those successes do not count
-        # against its purity (a guard against mislabelling); other constraints are valued as before,
-        # with the shares renormalised over the sources that have examples of each label
-        self.outdated = np.zeros(len(examples), dtype=bool)
+        # working memory keeps its share of f_TPR at its vacuous 1 (and `_Matrix.scores` leaves T's
+        # successes out of the purity of such a constraint, for any action, if it blocks no success M
+        # saw); other constraints are valued as before, with the shares renormalised over the sources
+        # that have examples of each label
         self.renormalised = np.zeros(len(examples))
         share = {"T": lam, "M": 1.0 - lam}
         for group in groups if groups is not None else [range(len(examples))]:
@@ -65,8 +65,6 @@ class Objective:
                 totals = {s: self.weights[mask & (sources == s)].sum() for s in SOURCES}
                 present = [s for s in SOURCES if totals[s] > 0]
                 vacuous = sorted({"M"} & tried - set(present)) if positive else []
-                if vacuous:
-                    self.outdated |= mask & (sources == "T")
                 for s in present:
                     selected = mask & (sources == s)
                     for value, heard in ((self.value, present + vacuous), (self.renormalised, present)):
@@ -162,7 +160,8 @@ class _Matrix:
         self.value = objective.value[columns]
         self.renormalised = objective.renormalised[columns]
         self.memory_failures = (objective.memory & ~objective.labels)[columns]
-        self.current = ~objective.outdated[columns]
+        self.old_successes = (~objective.memory & objective.labels)[columns]
+        self.memory_successes = (objective.memory & objective.labels)[columns]
         self.columns = columns
         self.conjunction = np.array([len(c.body) - 1 for c in pool], dtype=int)
         self.failures = (rows & ~self.labels).sum(axis=1)
@@ -182,16 +181,20 @@ class _Matrix:
         return self.table.admits(self.pool[index], chosen, failed)
 
     def scores(self, blocked: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Per candidate, of the examples it would newly block: how many, how many failures, their gain;
-        a candidate that explains every fresh failure left counts and values T's outdated successes as
-        `Objective` says."""
+        """Per candidate, of the examples it would newly block: how many, how many failures, their gain.
+        A candidate that explains every fresh failure left is valued as `Objective` says; if it blocks no
+        success M saw either, the successes of T it blocks are of a world that M no longer shows (a log
+        could be picked up; now only the grass can), and its purity is counted without them."""
         open_ = ~blocked
         fresh = open_ & self.memory_failures
-        columns = [open_ & self.current, open_, open_ & ~self.labels]
-        columns += [np.where(open_, self.value, 0.0), np.where(open_, self.renormalised, 0.0), fresh]
-        current, fired, hits, gains, renormalised, explained = (self.dense @ np.stack(columns, axis=1)).T
+        columns = [open_, open_ & ~self.labels, np.where(open_, self.value, 0.0)]
+        columns += [np.where(open_, self.renormalised, 0.0), fresh]
+        columns += [open_ & self.old_successes, open_ & self.memory_successes]
+        stacked = (self.dense @ np.stack(columns, axis=1)).T
+        fired, hits, gains, renormalised, explained, old_successes, memory_successes = stacked
         shift = self._shift(explained, int(fresh.sum()))
-        return np.where(shift, current, fired), hits, np.where(shift, gains, renormalised)
+        unopposed = shift & (memory_successes == 0)
+        return np.where(unopposed, fired - old_successes, fired), hits, np.where(shift, gains, renormalised)
 
     @staticmethod
     def _shift(explained, fresh: int):
