@@ -30,6 +30,18 @@ def test_two_trajectories_give_exact_preconditions_where_no_near_miss_shows_them
         assert precision_recall(rules, held_out(env_name(domain, problem))) == (1.0, 1.0)
 
 
+def test_a_static_relation_is_kept_where_the_fluent_rules_hide_its_exceptions_in_the_training_problem():
+    """On the training problem every pair of cities but the self-loops has a road, and the learned fluent
+    preconditions (at the start city, the destination not visited) block every self-move but the one out
+    of the start city: among the groundings the rules admit, road(C,C2) nearly always holds anyway. It is
+    weighed against the static constraints alone too (12 of 16 typed pairs are roads), so it is kept:
+    without it move(a,a) is admitted at the start (precision 0.9) and, on the other problem, where most
+    pairs have no road, every move along a missing road (precision 0.6)."""
+    rules, _ = learn(env_name("tsp"), 10, ("flip", 0.0), seed=0)
+    for problem in ("problem.pddl", "problem2.pddl"):
+        assert precision_recall(rules, held_out(env_name("tsp", problem))) == (1.0, 1.0)
+
+
 def test_bench_learning_prints_a_json_line_per_domain_and_count(runner):
     result = runner.invoke(app, ["bench", "learning", "-d", "hanoi", "-n", "1", "--noise", "clean"])
     assert result.exit_code == 0, result.output

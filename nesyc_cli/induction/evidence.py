@@ -434,9 +434,13 @@ def _add(
         for unit, blocks in sampled.items():
             k, m, fixed, positions = counts[unit]
             within = _testing(kinds, fixed, positions)
-            q = _rate(
-                blocks, (admitted, by_statics), within & guards[unit].holds if unit in guards else within
-            )
+            within = within & guards[unit].holds if unit in guards else within
+            q = _rate(blocks, (admitted, by_statics), within)
+            if _is_static(unit) and not _is_type(unit):
+                # which exceptions of a static relation the fluent rules happen to block is a fact of
+                # this problem's states, not of the domain: it is also weighed against the statics alone
+                # (argument types are with_typing's to weigh)
+                q = min(q, _rate(blocks, (by_statics, by_statics), within))
             score = odds[unit] + log_factor(k, m, q)
             if score > best_score + 1e-9:
                 best, best_score = unit, score
