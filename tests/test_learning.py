@@ -42,6 +42,19 @@ def test_a_static_relation_is_kept_where_the_fluent_rules_hide_its_exceptions_in
         assert precision_recall(rules, held_out(env_name("tsp", problem))) == (1.0, 1.0)
 
 
+def test_steps_out_of_the_plan_order_contrast_what_the_expert_always_did_first():
+    """The expert always tightens the nuts before it jacks the hub down, so fastened(H) held at every
+    jack_down and was learned as its precondition (recall 0.969 on the training problem); random
+    applicable steps mixed into the plan (collect's wander) show it jacked down with loose nuts, and the
+    learned preconditions are exact on both problems."""
+    habit = "action(jack_down(H,J),T), not holds(fastened(H),T)."
+    assert habit in learn(env_name("tyreworld"), 10, ("flip", 0.0), seed=0)[0].text
+    rules, _ = learn(env_name("tyreworld"), 10, ("flip", 0.0), seed=0, wander=0.5)
+    for problem in ("problem.pddl", "problem2.pddl"):
+        assert precision_recall(rules, held_out(env_name("tyreworld", problem))) == (1.0, 1.0)
+    assert habit not in rules.text
+
+
 def test_bench_learning_prints_a_json_line_per_domain_and_count(runner):
     result = runner.invoke(app, ["bench", "learning", "-d", "hanoi", "-n", "1", "--noise", "clean"])
     assert result.exit_code == 0, result.output

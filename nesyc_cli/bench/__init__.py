@@ -41,6 +41,7 @@ class LearningOptions:
     counts: tuple[int, ...] = (1, 2, 5, 10)
     noises: tuple[str, ...] = tuple(NOISES)
     seed: int = 0
+    wander: float = 0.0  # collect's chance per step of a random applicable action, in training only
 
 
 @dataclass(frozen=True)

@@ -70,16 +70,24 @@ def precision_recall(program: asp.Program, examples: Sequence[Example]) -> tuple
     return (tp / (tp + fp) if tp + fp else 1.0), (tp / (tp + fn) if tp + fn else 1.0)
 
 
-def learn(env: str, trajectories: int, noise: tuple[str, float], seed: int) -> tuple[asp.Program, int]:
-    """Rules learned from the first `trajectories` episodes, with `noise` (kind, share) as collect makes
-    it, and the number of transitions they hold."""
+def learn(
+    env: str, trajectories: int, noise: tuple[str, float], seed: int, wander: float = 0.0
+) -> tuple[asp.Program, int]:
+    """Rules learned from the first `trajectories` episodes, with `noise` (kind, share) and `wander` as
+    collect makes them, and the number of transitions they hold."""
     from nesyc_cli.envs.collect import collect
     from nesyc_cli.induction import InductionConfig, induce, render
     from nesyc_cli.parsers import parse_episodes
 
     kind, share = noise
     episodes = collect(
-        env, episodes=trajectories, seed=seed, fail_rate=FAIL_RATE, noise=share, noise_kind=kind
+        env,
+        episodes=trajectories,
+        seed=seed,
+        fail_rate=FAIL_RATE,
+        noise=share,
+        noise_kind=kind,
+        wander=wander,
     )
     examples = parse_episodes(episodes, "facts")
     result = induce(examples, InductionConfig(seed=seed))
@@ -95,7 +103,7 @@ def learning_curves(options: LearningOptions, say: Callable[[str], None] = lambd
         tests = {"same": held_out(same), "other": held_out(other)}
         for noise_name in options.noises:
             for count in options.counts:
-                program, transitions = learn(same, count, NOISES[noise_name], options.seed)
+                program, transitions = learn(same, count, NOISES[noise_name], options.seed, options.wander)
                 row = {
                     "domain": domain,
                     "noise": noise_name,

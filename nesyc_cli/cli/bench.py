@@ -340,6 +340,14 @@ def learning(
         help=f"Kinds of noise (repeatable): {', '.join(NOISES)}; each but clean makes 10 % of the steps "
         "wrong (collect --noise-kind).",
     ),
+    wander: float = typer.Option(
+        LearningOptions.wander,
+        "--wander",
+        min=0.0,
+        max=1.0,
+        help="Chance per training step of an applicable action drawn at random instead of the plan's "
+        "next one (collect --wander); the held-out states are collected without.",
+    ),
     seed: int = options.SEED,
     output: str = options.OUTPUT,
     verbose: int = options.VERBOSE,
@@ -353,6 +361,7 @@ def learning(
     \b
       nesyc bench learning
       nesyc bench learning -d hanoi -d spanner -n 2 -n 10 --noise clean -o curves.jsonl
+      nesyc bench learning -n 10 --wander 0.5
     """
     from nesyc_cli.bench.learning import learning_curves, strips_domains, table
     from nesyc_cli.console import info, status
@@ -366,12 +375,13 @@ def learning(
             f"unknown domain or noise {', '.join(unknown)}: choose from {', '.join(strips_domains())} "
             f"and {', '.join(NOISES)}"
         )
-    settings = LearningOptions(tuple(domain), tuple(trajectories), tuple(noise), seed)
+    settings = LearningOptions(tuple(domain), tuple(trajectories), tuple(noise), seed, wander)
     with status("bench learning"):
         result = learning_curves(settings, say=info if verbose else lambda _m: None)
     for line in table(result):
         info(line)
-    write_output(output, dumps_jsonl([{"seed": seed, **row} for row in result["rows"]]))
+    rows = [{"seed": seed, **({"wander": wander} if wander else {}), **row} for row in result["rows"]]
+    write_output(output, dumps_jsonl(rows))
 
 
 def _split(text: str) -> list[str]:

@@ -12,8 +12,8 @@ def collect(
     env: str = typer.Option(
         ...,
         "--env",
-        help="household, virtualhome, crafting, tabletop (--fail-rate, --explore and --max-steps do not "
-        "apply: it probes grips) or pddl:DOMAIN.pddl:PROBLEM.pddl.",
+        help="household, virtualhome, crafting, tabletop (--fail-rate, --explore, --wander and --max-steps "
+        "do not apply: it probes grips) or pddl:DOMAIN.pddl:PROBLEM.pddl.",
     ),
     setting: Setting = options.SETTING,
     episodes: int = typer.Option(
@@ -62,6 +62,14 @@ def collect(
         help="Chance per step of a detour off the plan that ends in an action of the "
         "type seen to succeed least so far (default 0.3 for pddl:..., else 0).",
     ),
+    wander: float = typer.Option(
+        0.0,
+        "--wander",
+        min=0.0,
+        max=1.0,
+        help="Chance per step of an applicable action drawn at random instead of the plan's next one, "
+        "so that the plan's habits (one order of its steps) are contrasted.",
+    ),
     verbose: int = options.VERBOSE,
 ) -> None:
     """Write experience episodes (JSONL, one a line) of an expert that follows the reference plan and
@@ -102,6 +110,7 @@ def collect(
             progress=lambda items: track(items, "collecting", total=episodes),
             explore=explore,
             noise_kind=noise_kind,
+            wander=wander,
         )
     write_output(output, dumps_jsonl(e.to_json() for e in records))
     steps = sum(len(e.trajectory) for e in records)

@@ -1,5 +1,6 @@
-"""The exploring expert: follows the reference plan and, at seeded steps, tries an inadmissible action
-or takes a detour to show an action type working that the plans seldom need.
+"""The exploring expert: follows the reference plan and, at seeded steps, tries an inadmissible action,
+takes a detour to show an action type working that the plans seldom need, or (`wander`) takes an
+applicable action at random.
 
 Each episode becomes one DESIGN.md experience line, with the natural-language fields and the structured
 ones (state, action_atom, next_state, statics, goal). Failed trials are recorded with affordance false.
@@ -38,6 +39,7 @@ def collect(
     progress=None,
     explore: float | None = None,
     noise_kind: str = "flip",
+    wander: float = 0.0,
 ) -> list[Episode]:
     """Episodes of the exploring expert; episode i resets the env with seed `seed + j` for the j-th try.
 
@@ -46,7 +48,10 @@ def collect(
     names (NOISE_KINDS): a flipped affordance label, a next state with a fact missed or a spurious one,
     or an observed state with a fact missing. `explore` is
     the chance per step of starting a detour (see `_detour`); the default is 0.3 for a user PDDL
-    problem, whose episodes would otherwise all be alike, and 0 for the generated worlds.
+    problem, whose episodes would otherwise all be alike, and 0 for the generated worlds. `wander` is the
+    chance per step of an applicable action drawn at random instead of the plan's next one: an expert's
+    plans always take their steps in one order, so a fact that an earlier step of the plan adds holds at
+    every success of a later one and looks like its precondition; steps out of order contrast it.
     """
     if not 0.0 <= noise <= 1.0 or not 0.0 <= fail_rate <= 1.0:
         raise UsageError("--noise and --fail-rate must lie between 0 and 1")
@@ -83,7 +88,7 @@ def collect(
                 rng,
                 set(omit_actions),
                 fail_rate,
-                explore,
+                (explore, wander),
                 exercised,
                 succeeded,
             )
@@ -134,7 +139,7 @@ def _episode(
     rng,
     omit: set[str],
     fail_rate: float,
-    explore: float,
+    off_plan: tuple[float, float],
     exercised: Counter,
     succeeded: Counter,
 ):
@@ -145,6 +150,7 @@ def _episode(
     initial, steps = observation, []
     instruction = info["instruction"]
     static_misses = _static_near_misses(inner.task, omit)
+    explore, wander = off_plan  # chances per step of a detour, and of a random applicable action
     quest: list = []  # a detour that sets up, then takes, an action of a type seldom seen to succeed
     for step_index in range(inner.max_steps):
         command = None
@@ -157,6 +163,8 @@ def _episode(
         elif explore and rng.random() < explore:
             quest = _detour(inner, rng, omit, succeeded, inner.max_steps - step_index)
             command = inner.world.command(quest.pop(0).atom) if quest else None
+        elif wander and rng.random() < wander:
+            command = _wander(inner, rng, omit)
         if command is None:
             plan = inner.reference_plan()
             if not plan:
@@ -239,6 +247,14 @@ def _detour(inner, rng, omit: set[str], succeeded: Counter, steps_left: int, tri
         if steps is not None and 2 * (len(steps) + 1) <= budget:
             return steps + [target]
     return []
+
+
+def _wander(inner, rng, omit: set[str]) -> str | None:
+    """An action applicable now, drawn at random (None when there is none)."""
+    task = inner.task
+    actions = [a for a in task.applicable_actions(inner.state) if a.name in task.agent_actions]
+    actions = [a for a in actions if a.name not in omit]
+    return inner.world.command(choice(rng, actions).atom) if actions else None
 
 
 def _inadmissible(inner, rng, omit: set[str], exercised: Counter, static_misses: list) -> str | None:
