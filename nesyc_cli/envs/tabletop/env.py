@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 import string
 
@@ -20,14 +21,23 @@ CHARSET = string.ascii_letters + string.digits + " .,:;!?'()_-"
 MAX_TEXT = 8192
 WALL = 0.005  # a receptacle's wall thickness (sim._receptacle)
 SPOT_MARGIN = 0.012
-SHIFTS = {"weaker_gripper": 0.4, "heavier": 2.0, "slippery": 0.3}  # factors on force, mass, friction
-SHIFT_TRIALS = 3  # changes tried out at most, each by running the expert's plan in the simulation
-SHIFT_ATTEMPTS, SHIFT_WAIT = 2, 2  # when none bites: steps until the next attempt, attempts at most
+# the factors each change of dynamics is tried with, mildest first: on every grip's force, on one
+# grip's force, on an object's mass, on its friction
+SHIFTS = {
+    "weaker_gripper": (0.4, 0.2, 0.1),
+    "weaker_grip": (0.3, 0.1, 0.04),
+    "heavier": (2.0, 5.0, 15.0, 30.0),
+    "slippery": (0.3, 0.15),
+}
+SHIFT_PROBES = 8  # changes tried out per attempt, each by running the fixed plan in the simulation
+SHIFT_ATTEMPTS, SHIFT_WAIT = 3, 2  # when none bites: steps until the next attempt, attempts at most
 SHIFT_WORDS = {
     "weaker_gripper": "the gripper grows weaker",
+    "weaker_grip": "one grip grows weaker",
     "heavier": "an object grows heavier",
     "slippery": "an object grows slippery",
-}  # room left between a placed object and a receptacle's wall
+}
+FIXED_HORIZON, FIXED_PLAN_CPU_S = 25, 30.0  # the expert rules' plan: as CLMASP's, in CPU seconds
 DIRECTIONS = {"left": 1, "counterclockwise": 1, "anticlockwise": 1, "right": -1, "clockwise": -1}
 
 
@@ -327,62 +337,122 @@ class TabletopEnv(gym.Env):
 
     def _maybe_shift(self) -> dict | None:
         """From `shift_step` on, the high setting changes the world's dynamics once, as the paper's
-        RLBench variant does: a weaker gripper, a heavier object or a slippery one. A change is kept
-        only if it breaks the expert's fixed-rule plan (it bites); one that bites nothing waits."""
+        RLBench variant does: a weaker gripper or grip, a heavier or a slippery object. A change is kept
+        only if it breaks the plan the static expert rules give from here (it bites) while some other
+        grip still does the task; each kind grows in steps, mildest first. One that bites nothing waits."""
         if self.shift_step is None or self.steps < self.shift_step or self.live_sim.holding():
             return None
-        targets = [str(parse_atom(g).args[0]) for g in self.goal]
-        sturdy = [o for o in targets if self._shift_able(o)]  # so that some grip still does the task
-        options = [(k, o) for o in sturdy for k in ("heavier", "slippery")]
-        options += [("weaker_gripper", "")] if len(sturdy) == len(targets) else []
-        for index in self.np_random.permutation(len(options))[:SHIFT_TRIALS]:
-            kind, obj = options[int(index)]
-            undo = self._shift(kind, obj)
-            if not self._plan_works():
-                detail = {"shift": kind, **({"object": obj} if obj else {})}
-                self.perturbations.append(
-                    {"kind": "precondition_shift", "step": self.steps, "detail": detail}
-                )
-                self.shift_step, self.bitten = None, True
-                return detail
-            undo()
+        plan = self._fixed_plan()
+        grasped = [parse_atom(c) for c in plan if c.startswith("grasp(")]
+        objects = sorted({str(g.args[0]) for g in grasped})
+        grips = sorted({str(g.args[1]) for g in grasped})
+        options = [(k, o) for o in objects for k in ("heavier", "slippery")]
+        options += [("weaker_grip", g) for g in grips] + [("weaker_gripper", "")] * bool(grasped)
+        probes = SHIFT_PROBES
+        for index in self.np_random.permutation(len(options)):
+            kind, target = options[int(index)]
+            for factor in SHIFTS[kind]:
+                if probes == 0:
+                    break
+                probes -= 1
+                undo = self._shift(kind, target, factor)
+                verdict = self._try_out(plan, kind, target)
+                if verdict == "bites":
+                    return self._shifted(kind, target, factor)
+                undo()
+                if verdict == "unreachable":  # a stronger change would not leave a way either
+                    break
         self.shift_attempts += 1
         self.shift_step = self.steps + SHIFT_WAIT if self.shift_attempts < SHIFT_ATTEMPTS else None
         return None
 
-    def _shift_able(self, obj: str) -> bool:
-        spec = self.catalog.spec(obj)
-        return (
-            spec.break_force is None
-            and spec.spring_force is None
-            and f"very_heavy({obj})" not in self.statics
-        )
+    def _shifted(self, kind: str, target: str, factor: float) -> dict:
+        detail = {"shift": kind, "factor": factor}
+        detail |= {"grip": target} if kind == "weaker_grip" else {"object": target} if target else {}
+        self.perturbations.append({"kind": "precondition_shift", "step": self.steps, "detail": detail})
+        self.shift_step, self.bitten = None, True
+        return detail
 
-    def _shift(self, kind: str, obj: str):
+    def _shift(self, kind: str, target: str, factor: float):
         """Apply a change of dynamics; returns what undoes it."""
         sim = self.live_sim
         if kind == "weaker_gripper":
-            sim.grip_scale = SHIFTS[kind]
+            sim.grip_scale = factor
             return lambda: setattr(sim, "grip_scale", 1.0)
-        mass, friction = sim.dynamics(obj)
+        if kind == "weaker_grip":
+            sim.grip_scales[target] = factor
+            return lambda: sim.grip_scales.pop(target, None)
+        mass, friction = sim.dynamics(target)
         if kind == "heavier":
-            sim.set_dynamics(obj, mass=mass * SHIFTS[kind])
+            sim.set_dynamics(target, mass=mass * factor)
         else:
-            sim.set_dynamics(obj, friction=friction * SHIFTS[kind])
-        return lambda: sim.set_dynamics(obj, mass=mass, friction=friction)
+            sim.set_dynamics(target, friction=friction * factor)
+        return lambda: sim.set_dynamics(target, mass=mass, friction=friction)
 
-    def _plan_works(self) -> bool:
-        """Try the expert's plan from here in the simulation, then put everything back."""
+    def _fixed_plan(self) -> list[str]:
+        """The plan the static expert rules (CLMASP's rules/tabletop.lp) give from here; the reference
+        plan when they find none."""
+        from nesyc_cli.planning import planner
+
+        found = planner.plan(
+            _expert_program(),
+            sorted(self.facts),
+            sorted(self.statics),
+            self.goal,
+            FIXED_HORIZON,
+            FIXED_PLAN_CPU_S,
+            cpu_clock=True,
+        )
+        if found.found and found.actions:
+            return list(found.actions)
+        return reference_plan(self.catalog, self.facts, self.goal, self.pegs)
+
+    def _try_out(self, plan: list[str], kind: str, target: str) -> str:
+        """Run `plan` in the simulation under a change, then put everything back: "bites" when a grasp
+        the change touches fails (or what follows it) and the task is still done with other grips for
+        the grasps that fail; "unreachable" when no grip does; "harmless" when the first grasp the change
+        touches works (the rest is not tried)."""
         sim, watcher = self.live_sim, self.live_sim.watcher
-        plan = reference_plan(self.catalog, self.facts, self.goal, self.pegs)
         saved, sim.watcher = sim.save(), None
         try:
-            works = all(self._act(command)[2] for command in plan)
+            bitten, i = False, 0
+            while i < len(plan):
+                unit = plan[i : i + 2] if plan[i].startswith("grasp(") else plan[i : i + 1]
+                touched = _touches(unit[0], kind, target)
+                before = sim.save()
+                works = all(self._act(command)[2] for command in unit)
+                if not works and unit[0].startswith("grasp("):
+                    bitten = bitten or touched
+                    works = self._another_grip(unit, before)
+                else:
+                    sim.client.removeState(before[0])
+                if not works:
+                    return "unreachable" if bitten else "harmless"
+                if touched and not bitten:
+                    return "harmless"
+                i += len(unit)
             facts = sim.facts()
-            return works and all(g in facts for g in self.goal)
+            return "bites" if bitten and all(g in facts for g in self.goal) else "harmless"
         finally:
             sim.restore(saved)
             sim.watcher = watcher
+
+    def _another_grip(self, unit: list[str], before: tuple) -> bool:
+        """Whether a grasp and what follows it work with some other grip, tried from `before` (kept
+        in the state of the first that works)."""
+        atom = parse_atom(unit[0])
+        obj, failed = str(atom.args[0]), str(atom.args[1])
+        sim = self.live_sim
+        for grip in sorted(self.catalog.grips, key=lambda g: self.catalog.grips[g].force):
+            if grip == failed:
+                continue
+            sim.restore(before)
+            before = sim.save()
+            if all(self._act(c)[2] for c in [f"grasp({obj},{grip})", *unit[1:]]):
+                sim.client.removeState(before[0])
+                return True
+        sim.client.removeState(before[0])
+        return False
 
     def _maybe_change_goal(self) -> list[str]:
         if self.goal_change_step != self.steps:
@@ -447,6 +517,22 @@ class TabletopEnv(gym.Env):
             "bitten": self.bitten,
             "task": self.scenario.task,
         }
+
+
+@functools.cache
+def _expert_program():
+    from nesyc_cli import asp
+    from nesyc_cli.envs.ground_truth import expert_rules
+
+    return asp.load_rules(expert_rules("tabletop"), "rules/tabletop.lp")
+
+
+def _touches(command: str, kind: str, target: str) -> bool:
+    """Whether a change of dynamics acts on this command: a grasp, by its grip or its object."""
+    if not command.startswith("grasp("):
+        return False
+    obj, grip = (str(a) for a in parse_atom(command).args)
+    return kind == "weaker_gripper" or target == (grip if kind == "weaker_grip" else obj)
 
 
 def _command_atom(command: str | None):

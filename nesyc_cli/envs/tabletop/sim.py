@@ -159,6 +159,7 @@ class Sim:
         self.robot = c.loadURDF("franka_panda/panda.urdf", [0, 0, TABLE_Z], useFixedBase=True)
         self.bodies, self.names = {}, {}
         self.grip_scale = 1.0  # the actuator's strength: a weaker gripper closes with less force
+        self.grip_scales: dict[str, float] = {}  # one grip's own actuator grown weaker
         self.broken: set[str] = set()
         self.above: str | None = None
         self.yaw = 0.0
@@ -474,7 +475,8 @@ class Sim:
             return False
 
         span = self._span(name, yaw)
-        self._set_fingers(0.0, grip.force * self.grip_scale)
+        force = grip.force * self.grip_scale * self.grip_scales.get(grip.name, 1.0)
+        self._set_fingers(0.0, force)
         for _ in range(40):
             self._step()
             watch()
@@ -487,7 +489,7 @@ class Sim:
         rose = self.client.getBasePositionAndOrientation(body)[0][2] - z0
         detail = {
             "grip": grip.name,
-            "force": round(grip.force * self.grip_scale, 2),
+            "force": round(force, 2),
             "gap": round(self.gap(), 4),
             "peak_force": round(peak[0], 1),
             "rose": round(rose, 3),
@@ -654,11 +656,12 @@ class Sim:
 
     def save(self) -> tuple:
         """Everything `restore` needs to undo what happens next (to try a plan out)."""
-        fields = (set(self.broken), self.above, self.yaw, self.steps, self.grip_scale)
+        fields = (set(self.broken), self.above, self.yaw, self.steps, self.grip_scale, dict(self.grip_scales))
         return self.client.saveState(), fields
 
     def restore(self, saved: tuple) -> None:
-        state, (broken, self.above, self.yaw, self.steps, self.grip_scale) = saved
+        state, (broken, self.above, self.yaw, self.steps, self.grip_scale, scales) = saved
+        self.grip_scales = dict(scales)
         self.client.restoreState(stateId=state)
         self.client.removeState(state)
         for name in self.broken - broken:
