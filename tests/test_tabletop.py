@@ -17,6 +17,7 @@ from nesyc_cli.envs.tabletop import (
 )
 from nesyc_cli.envs.tabletop.catalog import load_catalog  # noqa: E402
 from nesyc_cli.envs.tabletop.collect import SEED_EPISODES  # noqa: E402
+from nesyc_cli.envs.tabletop.env import SHIFTS  # noqa: E402
 from nesyc_cli.envs.tabletop.sim import LIFT, REACH, TABLE_Z, Placement, Sim  # noqa: E402
 from nesyc_cli.logic.terms import parse_atom  # noqa: E402
 from nesyc_cli.templates import TemplateSet  # noqa: E402
@@ -331,6 +332,25 @@ def test_high_setting_brings_new_kinds_and_heavier_objects():
     assert "very_heavy(iron_block_1)" in info["statics"]
 
 
+def test_a_high_shift_breaks_the_expert_rules_plan_and_another_grip_still_does_it():
+    from nesyc_cli import asp
+    from nesyc_cli.planning import planner
+
+    rules = asp.load_rules(data_path("rules", "tabletop.lp").read_text(), "rules/tabletop.lp")
+    env = TabletopEnv(setting="high")
+    _, info = env.reset(seed=1000)  # a pick-and-place with a shift at the start
+    assert info["task"] == "pick_place"
+    shift = next(p["detail"] for p in info["perturbations"] if p["kind"] == "precondition_shift")
+    assert info["bitten"] and shift["shift"] in SHIFTS and shift["factor"] in SHIFTS[shift["shift"]]
+    fixed = planner.plan(rules, info["facts"], info["statics"], info["goal"], 25).actions
+    grasp = fixed[0]
+    obs, _, _, _, info = env.step(grasp)  # CLMASP's first step fails under the change
+    assert not info["success"], obs
+    name, failed = (str(a) for a in parse_atom(grasp).args)
+    others = [g for g in env.catalog.grips if g != failed]
+    assert any(env.step(f"grasp({name},{g})")[4]["success"] for g in others)
+
+
 def test_rgb_array_pictures(tmp_path):
     from nesyc_cli.envs.tabletop.render import render_episode
 
@@ -483,10 +503,14 @@ def test_events_are_their_own_changes_and_never_touch_what_the_action_named():
             events = [
                 p for p in info["perturbations"] if p["step"] == env.steps and p["kind"] != "goal_change"
             ]
+            assert obs == " ".join(info["observations"])
             if not events:
-                assert info["action_facts"] == info["facts"]
+                assert info["action_facts"] == info["facts"] and len(info["observations"]) == 1
                 continue
             seen += 1
+            own, event = info["observations"]  # the event is an observation of its own, after the action's
+            assert "Someone" not in own and event.startswith("Someone")
+            assert all(c in event for c in text.changes(set(info["action_facts"]), set(info["facts"])))
             moved = events[0]["detail"]["object"]
             named = {str(a) for a in parse_atom(info["action_atom"]).args} if info["action_atom"] else set()
             assert moved not in named and f"holding({moved})" not in info["facts"]

@@ -26,7 +26,7 @@ SPOT_MARGIN = 0.012
 SHIFTS = {
     "weaker_gripper": (0.4, 0.2, 0.1),
     "weaker_grip": (0.3, 0.1, 0.04),
-    "heavier": (2.0, 5.0, 15.0, 30.0),
+    "heavier": (2.0, 5.0, 15.0, 30.0, 60.0),
     "slippery": (0.3, 0.15),
 }
 SHIFT_PROBES = 8  # changes tried out per attempt, each by running the fixed plan in the simulation
@@ -69,8 +69,10 @@ class TabletopEnv(gym.Env):
     ## Information
     `facts`, `statics`, `goal`, `instruction`, `success`, `action_atom`, `reference_plan` and
     `reference_plan_atoms` (the same commands), `perturbations`, `seed`, and `task` (the task kind);
-    `goal_changes` (the goal atoms that did not hold when the task was set: GC is scored on them) and
-    `action_facts` (the facts right after the action, before any event of the step), `caption`
+    `goal_changes` (the goal atoms that did not hold when the task was set: GC is scored on them),
+    `action_facts` (the facts right after the action, before any event of the step), `observations`
+    (the step's observation texts in order: the action's own, then an event's own, which the returned
+    observation joins; a new task ends the last), `caption`
     (the step's failure reason, event sentences and new task, for pictures).
     For scoring and tools only.
 
@@ -135,7 +137,8 @@ class TabletopEnv(gym.Env):
         self.caption: dict = {"reason": "", "events": [], "new_task": None}
         self.plan = reference_plan(self.catalog, self.facts, self.goal, self.pegs)
         obs = text.first_observation(self.catalog, self.names, self.facts, self.statics)
-        return f"{obs} Your task is to: {self.instruction}", self._info(True, None)
+        self.observations = [f"{obs} Your task is to: {self.instruction}"]
+        return self.observations[0], self._info(True, None)
 
     def step(self, action):
         self.steps += 1
@@ -144,20 +147,22 @@ class TabletopEnv(gym.Env):
         before, self.facts = self.facts, self.live_sim.facts()
         sentences += text.changes(before, self.facts)
         self.action_facts = set(self.facts)
+        self.observations = [" ".join(sentences)]
         events = self._perturb(atom)
-        if events:  # after the action, on what it did not touch: its own sentences, then its own changes
+        if events:  # after the action, on what it did not touch: an observation of its own
             before, self.facts = self.facts, self.live_sim.facts()
-            sentences += events + text.changes(before, self.facts)
+            self.observations.append(" ".join(events + text.changes(before, self.facts)))
             self.caption["events"] = events
         announced = self._maybe_change_goal()
         self.caption["new_task"] = self.instruction if announced else None
-        sentences += announced
+        if announced:
+            self.observations[-1] = " ".join([self.observations[-1], *announced])
         shift = self._maybe_shift()  # after a goal change, so that it bites the plan for the goal now
         if shift:
             self.caption["events"].append(f"(unannounced) {SHIFT_WORDS[shift['shift']]}")
         reached = all(g in self.facts for g in self.goal)
         truncated = not reached and self.steps >= self.max_steps
-        return " ".join(sentences), float(reached), reached, truncated, self._info(ok, atom)
+        return " ".join(self.observations), float(reached), reached, truncated, self._info(ok, atom)
 
     def render(self):
         if self.render_mode != "rgb_array" or self.sim is None:
@@ -351,20 +356,33 @@ class TabletopEnv(gym.Env):
         probes = SHIFT_PROBES
         for index in self.np_random.permutation(len(options)):
             kind, target = options[int(index)]
-            for factor in SHIFTS[kind]:
+            ladder = SHIFTS[kind]
+            for rung, factor in enumerate(ladder):
                 if probes == 0:
                     break
                 probes -= 1
                 undo = self._shift(kind, target, factor)
                 verdict = self._try_out(plan, kind, target)
-                if verdict == "bites":
-                    return self._shifted(kind, target, factor)
                 undo()
+                if verdict == "bites":
+                    return self._shifted(kind, target, self._firm(plan, kind, target, ladder[rung:]))
                 if verdict == "unreachable":  # a stronger change would not leave a way either
                     break
         self.shift_attempts += 1
         self.shift_step = self.steps + SHIFT_WAIT if self.shift_attempts < SHIFT_ATTEMPTS else None
         return None
+
+    def _firm(self, plan: list[str], kind: str, target: str, ladder) -> float:
+        """The first factor that bites, or the next one when that bites too: an outcome at the edge of
+        a grip's strength may go either way on the next try."""
+        if len(ladder) > 1:
+            undo = self._shift(kind, target, ladder[1])
+            verdict = self._try_out(plan, kind, target)
+            undo()
+            if verdict == "bites":
+                ladder = ladder[1:]
+        self._shift(kind, target, ladder[0])
+        return ladder[0]
 
     def _shifted(self, kind: str, target: str, factor: float) -> dict:
         detail = {"shift": kind, "factor": factor}
@@ -507,6 +525,7 @@ class TabletopEnv(gym.Env):
             "goal_changes": list(self.goal_changes),
             "action_facts": sorted(self.action_facts),
             "caption": dict(self.caption),
+            "observations": list(self.observations),
             "instruction": self.instruction,
             "success": ok,
             "action_atom": atom,
