@@ -544,6 +544,7 @@ class Agent:
             mode=self.config.plan_mode,
             timeout_option="--plan-timeout",
             isolate=True,
+            cpu_clock=True,  # CPU seconds: a loaded machine must not turn a plan into a timeout
         )
 
     def _plan_to(

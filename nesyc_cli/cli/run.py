@@ -84,7 +84,7 @@ def run(
         10.0,
         "--plan-timeout",
         metavar="S",
-        help="Seconds each plan search may take (grounding and solving) before the agent gives up on it.",
+        help="CPU seconds each plan search may take (grounding and solving) before the agent gives up on it.",
     ),
     plan_mode: PlanMode = typer.Option(
         PlanMode.OPTIMAL,

@@ -544,7 +544,7 @@ def plan(
         if isolate and deadline is not None:
             from nesyc_cli.asp.limits import run_in_child
 
-            run = partial(search.run, state, statics, goal, max_horizon, options)
+            run = partial(search.run_forked, state, statics, goal, max_horizon, options)
             left = (limits.seconds or 0) if cpu_clock else deadline - clock()
             return run_in_child(run, time.monotonic() + left, limits)
         return search.run(state, statics, goal, max_horizon, options)
@@ -625,6 +625,12 @@ class _Search:
 
     def solve(self, solver, models: int, share: float = 1.0):
         return solver.solve(models=models, timeout=self.remaining(share), clock=self.clock)
+
+    def run_forked(self, state, statics, goal, max_horizon, options) -> PlanResult:
+        """`run` in a forked child, whose CPU clock starts at 0: a CPU deadline is set again there."""
+        if self.clock is time.process_time and self.timeout is not None:
+            self.deadline = self.clock() + self.timeout
+        return self.run(state, statics, goal, max_horizon, options)
 
     def run(self, state, statics, goal, max_horizon, options) -> PlanResult:
         solver = self.solver(state, statics, goal, options)
