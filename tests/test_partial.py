@@ -185,6 +185,33 @@ def test_what_an_observation_reveals_is_no_effect_of_the_action():
     assert opened
 
 
+def _near_without_the_place(facts) -> list[str]:
+    """close_to(Y) for a thing on or in a place the agent is not close to, and does not hold."""
+    atoms = [parse_atom(f) for f in facts]
+    out = []
+    for atom in atoms:
+        thing, place = (str(a) for a in atom.args) if atom.name in {"on", "inside"} else ("", "")
+        near = {f"close_to({thing})", f"holding({thing})", f"close_to({place})"} & set(facts)
+        if thing and f"close_to({thing})" in near and near == {f"close_to({thing})"}:
+            out.append(f"close_to({thing})")
+    return out
+
+
+def test_what_a_walk_made_of_things_first_seen_there_did_not_hold_before_it():
+    # virtualhome high seed 0 episode 1: walking to the kitchen table, first seen with an apple and a mug
+    # on it, made the agent close to them; taken as revealed, those facts went into the state before the
+    # walk, the refinement learned that a walk leaves things close (`not grabbable(Y1)`), and the agent
+    # walked between cabinet and fridge to the step limit
+    config = RunConfig("virtualhome", "high", 2, observability="partial", agent=AgentConfig(method="nesyc"))
+    report = run(config)
+    walks = 0
+    for result in report.episodes:
+        for step in result.log.trajectory:
+            assert _near_without_the_place(step.state) == [], step.action
+            walks += parse_atom(step.action_atom).name == "walk" and step.affordance
+    assert report.episodes[1].success and walks
+
+
 def test_search_assumes_the_likeliest_unsearched_place_and_looks_again_when_all_are_searched():
     from nesyc_cli.agent.search import Priors, Search
     from nesyc_cli.formats.records import Example

@@ -659,6 +659,7 @@ class Agent:
         if episode.search is not None:
             closures = self.templates.closures(text)
             shown = revealed(closures, self.senses, episode.state, next_state, expected, known)
+            shown -= self._caused(episode, action, shown, next_state)
         return Transition(
             action,
             command,
@@ -672,6 +673,17 @@ class Agent:
             shown,
             closures,
         )
+
+    def _caused(self, episode: EpisodeState, action: str, shown: set[str], next_state: set[str]) -> set[str]:
+        """Of the revealed facts, those the rules say the action made, given where the revealed things
+        were: walking to a table first seen with an apple on it made the agent close to the apple, which
+        it was not before (revealed facts are taken to have held before the action, in `observe`)."""
+        located = {f for f in shown if parse_atom(f).name in self.senses.located}
+        if not shown - located:
+            return set()
+        before = (episode.state | (located & next_state)) - (located - next_state)
+        _admitted, after = _predict(self.rules, before, episode.statics, action)
+        return (after ^ before) & (shown - located)
 
     def observe(self, episode: EpisodeState, t: Transition) -> bool:
         """Store the transition in M and the log; whether the world disagreed with the rules."""
