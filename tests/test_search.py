@@ -72,9 +72,12 @@ def _reference(units, objective, members, settings, start):
             for c in pool:
                 new = c.covers & members & ~blocked
                 hits = int((new & ~labels).sum())
-                if hits < settings.min_support + (len(c.body) > 1) or hits < settings.min_purity * int(
-                    new.sum()
-                ):
+                fresh = members & ~blocked & ~labels & objective.memory
+                fired = int(new.sum())
+                # explains every fresh failure and blocks no success M saw: T's successes are old news
+                if fresh.any() and not (fresh & ~new).any() and not (new & labels & objective.memory).any():
+                    fired -= int((new & labels & ~objective.memory).sum())
+                if hits < settings.min_support + (len(c.body) > 1) or hits < settings.min_purity * fired:
                     continue
                 gain = objective.gain(new)
                 if gain <= EPSILON or not significant(c, members & ~blocked, new):
