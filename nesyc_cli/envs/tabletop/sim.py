@@ -66,7 +66,6 @@ class BulletClient:
 TABLE_Z = 0.625
 TIME_STEP = 1.0 / 120.0
 SOLVER_ITERATIONS = 200
-SOLVER_RESIDUAL = 1e-5  # the solver stops iterating once contacts are this close to resolved (resting stacks)
 ARM = list(range(7))
 FINGERS = [9, 10]
 EE_LINK = 11
@@ -150,11 +149,7 @@ class Sim:
         c.setAdditionalSearchPath(pybullet_data.getDataPath())
         c.setTimeStep(TIME_STEP)
         c.setGravity(0, 0, -9.81)
-        c.setPhysicsEngineParameter(
-            numSolverIterations=SOLVER_ITERATIONS,
-            solverResidualThreshold=SOLVER_RESIDUAL,
-            deterministicOverlappingPairs=1,
-        )
+        c.setPhysicsEngineParameter(numSolverIterations=SOLVER_ITERATIONS, deterministicOverlappingPairs=1)
         self.table = c.loadURDF("table/table.urdf", [0.5, 0, 0], useFixedBase=True)
         self.robot = c.loadURDF("franka_panda/panda.urdf", [0, 0, TABLE_Z], useFixedBase=True)
         self.bodies, self.names = {}, {}
