@@ -169,19 +169,25 @@ def test_the_agent_finds_hidden_things_and_acts_only_on_what_it_has_seen(method)
     assert first_off  # a search step first, which the old Step counted as a deviation (Step 0)
 
 
+def _partial_run(env: str, setting: str):
+    """Two nesyc episodes under partial observability."""
+    agent = AgentConfig(method="nesyc")
+    return run(RunConfig(env, setting, 2, observability="partial", agent=agent))
+
+
+def _steps(report):
+    return [step for result in report.episodes for step in result.log.trajectory]
+
+
 def test_what_an_observation_reveals_is_no_effect_of_the_action():
-    config = RunConfig("household", "static", 2, observability="partial", agent=AgentConfig(method="nesyc"))
-    report = run(config)
+    report = _partial_run("household", "static")
     opened = 0
-    for result in report.episodes:
-        for step in result.log.trajectory:
-            action = parse_atom(step.action_atom)
-            if step.affordance and action.name in {"open", "go_to"}:
-                before, after = (
-                    _contents(facts, str(action.args[0])) for facts in (step.state, step.next_state)
-                )
-                assert before == after
-                opened += bool(after)
+    for step in _steps(report):
+        action = parse_atom(step.action_atom)
+        if step.affordance and action.name in {"open", "go_to"}:
+            before, after = (_contents(facts, str(action.args[0])) for facts in (step.state, step.next_state))
+            assert before == after
+            opened += bool(after)
     assert opened
 
 
@@ -202,13 +208,11 @@ def test_what_a_walk_made_of_things_first_seen_there_did_not_hold_before_it():
     # on it, made the agent close to them; taken as revealed, those facts went into the state before the
     # walk, the refinement learned that a walk leaves things close (`not grabbable(Y1)`), and the agent
     # walked between cabinet and fridge to the step limit
-    config = RunConfig("virtualhome", "high", 2, observability="partial", agent=AgentConfig(method="nesyc"))
-    report = run(config)
+    report = _partial_run("virtualhome", "high")
     walks = 0
-    for result in report.episodes:
-        for step in result.log.trajectory:
-            assert _near_without_the_place(step.state) == [], step.action
-            walks += parse_atom(step.action_atom).name == "walk" and step.affordance
+    for step in _steps(report):
+        assert _near_without_the_place(step.state) == [], step.action
+        walks += parse_atom(step.action_atom).name == "walk" and step.affordance
     assert report.episodes[1].success and walks
 
 

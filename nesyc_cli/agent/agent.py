@@ -172,6 +172,16 @@ def _predict(program: asp.Program, state: set[str], statics: set[str], action: s
     return result.admitted, predicted_next_state(example, result)
 
 
+def _failed(episode: EpisodeState) -> list[str]:
+    """The episode's failed actions, in order."""
+    return [m.action for m in episode.memory if not m.label]
+
+
+def _held_before(state: set[str], revealed: set[str], after: set[str]) -> set[str]:
+    """The state before an action, with what its observation revealed taken to have held already."""
+    return (state | (revealed & after)) - (revealed - after)
+
+
 def _without(program: asp.Program, actions: set[str]) -> asp.Program:
     """The program, with the given ground actions forbidden as the first step."""
     if not actions:
@@ -426,8 +436,7 @@ class Agent:
         if not result.found and self.learns:
             # the rules now forbid an action that kept failing and none of them ends what forbids it:
             # ending a suspect of its failures shows what does, as when a plan still held it
-            failed = [m.action for m in episode.memory if not m.label]
-            result = self._vary(episode, failed, tabu) or result
+            result = self._vary(episode, _failed(episode), tabu) or result
         if not result.found and self.learns and episode.experiments < self.config.experiments:
             pending = episode.staging
             trial = self._experiment(episode, tabu)
@@ -459,8 +468,7 @@ class Agent:
 
     def _blockers(self, episode: EpisodeState) -> list[str]:
         """Fluents that hold and stood in the way of the episode's failed actions, latest first."""
-        failures = [m.action for m in episode.memory if not m.label]
-        return experiment.blockers(reversed(failures), episode.state, self.rules)
+        return experiment.blockers(reversed(_failed(episode)), episode.state, self.rules)
 
     def _plan_assuming(self, episode: EpisodeState, tabu: set[str]) -> planner.PlanResult | None:
         """A plan under the first assumption about where the lost goal things are that admits one, cut
@@ -681,7 +689,7 @@ class Agent:
         located = {f for f in shown if parse_atom(f).name in self.senses.located}
         if not shown - located:
             return set()
-        before = (episode.state | (located & next_state)) - (located - next_state)
+        before = _held_before(episode.state, located, next_state)
         _admitted, after = _predict(self.rules, before, episode.statics, action)
         return (after ^ before) & (shown - located)
 
@@ -691,7 +699,7 @@ class Agent:
         if episode.search is not None:
             episode.search.observe(t.closures, state, next_state)
             # what the observation revealed held before the action too: the example says so
-            state = (state | (t.revealed & next_state)) - (t.revealed - next_state)
+            state = _held_before(state, t.revealed, next_state)
         episode.memory.append(
             Example(
                 f"{episode.id}#{len(episode.steps)}",
@@ -851,7 +859,7 @@ class Agent:
         signatures = experiment.Signature.all_of(self.templates)
         # effects already learned, or seen to succeed and change nothing
         unknown = {s.name for s in signatures} - known_effects - succeeded
-        failures = [m.action for m in episode.memory if not m.label]
+        failures = _failed(episode)
         # the objects of the last action, then of the failures so far (latest first), then of the goal
         recent = [*episode.executed[-1:], *reversed(failures), *episode.goal]
         focus = list(dict.fromkeys(str(c) for atom in recent for c in constants(parse_atom(atom))))
