@@ -244,3 +244,49 @@ def test_bench_tasks_runs_the_baselines_and_nesyc_end_to_end(llm_server, runner,
     assert offline == {"nesyc": 0, "clmasp": 0}
     assert sum(r["requests"] for r in rows) == len(llm_server.requests)
     assert "| react |" in (tmp_path / "tables" / "table1.md").read_text()
+
+
+def _prompts(server) -> str:
+    return "\n".join(m["content"] for r in server.requests for m in r["messages"])
+
+
+def test_table2_gives_progprompt_expert_knowledge_of_matching_quality(llm_server, runner, tmp_path):
+    llm_server.responder = Competent("crafting")
+    seen = {}
+    for quality in ("complete", "imperfect"):
+        llm_server.requests.clear()
+        result = runner.invoke(
+            app,
+            [
+                "bench",
+                "robustness",
+                "--env",
+                "crafting",
+                "-m",
+                "progprompt",
+                "--experiences",
+                quality,
+                "--llm",
+                "openai/test",
+                "--api-base",
+                llm_server.url,
+                "--no-cache",
+                "-n",
+                "1",
+                "--seeds",
+                "1",
+                "--results",
+                str(tmp_path / "results"),
+                "-o",
+                str(tmp_path / f"{quality}.jsonl"),
+            ],
+        )
+        assert result.exit_code == 0, result.stderr
+        (row,) = [json.loads(line) for line in (tmp_path / f"{quality}.jsonl").read_text().splitlines()]
+        assert (row["method"], row["experiences"]) == ("progprompt", quality)
+        assert row["requests"] == len(llm_server.requests) > 0
+        seen[quality] = _prompts(llm_server)
+    # the imperfect crafting set never shows craftplank or recall succeeding, so the expert knows nothing of them
+    assert "def craftplank(" in seen["complete"] and "def recall(" in seen["complete"]
+    assert "def craftplank(" not in seen["imperfect"] and "def recall(" not in seen["imperfect"]
+    assert "def equip(A,O):" in seen["imperfect"]

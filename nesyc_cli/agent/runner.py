@@ -201,7 +201,7 @@ def _agent(config: RunConfig, examples: list[Example], run_seed: int, say: Repor
     env_name, method = config.env, config.method
     if method in baselines.TEXT_METHODS:
         return baselines.make_text_agent(
-            env_name, method, config.agent, llm_client, say, run_seed, config.experiences
+            env_name, method, config.agent, llm_client, say, run_seed, config.experiences, config.rules
         )
     text = starting_rules(env_name, method, examples, config.rules, run_seed, config.agent, llm_client)
     origin = config.rules or f"<starting rules of {env_name}>"

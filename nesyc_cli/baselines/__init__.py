@@ -22,9 +22,19 @@ def check_model(method: str, client) -> None:
         raise UsageError(f"--method {method} acts with a model: add --llm MODEL, e.g. --llm openai/gpt-4o")
 
 
-def make_text_agent(env_name: str, method: str, config, client, say, seed: int, experiences: str | None):
+def make_text_agent(
+    env_name: str,
+    method: str,
+    config,
+    client,
+    say,
+    seed: int,
+    experiences: str | None,
+    rules: str | None = None,
+):
     """The agent of a text baseline, with its retrieved experiences and (AutoGen, ProgPrompt) the expert
-    knowledge."""
+    knowledge: said from the rule file `rules` when given (Table 2's knowledge of matching quality), else
+    from the env's true rules."""
     from nesyc_cli.baselines import methods
     from nesyc_cli.baselines.retrieval import seed_episodes
 
@@ -38,16 +48,19 @@ def make_text_agent(env_name: str, method: str, config, client, say, seed: int, 
     }
     extra = {}
     if method in (Method.AUTOGEN, Method.PROGPROMPT):
-        extra = expert_knowledge(env_name, method, seed)
+        extra = expert_knowledge(env_name, method, seed, rules)
     return kinds[Method(method)](env_name, config, client, episodes, say, **extra)
 
 
-def expert_knowledge(env_name: str, method: str, seed: int) -> dict[str, str]:
+def expert_knowledge(env_name: str, method: str, seed: int, rules: str | None = None) -> dict[str, str]:
+    from pathlib import Path
+
     from nesyc_cli.baselines import knowledge
     from nesyc_cli.envs import load_templates
     from nesyc_cli.envs.ground_truth import expert_rules
 
-    skills = knowledge.skills(expert_rules(env_name, "static", seed), load_templates(env_name))
+    text = Path(rules).read_text(encoding="utf-8") if rules else expert_rules(env_name, "static", seed)
+    skills = knowledge.skills(text, load_templates(env_name))
     if method == Method.AUTOGEN:
         return {"knowledge": knowledge.natural_language(skills)}
     return {"skills": knowledge.program(skills)}

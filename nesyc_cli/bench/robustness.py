@@ -1,7 +1,8 @@
 """The paper's Table 2 (robustness to experience quality): Table 1's runs on the complete, noisy and
-imperfect seed sets, with CLMASP's expert rules degraded to match each set.
+imperfect seed sets, with the expert knowledge of CLMASP, ProgPrompt and AutoGen degraded to match each
+set (ProgPrompt's skills and AutoGen's text are said from the degraded rules).
 
-How CLMASP's rules of matching quality are made from the env's true rules (`expert_rules`):
+How the rules of matching quality are made from the env's true rules (`expert_rules`):
 
 - complete: the true rules as they are.
 - imperfect: without every rule of an action that the imperfect seed set never shows succeeding

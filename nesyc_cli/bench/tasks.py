@@ -10,8 +10,10 @@ from pathlib import Path
 
 from nesyc_cli.bench.charts import markdown_table, mean_std, method_grid, sr_panels
 from nesyc_cli.bench.sweep import Cell, Executor, SweepStats, run_sweep
-from nesyc_cli.vocabulary import Observability
+from nesyc_cli.vocabulary import Method, Observability
 
+# the methods given expert knowledge; on a noisy or imperfect seed set it is of matching quality (Table 2)
+EXPERT_METHODS = (Method.CLMASP, Method.AUTOGEN, Method.PROGPROMPT)
 METRICS = (("sr", "SR"), ("gc", "GC"), ("step", "Step"))
 STEP_LEGEND = (
     "SR: episodes whose goal holds (%); GC: goal conditions met (%); Step: the share of the reference "
@@ -119,12 +121,11 @@ def task_cell(params: dict, verbosity: int = 0) -> dict:
     from nesyc_cli.agent.runner import RunConfig, run
     from nesyc_cli.bench.robustness import experience_file, expert_rules_of_quality
     from nesyc_cli.console import info
-    from nesyc_cli.vocabulary import Method
 
     env, quality, seed = params["env"], params["experiences"], params["seed"]
     with tempfile.TemporaryDirectory() as scratch:
         rules = None
-        if params["method"] == Method.CLMASP and quality != "complete":
+        if params["method"] in EXPERT_METHODS and quality != "complete":
             rules = str(Path(scratch) / "expert.lp")
             Path(rules).write_text(expert_rules_of_quality(env, quality, seed), encoding="utf-8")
         config = RunConfig(

@@ -107,8 +107,22 @@ EXPERIENCES = typer.Option(
     "--experiences",
     metavar="SET",
     help="Seed experience set: complete, noisy or imperfect (experiences/ENV_SET.jsonl); "
-    "CLMASP gets expert rules of matching quality.",
+    "CLMASP, ProgPrompt and AutoGen get expert knowledge of matching quality.",
 )
+ACTING_MODEL = typer.Option(
+    None,
+    "--llm",
+    metavar="MODEL",
+    help="The model the LLM baselines and the Table 5 planners act with (litellm model string); "
+    "with it the default methods are all of them.",
+)
+
+
+def _acting_model(llm: str | None, api_base: str | None, no_cache: bool, max_calls: int) -> dict | None:
+    """The `LLMConfig` fields of the methods that act with a model; None without --llm."""
+    if not llm:
+        return None
+    return {"model": llm, "api_base": api_base, "use_cache": not no_cache, "max_calls": max_calls}
 
 
 @app.command("tasks")
@@ -157,12 +171,7 @@ def tasks(
     ),
     methods: str = typer.Option(None, "--methods", hidden=True, help="Old form: comma-separated --method."),
     out: str = typer.Option(None, "--out", hidden=True, help="Old name of --tables."),
-    llm: str = typer.Option(
-        None,
-        "--llm",
-        metavar="MODEL",
-        help="The model the LLM baselines and the Table 5 planners act with (litellm model string).",
-    ),
+    llm: str = ACTING_MODEL,
     api_base: str = options.API_BASE,
     no_cache: bool = options.NO_CACHE,
     llm_max_calls: int = options.LLM_MAX_CALLS,
@@ -198,7 +207,6 @@ def tasks(
     for name in env:
         experience_file(name, experiences)
     run_on, stats, results = Executor(executor, workers, address), SweepStats(), Path(out or tables)
-    model = {"model": llm, "api_base": api_base, "use_cache": not no_cache, "max_calls": llm_max_calls}
     rows = tasks.run_table(
         env,
         setting,
@@ -212,7 +220,7 @@ def tasks(
         results,
         run_on,
         stats,
-        llm=model if llm else None,
+        llm=_acting_model(llm, api_base, no_cache, llm_max_calls),
         observability=observability,
     )
     for path in tasks.save(rows, results):
@@ -228,10 +236,11 @@ def robustness(
     env: list[str] = ENVS,
     setting: Setting = typer.Option(Setting.STATIC, "--setting", help="Setting of the runs."),
     method: list[Method] = typer.Option(
-        list(OFFLINE_METHODS),
+        [],
         "--method",
         "-m",
-        help="Method (repeatable; default nesyc, clmasp and norefine, the ones that need no model).",
+        help="Method (repeatable; default nesyc, clmasp and norefine, the ones that need no model, "
+        "and with --llm every method).",
     ),
     experiences: list[str] = typer.Option(
         ["complete", "noisy", "imperfect"], "--experiences", metavar="SET", help="Seed sets (repeatable)."
@@ -250,14 +259,20 @@ def robustness(
     output: str = typer.Option(
         None, "-o", "--output", metavar="FILE", help="Write the table rows (JSONL) here instead of stdout."
     ),
+    llm: str = ACTING_MODEL,
+    api_base: str = options.API_BASE,
+    no_cache: bool = options.NO_CACHE,
+    llm_max_calls: int = options.LLM_MAX_CALLS,
 ) -> None:
     """The paper's Table 2: SR/GC/Step on the complete, noisy and imperfect seed sets.
 
-    CLMASP gets the expert rules degraded the same way (see nesyc_cli/bench/robustness.py).
+    CLMASP, ProgPrompt and AutoGen get the expert knowledge degraded the same way (see
+    nesyc_cli/bench/robustness.py).
 
     \b
       nesyc bench robustness --episodes 5 --seeds 3 --results results/
       nesyc bench robustness --env crafting -m nesyc -m clmasp -n 2 --seeds 1 --workers 2
+      nesyc bench robustness -m nesyc -m progprompt -m clmasp --llm openai/gpt-4o --results results/
     """
     from pathlib import Path
 
@@ -271,10 +286,12 @@ def robustness(
         for quality in experiences:
             robustness.experience_file(name, quality)
     run_on, stats, folder = Executor(executor, workers, address), SweepStats(), Path(results)
+    model = _acting_model(llm, api_base, no_cache, llm_max_calls)
+    method = method or (list(Method) if llm else list(OFFLINE_METHODS))
     rows = []
     for quality in experiences:
         rows += tasks.run_table(
-            env, [setting], method, episodes, seeds, seed, info, 0, quality, folder, run_on, stats
+            env, [setting], method, episodes, seeds, seed, info, 0, quality, folder, run_on, stats, model
         )
     for path in robustness.save(rows, folder):
         info(f"wrote {path}")

@@ -33,7 +33,13 @@ def run(
         metavar="EXP.jsonl",
         help="Experience set T (default: the env's shipped complete seed set).",
     ),
-    rules: str = typer.Option(None, "--rules", metavar="R.lp", help="Start from these rules instead."),
+    rules: str = typer.Option(
+        None,
+        "--rules",
+        metavar="R.lp",
+        help="Start from these rules instead "
+        "(progprompt and autogen: the expert knowledge they are given, instead of the env's true rules).",
+    ),
     output: str = typer.Option(
         None,
         "-o",
