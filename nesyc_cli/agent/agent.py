@@ -197,6 +197,9 @@ def _touches(action: str, changed: set[str]) -> bool:
     return any(names & constant_names(f) for f in changed)
 
 
+_TESTED = re.compile(r"holds\((\w+)")
+
+
 def _explains(rule: asp.Rule, failures: list[Example]) -> bool:
     """Whether the constraint rejects one of these failed actions."""
     from nesyc_cli.scoring import ExampleSet, evaluate
@@ -204,6 +207,10 @@ def _explains(rule: asp.Rule, failures: list[Example]) -> bool:
     if not failures:
         return False
     return not all(r.admitted for r in evaluate(asp.Program([rule]), ExampleSet(failures)))
+
+
+def _failed_since(episode: EpisodeState, since: int) -> list[Example]:
+    return [m for m in episode.memory[since:] if not m.label]
 
 
 def _support(rule: asp.Rule) -> int:
@@ -805,7 +812,8 @@ class Agent:
         Constraints learned from one or two failures are the likeliest to be too general, and so are
         those that explain none of this episode's failures: the world may have changed since they were
         learned. If the action they forbid then succeeds, the refinement that follows drops them; if a
-        failure since it was last tried without shows it right, it is not tried without again."""
+        failure since it was last tried without shows it right, it is not tried without again, unless
+        something else may have caused that failure and holds no more (`_retry_informs`)."""
         failures = [m for m in episode.memory if not m.label]
         # a constraint that rejected nothing (a type, say) is no obstacle worth a try, unless the learner
         # added it for want of a contrast (`evidence`): then trying the action is the experiment it lacks
@@ -813,11 +821,12 @@ class Agent:
             (r for r in self.rules.of_kind(asp.PRECONDITION) if _support(r) > 0 or _uncontrasted(r)),
             key=lambda r: (_support(r), r.sort_key),
         )
+        revisit = [r for r in ranked if self._retry_informs(r, episode)]
         weak = ranked[: self.config.explore_tries]
         stale = [r for r in ranked if r not in weak and not _explains(r, failures)]
-        for rule in weak + stale[: STALE_TRIES_PER_TRY * self.config.explore_tries]:
+        for rule in dict.fromkeys(revisit + weak + stale[: STALE_TRIES_PER_TRY * self.config.explore_tries]):
             since = episode.explored.get(rule.text)
-            if since is not None and _explains(rule, [m for m in episode.memory[since:] if not m.label]):
+            if since is not None and rule not in revisit and _explains(rule, _failed_since(episode, since)):
                 continue
             relaxed = _without(asp.Program([r for r in self.rules.rules if r is not rule]), tabu)
             result = self._plan(relaxed, episode.state, episode.statics, episode.goal)
@@ -826,6 +835,21 @@ class Agent:
                 self.say(STEPS, f"  exploring without: {rule.text}")
                 return result
         return None
+
+    def _retry_informs(self, rule: asp.Rule, episode: EpisodeState) -> bool:
+        """Whether the constraint was tried without, failures since showed it right, and each of them
+        had another possible cause that holds no more: a put into a closed cabinet fails whatever the
+        constraint says, and once the cabinet is open a new try tells whether the constraint is right."""
+        since = episode.explored.get(rule.text)
+        failures = [] if since is None else [m for m in _failed_since(episode, since) if _explains(rule, [m])]
+        if not failures:
+            return False
+        tested = set(_TESTED.findall(rule.text))
+        successes = [e for e in [*self.experience, *episode.memory] if e.label]
+        return all(
+            (causes := vary.other_causes(f, successes, tested)) and not causes <= episode.state
+            for f in failures
+        )
 
     def _ask(
         self, episode: EpisodeState, result: planner.PlanResult, tabu: set[str]
@@ -855,17 +879,21 @@ class Agent:
         from nesyc_cli.logic.terms import constants
 
         known_effects = {r.action for r in self.rules.of_kind(asp.ADD, asp.DELETE)}
-        succeeded = {e.action.split("(")[0] for e in [*self.experience, *episode.memory] if e.label}
+        missing = experiment.unexplained(episode.goal, episode.state, self.rules)
+        successes = [e for e in [*self.experience, *episode.memory] if e.label]
+        succeeded = {parse_atom(e.action).name for e in successes}
         signatures = experiment.Signature.all_of(self.templates)
-        # effects already learned, or seen to succeed and change nothing
-        unknown = {s.name for s in signatures} - known_effects - succeeded
+        # effects already learned, or seen to succeed and change nothing: unless a missing goal atom's
+        # kind held on its objects each time, so what it makes may have held already (a clean sponge)
+        unknown = (
+            {s.name for s in signatures} - known_effects - (succeeded - experiment.masked(successes, missing))
+        )
         failures = _failed(episode)
         # the objects of the last action, then of the failures so far (latest first), then of the goal
         recent = [*episode.executed[-1:], *reversed(failures), *episode.goal]
         focus = list(dict.fromkeys(str(c) for atom in recent for c in constants(parse_atom(atom))))
         focus = experiment.related(focus, episode.state)
         described = experiment.descriptors(episode.state, episode.statics)
-        missing = experiment.unexplained(episode.goal, episode.state, self.rules)
         slot_types = self._slot_types()
         tried = episode.tried
         episode.staging = None

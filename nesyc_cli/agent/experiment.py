@@ -35,6 +35,7 @@ from dataclasses import dataclass
 from difflib import SequenceMatcher
 
 from nesyc_cli import asp
+from nesyc_cli.formats.records import Example
 from nesyc_cli.logic.rules import RuleSyntaxError, parse_rule
 from nesyc_cli.logic.terms import Term, constants, named_constants, parse_atom, substitute, variables
 from nesyc_cli.templates import TemplateSet
@@ -89,6 +90,19 @@ def unexplained(goal: Iterable[str], state: set[str], rules: asp.Program) -> lis
     """Goal atoms not yet true whose predicate no add rule makes true."""
     added = {parse_atom(r.fluent).name for r in rules.of_kind(asp.ADD) if r.fluent}
     return [g for g in goal if g not in state and parse_atom(g).name not in added]
+
+
+def masked(successes: Iterable[Example], missing: Sequence[str]) -> set[str]:
+    """Action kinds each of whose successes found an atom of a missing goal atom's predicate already
+    holding on its own objects: it may make such atoms, though no success showed it."""
+    kinds = {parse_atom(m).name for m in missing}
+    out: dict[str, bool] = {}
+    for success in successes:
+        action = parse_atom(success.action)
+        objects = named_constants([success.action])
+        held = any(parse_atom(f).name in kinds and named_constants([f]) & objects for f in success.state)
+        out[action.name] = out.get(action.name, True) and held
+    return {name for name, always in out.items() if always}
 
 
 def trials(

@@ -98,3 +98,31 @@ def touching(
         ]
         out += grounds[:ENDERS_PER_SUSPECT]
     return out
+
+
+def _lifted(fluent: str, arguments: list[str]) -> tuple | None:
+    """The fluent with the action's arguments as their positions; None when it names none of them."""
+    atom = parse_atom(fluent)
+    names = [str(a) for a in atom.args]
+    if not set(names) & set(arguments):
+        return None
+    return atom.name, tuple(arguments.index(n) if n in arguments else n for n in names)
+
+
+def other_causes(failure: Example, successes: Sequence[Example], tested: Iterable[str]) -> set[str]:
+    """Fluents about the failed action's objects, of no predicate in `tested`, that held at the failure
+    and, lifted to the action's argument positions, at no success of its kind: what else may have made
+    it fail."""
+    kind, arguments = parse_atom(failure.action).name, [str(a) for a in parse_atom(failure.action).args]
+    seen = set()
+    for success in successes:
+        action = parse_atom(success.action)
+        if action.name == kind:
+            names = [str(a) for a in action.args]
+            seen |= {_lifted(f, names) for f in success.state}
+    tested = set(tested)
+    return {
+        f
+        for f in failure.state
+        if parse_atom(f).name not in tested and (lifted := _lifted(f, arguments)) and lifted not in seen
+    }

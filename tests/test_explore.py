@@ -1,0 +1,72 @@
+"""Exploring without a constraint once more when the failure that seemed to confirm it had another cause
+that is gone, and trying an action whose effect may have held already (issue 15's Table 2, household
+imperfect: a put into a closed cabinet, and a sponge that was clean before it was cleaned)."""
+
+from nesyc_cli.agent import experiment, vary
+from nesyc_cli.agent.agent import AgentConfig
+from nesyc_cli.agent.runner import RunConfig, run
+from nesyc_cli.data import data_path
+from nesyc_cli.formats.records import Example
+
+
+def _example(i: int, action: str, label: int, state: list[str]) -> Example:
+    return Example(f"ep{i}", label, action, sorted(state), [], sorted(state))
+
+
+PUT_SUCCESSES = [
+    _example(0, "put(mug_1,shelf_1)", 1, ["holding(mug_1)", "robot_at(shelf_1)", "is_open(shelf_1)"]),
+    _example(1, "put(apple_1,fridge_1)", 1, ["holding(apple_1)", "robot_at(fridge_1)", "is_cold(apple_1)"]),
+]
+
+
+def test_other_causes_are_the_failures_fluents_on_its_objects_that_no_success_of_its_kind_had():
+    failure = _example(
+        2,
+        "put(sponge_1,cabinet_2)",
+        0,
+        [
+            "holding(sponge_1)",
+            "robot_at(cabinet_2)",
+            "is_closed(cabinet_2)",
+            "is_clean(sponge_1)",
+            "at(pen_1,desk_1)",
+        ],
+    )
+    # is_clean is what the constraint tests; holding and robot_at held at successes, lifted to the same
+    # argument positions; at(pen_1,desk_1) is about none of the action's objects
+    assert vary.other_causes(failure, PUT_SUCCESSES, {"is_clean"}) == {"is_closed(cabinet_2)"}
+    # lifting keeps positions: is_open held on a success's receptacle, not on its object
+    swapped = _example(3, "put(sponge_1,cabinet_2)", 0, ["is_open(sponge_1)", "is_open(cabinet_2)"])
+    assert vary.other_causes(swapped, PUT_SUCCESSES, set()) == {"is_open(sponge_1)"}
+
+
+def test_an_action_whose_every_success_found_a_missing_goals_kind_on_its_objects_is_masked():
+    cleaned = [
+        _example(0, "clean(sponge_1,sink_1)", 1, ["holding(sponge_1)", "is_clean(sponge_1)"]),
+        _example(1, "clean(sponge_1,sink_1)", 1, ["holding(sponge_1)", "is_clean(sponge_1)"]),
+        _example(2, "examine(sponge_1)", 1, ["holding(sponge_1)"]),
+    ]
+    assert experiment.masked(cleaned, ["is_clean(sponge_2)"]) == {"clean"}
+    assert experiment.masked(cleaned, ["is_hot(sponge_2)"]) == set()
+    dirty = [*cleaned, _example(3, "clean(cup_1,sink_1)", 1, ["holding(cup_1)"])]
+    assert experiment.masked(dirty, ["is_clean(sponge_2)"]) == set()
+
+
+def test_household_imperfect_put_is_retried_once_the_cabinet_is_open_and_clean_is_tried_again():
+    """The imperfect seed set never shows open, close or clean succeeding, and no put of a clean thing:
+    a put into the closed cabinet 2 fails and the learner blames the clean sponge. Once the agent has
+    opened the cabinet by experiment, it tries the put again, which succeeds; in the
+    next episode the sponge is dirty, and clean, seen to succeed only on a clean sponge, is tried."""
+    config = RunConfig(
+        "household",
+        "static",
+        2,
+        2,
+        experiences=str(data_path("experiences", "household_imperfect.jsonl")),
+        agent=AgentConfig(),
+    )
+    report = run(config)
+    assert [e.success for e in report.episodes] == [True, True]
+    first = [s.action for s in report.episodes[0].log.trajectory]
+    assert first[-3:] == ["go to cabinet 2", "open cabinet 2", "put dish sponge 1 in/on cabinet 2"]
+    assert "clean dish sponge 1 with bathtub basin 1" in [s.action for s in report.episodes[1].log.trajectory]
