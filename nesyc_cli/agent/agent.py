@@ -285,6 +285,7 @@ class EpisodeState:
     searching: set[int] = field(default_factory=set)  # indices of `executed` planned to search (Step)
     search_plan: bool = False  # the current plan searches: it goes to find a lost or unseen thing
     explored: dict[str, int] = field(default_factory=dict)  # constraint planned without -> len(memory) then
+    revisited: set[str] = field(default_factory=set)  # constraints given their second chance (`_explore`)
     staged: set[tuple[str, tuple[str, ...]]] = field(default_factory=set)  # (trial, staging goal) tried
     staging: tuple[str, tuple[str, ...]] | None = None  # the staged trial planned, until it is tried
     ending: tuple[str, str, list[str]] | None = None  # (failing action, suspect, goal) being ended now
@@ -813,7 +814,8 @@ class Agent:
         those that explain none of this episode's failures: the world may have changed since they were
         learned. If the action they forbid then succeeds, the refinement that follows drops them; if a
         failure since it was last tried without shows it right, it is not tried without again, unless
-        something else may have caused that failure and holds no more (`_retry_informs`)."""
+        something else may have caused that failure and would not hold at the new try (`_doubts`,
+        `_retry_differs`); that second chance comes once an episode."""
         failures = [m for m in episode.memory if not m.label]
         # a constraint that rejected nothing (a type, say) is no obstacle worth a try, unless the learner
         # added it for want of a contrast (`evidence`): then trying the action is the experiment it lacks
@@ -821,7 +823,10 @@ class Agent:
             (r for r in self.rules.of_kind(asp.PRECONDITION) if _support(r) > 0 or _uncontrasted(r)),
             key=lambda r: (_support(r), r.sort_key),
         )
-        revisit = [r for r in ranked if self._retry_informs(r, episode)]
+        doubts = {
+            r.text: d for r in ranked if r.text not in episode.revisited and (d := self._doubts(r, episode))
+        }
+        revisit = [r for r in ranked if r.text in doubts]
         weak = ranked[: self.config.explore_tries]
         stale = [r for r in ranked if r not in weak and not _explains(r, failures)]
         for rule in dict.fromkeys(revisit + weak + stale[: STALE_TRIES_PER_TRY * self.config.explore_tries]):
@@ -830,26 +835,39 @@ class Agent:
                 continue
             relaxed = _without(asp.Program([r for r in self.rules.rules if r is not rule]), tabu)
             result = self._plan(relaxed, episode.state, episode.statics, episode.goal)
+            if result.found and rule in revisit:
+                if not self._retry_differs(rule, relaxed, result.actions, doubts[rule.text], episode):
+                    continue
+                episode.revisited.add(rule.text)
             if result.found:
                 episode.explored[rule.text] = len(episode.memory)
                 self.say(STEPS, f"  exploring without: {rule.text}")
                 return result
         return None
 
-    def _retry_informs(self, rule: asp.Rule, episode: EpisodeState) -> bool:
-        """Whether the constraint was tried without, failures since showed it right, and each of them
-        had another possible cause that holds no more: a put into a closed cabinet fails whatever the
-        constraint says, and once the cabinet is open a new try tells whether the constraint is right."""
+    def _doubts(self, rule: asp.Rule, episode: EpisodeState) -> list[set[str]]:
+        """For a constraint tried without whose failures since showed it right: the other possible
+        causes of each of them (a put into a closed cabinet fails whatever the constraint says); empty
+        when it was never tried without, or a failure had no other cause."""
         since = episode.explored.get(rule.text)
         failures = [] if since is None else [m for m in _failed_since(episode, since) if _explains(rule, [m])]
-        if not failures:
-            return False
         tested = set(_TESTED.findall(rule.text))
-        successes = [e for e in [*self.experience, *episode.memory] if e.label]
-        return all(
-            (causes := vary.other_causes(f, successes, tested)) and not causes <= episode.state
-            for f in failures
-        )
+        successes = [e for e in [*self.experience, *episode.memory] if e.label] if failures else []
+        causes = [vary.other_causes(f, successes, tested) for f in failures]
+        return causes if causes and all(causes) else []
+
+    def _retry_differs(
+        self, rule: asp.Rule, relaxed: asp.Program, actions: list[str], doubts: list[set[str]], episode
+    ) -> bool:
+        """Whether, in the state the rules predict before the plan's first action that the constraint
+        forbids, none of the earlier failures' other causes all hold: else the try would fail as they did
+        (a plan that re-equips the log the craft failed with) and tell nothing."""
+        state, alone = set(episode.state), asp.Program([rule])
+        for action in actions:
+            if not _predict(alone, state, episode.statics, action)[0]:
+                return all(not causes <= state for causes in doubts)
+            state = _predict(relaxed, state, episode.statics, action)[1]
+        return False
 
     def _ask(
         self, episode: EpisodeState, result: planner.PlanResult, tabu: set[str]
