@@ -36,7 +36,6 @@ _NEW_TASK = re.compile(r"\s*Your (?:new )?task is to:?\s*(.+?[.!?])(?=\s|$)", re
 
 ASSUMPTION_ROUNDS = 4  # places given up (the thing not seen there) before planning falls back to search
 ENDING_GOALS = 3  # plans tried to end one suspect fluent of an action that keeps failing
-ASK_TRIES = 2  # doubtful constraints planned without, per plan, when asking
 STALE_TRIES_PER_TRY = 3  # constraints that explain no failure of this episode tried per weak one
 
 # verbosity levels of what the agent says: a line per episode; every plan, action and refinement
@@ -170,6 +169,22 @@ def _predict(program: asp.Program, state: set[str], statics: set[str], action: s
     example = Example("predict", 1, action, sorted(state), sorted(statics))
     result = evaluate(program, ExampleSet([example]))[0]
     return result.admitted, predicted_next_state(example, result)
+
+
+def _first_forbidden(
+    program: asp.Program, doubtful: list[asp.Rule], actions: list[str], state: set[str], statics: set[str]
+) -> list[asp.Rule]:
+    """The constraints of `doubtful` that forbid the first step of the plan that any of them forbids,
+    the states followed as `program` predicts them."""
+    from nesyc_cli.scoring import ExampleSet, evaluate
+
+    for action in actions:
+        example = Example("ask", 1, action, sorted(state), sorted(statics))
+        blocked = evaluate(asp.Program(doubtful), ExampleSet([example]))[0].blocked_by
+        if blocked:
+            return [doubtful[i] for i in blocked]
+        state = _predict(program, state, statics, action)[1]
+    return []
 
 
 def _failed(episode: EpisodeState) -> list[str]:
@@ -831,22 +846,28 @@ class Agent:
         self, episode: EpisodeState, result: planner.PlanResult, tabu: set[str]
     ) -> planner.PlanResult | None:
         """The agent that asks: a precondition the learner kept on its Bayes factor alone, no failure
-        having contrasted it (`induction/evidence.py`), is a guess. Where the plan without it is
-        shorter, that plan is the experiment that answers it: the action it forbids succeeds (the
-        refinement drops it) or fails (the failure contrasts it, and it is no longer a guess). Each
-        constraint is asked once an episode, the weakest evidence (fewest successes) first."""
-        doubtful = sorted(
-            (r for r in self.rules.of_kind(asp.PRECONDITION) if _uncontrasted(r) and _support(r) == 0),
-            key=lambda r: (_successes(r), r.sort_key),
-        )
-        for rule in [r for r in doubtful if r.text not in episode.asked][:ASK_TRIES]:
-            episode.asked.add(rule.text)
-            relaxed = _without(asp.Program([r for r in self.rules.rules if r is not rule]), tabu)
-            shorter = self._plan(relaxed, episode.state, episode.statics, episode.goal)
-            if shorter.found and len(shorter.actions) < len(result.actions):
-                self.say(STEPS, f"  asking: is {rule.text} needed? the plan without it is shorter")
-                return shorter
-        return None
+        having contrasted it (`induction/evidence.py`), is a guess. Where the plan without the guesses
+        not yet asked is shorter, that plan is the experiment that answers the ones its first forbidden
+        step breaks: the step succeeds (the refinement drops them) or fails (the failure contrasts
+        them, and they are no longer guesses). Each constraint is asked once an episode. The guesses
+        are left out together, so that one plan says which of them stand in the way: tried one at a
+        time in an order that knows nothing of the plan, the tries went to guesses no step needed."""
+        doubtful = [
+            r
+            for r in self.rules.of_kind(asp.PRECONDITION)
+            if _uncontrasted(r) and _support(r) == 0 and r.text not in episode.asked
+        ]
+        if not doubtful:
+            return None
+        relaxed = asp.Program([r for r in self.rules.rules if r not in doubtful])
+        shorter = self._plan(_without(relaxed, tabu), episode.state, episode.statics, episode.goal)
+        if not shorter.found or len(shorter.actions) >= len(result.actions):
+            return None
+        asked = _first_forbidden(relaxed, doubtful, shorter.actions, episode.state, episode.statics)
+        episode.asked |= {r.text for r in asked}
+        for rule in asked:
+            self.say(STEPS, f"  asking: is {rule.text} needed? the plan without it is shorter")
+        return shorter if asked else None
 
     def _experiment(self, episode: EpisodeState, tabu: set[str]) -> planner.PlanResult | None:
         """A plan that ends in an action of a kind whose effects the rules do not know, tried where a

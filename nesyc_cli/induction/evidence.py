@@ -257,6 +257,8 @@ def with_evidence(
     if not drawn:
         return choice
     labels = np.array([bool(e.label) for e in examples])
+    # a guess must not forbid what the working memory just saw succeed: the agent's answer to it (--ask)
+    now = labels & np.array([e.source == "M" for e in examples])
     varying = _varying(examples)
     counts: dict[Schema, dict[Unit, tuple]] = {}
     guards: dict[Schema, dict[Unit, Guard]] = {}
@@ -264,7 +266,11 @@ def with_evidence(
     for s in drawn:
         positives = mask(states[s].members, len(examples)) & labels
         adds = {e.fluent for e, _ in effects.get(s, []) if e.kind == asp.ADD}
-        units = candidates(states[s], choice.get(s, []), adds)
+        units = [
+            u
+            for u in candidates(states[s], choice.get(s, []), adds)
+            if not (states[s].units[u].covers & now).any()
+        ]
         counts[s] = {u: _evidence(u, states[s], positives, examples, varying) for u in units}
         guards[s] = guarded(units, states[s], positives, examples, varying, counts[s], choice.get(s, []))
         bases = {g.base for g in guards[s].values()}
