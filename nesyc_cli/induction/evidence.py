@@ -33,10 +33,10 @@ import numpy as np
 from nesyc_cli import asp, scoring
 from nesyc_cli.formats.records import Example
 from nesyc_cli.induction.effects import EffectCandidate, EffectStats
-from nesyc_cli.induction.lifting import Schema, Unit
-from nesyc_cli.induction.pool import Candidate, SchemaState, mask
-from nesyc_cli.logic.rules import Literal
-from nesyc_cli.logic.terms import Term, parse_atom, substitute
+from nesyc_cli.induction.lifting import Schema, Unit, lift_fact, wrap
+from nesyc_cli.induction.pool import Candidate, SchemaState, constraint_record, coverage, mask
+from nesyc_cli.logic.rules import Literal, holds
+from nesyc_cli.logic.terms import Term, constant_names, parse_atom, substitute
 
 MISLABELLED = 0.001  # ε: the share of successes left mislabelled after label repair (labels.py)
 SAMPLES = 600  # sampled groundings per action schema
@@ -157,11 +157,11 @@ def _seen_constants(examples: Sequence[Example], state: SchemaState) -> list[set
     return columns
 
 
-def candidates(state: SchemaState, chosen: list[Candidate], adds: set[Term]) -> list[Unit]:
+def candidates(state: SchemaState, chosen: list[Candidate]) -> list[Unit]:
     """One literal over the action's arguments, not yet chosen. Left out: argument relations (`O != R`),
-    which depend on the grounding alone and which a collector's near misses test directly; and "what the
-    action adds must not hold yet", since successes where it already held would be actions that change
-    nothing, which an expert does not take whether or not they can run."""
+    which depend on the grounding alone and which a collector's near misses test directly. "What the
+    action adds must not hold yet" is weighed among the groundings where the action changes something
+    (`_useful`)."""
     bodies = {c.body for c in chosen}
     return sorted(
         u
@@ -169,9 +169,68 @@ def candidates(state: SchemaState, chosen: list[Candidate], adds: set[Term]) -> 
         if len(u.literals) == 1
         and not u.existentials
         and not u.literals[0].is_comparison
-        and not (not u.literals[0].negated and u.literals[0].fluent in adds)
         and (u,) not in bodies
     )
+
+
+def _useful(
+    effects: list[EffectCandidate], drawn: list[Sample], states: list[frozenset[str]], variables: list[str]
+) -> np.ndarray:
+    """Per sample, whether the action would change the state there, as its learned effects say. An
+    expert never takes an action that changes nothing, whether or not it can run, so such groundings
+    say nothing of how often its successes would find an add already true (gripper's `move(R,R)`, to
+    the room it is in). An effect with a condition, or over another object, may change anything."""
+    if any(not _plain(e) for e in effects):
+        return np.ones(len(drawn), dtype=bool)
+    out = np.zeros(len(drawn), dtype=bool)
+    for n, (_, args, where) in enumerate(drawn):
+        binding = dict(zip(variables, args, strict=True))
+        ground = [(e.kind, substitute(e.fluent, binding)) for e in effects]
+        adds = {f for kind, f in ground if kind == asp.ADD}
+        out[n] = bool(adds - states[where]) or any(
+            kind == asp.DELETE and f in states[where] and f not in adds for kind, f in ground
+        )
+    return out
+
+
+def unseen(state: SchemaState, examples: Sequence[Example], known: dict[str, list[str]]) -> list[Unit]:
+    """`holds(visited(C2),T)`: a fluent over the action's objects that was never true at one of its
+    examples, though it was seen true of those objects in some state. Its bottom clauses never name it,
+    so nothing else would weigh "it must not hold": an expert that never moves to a city it visited
+    leaves no example where it did. `known` maps each constant to the observed fluents over it."""
+    out: set[Unit] = set()
+    for i in state.members:
+        example = examples[i]
+        args = _objects(example.action)
+        binding: dict[str, str] = {}
+        for constant, variable in zip(args, state.variables, strict=True):
+            binding.setdefault(constant, variable)
+        held = set(example.state)
+        for fact in sorted({f for a in set(args) for f in known.get(a, ())} - held):
+            fresh: list[str] = []
+            lifted = lift_fact(fact, binding, fresh)
+            unit = Unit.of([wrap(lifted, True)])
+            if not fresh and unit not in state.units:
+                out.add(unit)
+    return sorted(out)
+
+
+def _known_fluents(examples: Sequence[Example]) -> dict[str, list[str]]:
+    """Each constant's fluents, as seen true in some observed state."""
+    out: dict[str, set[str]] = {}
+    for fact in {f for e in examples for f in e.state}:
+        for name in constant_names(fact):
+            out.setdefault(name, set()).add(fact)
+    return {name: sorted(facts) for name, facts in out.items()}
+
+
+def with_unseen(states: dict[Schema, SchemaState], example_set: scoring.ExampleSet) -> None:
+    """Each schema's pool with its unseen fluents added (in place), their coverage solved once."""
+    known = _known_fluents(example_set.examples)
+    new = [(st, u) for st in states.values() for u in unseen(st, example_set.examples, known)]
+    covers = coverage([constraint_record(st.action, [u]) for st, u in new], example_set)
+    for (st, unit), cover in zip(new, covers, strict=True):
+        st.units[unit] = Candidate((unit,), cover)
 
 
 def _complement(unit: Unit) -> Unit:
@@ -250,6 +309,7 @@ def with_evidence(
 ) -> dict[Schema, list[Candidate]]:
     """Each schema's constraints with the literals the Bayes factor keeps added (marked `evidence`)."""
     examples = example_set.examples
+    with_unseen(states, example_set)
     rng = random.Random(seed)
     situations, first = observed_situations(examples)
     drawn = {s: samples(examples, st, rng, situations) for s, st in states.items()}
@@ -265,11 +325,8 @@ def with_evidence(
     jobs: list[tuple[Schema, Unit | None, Candidate]] = []
     for s in drawn:
         positives = mask(states[s].members, len(examples)) & labels
-        adds = {e.fluent for e, _ in effects.get(s, []) if e.kind == asp.ADD}
         units = [
-            u
-            for u in candidates(states[s], choice.get(s, []), adds)
-            if not (states[s].units[u].covers & now).any()
+            u for u in candidates(states[s], choice.get(s, [])) if not (states[s].units[u].covers & now).any()
         ]
         counts[s] = {u: _evidence(u, states[s], positives, examples, varying) for u in units}
         guards[s] = guarded(units, states[s], positives, examples, varying, counts[s], choice.get(s, []))
@@ -303,8 +360,12 @@ def with_evidence(
             sampled[s][unit] = cover
     out = dict(choice)
     statics = [frozenset(examples[i].statics) for i in first]
+    fluents = [frozenset(examples[i].state) for i in first]
     for s in drawn:
         kinds = np.array([kind for kind, _, _ in drawn[s]], dtype=int)
+        learned = [e for e, _ in effects.get(s, [])]
+        adds = {e.fluent for e in learned if e.kind == asp.ADD}
+        useful = _useful(learned, drawn[s], fluents, states[s].variables)
         deleted = {e.fluent for e, stats in effects.get(s, []) if e.kind == asp.DELETE and stats.support > 1}
         admits = (admitted[s], by_statics[s])
         for unit, guard in guards[s].items():
@@ -315,7 +376,8 @@ def with_evidence(
         bodies = {c.body for c in choice.get(s, [])}
         weighed = {u: b for u, b in weighed.items() if len(u.literals) > 1 or (_complement(u),) not in bodies}
         chosen = list(choice.get(s, []))
-        out[s] = _add(chosen, states[s], weighed, admits, counts[s], kinds, deleted, guards[s])
+        tested = {u: useful for u in weighed if _adds(u, adds)}
+        out[s] = _add(chosen, states[s], weighed, admits, counts[s], kinds, deleted, guards[s], tested)
     return out
 
 
@@ -404,6 +466,18 @@ def _uncontrasted(unit: Unit, blocks: np.ndarray, count: tuple, kinds: np.ndarra
     return m == k and not (blocks & _testing(kinds, fixed, positions)).any()
 
 
+def _plain(effect: EffectCandidate) -> bool:
+    """An effect over the action's objects whose only condition is whether its fluent held."""
+    about = {holds(effect.fluent), holds(effect.fluent, negated=True)}
+    return not effect.existential and set(effect.conditions) <= about
+
+
+def _adds(unit: Unit, adds: set[Term]) -> bool:
+    """Whether the unit says that a fluent the action adds holds (the constraint: it must not yet)."""
+    literal = unit.literals[0]
+    return len(unit.literals) == 1 and not literal.negated and literal.fluent in adds
+
+
 def _names_fluent(candidate: Candidate) -> bool:
     return any(literal.fluent is not None for unit in candidate.body for literal in unit.literals)
 
@@ -417,6 +491,7 @@ def _add(
     kinds: np.ndarray,
     deleted: set[Term],
     guards: dict[Unit, Guard],
+    useful: dict[Unit, np.ndarray],
 ) -> list[Candidate]:
     """Add the unit of the highest posterior log odds while it is positive; re-estimate q after each.
     `counts` holds every candidate unit, `sampled` those that can be kept, with the samples they block.
@@ -441,6 +516,10 @@ def _add(
             k, m, fixed, positions = counts[unit]
             within = _testing(kinds, fixed, positions)
             within = within & guards[unit].holds if unit in guards else within
+            if unit in useful:
+                within = within & useful[unit]
+                if not (within & admitted & blocks).any():
+                    continue  # it held only where the action would change nothing: no evidence
             q = _rate(blocks, (admitted, by_statics), within)
             if _is_static(unit) and not _is_type(unit):
                 # which exceptions of a static relation the fluent rules happen to block is a fact of

@@ -59,10 +59,10 @@ class Candidate:
         return sum(u.size for u in self.body)
 
     def record(self, action: Term) -> asp.Rule:
-        return self.outside or _constraint_record(action, self.body)
+        return self.outside or constraint_record(action, self.body)
 
 
-def _constraint_record(action: Term, body: Sequence[Unit]) -> asp.Rule:
+def constraint_record(action: Term, body: Sequence[Unit]) -> asp.Rule:
     return as_record(rules.constraint(action, _renumber(body)))
 
 
@@ -164,7 +164,7 @@ def grow(
             state.proposed_effects[text] = record
     proposals = [(st, t) for (st, t), r in zip(proposals, loaded, strict=True) if r.kind == asp.PRECONDITION]
     outside = [r for r in loaded if r.kind == asp.PRECONDITION]
-    own = [_constraint_record(state.action, [u]) for state, u in units]
+    own = [constraint_record(state.action, [u]) for state, u in units]
     covers = coverage(own + outside, example_set, bk_rules)
     for (state, unit), cover in zip(units, covers[: len(own)], strict=True):
         state.units[unit] = Candidate((unit,), cover)
