@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import random
 from collections.abc import Callable, Sequence
+from dataclasses import replace
 
 import numpy as np
 
@@ -202,6 +203,7 @@ def _select(
     pools = [state.candidates(generator)]
     if generator == "hybrid":
         pools += [state.candidates("symbolic"), state.candidates("llm")]
+    settings = replace(settings, objects=state.schema.arity > 0)
     options = [
         select(pool, objective, members, settings, start=old_rules.get(state.schema), possible=table)
         for pool in pools

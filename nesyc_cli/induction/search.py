@@ -85,6 +85,7 @@ class SearchSettings:
     tests: dict = field(default_factory=dict)  # candidates of each kind in the pool, set per search
     max_units: int = 3
     max_pair_pool: int = 400
+    objects: bool = True  # whether the action names objects: without, every fluent is over its arguments
 
 
 def select(
@@ -120,7 +121,7 @@ def _select(units, objective, members, settings, start, possible) -> list[Candid
     if settings.max_units > 2:
         triples, triple_rows = _exclusions(singles, single_rows, labels[columns], settings)
         pool, rows = pool + triples, np.concatenate([rows, triple_rows])
-    kinds = [_kind(c) for c in pool]
+    kinds = [_kind(c, settings.objects) for c in pool]
     settings = replace(settings, tests={k: kinds.count(k) for k in set(kinds)})
     matrix = _Matrix(pool, rows, kinds, objective, columns, possible)
     everything = np.arange(len(pool))
@@ -321,7 +322,7 @@ def _needs_both(
     return True
 
 
-def _kind(candidate: Candidate) -> str:
+def _kind(candidate: Candidate, objects: bool = True) -> str:
     """fluent: one fluent literal over the action's own arguments; static: one static literal; global: one
     fluent without arguments (`hand_empty`), which says nothing about the action's objects; exclusion: a
     type of one argument and types another is not (`_exclusions`), a family of its own; else complex."""
@@ -336,7 +337,8 @@ def _kind(candidate: Candidate) -> str:
             return "complex"
         if literal.fluent is None:
             return "static"
-        return "fluent" if literal.fluent.args else "global"
+        # a fluent over no object says least about an action's objects, unless the action has none
+        return "fluent" if literal.fluent.args or not objects else "global"
     return "complex"
 
 
