@@ -224,13 +224,18 @@ def _known_fluents(examples: Sequence[Example]) -> dict[str, list[str]]:
     return {name: sorted(facts) for name, facts in out.items()}
 
 
-def with_unseen(states: dict[Schema, SchemaState], example_set: scoring.ExampleSet) -> None:
+def with_unseen(
+    states: dict[Schema, SchemaState], example_set: scoring.ExampleSet
+) -> dict[Schema, set[Unit]]:
     """Each schema's pool with its unseen fluents added (in place), their coverage solved once."""
     known = _known_fluents(example_set.examples)
-    new = [(st, u) for st in states.values() for u in unseen(st, example_set.examples, known)]
-    covers = coverage([constraint_record(st.action, [u]) for st, u in new], example_set)
-    for (st, unit), cover in zip(new, covers, strict=True):
-        st.units[unit] = Candidate((unit,), cover)
+    new = [(s, u) for s, st in states.items() for u in unseen(st, example_set.examples, known)]
+    covers = coverage([constraint_record(states[s].action, [u]) for s, u in new], example_set)
+    out: dict[Schema, set[Unit]] = {s: set() for s in states}
+    for (s, unit), cover in zip(new, covers, strict=True):
+        states[s].units[unit] = Candidate((unit,), cover)
+        out[s].add(unit)
+    return out
 
 
 def _complement(unit: Unit) -> Unit:
@@ -309,7 +314,7 @@ def with_evidence(
 ) -> dict[Schema, list[Candidate]]:
     """Each schema's constraints with the literals the Bayes factor keeps added (marked `evidence`)."""
     examples = example_set.examples
-    with_unseen(states, example_set)
+    beside = with_unseen(states, example_set)
     rng = random.Random(seed)
     situations, first = observed_situations(examples)
     drawn = {s: samples(examples, st, rng, situations) for s, st in states.items()}
@@ -376,8 +381,10 @@ def with_evidence(
         bodies = {c.body for c in choice.get(s, [])}
         weighed = {u: b for u, b in weighed.items() if len(u.literals) > 1 or (_complement(u),) not in bodies}
         chosen = list(choice.get(s, []))
-        tested = {u: useful for u in weighed if _adds(u, adds)}
-        out[s] = _add(chosen, states[s], weighed, admits, counts[s], kinds, deleted, guards[s], tested)
+        tested = {u: useful for u in counts[s] if _adds(u, adds)}
+        out[s] = _add(
+            chosen, states[s], weighed, admits, counts[s], kinds, deleted, guards[s], tested, beside[s]
+        )
     return out
 
 
@@ -492,14 +499,19 @@ def _add(
     deleted: set[Term],
     guards: dict[Unit, Guard],
     useful: dict[Unit, np.ndarray],
+    beside: set[Unit],
 ) -> list[Candidate]:
     """Add the unit of the highest posterior log odds while it is positive; re-estimate q after each.
     `counts` holds every candidate unit, `sampled` those that can be kept, with the samples they block.
     A guarded literal is weighed where its guard holds: its witnesses, and q among those samples."""
     admitted, by_statics = admits
     missing = expected_missing(state, chosen)
-    # unary statics are argument types, which with_typing already weighs: they do not dilute the prior
-    relations = sum(1 for u in counts if not _is_type(u) and u not in guards)
+    # unary statics are argument types, which with_typing already weighs: they do not dilute the prior,
+    # nor do the literals weighed beside those the bottom clauses offer (fluents never seen at the
+    # action's examples, and what it adds), so that offering them leaves the others' priors as they were
+    relations = sum(
+        1 for u in counts if not _is_type(u) and u not in guards and u not in useful and u not in beside
+    )
     weigh = {u: g.prior for u, g in guards.items()}
     priors = {
         u: weigh[u](relations, missing, deleted) if u in weigh else prior(u, relations, missing, deleted)
