@@ -382,6 +382,7 @@ def with_evidence(
         weighed = {u: b for u, b in weighed.items() if len(u.literals) > 1 or (_complement(u),) not in bodies}
         chosen = list(choice.get(s, []))
         tested = {u: useful for u in counts[s] if _adds(u, adds)}
+        tested |= {u: useful for u, g in guards[s].items() if _adds(g.base, adds)}
         out[s] = _add(
             chosen, states[s], weighed, admits, counts[s], kinds, deleted, guards[s], tested, beside[s]
         )
