@@ -7,6 +7,8 @@ import pytest
 from nesyc_cli.bench.learning import env_name, held_out, learn, precision_recall, strips_domains
 from nesyc_cli.cli import app
 from nesyc_cli.envs.pddl_engine import Task, load_domain, load_problem
+from nesyc_cli.formats.records import Example
+from nesyc_cli.induction import InductionConfig, induce
 
 
 def test_at_least_twelve_domains_ship_with_two_problems_each():
@@ -90,3 +92,42 @@ def test_bench_learning_measures_each_kind_of_perception_noise(runner):
     rows = [json.loads(line) for line in result.stdout.splitlines()]
     assert [r["noise"] for r in rows] == ["next-state", "missing-fact"]
     assert all(r["transitions"] > 10 for r in rows)
+
+
+def test_a_fluent_never_true_at_an_action_is_weighed_as_a_precondition():
+    """The expert never moves to a city it visited, and no near miss tried it in two trajectories, so
+    no example of move has visited(C2) true and no bottom clause names it. It was seen true of the same
+    cities in other states; weighed like the others (it adds visited(C2), and a move there would still
+    change where the salesman is), it is kept: without it every move back to a visited city is admitted
+    (precision 0.75, and 0.69 on the other problem)."""
+    rules, transitions = learn(env_name("tsp"), 2, ("flip", 0.0), seed=0)
+    assert transitions < 15
+    assert ":- action(move(C,C2),T), holds(visited(C2),T)." in rules.text
+    for problem in ("problem.pddl", "problem2.pddl"):
+        assert precision_recall(rules, held_out(env_name("tsp", problem))) == (1.0, 1.0)
+
+
+def test_an_add_that_held_only_where_the_action_would_change_nothing_is_no_precondition():
+    """With random steps a truck drove to the depot it stood at; weighed among the groundings where the
+    drive changes something, `at(L,P2)` has no evidence, under a guard (`depot(P2)`) as alone, so
+    driving is not forbidden where it would change nothing (recall 0.87 and 0.91 when it was)."""
+    rules, _ = learn(env_name("depot"), 10, ("flip", 0.0), seed=0, wander=0.5)
+    assert "holds(at(L,P2),T)" not in rules.text
+    for problem in ("problem.pddl", "problem2.pddl"):
+        assert precision_recall(rules, held_out(env_name("depot", problem))) == (1.0, 1.0)
+
+
+def test_an_action_without_arguments_learns_from_two_failures():
+    """Without arguments every fluent is over the action's arguments, so one literal that separates its
+    failures from its success is accepted on HI alone, as a fluent over an action's own objects is (no
+    rule at all before: two failures and one success cannot pass a significance test)."""
+    examples = [
+        Example("0", 1, "rewind", ["at_zero", "have_pop"], []),
+        Example("1", 0, "rewind", ["have_pop", "rewound"], []),
+        Example("2", 0, "rewind", ["have_pop", "rewound"], []),
+        Example("3", 1, "reset", ["have_pop", "rewound"], []),
+    ]
+    rules = {
+        r.text for r in induce(examples, InductionConfig(evidence=False)).rules if r.kind == "precondition"
+    }
+    assert rules & {":- action(rewind,T), not holds(at_zero,T).", ":- action(rewind,T), holds(rewound,T)."}

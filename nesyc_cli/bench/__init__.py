@@ -41,7 +41,10 @@ class LearningOptions:
     counts: tuple[int, ...] = (1, 2, 5, 10)
     noises: tuple[str, ...] = tuple(NOISES)
     seed: int = 0
-    wander: float = 0.0  # collect's chance per step of a random applicable action, in training only
+    # collect's chance per step of a random applicable action, in training only: an expert that always
+    # takes its plan's steps in one order leaves habits that no offline learner can tell from
+    # preconditions (collect's own default stays 0)
+    wander: float = 0.5
 
 
 @dataclass(frozen=True)

@@ -346,7 +346,9 @@ def learning(
         min=0.0,
         max=1.0,
         help="Chance per training step of an applicable action drawn at random instead of the plan's "
-        "next one (collect --wander); the held-out states are collected without.",
+        "next one (collect --wander, whose own default is 0); the held-out states are collected without. "
+        "0 gives the plain expert, whose steps in one fixed order leave habits (a fact an earlier step "
+        "adds holds at every later success) that learning offline cannot tell from preconditions.",
     ),
     seed: int = options.SEED,
     output: str = options.OUTPUT,
@@ -361,7 +363,7 @@ def learning(
     \b
       nesyc bench learning
       nesyc bench learning -d hanoi -d spanner -n 2 -n 10 --noise clean -o curves.jsonl
-      nesyc bench learning -n 10 --wander 0.5
+      nesyc bench learning -n 10 --wander 0
     """
     from nesyc_cli.bench.learning import learning_curves, strips_domains, table
     from nesyc_cli.console import info, status
@@ -380,7 +382,7 @@ def learning(
         result = learning_curves(settings, say=info if verbose else lambda _m: None)
     for line in table(result):
         info(line)
-    rows = [{"seed": seed, **({"wander": wander} if wander else {}), **row} for row in result["rows"]]
+    rows = [{"seed": seed, "wander": wander, **row} for row in result["rows"]]
     write_output(output, dumps_jsonl(rows))
 
 
