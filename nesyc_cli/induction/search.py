@@ -293,9 +293,9 @@ def _significant(
     have other causes. The level is corrected by the square root of the number of candidates of the kind:
     the candidates are strongly correlated (a literal and its negation, one predicate on each argument),
     so a full Bonferroni would over-correct. One fluent literal over the action's own arguments (the
-    simplest kind, plausible a priori) is held to the test only once the data allow it, that is once a
-    rule firing on exactly the unexplained failures would pass: before that it is accepted on its HI gain
-    alone."""
+    simplest kind, plausible a priori; for an action without arguments, any fluent) is held to the test
+    only once the data allow it, that is once a rule firing on exactly the unexplained failures would
+    pass: before that it is accepted on its HI gain alone."""
     if (new & matrix.memory_failures).any():
         return True
     level = settings.significance / math.sqrt(max(settings.tests.get(kind, 1), 1))
