@@ -193,11 +193,15 @@ def _useful(
     return out
 
 
-def unseen(state: SchemaState, examples: Sequence[Example], known: dict[str, list[str]]) -> list[Unit]:
-    """`holds(visited(C2),T)`: a fluent over the action's objects that was never true at one of its
-    examples, though it was seen true of those objects in some state. Its bottom clauses never name it,
-    so nothing else would weigh "it must not hold": an expert that never moves to a city it visited
-    leaves no example where it did. `known` maps each constant to the observed fluents over it."""
+def unseen(
+    state: SchemaState, examples: Sequence[Example], known: dict[str, list[str]], adds: set[Term]
+) -> list[Unit]:
+    """`holds(visited(C2),T)`: a fluent the action adds that was never true at one of its examples,
+    though it was seen true of its objects in some state. Its bottom clauses never name it, so nothing
+    else would weigh "it must not hold yet": an expert that never moves to a city it visited leaves no
+    example where it did. A fluent the action does not touch is left out: that it never held there is
+    the expert's order of steps as often as a precondition (satellite's turns, always after the power is
+    spent). `known` maps each constant to the observed fluents over it."""
     out: set[Unit] = set()
     for i in state.members:
         example = examples[i]
@@ -210,7 +214,7 @@ def unseen(state: SchemaState, examples: Sequence[Example], known: dict[str, lis
             fresh: list[str] = []
             lifted = lift_fact(fact, binding, fresh)
             unit = Unit.of([wrap(lifted, True)])
-            if not fresh and unit not in state.units:
+            if not fresh and lifted in adds and unit not in state.units:
                 out.add(unit)
     return sorted(out)
 
@@ -225,11 +229,11 @@ def _known_fluents(examples: Sequence[Example]) -> dict[str, list[str]]:
 
 
 def with_unseen(
-    states: dict[Schema, SchemaState], example_set: scoring.ExampleSet
+    states: dict[Schema, SchemaState], example_set: scoring.ExampleSet, adds: dict[Schema, set[Term]]
 ) -> dict[Schema, set[Unit]]:
-    """Each schema's pool with its unseen fluents added (in place), their coverage solved once."""
+    """Each schema's pool with its unseen adds (`unseen`) added in place, their coverage solved once."""
     known = _known_fluents(example_set.examples)
-    new = [(s, u) for s, st in states.items() for u in unseen(st, example_set.examples, known)]
+    new = [(s, u) for s, st in states.items() for u in unseen(st, example_set.examples, known, adds[s])]
     covers = coverage([constraint_record(states[s].action, [u]) for s, u in new], example_set)
     out: dict[Schema, set[Unit]] = {s: set() for s in states}
     for (s, unit), cover in zip(new, covers, strict=True):
@@ -314,7 +318,8 @@ def with_evidence(
 ) -> dict[Schema, list[Candidate]]:
     """Each schema's constraints with the literals the Bayes factor keeps added (marked `evidence`)."""
     examples = example_set.examples
-    beside = with_unseen(states, example_set)
+    adds = {s: {e.fluent for e, _ in effects.get(s, []) if e.kind == asp.ADD} for s in states}
+    beside = with_unseen(states, example_set, adds)
     rng = random.Random(seed)
     situations, first = observed_situations(examples)
     drawn = {s: samples(examples, st, rng, situations) for s, st in states.items()}
@@ -368,9 +373,7 @@ def with_evidence(
     fluents = [frozenset(examples[i].state) for i in first]
     for s in drawn:
         kinds = np.array([kind for kind, _, _ in drawn[s]], dtype=int)
-        learned = [e for e, _ in effects.get(s, [])]
-        adds = {e.fluent for e in learned if e.kind == asp.ADD}
-        useful = _useful(learned, drawn[s], fluents, states[s].variables)
+        useful = _useful([e for e, _ in effects.get(s, [])], drawn[s], fluents, states[s].variables)
         deleted = {e.fluent for e, stats in effects.get(s, []) if e.kind == asp.DELETE and stats.support > 1}
         admits = (admitted[s], by_statics[s])
         for unit, guard in guards[s].items():
@@ -381,8 +384,8 @@ def with_evidence(
         bodies = {c.body for c in choice.get(s, [])}
         weighed = {u: b for u, b in weighed.items() if len(u.literals) > 1 or (_complement(u),) not in bodies}
         chosen = list(choice.get(s, []))
-        tested = {u: useful for u in counts[s] if _adds(u, adds)}
-        tested |= {u: useful for u, g in guards[s].items() if _adds(g.base, adds)}
+        tested = {u: useful for u in counts[s] if _adds(u, adds[s])}
+        tested |= {u: useful for u, g in guards[s].items() if _adds(g.base, adds[s])}
         out[s] = _add(
             chosen, states[s], weighed, admits, counts[s], kinds, deleted, guards[s], tested, beside[s]
         )
