@@ -33,10 +33,10 @@ import numpy as np
 from nesyc_cli import asp, scoring
 from nesyc_cli.formats.records import Example
 from nesyc_cli.induction.effects import EffectCandidate, EffectStats
-from nesyc_cli.induction.lifting import Schema, Unit
-from nesyc_cli.induction.pool import Candidate, SchemaState, mask
-from nesyc_cli.logic.rules import Literal
-from nesyc_cli.logic.terms import Term, parse_atom, substitute
+from nesyc_cli.induction.lifting import Schema, Unit, lift_fact, wrap
+from nesyc_cli.induction.pool import Candidate, SchemaState, constraint_record, coverage, mask
+from nesyc_cli.logic.rules import Literal, holds
+from nesyc_cli.logic.terms import Term, constant_names, parse_atom, substitute
 
 MISLABELLED = 0.001  # ε: the share of successes left mislabelled after label repair (labels.py)
 SAMPLES = 600  # sampled groundings per action schema
@@ -157,11 +157,11 @@ def _seen_constants(examples: Sequence[Example], state: SchemaState) -> list[set
     return columns
 
 
-def candidates(state: SchemaState, chosen: list[Candidate], adds: set[Term]) -> list[Unit]:
+def candidates(state: SchemaState, chosen: list[Candidate]) -> list[Unit]:
     """One literal over the action's arguments, not yet chosen. Left out: argument relations (`O != R`),
-    which depend on the grounding alone and which a collector's near misses test directly; and "what the
-    action adds must not hold yet", since successes where it already held would be actions that change
-    nothing, which an expert does not take whether or not they can run."""
+    which depend on the grounding alone and which a collector's near misses test directly. "What the
+    action adds must not hold yet" is weighed among the groundings where the action changes something
+    (`_useful`)."""
     bodies = {c.body for c in chosen}
     return sorted(
         u
@@ -169,9 +169,77 @@ def candidates(state: SchemaState, chosen: list[Candidate], adds: set[Term]) -> 
         if len(u.literals) == 1
         and not u.existentials
         and not u.literals[0].is_comparison
-        and not (not u.literals[0].negated and u.literals[0].fluent in adds)
         and (u,) not in bodies
     )
+
+
+def _useful(
+    effects: list[EffectCandidate], drawn: list[Sample], states: list[frozenset[str]], variables: list[str]
+) -> np.ndarray:
+    """Per sample, whether the action would change the state there, as its learned effects say. An
+    expert never takes an action that changes nothing, whether or not it can run, so such groundings
+    say nothing of how often its successes would find an add already true (gripper's `move(R,R)`, to
+    the room it is in). An effect with a condition, or over another object, may change anything."""
+    if any(not _plain(e) for e in effects):
+        return np.ones(len(drawn), dtype=bool)
+    out = np.zeros(len(drawn), dtype=bool)
+    for n, (_, args, where) in enumerate(drawn):
+        binding = dict(zip(variables, args, strict=True))
+        ground = [(e.kind, substitute(e.fluent, binding)) for e in effects]
+        adds = {f for kind, f in ground if kind == asp.ADD}
+        out[n] = bool(adds - states[where]) or any(
+            kind == asp.DELETE and f in states[where] and f not in adds for kind, f in ground
+        )
+    return out
+
+
+def unseen(
+    state: SchemaState, examples: Sequence[Example], known: dict[str, list[str]], adds: set[Term]
+) -> list[Unit]:
+    """`holds(visited(C2),T)`: a fluent the action adds that was never true at one of its examples,
+    though it was seen true of its objects in some state. Its bottom clauses never name it, so nothing
+    else would weigh "it must not hold yet": an expert that never moves to a city it visited leaves no
+    example where it did. A fluent the action does not touch is left out: that it never held there is
+    the expert's order of steps as often as a precondition (satellite's turns, always after the power is
+    spent). `known` maps each constant to the observed fluents over it."""
+    out: set[Unit] = set()
+    for i in state.members:
+        example = examples[i]
+        args = _objects(example.action)
+        binding: dict[str, str] = {}
+        for constant, variable in zip(args, state.variables, strict=True):
+            binding.setdefault(constant, variable)
+        held = set(example.state)
+        for fact in sorted({f for a in set(args) for f in known.get(a, ())} - held):
+            fresh: list[str] = []
+            lifted = lift_fact(fact, binding, fresh)
+            unit = Unit.of([wrap(lifted, True)])
+            if not fresh and lifted in adds and unit not in state.units:
+                out.add(unit)
+    return sorted(out)
+
+
+def _known_fluents(examples: Sequence[Example]) -> dict[str, list[str]]:
+    """Each constant's fluents, as seen true in some observed state."""
+    out: dict[str, set[str]] = {}
+    for fact in {f for e in examples for f in e.state}:
+        for name in constant_names(fact):
+            out.setdefault(name, set()).add(fact)
+    return {name: sorted(facts) for name, facts in out.items()}
+
+
+def with_unseen(
+    states: dict[Schema, SchemaState], example_set: scoring.ExampleSet, adds: dict[Schema, set[Term]]
+) -> dict[Schema, set[Unit]]:
+    """Each schema's pool with its unseen adds (`unseen`) added in place, their coverage solved once."""
+    known = _known_fluents(example_set.examples)
+    new = [(s, u) for s, st in states.items() for u in unseen(st, example_set.examples, known, adds[s])]
+    covers = coverage([constraint_record(states[s].action, [u]) for s, u in new], example_set)
+    out: dict[Schema, set[Unit]] = {s: set() for s in states}
+    for (s, unit), cover in zip(new, covers, strict=True):
+        states[s].units[unit] = Candidate((unit,), cover)
+        out[s].add(unit)
+    return out
 
 
 def _complement(unit: Unit) -> Unit:
@@ -250,6 +318,8 @@ def with_evidence(
 ) -> dict[Schema, list[Candidate]]:
     """Each schema's constraints with the literals the Bayes factor keeps added (marked `evidence`)."""
     examples = example_set.examples
+    adds = {s: {e.fluent for e, _ in effects.get(s, []) if e.kind == asp.ADD} for s in states}
+    beside = with_unseen(states, example_set, adds)
     rng = random.Random(seed)
     situations, first = observed_situations(examples)
     drawn = {s: samples(examples, st, rng, situations) for s, st in states.items()}
@@ -257,14 +327,17 @@ def with_evidence(
     if not drawn:
         return choice
     labels = np.array([bool(e.label) for e in examples])
+    # a guess must not forbid what the working memory just saw succeed: the agent's answer to it (--ask)
+    now = labels & np.array([e.source == "M" for e in examples])
     varying = _varying(examples)
     counts: dict[Schema, dict[Unit, tuple]] = {}
     guards: dict[Schema, dict[Unit, Guard]] = {}
     jobs: list[tuple[Schema, Unit | None, Candidate]] = []
     for s in drawn:
         positives = mask(states[s].members, len(examples)) & labels
-        adds = {e.fluent for e, _ in effects.get(s, []) if e.kind == asp.ADD}
-        units = candidates(states[s], choice.get(s, []), adds)
+        units = [
+            u for u in candidates(states[s], choice.get(s, [])) if not (states[s].units[u].covers & now).any()
+        ]
         counts[s] = {u: _evidence(u, states[s], positives, examples, varying) for u in units}
         guards[s] = guarded(units, states[s], positives, examples, varying, counts[s], choice.get(s, []))
         bases = {g.base for g in guards[s].values()}
@@ -297,8 +370,10 @@ def with_evidence(
             sampled[s][unit] = cover
     out = dict(choice)
     statics = [frozenset(examples[i].statics) for i in first]
+    fluents = [frozenset(examples[i].state) for i in first]
     for s in drawn:
         kinds = np.array([kind for kind, _, _ in drawn[s]], dtype=int)
+        useful = _useful([e for e, _ in effects.get(s, [])], drawn[s], fluents, states[s].variables)
         deleted = {e.fluent for e, stats in effects.get(s, []) if e.kind == asp.DELETE and stats.support > 1}
         admits = (admitted[s], by_statics[s])
         for unit, guard in guards[s].items():
@@ -309,7 +384,11 @@ def with_evidence(
         bodies = {c.body for c in choice.get(s, [])}
         weighed = {u: b for u, b in weighed.items() if len(u.literals) > 1 or (_complement(u),) not in bodies}
         chosen = list(choice.get(s, []))
-        out[s] = _add(chosen, states[s], weighed, admits, counts[s], kinds, deleted, guards[s])
+        tested = {u: useful for u in counts[s] if _adds(u, adds[s])}
+        tested |= {u: useful for u, g in guards[s].items() if _adds(g.base, adds[s])}
+        out[s] = _add(
+            chosen, states[s], weighed, admits, counts[s], kinds, deleted, guards[s], tested, beside[s]
+        )
     return out
 
 
@@ -398,6 +477,18 @@ def _uncontrasted(unit: Unit, blocks: np.ndarray, count: tuple, kinds: np.ndarra
     return m == k and not (blocks & _testing(kinds, fixed, positions)).any()
 
 
+def _plain(effect: EffectCandidate) -> bool:
+    """An effect over the action's objects whose only condition is whether its fluent held."""
+    about = {holds(effect.fluent), holds(effect.fluent, negated=True)}
+    return not effect.existential and set(effect.conditions) <= about
+
+
+def _adds(unit: Unit, adds: set[Term]) -> bool:
+    """Whether the unit says that a fluent the action adds holds (the constraint: it must not yet)."""
+    literal = unit.literals[0]
+    return len(unit.literals) == 1 and not literal.negated and literal.fluent in adds
+
+
 def _names_fluent(candidate: Candidate) -> bool:
     return any(literal.fluent is not None for unit in candidate.body for literal in unit.literals)
 
@@ -411,14 +502,20 @@ def _add(
     kinds: np.ndarray,
     deleted: set[Term],
     guards: dict[Unit, Guard],
+    useful: dict[Unit, np.ndarray],
+    beside: set[Unit],
 ) -> list[Candidate]:
     """Add the unit of the highest posterior log odds while it is positive; re-estimate q after each.
     `counts` holds every candidate unit, `sampled` those that can be kept, with the samples they block.
     A guarded literal is weighed where its guard holds: its witnesses, and q among those samples."""
     admitted, by_statics = admits
     missing = expected_missing(state, chosen)
-    # unary statics are argument types, which with_typing already weighs: they do not dilute the prior
-    relations = sum(1 for u in counts if not _is_type(u) and u not in guards)
+    # unary statics are argument types, which with_typing already weighs: they do not dilute the prior,
+    # nor do the literals weighed beside those the bottom clauses offer (fluents never seen at the
+    # action's examples, and what it adds), so that offering them leaves the others' priors as they were
+    relations = sum(
+        1 for u in counts if not _is_type(u) and u not in guards and u not in useful and u not in beside
+    )
     weigh = {u: g.prior for u, g in guards.items()}
     priors = {
         u: weigh[u](relations, missing, deleted) if u in weigh else prior(u, relations, missing, deleted)
@@ -435,6 +532,10 @@ def _add(
             k, m, fixed, positions = counts[unit]
             within = _testing(kinds, fixed, positions)
             within = within & guards[unit].holds if unit in guards else within
+            if unit in useful:
+                within = within & useful[unit]
+                if not (within & admitted & blocks).any():
+                    continue  # it held only where the action would change nothing: no evidence
             q = _rate(blocks, (admitted, by_statics), within)
             if _is_static(unit) and not _is_type(unit):
                 # which exceptions of a static relation the fluent rules happen to block is a fact of
