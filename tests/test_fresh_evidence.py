@@ -193,3 +193,29 @@ def test_fresh_failures_outweigh_old_successes_that_no_success_in_memory_backs()
     rules = _refine(seed_set, memory)
     assert _admitted(rules, memory[0])
     assert not any(_admitted(rules, m) for m in memory[1:])
+
+
+PUT_STATICS = ["thing(s_1)", "thing(m_1)", "thing(m_2)", "box(c_1)", "box(c_2)", "box(c_3)"]
+PUT_RULES = """
+:- action(put(O,R),T), not holds(holding(O),T).
+:- action(put(O,R),T), holds(is_clean(O),T).
+"""
+
+
+def test_a_carried_over_constraint_gives_way_to_a_better_explanation_of_the_same_failures():
+    """A put failed twice with a clean sponge into a closed box, and the constraint in use blames the
+    sponge. Then the box was opened and the clean sponge went in: the closed box explains both failures
+    and blocks no success, so it replaces the constraint carried over, which blocks that success."""
+    seed_set = [
+        _example(i, f"put({o},{r})", 1, {f"holding({o})"}, PUT_STATICS)
+        for i, (o, r) in enumerate([("m_1", "c_2"), ("m_2", "c_3"), ("m_1", "c_3"), ("m_2", "c_2")])
+    ]
+    seed_set += [_example(9, "put(m_1,c_2)", 0, set(), PUT_STATICS)]
+    failed = {"holding(s_1)", "is_clean(s_1)", "is_closed(c_1)"}
+    memory = [_example(j, "put(s_1,c_1)", 0, failed, PUT_STATICS, source="M") for j in range(2)]
+    memory.append(_example(5, "put(s_1,c_1)", 1, failed - {"is_closed(c_1)"}, PUT_STATICS, source="M"))
+    rules = _refine(seed_set, memory, asp.load_rules(PUT_RULES))
+    put = _constraints(rules, "put")
+    assert ":- action(put(O,R),T), holds(is_closed(R),T)." in put, put
+    assert ":- action(put(O,R),T), holds(is_clean(O),T)." not in put
+    assert _admitted(rules, memory[2]) and not _admitted(rules, memory[0])
