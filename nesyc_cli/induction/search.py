@@ -249,12 +249,15 @@ def _set_value(chosen: list[Candidate], matrix: _Matrix) -> tuple[float, int]:
 
 def _improve(chosen, matrix: _Matrix, active, settings, start, rounds: int = 3) -> list[Candidate]:
     """Local search: drop one chosen rule from the pool and re-run the greedy; keep what scores higher.
-    A rule carried over is dropped the same way, from the start too, when the set without it scores
-    higher: a put blamed on a clean sponge gives way to the closed cabinet once a clean sponge went in."""
+    A rule carried over is kept unless it blocks a success; then it is dropped the same way, from the
+    start too, when the set without it scores higher: a put blamed on a clean sponge gives way to the
+    closed cabinet once a clean sponge went in."""
     best, best_value = chosen, _set_value(chosen, matrix)
     for _ in range(rounds):
         improved = False
         for rule in list(best):
+            if rule.old and not (matrix.row(rule) & matrix.labels).any():
+                continue
             rest = active[~(matrix.rows[active] == matrix.row(rule)).all(axis=1)]
             kept = [s for s in start if s is not rule]
             alternative = _greedy(matrix, rest, settings, list(kept))
