@@ -113,15 +113,18 @@ def _reference(units, objective, members, settings, start):
     for _ in range(3):
         improved = False
         for rule in list(best):
-            if rule.old:
+            # a rule carried over is replaced only when it blocks a success, and then from the start too
+            if rule.old and not (rule.covers & members & labels).any():
                 continue
             rest = [c for c in pool if not np.array_equal(c.covers & members, rule.covers & members)]
-            alternative = greedy(rest, list(start))
+            kept = [s for s in start if s is not rule]
+            alternative = greedy(rest, list(kept))
             if rule_set_value(alternative, objective, members) > value:
-                best, value, pool, improved = (
+                best, value, pool, start, improved = (
                     alternative,
                     rule_set_value(alternative, objective, members),
                     rest,
+                    kept,
                     True,
                 )
                 break
