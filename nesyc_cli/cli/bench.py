@@ -363,7 +363,8 @@ def learning(
         min=0.0,
         max=1.0,
         help="Chance per training step of an applicable action drawn at random instead of the plan's "
-        "next one (collect --wander, whose own default is 0); the held-out states are collected without. "
+        "next one (collect --wander, whose default is 0: the plain expert; this one differs on purpose); "
+        "the held-out states are collected without. "
         "0 gives the plain expert, whose steps in one fixed order leave habits (a fact an earlier step "
         "adds holds at every later success) that learning offline cannot tell from preconditions.",
     ),
