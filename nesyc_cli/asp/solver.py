@@ -206,11 +206,12 @@ class Solver:
             if atom.symbol.arguments[0].type == clingo.SymbolType.Number
         ]
 
-    def grounded_args(self, name: str, arity: int) -> list[tuple[str, ...]]:
-        """The arguments, as text, of every ground atom name/arity."""
+    def grounded_args(self, name: str, arity: int, facts: bool = False) -> list[tuple[str, ...]]:
+        """The arguments, as text, of every ground atom name/arity (with `facts`, of those that are facts)."""
         return [
             tuple(str(a) for a in atom.symbol.arguments)
             for atom in self._control.symbolic_atoms.by_signature(name, arity)
+            if atom.is_fact or not facts
         ]
 
     def grounded_at(self, name: str, arity: int, time: int, positive: bool = True) -> set[str]:

@@ -21,7 +21,7 @@ class SpeedOptions:
     seed: int = 0
     plan_timeout: float = 10.0  # CPU seconds per problem and planner for the planning-scale entry
     mode: str = "auto"  # nesyc's planning mode in the planning-scale entry (planner.MODES)
-    baseline: bool = False  # planning-scale: also nesyc in its optimal mode, in the same run
+    baseline: bool = False  # planning-scale: also nesyc without its mutexes, in the same run
 
 
 # (collect's noise kind, share of steps): flipped affordance labels, and perception's two errors

@@ -48,8 +48,9 @@ def speed(
     baseline: bool = typer.Option(
         False,
         "--baseline",
-        help="planning-scale: also nesyc as it planned before its anytime search tried the quick actions "
-        "first (same --mode), just before nesyc on each problem, so both sides meet the same machine load.",
+        help="planning-scale: also nesyc as it planned before its mutex constraints (pairs of fluents no "
+        "state holds; same --mode), just before nesyc on each problem, so both sides meet the same machine "
+        "load.",
     ),
     seed: int = options.SEED,
     output: str = options.OUTPUT,

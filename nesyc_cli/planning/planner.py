@@ -42,7 +42,7 @@ from typing import TYPE_CHECKING
 
 from nesyc_cli.errors import InputError, LimitError, PlanningError, UsageError
 from nesyc_cli.logic.terms import Term, TermSyntaxError, constants, parse_atom
-from nesyc_cli.planning import bounds, symmetry
+from nesyc_cli.planning import bounds, mutex, symmetry
 from nesyc_cli.vocabulary import PlanMode
 
 if TYPE_CHECKING:
@@ -117,6 +117,7 @@ class Translation:
     sources: dict[str, tuple[str, str]] = field(default_factory=dict, compare=False)  # -> (FILE:LINE, rule)
     bounded: bool = False  # actions are the only way to make fluents true, so the horizon bounds hold
     landmark_part: str = ""  # grounded only for the LM-cut bound
+    mutex_part: str = ""  # grounded only for the mutexes: needed fluents, sure deletes; "" when not bounded
     quick_base: str = ""  # the quick actions of the anytime search (_QUICK_RELEVANCE); "" without relaxation
     plain_base: str = ""  # the base without the relaxation, for the quick search's own solver
 
@@ -155,6 +156,8 @@ _FIRST_USE = (
     "__touched(O,t-1) :- __touched(O,t-2).",
     ":- __touch(O,t-1), __symnext(P,O), not __touched(P,t-1).",
 )
+# planning/mutex.py: two fluents no state holds together, or none before step K
+_MUTEX = ":- __mx(P,Q), holds(P,t), holds(Q,t).\n:- __mxl(P,Q,K), t < K, holds(P,t), holds(Q,t).\n"
 _PROGRESS = (
     "__changed(t) :- holds(F,t), not holds(F,t-1).",
     "__changed(t) :- holds(F,t-1), not holds(F,t).",
@@ -247,6 +250,7 @@ def _translate(rules: tuple) -> Translation:
     pinned: set[str] | None = set()
     touches: list[str] = []
     needs: list[str] = []  # the LM-cut bound's part: each relevant action's precondition fluents
+    definite: list[str] = []  # the mutexes' part: the deletes each relevant action surely makes
     for rule in rules:
         shape, rule_step, rule_base = _rule_parts(rule)
         symbols = _rule_symbols(rule)
@@ -257,6 +261,8 @@ def _translate(rules: tuple) -> Translation:
             relaxed_rule = _relaxed_rules(rule)
             relaxed = None if relaxed_rule is None else relaxed + relaxed_rule
             free_heads |= relaxed_rule is not None and _makes_true_freely(rule)
+            surely = _definite_delete(rule)
+            definite += [surely] if surely else []
         for statement in (*rule_step, *rule_base) if shape.statement == "rule" else (rule.text,):
             sources[statement] = (_where(rule), rule.text)
         if shape.statement == "other":
@@ -323,6 +329,7 @@ def _translate(rules: tuple) -> Translation:
         sources=sources,
         bounded=bounded,
         landmark_part="\n".join(sorted(needs)) + "\n",
+        mutex_part="\n".join(sorted(needs + definite)) + "\n" if bounded else "",
         quick_base="\n".join(sorted(quick) + _QUICK_RELEVANCE) + "\n" if relaxed is not None else "",
         plain_base="\n".join(sorted(base)) + "\n#show action/2.\n",
     )
@@ -400,6 +407,19 @@ def _relaxed_rules(rule) -> list[str] | None:
     return out
 
 
+def _definite_delete(rule) -> str | None:
+    """The rule's part of the sure deletes (__ddel), for a delete whose conditions are statics, the
+    action's needed fluents (__rpre) and its own fluent; None for any other rule."""
+    from nesyc_cli import asp
+
+    r = asp.relax(rule, "__rh")
+    if r is None or not (r.deletes and r.action and r.head) or r.negative:
+        return None
+    body = [f"__rela({r.action})", *(b for b in r.body if not b.startswith("__rh("))]
+    body += [f"__rh({f})" if f == r.head else f"__rpre({r.action},{f})" for f in r.positive]
+    return f"__ddel({r.action},{r.head}) :- {', '.join(body)}."
+
+
 def _makes_true_freely(rule) -> bool:
     from nesyc_cli import asp
 
@@ -467,6 +487,7 @@ def plan(
     cpu_clock: bool = False,
     landmarks: bool = False,
     quick: bool = True,
+    mutexes: bool = True,
 ) -> PlanResult:
     """The shortest plan from `state` (fluents) and `statics` to a state where every `goal` atom holds.
 
@@ -540,7 +561,7 @@ def plan(
 
     try:
         search = _Search(tr, mode, deadline, limits, started, result, symmetry, clock, timeout)
-        search.landmarks, search.quick_first = landmarks, quick
+        search.landmarks, search.quick_first, search.mutexes = landmarks, quick, mutexes
         if isolate and deadline is not None:
             from nesyc_cli.asp.limits import run_in_child
 
@@ -606,6 +627,8 @@ class _Search:
     landmarks: bool = False  # the LM-cut bound on the first horizon (planning/bounds.py)
     quick_first: bool = True  # the anytime search tries the quick actions first (_QUICK_RELEVANCE)
     best: PlanResult | None = None  # the quick search's plan, while the search over all actions goes on
+    mutexes: bool = True  # the redundant constraints of the pairs no state reaches (planning/mutex.py)
+    mutex_facts: str = ""  # __mx and __mxl facts, found once, added to every solver of the task
 
     def timed_out(self, horizon: int) -> PlanResult:
         if self.best is not None:
@@ -634,7 +657,10 @@ class _Search:
 
     def run(self, state, statics, goal, max_horizon, options) -> PlanResult:
         solver = self.solver(state, statics, goal, options)
-        parts = ["check", *(["first_use"] if self.symmetry_part else [])]
+        if self.mutexes and self.tr.mutex_part:
+            self.mutex_facts = self.find_mutexes(solver)
+            self.add_mutexes(solver)
+        parts = ["check", *self.extra_parts()]
         goal_atoms = [f"holds({g},{{t}})" for g in goal]
         if all(solver.grounded_atoms([a.format(t=0) for a in goal_atoms])):
             solver.set_external("query(0)", True)
@@ -720,6 +746,41 @@ class _Search:
             HORIZON, max_horizon, f"no plan within --max-horizon {max_horizon} steps; raise it"
         )
 
+    def extra_parts(self) -> list[str]:
+        """The step parts grounded with the check at every step: symmetry and mutexes, where found."""
+        return [*(["first_use"] if self.symmetry_part else []), *(["mutex"] if self.mutex_facts else [])]
+
+    def find_mutexes(self, solver) -> str:
+        """The facts of the pairs of fluents no state holds together (__mx), or none before a layer (__mxl),
+        from the ground relaxed task of `solver`'s base."""
+        solver.add(self.tr.mutex_part, "mutex_task", origin="<planner mutexes>")
+        solver.ground([("mutex_task", [])], origin="<planner mutexes>")
+        pre: dict[str, list[str]] = {a: [] for (a,) in solver.grounded_args("__rela", 1)}
+        add: dict[str, set[str]] = {}
+        sure: dict[str, list[str]] = {}
+        for action, fluent in solver.grounded_args("__rpre", 2):
+            pre[action].append(fluent)
+        for action, fluent in solver.grounded_args("__radd", 2):
+            if action in pre:
+                add.setdefault(action, set()).add(fluent)
+        for action, fluent in solver.grounded_args("__ddel", 2, facts=True):
+            if fluent not in add.get(action, ()):  # an add of the same fluent wins
+                sure.setdefault(action, []).append(fluent)
+        init = solver.grounded_at("holds", 2, 0)
+        found = mutex.first_layers(init, pre, {a: sorted(f) for a, f in add.items()}, sure)
+        lines = [
+            f"__mx({p},{q})." if k == mutex.NEVER else f"__mxl({p},{q},{k})."
+            for (p, q), k in sorted((found or {}).items())
+            if k == mutex.NEVER or k > 1  # a pair first held at step 1 is not held at step 0 anyway
+        ]
+        return "\n".join(lines) + "\n" if lines else ""
+
+    def add_mutexes(self, solver) -> None:
+        if self.mutex_facts:
+            solver.add(self.mutex_facts, "mutex_facts", origin="<planner mutexes>")
+            solver.add(_MUTEX, "mutex", ["t"], origin="<planner mutexes>")
+            solver.ground([("mutex_facts", [])], origin="<planner mutexes>")
+
     def lower_bound(self, solver, state, goal) -> int:
         """The first horizon worth solving: a step makes at most __gk goal atoms true, and LM-cut on the
         relaxed task of the relevant actions."""
@@ -762,7 +823,8 @@ class _Search:
             return None
         state, statics, goal, max_horizon, options = task
         solver = self.solver(state, statics, goal, options, self.quick_actions(full))
-        parts = ["idle_step", "check", *(["first_use"] if self.symmetry_part else [])]
+        self.add_mutexes(solver)
+        parts = ["idle_step", "check", *self.extra_parts()]
         goal_atoms = [f"holds({g},{{t}})" for g in goal]
         t, target = 0, start
         while t < max_horizon:

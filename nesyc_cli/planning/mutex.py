@@ -1,0 +1,95 @@
+"""Pairs of fluents no plan step can make true together: layered h^2 reachability (Haslum and Geffner 2000;
+Graphplan's fact mutexes without action mutexes), for the planner's redundant constraints.
+
+The task is the planner's ground relaxed task of the relevant actions: each action with the fluents its
+preconditions need true (a subset of its preconditions), the fluents it may add (conditional adds taken as
+unconditional, a superset) and those it surely makes false (unconditional deletes it does not also add, a
+subset). Each of these only lets more pairs be reached, so a pair found unreachable at layer k is false
+together in every state a sequence of k actions reaches, whatever the rules' other conditions say.
+
+Layer k holds the pairs (and single fluents, the diagonal) that some state after at most k steps may hold:
+layer 0 the initial state's, layer k+1 adds for every action applicable in layer k (its preconditions
+pairwise in layer k) each pair of two of its adds, and each pair of an add p with a fluent q that it may
+keep (q not surely deleted, q with each precondition in layer k). Dense boolean matrices, one matrix
+product per layer.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping, Sequence
+
+import numpy as np
+
+NEVER = -1  # the layer of a pair that no number of steps makes true together
+
+# above this many cells a layer (actions x fluents x their precondition and add slots) the pairs are not
+# computed: the constraints would cost more to find than they save
+MAX_WORK = 5e7
+
+
+def first_layers(
+    init: Iterable[str],
+    pre: Mapping[str, Sequence[str]],
+    add: Mapping[str, Sequence[str]],
+    deletes: Mapping[str, Sequence[str]],
+    max_work: float = MAX_WORK,
+) -> dict[tuple[str, str], int] | None:
+    """For each pair (p, q), p < q, of fluents each reachable alone that are not true together in the
+    initial state: the first layer that may hold both, or NEVER. None when the task is too big."""
+    actions = sorted(set(pre) | set(add))
+    init = set(init)
+    fluents = sorted(init | {f for a in actions for f in (*pre.get(a, ()), *add.get(a, ()))})
+    index = {f: i for i, f in enumerate(fluents)}
+    pres, adds = (_slots(actions, index, m) for m in (pre, add))
+    if not actions or len(actions) * len(fluents) * (pres.shape[1] + adds.shape[1]) > max_work:
+        return None
+    dels = np.zeros((len(actions), len(fluents) + 1), dtype=bool)
+    for a, name in enumerate(actions):
+        dels[a, [index[f] for f in deletes.get(name, ()) if f in index]] = True
+    start = np.zeros(len(fluents), dtype=bool)
+    start[[index[f] for f in init]] = True
+    layers = _layers(start, pres, adds, dels[:, :-1])
+    single = np.diag(layers) != NEVER
+    out = {}
+    for i, j in zip(*np.nonzero(np.triu(layers != 0, 1)), strict=True):
+        if single[i] and single[j]:
+            out[fluents[i], fluents[j]] = int(layers[i, j])
+    return out
+
+
+def _slots(actions: list[str], index: dict[str, int], rows: Mapping[str, Sequence[str]]) -> np.ndarray:
+    """Each action's fluents as a row of indices, padded with len(index) (a fluent always true)."""
+    width = max((len(rows.get(a, ())) for a in actions), default=0)
+    m = np.full((len(actions), max(width, 1)), len(index), dtype=np.intp)
+    for a, name in enumerate(actions):
+        row = sorted({index[f] for f in rows.get(name, ())})
+        m[a, : len(row)] = row
+    return m
+
+
+def _layers(start: np.ndarray, pres: np.ndarray, adds: np.ndarray, dels: np.ndarray) -> np.ndarray:
+    """The first layer of every pair (the diagonal: every fluent), NEVER for those never reached."""
+    n = len(start)
+    reached = np.outer(start, start)
+    layers = np.where(reached, 0, NEVER)
+    added = np.zeros((len(adds), n + 1), dtype=bool)
+    np.put_along_axis(added, adds, True, axis=1)
+    added = added[:, :n]
+    k = 0
+    while True:
+        k += 1
+        padded = np.vstack([reached, np.ones((1, n), dtype=bool)])
+        # compatible[a, q]: q is reachable, and reachable with each precondition of a
+        compatible = padded[pres].all(axis=1) & np.diag(reached)[None, :]
+        always = np.ones((len(pres), 1), dtype=bool)
+        applicable = np.take_along_axis(np.hstack([compatible, always]), pres, 1).all(axis=1)
+        # an applicable action adds each of its adds with each fluent it keeps and each other add
+        made = (compatible & ~dels) | added
+        grown = np.zeros((n + 1, n), dtype=bool)
+        for slot in adds.T:
+            np.logical_or.at(grown, slot[applicable], made[applicable])
+        grown = reached | grown[:n] | grown[:n].T
+        if (grown == reached).all():
+            return layers
+        layers[grown & ~reached] = k
+        reached = grown
