@@ -751,26 +751,10 @@ class _Search:
         return [*(["first_use"] if self.symmetry_part else []), *(["mutex"] if self.mutex_facts else [])]
 
     def find_mutexes(self, solver) -> str:
-        """The facts of the pairs of fluents no state holds together (__mx), or none before a layer (__mxl),
-        from the ground relaxed task of `solver`'s base."""
-        solver.add(self.tr.mutex_part, "mutex_task", origin="<planner mutexes>")
-        solver.ground([("mutex_task", [])], origin="<planner mutexes>")
-        pre: dict[str, list[str]] = {a: [] for (a,) in solver.grounded_args("__rela", 1)}
-        add: dict[str, set[str]] = {}
-        sure: dict[str, list[str]] = {}
-        for action, fluent in solver.grounded_args("__rpre", 2):
-            pre[action].append(fluent)
-        for action, fluent in solver.grounded_args("__radd", 2):
-            if action in pre:
-                add.setdefault(action, set()).add(fluent)
-        for action, fluent in solver.grounded_args("__ddel", 2, facts=True):
-            if fluent not in add.get(action, ()):  # an add of the same fluent wins
-                sure.setdefault(action, []).append(fluent)
-        init = solver.grounded_at("holds", 2, 0)
-        found = mutex.first_layers(init, pre, {a: sorted(f) for a, f in add.items()}, sure)
+        """The facts of the pairs of fluents no state holds together (__mx), or none before step K (__mxl)."""
         lines = [
             f"__mx({p},{q})." if k == mutex.NEVER else f"__mxl({p},{q},{k})."
-            for (p, q), k in sorted((found or {}).items())
+            for (p, q), k in sorted((_mutex_layers(solver, self.tr) or {}).items())
             if k == mutex.NEVER or k > 1  # a pair first held at step 1 is not held at step 0 anyway
         ]
         return "\n".join(lines) + "\n" if lines else ""
@@ -902,6 +886,40 @@ class _Search:
         best = _actions(outcome.models[-1] if outcome.models else first)
         optimal = (proved and not outcome.timed_out) or len(best) == self.known + 1
         return PlanResult(best, len(best), time.perf_counter() - self.started, optimal=optimal)
+
+
+def _mutex_layers(solver, tr: Translation) -> dict[tuple[str, str], int] | None:
+    """planning/mutex.py's first layers of the pairs of fluents, from the ground relaxed task of the
+    relevant actions in `solver`'s base (None when it is too big)."""
+    solver.add(tr.mutex_part, "mutex_task", origin="<planner mutexes>")
+    solver.ground([("mutex_task", [])], origin="<planner mutexes>")
+    pre: dict[str, list[str]] = {a: [] for (a,) in solver.grounded_args("__rela", 1)}
+    add: dict[str, set[str]] = {}
+    sure: dict[str, list[str]] = {}
+    for action, fluent in solver.grounded_args("__rpre", 2):
+        pre[action].append(fluent)
+    for action, fluent in solver.grounded_args("__radd", 2):
+        if action in pre:
+            add.setdefault(action, set()).add(fluent)
+    for action, fluent in solver.grounded_args("__ddel", 2, facts=True):
+        if fluent not in add.get(action, ()):  # an add of the same fluent wins
+            sure.setdefault(action, []).append(fluent)
+    init = solver.grounded_at("holds", 2, 0)
+    return mutex.first_layers(init, pre, {a: sorted(f) for a, f in add.items()}, sure)
+
+
+def mutex_layers(program, state, statics, goal) -> dict[tuple[str, str], int] | None:
+    """The first step at which each pair of fluents may hold together (mutex.NEVER: no step), as the
+    planner finds them for this task; None when the rules are not STRIPS-like or the task too big."""
+    from nesyc_cli import asp
+
+    tr = translate(program)
+    if not tr.mutex_part:
+        return None
+    solver = asp.Solver(_SOLVER_OPTIONS)
+    solver.add(tr.base + _facts(state, statics, goal), "base", origin="<planner base>")
+    solver.ground([("base", [])], origin="<planner base>")
+    return _mutex_layers(solver, tr)
 
 
 def _describer(text: str, sources: dict[str, tuple[str, str]], origin: str):

@@ -1,0 +1,123 @@
+"""The planner's mutexes (planning/mutex.py): no pair a reachable state holds is called a mutex (checked
+against breadth-first search in the simulator), plans are as short with them as without, and only sure
+deletes count."""
+
+from __future__ import annotations
+
+import itertools
+import random
+
+import pytest
+
+from nesyc_cli import asp
+from nesyc_cli.bench import problems
+from nesyc_cli.bench.planning import scale_domain, task_of
+from nesyc_cli.envs import ground_truth
+from nesyc_cli.envs.pddl_engine import Task
+from nesyc_cli.planning import mutex, planner
+from tests.test_planner_scale import HOUSE, _simulate
+
+SMALL = [
+    ("blocksworld", (4,)),
+    ("blocksworld", (5,)),
+    ("gripper", (3,)),
+    ("logistics", (2, 1)),
+    ("miconic", (3, 2)),
+    ("sokoban", (4, 1, 4)),
+]
+
+
+def _task(name, size):
+    domain, actions, types, _ = scale_domain(name)
+    program = asp.load_rules(ground_truth.domain_rules(domain, actions, types), f"<{name}>")
+    problem = (
+        HOUSE if name == "household" else problems.SUITE[name][0](*size, random.Random(f"m:{size}")).problem
+    )
+    state, statics = task_of(domain, problem, types)
+    return domain, actions, types, program, problem, state, statics
+
+
+def test_layers_of_a_light_switch_and_a_lamp():
+    # toggle on/off; the lamp lights only when the switch is on, and lit is made false by switching off
+    pre = {"on": ["off"], "off": ["up"], "light": ["up"]}
+    add = {"on": ["up"], "off": ["off"], "light": ["lit"]}
+    sure = {"on": ["off"], "off": ["up", "lit"]}
+    layers = mutex.first_layers({"off"}, pre, add, sure)
+    # up and off never hold together; lit comes at step 2, and lit with up at 2 (the light keeps up)
+    assert layers == {("lit", "off"): mutex.NEVER, ("lit", "up"): 2, ("off", "up"): mutex.NEVER}
+
+
+def test_a_task_over_the_size_limit_gets_no_layers():
+    assert mutex.first_layers({"a"}, {"x": ["a"]}, {"x": ["b"]}, {}, max_work=1) is None
+
+
+@pytest.mark.parametrize("name, size", [*SMALL, ("household", ())])
+def test_no_pair_a_reachable_state_holds_is_called_a_mutex(name, size):
+    domain, actions, types, program, problem, state, statics = _task(name, size)
+    layers = planner.mutex_layers(program, state, statics, problem.goal)
+    assert layers and any(k == mutex.NEVER for k in layers.values())
+    task = Task(domain, problem, actions, types)
+    frontier, seen, depth = {task.init}, {task.init}, 0
+    while frontier and depth < 12:
+        for s in frontier:
+            for pair in itertools.combinations(sorted(task.facts(s)), 2):
+                k = layers.get(pair, 0)
+                assert k != mutex.NEVER and k <= depth, (pair, k, depth)
+        frontier = {Task.apply(ga, s) for s in frontier for ga in task.applicable_actions(s)} - seen
+        seen |= frontier
+        depth += 1
+
+
+@pytest.mark.parametrize("name, size", [*SMALL, ("household", ())])
+def test_plans_are_as_short_with_mutexes_as_without(name, size):
+    domain, actions, _, program, problem, state, statics = _task(name, size)
+    lengths = []
+    for mutexes in (True, False):
+        result = planner.plan(program, state, statics, problem.goal, max_horizon=40, mutexes=mutexes)
+        assert result.found and result.optimal, result.reason
+        _simulate(domain, actions, problem, result.actions)
+        lengths.append(len(result.actions))
+    assert lengths[0] == lengths[1]
+
+
+def test_sussman_anomaly_keeps_its_six_steps_and_the_mutexes_say_what_blocks_it():
+    domain, actions, types, program, _, _, _ = _task("blocksworld", (4,))
+    state = ["clear(b)", "clear(c)", "handempty", "on(c,a)", "ontable(a)", "ontable(b)"]
+    statics = ["block(a)", "block(b)", "block(c)"]
+    goal = ["on(a,b)", "on(b,c)"]
+    layers = planner.mutex_layers(program, state, statics, goal)
+    assert layers[("handempty", "holding(a)")] == layers[("on(a,b)", "on(a,c)")] == mutex.NEVER
+    assert layers[("on(a,b)", "on(b,c)")] == 6  # the goal pair is first possible at the plan's length
+    assert len(planner.plan(program, state, statics, goal).actions) == 6
+
+
+_RULES = """
+:- action(flip(X),T), not holds(up(X),T).
+-holds(up(X),T+1) :- action(flip(X),T).
+holds(down(X),T+1) :- action(flip(X),T).
+-holds(lit(X),T+1) :- action(flip(X),T), holds(wired(X),T).
+-holds(down(X),T+1) :- action(raise(X),T).
+holds(up(X),T+1) :- action(raise(X),T).
+holds(lit(X),T+1) :- action(light(X),T).
+:- action(light(X),T), not holds(up(X),T).
+holds(wired(X),T+1) :- action(wire(X),T).
+"""
+
+
+def test_only_unconditional_deletes_are_sure():
+    program = asp.load_rules(_RULES, "<rules>")
+    part = planner.translate(program).mutex_part
+    assert "__ddel(flip(X),up(X))" in part and "__ddel(raise(X),down(X))" in part
+    # lit is deleted only when wired, which flip does not need: sure only where flip needs it
+    assert "__ddel(flip(X),lit(X)) :- __rela(flip(X)), __rpre(flip(X),wired(X))." in part
+    state, goal = ["up(s)"], ["lit(s)", "down(s)"]
+    layers = planner.mutex_layers(program, state, ["switch(s)"], goal)
+    assert layers[("down(s)", "up(s)")] == mutex.NEVER
+    assert layers[("down(s)", "lit(s)")] == 2  # a flip may keep lit (unless wired): light, then flip
+    assert len(planner.plan(program, state, ["switch(s)"], goal).actions) == 2
+
+
+def test_rules_with_derived_fluents_get_no_mutexes():
+    program = asp.load_rules(_RULES + "holds(dark(X),T) :- holds(down(X),T).\n", "<rules>")
+    assert planner.translate(program).mutex_part == ""
+    assert planner.mutex_layers(program, ["up(s)"], [], ["lit(s)"]) is None
