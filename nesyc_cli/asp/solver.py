@@ -206,6 +206,10 @@ class Solver:
             if atom.symbol.arguments[0].type == clingo.SymbolType.Number
         ]
 
+    def grounded_size(self, name: str, arity: int) -> int:
+        """How many ground atoms name/arity the grounding holds."""
+        return sum(1 for _ in self._control.symbolic_atoms.by_signature(name, arity))
+
     def grounded_args(self, name: str, arity: int, facts: bool = False) -> list[tuple[str, ...]]:
         """The arguments, as text, of every ground atom name/arity (with `facts`, of those that are facts)."""
         return [

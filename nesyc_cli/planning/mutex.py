@@ -27,6 +27,12 @@ NEVER = -1  # the layer of a pair that no number of steps makes true together
 MAX_WORK = 5e7
 
 
+def too_big(actions: int, fluents: int, slots: int = 4) -> bool:
+    """Whether a task of this many actions and fluents (each action with `slots` preconditions and adds)
+    is past MAX_WORK."""
+    return actions * fluents * slots > MAX_WORK
+
+
 def first_layers(
     init: Iterable[str],
     pre: Mapping[str, Sequence[str]],
@@ -36,6 +42,32 @@ def first_layers(
 ) -> dict[tuple[str, str], int] | None:
     """For each pair (p, q), p < q, of fluents each reachable alone that are not true together in the
     initial state: the first layer that may hold both, or NEVER. None when the task is too big."""
+    found = _pair_layers(init, pre, add, deletes, max_work)
+    if found is None:
+        return None
+    fluents, layers, single = found
+    pairs = np.nonzero(np.triu(layers != 0, 1) & single[:, None] & single[None, :])
+    return {(fluents[i], fluents[j]): int(layers[i, j]) for i, j in zip(*pairs, strict=True)}
+
+
+def never(
+    init: Iterable[str],
+    pre: Mapping[str, Sequence[str]],
+    add: Mapping[str, Sequence[str]],
+    deletes: Mapping[str, Sequence[str]],
+    max_work: float = MAX_WORK,
+) -> list[tuple[str, str]] | None:
+    """The pairs of first_layers that no layer reaches, sorted; None when the task is too big."""
+    found = _pair_layers(init, pre, add, deletes, max_work)
+    if found is None:
+        return None
+    fluents, layers, single = found
+    pairs = np.nonzero(np.triu(layers == NEVER, 1) & single[:, None] & single[None, :])
+    return [(fluents[i], fluents[j]) for i, j in zip(*pairs, strict=True)]
+
+
+def _pair_layers(init, pre, add, deletes, max_work):
+    """(fluents, their pairs' first layers, which are reachable alone), or None past max_work."""
     actions = sorted(set(pre) | set(add))
     init = set(init)
     fluents = sorted(init | {f for a in actions for f in (*pre.get(a, ()), *add.get(a, ()))})
@@ -49,12 +81,7 @@ def first_layers(
     start = np.zeros(len(fluents), dtype=bool)
     start[[index[f] for f in init]] = True
     layers = _layers(start, pres, adds, dels[:, :-1])
-    single = np.diag(layers) != NEVER
-    out = {}
-    for i, j in zip(*np.nonzero(np.triu(layers != 0, 1)), strict=True):
-        if single[i] and single[j]:
-            out[fluents[i], fluents[j]] = int(layers[i, j])
-    return out
+    return fluents, layers, np.diag(layers) != NEVER
 
 
 def _slots(actions: list[str], index: dict[str, int], rows: Mapping[str, Sequence[str]]) -> np.ndarray:
@@ -75,6 +102,9 @@ def _layers(start: np.ndarray, pres: np.ndarray, adds: np.ndarray, dels: np.ndar
     added = np.zeros((len(adds), n + 1), dtype=bool)
     np.put_along_axis(added, adds, True, axis=1)
     added = added[:, :n]
+    # the (fluent, action) pairs of the adds, by fluent, so that one reduction ORs each fluent's adders
+    fluent, adder = np.nonzero(added.T)
+    made_by, starts = np.unique(fluent, return_index=True)
     k = 0
     while True:
         k += 1
@@ -84,12 +114,36 @@ def _layers(start: np.ndarray, pres: np.ndarray, adds: np.ndarray, dels: np.ndar
         always = np.ones((len(pres), 1), dtype=bool)
         applicable = np.take_along_axis(np.hstack([compatible, always]), pres, 1).all(axis=1)
         # an applicable action adds each of its adds with each fluent it keeps and each other add
-        made = (compatible & ~dels) | added
-        grown = np.zeros((n + 1, n), dtype=bool)
-        for slot in adds.T:
-            np.logical_or.at(grown, slot[applicable], made[applicable])
-        grown = reached | grown[:n] | grown[:n].T
+        made = ((compatible & ~dels) | added) & applicable[:, None]
+        grown = np.zeros((n, n), dtype=bool)
+        if len(adder):
+            grown[made_by] = np.logical_or.reduceat(made[adder], starts, axis=0)
+        grown |= reached | grown.T
         if (grown == reached).all():
             return layers
         layers[grown & ~reached] = k
         reached = grown
+
+
+def groups(pairs: Iterable[tuple[str, str]]) -> list[list[str]]:
+    """The pairs as groups of fluents of which at most one holds (a greedy clique cover): each pair in at
+    least one group, each group sorted, the groups in the order they were found."""
+    near: dict[str, set[str]] = {}
+    for p, q in pairs:
+        near.setdefault(p, set()).add(q)
+        near.setdefault(q, set()).add(p)
+    covered: set[tuple[str, str]] = set()
+    out = []
+    for p in sorted(near):
+        for q in sorted(near[p]):
+            if q < p or (p, q) in covered:
+                continue
+            group, open_ = [p, q], near[p] & near[q]
+            while open_:
+                best = max(sorted(open_), key=lambda f: len(near[f] & open_))
+                group.append(best)
+                open_ &= near[best]
+            group.sort()
+            covered.update((a, b) for i, a in enumerate(group) for b in group[i + 1 :])
+            out.append(group)
+    return out

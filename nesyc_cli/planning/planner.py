@@ -156,8 +156,13 @@ _FIRST_USE = (
     "__touched(O,t-1) :- __touched(O,t-2).",
     ":- __touch(O,t-1), __symnext(P,O), not __touched(P,t-1).",
 )
-# planning/mutex.py: two fluents no state holds together, or none before step K
-_MUTEX = ":- __mx(P,Q), holds(P,t), holds(Q,t).\n:- __mxl(P,Q,K), t < K, holds(P,t), holds(Q,t).\n"
+# the mutexes' task: the relevant actions' adds and sure deletes (__ddel, an add of the same fluent wins)
+_MUTEX_TASK = [
+    "__madd(A,F) :- __rela(A), __radd(A,F).",
+    "__mdel(A,F) :- __ddel(A,F), not __radd(A,F).",
+]
+# planning/mutex.py: a group of fluents of which no state holds two
+_MUTEX = ":- __mxs(G), 2 { holds(F,t) : __mxg(G,F) }.\n"
 _PROGRESS = (
     "__changed(t) :- holds(F,t), not holds(F,t-1).",
     "__changed(t) :- holds(F,t-1), not holds(F,t).",
@@ -222,6 +227,13 @@ def _rule_parts(rule):
     if rule.kind == asp.DELETE:
         step = [asp.delete_to_aux(text, rule.origin) for text in step]
     return shape, tuple(step), tuple(base)
+
+
+@lru_cache(maxsize=4096)
+def _relax(rule):
+    from nesyc_cli import asp
+
+    return asp.relax(rule, "__rh")
 
 
 @lru_cache(maxsize=4096)
@@ -329,7 +341,7 @@ def _translate(rules: tuple) -> Translation:
         sources=sources,
         bounded=bounded,
         landmark_part="\n".join(sorted(needs)) + "\n",
-        mutex_part="\n".join(sorted(needs + definite)) + "\n" if bounded else "",
+        mutex_part="\n".join(sorted(needs + definite) + _MUTEX_TASK) + "\n" if bounded else "",
         quick_base="\n".join(sorted(quick) + _QUICK_RELEVANCE) + "\n" if relaxed is not None else "",
         plain_base="\n".join(sorted(base)) + "\n#show action/2.\n",
     )
@@ -380,9 +392,8 @@ def _relaxed_rules(rule) -> list[str] | None:
     fluents of an effect's condition, and of rules without an action, must keep their exact value, so
     they count both ways (an effect's test of its own fluent, `-holds(F)` when `holds(F)`, changes nothing).
     """
-    from nesyc_cli import asp
 
-    r = asp.relax(rule, "__rh")
+    r = _relax(rule)
     if r is None:
         return None
     needs: list[tuple[str, str]] = []
@@ -410,9 +421,8 @@ def _relaxed_rules(rule) -> list[str] | None:
 def _definite_delete(rule) -> str | None:
     """The rule's part of the sure deletes (__ddel), for a delete whose conditions are statics, the
     action's needed fluents (__rpre) and its own fluent; None for any other rule."""
-    from nesyc_cli import asp
 
-    r = asp.relax(rule, "__rh")
+    r = _relax(rule)
     if r is None or not (r.deletes and r.action and r.head) or r.negative:
         return None
     body = [f"__rela({r.action})", *(b for b in r.body if not b.startswith("__rh("))]
@@ -421,9 +431,8 @@ def _definite_delete(rule) -> str | None:
 
 
 def _makes_true_freely(rule) -> bool:
-    from nesyc_cli import asp
 
-    r = asp.relax(rule, "__rh")
+    r = _relax(rule)
     return r is not None and r.head is not None and not r.deletes and r.action is None
 
 
@@ -751,13 +760,12 @@ class _Search:
         return [*(["first_use"] if self.symmetry_part else []), *(["mutex"] if self.mutex_facts else [])]
 
     def find_mutexes(self, solver) -> str:
-        """The facts of the pairs of fluents no state holds together (__mx), or none before step K (__mxl)."""
-        lines = [
-            f"__mx({p},{q})." if k == mutex.NEVER else f"__mxl({p},{q},{k})."
-            for (p, q), k in sorted((_mutex_layers(solver, self.tr) or {}).items())
-            if k == mutex.NEVER or k > 1  # a pair first held at step 1 is not held at step 0 anyway
-        ]
-        return "\n".join(lines) + "\n" if lines else ""
+        """The facts of the groups of fluents of which no state holds two (__mxg), from the pairs no number
+        of steps makes true together. (The pairs first reachable at a later step only constrain the short
+        horizons, which are quick to prove anyway: on household k2 m3 they cost 11 s of grounding.)"""
+        groups = mutex.groups(_mutex_task(solver, self.tr, mutex.never) or ())
+        lines = [f"__mxg({i},{f})." for i, group in enumerate(groups) for f in group]
+        return "\n".join(lines + [f"__mxs({i})." for i in range(len(groups))]) + "\n" if lines else ""
 
     def add_mutexes(self, solver) -> None:
         if self.mutex_facts:
@@ -888,24 +896,23 @@ class _Search:
         return PlanResult(best, len(best), time.perf_counter() - self.started, optimal=optimal)
 
 
-def _mutex_layers(solver, tr: Translation) -> dict[tuple[str, str], int] | None:
-    """planning/mutex.py's first layers of the pairs of fluents, from the ground relaxed task of the
-    relevant actions in `solver`'s base (None when it is too big)."""
+def _mutex_task(solver, tr: Translation, find: Callable):
+    """`find` (planning/mutex.py: first_layers or never) on the ground relaxed task of the relevant actions
+    in `solver`'s base; None when it is too big."""
+    if mutex.too_big(solver.grounded_size("__rela", 1), solver.grounded_size("__rh", 1)):
+        return None
     solver.add(tr.mutex_part, "mutex_task", origin="<planner mutexes>")
     solver.ground([("mutex_task", [])], origin="<planner mutexes>")
     pre: dict[str, list[str]] = {a: [] for (a,) in solver.grounded_args("__rela", 1)}
-    add: dict[str, set[str]] = {}
+    add: dict[str, list[str]] = {}
     sure: dict[str, list[str]] = {}
     for action, fluent in solver.grounded_args("__rpre", 2):
         pre[action].append(fluent)
-    for action, fluent in solver.grounded_args("__radd", 2):
-        if action in pre:
-            add.setdefault(action, set()).add(fluent)
-    for action, fluent in solver.grounded_args("__ddel", 2, facts=True):
-        if fluent not in add.get(action, ()):  # an add of the same fluent wins
-            sure.setdefault(action, []).append(fluent)
-    init = solver.grounded_at("holds", 2, 0)
-    return mutex.first_layers(init, pre, {a: sorted(f) for a, f in add.items()}, sure)
+    for action, fluent in solver.grounded_args("__madd", 2):
+        add.setdefault(action, []).append(fluent)
+    for action, fluent in solver.grounded_args("__mdel", 2, facts=True):
+        sure.setdefault(action, []).append(fluent)
+    return find(solver.grounded_at("holds", 2, 0), pre, add, sure)
 
 
 def mutex_layers(program, state, statics, goal) -> dict[tuple[str, str], int] | None:
@@ -919,7 +926,7 @@ def mutex_layers(program, state, statics, goal) -> dict[tuple[str, str], int] | 
     solver = asp.Solver(_SOLVER_OPTIONS)
     solver.add(tr.base + _facts(state, statics, goal), "base", origin="<planner base>")
     solver.ground([("base", [])], origin="<planner base>")
-    return _mutex_layers(solver, tr)
+    return _mutex_task(solver, tr, mutex.first_layers)
 
 
 def _describer(text: str, sources: dict[str, tuple[str, str]], origin: str):
