@@ -69,15 +69,38 @@ def test_no_pair_a_reachable_state_holds_is_called_a_mutex(name, size):
 
 
 @pytest.mark.parametrize("name, size", [*SMALL, ("household", ())])
-def test_plans_are_as_short_with_mutexes_as_without(name, size):
+@pytest.mark.parametrize("mode", [planner.OPTIMAL, planner.ANYTIME])
+def test_plans_are_as_short_with_the_redundant_constraints_as_without(name, size, mode):
     domain, actions, _, program, problem, state, statics = _task(name, size)
     lengths = []
-    for mutexes in (True, False):
-        result = planner.plan(program, state, statics, problem.goal, max_horizon=40, mutexes=mutexes)
+    for mutexes, no_return in ((True, True), (True, False), (False, True), (False, False)):
+        result = planner.plan(
+            program, state, statics, problem.goal, 40, mode=mode, mutexes=mutexes, no_return=no_return
+        )
         assert result.found and result.optimal, result.reason
         _simulate(domain, actions, problem, result.actions)
         lengths.append(len(result.actions))
-    assert lengths[0] == lengths[1]
+    assert len(set(lengths)) == 1, lengths
+
+
+def test_no_step_returns_to_the_state_of_two_steps_before():
+    # a plan of exactly 3 steps must undo one: push, pull back, push again is the only way at horizon 3
+    program = asp.load_rules(
+        "holds(out,T+1) :- action(push,T).\n-holds(out,T+1) :- action(pull,T).\n"
+        ":- action(push,T), holds(out,T).\n:- action(pull,T), not holds(out,T).\n",
+        "<rules>",
+    )
+    tr = planner.translate(program)
+    for no_return, satisfiable in ((False, True), (True, False)):
+        solver = asp.Solver()
+        solver.add(tr.base + planner._facts(["in"], [], ["out"]), "base")
+        solver.add(tr.step, "step", ["t"])
+        solver.add(tr.check, "check", ["t"])
+        solver.add("\n".join(planner._NO_RETURN) + "\n", "no_return", ["t"])
+        parts = ["step", "check", *(["no_return"] if no_return else [])]
+        solver.ground([("base", []), *((p, [t]) for t in (1, 2, 3) for p in parts)])
+        solver.set_external("query(3)", True)
+        assert bool(solver.solve(models=1).satisfiable) is satisfiable
 
 
 def test_sussman_anomaly_keeps_its_six_steps_and_the_mutexes_say_what_blocks_it():

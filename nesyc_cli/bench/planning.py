@@ -384,7 +384,7 @@ def bench_scale(
             row: dict = {"domain": name, "size": generated.size, "objects": len(problem.objects)}
             task = (program, state, statics, problem.goal, timeout, max_horizon)
             if baseline and "nesyc" in planners:
-                row[BASELINE] = _ours(*task, mode=mode, mutexes=False)
+                row[BASELINE] = _ours(*task, mode=mode, mutexes=False, no_return=False)
             if "nesyc" in planners:
                 row["nesyc"] = _ours(*task, mode=mode)
             if "pyperplan" in planners and name in _PYPERPLAN_DOMAINS:

@@ -21,7 +21,10 @@ Every precondition stays a constraint as well; the generator only keeps the grou
 Before the steps, the base program computes the delete relaxation of the rules once, over all times
 (`__rh` reachable fluents, `__ra` reachable actions with their adds and deletes), and the relevant actions
 `__rela`; only those are candidates. A goal count gives the first horizon solved: a step makes at most
-`__gk` goal atoms true.
+`__gk` goal atoms true. Redundant constraints, which every shortest plan meets, make the proofs of the
+horizons without a plan cheaper: groups of fluents of which no reachable state holds two
+(planning/mutex.py, `#program mutex(t).`), and no step back to the state of two steps before
+(`#program no_return(t).`).
 
 Horizons grow one step at a time until the goal holds, so the first plan found is a shortest one. The grounder
 computes the delete-relaxed reachable atoms on the way (the atoms it instantiates at step t are those that an
@@ -163,6 +166,14 @@ _MUTEX_TASK = [
 ]
 # planning/mutex.py: a group of fluents of which no state holds two
 _MUTEX = ":- __mxs(G), 2 { holds(F,t) : __mxg(G,F) }.\n"
+# a step back to the state of two steps before (pick up, put back) is never part of a shortest plan either:
+# without the two steps the plan is shorter and still a plan (a step that acts follows steps that act)
+_NO_RETURN = (
+    "__acts(t-1) :- action(A,t-1).",
+    "__changed2(t) :- holds(F,t), not holds(F,t-2).",
+    "__changed2(t) :- holds(F,t-2), not holds(F,t).",
+    ":- __acts(t-1), not __changed2(t), t > 1.",
+)
 _PROGRESS = (
     "__changed(t) :- holds(F,t), not holds(F,t-1).",
     "__changed(t) :- holds(F,t-1), not holds(F,t).",
@@ -497,6 +508,7 @@ def plan(
     landmarks: bool = False,
     quick: bool = True,
     mutexes: bool = True,
+    no_return: bool = True,
 ) -> PlanResult:
     """The shortest plan from `state` (fluents) and `statics` to a state where every `goal` atom holds.
 
@@ -518,6 +530,8 @@ def plan(
     `isolate` runs the search in a forked child that is ended at the deadline: a
     grounding that outputs nothing cannot be stopped from inside, and the agent must go on (a timeout)
     where a one-shot command may end.
+    `mutexes` adds the groups of fluents no state holds two of (planning/mutex.py), `no_return` forbids a
+    step back to the state of two steps before; plans stay shortest.
     `symmetry` keeps one plan of each set that differs only by a permutation of interchangeable objects
     (planning/symmetry.py); plans stay shortest.
     `landmarks` starts at the LM-cut bound of the relaxed task (planning/bounds.py), not only at the
@@ -571,6 +585,7 @@ def plan(
     try:
         search = _Search(tr, mode, deadline, limits, started, result, symmetry, clock, timeout)
         search.landmarks, search.quick_first, search.mutexes = landmarks, quick, mutexes
+        search.no_return = no_return
         if isolate and deadline is not None:
             from nesyc_cli.asp.limits import run_in_child
 
@@ -637,6 +652,7 @@ class _Search:
     quick_first: bool = True  # the anytime search tries the quick actions first (_QUICK_RELEVANCE)
     best: PlanResult | None = None  # the quick search's plan, while the search over all actions goes on
     mutexes: bool = True  # the redundant constraints of the pairs no state reaches (planning/mutex.py)
+    no_return: bool = True  # no step returns to the state of two steps before (_NO_RETURN)
     mutex_facts: str = ""  # __mx and __mxl facts, found once, added to every solver of the task
 
     def timed_out(self, horizon: int) -> PlanResult:
@@ -666,7 +682,7 @@ class _Search:
 
     def run(self, state, statics, goal, max_horizon, options) -> PlanResult:
         solver = self.solver(state, statics, goal, options)
-        if self.mutexes and self.tr.mutex_part:
+        if self.mutexes and self.tr.mutex_part and (self.deadline is None or self.clock() < self.deadline):
             self.mutex_facts = self.find_mutexes(solver)
             self.add_mutexes(solver)
         parts = ["check", *self.extra_parts()]
@@ -756,8 +772,10 @@ class _Search:
         )
 
     def extra_parts(self) -> list[str]:
-        """The step parts grounded with the check at every step: symmetry and mutexes, where found."""
-        return [*(["first_use"] if self.symmetry_part else []), *(["mutex"] if self.mutex_facts else [])]
+        """The step parts grounded with the check at every step: symmetry and mutexes, where found, and no
+        return to the state of two steps before."""
+        parts = ["first_use"] if self.symmetry_part else []
+        return parts + (["mutex"] if self.mutex_facts else []) + (["no_return"] if self.no_return else [])
 
     def find_mutexes(self, solver) -> str:
         """The facts of the groups of fluents of which no state holds two (__mxg), from the pairs no number
@@ -875,6 +893,8 @@ class _Search:
                 describe=_describer(step, tr.sources, "<planner step>"),
             )
         solver.add(tr.check, "check", ["t"], origin="<planner check>")
+        if self.no_return:
+            solver.add("\n".join(_NO_RETURN) + "\n", "no_return", ["t"], origin="<planner no return>")
         self.symmetry_part = bool(symmetric)
         if symmetric:
             solver.add(tr.first_use, "first_use", ["t"], origin="<planner symmetry>")
