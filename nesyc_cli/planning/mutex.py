@@ -112,9 +112,9 @@ def _layers(start: np.ndarray, pres: np.ndarray, adds: np.ndarray, dels: np.ndar
         # compatible[a, q]: q is reachable, and reachable with each precondition of a
         compatible = padded[pres].all(axis=1) & np.diag(reached)[None, :]
         always = np.ones((len(pres), 1), dtype=bool)
-        applicable: np.ndarray = np.take_along_axis(np.hstack([compatible, always]), pres, 1).all(axis=1)
+        applicable = np.take_along_axis(np.hstack([compatible, always]), pres, 1).all(axis=1, keepdims=True)
         # an applicable action adds each of its adds with each fluent it keeps and each other add
-        made = ((compatible & ~dels) | added) & applicable[:, None]
+        made = ((compatible & ~dels) | added) & applicable
         grown = np.zeros((n, n), dtype=bool)
         if len(adder):
             grown[made_by] = np.logical_or.reduceat(made[adder], starts, axis=0)
