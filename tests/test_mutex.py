@@ -68,9 +68,19 @@ def test_no_pair_a_reachable_state_holds_is_called_a_mutex(name, size):
         depth += 1
 
 
-@pytest.mark.parametrize("name, size", [*SMALL, ("household", ())])
-@pytest.mark.parametrize("mode", [planner.OPTIMAL, planner.ANYTIME])
-def test_plans_are_as_short_with_the_redundant_constraints_as_without(name, size, mode):
+@pytest.mark.parametrize(
+    "name, size, mode",
+    # the problems of SMALL whose first horizons have no plan, so that the constraints come on
+    [(n, s, planner.OPTIMAL) for n, s in [*SMALL[:-1], ("household", ())]]
+    + [("blocksworld", (4,), planner.ANYTIME), ("household", (), planner.ANYTIME)],
+)
+def test_plans_are_as_short_with_the_redundant_constraints_as_without(name, size, mode, monkeypatch):
+    monkeypatch.setattr(planner, "_REDUNDANT_AFTER", 0.0)  # on after the first proof, not after 0.05 s
+    found = []
+    find = planner._Search.find_mutexes
+    monkeypatch.setattr(
+        planner._Search, "find_mutexes", lambda self, s: found.append(find(self, s)) or found[-1]
+    )
     domain, actions, _, program, problem, state, statics = _task(name, size)
     lengths = []
     for mutexes, no_return in ((True, True), (True, False), (False, True), (False, False)):
@@ -81,6 +91,7 @@ def test_plans_are_as_short_with_the_redundant_constraints_as_without(name, size
         _simulate(domain, actions, problem, result.actions)
         lengths.append(len(result.actions))
     assert len(set(lengths)) == 1, lengths
+    assert found and all(found)  # the mutexes came on, in both runs with them
 
 
 def test_no_step_returns_to_the_state_of_two_steps_before():
@@ -103,7 +114,8 @@ def test_no_step_returns_to_the_state_of_two_steps_before():
         assert bool(solver.solve(models=1).satisfiable) is satisfiable
 
 
-def test_sussman_anomaly_keeps_its_six_steps_and_the_mutexes_say_what_blocks_it():
+def test_sussman_anomaly_keeps_its_six_steps_and_the_mutexes_say_what_blocks_it(monkeypatch):
+    monkeypatch.setattr(planner, "_REDUNDANT_AFTER", 0.0)
     domain, actions, types, program, _, _, _ = _task("blocksworld", (4,))
     state = ["clear(b)", "clear(c)", "handempty", "on(c,a)", "ontable(a)", "ontable(b)"]
     statics = ["block(a)", "block(b)", "block(c)"]

@@ -174,6 +174,9 @@ _NO_RETURN = (
     "__changed2(t) :- holds(F,t-2), not holds(F,t).",
     ":- __acts(t-1), not __changed2(t), t > 1.",
 )
+# the redundant constraints come on once solving has taken this long (on the plan's clock): below it the
+# proofs are quick, and finding the mutexes and grounding both families would cost more than they save
+_REDUNDANT_AFTER = 0.05
 _PROGRESS = (
     "__changed(t) :- holds(F,t), not holds(F,t-1).",
     "__changed(t) :- holds(F,t-1), not holds(F,t).",
@@ -653,7 +656,11 @@ class _Search:
     best: PlanResult | None = None  # the quick search's plan, while the search over all actions goes on
     mutexes: bool = True  # the redundant constraints of the pairs no state reaches (planning/mutex.py)
     no_return: bool = True  # no step returns to the state of two steps before (_NO_RETURN)
-    mutex_facts: str = ""  # __mx and __mxl facts, found once, added to every solver of the task
+    mutex_facts: str = ""  # __mxg and __mxs facts, found once, added to every solver of the task
+    main: object = None  # the solver of every relevant action, whose base the mutexes are read from
+    solving: float = 0.0  # the time spent solving, on `clock`
+    redundant: bool = False  # the redundant constraints are on (once solving took _REDUNDANT_AFTER)
+    covered: dict = field(default_factory=dict)  # id(solver) -> the last step grounded with them
 
     def timed_out(self, horizon: int) -> PlanResult:
         if self.best is not None:
@@ -672,7 +679,39 @@ class _Search:
         return max(self.deadline - (1 - share) * self.timeout - self.clock(), 0.001)
 
     def solve(self, solver, models: int, share: float = 1.0):
-        return solver.solve(models=models, timeout=self.remaining(share), clock=self.clock)
+        started = self.clock()
+        try:
+            return solver.solve(models=models, timeout=self.remaining(share), clock=self.clock)
+        finally:
+            self.solving += self.clock() - started
+
+    def ground_step(self, solver, step: str, t: int) -> None:
+        """Ground step t of `solver` (`step` its step part), with the check, the symmetry part and, once
+        on, the redundant constraints (also for the steps grounded before they came on)."""
+        parts = [(part, [t]) for part in (step, "check", *(["first_use"] if self.symmetry_part else []))]
+        solver.ground(parts + self.redundant_parts(solver, t), origin="<planner step>")
+
+    def redundant_parts(self, solver, t: int) -> list[tuple[str, list[int]]]:
+        if not self.redundant:
+            return []
+        done, self.covered[id(solver)] = self.covered.get(id(solver), 0), t
+        if done == 0 and self.mutex_facts:
+            solver.add(self.mutex_facts, "mutex_facts", origin="<planner mutexes>")
+        names = (["mutex"] if self.mutex_facts else []) + (["no_return"] if self.no_return else [])
+        first: list[tuple[str, list[int]]] = [("mutex_facts", [])] if done == 0 and self.mutex_facts else []
+        return first + [(name, [k]) for k in range(done + 1, t + 1) for name in names]
+
+    def proved(self, solver, t: int) -> None:
+        """After a horizon proved to have no plan: once solving has taken _REDUNDANT_AFTER, the redundant
+        constraints come on (tasks whose proofs are quick do not pay for them)."""
+        if self.redundant or not (self.mutexes or self.no_return) or self.solving < _REDUNDANT_AFTER:
+            return
+        if self.deadline is not None and self.clock() >= self.deadline:
+            return
+        self.redundant = True
+        if self.mutexes and self.tr.mutex_part:
+            self.mutex_facts = self.find_mutexes(self.main)
+        solver.ground(self.redundant_parts(solver, t), origin="<planner step>")
 
     def run_forked(self, state, statics, goal, max_horizon, options) -> PlanResult:
         """`run` in a forked child, whose CPU clock starts at 0: a CPU deadline is set again there."""
@@ -681,11 +720,7 @@ class _Search:
         return self.run(state, statics, goal, max_horizon, options)
 
     def run(self, state, statics, goal, max_horizon, options) -> PlanResult:
-        solver = self.solver(state, statics, goal, options)
-        if self.mutexes and self.tr.mutex_part and (self.deadline is None or self.clock() < self.deadline):
-            self.mutex_facts = self.find_mutexes(solver)
-            self.add_mutexes(solver)
-        parts = ["check", *self.extra_parts()]
+        solver = self.main = self.solver(state, statics, goal, options)
         goal_atoms = [f"holds({g},{{t}})" for g in goal]
         if all(solver.grounded_atoms([a.format(t=0) for a in goal_atoms])):
             solver.set_external("query(0)", True)
@@ -723,7 +758,7 @@ class _Search:
             t += 1
             step = "idle_step" if self.satisficing else "step"
             spent = self.clock()
-            solver.ground([(part, [t]) for part in (step, *parts)], origin="<planner step>")
+            self.ground_step(solver, step, t)
             spent = self.clock() - spent
             solver.set_external(f"query({t - 1})", None)
             present = solver.grounded_atoms([a.format(t=t) for a in goal_atoms])
@@ -762,6 +797,7 @@ class _Search:
                     return self.improve(solver, outcome.models[0])
                 return PlanResult(_actions(outcome.models[0]), t, time.perf_counter() - self.started)
             self.known = t
+            self.proved(solver, t)
             target = max(t + 1, int(t * _JUMP + 0.5)) if self.satisficing else 0
             if self.best is not None:
                 target = min(target, len(self.best.actions) - 1)
@@ -771,12 +807,6 @@ class _Search:
             HORIZON, max_horizon, f"no plan within --max-horizon {max_horizon} steps; raise it"
         )
 
-    def extra_parts(self) -> list[str]:
-        """The step parts grounded with the check at every step: symmetry and mutexes, where found, and no
-        return to the state of two steps before."""
-        parts = ["first_use"] if self.symmetry_part else []
-        return parts + (["mutex"] if self.mutex_facts else []) + (["no_return"] if self.no_return else [])
-
     def find_mutexes(self, solver) -> str:
         """The facts of the groups of fluents of which no state holds two (__mxg), from the pairs no number
         of steps makes true together. (The pairs first reachable at a later step only constrain the short
@@ -784,12 +814,6 @@ class _Search:
         groups = mutex.groups(_mutex_task(solver, self.tr, mutex.never) or ())
         lines = [f"__mxg({i},{f})." for i, group in enumerate(groups) for f in group]
         return "\n".join(lines + [f"__mxs({i})." for i in range(len(groups))]) + "\n" if lines else ""
-
-    def add_mutexes(self, solver) -> None:
-        if self.mutex_facts:
-            solver.add(self.mutex_facts, "mutex_facts", origin="<planner mutexes>")
-            solver.add(_MUTEX, "mutex", ["t"], origin="<planner mutexes>")
-            solver.ground([("mutex_facts", [])], origin="<planner mutexes>")
 
     def lower_bound(self, solver, state, goal) -> int:
         """The first horizon worth solving: a step makes at most __gk goal atoms true, and LM-cut on the
@@ -833,15 +857,13 @@ class _Search:
             return None
         state, statics, goal, max_horizon, options = task
         solver = self.solver(state, statics, goal, options, self.quick_actions(full))
-        self.add_mutexes(solver)
-        parts = ["idle_step", "check", *self.extra_parts()]
         goal_atoms = [f"holds({g},{{t}})" for g in goal]
         t, target = 0, start
         while t < max_horizon:
             if self.clock() >= self.deadline:
                 return self.timed_out(self.known)
             t += 1
-            solver.ground([(part, [t]) for part in parts], origin="<planner step>")
+            self.ground_step(solver, "idle_step", t)
             solver.set_external(f"query({t - 1})", None)
             if not all(solver.grounded_atoms([a.format(t=t) for a in goal_atoms])):
                 if _settled(solver, t):
@@ -855,6 +877,7 @@ class _Search:
                 return self.improve(solver, outcome.models[0], proved=False)
             if outcome.timed_out:
                 return self.timed_out(self.known)
+            self.proved(solver, t)
             target = max(t + 1, int(t * _JUMP + 0.5))
         return None
 
@@ -893,8 +916,8 @@ class _Search:
                 describe=_describer(step, tr.sources, "<planner step>"),
             )
         solver.add(tr.check, "check", ["t"], origin="<planner check>")
-        if self.no_return:
-            solver.add("\n".join(_NO_RETURN) + "\n", "no_return", ["t"], origin="<planner no return>")
+        solver.add(_MUTEX, "mutex", ["t"], origin="<planner mutexes>")
+        solver.add("\n".join(_NO_RETURN) + "\n", "no_return", ["t"], origin="<planner no return>")
         self.symmetry_part = bool(symmetric)
         if symmetric:
             solver.add(tr.first_use, "first_use", ["t"], origin="<planner symmetry>")
