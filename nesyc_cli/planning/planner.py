@@ -24,7 +24,7 @@ Before the steps, the base program computes the delete relaxation of the rules o
 `__gk` goal atoms true. Redundant constraints, which every shortest plan meets, make the proofs of the
 horizons without a plan cheaper: groups of fluents of which no reachable state holds two
 (planning/mutex.py, `#program mutex(t).`), and no step back to the state of two steps before
-(`#program no_return(t).`).
+(`#program no_return(t).`). Both come on once solving has taken _REDUNDANT_AFTER.
 
 Horizons grow one step at a time until the goal holds, so the first plan found is a shortest one. The grounder
 computes the delete-relaxed reachable atoms on the way (the atoms it instantiates at step t are those that an
