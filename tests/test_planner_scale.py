@@ -307,7 +307,7 @@ def test_bench_scale_puts_the_three_planners_side_by_side():
     assert table[3].startswith("| household | k=1,m=1 | ") and table[3].count(" – ") == 1  # no pyperplan
 
 
-def test_bench_scale_runs_nesyc_before_the_quick_actions_beside_it():
+def test_bench_scale_runs_nesyc_before_the_redundant_constraints_beside_it():
     from nesyc_cli.bench import SPEED_ENTRIES
     from nesyc_cli.bench.planning import BASELINE, bench_scale
 

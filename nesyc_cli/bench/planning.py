@@ -183,7 +183,7 @@ def bench_planning(
 # ---------------------------------------------------------------- scaled problems, three planners
 
 PLANNERS = ("nesyc", "pyperplan", "fast-downward")
-# nesyc as it planned before the mutex constraints (plan(mutexes=False), planning/mutex.py), in the
+# nesyc as it planned before the redundant constraints (plan(mutexes=False, no_return=False)), in the
 # same mode, run beside it problem by problem (`--baseline`), so that the machine's load falls on both sides
 BASELINE = "nesyc before"
 COLUMNS = (BASELINE, *PLANNERS)
@@ -349,7 +349,8 @@ def bench_scale(
     baseline: bool = False,
 ) -> dict:
     """nesyc against pyperplan and Fast Downward (both A* with LM-cut) on the generated suite; with
-    `baseline`, also nesyc as it planned before the mutexes (plan(mutexes=False)), just before nesyc on
+    `baseline`, also nesyc as it planned before the redundant constraints (plan(mutexes=False,
+    no_return=False)), just before nesyc on
     each problem.
 
     Each planner runs in child processes under a limit of `timeout` CPU seconds. Times are their CPU
