@@ -48,9 +48,8 @@ def speed(
     baseline: bool = typer.Option(
         False,
         "--baseline",
-        help="planning-scale: also nesyc as it planned before its redundant constraints (mutexes, no return "
-        "to the state of two steps before; same --mode), just before nesyc on each problem, so both sides "
-        "meet the same machine load.",
+        help="planning-scale: also nesyc as it planned before its mutexes (groups of fluents no state holds "
+        "two of; same --mode), just before nesyc on each problem, so both sides meet the same machine load.",
     ),
     seed: int = options.SEED,
     output: str = options.OUTPUT,
@@ -64,7 +63,7 @@ def speed(
       nesyc bench speed --only planning -v
       nesyc bench speed --only scale  # induce on 5..80 collected episodes: CPU, peak MB, growth
       nesyc bench speed --only planning-scale --plan-timeout 10 -o scale.jsonl
-      nesyc bench speed --only planning-scale --baseline -v  # without the redundant constraints too
+      nesyc bench speed --only planning-scale --baseline -v  # without the mutexes too
     """
     import json
 

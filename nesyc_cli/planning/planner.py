@@ -23,8 +23,8 @@ Before the steps, the base program computes the delete relaxation of the rules o
 `__rela`; only those are candidates. A goal count gives the first horizon solved: a step makes at most
 `__gk` goal atoms true. Redundant constraints, which every shortest plan meets, make the proofs of the
 horizons without a plan cheaper: groups of fluents of which no reachable state holds two
-(planning/mutex.py, `#program mutex(t).`), and no step back to the state of two steps before
-(`#program no_return(t).`). Both come on once solving has taken _REDUNDANT_AFTER.
+(planning/mutex.py, `#program mutex(t).`), and, with `no_return`, no step back to the state of two steps
+before (`#program no_return(t).`). Both come on once solving has taken _REDUNDANT_AFTER.
 
 Horizons grow one step at a time until the goal holds, so the first plan found is a shortest one. The grounder
 computes the delete-relaxed reachable atoms on the way (the atoms it instantiates at step t are those that an
@@ -511,7 +511,7 @@ def plan(
     landmarks: bool = False,
     quick: bool = True,
     mutexes: bool = True,
-    no_return: bool = True,
+    no_return: bool = False,
 ) -> PlanResult:
     """The shortest plan from `state` (fluents) and `statics` to a state where every `goal` atom holds.
 
@@ -534,7 +534,9 @@ def plan(
     grounding that outputs nothing cannot be stopped from inside, and the agent must go on (a timeout)
     where a one-shot command may end.
     `mutexes` adds the groups of fluents no state holds two of (planning/mutex.py), `no_return` forbids a
-    step back to the state of two steps before; plans stay shortest.
+    step back to the state of two steps before (off by default: on the bench table it won nothing beside
+    the mutexes, 27.94 against 27.95 CPU s in sum, and alone it lost, 55.8 against 51.3); plans stay
+    shortest.
     `symmetry` keeps one plan of each set that differs only by a permutation of interchangeable objects
     (planning/symmetry.py); plans stay shortest.
     `landmarks` starts at the LM-cut bound of the relaxed task (planning/bounds.py), not only at the
@@ -655,7 +657,7 @@ class _Search:
     quick_first: bool = True  # the anytime search tries the quick actions first (_QUICK_RELEVANCE)
     best: PlanResult | None = None  # the quick search's plan, while the search over all actions goes on
     mutexes: bool = True  # the redundant constraints of the pairs no state reaches (planning/mutex.py)
-    no_return: bool = True  # no step returns to the state of two steps before (_NO_RETURN)
+    no_return: bool = False  # no step returns to the state of two steps before (_NO_RETURN)
     mutex_facts: str = ""  # __mxg and __mxs facts, found once, added to every solver of the task
     main: object = None  # the solver of every relevant action, whose base the mutexes are read from
     solving: float = 0.0  # the time spent solving, on `clock`
