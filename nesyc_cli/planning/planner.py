@@ -21,7 +21,10 @@ Every precondition stays a constraint as well; the generator only keeps the grou
 Before the steps, the base program computes the delete relaxation of the rules once, over all times
 (`__rh` reachable fluents, `__ra` reachable actions with their adds and deletes), and the relevant actions
 `__rela`; only those are candidates. A goal count gives the first horizon solved: a step makes at most
-`__gk` goal atoms true.
+`__gk` goal atoms true. Redundant constraints, which every shortest plan meets, make the proofs of the
+horizons without a plan cheaper: groups of fluents of which no reachable state holds two
+(planning/mutex.py, `#program mutex(t).`), and, with `no_return`, no step back to the state of two steps
+before (`#program no_return(t).`). Both come on once solving has taken _REDUNDANT_AFTER.
 
 Horizons grow one step at a time until the goal holds, so the first plan found is a shortest one. The grounder
 computes the delete-relaxed reachable atoms on the way (the atoms it instantiates at step t are those that an
@@ -42,7 +45,7 @@ from typing import TYPE_CHECKING
 
 from nesyc_cli.errors import InputError, LimitError, PlanningError, UsageError
 from nesyc_cli.logic.terms import Term, TermSyntaxError, constants, parse_atom
-from nesyc_cli.planning import bounds, symmetry
+from nesyc_cli.planning import bounds, mutex, symmetry
 from nesyc_cli.vocabulary import PlanMode
 
 if TYPE_CHECKING:
@@ -117,6 +120,7 @@ class Translation:
     sources: dict[str, tuple[str, str]] = field(default_factory=dict, compare=False)  # -> (FILE:LINE, rule)
     bounded: bool = False  # actions are the only way to make fluents true, so the horizon bounds hold
     landmark_part: str = ""  # grounded only for the LM-cut bound
+    mutex_part: str = ""  # grounded only for the mutexes: needed fluents, sure deletes; "" when not bounded
     quick_base: str = ""  # the quick actions of the anytime search (_QUICK_RELEVANCE); "" without relaxation
     plain_base: str = ""  # the base without the relaxation, for the quick search's own solver
 
@@ -155,6 +159,24 @@ _FIRST_USE = (
     "__touched(O,t-1) :- __touched(O,t-2).",
     ":- __touch(O,t-1), __symnext(P,O), not __touched(P,t-1).",
 )
+# the mutexes' task: the relevant actions' adds and sure deletes (__ddel, an add of the same fluent wins)
+_MUTEX_TASK = [
+    "__madd(A,F) :- __rela(A), __radd(A,F).",
+    "__mdel(A,F) :- __ddel(A,F), not __radd(A,F).",
+]
+# planning/mutex.py: a group of fluents of which no state holds two
+_MUTEX = ":- __mxs(G), 2 { holds(F,t) : __mxg(G,F) }.\n"
+# a step back to the state of two steps before (pick up, put back) is never part of a shortest plan either:
+# without the two steps the plan is shorter and still a plan (a step that acts follows steps that act)
+_NO_RETURN = (
+    "__acts(t-1) :- action(A,t-1).",
+    "__changed2(t) :- holds(F,t), not holds(F,t-2).",
+    "__changed2(t) :- holds(F,t-2), not holds(F,t).",
+    ":- __acts(t-1), not __changed2(t), t > 1.",
+)
+# the redundant constraints come on once solving has taken this long (on the plan's clock): below it the
+# proofs are quick, and finding the mutexes and grounding both families would cost more than they save
+_REDUNDANT_AFTER = 0.05
 _PROGRESS = (
     "__changed(t) :- holds(F,t), not holds(F,t-1).",
     "__changed(t) :- holds(F,t-1), not holds(F,t).",
@@ -222,6 +244,13 @@ def _rule_parts(rule):
 
 
 @lru_cache(maxsize=4096)
+def _relax(rule):
+    from nesyc_cli import asp
+
+    return asp.relax(rule, "__rh")
+
+
+@lru_cache(maxsize=4096)
 def _rule_symbols(rule):
     from nesyc_cli import asp
 
@@ -247,6 +276,7 @@ def _translate(rules: tuple) -> Translation:
     pinned: set[str] | None = set()
     touches: list[str] = []
     needs: list[str] = []  # the LM-cut bound's part: each relevant action's precondition fluents
+    definite: list[str] = []  # the mutexes' part: the deletes each relevant action surely makes
     for rule in rules:
         shape, rule_step, rule_base = _rule_parts(rule)
         symbols = _rule_symbols(rule)
@@ -257,6 +287,8 @@ def _translate(rules: tuple) -> Translation:
             relaxed_rule = _relaxed_rules(rule)
             relaxed = None if relaxed_rule is None else relaxed + relaxed_rule
             free_heads |= relaxed_rule is not None and _makes_true_freely(rule)
+            surely = _definite_delete(rule)
+            definite += [surely] if surely else []
         for statement in (*rule_step, *rule_base) if shape.statement == "rule" else (rule.text,):
             sources[statement] = (_where(rule), rule.text)
         if shape.statement == "other":
@@ -323,6 +355,7 @@ def _translate(rules: tuple) -> Translation:
         sources=sources,
         bounded=bounded,
         landmark_part="\n".join(sorted(needs)) + "\n",
+        mutex_part="\n".join(sorted(needs + definite) + _MUTEX_TASK) + "\n" if bounded else "",
         quick_base="\n".join(sorted(quick) + _QUICK_RELEVANCE) + "\n" if relaxed is not None else "",
         plain_base="\n".join(sorted(base)) + "\n#show action/2.\n",
     )
@@ -373,9 +406,8 @@ def _relaxed_rules(rule) -> list[str] | None:
     fluents of an effect's condition, and of rules without an action, must keep their exact value, so
     they count both ways (an effect's test of its own fluent, `-holds(F)` when `holds(F)`, changes nothing).
     """
-    from nesyc_cli import asp
 
-    r = asp.relax(rule, "__rh")
+    r = _relax(rule)
     if r is None:
         return None
     needs: list[tuple[str, str]] = []
@@ -400,10 +432,21 @@ def _relaxed_rules(rule) -> list[str] | None:
     return out
 
 
-def _makes_true_freely(rule) -> bool:
-    from nesyc_cli import asp
+def _definite_delete(rule) -> str | None:
+    """The rule's part of the sure deletes (__ddel), for a delete whose conditions are statics, the
+    action's needed fluents (__rpre) and its own fluent; None for any other rule."""
 
-    r = asp.relax(rule, "__rh")
+    r = _relax(rule)
+    if r is None or not (r.deletes and r.action and r.head) or r.negative:
+        return None
+    body = [f"__rela({r.action})", *(b for b in r.body if not b.startswith("__rh("))]
+    body += [f"__rh({f})" if f == r.head else f"__rpre({r.action},{f})" for f in r.positive]
+    return f"__ddel({r.action},{r.head}) :- {', '.join(body)}."
+
+
+def _makes_true_freely(rule) -> bool:
+
+    r = _relax(rule)
     return r is not None and r.head is not None and not r.deletes and r.action is None
 
 
@@ -467,6 +510,8 @@ def plan(
     cpu_clock: bool = False,
     landmarks: bool = False,
     quick: bool = True,
+    mutexes: bool = True,
+    no_return: bool = False,
 ) -> PlanResult:
     """The shortest plan from `state` (fluents) and `statics` to a state where every `goal` atom holds.
 
@@ -488,6 +533,10 @@ def plan(
     `isolate` runs the search in a forked child that is ended at the deadline: a
     grounding that outputs nothing cannot be stopped from inside, and the agent must go on (a timeout)
     where a one-shot command may end.
+    `mutexes` adds the groups of fluents no state holds two of (planning/mutex.py), `no_return` forbids a
+    step back to the state of two steps before (off by default: on the bench table it won nothing beside
+    the mutexes, 27.94 against 27.95 CPU s in sum, and alone it lost, 55.8 against 51.3); plans stay
+    shortest.
     `symmetry` keeps one plan of each set that differs only by a permutation of interchangeable objects
     (planning/symmetry.py); plans stay shortest.
     `landmarks` starts at the LM-cut bound of the relaxed task (planning/bounds.py), not only at the
@@ -540,7 +589,8 @@ def plan(
 
     try:
         search = _Search(tr, mode, deadline, limits, started, result, symmetry, clock, timeout)
-        search.landmarks, search.quick_first = landmarks, quick
+        search.landmarks, search.quick_first, search.mutexes = landmarks, quick, mutexes
+        search.no_return = no_return
         if isolate and deadline is not None:
             from nesyc_cli.asp.limits import run_in_child
 
@@ -606,6 +656,13 @@ class _Search:
     landmarks: bool = False  # the LM-cut bound on the first horizon (planning/bounds.py)
     quick_first: bool = True  # the anytime search tries the quick actions first (_QUICK_RELEVANCE)
     best: PlanResult | None = None  # the quick search's plan, while the search over all actions goes on
+    mutexes: bool = True  # the redundant constraints of the pairs no state reaches (planning/mutex.py)
+    no_return: bool = False  # no step returns to the state of two steps before (_NO_RETURN)
+    mutex_facts: str = ""  # __mxg and __mxs facts, found once, added to every solver of the task
+    main: object = None  # the solver of every relevant action, whose base the mutexes are read from
+    solving: float = 0.0  # the time spent solving, on `clock`
+    redundant: bool = False  # the redundant constraints are on (once solving took _REDUNDANT_AFTER)
+    covered: dict = field(default_factory=dict)  # id(solver) -> the last step grounded with them
 
     def timed_out(self, horizon: int) -> PlanResult:
         if self.best is not None:
@@ -624,7 +681,39 @@ class _Search:
         return max(self.deadline - (1 - share) * self.timeout - self.clock(), 0.001)
 
     def solve(self, solver, models: int, share: float = 1.0):
-        return solver.solve(models=models, timeout=self.remaining(share), clock=self.clock)
+        started = self.clock()
+        try:
+            return solver.solve(models=models, timeout=self.remaining(share), clock=self.clock)
+        finally:
+            self.solving += self.clock() - started
+
+    def ground_step(self, solver, step: str, t: int) -> None:
+        """Ground step t of `solver` (`step` its step part), with the check, the symmetry part and, once
+        on, the redundant constraints (also for the steps grounded before they came on)."""
+        parts = [(part, [t]) for part in (step, "check", *(["first_use"] if self.symmetry_part else []))]
+        solver.ground(parts + self.redundant_parts(solver, t), origin="<planner step>")
+
+    def redundant_parts(self, solver, t: int) -> list[tuple[str, list[int]]]:
+        if not self.redundant:
+            return []
+        done, self.covered[id(solver)] = self.covered.get(id(solver), 0), t
+        if done == 0 and self.mutex_facts:
+            solver.add(self.mutex_facts, "mutex_facts", origin="<planner mutexes>")
+        names = (["mutex"] if self.mutex_facts else []) + (["no_return"] if self.no_return else [])
+        first: list[tuple[str, list[int]]] = [("mutex_facts", [])] if done == 0 and self.mutex_facts else []
+        return first + [(name, [k]) for k in range(done + 1, t + 1) for name in names]
+
+    def proved(self, solver, t: int) -> None:
+        """After a horizon proved to have no plan: once solving has taken _REDUNDANT_AFTER, the redundant
+        constraints come on (tasks whose proofs are quick do not pay for them)."""
+        if self.redundant or not (self.mutexes or self.no_return) or self.solving < _REDUNDANT_AFTER:
+            return
+        if self.deadline is not None and self.clock() >= self.deadline:
+            return
+        self.redundant = True
+        if self.mutexes and self.tr.mutex_part:
+            self.mutex_facts = self.find_mutexes(self.main)
+        solver.ground(self.redundant_parts(solver, t), origin="<planner step>")
 
     def run_forked(self, state, statics, goal, max_horizon, options) -> PlanResult:
         """`run` in a forked child, whose CPU clock starts at 0: a CPU deadline is set again there."""
@@ -633,8 +722,7 @@ class _Search:
         return self.run(state, statics, goal, max_horizon, options)
 
     def run(self, state, statics, goal, max_horizon, options) -> PlanResult:
-        solver = self.solver(state, statics, goal, options)
-        parts = ["check", *(["first_use"] if self.symmetry_part else [])]
+        solver = self.main = self.solver(state, statics, goal, options)
         goal_atoms = [f"holds({g},{{t}})" for g in goal]
         if all(solver.grounded_atoms([a.format(t=0) for a in goal_atoms])):
             solver.set_external("query(0)", True)
@@ -672,7 +760,7 @@ class _Search:
             t += 1
             step = "idle_step" if self.satisficing else "step"
             spent = self.clock()
-            solver.ground([(part, [t]) for part in (step, *parts)], origin="<planner step>")
+            self.ground_step(solver, step, t)
             spent = self.clock() - spent
             solver.set_external(f"query({t - 1})", None)
             present = solver.grounded_atoms([a.format(t=t) for a in goal_atoms])
@@ -711,6 +799,7 @@ class _Search:
                     return self.improve(solver, outcome.models[0])
                 return PlanResult(_actions(outcome.models[0]), t, time.perf_counter() - self.started)
             self.known = t
+            self.proved(solver, t)
             target = max(t + 1, int(t * _JUMP + 0.5)) if self.satisficing else 0
             if self.best is not None:
                 target = min(target, len(self.best.actions) - 1)
@@ -719,6 +808,14 @@ class _Search:
         return self.result(
             HORIZON, max_horizon, f"no plan within --max-horizon {max_horizon} steps; raise it"
         )
+
+    def find_mutexes(self, solver) -> str:
+        """The facts of the groups of fluents of which no state holds two (__mxg), from the pairs no number
+        of steps makes true together. (The pairs first reachable at a later step only constrain the short
+        horizons, which are quick to prove anyway: on household k2 m3 they cost 11 s of grounding.)"""
+        groups = mutex.groups(_mutex_task(solver, self.tr, mutex.never) or ())
+        lines = [f"__mxg({i},{f})." for i, group in enumerate(groups) for f in group]
+        return "\n".join(lines + [f"__mxs({i})." for i in range(len(groups))]) + "\n" if lines else ""
 
     def lower_bound(self, solver, state, goal) -> int:
         """The first horizon worth solving: a step makes at most __gk goal atoms true, and LM-cut on the
@@ -762,14 +859,13 @@ class _Search:
             return None
         state, statics, goal, max_horizon, options = task
         solver = self.solver(state, statics, goal, options, self.quick_actions(full))
-        parts = ["idle_step", "check", *(["first_use"] if self.symmetry_part else [])]
         goal_atoms = [f"holds({g},{{t}})" for g in goal]
         t, target = 0, start
         while t < max_horizon:
             if self.clock() >= self.deadline:
                 return self.timed_out(self.known)
             t += 1
-            solver.ground([(part, [t]) for part in parts], origin="<planner step>")
+            self.ground_step(solver, "idle_step", t)
             solver.set_external(f"query({t - 1})", None)
             if not all(solver.grounded_atoms([a.format(t=t) for a in goal_atoms])):
                 if _settled(solver, t):
@@ -783,6 +879,7 @@ class _Search:
                 return self.improve(solver, outcome.models[0], proved=False)
             if outcome.timed_out:
                 return self.timed_out(self.known)
+            self.proved(solver, t)
             target = max(t + 1, int(t * _JUMP + 0.5))
         return None
 
@@ -821,6 +918,8 @@ class _Search:
                 describe=_describer(step, tr.sources, "<planner step>"),
             )
         solver.add(tr.check, "check", ["t"], origin="<planner check>")
+        solver.add(_MUTEX, "mutex", ["t"], origin="<planner mutexes>")
+        solver.add("\n".join(_NO_RETURN) + "\n", "no_return", ["t"], origin="<planner no return>")
         self.symmetry_part = bool(symmetric)
         if symmetric:
             solver.add(tr.first_use, "first_use", ["t"], origin="<planner symmetry>")
@@ -840,6 +939,39 @@ class _Search:
         best = _actions(outcome.models[-1] if outcome.models else first)
         optimal = (proved and not outcome.timed_out) or len(best) == self.known + 1
         return PlanResult(best, len(best), time.perf_counter() - self.started, optimal=optimal)
+
+
+def _mutex_task(solver, tr: Translation, find: Callable):
+    """`find` (planning/mutex.py: first_layers or never) on the ground relaxed task of the relevant actions
+    in `solver`'s base; None when it is too big."""
+    if mutex.too_big(solver.grounded_size("__rela", 1), solver.grounded_size("__rh", 1)):
+        return None
+    solver.add(tr.mutex_part, "mutex_task", origin="<planner mutexes>")
+    solver.ground([("mutex_task", [])], origin="<planner mutexes>")
+    pre: dict[str, list[str]] = {a: [] for (a,) in solver.grounded_args("__rela", 1)}
+    add: dict[str, list[str]] = {}
+    sure: dict[str, list[str]] = {}
+    for action, fluent in solver.grounded_args("__rpre", 2):
+        pre[action].append(fluent)
+    for action, fluent in solver.grounded_args("__madd", 2):
+        add.setdefault(action, []).append(fluent)
+    for action, fluent in solver.grounded_args("__mdel", 2, facts=True):
+        sure.setdefault(action, []).append(fluent)
+    return find(solver.grounded_at("holds", 2, 0), pre, add, sure)
+
+
+def mutex_layers(program, state, statics, goal) -> dict[tuple[str, str], int] | None:
+    """The first step at which each pair of fluents may hold together (mutex.NEVER: no step), as the
+    planner finds them for this task; None when the rules are not STRIPS-like or the task too big."""
+    from nesyc_cli import asp
+
+    tr = translate(program)
+    if not tr.mutex_part:
+        return None
+    solver = asp.Solver(_SOLVER_OPTIONS)
+    solver.add(tr.base + _facts(state, statics, goal), "base", origin="<planner base>")
+    solver.ground([("base", [])], origin="<planner base>")
+    return _mutex_task(solver, tr, mutex.first_layers)
 
 
 def _describer(text: str, sources: dict[str, tuple[str, str]], origin: str):
