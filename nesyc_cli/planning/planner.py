@@ -708,6 +708,8 @@ class _Search:
         constraints come on (tasks whose proofs are quick do not pay for them)."""
         if self.redundant or not (self.mutexes or self.no_return) or self.solving < _REDUNDANT_AFTER:
             return
+        if self.main is None:  # a search run on its own (a test's quick search): no base to read them from
+            return
         if self.deadline is not None and self.clock() >= self.deadline:
             return
         self.redundant = True
