@@ -690,10 +690,10 @@ def test_the_learned_rules_refuse_a_cube_onto_a_covered_cube(induced):
     assert not any(admitted(learned, s) for s in steps)
 
 
-@pytest.mark.xfail(strict=True, reason="off-peg rule learned as block(B) / medium(O), small(B) (learner8)")
 def test_the_learned_rules_refuse_a_piece_onto_an_object_kind_never_seen_under_one(induced):
     """The game lets a piece go only onto a peg or a larger piece; a cup never stood under one in the
-    seed set. The rules learned from this set name the kinds it saw (block(B)), not the game's rule."""
+    seed set. The explorer tries a piece onto a loose object as a kind of forbidden move of its own, so
+    the rules learned from this set state the game's rule, not the kinds of object it saw (block(B))."""
     learned = "\n".join(r.text for r in induced.rules if r.kind == PRECONDITION)
     held = next(
         s
@@ -711,3 +711,15 @@ def test_the_learned_rules_refuse_a_piece_onto_an_object_kind_never_seen_under_o
         "statics": sorted(set(held["statics"]) | cup),
     }
     assert not admitted(learned, unseen)
+
+
+def test_the_learned_rules_keep_the_size_order_for_pieces_never_seen(induced):
+    """The seed set has tiles only; the high setting's discs obey the same game: the learned rules
+    refuse a larger disc onto a smaller one and admit the smaller onto the larger."""
+    learned = "\n".join(r.text for r in induced.rules if r.kind == PRECONDITION)
+    discs = ["disc(disc_1)", "disc(disc_3)", "piece(disc_1)", "piece(disc_3)", "smaller(disc_1,disc_3)"]
+    statics = [*discs, "object(disc_1)", "object(disc_3)", "thin(disc_1)", "thin(disc_3)"]
+    for held, onto, ok in (("disc_3", "disc_1", False), ("disc_1", "disc_3", True)):
+        state = [f"holding({held})", f"clear({onto})", f"on({onto},peg_2)", "at_home"]
+        step = {"state": state, "statics": statics, "action_atom": f"place({held},{onto})"}
+        assert admitted(learned, step) == ok, step["action_atom"]

@@ -62,8 +62,10 @@ SEED_PROBES = [
             "place(tile_1,table)",
             "place(tile_1,goal_tray)",
             "place(tile_1,wood_block_1)",
+            "place(tile_1,red_cube_1)",
             "place(tile_1,peg_3)",
             "grasp(red_cube_1,standard)",
+            "place(red_cube_1,tile_3)",
             "open_gripper",
             "grasp(tile_2,standard)",
             "open_gripper",
@@ -244,11 +246,12 @@ def _trials(env: TabletopEnv, command: str, rng) -> list[str]:
     covered = _covered_targets(env, args[0])
     if covered and rng.random() < 0.5:
         trials.append(f"place({args[0]},{covered[int(rng.integers(len(covered)))]})")
-    if env.catalog.spec(args[0]).piece and rng.random() < 0.6:
+    if env.catalog.spec(args[0]).piece and rng.random() < 0.8:
         off = [n for n in env.names if env.catalog.spec(n).receptacle]
         smaller = [p for p in clear if f"smaller({p},{args[0]})" in env.statics]
         loose = [n for n in movable if not env.catalog.spec(n).piece]
-        kinds = [k for k in (smaller, ["table", *off, *loose], ["open_gripper"]) if k]  # each kind alike
+        # each kind alike: onto a smaller piece, off the pegs onto a surface, onto a loose object, a drop
+        kinds = [k for k in (smaller, ["table", *off], loose, ["open_gripper"]) if k]
         wrong = kinds[int(rng.integers(len(kinds)))]
         pick = wrong[int(rng.integers(len(wrong)))]
         trials.append(pick if pick == "open_gripper" else f"place({args[0]},{pick})")
