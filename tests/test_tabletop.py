@@ -351,6 +351,18 @@ def test_a_high_shift_breaks_the_expert_rules_plan_and_another_grip_still_does_i
     assert any(env.step(f"grasp({name},{g})")[4]["success"] for g in others)
 
 
+def test_a_two_step_task_gets_its_change_of_dynamics_before_its_only_grasp():
+    """A pick-and-place grasps at its first step and is done at its second: a change drawn for a later
+    step could break nothing, so it comes at reset (both seeds drew step 1 or 2)."""
+    env = TabletopEnv(setting="high")
+    for seed in (2000, 2001):
+        _, info = env.reset(seed=seed)
+        assert info["task"] == "pick_place"
+        shifts = [p for p in info["perturbations"] if p["kind"] == "precondition_shift"]
+        assert info["bitten"] and [p["step"] for p in shifts] == [0], seed
+    env.close()
+
+
 def test_rgb_array_pictures(tmp_path):
     from nesyc_cli.envs.tabletop.render import render_episode
 

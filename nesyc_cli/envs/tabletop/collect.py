@@ -25,8 +25,8 @@ ACTIONS = ("grasp", "place", "move_to", "open_gripper", "rotate", "back_to_defau
 # Commands tried before the reference plan in the seed set: wrong grips, a box too wide for the
 # gripper, a heavy block under a light grip, a fragile cup under the power grip, a placement
 # without holding, letting go above a receptacle, covered Hanoi pieces and moves against the game's rule
-# (onto a medium block too, so that "no piece" is not confounded with a size). What happens to each is up
-# to the simulation and the referee.
+# (onto a medium block and the small piece onto a small cube too, so that "no piece" is not confounded with
+# a size), and a cube onto a covered piece. What happens to each is up to the simulation and the referee.
 SEED_PROBES = [
     (
         "pick_place",
@@ -225,8 +225,9 @@ def _trials(env: TabletopEnv, command: str, rng) -> list[str]:
     """What the explorer tries before an expert step: other grips one at a time before a grasp (until
     one holds); before a placement, sometimes a grasp of another object with the hand full, and before one
     into a receptacle sometimes hovering over it and letting go instead; before a Hanoi piece is placed, a
-    move the game forbids (onto a smaller piece, or off the pegs: the table, a receptacle, an object that
-    is no piece) or letting the piece drop; and sometimes a near miss, onto something covered."""
+    move the game forbids, each kind alike (onto a smaller piece; off the pegs onto the table or a
+    receptacle; onto a loose object that is no piece; letting the piece drop); and sometimes a near
+    miss, onto something covered."""
     name, args = command.split("(")[0], command[:-1].split("(")[-1].split(",")
     if name == "grasp":
         others = [g for g in env.catalog.grips if g != args[1]]
@@ -250,7 +251,6 @@ def _trials(env: TabletopEnv, command: str, rng) -> list[str]:
         off = [n for n in env.names if env.catalog.spec(n).receptacle]
         smaller = [p for p in clear if f"smaller({p},{args[0]})" in env.statics]
         loose = [n for n in movable if not env.catalog.spec(n).piece]
-        # each kind alike: onto a smaller piece, off the pegs onto a surface, onto a loose object, a drop
         kinds = [k for k in (smaller, ["table", *off], loose, ["open_gripper"]) if k]
         wrong = kinds[int(rng.integers(len(kinds)))]
         pick = wrong[int(rng.integers(len(wrong)))]

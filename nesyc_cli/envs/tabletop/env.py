@@ -128,9 +128,9 @@ class TabletopEnv(gym.Env):
         self.instruction = self._instruction(task, self.scenario.slots)
         self.steps = 0
         self.perturbations: list[dict] = []
-        self._schedule()
         self.facts = self.sim.facts()
         self.pegs = self._pegs()
+        self._schedule()
         self._maybe_shift()
         self.action_facts = set(self.facts)
         self.goal_changes = [g for g in self.goal if g not in self.facts] or list(self.goal)
@@ -298,7 +298,11 @@ class TabletopEnv(gym.Env):
             self.events[int(step)] = "moved" if self.np_random.random() < 0.5 else "nudged"
         if self.setting == "high":
             self.goal_change_step = int(self.np_random.integers(2, 5))
-            self.shift_step = int(self.np_random.integers(0, 3))
+            # no later than the expert's last grasp, which a change of dynamics can still break: a
+            # pick-and-place's only grasp is its first step
+            plan = reference_plan(self.catalog, self.facts, self.goal, self.pegs)
+            grasps = [i for i, command in enumerate(plan) if command.startswith("grasp(")]
+            self.shift_step = min([int(self.np_random.integers(0, 3)), *grasps[-1:]])
 
     def _perturb(self, atom: str | None) -> list[str]:
         """Someone moves or nudges an object that stands alone on the table, never one the action
