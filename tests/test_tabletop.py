@@ -351,6 +351,18 @@ def test_a_high_shift_breaks_the_expert_rules_plan_and_another_grip_still_does_i
     assert any(env.step(f"grasp({name},{g})")[4]["success"] for g in others)
 
 
+def test_a_two_step_task_gets_its_change_of_dynamics_before_its_only_grasp():
+    """A pick-and-place grasps at its first step and is done at its second: a change drawn for a later
+    step could break nothing, so it comes at reset (both seeds drew step 1 or 2)."""
+    env = TabletopEnv(setting="high")
+    for seed in (2000, 2001):
+        _, info = env.reset(seed=seed)
+        assert info["task"] == "pick_place"
+        shifts = [p for p in info["perturbations"] if p["kind"] == "precondition_shift"]
+        assert info["bitten"] and [p["step"] for p in shifts] == [0], seed
+    env.close()
+
+
 def test_rgb_array_pictures(tmp_path):
     from nesyc_cli.envs.tabletop.render import render_episode
 
@@ -690,10 +702,10 @@ def test_the_learned_rules_refuse_a_cube_onto_a_covered_cube(induced):
     assert not any(admitted(learned, s) for s in steps)
 
 
-@pytest.mark.xfail(strict=True, reason="off-peg rule learned as block(B) / medium(O), small(B) (learner8)")
 def test_the_learned_rules_refuse_a_piece_onto_an_object_kind_never_seen_under_one(induced):
     """The game lets a piece go only onto a peg or a larger piece; a cup never stood under one in the
-    seed set. The rules learned from this set name the kinds it saw (block(B)), not the game's rule."""
+    seed set. The explorer tries a piece onto a loose object as a kind of forbidden move of its own, so
+    the rules learned from this set state the game's rule, not the kinds of object it saw (block(B))."""
     learned = "\n".join(r.text for r in induced.rules if r.kind == PRECONDITION)
     held = next(
         s
@@ -711,3 +723,15 @@ def test_the_learned_rules_refuse_a_piece_onto_an_object_kind_never_seen_under_o
         "statics": sorted(set(held["statics"]) | cup),
     }
     assert not admitted(learned, unseen)
+
+
+def test_the_learned_rules_keep_the_size_order_for_pieces_never_seen(induced):
+    """The seed set has tiles only; the high setting's discs obey the same game: the learned rules
+    refuse a larger disc onto a smaller one and admit the smaller onto the larger."""
+    learned = "\n".join(r.text for r in induced.rules if r.kind == PRECONDITION)
+    discs = ["disc(disc_1)", "disc(disc_3)", "piece(disc_1)", "piece(disc_3)", "smaller(disc_1,disc_3)"]
+    statics = [*discs, "object(disc_1)", "object(disc_3)", "thin(disc_1)", "thin(disc_3)"]
+    for held, onto, ok in (("disc_3", "disc_1", False), ("disc_1", "disc_3", True)):
+        state = [f"holding({held})", f"clear({onto})", f"on({onto},peg_2)", "at_home"]
+        step = {"state": state, "statics": statics, "action_atom": f"place({held},{onto})"}
+        assert admitted(learned, step) == ok, step["action_atom"]
