@@ -875,7 +875,7 @@ class Agent:
         self, rule: asp.Rule, relaxed: asp.Program, actions: list[str], doubts: list[set[str]], episode
     ) -> bool:
         """Whether, in the state the rules predict before the plan's first action that the constraint
-        forbids, none of the earlier failures' other causes all hold: else the try would fail as they did
+        forbids, no earlier failure has all its other causes holding: else the try would fail as it did
         (a plan that re-equips the log the craft failed with) and tell nothing."""
         state, alone = set(episode.state), asp.Program([rule])
         for action in actions:

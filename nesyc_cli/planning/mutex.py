@@ -42,12 +42,11 @@ def first_layers(
 ) -> dict[tuple[str, str], int] | None:
     """For each pair (p, q), p < q, of fluents each reachable alone that are not true together in the
     initial state: the first layer that may hold both, or NEVER. None when the task is too big."""
-    found = _pair_layers(init, pre, add, deletes, max_work)
+    found = _pairs(init, pre, add, deletes, max_work, lambda layers: layers != 0)
     if found is None:
         return None
-    fluents, layers, single = found
-    pairs = np.nonzero(np.triu(layers != 0, 1) & single[:, None] & single[None, :])
-    return {(fluents[i], fluents[j]): int(layers[i, j]) for i, j in zip(*pairs, strict=True)}
+    fluents, layers, pairs = found
+    return {(fluents[i], fluents[j]): int(layers[i, j]) for i, j in pairs}
 
 
 def never(
@@ -58,12 +57,22 @@ def never(
     max_work: float = MAX_WORK,
 ) -> list[tuple[str, str]] | None:
     """The pairs of first_layers that no layer reaches, sorted; None when the task is too big."""
+    found = _pairs(init, pre, add, deletes, max_work, lambda layers: layers == NEVER)
+    if found is None:
+        return None
+    fluents, _, pairs = found
+    return [(fluents[i], fluents[j]) for i, j in pairs]
+
+
+def _pairs(init, pre, add, deletes, max_work, which):
+    """(fluents, their pairs' first layers, the index pairs i < j of fluents each reachable alone whose
+    layer `which` picks), or None past max_work."""
     found = _pair_layers(init, pre, add, deletes, max_work)
     if found is None:
         return None
     fluents, layers, single = found
-    pairs = np.nonzero(np.triu(layers == NEVER, 1) & single[:, None] & single[None, :])
-    return [(fluents[i], fluents[j]) for i, j in zip(*pairs, strict=True)]
+    rows, columns = np.nonzero(np.triu(which(layers), 1) & single[:, None] & single[None, :])
+    return fluents, layers, list(zip(rows.tolist(), columns.tolist(), strict=True))
 
 
 def _pair_layers(init, pre, add, deletes, max_work):

@@ -445,7 +445,6 @@ def _definite_delete(rule) -> str | None:
 
 
 def _makes_true_freely(rule) -> bool:
-
     r = _relax(rule)
     return r is not None and r.head is not None and not r.deletes and r.action is None
 
@@ -697,10 +696,11 @@ class _Search:
         if not self.redundant:
             return []
         done, self.covered[id(solver)] = self.covered.get(id(solver), 0), t
+        first: list[tuple[str, list[int]]] = []
         if done == 0 and self.mutex_facts:
             solver.add(self.mutex_facts, "mutex_facts", origin="<planner mutexes>")
+            first = [("mutex_facts", [])]
         names = (["mutex"] if self.mutex_facts else []) + (["no_return"] if self.no_return else [])
-        first: list[tuple[str, list[int]]] = [("mutex_facts", [])] if done == 0 and self.mutex_facts else []
         return first + [(name, [k]) for k in range(done + 1, t + 1) for name in names]
 
     def proved(self, solver, t: int) -> None:
