@@ -120,6 +120,10 @@ class Solver:
         except RuntimeError:
             raise self._log.first_error(origin) or RuleError("grounding failed", origin) from None
 
+    def grounded_part(self, name: str) -> bool:
+        """Whether a part of this name has been grounded."""
+        return any(part == name for call in self._grounds for part, _ in call)
+
     def _stuck_message(self) -> str:
         if self.limits.seconds is None:
             return ""
@@ -213,9 +217,9 @@ class Solver:
     def grounded_args(self, name: str, arity: int, facts: bool = False) -> list[tuple[str, ...]]:
         """The arguments, as text, of every ground atom name/arity (with `facts`, of those that are facts)."""
         return [
-            tuple(str(a) for a in atom.symbol.arguments)
+            _arguments(atom.symbol, len(name), arity)
             for atom in self._control.symbolic_atoms.by_signature(name, arity)
-            if atom.is_fact or not facts
+            if not facts or atom.is_fact
         ]
 
     def grounded_at(self, name: str, arity: int, time: int, positive: bool = True) -> set[str]:
@@ -229,6 +233,26 @@ class Solver:
 
 
 _WAIT = 0.05
+
+
+def _arguments(symbol: clingo.Symbol, name_length: int, arity: int) -> tuple[str, ...]:
+    """The arguments of name(A1,..,An) as text, split from the symbol's text at the commas outside
+    brackets (reading each argument's symbol costs twice as much on big groundings)."""
+    text = str(symbol)
+    if '"' in text or text.startswith("-"):  # a string may hold brackets and commas
+        return tuple(str(a) for a in symbol.arguments)
+    inner = text[name_length + 1 : -1]
+    out, start, at = [], 0, inner.find(",")
+    while at >= 0:
+        head = inner[start:at]
+        if head.count("(") == head.count(")"):
+            out.append(head)
+            start = at + 1
+        at = inner.find(",", at + 1)
+    out.append(inner[start:])
+    if len(out) != arity:  # a negated or unusual symbol: read it the slow way
+        return tuple(str(a) for a in symbol.arguments)
+    return tuple(out)
 
 
 def _line_describer(text: str, origin: str) -> Callable[[int], tuple[str, str]]:

@@ -183,8 +183,8 @@ def bench_planning(
 # ---------------------------------------------------------------- scaled problems, three planners
 
 PLANNERS = ("nesyc", "pyperplan", "fast-downward")
-# nesyc as it planned before the mutexes (plan(mutexes=False), planning/mutex.py), in the
-# same mode, run beside it problem by problem (`--baseline`), so that the machine's load falls on both sides
+# nesyc as it planned before the restorers' cut of relevance (plan(restore=False), planning/restore.py), in
+# the same mode, run beside it problem by problem (`--baseline`), so that the machine's load falls on both sides
 BASELINE = "nesyc before"
 COLUMNS = (BASELINE, *PLANNERS)
 # pyperplan reads typed STRIPS only: no negative preconditions, conditional effects or forall
@@ -349,8 +349,8 @@ def bench_scale(
     baseline: bool = False,
 ) -> dict:
     """nesyc against pyperplan and Fast Downward (both A* with LM-cut) on the generated suite; with
-    `baseline`, also nesyc as it planned before the mutexes (plan(mutexes=False)), just before nesyc on
-    each problem.
+    `baseline`, also nesyc as it planned before the restorers' cut (plan(restore=False)), just before nesyc
+    on each problem.
 
     Each planner runs in child processes under a limit of `timeout` CPU seconds. Times are their CPU
     seconds (pyperplan's and Fast Downward's include start-up and PDDL translation, nesyc's its grounding)
@@ -384,7 +384,7 @@ def bench_scale(
             row: dict = {"domain": name, "size": generated.size, "objects": len(problem.objects)}
             task = (program, state, statics, problem.goal, timeout, max_horizon)
             if baseline and "nesyc" in planners:
-                row[BASELINE] = _ours(*task, mode=mode, mutexes=False)
+                row[BASELINE] = _ours(*task, mode=mode, restore=False)
             if "nesyc" in planners:
                 row["nesyc"] = _ours(*task, mode=mode)
             if "pyperplan" in planners and name in _PYPERPLAN_DOMAINS:

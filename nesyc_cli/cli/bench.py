@@ -48,8 +48,9 @@ def speed(
     baseline: bool = typer.Option(
         False,
         "--baseline",
-        help="planning-scale: also nesyc as it planned before its mutexes (groups of fluents no state holds "
-        "two of; same --mode), just before nesyc on each problem, so both sides meet the same machine load.",
+        help="planning-scale: also nesyc as it planned before its restorers' cut of relevance (an add counts "
+        "only where it may follow a deleter; same --mode), just before nesyc on each problem, so both sides "
+        "meet the same machine load.",
     ),
     seed: int = options.SEED,
     output: str = options.OUTPUT,
@@ -63,7 +64,7 @@ def speed(
       nesyc bench speed --only planning -v
       nesyc bench speed --only scale  # induce on 5..80 collected episodes: CPU, peak MB, growth
       nesyc bench speed --only planning-scale --plan-timeout 10 -o scale.jsonl
-      nesyc bench speed --only planning-scale --baseline -v  # without the mutexes too
+      nesyc bench speed --only planning-scale --baseline -v  # without the restorers' cut too
     """
     import json
 

@@ -38,14 +38,14 @@ from __future__ import annotations
 
 import re
 import time
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from functools import lru_cache, partial
 from typing import TYPE_CHECKING
 
 from nesyc_cli.errors import InputError, LimitError, PlanningError, UsageError
 from nesyc_cli.logic.terms import Term, TermSyntaxError, constants, parse_atom
-from nesyc_cli.planning import bounds, mutex, symmetry
+from nesyc_cli.planning import bounds, mutex, restore, symmetry
 from nesyc_cli.vocabulary import PlanMode
 
 if TYPE_CHECKING:
@@ -121,6 +121,8 @@ class Translation:
     bounded: bool = False  # actions are the only way to make fluents true, so the horizon bounds hold
     landmark_part: str = ""  # grounded only for the LM-cut bound
     mutex_part: str = ""  # grounded only for the mutexes: needed fluents, sure deletes; "" when not bounded
+    restore_part: str = ""  # grounded (after mutex_part) only for the restorers: sure adds; "" when unfit
+    restored_base: str = ""  # the relevance of the restorers (_restored_relevance), with their facts
     quick_base: str = ""  # the quick actions of the anytime search (_QUICK_RELEVANCE); "" without relaxation
     plain_base: str = ""  # the base without the relaxation, for the quick search's own solver
 
@@ -277,6 +279,8 @@ def _translate(rules: tuple) -> Translation:
     touches: list[str] = []
     needs: list[str] = []  # the LM-cut bound's part: each relevant action's precondition fluents
     definite: list[str] = []  # the mutexes' part: the deletes each relevant action surely makes
+    sure_adds: list[str] = []  # the restorers' part: the adds each relevant action surely makes
+    free_deletes = False  # fluents made false without an action
     for rule in rules:
         shape, rule_step, rule_base = _rule_parts(rule)
         symbols = _rule_symbols(rule)
@@ -287,8 +291,10 @@ def _translate(rules: tuple) -> Translation:
             relaxed_rule = _relaxed_rules(rule)
             relaxed = None if relaxed_rule is None else relaxed + relaxed_rule
             free_heads |= relaxed_rule is not None and _makes_true_freely(rule)
-            surely = _definite_delete(rule)
-            definite += [surely] if surely else []
+            surely = _definite_effect(rule)
+            definite += [surely] if surely and surely.startswith("__ddel(") else []
+            sure_adds += [surely] if surely and surely.startswith("__dadd(") else []
+            free_deletes |= relaxed_rule is not None and _deletes_freely(rule)
         for statement in (*rule_step, *rule_base) if shape.statement == "rule" else (rule.text,):
             sources[statement] = (_where(rule), rule.text)
         if shape.statement == "other":
@@ -356,6 +362,10 @@ def _translate(rules: tuple) -> Translation:
         bounded=bounded,
         landmark_part="\n".join(sorted(needs)) + "\n",
         mutex_part="\n".join(sorted(needs + definite) + _MUTEX_TASK) + "\n" if bounded else "",
+        restore_part="\n".join([*sorted(sure_adds), _RELEVANT_DELETES]) + "\n"
+        if bounded and not free_deletes
+        else "",
+        restored_base="\n".join(_restored_relevance(relaxed)) + "\n" if relaxed is not None else "",
         quick_base="\n".join(sorted(quick) + _QUICK_RELEVANCE) + "\n" if relaxed is not None else "",
         plain_base="\n".join(sorted(base)) + "\n#show action/2.\n",
     )
@@ -386,6 +396,17 @@ _RELEVANCE = [
 # false in the state, or false a needed one that is true; a fluent the state already has as needed is
 # taken to stay so. A plan that must restore such a fluent (a hand emptied again) may use none but
 # relevant actions, so the quick search is only a first try of the anytime search.
+# the relevant actions' deletes, and (few, so cheap to read) the adds and deletes that are not sure
+_RELEVANT_DELETES = (
+    "__mrdel(A,F) :- __rela(A), __rdel(A,F).\n__munsure(A,F) :- __madd(A,F), not __dadd(A,F).\n"
+    "__mundel(A,F) :- __mrdel(A,F), not __mdel(A,F)."
+)
+_RESTORED = [
+    "__relb(A) :- __rela(A), __radd(A,F), __relq(F), not __rstore(F).",
+    "__relb(A) :- __rela(A), __rdel(A,F), __relm(F).",
+    "__rfrom(F,S) :- __rqof(F,D,S), __relb(D).",
+    "__relb(A) :- __rfrom(F,S), __relq(F), __rcomp(S,A).",
+]
 _QUICK_RELEVANCE = [
     "__srela(A) :- __radd(A,F), __srelp(F), not holds(F,0).",
     "__srela(A) :- __rdel(A,F), __sreln(F), holds(F,0).",
@@ -432,16 +453,34 @@ def _relaxed_rules(rule) -> list[str] | None:
     return out
 
 
-def _definite_delete(rule) -> str | None:
-    """The rule's part of the sure deletes (__ddel), for a delete whose conditions are statics, the
-    action's needed fluents (__rpre) and its own fluent; None for any other rule."""
+def _definite_effect(rule) -> str | None:
+    """The rule's part of the sure deletes (__ddel) or sure adds (__dadd), for an effect whose
+    conditions are statics, the action's needed fluents (__rpre) and its own fluent; None for any other
+    rule."""
 
     r = _relax(rule)
-    if r is None or not (r.deletes and r.action and r.head) or r.negative:
+    if r is None or not (r.action and r.head) or r.negative:
         return None
     body = [f"__rela({r.action})", *(b for b in r.body if not b.startswith("__rh("))]
     body += [f"__rh({f})" if f == r.head else f"__rpre({r.action},{f})" for f in r.positive]
-    return f"__ddel({r.action},{r.head}) :- {', '.join(body)}."
+    return f"__d{'del' if r.deletes else 'add'}({r.action},{r.head}) :- {', '.join(body)}."
+
+
+def _deletes_freely(rule) -> bool:
+    r = _relax(rule)
+    return r is not None and r.head is not None and r.deletes and r.action is None
+
+
+def _restored_relevance(relaxed: list[str]) -> list[str]:
+    """The relevance of the restorers (planning/restore.py): __relb the actions relevant when an add of a
+    fluent of __rstore counts only for the adders that may follow a relevant deleter of it (__rcomp of
+    the set __rqof gives the deleter), __relq and __relm the fluents they need true and false."""
+    needs = [
+        line.replace("__rela(", "__relb(").replace("__relp(", "__relq(").replace("__reln(", "__relm(")
+        for line in relaxed
+        if line.startswith(("__relp(", "__reln("))
+    ]
+    return sorted(needs) + _RESTORED
 
 
 def _makes_true_freely(rule) -> bool:
@@ -511,6 +550,7 @@ def plan(
     quick: bool = True,
     mutexes: bool = True,
     no_return: bool = False,
+    restore: bool = True,
 ) -> PlanResult:
     """The shortest plan from `state` (fluents) and `statics` to a state where every `goal` atom holds.
 
@@ -589,7 +629,7 @@ def plan(
     try:
         search = _Search(tr, mode, deadline, limits, started, result, symmetry, clock, timeout)
         search.landmarks, search.quick_first, search.mutexes = landmarks, quick, mutexes
-        search.no_return = no_return
+        search.no_return, search.restorers = no_return, restore
         if isolate and deadline is not None:
             from nesyc_cli.asp.limits import run_in_child
 
@@ -662,6 +702,9 @@ class _Search:
     solving: float = 0.0  # the time spent solving, on `clock`
     redundant: bool = False  # the redundant constraints are on (once solving took _REDUNDANT_AFTER)
     covered: dict = field(default_factory=dict)  # id(solver) -> the last step grounded with them
+    restorers: bool = True  # an add counts for relevance only where it may restore (planning/restore.py)
+    relevant: set[str] | None = None  # the relevant actions of that cut, when it cuts any
+    ground_task: restore.GroundTask | None = None  # the relaxed task of the main solver, once read
 
     def timed_out(self, horizon: int) -> PlanResult:
         if self.best is not None:
@@ -815,7 +858,8 @@ class _Search:
         """The facts of the groups of fluents of which no state holds two (__mxg), from the pairs no number
         of steps makes true together. (The pairs first reachable at a later step only constrain the short
         horizons, which are quick to prove anyway: on household k2 m3 they cost 11 s of grounding.)"""
-        groups = mutex.groups(_mutex_task(solver, self.tr, mutex.never) or ())
+        found = _mutex_task(solver, self.tr, mutex.never, self.relevant, self.ground_task)
+        groups = mutex.groups(found or ())
         lines = [f"__mxg({i},{f})." for i, group in enumerate(groups) for f in group]
         return "\n".join(lines + [f"__mxs({i})." for i in range(len(groups))]) + "\n" if lines else ""
 
@@ -889,7 +933,8 @@ class _Search:
         """The quick actions of the task of `full`, a solver of all relevant actions."""
         full.add(self.tr.quick_base, "quick", origin="<planner quick>")
         full.ground([("quick", [])], origin="<planner quick>")
-        return sorted(a for (a,) in full.grounded_args("__srela", 1))
+        quick = (a for (a,) in full.grounded_args("__srela", 1))
+        return sorted(a for a in quick if self.relevant is None or a in self.relevant)
 
     def solver(self, state, statics, goal, options, quick: Sequence[str] | None = None):
         """A Solver with the encoding's parts added and the base grounded (with `quick`, the idle step
@@ -906,11 +951,18 @@ class _Search:
         solver.add(
             base, "base", origin="<planner base>", describe=_describer(base, tr.sources, "<planner base>")
         )
-        steps = (
+        solver.add(tr.check, "check", ["t"], origin="<planner check>")
+        solver.ground([("base", []), ("check", [0])], origin="<planner base>")
+        steps: tuple[tuple[str, str], ...] = (
             (("step", tr.step), ("idle_step", tr.idle_step))
             if quick is None
             else (("idle_step", tr.quick_step),)
         )
+        if quick is None and self.restorers and tr.restore_part:
+            self.ground_task = _read_task(solver, tr)
+            self.relevant = _restored(solver, tr, self.ground_task)
+        if quick is None and self.relevant is not None:  # candidates: the relevant actions of the cut
+            steps = tuple((name, step.replace(":- __rela(", ":- __relb(")) for name, step in steps)
         for name, step in steps:
             solver.add(
                 step,
@@ -919,13 +971,11 @@ class _Search:
                 origin="<planner step>",
                 describe=_describer(step, tr.sources, "<planner step>"),
             )
-        solver.add(tr.check, "check", ["t"], origin="<planner check>")
         solver.add(_MUTEX, "mutex", ["t"], origin="<planner mutexes>")
         solver.add("\n".join(_NO_RETURN) + "\n", "no_return", ["t"], origin="<planner no return>")
         self.symmetry_part = bool(symmetric)
         if symmetric:
             solver.add(tr.first_use, "first_use", ["t"], origin="<planner symmetry>")
-        solver.ground([("base", []), ("check", [0])], origin="<planner base>")
         return solver
 
     def satisfice(self) -> None:
@@ -943,23 +993,79 @@ class _Search:
         return PlanResult(best, len(best), time.perf_counter() - self.started, optimal=optimal)
 
 
-def _mutex_task(solver, tr: Translation, find: Callable):
-    """`find` (planning/mutex.py: first_layers or never) on the ground relaxed task of the relevant actions
-    in `solver`'s base; None when it is too big."""
-    if mutex.too_big(solver.grounded_size("__rela", 1), solver.grounded_size("__rh", 1)):
+def _ground_task(solver, tr: Translation, restore: bool = False) -> None:
+    """Ground the mutexes' task (and with `restore` the sure adds) in `solver`'s base, once."""
+    for name, text in (("mutex_task", tr.mutex_part), ("restore_task", tr.restore_part if restore else "")):
+        if text and not solver.grounded_part(name):
+            solver.add(text, name, origin="<planner mutexes>")
+            solver.ground([(name, [])], origin="<planner mutexes>")
+
+
+def _read_task(solver, tr: Translation) -> restore.GroundTask:
+    """The ground relaxed task of the relevant actions in `solver`'s base, with its sure adds."""
+    _ground_task(solver, tr, restore=True)
+    adds, deletes = (solver.grounded_args(name, 2) for name in ("__madd", "__mrdel"))
+    unsure, undeleted = (set(solver.grounded_args(name, 2)) for name in ("__munsure", "__mundel"))
+    return restore.GroundTask(
+        init=frozenset(solver.grounded_at("holds", 2, 0)),
+        actions=[a for (a,) in solver.grounded_args("__rela", 1)],
+        needs=restore.by_action(solver.grounded_args("__rpre", 2)),
+        adds=restore.by_action(adds),
+        sure_adds=restore.by_action(r for r in adds if r not in unsure),
+        deletes=restore.by_action(deletes),
+        sure_deletes=restore.by_action(r for r in deletes if r not in undeleted),
+        needed_true=frozenset(f for (f,) in solver.grounded_args("__relp", 1)),
+        needed_false=frozenset(f for (f,) in solver.grounded_args("__reln", 1)),
+    )
+
+
+def _restored(solver, tr: Translation, task: restore.GroundTask) -> set[str] | None:
+    """The relevant actions when adds count only where they may restore (planning/restore.py), with
+    that relevance grounded in `solver` (__relb); None when it cuts no action or does not apply."""
+    found = restore.restorers(task) if task.actions else None
+    if found is None:
         return None
-    solver.add(tr.mutex_part, "mutex_task", origin="<planner mutexes>")
-    solver.ground([("mutex_task", [])], origin="<planner mutexes>")
-    pre: dict[str, list[str]] = {a: [] for (a,) in solver.grounded_args("__rela", 1)}
-    add: dict[str, list[str]] = {}
-    sure: dict[str, list[str]] = {}
-    for action, fluent in solver.grounded_args("__rpre", 2):
-        pre[action].append(fluent)
-    for action, fluent in solver.grounded_args("__madd", 2):
-        add.setdefault(action, []).append(fluent)
-    for action, fluent in solver.grounded_args("__mdel", 2, facts=True):
-        sure.setdefault(action, []).append(fluent)
+    solver.add(restore.facts(found) + tr.restored_base, "restored", origin="<planner restorers>")
+    solver.ground([("restored", [])], origin="<planner restorers>")
+    kept = {a for (a,) in solver.grounded_args("__relb", 1)}
+    return kept if len(kept) < len(task.actions) else None
+
+
+def _mutex_task(
+    solver,
+    tr: Translation,
+    find: Callable,
+    relevant: set[str] | None = None,
+    task: restore.GroundTask | None = None,
+):
+    """`find` (planning/mutex.py: first_layers or never) on the ground relaxed task of the relevant actions
+    in `solver`'s base (only those of `relevant`, when given: the states their plans reach; `task`, that
+    task when read already); None when it is too big."""
+    actions = [a for (a,) in solver.grounded_args("__rela", 1)] if task is None else task.actions
+    actions = [a for a in actions if relevant is None or a in relevant]
+    if mutex.too_big(len(actions), solver.grounded_size("__rh", 1)):
+        return None
+    if task is None:
+        _ground_task(solver, tr)
+        rows = [solver.grounded_args(n, 2, facts=n == "__mdel") for n in ("__rpre", "__madd", "__mdel")]
+        maps: list[Mapping[str, Sequence[str]]] = [restore.by_action(r) for r in rows]
+    else:
+        maps = [task.needs, task.adds, task.sure_deletes]
+    pre, add, sure = ({a: list(m.get(a, ())) for a in actions} for m in maps)
     return find(solver.grounded_at("holds", 2, 0), pre, add, sure)
+
+
+def restored_actions(program, state, statics, goal) -> tuple[set[str], set[str] | None]:
+    """(the relevant actions, those the restorers' cut keeps or None when it keeps all or does not
+    apply), as the planner finds them for this task."""
+    from nesyc_cli import asp
+
+    tr = translate(program)
+    solver = asp.Solver(_SOLVER_OPTIONS)
+    solver.add(tr.base + _facts(state, statics, goal), "base", origin="<planner base>")
+    solver.ground([("base", [])], origin="<planner base>")
+    relevant = {a for (a,) in solver.grounded_args("__rela", 1)}
+    return relevant, _restored(solver, tr, _read_task(solver, tr)) if tr.restore_part else None
 
 
 def mutex_layers(program, state, statics, goal) -> dict[tuple[str, str], int] | None:
