@@ -20,7 +20,9 @@ Every precondition stays a constraint as well; the generator only keeps the grou
 
 Before the steps, the base program computes the delete relaxation of the rules once, over all times
 (`__rh` reachable fluents, `__ra` reachable actions with their adds and deletes), and the relevant actions
-`__rela`; only those are candidates. A goal count gives the first horizon solved: a step makes at most
+`__rela`; only those are candidates. When the rules are STRIPS-like, an add of a fluent the relevant actions only
+need true then counts only for the actions that may follow a relevant deleter of it (planning/restore.py; the
+actions of this relevance, `__relb`, are the candidates then). A goal count gives the first horizon solved: a step makes at most
 `__gk` goal atoms true. Redundant constraints, which every shortest plan meets, make the proofs of the
 horizons without a plan cheaper: groups of fluents of which no reachable state holds two
 (planning/mutex.py, `#program mutex(t).`), and, with `no_return`, no step back to the state of two steps
@@ -576,6 +578,9 @@ def plan(
     step back to the state of two steps before (off by default: on the bench table it won nothing beside
     the mutexes, 27.94 against 27.95 CPU s in sum, and alone it lost, 55.8 against 51.3); plans stay
     shortest.
+    `restore` counts an add of a fluent that the relevant actions only need true only for the actions that
+    may follow a relevant deleter of it (planning/restore.py: on household k8 m2, 787 of 26,463 relevant
+    actions); every shortest plan keeps its actions.
     `symmetry` keeps one plan of each set that differs only by a permutation of interchangeable objects
     (planning/symmetry.py); plans stay shortest.
     `landmarks` starts at the LM-cut bound of the relaxed task (planning/bounds.py), not only at the
@@ -958,7 +963,8 @@ class _Search:
             if quick is None
             else (("idle_step", tr.quick_step),)
         )
-        if quick is None and self.restorers and tr.restore_part:
+        out_of_time = self.deadline is not None and self.clock() >= self.deadline
+        if quick is None and self.restorers and tr.restore_part and not out_of_time:
             self.ground_task = _read_task(solver, tr)
             self.relevant = _restored(solver, tr, self.ground_task)
         if quick is None and self.relevant is not None:  # candidates: the relevant actions of the cut

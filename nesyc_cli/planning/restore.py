@@ -1,9 +1,10 @@
 """Restorers: which adds of a fluent can matter in a shortest plan, for the planner's relevance.
 
-A fluent f that holds at the start and that the relevant actions only ever need true (never false) is
-worth adding again only after a step has made it false. Take such a step, an action d that deletes f,
-and the fluents Q(d) it leaves true that no action makes false without surely adding f back: d's sure
-adds and the needed preconditions it does not delete. Until f is added again, Q(d) holds. So the first
+A fluent f that the relevant actions only ever need true (never false) is worth adding only where it is
+false: after a step has made it false, or, when f is false at the start, before it is first added.
+Take such a step, an action d that deletes f, and the fluents Q(d) it leaves true that no action makes
+false without surely adding f back: d's sure adds and the needed preconditions it does not delete (for
+the start: what holds at the start). Until f is added again, Q(d) holds. So the first
 action b that adds f after d runs in a state where Q(d) and b's needed preconditions hold together,
 and b can follow d only when no pair of them is a mutex (planning/mutex.py) and b does not need f.
 
