@@ -162,3 +162,15 @@ def test_no_cut_for_rules_outside_the_relaxation():
     tr = planner.translate(program)
     assert tr.restore_part == "" and tr.restored_base == ""
     assert planner.restored_actions(program, ["lamp(a)"], [], ["on"])[1] is None
+
+
+def test_an_add_of_a_fluent_that_must_hold_already_is_not_sure():
+    rules = (
+        "holds(on,T+1) :- action(switch,T), holds(on,T).\n"
+        "holds(ready,T+1) :- action(switch,T).\n-holds(ready,T+1) :- action(reset,T).\n"
+        ":- action(reset,T), not holds(ready,T).\n"
+    )
+    sure = planner.translate(asp.load_rules(rules, "<rules>")).restore_part
+    assert "__dadd(switch,ready) :- __rela(switch)." in sure
+    # sure only where the action needs `on` already (it does not here: no __rpre(switch,on))
+    assert "__dadd(switch,on) :- __rela(switch), __rpre(switch,on)." in sure

@@ -457,14 +457,15 @@ def _relaxed_rules(rule) -> list[str] | None:
 
 def _definite_effect(rule) -> str | None:
     """The rule's part of the sure deletes (__ddel) or sure adds (__dadd), for an effect whose
-    conditions are statics, the action's needed fluents (__rpre) and its own fluent; None for any other
-    rule."""
+    conditions are statics, the action's needed fluents (__rpre) and, for a delete, its own fluent (a
+    delete of F when F holds leaves F false either way; an add of F when F holds does not make F true);
+    None for any other rule."""
 
     r = _relax(rule)
     if r is None or not (r.action and r.head) or r.negative:
         return None
     body = [f"__rela({r.action})", *(b for b in r.body if not b.startswith("__rh("))]
-    body += [f"__rh({f})" if f == r.head else f"__rpre({r.action},{f})" for f in r.positive]
+    body += [f"__rh({f})" if f == r.head and r.deletes else f"__rpre({r.action},{f})" for f in r.positive]
     return f"__d{'del' if r.deletes else 'add'}({r.action},{r.head}) :- {', '.join(body)}."
 
 
