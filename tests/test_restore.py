@@ -22,10 +22,11 @@ SMALL = [
     ("gripper", (3,)),
     ("logistics", (2, 1)),
     ("miconic", (3, 2)),
-    ("sokoban", (4, 1, 4)),
+    ("sokoban", (5, 1, 8)),
     ("household", (1, 1)),
     ("household", (1, 2)),
 ]
+CUT = {"gripper", "logistics", "household"}  # the domains of SMALL where the cut bites
 
 # HOUSE with a second countertop, a fork on it and the hand holding the book: the hand must be emptied
 # first, and the fork is no goal's
@@ -45,7 +46,7 @@ def _setup(name):
 
 
 def _problem(name, size):
-    return problems.SUITE[name][0](*size, random.Random(f"restore:{name}:{size}")).problem
+    return problems.SUITE[name][0](*size, random.Random(f"m:{size}")).problem
 
 
 def test_a_pick_is_followed_only_by_the_put_of_what_it_picked():
@@ -107,6 +108,11 @@ def _shortest_plan_actions(task: Task) -> tuple[int, set[str]]:
     return length, on_shortest
 
 
+@pytest.fixture(autouse=True)
+def _cut_small_tasks_too(monkeypatch):
+    monkeypatch.setattr(planner, "_RESTORE_FROM", 0)  # the planner cuts from 400 relevant actions only
+
+
 @pytest.mark.parametrize("problem", [HOUSE, HELD], ids=["house", "held"])
 def test_every_action_of_every_shortest_plan_is_kept(problem):
     domain, actions, types, program = _setup("household")
@@ -132,17 +138,20 @@ def test_the_objects_no_goal_names_are_neither_picked_nor_put():
 
 @pytest.mark.parametrize("name, size", SMALL)
 @pytest.mark.parametrize("mode", [planner.OPTIMAL, planner.ANYTIME])
-def test_plans_are_as_short_with_the_cut_as_without(name, size, mode):
+def test_plans_are_as_short_with_the_cut_as_without(name, size, mode, monkeypatch):
     domain, actions, types, program = _setup(name)
     problem = _problem(name, size)
     state, statics = task_of(domain, problem, types)
-    lengths = []
+    lengths, cuts = [], []
+    find = planner._restored
+    monkeypatch.setattr(planner, "_restored", lambda *a: cuts.append(find(*a)) or cuts[-1])
     for cut in (True, False):
         result = planner.plan(program, state, statics, problem.goal, 40, mode=mode, restore=cut)
         assert result.found and result.optimal, result.reason
         _simulate(domain, actions, problem, result.actions)
         lengths.append(len(result.actions))
     assert lengths[0] == lengths[1]
+    assert len(cuts) <= 1 and (cuts[:1] != [None] and bool(cuts)) == (name in CUT), cuts
 
 
 def test_no_cut_with_derived_fluents_or_deletes_without_an_action():

@@ -181,6 +181,10 @@ _NO_RETURN = (
 # the redundant constraints come on once solving has taken this long (on the plan's clock): below it the
 # proofs are quick, and finding the mutexes and grounding both families would cost more than they save
 _REDUNDANT_AFTER = 0.05
+# the restorers' cut (planning/restore.py) only from this many relevant actions: below it the steps ground
+# fast, and finding the cut costs more than it saves (sokoban 6x6: 312 actions, none cut, 0.10 -> 0.22 CPU s;
+# household k1 m2: 473 actions, 99 kept, 0.58 -> 0.30 s)
+_RESTORE_FROM = 400
 _PROGRESS = (
     "__changed(t) :- holds(F,t), not holds(F,t-1).",
     "__changed(t) :- holds(F,t-1), not holds(F,t).",
@@ -964,8 +968,7 @@ class _Search:
             if quick is None
             else (("idle_step", tr.quick_step),)
         )
-        out_of_time = self.deadline is not None and self.clock() >= self.deadline
-        if quick is None and self.restorers and tr.restore_part and not out_of_time:
+        if quick is None and self.restorers and tr.restore_part and self.worth_cutting(solver):
             self.ground_task = _read_task(solver, tr)
             self.relevant = _restored(solver, tr, self.ground_task)
         if quick is None and self.relevant is not None:  # candidates: the relevant actions of the cut
@@ -984,6 +987,12 @@ class _Search:
         if symmetric:
             solver.add(tr.first_use, "first_use", ["t"], origin="<planner symmetry>")
         return solver
+
+    def worth_cutting(self, solver) -> bool:
+        """Whether the restorers' cut is worth finding: time is left and the task is not small."""
+        if self.deadline is not None and self.clock() >= self.deadline:
+            return False
+        return solver.grounded_size("__rela", 1) >= _RESTORE_FROM
 
     def satisfice(self) -> None:
         """The steps grounded from here on may be idle, and goal atoms are tried true first (the anytime
@@ -1029,7 +1038,7 @@ def _read_task(solver, tr: Translation) -> restore.GroundTask:
 def _restored(solver, tr: Translation, task: restore.GroundTask) -> set[str] | None:
     """The relevant actions when adds count only where they may restore (planning/restore.py), with
     that relevance grounded in `solver` (__relb); None when it cuts no action or does not apply."""
-    found = restore.restorers(task) if task.actions else None
+    found = restore.restorers(task)
     if found is None:
         return None
     solver.add(restore.facts(found) + tr.restored_base, "restored", origin="<planner restorers>")
