@@ -70,3 +70,38 @@ def test_household_imperfect_put_is_retried_once_the_cabinet_is_open_and_clean_i
     first = [s.action for s in report.episodes[0].log.trajectory]
     assert first[-3:] == ["go to cabinet 2", "open cabinet 2", "put dish sponge 1 in/on cabinet 2"]
     assert "clean dish sponge 1 with bathtub basin 1" in [s.action for s in report.episodes[1].log.trajectory]
+
+
+def test_the_things_bound_to_an_unmet_goals_objects_are_the_places_they_are_in():
+    state = {
+        "inside(mug_1,kitchen_cabinet_1)",
+        "closed(kitchen_cabinet_1)",
+        "closed(fridge_1)",
+        "on(plate_1,stove_1)",
+    }
+    assert experiment.bound(["inside(mug_1,fridge_1)"], state) == ["kitchen_cabinet_1"]
+    # a met goal atom binds nothing, and a goal object is never its own bound thing
+    assert experiment.bound(["inside(mug_1,kitchen_cabinet_1)"], state) == []
+
+
+def test_virtualhome_imperfect_opens_the_cabinet_the_mug_is_in_though_open_was_seen_once_on_a_fridge():
+    """The imperfect seed set never shows open succeeding. The agent learns it by opening the empty
+    fridge; the rules then forbid opening what is not plugged in, and know no way to reach a mug inside
+    a closed cabinet. Opening the cabinet the mug is in is the experiment that shows both wrong."""
+    config = RunConfig(
+        "virtualhome",
+        "static",
+        2,
+        0,
+        experiences=str(data_path("experiences", "virtualhome_imperfect.jsonl")),
+        agent=AgentConfig(),
+    )
+    report = run(config)
+    second = report.episodes[1]
+    assert second.success
+    actions = [s.action for s in second.log.trajectory]
+    assert actions.index("open kitchen cabinet 1") < actions.index("grab mug 1")
+    assert report.final_rules is not None
+    opens = [r.text for r in report.final_rules.rules if "action(open(" in r.text]
+    assert not [t for t in opens if "plugged_in" in t]
+    assert any(t.startswith("holds(close_to(") for t in opens)

@@ -25,7 +25,7 @@ from nesyc_cli.errors import EnvError, UsageError
 from nesyc_cli.formats.records import Episode, Example, Step
 from nesyc_cli.induction import InductionConfig, induce, render
 from nesyc_cli.induction.llm_generator import check_prompt, model_generator
-from nesyc_cli.logic.rules import comment_fields
+from nesyc_cli.logic.rules import RuleSyntaxError, comment_fields, parse_rule
 from nesyc_cli.logic.terms import named_constants, parse_atom
 from nesyc_cli.planning import planner
 from nesyc_cli.templates import TemplateSet
@@ -222,6 +222,13 @@ def _explains(rule: asp.Rule, failures: list[Example]) -> bool:
     if not failures:
         return False
     return not all(r.admitted for r in evaluate(asp.Program([rule]), ExampleSet(failures)))
+
+
+def _about_fluents(rule: asp.Rule) -> bool:
+    try:
+        return any(c.fluent is not None for c in parse_rule(rule.text).body)
+    except RuleSyntaxError:
+        return True
 
 
 def _failed_since(episode: EpisodeState, since: int) -> list[Example]:
@@ -939,7 +946,8 @@ class Agent:
         program, plans, here = _without(self.rules, tabu), experiment.STAGING_PLANS, None
         blocking = self._blockers(episode)
         makes, rest = experiment.trials(signatures, unknown, slot_types, described, focus, missing, blocking)
-        for trial in [*makes, *self._enders(episode, blocking), *rest]:
+        changers = self._changers(episode, signatures, unknown, slot_types, described)
+        for trial in [*makes, *self._enders(episode, blocking), *changers, *rest]:
             goals = experiment.stagings(trial, signatures, unknown, self.rules, slot_types, described)
             if trial not in tried and (not goals or any(set(g) <= episode.state for g in goals)):
                 return planner.PlanResult([trial], 1, 0.0)
@@ -967,6 +975,32 @@ class Agent:
                 admitted, after = _predict(self.rules, episode.state, episode.statics, ender)
                 if not admitted and fluent not in after and ender not in out:
                     out.append(ender)
+        return out[: experiment.TRIALS]
+
+    def _changers(
+        self,
+        episode: EpisodeState,
+        signatures: list[experiment.Signature],
+        unknown: set[str],
+        slot_types: dict[str, set[str]],
+        described: dict[str, set[str]],
+    ) -> list[str]:
+        """Known one-argument actions on a thing bound to an unmet goal atom's objects that the rules
+        say change it and that have not succeeded on it this episode (see `agent/experiment.py`)."""
+        done = {m.action for m in episode.memory if m.label} | episode.tried
+        typed = asp.Program([r for r in self.rules.of_kind(asp.PRECONDITION) if not _about_fluents(r)])
+        out: list[str] = []
+        for thing in experiment.bound(episode.goal, episode.state):
+            for sig in signatures:
+                atom = f"{sig.name}({thing})"
+                if sig.name in unknown or sig.fixed != (None,) or atom in done:
+                    continue
+                # no staging makes a static hold: an action its types forbid stays forbidden
+                if _predict(typed, episode.state, episode.statics, atom)[0] is False:
+                    continue
+                after = _predict(self.rules, episode.state, episode.statics, atom)[1]
+                if any(thing in named_constants([f]) for f in after ^ episode.state):
+                    out.append(atom)
         return out[: experiment.TRIALS]
 
     def _slot_types(self) -> dict[str, set[str]]:

@@ -19,6 +19,11 @@ what, and where:
 - *Known actions too*: a fluent that holds and that a precondition of a failed action forbids (a
   locked table) is ended by a known action (`unlock`) that the rules may forbid here only because the
   seed set showed it on other things; such actions are tried after those that may make a goal atom.
+- *Known actions on bound things*: an action the rules know, on a thing an unmet goal atom's object
+  is bound to (the closed cabinet the mug is inside), which the rules say changes that thing and the
+  episode has not done to it, may do what no example showed to what is bound to it (opening the
+  cabinet brings the mug within reach), and the rules may forbid it only for want of such a try (a
+  fridge opened once, and plugged in); such actions are tried after those that end a blocker.
 - *Where*: an unknown action likely needs what a known action of similar arguments needs. The positive
   preconditions of each known action, its arguments mapped onto the trial's by kind, are *staging*
   goals; the agent plans to one with its rules and then tries the action there. Already met, the
@@ -84,6 +89,13 @@ def related(focus: Sequence[str], state: Iterable[str]) -> list[str]:
     """The focus, then the constants a fluent binds to a focus constant (the drawer a lost mug is in)."""
     near = [c for fact in sorted(state) if named_constants([fact]) & set(focus) for c in _ordered(fact)]
     return list(dict.fromkeys([*focus, *near]))
+
+
+def bound(goal: Iterable[str], state: set[str]) -> list[str]:
+    """The constants a fluent binds to an unmet goal atom's objects, not themselves goal objects (the
+    closed cabinet the mug to be stored is inside)."""
+    objects = [c for g in goal if g not in state for c in _ordered(g)]
+    return [c for c in related(objects, state) if c not in objects]
 
 
 def unexplained(goal: Iterable[str], state: set[str], rules: asp.Program) -> list[str]:
