@@ -1022,10 +1022,12 @@ def _read_task(solver, tr: Translation) -> restore.GroundTask:
     _ground_task(solver, tr, restore=True)
     adds, deletes = (solver.grounded_args(name, 2) for name in ("__madd", "__mrdel"))
     unsure, undeleted = (set(solver.grounded_args(name, 2)) for name in ("__munsure", "__mundel"))
+    needs = restore.by_action(solver.grounded_args("__rpre", 2))
     return restore.GroundTask(
         init=frozenset(solver.grounded_at("holds", 2, 0)),
-        actions=[a for (a,) in solver.grounded_args("__rela", 1)],
-        needs=restore.by_action(solver.grounded_args("__rpre", 2)),
+        # a relevant action adds or deletes a fluent (and has __rpre facts only when relevant)
+        actions=sorted({a for a, _ in adds} | {a for a, _ in deletes} | set(needs)),
+        needs=needs,
         adds=restore.by_action(adds),
         sure_adds=restore.by_action(r for r in adds if r not in unsure),
         deletes=restore.by_action(deletes),
