@@ -268,6 +268,59 @@ def relax(rule: Rule, atom: str) -> Relaxed | None:
     return Relaxed(action, head, deletes, tuple(body), tuple(positive), tuple(negative))
 
 
+# ---- projecting an action's own variables out of an effect (the planner's step grounding)
+
+
+class _Variables(cast.Transformer):
+    def __init__(self) -> None:
+        self.names: list[str] = []
+
+    def visit_Variable(self, node: cast.AST) -> cast.AST:
+        self.names.append(node.name)
+        return node
+
+
+def _variables(node: cast.AST) -> list[str]:
+    visitor = _Variables()
+    visitor(node)
+    return visitor.names
+
+
+def project_action(text: str, origin: str = "<rule>") -> list[str]:
+    """An effect rule whose action atom has variables no other literal names, while the head names
+    variables the action does not (a go_to's delete of wherever the robot was), as two rules: the action
+    projected onto its other arguments, and the rule over that projection; so the step grounds actions
+    plus fluents, not their product. The rule's text alone when it has no such shape."""
+    statements = [s for s in parse_statements(text, origin) if s.ast_type == cast.ASTType.Rule]
+    if len(statements) != 1:
+        return [text]
+    rule = statements[0]
+    actions = [i for i, lit in enumerate(rule.body) if positive_atom(lit, "action", 2) is not None]
+    if len(actions) != 1:
+        return [text]
+    index = actions[0]
+    fn = positive_atom(rule.body[index], "action", 2)
+    act, time = fn.arguments
+    if act.ast_type != cast.ASTType.Function or not act.arguments:
+        return [text]
+    names = [a.name if a.ast_type == cast.ASTType.Variable else None for a in act.arguments]
+    if None in names or "_" in names or len(set(names)) != len(names):
+        return [text]
+    others = set(_variables(rule.head))
+    for i, literal in enumerate(rule.body):
+        if i != index:
+            others.update(_variables(literal))
+    local = [n for n in names if n not in others]
+    if not local or set(_variables(rule.head)) <= set(names):
+        return [text]
+    kept = [n for n in names if n in others]
+    name = f"__pa_{act.name}_{len(names)}_" + "".join(str(i) for i, n in enumerate(names) if n in others)
+    arguments = ", ".join([*kept, str(time)])
+    projection = f"{name}({arguments}) :- {rule.body[index]}."
+    body = [str(lit) for i, lit in enumerate(rule.body) if i != index]
+    return [projection, f"{rule.head} :- {'; '.join([f'{name}({arguments})', *body])}."]
+
+
 # ---- what keeps objects from being interchangeable (the planner's symmetry reduction)
 
 

@@ -248,6 +248,8 @@ def _rule_parts(rule):
     step, base = _time_bound(rule, shape)
     if rule.kind == asp.DELETE:
         step = [asp.delete_to_aux(text, rule.origin) for text in step]
+    if rule.kind in (asp.ADD, asp.DELETE):
+        step = [line for text in step for line in asp.project_action(text, rule.origin)]
     return shape, tuple(step), tuple(base)
 
 
