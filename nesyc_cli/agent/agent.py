@@ -986,7 +986,8 @@ class Agent:
         described: dict[str, set[str]],
     ) -> list[str]:
         """Known one-argument actions on a thing bound to an unmet goal atom's objects that the rules
-        say change it and that have not succeeded on it this episode (see `agent/experiment.py`)."""
+        say end one of its states (open it) and that have not succeeded on it this episode (see
+        `agent/experiment.py`)."""
         done = {m.action for m in episode.memory if m.label} | episode.tried
         typed = asp.Program([r for r in self.rules.of_kind(asp.PRECONDITION) if not _about_fluents(r)])
         out: list[str] = []
@@ -999,7 +1000,7 @@ class Agent:
                 if _predict(typed, episode.state, episode.statics, atom)[0] is False:
                     continue
                 after = _predict(self.rules, episode.state, episode.statics, atom)[1]
-                if any(thing in named_constants([f]) for f in after ^ episode.state):
+                if any(thing in named_constants([f]) for f in episode.state - after):
                     out.append(atom)
         return out[: experiment.TRIALS]
 

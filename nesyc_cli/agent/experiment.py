@@ -20,8 +20,8 @@ what, and where:
   locked table) is ended by a known action (`unlock`) that the rules may forbid here only because the
   seed set showed it on other things; such actions are tried after those that may make a goal atom.
 - *Known actions on bound things*: an action the rules know, on a thing an unmet goal atom's object
-  is bound to (the closed cabinet the mug is inside), which the rules say changes that thing and the
-  episode has not done to it, may do what no example showed to what is bound to it (opening the
+  is bound to (the closed cabinet the mug is inside), which the rules say ends one of that thing's
+  states and the episode has not done to it, may do what no example showed to what is bound to it (opening the
   cabinet brings the mug within reach), and the rules may forbid it only for want of such a try (a
   fridge opened once, and plugged in); such actions are tried after those that end a blocker.
 - *Where*: an unknown action likely needs what a known action of similar arguments needs. The positive
