@@ -105,3 +105,16 @@ def test_virtualhome_imperfect_opens_the_cabinet_the_mug_is_in_though_open_was_s
     opens = [r.text for r in report.final_rules.rules if "action(open(" in r.text]
     assert not [t for t in opens if "plugged_in" in t]
     assert any(t.startswith("holds(close_to(") for t in opens)
+
+
+def test_an_unknown_action_without_arguments_is_a_trial_though_it_names_no_focus_object():
+    """virtualhome imperfect seed 2: sitting on the bed by experiment, the agent can walk nowhere, and
+    stand_up, which the seed set never showed, names no object of the focus (the bed, the pillow)."""
+    signatures = [
+        experiment.Signature("stand_up", (), ()),
+        experiment.Signature("close", ("obj",), (None,)),
+    ]
+    described = {"bed_1": {"sittable"}, "desk_1": {"surface"}}
+    makes, rest = experiment.trials(signatures, {"stand_up", "close"}, {}, described, ["bed_1"], [])
+    assert makes == []
+    assert rest == ["stand_up", "close(bed_1)"]

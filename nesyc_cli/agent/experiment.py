@@ -143,7 +143,8 @@ def trials(
             for slot, fixed in zip(sig.slots, sig.fixed, strict=True)
         ]
         for args in itertools.product(*choices):
-            if len(set(args)) < len(args) or (focus and not set(args) & set(focus)):
+            # an action without arguments acts on no object: the focus cannot rule it out
+            if len(set(args)) < len(args) or (focus and args and not set(args) & set(focus)):
                 continue
             # first the trials that may make a missing goal atom: on its objects, best in its order
             makes = [m for m, r in zip(missing, required, strict=True) if r <= set(args)]
