@@ -300,6 +300,7 @@ def project_action(text: str, origin: str = "<rule>") -> list[str]:
         return [text]
     index = actions[0]
     fn = positive_atom(rule.body[index], "action", 2)
+    assert fn is not None
     act, time = fn.arguments
     if act.ast_type != cast.ASTType.Function or not act.arguments:
         return [text]
