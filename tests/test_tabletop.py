@@ -407,6 +407,48 @@ def test_every_frame_has_a_caption_and_the_gif_shows_the_skill(tmp_path):
     ]
 
 
+def test_the_labels_of_a_stacked_tower_do_not_overlap_and_stay_over_their_pieces():
+    from PIL import Image, ImageDraw, ImageFont
+
+    from nesyc_cli.envs.tabletop.render import _overlap, label_layout
+    from nesyc_cli.templates import to_display
+
+    env = TabletopEnv(task="hanoi", render_mode="rgb_array")
+    env.reset(seed=1)
+    labels = env.unwrapped.live_sim.labels(640, 480)
+    draw, font = ImageDraw.Draw(Image.new("RGB", (640, 480))), ImageFont.load_default(size=11)
+    tower = [(n, u, v) for n, u, v in labels if n.startswith(("tile_", "peg_1"))]
+    # unmoved, the tower's labels (each 14 px over its piece's top) would cover one another
+    unmoved = [draw.textbbox((u, v - 14), to_display(n), font=font, anchor="md") for n, u, v in tower]
+    assert any(_overlap(a, b) for i, a in enumerate(unmoved) for b in unmoved[i + 1 :])
+    placed = label_layout(draw, labels, font)
+    assert sorted(text for text, _, _ in placed) == sorted(to_display(n) for n, _, _ in labels)
+    boxes = [box for _, _, box in placed]
+    assert not any(_overlap(a, b) for i, a in enumerate(boxes) for b in boxes[i + 1 :])
+    for _text, (u, v), box in placed:  # above its object, in its column
+        assert abs((box[0] + box[2]) / 2 - u) < 1 and box[3] <= v
+
+
+def test_contact_sheet_titles_are_whole_and_inside_the_page():
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    from nesyc_cli.envs.tabletop.render import sheet
+
+    long = "1. grasp(disc_1,standard): FAILED - The disc 1 springs out of the fingers and lands beside the peg."
+    captions = ["0. start", long, "2. grasp(disc_1,focus): ok", long, long]
+    figure = sheet([np.zeros((480, 640, 3), dtype=np.uint8)] * 5, captions)
+    renderer = FigureCanvasAgg(figure).get_renderer()
+    titles = [axes._left_title for axes in figure.axes]  # set_title(loc="left")
+    assert ["".join(t.get_text().split()) for t in titles] == ["".join(c.split()) for c in captions]
+    page = figure.bbox
+    extents = [t.get_window_extent(renderer) for t in titles]
+    for extent in extents:
+        assert page.x0 <= extent.x0 and extent.x1 <= page.x1 and page.y0 <= extent.y0 and extent.y1 <= page.y1
+    for axes, extent in zip(figure.axes, extents, strict=True):  # over its own frame, as wide at most
+        frame = axes.get_window_extent(renderer)
+        assert extent.y0 >= frame.y1 - 1 and extent.x1 <= frame.x1 + 1
+
+
 # ---------------------------------------------------------------- stacking and the Tower of Hanoi
 
 

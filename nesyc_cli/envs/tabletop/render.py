@@ -29,6 +29,7 @@ from nesyc_cli.templates import to_display
 GIF_SIZE = (320, 240)
 GIF_FPS = 8
 GIF_HOLD = 4  # frames that show the outcome of each step before the next one starts
+TITLE_POINTS, TITLE_CHAR_PX, TITLE_LINE_PX = 9, 8, 16  # contact-sheet titles: size, a character's width
 
 
 def save_png(image: np.ndarray, path: Path) -> Path:
@@ -48,6 +49,16 @@ def contact_sheet(
     frames: Sequence[np.ndarray], captions: Sequence[str], path: Path, columns: int = 4
 ) -> Path:
     """All frames of an episode on one page, each with its caption (the command and its outcome)."""
+    figure = sheet(frames, captions, columns)
+    try:
+        figure.savefig(path)
+    except OSError as exc:
+        raise OutputError(f"{path}: cannot write: {exc.strerror}") from None
+    return path
+
+
+def sheet(frames: Sequence[np.ndarray], captions: Sequence[str], columns: int = 4):
+    """The contact sheet's figure: each frame under its whole caption, wrapped to the frame's width."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -55,18 +66,20 @@ def contact_sheet(
 
     rows = max(1, math.ceil(len(frames) / columns))
     height, width = frames[0].shape[:2]
-    figure = Figure(figsize=(columns * width / 100, rows * (height + 40) / 100), dpi=100)
-    for i, (frame, caption) in enumerate(zip(frames, captions, strict=True)):
-        axes = figure.add_subplot(rows, columns, i + 1)
+    titles = ["\n".join(textwrap.wrap(c, int(width / TITLE_CHAR_PX))) for c in captions]
+    cell = height + 20 + TITLE_LINE_PX * max(t.count("\n") + 1 for t in titles)
+    page_width, page_height = columns * width, rows * cell
+    figure = Figure(figsize=(page_width / 100, page_height / 100), dpi=100)
+    for i, (frame, title) in enumerate(zip(frames, titles, strict=True)):
+        row, column = divmod(i, columns)  # laid out by hand: each frame with its title's room above it
+        bottom = (page_height - row * cell - cell) / page_height
+        axes = figure.add_axes(
+            (column * width / page_width, bottom, width / page_width, height / page_height)
+        )
         axes.imshow(frame)
-        axes.set_title(caption, fontsize=7, wrap=True)
+        axes.set_title(title, fontsize=TITLE_POINTS, loc="left")
         axes.axis("off")
-    figure.tight_layout()
-    try:
-        figure.savefig(path)
-    except OSError as exc:
-        raise OutputError(f"{path}: cannot write: {exc.strerror}") from None
-    return path
+    return figure
 
 
 def annotate(image: np.ndarray, caption: str, labels=(), scale: float = 1.0) -> np.ndarray:
@@ -76,10 +89,11 @@ def annotate(image: np.ndarray, caption: str, labels=(), scale: float = 1.0) -> 
     picture = Image.fromarray(image)
     draw = ImageDraw.Draw(picture, "RGBA")
     small = ImageFont.load_default(size=max(8, round(11 * scale)))
-    for name, u, v in labels:
-        box = draw.textbbox((u, v - 14 * scale), to_display(name), font=small, anchor="mb")
+    for text, (u, v), box in label_layout(draw, labels, small, scale):
+        if box[3] < v - 14 * scale:  # moved up off its object: a leader line says whose it is
+            draw.line((u, v, u, box[3]), fill=(0, 0, 0, 160), width=1)
         draw.rectangle(box, fill=(255, 255, 255, 190))
-        draw.text((u, v - 14 * scale), to_display(name), fill=(0, 0, 0), font=small, anchor="mb")
+        draw.text(((box[0] + box[2]) / 2, box[3]), text, fill=(0, 0, 0), font=small, anchor="md")
     font = ImageFont.load_default(size=max(9, round(13 * scale)))
     width = image.shape[1]
     lines = [line for part in caption.split("\n") for line in textwrap.wrap(part, int(width / (7 * scale)))]
@@ -89,6 +103,25 @@ def annotate(image: np.ndarray, caption: str, labels=(), scale: float = 1.0) -> 
         y = image.shape[0] - height + round((3 + 16 * i) * scale)
         draw.text((round(6 * scale), y), line, fill=_colour(line), font=font)
     return np.asarray(picture)
+
+
+def label_layout(draw, labels, font, scale: float = 1.0) -> list[tuple[str, tuple[float, float], tuple]]:
+    """(text, anchor, box) per label: over its object, or moved up until it overlaps no label placed
+    before it (the lowest in the picture first, so that a stack's labels read top to bottom as the
+    pieces lie)."""
+    placed: list[tuple[str, tuple[float, float], tuple]] = []
+    for name, u, v in sorted(labels, key=lambda label: (-label[2], label[1], label[0])):
+        text, lift = to_display(name), 14 * scale
+        box = draw.textbbox((u, v - lift), text, font=font, anchor="md")
+        while any(_overlap(box, other) for _, _, other in placed):
+            lift += box[3] - box[1] + 2
+            box = draw.textbbox((u, v - lift), text, font=font, anchor="md")
+        placed.append((text, (u, v), box))
+    return placed
+
+
+def _overlap(a: tuple, b: tuple) -> bool:
+    return a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3]
 
 
 def _colour(line: str) -> tuple[int, int, int]:
@@ -144,7 +177,7 @@ def render_episode(
             _, _, terminated, truncated, info = env.step(command)
             text = caption(len(frames), command, info) + ("\ngoal reached" if terminated else "")
             frames.append(_frame(env, text))
-            captions.append(text.split("\n")[0][:60])
+            captions.append(text.split("\n")[0])
             movie += [_small(sim, text)] * GIF_HOLD
             if terminated or truncated:
                 break
