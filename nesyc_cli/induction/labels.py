@@ -41,11 +41,16 @@ def contradicted(examples: Sequence[Example]) -> list[int]:
         core = {c for c, n in counts.items() if n > CORE_SHARE * len(positives)}
         if not core:
             continue
-        # where the state already is as the action would leave it, do such attempts mostly fail?
+        # where the state already is as the action would leave it, do such attempts mostly fail? Only
+        # attempts that meet every condition the successes that changed something met are compared: one
+        # that misses such a condition failed for that reason (calibrating while pointing elsewhere),
+        # and a "success" that misses it most likely failed too
+        needed = _shared(examples, [i for i in positives if changes[i] & core])
         already = {i for i in observed if _already_so(examples[i], core)}
-        noop_fails = sum(not examples[i].label for i in already) >= sum(examples[i].label for i in already)
+        met = {i for i in already if needed <= _lifted_facts(examples[i])}
+        noop_fails = sum(not examples[i].label for i in met) >= sum(examples[i].label for i in met)
         for i in observed:
-            if examples[i].label and not changes[i] & core and (i not in already or noop_fails):
+            if examples[i].label and not changes[i] & core and (i not in met or noop_fails):
                 out.append(i)
             elif not examples[i].label and core <= changes[i]:
                 out.append(i)
@@ -54,18 +59,36 @@ def contradicted(examples: Sequence[Example]) -> list[int]:
 
 def _changes(example: Example) -> frozenset[tuple[str, Term]]:
     """The changed facts that mention only the action's arguments, lifted to argument positions."""
+    before, after = set(example.state), set(example.next_state or ())
+    return frozenset(
+        (sign, lifted)
+        for sign, facts in (("+", after - before), ("-", before - after))
+        for lifted in _lifted(example, facts)
+    )
+
+
+def _lifted(example: Example, facts) -> frozenset[Term]:
+    """The facts that mention only the action's arguments, lifted to argument positions."""
     binding: dict[str, str] = {}
     for position, constant in enumerate(str(a) for a in parse_atom(example.action).args):
         binding.setdefault(constant, f"A{position}")
-    before, after = set(example.state), set(example.next_state or ())
     out = set()
-    for sign, facts in (("+", after - before), ("-", before - after)):
-        for fact in facts:
-            fresh: list[str] = []
-            lifted = lift_fact(fact, binding, fresh)
-            if not fresh:
-                out.add((sign, lifted))
+    for fact in facts:
+        fresh: list[str] = []
+        lifted = lift_fact(fact, binding, fresh)
+        if not fresh:
+            out.add(lifted)
     return frozenset(out)
+
+
+def _lifted_facts(example: Example) -> frozenset[Term]:
+    return _lifted(example, [*example.state, *example.statics])
+
+
+def _shared(examples: Sequence[Example], indices: list[int]) -> frozenset[Term]:
+    """The lifted facts (fluents and statics) that held before every one of these examples."""
+    facts = [_lifted_facts(examples[i]) for i in indices]
+    return frozenset.intersection(*facts) if facts else frozenset()
 
 
 def _already_so(example: Example, core: set[tuple[str, Term]]) -> bool:

@@ -49,7 +49,14 @@ from nesyc_cli.induction.rendering import (
     header,
     precondition_comment,
 )
-from nesyc_cli.induction.search import EPSILON, Objective, SearchSettings, rule_set_value, select
+from nesyc_cli.induction.search import (
+    EPSILON,
+    Objective,
+    SearchSettings,
+    rule_set_value,
+    select,
+    without_redundant,
+)
 
 Progress = Callable[[str], None]
 
@@ -165,6 +172,10 @@ def induce(
             }
         if config.evidence:
             best_choice = evidence.with_evidence(best_choice, states, example_set, effects, config.seed)
+            best_choice = {
+                s: without_redundant(chosen, objective, mask(states[s].members, len(examples)))
+                for s, chosen in best_choice.items()
+            }
             best_choice = {
                 s: possibility.with_way_out(chosen, tables[s]) if s in tables else chosen
                 for s, chosen in best_choice.items()

@@ -499,3 +499,27 @@ def _prune(chosen: list[Candidate], matrix: _Matrix) -> list[Candidate]:
         if gain < -EPSILON if rule.old else gain <= EPSILON:
             kept.remove(rule)
     return kept
+
+
+def without_redundant(chosen: list[Candidate], objective: Objective, members: np.ndarray) -> list[Candidate]:
+    """Drop the complex constraints of the search (existentials, conjunctions) whose examples the others,
+    the literals the Bayes factor added among them, block anyway: no failure supports them any more, and
+    unlike a single literal over the action's arguments, which the factor weighs on its own, they are
+    claims about other objects that nothing weighs (`holds(at(Y1,L3),T), not obj(Y1)`: nothing else
+    may stand where a truck drives to, in a problem with one truck and one driver). The most complex
+    goes first."""
+    complex_ = [c for c in chosen if _complex(c)]
+    kept = list(chosen)
+    for rule in sorted(complex_, key=lambda c: (-c.size, -sum(u.existentials for u in c.body))):
+        others = np.zeros_like(members)
+        for other in kept:
+            if other is not rule:
+                others |= other.covers
+        if objective.gain(rule.covers & members & ~others) <= EPSILON:
+            kept.remove(rule)
+    return kept
+
+
+def _complex(candidate: Candidate) -> bool:
+    searched = not (candidate.old or candidate.typing or candidate.deleted or candidate.evidence)
+    return searched and (len(candidate.body) > 1 or any(u.existentials or u.size > 1 for u in candidate.body))
