@@ -47,7 +47,7 @@ def contradicted(examples: Sequence[Example]) -> list[int]:
         # and a "success" that misses it most likely failed too
         needed = _shared(examples, [i for i in positives if changes[i] & core])
         already = {i for i in observed if _already_so(examples[i], core)}
-        met = {i for i in already if needed <= _lifted_facts(examples[i])}
+        met = {i for i in already if _meets(examples[i], needed)}
         noop_fails = sum(not examples[i].label for i in met) >= sum(examples[i].label for i in met)
         for i in observed:
             if examples[i].label and not changes[i] & core and (i not in met or noop_fails):
@@ -83,6 +83,13 @@ def _lifted(example: Example, facts) -> frozenset[Term]:
 
 def _lifted_facts(example: Example) -> frozenset[Term]:
     return _lifted(example, [*example.state, *example.statics])
+
+
+def _meets(example: Example, needed: frozenset[Term]) -> bool:
+    """Whether every lifted fact holds of the example's arguments (one constant may fill two positions)."""
+    binding = {f"A{i}": str(a) for i, a in enumerate(parse_atom(example.action).args)}
+    facts = {*example.state, *example.statics}
+    return all(substitute(fact, binding) in facts for fact in needed)
 
 
 def _shared(examples: Sequence[Example], indices: list[int]) -> frozenset[Term]:
