@@ -225,6 +225,18 @@ def test_contradicted_labels_set_aside_but_real_no_ops_kept():
     assert contradicted([*moves, no_op, *failed_again]) == [3]
 
 
+def test_a_no_op_success_is_kept_where_the_no_op_failures_missed_another_condition():
+    from nesyc_cli.induction.labels import contradicted
+
+    moves = [_board(i, 1, False, True) for i in range(3)]
+    no_op = _board(3, 1, True, True)
+    # boarded already, and the lift elsewhere: each failed for the lift, as the changing successes show
+    elsewhere = [_board(4 + i, 0, True, True, floor="f2") for i in range(2)]
+    for example in elsewhere:
+        example.action = "board(f1,p1)"
+    assert contradicted([*moves, no_op, *elsewhere]) == []
+
+
 def test_trust_labels_keeps_every_example(runner, tmp_path):
     examples = [_board(i, 1, False, True) for i in range(3)] + [_board(3, 0, False, True)]
     path = tmp_path / "ex.jsonl"

@@ -131,3 +131,26 @@ def test_an_action_without_arguments_learns_from_two_failures():
         r.text for r in induce(examples, InductionConfig(evidence=False)).rules if r.kind == "precondition"
     }
     assert rules & {":- action(rewind,T), not holds(at_zero,T).", ":- action(rewind,T), holds(rewound,T)."}
+
+
+def test_a_calibration_that_changed_nothing_still_shows_that_calibrating_a_calibrated_instrument_runs():
+    """Calibrating an instrument already calibrated succeeds and changes nothing. The collector's near
+    misses that found an instrument calibrated failed for another reason (pointing elsewhere, the wrong
+    target), so they do not make these no-op successes look like failures: compared only with attempts
+    that meet what every changing calibration met, the successes are kept, and `calibrated(I)` is not
+    learned as forbidding the calibration (recall 0.952 when it was)."""
+    rules, _ = learn(env_name("satellite"), 10, ("flip", 0.0), seed=0, wander=0.5)
+    assert "action(calibrate(S,I,D),T), holds(calibrated(I),T)." not in rules.text
+    for problem in ("problem.pddl", "problem2.pddl"):
+        assert precision_recall(rules, held_out(env_name("satellite", problem))) == (1.0, 1.0)
+
+
+def test_a_constraint_about_other_objects_that_the_evidence_makes_redundant_is_dropped():
+    """With one truck and one driver, nothing but a package ever stands where a truck drives to, and the
+    search explained the failed drives by `holds(at(Y1,L3),T), not obj(Y1)`. Once the Bayes factor keeps
+    `driving(D,L)`, every failure it explained is explained: it is dropped, and on the other problem a
+    truck may drive to where the second truck stands (recall 0.961 when it was kept)."""
+    rules, _ = learn(env_name("driverlog"), 10, ("flip", 0.0), seed=0, wander=0.5)
+    assert "Y1" not in "".join(r.text for r in rules.rules if r.action == "drive_truck")
+    for problem in ("problem.pddl", "problem2.pddl"):
+        assert precision_recall(rules, held_out(env_name("driverlog", problem))) == (1.0, 1.0)

@@ -173,7 +173,9 @@ def induce(
         if config.evidence:
             best_choice = evidence.with_evidence(best_choice, states, example_set, effects, config.seed)
             best_choice = {
-                s: without_redundant(chosen, objective, mask(states[s].members, len(examples)))
+                s: without_redundant(
+                    chosen, objective, mask(states[s].members, len(examples)), states[s].simple()
+                )
                 for s, chosen in best_choice.items()
             }
             best_choice = {

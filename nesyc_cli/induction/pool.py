@@ -119,6 +119,10 @@ class SchemaState:
     def action(self) -> Term:
         return self.vocabulary.action
 
+    def simple(self) -> list[Candidate]:
+        """The pool's constraints of one literal over the action's arguments."""
+        return [c for u, c in sorted(self.units.items()) if len(u.literals) == 1 and not u.existentials]
+
     def candidates(self, generator: str) -> list[Candidate]:
         if generator == "symbolic":
             return list(self.units.values())

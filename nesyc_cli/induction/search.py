@@ -501,23 +501,38 @@ def _prune(chosen: list[Candidate], matrix: _Matrix) -> list[Candidate]:
     return kept
 
 
-def without_redundant(chosen: list[Candidate], objective: Objective, members: np.ndarray) -> list[Candidate]:
+def without_redundant(
+    chosen: list[Candidate], objective: Objective, members: np.ndarray, simple: Sequence[Candidate] = ()
+) -> list[Candidate]:
     """Drop the complex constraints of the search (existentials, conjunctions) whose examples the others,
-    the literals the Bayes factor added among them, block anyway: no failure supports them any more, and
-    unlike a single literal over the action's arguments, which the factor weighs on its own, they are
-    claims about other objects that nothing weighs (`holds(at(Y1,L3),T), not obj(Y1)`: nothing else
-    may stand where a truck drives to, in a problem with one truck and one driver). The most complex
+    the literals the Bayes factor added among them, block anyway, and put the simplest of `simple` (one
+    literal over the action's arguments) in place of one whose remaining failures it blocks as well.
+    The greedy search prefers the simpler of two rules only where they tie when it compares them; once
+    the other rules are in, a complex rule may explain nothing they and one literal do not:
+    `holds(at(Y1,L3),T), not obj(Y1)` (nothing else stands where a truck drives to, in a problem with one
+    truck and one driver) once `driving(D,L)` is kept. Unlike a single literal, which the Bayes factor
+    weighs on its own, such a claim about other objects has nothing else to support it. The most complex
     goes first."""
-    complex_ = [c for c in chosen if _complex(c)]
     kept = list(chosen)
-    for rule in sorted(complex_, key=lambda c: (-c.size, -sum(u.existentials for u in c.body))):
+    for rule in sorted((c for c in chosen if _complex(c)), key=_complexity):
         others = np.zeros_like(members)
         for other in kept:
             if other is not rule:
                 others |= other.covers
-        if objective.gain(rule.covers & members & ~others) <= EPSILON:
-            kept.remove(rule)
+        open_ = members & ~others
+        gain = objective.gain(rule.covers & open_)
+        index = kept.index(rule)
+        if gain <= EPSILON:
+            kept.pop(index)
+            continue
+        better = [c for c in simple if objective.gain(c.covers & open_) >= gain - EPSILON]
+        if better:
+            kept[index] = min(better, key=lambda c: (-objective.gain(c.covers & open_), _sort_text(c)))
     return kept
+
+
+def _complexity(candidate: Candidate) -> tuple[int, int]:
+    return -candidate.size, -sum(u.existentials for u in candidate.body)
 
 
 def _complex(candidate: Candidate) -> bool:
