@@ -8,7 +8,10 @@ experience records the next state, the observed change can overrule a mislabelle
 - a "success" that shows none of the core changes, where the action's successes do show them, most
   likely failed. Where the state already was as the core changes would leave it, the success may be a
   real no-op (boarding a passenger who is on board); it is kept unless most such attempts failed (going
-  to where one already is).
+  to where one already is). Only attempts that meet every condition (fact over the action's arguments)
+  that the changing successes all met are compared: a near miss that found the instrument calibrated
+  but pointed elsewhere failed for that, not because calibrating would change nothing, and a no-op
+  "success" that misses such a condition most likely failed.
 
 Only changes to facts over the action's own arguments count, so an exogenous event elsewhere is never
 taken for an effect. Contradicted examples are set aside, not flipped: a success whose effects already
