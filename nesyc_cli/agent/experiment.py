@@ -19,6 +19,11 @@ what, and where:
 - *Known actions too*: a fluent that holds and that a precondition of a failed action forbids (a
   locked table) is ended by a known action (`unlock`) that the rules may forbid here only because the
   seed set showed it on other things; such actions are tried after those that may make a goal atom.
+- *Known actions on bound things*: an action the rules know, on a thing an unmet goal atom's object
+  is bound to (the closed cabinet the mug is inside), which the rules say ends one of that thing's
+  states and the episode has not done to it, may do what no example showed to what is bound to it (opening the
+  cabinet brings the mug within reach), and the rules may forbid it only for want of such a try (a
+  fridge opened once, and plugged in); such actions are tried after those that end a blocker.
 - *Where*: an unknown action likely needs what a known action of similar arguments needs. The positive
   preconditions of each known action, its arguments mapped onto the trial's by kind, are *staging*
   goals; the agent plans to one with its rules and then tries the action there. Already met, the
@@ -86,6 +91,13 @@ def related(focus: Sequence[str], state: Iterable[str]) -> list[str]:
     return list(dict.fromkeys([*focus, *near]))
 
 
+def bound(goal: Iterable[str], state: set[str]) -> list[str]:
+    """The constants a fluent binds to an unmet goal atom's objects, not themselves goal objects (the
+    closed cabinet the mug to be stored is inside)."""
+    objects = [c for g in goal if g not in state for c in _ordered(g)]
+    return [c for c in related(objects, state) if c not in objects]
+
+
 def unexplained(goal: Iterable[str], state: set[str], rules: asp.Program) -> list[str]:
     """Goal atoms not yet true whose predicate no add rule makes true."""
     added = {parse_atom(r.fluent).name for r in rules.of_kind(asp.ADD) if r.fluent}
@@ -131,7 +143,8 @@ def trials(
             for slot, fixed in zip(sig.slots, sig.fixed, strict=True)
         ]
         for args in itertools.product(*choices):
-            if len(set(args)) < len(args) or (focus and not set(args) & set(focus)):
+            # an action without arguments acts on no object: the focus cannot rule it out
+            if len(set(args)) < len(args) or (focus and args and not set(args) & set(focus)):
                 continue
             # first the trials that may make a missing goal atom: on its objects, best in its order
             makes = [m for m, r in zip(missing, required, strict=True) if r <= set(args)]
