@@ -19,6 +19,12 @@ PUT_SUCCESSES = [
 ]
 
 
+def _imperfect_run(env: str, seed: int):
+    """Two static episodes from the env's imperfect seed set."""
+    experiences = str(data_path("experiences", f"{env}_imperfect.jsonl"))
+    return run(RunConfig(env, "static", 2, seed, experiences=experiences, agent=AgentConfig()))
+
+
 def test_other_causes_are_the_failures_fluents_on_its_objects_that_no_success_of_its_kind_had():
     failure = _example(
         2,
@@ -57,15 +63,7 @@ def test_household_imperfect_put_is_retried_once_the_cabinet_is_open_and_clean_i
     a put into the closed cabinet 2 fails and the learner blames the clean sponge. Once the agent has
     opened the cabinet by experiment, it tries the put again, which succeeds; in the
     next episode the sponge is dirty, and clean, seen to succeed only on a clean sponge, is tried."""
-    config = RunConfig(
-        "household",
-        "static",
-        2,
-        2,
-        experiences=str(data_path("experiences", "household_imperfect.jsonl")),
-        agent=AgentConfig(),
-    )
-    report = run(config)
+    report = _imperfect_run("household", 2)
     assert [e.success for e in report.episodes] == [True, True]
     first = [s.action for s in report.episodes[0].log.trajectory]
     assert first[-3:] == ["go to cabinet 2", "open cabinet 2", "put dish sponge 1 in/on cabinet 2"]
@@ -88,15 +86,7 @@ def test_virtualhome_imperfect_opens_the_cabinet_the_mug_is_in_though_open_was_s
     """The imperfect seed set never shows open succeeding. The agent learns it by opening the empty
     fridge; the rules then forbid opening what is not plugged in, and know no way to reach a mug inside
     a closed cabinet. Opening the cabinet the mug is in is the experiment that shows both wrong."""
-    config = RunConfig(
-        "virtualhome",
-        "static",
-        2,
-        0,
-        experiences=str(data_path("experiences", "virtualhome_imperfect.jsonl")),
-        agent=AgentConfig(),
-    )
-    report = run(config)
+    report = _imperfect_run("virtualhome", 0)
     second = report.episodes[1]
     assert second.success
     actions = [s.action for s in second.log.trajectory]

@@ -434,7 +434,9 @@ def test_contact_sheet_titles_are_whole_and_inside_the_page():
 
     from nesyc_cli.envs.tabletop.render import sheet
 
-    long = "1. grasp(disc_1,standard): FAILED - The disc 1 springs out of the fingers and lands beside the peg."
+    long = (
+        "1. grasp(disc_1,standard): FAILED - The disc 1 springs out of the fingers and lands beside the peg."
+    )
     captions = ["0. start", long, "2. grasp(disc_1,focus): ok", long, long]
     figure = sheet([np.zeros((480, 640, 3), dtype=np.uint8)] * 5, captions)
     renderer = FigureCanvasAgg(figure).get_renderer()
