@@ -332,6 +332,23 @@ def test_high_setting_brings_new_kinds_and_heavier_objects():
     assert "very_heavy(iron_block_1)" in info["statics"]
 
 
+def test_the_plan_a_shift_is_chosen_from_does_not_depend_on_how_long_the_planner_took(monkeypatch):
+    """The planner turns its redundant constraints on once solving has taken a spell of CPU time, and
+    they change which shortest plan it finds; the env's shift, chosen from that plan, would then
+    depend on the machine's load (on main, 17 of 18 high episodes' plans differed)."""
+    from nesyc_cli.planning import planner
+
+    plans = []
+    for spell in (0.0, 1e9):
+        monkeypatch.setattr(planner, "_REDUNDANT_AFTER", spell)
+        env = TabletopEnv(setting="high")
+        env.reset(seed=0)
+        plans.append(env._fixed_plan())
+        env.close()
+    assert plans[0] == plans[1]
+    assert any(a.startswith("grasp(") for a in plans[0])
+
+
 def test_a_high_shift_breaks_the_expert_rules_plan_and_another_grip_still_does_it():
     from nesyc_cli import asp
     from nesyc_cli.planning import planner

@@ -424,6 +424,9 @@ class TabletopEnv(gym.Env):
             FIXED_HORIZON,
             FIXED_PLAN_CPU_S,
             cpu_clock=True,
+            # the redundant constraints come on after a spell of CPU time and change which shortest
+            # plan is found: the shift the env picks from it must depend on the seed alone
+            mutexes=False,
         )
         if found.found and found.actions:
             return list(found.actions)
