@@ -946,7 +946,7 @@ class Agent:
         program, plans, here = _without(self.rules, tabu), experiment.STAGING_PLANS, None
         blocking = self._blockers(episode)
         makes, rest = experiment.trials(signatures, unknown, slot_types, described, focus, missing, blocking)
-        changers = self._changers(episode, signatures, unknown, slot_types, described)
+        changers = self._changers(episode, signatures, unknown)
         for trial in [*makes, *self._enders(episode, blocking), *changers, *rest]:
             goals = experiment.stagings(trial, signatures, unknown, self.rules, slot_types, described)
             if trial not in tried and (not goals or any(set(g) <= episode.state for g in goals)):
@@ -978,30 +978,34 @@ class Agent:
         return out[: experiment.TRIALS]
 
     def _changers(
-        self,
-        episode: EpisodeState,
-        signatures: list[experiment.Signature],
-        unknown: set[str],
-        slot_types: dict[str, set[str]],
-        described: dict[str, set[str]],
+        self, episode: EpisodeState, signatures: list[experiment.Signature], unknown: set[str]
     ) -> list[str]:
         """Known one-argument actions on a thing bound to an unmet goal atom's objects that the rules
         say end one of its states (open it) and that have not succeeded on it this episode (see
         `agent/experiment.py`)."""
+        from nesyc_cli.scoring import ExampleSet, evaluate
+
         done = {m.action for m in episode.memory if m.label} | episode.tried
-        typed = asp.Program([r for r in self.rules.of_kind(asp.PRECONDITION) if not _about_fluents(r)])
-        out: list[str] = []
-        for thing in experiment.bound(episode.goal, episode.state):
-            for sig in signatures:
-                atom = f"{sig.name}({thing})"
-                if sig.name in unknown or sig.fixed != (None,) or atom in done:
-                    continue
-                # no staging makes a static hold: an action its types forbid stays forbidden
-                if _predict(typed, episode.state, episode.statics, atom)[0] is False:
-                    continue
-                after = _predict(self.rules, episode.state, episode.statics, atom)[1]
-                if any(thing in named_constants([f]) for f in episode.state - after):
-                    out.append(atom)
+        candidates = [
+            (thing, f"{sig.name}({thing})")
+            for thing in experiment.bound(episode.goal, episode.state)
+            for sig in signatures
+            if sig.name not in unknown and sig.fixed == (None,) and f"{sig.name}({thing})" not in done
+        ]
+        if not candidates:
+            return []
+        # no staging makes a static hold: an action its types forbid stays forbidden
+        typed = {
+            i for i, r in enumerate(self.rules.rules) if r.kind == asp.PRECONDITION and not _about_fluents(r)
+        }
+        state, statics = sorted(episode.state), sorted(episode.statics)
+        examples = ExampleSet([Example("changer", 1, atom, state, statics) for _, atom in candidates])
+        out = [
+            atom
+            for (thing, atom), result in zip(candidates, evaluate(self.rules, examples), strict=True)
+            if not typed & set(result.blocked_by)
+            and any(thing in named_constants([f]) for f in episode.state & result.deletes)
+        ]
         return out[: experiment.TRIALS]
 
     def _slot_types(self) -> dict[str, set[str]]:

@@ -21,9 +21,10 @@ what, and where:
   seed set showed it on other things; such actions are tried after those that may make a goal atom.
 - *Known actions on bound things*: an action the rules know, on a thing an unmet goal atom's object
   is bound to (the closed cabinet the mug is inside), which the rules say ends one of that thing's
-  states and the episode has not done to it, may do what no example showed to what is bound to it (opening the
-  cabinet brings the mug within reach), and the rules may forbid it only for want of such a try (a
-  fridge opened once, and plugged in); such actions are tried after those that end a blocker.
+  states and the episode has not done to it, may do what no example showed to what is bound to it
+  (opening the cabinet brings the mug within reach), and the rules may forbid it only for want of
+  such a try (a fridge opened once, and plugged in); such actions are tried after those that end a
+  blocker.
 - *Where*: an unknown action likely needs what a known action of similar arguments needs. The positive
   preconditions of each known action, its arguments mapped onto the trial's by kind, are *staging*
   goals; the agent plans to one with its rules and then tries the action there. Already met, the
