@@ -84,6 +84,26 @@ def test_bad_clingo_option_is_one_line():
         asp.Solver(["--no-such-option"])
 
 
+def test_search_counts_are_those_of_the_last_solve_and_the_same_for_the_same_program():
+    # 5 pigeons in 4 holes: no answer, found only by search; without `crowded` any placement does
+    text = (
+        "#external crowded. p(1..5). h(1..4). 1 { in(P,H) : h(H) } 1 :- p(P).\n"
+        ":- in(P,H), in(Q,H), P < Q, crowded.\n"
+    )
+    counts = []
+    for _ in range(2):
+        solver = asp.Solver(["-t", "1"])
+        solver.add(text)
+        solver.ground([("base", [])])
+        solver.set_external("crowded", True)
+        assert solver.solve().satisfiable is False
+        counts.append(solver.search_counts())
+    assert counts[0] == counts[1] and counts[0]["conflicts"] > 0 and counts[0]["variables"] > 0
+    solver.set_external("crowded", False)
+    assert solver.solve().satisfiable
+    assert solver.search_counts()["conflicts"] == 0  # the last solve's own, not a sum
+
+
 def test_symbol_value_is_plain_data():
     import clingo
 

@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import itertools
 import random
+import time
+from types import SimpleNamespace
 
 import pytest
 
@@ -75,7 +77,7 @@ def test_no_pair_a_reachable_state_holds_is_called_a_mutex(name, size):
     + [("blocksworld", (4,), planner.ANYTIME), ("household", (), planner.ANYTIME)],
 )
 def test_plans_are_as_short_with_the_redundant_constraints_as_without(name, size, mode, monkeypatch):
-    monkeypatch.setattr(planner, "_REDUNDANT_AFTER", 0.0)  # on after the first proof, not after 0.05 s
+    monkeypatch.setattr(planner, "_REDUNDANT_FROM", 0)  # on after the first proof
     found = []
     find = planner._Search.find_mutexes
     monkeypatch.setattr(
@@ -92,6 +94,43 @@ def test_plans_are_as_short_with_the_redundant_constraints_as_without(name, size
         lengths.append(len(result.actions))
     assert len(set(lengths)) == 1, lengths
     assert found and all(found)  # the mutexes came on, in both runs with them
+
+
+def _plan_on_a_clock(program, state, statics, goal, speed, monkeypatch) -> tuple[list[str], list[int]]:
+    """The plan when the planner's clock runs `speed` times as fast as real time, and the search effort
+    at which the redundant constraints came on (empty: they did not)."""
+    real = time.perf_counter
+    start = real()
+    fake = lambda: start + (real() - start) * speed  # noqa: E731
+    monkeypatch.setattr(planner, "time", SimpleNamespace(perf_counter=fake, process_time=fake))
+    fired: list[int] = []
+    proved = planner._Search.proved
+
+    def watched(self, solver, t):
+        was = self.redundant
+        proved(self, solver, t)
+        fired.extend([self.effort] if self.redundant and not was else [])
+
+    monkeypatch.setattr(planner._Search, "proved", watched)
+    try:
+        return planner.plan(program, state, statics, goal, 40).actions, fired
+    finally:
+        monkeypatch.undo()
+
+
+def test_the_plan_does_not_depend_on_how_fast_the_clock_runs(monkeypatch):
+    # the redundant constraints change which shortest plan is found; they came on after 0.05 s of
+    # solving, so a slow machine (or a loaded one) got another plan than a fast one
+    domain, actions, _, program, problem, state, statics = _task("blocksworld", (6,))
+    fast = _plan_on_a_clock(program, state, statics, problem.goal, 100.0, monkeypatch)
+    slow = _plan_on_a_clock(program, state, statics, problem.goal, 0.01, monkeypatch)
+    assert fast == slow
+    plan, fired = fast
+    _simulate(domain, actions, problem, plan)
+    # they still come on here (after 0.05 s of solving they came on after the proof of horizon 9, 8 or 7
+    # in three runs in a row on one machine): the proofs of horizons 4 to 9 took 9, 24, 57, 175, 545 and
+    # 1,497 choices and conflicts in sum
+    assert len(fired) == 1 and fired[0] >= planner._REDUNDANT_FROM
 
 
 def test_no_step_returns_to_the_state_of_two_steps_before():
@@ -115,7 +154,7 @@ def test_no_step_returns_to_the_state_of_two_steps_before():
 
 
 def test_sussman_anomaly_keeps_its_six_steps_and_the_mutexes_say_what_blocks_it(monkeypatch):
-    monkeypatch.setattr(planner, "_REDUNDANT_AFTER", 0.0)
+    monkeypatch.setattr(planner, "_REDUNDANT_FROM", 0)
     domain, actions, types, program, _, _, _ = _task("blocksworld", (4,))
     state = ["clear(b)", "clear(c)", "handempty", "on(c,a)", "ontable(a)", "ontable(b)"]
     statics = ["block(a)", "block(b)", "block(c)"]

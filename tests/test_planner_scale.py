@@ -168,6 +168,9 @@ class _Stopped:
     def solve(self, models, timeout, clock):
         return asp.SolveResult(None, self.models, timed_out=True)
 
+    def search_counts(self):
+        return {"choices": 0, "conflicts": 0, "variables": 0, "constraints": 0}
+
 
 def test_an_anytime_plan_is_labelled_when_its_improvement_runs_out():
     search = planner._Search(None, planner.ANYTIME, None, None, 0.0, None)  # type: ignore[arg-type]

@@ -333,14 +333,14 @@ def test_high_setting_brings_new_kinds_and_heavier_objects():
 
 
 def test_the_plan_a_shift_is_chosen_from_does_not_depend_on_how_long_the_planner_took(monkeypatch):
-    """The planner turns its redundant constraints on once solving has taken a spell of CPU time, and
-    they change which shortest plan it finds; the env's shift, chosen from that plan, would then
-    depend on the machine's load (on main, 17 of 18 high episodes' plans differed)."""
+    """The planner turns its redundant constraints on after an amount of search (it was a spell of CPU
+    time), and they change which shortest plan it finds; the env's shift, chosen from that plan, would
+    then depend on that switch (on main, 17 of 18 high episodes' plans differed)."""
     from nesyc_cli.planning import planner
 
     plans = []
-    for spell in (0.0, 1e9):
-        monkeypatch.setattr(planner, "_REDUNDANT_AFTER", spell)
+    for effort in (0, 10**9):
+        monkeypatch.setattr(planner, "_REDUNDANT_FROM", effort)
         env = TabletopEnv(setting="high")
         env.reset(seed=0)
         plans.append(env._fixed_plan())

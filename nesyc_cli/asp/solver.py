@@ -188,6 +188,20 @@ class Solver:
             handle.get()
         return found
 
+    def search_counts(self) -> dict[str, int]:
+        """Of the last solve: its choices and conflicts, and the variables and constraints it searched.
+
+        Unlike its time, these do not depend on the machine's load: with one thread and fixed options the
+        same program gives the same counts."""
+        statistics = self._control.statistics
+        solvers, generator = statistics["solving"]["solvers"], statistics["problem"]["generator"]
+        return {
+            "choices": int(solvers["choices"]),
+            "conflicts": int(solvers["conflicts"]),
+            "variables": int(generator["vars"]),
+            "constraints": int(generator["constraints"]),
+        }
+
     def _models(self, models: int) -> None:
         solve = self._control.configuration.solve
         assert isinstance(solve, clingo.Configuration)

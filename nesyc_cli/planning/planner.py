@@ -26,7 +26,8 @@ actions of this relevance, `__relb`, are the candidates then). A goal count give
 `__gk` goal atoms true. Redundant constraints, which every shortest plan meets, make the proofs of the
 horizons without a plan cheaper: groups of fluents of which no reachable state holds two
 (planning/mutex.py, `#program mutex(t).`), and, with `no_return`, no step back to the state of two steps
-before (`#program no_return(t).`). Both come on once solving has taken _REDUNDANT_AFTER.
+before (`#program no_return(t).`). Both come on once the solves have taken _REDUNDANT_FROM choices and
+conflicts.
 
 Horizons grow one step at a time until the goal holds, so the first plan found is a shortest one. The grounder
 computes the delete-relaxed reachable atoms on the way (the atoms it instantiates at step t are those that an
@@ -178,9 +179,15 @@ _NO_RETURN = (
     "__changed2(t) :- holds(F,t-2), not holds(F,t).",
     ":- __acts(t-1), not __changed2(t), t > 1.",
 )
-# the redundant constraints come on once solving has taken this long (on the plan's clock): below it the
-# proofs are quick, and finding the mutexes and grounding both families would cost more than they save
-_REDUNDANT_AFTER = 0.05
+# the redundant constraints come on once the solves have taken this many choices and conflicts together
+# (clingo's counts: unlike time, they do not depend on the machine's load, so neither does the plan).
+# Below it the proofs are quick, and finding the mutexes and grounding both families costs more than they
+# save. Measured (CPU s, median of 3) on the 27 planning-scale problems and the 21 tasks of `bench speed
+# --only planning`: 15 of the 48 pass 1,000 (12 pass 2,000); blocks 8, miconic 6/5, household k1 m4 and
+# k2 m3 then grow 2-3x a horizon and take 4.71, 4.11, 2.95 and 2.16 s with the constraints never on,
+# 0.41, 0.22, 0.82 and 1.21 s from 1,000, 0.50, 0.28, 0.79 and 1.28 s from 2,000 (gripper 8: 2.92, 1.50,
+# 2.40); the 3 small tasks between 1,000 and 2,000 lose 0.01 s each; the 15 in sum: 37.1, 24.6, 25.1 s
+_REDUNDANT_FROM = 1000
 # the restorers' cut (planning/restore.py) only from this many relevant actions: below it the steps ground
 # fast, and finding the cut costs more than it saves (sokoban 6x6: 312 actions, none cut, 0.10 -> 0.22 CPU s;
 # household k1 m2: 473 actions, 99 kept, 0.58 -> 0.30 s)
@@ -711,8 +718,8 @@ class _Search:
     no_return: bool = False  # no step returns to the state of two steps before (_NO_RETURN)
     mutex_facts: str = ""  # __mxg and __mxs facts, found once, added to every solver of the task
     main: object = None  # the solver of every relevant action, whose base the mutexes are read from
-    solving: float = 0.0  # the time spent solving, on `clock`
-    redundant: bool = False  # the redundant constraints are on (once solving took _REDUNDANT_AFTER)
+    effort: int = 0  # the choices and conflicts of every solve so far (Solver.search_counts)
+    redundant: bool = False  # the redundant constraints are on (once the effort reached _REDUNDANT_FROM)
     covered: dict = field(default_factory=dict)  # id(solver) -> the last step grounded with them
     restorers: bool = True  # an add counts for relevance only where it may restore (planning/restore.py)
     relevant: set[str] | None = None  # the relevant actions of that cut, when it cuts any
@@ -735,11 +742,10 @@ class _Search:
         return max(self.deadline - (1 - share) * self.timeout - self.clock(), 0.001)
 
     def solve(self, solver, models: int, share: float = 1.0):
-        started = self.clock()
-        try:
-            return solver.solve(models=models, timeout=self.remaining(share), clock=self.clock)
-        finally:
-            self.solving += self.clock() - started
+        outcome = solver.solve(models=models, timeout=self.remaining(share), clock=self.clock)
+        counts = solver.search_counts()
+        self.effort += counts["choices"] + counts["conflicts"]
+        return outcome
 
     def ground_step(self, solver, step: str, t: int) -> None:
         """Ground step t of `solver` (`step` its step part), with the check, the symmetry part and, once
@@ -759,9 +765,9 @@ class _Search:
         return first + [(name, [k]) for k in range(done + 1, t + 1) for name in names]
 
     def proved(self, solver, t: int) -> None:
-        """After a horizon proved to have no plan: once solving has taken _REDUNDANT_AFTER, the redundant
-        constraints come on (tasks whose proofs are quick do not pay for them)."""
-        if self.redundant or not (self.mutexes or self.no_return) or self.solving < _REDUNDANT_AFTER:
+        """After a horizon proved to have no plan: once the solves have taken _REDUNDANT_FROM choices and
+        conflicts, the redundant constraints come on (tasks whose proofs are quick do not pay for them)."""
+        if self.redundant or not (self.mutexes or self.no_return) or self.effort < _REDUNDANT_FROM:
             return
         if self.main is None:  # a search run on its own (a test's quick search): no base to read them from
             return
