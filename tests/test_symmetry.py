@@ -70,6 +70,40 @@ def test_the_symmetric_gripper_plan_is_the_shortest_and_uses_balls_in_order():
     assert next(a for a in reduced.actions if a.startswith("pick")).endswith(",left)")
 
 
+def test_swaps_pair_each_fluent_of_two_neighbours_with_the_one_a_swap_makes_of_it():
+    fluents = ["at(ball0,rooma)", "carry(ball0,left)", "free(left)", "free(right)", "at_robby(rooma)"]
+    assert symmetry.swaps([["left", "right"]], fluents) == [
+        ("left", "right", "carry(ball0,left)", "carry(ball0,right)"),
+        ("left", "right", "free(left)", "free(right)"),
+        ("left", "right", "free(right)", "free(left)"),
+    ]
+    assert symmetry.swaps([["a", "b", "c"]], ["on(a,b)", "on(c,c)"]) == [
+        ("a", "b", "on(a,b)", "on(b,a)"),
+        ("b", "c", "on(a,b)", "on(a,c)"),
+        ("b", "c", "on(c,c)", "on(b,b)"),
+    ]
+
+
+def test_where_the_state_treats_two_grippers_alike_the_plan_picks_with_the_first():
+    # after each trip both grippers are free again, and the state tells them apart no more: the plan
+    # keeps to one of the two orders (first_use alone fixes only the first trip's)
+    domain, actions, types, program = _gripper()
+    problem = problems.gripper(6, random.Random(0)).problem
+    state, statics = task_of(domain, problem, types)
+    result = planner.plan(program, state, statics, problem.goal)
+    _simulate(domain, actions, problem, result.actions)
+    assert len(result.actions) == _breadth_first(Task(domain, problem, actions)) == 17
+    free, picked_while_alike = {"left", "right"}, []
+    for action in result.actions:
+        name, *args = action.replace("(", ",").rstrip(")").split(",")
+        if name == "pick":
+            picked_while_alike += [args[2]] if free == {"left", "right"} else []
+            free.discard(args[2])
+        elif name == "drop":
+            free.add(args[2])
+    assert picked_while_alike == ["left"] * 3
+
+
 @pytest.mark.parametrize("goal_balls", [1, 3])
 def test_partly_symmetric_tasks_stay_shortest(goal_balls):
     domain, actions, types, program = _gripper()

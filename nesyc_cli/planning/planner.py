@@ -164,6 +164,12 @@ _FIRST_USE = (
     "__touched(O,t-1) :- __touched(O,t-2).",
     ":- __touch(O,t-1), __symnext(P,O), not __touched(P,t-1).",
 )
+# the state reduction of symmetry (planning/symmetry.py): a step touches O and not P, its neighbour before
+# it in a class, only where the state tells them apart (__swap gives the fluent pairs that a swap exchanges)
+_ALIKE = (
+    "__unlike(P,O,t-1) :- __swap(P,O,F,G), holds(F,t-1), not holds(G,t-1).\n"
+    ":- __touch(O,t-1), __symnext(P,O), not __touch(P,t-1), not __unlike(P,O,t-1).\n"
+)
 # the mutexes' task: the relevant actions' adds and sure deletes (__ddel, an add of the same fluent wins)
 _MUTEX_TASK = [
     "__madd(A,F) :- __rela(A), __radd(A,F).",
@@ -711,6 +717,7 @@ class _Search:
     known: int = 0  # the largest horizon known to have no plan
     satisficing: bool = False  # idle steps allowed: the anytime search (auto mode's second phase)
     symmetry_part: bool = False  # the task has symmetric objects, so the first_use part is grounded
+    alike: str | None = None  # the __swap facts of the state reduction of symmetry; "" when it is off
     landmarks: bool = False  # the LM-cut bound on the first horizon (planning/bounds.py)
     quick_first: bool = True  # the anytime search tries the quick actions first (_QUICK_RELEVANCE)
     best: PlanResult | None = None  # the quick search's plan, while the search over all actions goes on
@@ -750,7 +757,8 @@ class _Search:
     def ground_step(self, solver, step: str, t: int) -> None:
         """Ground step t of `solver` (`step` its step part), with the check, the symmetry part and, once
         on, the redundant constraints (also for the steps grounded before they came on)."""
-        parts = [(part, [t]) for part in (step, "check", *(["first_use"] if self.symmetry_part else []))]
+        symmetric = ["first_use", *(["alike"] if self.alike else [])] if self.symmetry_part else []
+        parts = [(part, [t]) for part in (step, "check", *symmetric)]
         solver.ground(parts + self.redundant_parts(solver, t), origin="<planner step>")
 
     def redundant_parts(self, solver, t: int) -> list[tuple[str, list[int]]]:
@@ -994,6 +1002,11 @@ class _Search:
         self.symmetry_part = bool(symmetric)
         if symmetric:
             solver.add(tr.first_use, "first_use", ["t"], origin="<planner symmetry>")
+            self.alike = _alike_facts(solver, state, statics, goal, tr) if self.alike is None else self.alike
+            if self.alike:
+                solver.add(self.alike, "alike_facts", origin="<planner symmetry>")
+                solver.add(_ALIKE, "alike", ["t"], origin="<planner symmetry>")
+                solver.ground([("alike_facts", [])], origin="<planner symmetry>")
         return solver
 
     def worth_cutting(self, solver) -> bool:
@@ -1015,6 +1028,16 @@ class _Search:
         best = _actions(outcome.models[-1] if outcome.models else first)
         optimal = (proved and not outcome.timed_out) or len(best) == self.known + 1
         return PlanResult(best, len(best), time.perf_counter() - self.started, optimal=optimal)
+
+
+def _alike_facts(solver, state, statics, goal, tr: Translation) -> str:
+    """The __swap facts of the state reduction of symmetry, over the fluents the relaxation reaches in
+    `solver`'s base (every fluent a state may hold); "" without the relaxation."""
+    fluents = [f for (f,) in solver.grounded_args("__rh", 1)]
+    if not fluents:
+        return ""
+    found = symmetry.swaps(symmetry.classes((state, statics, goal), tr.pinned or ()), fluents)
+    return "".join(f"__swap({a},{b},{f},{g}).\n" for a, b, f, g in found)
 
 
 def _ground_task(solver, tr: Translation, restore: bool = False) -> None:

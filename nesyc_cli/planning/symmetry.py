@@ -4,6 +4,14 @@ Objects a and b are interchangeable when swapping them maps the state, the stati
 onto itself, and the rules name neither. Then swapping them in any plan gives a plan of the same length,
 and, since swaps compose, the objects fall into classes where any permutation does the same. The planner
 keeps one plan of each class of plans: the one whose objects are first used in the order of their names.
+
+The same holds later in a plan: when the state at some step treats a and b alike (swapping them maps it
+onto itself), swapping them in the rest of the plan gives a plan as short. So the planner also keeps
+only the plans whose steps touch b without a only where the state tells a and b apart (`swaps` gives
+the fluent pairs it compares). Both reductions keep a shortest plan together: make the plan's objects
+first used in name order, then go through its steps in order, swapping a step's b for a in the rest of
+the plan wherever the state treats them alike; each swap leaves the steps before it and the order of
+first uses as they were.
 """
 
 from __future__ import annotations
@@ -61,3 +69,19 @@ def classes(fact_sets: Sequence[Iterable[str]], pinned: Iterable[str] = ()) -> l
 
 def _swap_keeps(sets: list[frozenset], mentions: dict, a: str, b: str) -> bool:
     return all(_swapped(f, a, b) in sets[i] for i, f in (*mentions[a], *mentions[b]))
+
+
+def swaps(classes_: Iterable[Sequence[str]], fluents: Iterable[str]) -> list[tuple[str, str, str, str]]:
+    """(a, b, f, g) for each two neighbours a < b of a class and each fluent f that names one of them and
+    that swapping them changes, into g: the state treats a and b alike when for each such f, f and g hold
+    alike."""
+    classes_ = [list(names) for names in classes_]
+    named = re.compile("|".join(re.escape(n) for names in classes_ for n in names) or "(?!)")
+    terms = [parse_atom(f) for f in sorted(set(fluents)) if named.search(f)]  # parsing all costs more
+    out = []
+    for names in classes_:
+        for a, b in zip(names, names[1:], strict=False):
+            for term in terms:
+                if {a, b} & _objects(term) and (swapped := _swapped(term, a, b)) != term:
+                    out.append((a, b, str(term), str(swapped)))
+    return out
