@@ -72,12 +72,12 @@ def test_the_symmetric_gripper_plan_is_the_shortest_and_uses_balls_in_order():
 
 def test_swaps_pair_each_fluent_of_two_neighbours_with_the_one_a_swap_makes_of_it():
     fluents = ["at(ball0,rooma)", "carry(ball0,left)", "free(left)", "free(right)", "at_robby(rooma)"]
-    assert symmetry.swaps([["left", "right"]], fluents) == [
+    assert symmetry.swaps([("left", "right")], fluents) == [
         ("left", "right", "carry(ball0,left)", "carry(ball0,right)"),
         ("left", "right", "free(left)", "free(right)"),
         ("left", "right", "free(right)", "free(left)"),
     ]
-    assert symmetry.swaps([["a", "b", "c"]], ["on(a,b)", "on(c,c)"]) == [
+    assert symmetry.swaps([("a", "b"), ("b", "c")], ["on(a,b)", "on(c,c)"]) == [
         ("a", "b", "on(a,b)", "on(b,a)"),
         ("b", "c", "on(a,b)", "on(a,c)"),
         ("b", "c", "on(c,c)", "on(b,b)"),

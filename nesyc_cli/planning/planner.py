@@ -165,10 +165,11 @@ _FIRST_USE = (
     ":- __touch(O,t-1), __symnext(P,O), not __touched(P,t-1).",
 )
 # the state reduction of symmetry (planning/symmetry.py): a step touches O and not P, its neighbour before
-# it in a class, only where the state tells them apart (__swap gives the fluent pairs that a swap exchanges)
+# it in a class (__alike: of those a candidate may touch), only where the state tells them apart (__swap
+# gives the fluent pairs that swapping them exchanges)
 _ALIKE = (
     "__unlike(P,O,t-1) :- __swap(P,O,F,G), holds(F,t-1), not holds(G,t-1).\n"
-    ":- __touch(O,t-1), __symnext(P,O), not __touch(P,t-1), not __unlike(P,O,t-1).\n"
+    ":- __touch(O,t-1), __alike(P,O), not __touch(P,t-1), not __unlike(P,O,t-1).\n"
 )
 # the mutexes' task: the relevant actions' adds and sure deletes (__ddel, an add of the same fluent wins)
 _MUTEX_TASK = [
@@ -1002,7 +1003,9 @@ class _Search:
         self.symmetry_part = bool(symmetric)
         if symmetric:
             solver.add(tr.first_use, "first_use", ["t"], origin="<planner symmetry>")
-            self.alike = _alike_facts(solver, state, statics, goal, tr) if self.alike is None else self.alike
+            if self.alike is None:
+                classes = symmetry.classes((state, statics, goal), tr.pinned or ())
+                self.alike = _alike_facts(solver, classes, self.relevant)
             if self.alike:
                 solver.add(self.alike, "alike_facts", origin="<planner symmetry>")
                 solver.add(_ALIKE, "alike", ["t"], origin="<planner symmetry>")
@@ -1030,14 +1033,21 @@ class _Search:
         return PlanResult(best, len(best), time.perf_counter() - self.started, optimal=optimal)
 
 
-def _alike_facts(solver, state, statics, goal, tr: Translation) -> str:
-    """The __swap facts of the state reduction of symmetry, over the fluents the relaxation reaches in
-    `solver`'s base (every fluent a state may hold); "" without the relaxation."""
-    fluents = [f for (f,) in solver.grounded_args("__rh", 1)]
+def _alike_facts(solver, classes: list[list[str]], candidates: Iterable[str] | None) -> str:
+    """The __alike and __swap facts of the state reduction of symmetry, over the fluents the relaxation
+    reaches in `solver`'s base (every fluent a state may hold), for the neighbours in a class whose second
+    a candidate action names (all when `candidates` is None); "" without the relaxation."""
+    named = None if candidates is None else {c for a in candidates for c in _NAMES.findall(a)}
+    neighbours = (p for names in classes for p in zip(names, names[1:], strict=False))
+    pairs = [p for p in neighbours if named is None or p[1] in named]
+    fluents = [f for (f,) in solver.grounded_args("__rh", 1)] if pairs else []
     if not fluents:
         return ""
-    found = symmetry.swaps(symmetry.classes((state, statics, goal), tr.pinned or ()), fluents)
-    return "".join(f"__swap({a},{b},{f},{g}).\n" for a, b, f, g in found)
+    lines = [f"__alike({a},{b}).\n" for a, b in pairs]
+    return "".join(lines + [f"__swap({a},{b},{f},{g}).\n" for a, b, f, g in symmetry.swaps(pairs, fluents)])
+
+
+_NAMES = re.compile(r"[a-z][A-Za-z0-9_]*")
 
 
 def _ground_task(solver, tr: Translation, restore: bool = False) -> None:

@@ -71,17 +71,22 @@ def _swap_keeps(sets: list[frozenset], mentions: dict, a: str, b: str) -> bool:
     return all(_swapped(f, a, b) in sets[i] for i, f in (*mentions[a], *mentions[b]))
 
 
-def swaps(classes_: Iterable[Sequence[str]], fluents: Iterable[str]) -> list[tuple[str, str, str, str]]:
-    """(a, b, f, g) for each two neighbours a < b of a class and each fluent f that names one of them and
-    that swapping them changes, into g: the state treats a and b alike when for each such f, f and g hold
-    alike."""
-    classes_ = [list(names) for names in classes_]
-    named = re.compile("|".join(re.escape(n) for names in classes_ for n in names) or "(?!)")
-    terms = [parse_atom(f) for f in sorted(set(fluents)) if named.search(f)]  # parsing all costs more
+def swaps(pairs: Iterable[tuple[str, str]], fluents: Iterable[str]) -> list[tuple[str, str, str, str]]:
+    """(a, b, f, g) for each pair (a, b) of interchangeable objects and each fluent f that names one of
+    them and that swapping them changes, into g: the state treats a and b alike when for each such f, f
+    and g hold alike."""
+    pairs = list(pairs)
+    members = {n for pair in pairs for n in pair}
+    named = re.compile("|".join(re.escape(n) for n in sorted(members)) or "(?!)")
+    naming: dict[str, list[tuple[str, Term]]] = defaultdict(list)  # object -> the fluents that name it
+    for text in sorted(set(fluents)):
+        if named.search(text):  # parsing every fluent costs more
+            term = parse_atom(text)
+            for name in _objects(term) & members:
+                naming[name].append((str(term), term))
     out = []
-    for names in classes_:
-        for a, b in zip(names, names[1:], strict=False):
-            for term in terms:
-                if {a, b} & _objects(term) and (swapped := _swapped(term, a, b)) != term:
-                    out.append((a, b, str(term), str(swapped)))
+    for a, b in pairs:
+        for text, term in sorted(dict(naming[a] + naming[b]).items()):
+            if (swapped := str(_swapped(term, a, b))) != text:
+                out.append((a, b, text, swapped))
     return out
