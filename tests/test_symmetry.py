@@ -84,6 +84,20 @@ def test_swaps_pair_each_fluent_of_two_neighbours_with_the_one_a_swap_makes_of_i
     ]
 
 
+def test_the_state_reduction_leaves_out_the_pairs_whose_second_no_candidate_names():
+    # a pair left out gets no __alike fact, so its constraint cannot fire (without __swap facts the
+    # state would seem to treat the two alike forever)
+    solver = asp.Solver()
+    solver.add("__rh(p(a)). __rh(p(b)). __rh(q(c)). __rh(q(d)). __rh(r).")
+    solver.ground([("base", [])])
+    swaps_ab = "__swap(a,b,p(a),p(b)).\n__swap(a,b,p(b),p(a)).\n"
+    assert planner._alike_facts(solver, [["a", "b"], ["c", "d"]], ["go(b,c)"]) == "__alike(a,b).\n" + swaps_ab
+    assert planner._alike_facts(solver, [["a", "b"], ["c", "d"]], None) == (
+        "__alike(a,b).\n__alike(c,d).\n" + swaps_ab + "__swap(c,d,q(c),q(d)).\n__swap(c,d,q(d),q(c)).\n"
+    )
+    assert planner._alike_facts(solver, [["c", "d"]], ["go(c)"]) == ""
+
+
 def test_where_the_state_treats_two_grippers_alike_the_plan_picks_with_the_first():
     # after each trip both grippers are free again, and the state tells them apart no more: the plan
     # keeps to one of the two orders (first_use alone fixes only the first trip's)

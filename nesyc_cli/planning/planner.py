@@ -602,8 +602,9 @@ def plan(
     `restore` counts an add of a fluent that the relevant actions only need true only for the actions that
     may follow a relevant deleter of it (planning/restore.py: on household k8 m2, 787 of 26,463 relevant
     actions); every shortest plan keeps its actions.
-    `symmetry` keeps one plan of each set that differs only by a permutation of interchangeable objects
-    (planning/symmetry.py); plans stay shortest.
+    `symmetry` keeps one plan of each set that differs only by a permutation of interchangeable objects,
+    and, where a state treats two of them alike, by swapping them in the rest of the plan
+    (planning/symmetry.py: gripper 8 1.51 -> 1.14 CPU s); plans stay shortest.
     `landmarks` starts at the LM-cut bound of the relaxed task (planning/bounds.py), not only at the
     goal count; plans stay shortest. It is off by default: the proofs of the horizons it skips teach the
     solver what the later proofs need, and LM-cut costs seconds on big scenes (measured: blocks 8 4.7 ->
