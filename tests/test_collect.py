@@ -114,6 +114,26 @@ def test_missing_fact_noise_drops_a_fact_from_an_observed_state_and_the_transiti
     assert [s.affordance for s in _steps(clean)] == [s.affordance for s in _steps(noisy)]
 
 
+def test_the_realised_shares_of_wandering_and_failing_steps_are_the_asked_ones(monkeypatch):
+    """A step whose failure trial found nothing to fail took the plan's next step and never rolled for a
+    wander, and the detours and failures were rolled before it: 0.5 asked gave 0.17 of the steps."""
+    from nesyc_cli.envs import collect as collect_module
+
+    wandered = []
+    draw = collect_module._wander
+    monkeypatch.setattr(collect_module, "_wander", lambda *a: wandered.append(draw(*a)) or wandered[-1])
+    episodes = collect(BLOCKS, "static", episodes=10, seed=0, fail_rate=0.3, wander=0.5)
+    steps = _steps(episodes)
+    assert len(steps) > 300
+    assert 0.45 < sum(c is not None for c in wandered) / len(steps) < 0.55
+    assert 0.25 < sum(not s.affordance for s in steps) / len(steps) <= 0.3
+
+
+def test_wandering_and_failing_shares_above_one_are_refused():
+    with pytest.raises(UsageError, match=r"--wander must lie between 0 and 1 - --fail-rate \(0.6\)"):
+        collect("household", "static", episodes=1, fail_rate=0.4, wander=0.7)
+
+
 def test_an_unknown_noise_kind_is_refused():
     with pytest.raises(
         UsageError, match=r"unknown --noise-kind 'blur': choose from flip, next-state, missing-fact"

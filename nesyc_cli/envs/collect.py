@@ -49,12 +49,16 @@ def collect(
     or an observed state with a fact missing. `explore` is
     the chance per step of starting a detour (see `_detour`); the default is 0.3 for a user PDDL
     problem, whose episodes would otherwise all be alike, and 0 for the generated worlds. `wander` is the
-    chance per step of an applicable action drawn at random instead of the plan's next one: an expert's
+    chance per step of an applicable action drawn at random instead of the plan's next one (a share of
+    all steps, as `fail_rate` is, so the two add up to at most 1; a step whose failure trial finds
+    nothing to fail wanders at the same odds as the others): an expert's
     plans always take their steps in one order, so a fact that an earlier step of the plan adds holds at
     every success of a later one and looks like its precondition; steps out of order contrast it.
     """
     if not 0.0 <= noise <= 1.0 or not 0.0 <= fail_rate <= 1.0:
         raise UsageError("--noise and --fail-rate must lie between 0 and 1")
+    if not 0.0 <= wander <= 1.0 - fail_rate:
+        raise UsageError(f"--wander must lie between 0 and 1 - --fail-rate ({1.0 - fail_rate:g})")
     if noise_kind not in NOISE_KINDS:
         raise UsageError(f"unknown --noise-kind {noise_kind!r}: choose from {', '.join(NOISE_KINDS)}")
     from nesyc_cli.envs import make_env
@@ -156,15 +160,19 @@ def _episode(
         command = None
         if quest and not reference_planner.valid(inner.task, inner.state, quest, frozenset(), frozenset()):
             quest = []
-        if fail_rate and rng.random() < fail_rate:
+        roll = rng.random() if fail_rate or wander else 1.0
+        trial = roll < fail_rate
+        if trial:
             command = _inadmissible(inner, rng, omit, exercised, static_misses)
-        elif quest:
+            # should nothing fail here, the step wanders at the odds of the others
+            roll = fail_rate + roll / fail_rate * (1.0 - fail_rate)
+        if command is None and roll < fail_rate + wander:
+            command = _wander(inner, rng, omit)
+        elif not trial and quest:
             command = inner.world.command(quest.pop(0).atom)
-        elif explore and rng.random() < explore:
+        elif not trial and explore and rng.random() < explore:
             quest = _detour(inner, rng, omit, succeeded, inner.max_steps - step_index)
             command = inner.world.command(quest.pop(0).atom) if quest else None
-        elif wander and rng.random() < wander:
-            command = _wander(inner, rng, omit)
         if command is None:
             plan = inner.reference_plan()
             if not plan:
