@@ -129,6 +129,24 @@ def test_the_realised_shares_of_wandering_and_failing_steps_are_the_asked_ones(m
     assert 0.25 < sum(not s.affordance for s in steps) / len(steps) <= 0.3
 
 
+def test_a_wandering_expert_goes_on_past_a_dead_end():
+    """A random step can leave the goal unreachable (parking's car put behind itself); the episode ended
+    there, however few its steps (two of the first two). It now wanders on while any action applies."""
+    from nesyc_cli.bench.learning import env_name
+    from nesyc_cli.envs import make_env
+
+    episodes = collect(env_name("parking"), episodes=10, seed=0, fail_rate=0.3, wander=0.5)
+    env = make_env(env_name("parking"))
+    env.reset(seed=0)
+    task = env.unwrapped.task
+    stuck = [e for e in episodes if not e.extra["success"]]
+    assert stuck
+    for episode in stuck:
+        last = task.state_of(episode.trajectory[-1].next_state)
+        assert len(episode.trajectory) == 100 or not task.applicable_actions(last)
+    assert len(episodes[0].trajectory) > 2
+
+
 def test_wandering_and_failing_shares_above_one_are_refused():
     with pytest.raises(UsageError, match=r"--wander must lie between 0 and 1 - --fail-rate \(0.6\)"):
         collect("household", "static", episodes=1, fail_rate=0.4, wander=0.7)

@@ -174,8 +174,9 @@ def _episode(
             quest = _detour(inner, rng, omit, succeeded, inner.max_steps - step_index)
             command = inner.world.command(quest.pop(0).atom) if quest else None
         if command is None:
-            plan = inner.reference_plan()
-            if not plan:
+            # a dead end ends the goal, not the experience: a wandering expert goes on wandering
+            plan = inner.reference_plan() or ([_wander(inner, rng, omit)] if wander else [])
+            if not plan or plan[0] is None:
                 break
             command = plan[0]
         before = info
