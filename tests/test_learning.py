@@ -154,3 +154,29 @@ def test_a_constraint_about_other_objects_that_the_evidence_makes_redundant_is_d
     assert "Y1" not in "".join(r.text for r in rules.rules if r.action == "drive_truck")
     for problem in ("problem.pddl", "problem2.pddl"):
         assert precision_recall(rules, held_out(env_name("driverlog", problem))) == (1.0, 1.0)
+
+
+def test_a_searched_constraint_that_the_add_held_is_dropped_where_the_evidence_explains_its_failures():
+    """In two wandering trajectories every failed calibration found its instrument calibrated already,
+    and failed for another reason (pointing elsewhere, not a calibration target); the search explained
+    them all by `holds(calibrated(I),T)`, and that never held at a success: the expert never calibrates
+    twice. Once the Bayes factor keeps pointing and the target, which explain those failures, the
+    constraint is weighed like any literal, and dropped (recall 0.937, precision 0.922 when it was kept,
+    with take_image's `holds(have_image(D,M),T)` likewise)."""
+    rules, _ = learn(env_name("satellite"), 2, ("flip", 0.0), seed=0, wander=0.5)
+    assert "action(calibrate(S,I,D),T), holds(calibrated(I),T)." not in rules.text
+    assert "action(take_image(S,D,I,M),T), holds(have_image(D,M),T)." not in rules.text
+    for problem in ("problem.pddl", "problem2.pddl"):
+        assert precision_recall(rules, held_out(env_name("satellite", problem))) == (1.0, 1.0)
+
+
+def test_a_static_relation_that_a_searched_argument_relation_hides_is_kept():
+    """On the training problem the only pairs without a road are a city and itself; a wandering
+    expert's failed self-move made the search write `C = C2`, and among the groundings it leaves
+    every pair is a road, so the Bayes factor had no evidence for `road(C,C2)`: it was dropped, and on
+    the other problem every move along a missing road was admitted (precision 0.643). Held in every
+    success and in every grounding the static constraints admit, it is uncontrasted and kept."""
+    rules, _ = learn(env_name("tsp"), 10, ("flip", 0.0), seed=0, wander=0.5)
+    assert ":- action(move(C,C2),T), not road(C,C2)." in rules.text
+    for problem in ("problem.pddl", "problem2.pddl"):
+        assert precision_recall(rules, held_out(env_name("tsp", problem))) == (1.0, 1.0)

@@ -316,9 +316,55 @@ def with_evidence(
     effects: dict[Schema, list[tuple[EffectCandidate, EffectStats]]],
     seed: int,
 ) -> dict[Schema, list[Candidate]]:
-    """Each schema's constraints with the literals the Bayes factor keeps added (marked `evidence`)."""
-    examples = example_set.examples
+    """Each schema's constraints with the literals the Bayes factor keeps added (marked `evidence`).
+
+    A constraint of the search that what the action adds must not hold yet is weighed like the others,
+    and put back only where it blocks a failure that nothing else kept blocks: a failure where the add
+    held may have failed for another reason (a calibration pointed elsewhere, at an instrument already
+    calibrated), and that the add never held at a success is the expert's habit of never taking a step
+    that changes nothing."""
     adds = {s: {e.fluent for e, _ in effects.get(s, []) if e.kind == asp.ADD} for s in states}
+    habits = {s: [c for c in choice.get(s, []) if _searched_add(c, adds[s])] for s in states}
+    trial = {s: [c for c in chosen if not _searched_add(c, adds[s])] for s, chosen in choice.items()}
+    out = _with_evidence(trial, states, example_set, effects, seed, adds)
+    failures = np.array([not e.label for e in example_set.examples])
+    for s, found in habits.items():
+        if not found:
+            continue
+        added = out[s][len(trial[s]) :]
+        dropped = [h for h in found if not _still_needed(h, out[s], failures, states[s])]
+        # a habit the Bayes factor kept stays the search's own, in its place
+        out[s] = [c for c in choice[s] if not any(c is h for h in dropped)]
+        out[s] += [c for c in added if all(c.body != h.body for h in found)]
+    return out
+
+
+def _still_needed(
+    habit: Candidate, weighed: list[Candidate], failures: np.ndarray, state: SchemaState
+) -> bool:
+    """Whether the Bayes factor kept the habit's literal, or it blocks a failure nothing else does."""
+    others = np.zeros_like(failures)
+    for c in weighed:
+        if c.body == habit.body:
+            return True
+        others |= c.covers
+    return bool((habit.covers & failures & ~others & mask(state.members, len(failures))).any())
+
+
+def _searched_add(candidate: Candidate, adds: set[Term]) -> bool:
+    searched = not (candidate.old or candidate.typing or candidate.deleted or candidate.evidence)
+    return searched and len(candidate.body) == 1 and _adds(candidate.body[0], adds)
+
+
+def _with_evidence(
+    choice: dict[Schema, list[Candidate]],
+    states: dict[Schema, SchemaState],
+    example_set: scoring.ExampleSet,
+    effects: dict[Schema, list[tuple[EffectCandidate, EffectStats]]],
+    seed: int,
+    adds: dict[Schema, set[Term]],
+) -> dict[Schema, list[Candidate]]:
+    examples = example_set.examples
     beside = with_unseen(states, example_set, adds)
     rng = random.Random(seed)
     situations, first = observed_situations(examples)
@@ -466,15 +512,17 @@ def _weighed(count: tuple) -> bool:
     return m * 2 > k
 
 
-def _uncontrasted(unit: Unit, blocks: np.ndarray, count: tuple, kinds: np.ndarray) -> bool:
+def _uncontrasted(unit: Unit, blocks: np.ndarray, count: tuple, kinds: np.ndarray, typed: np.ndarray) -> bool:
     """A relation between the action's objects that held in every success and in every grounding the
-    problem offers: the data cannot say it is irrelevant, and where there is only one satellite, an
-    instrument on board it is a coincidence of this problem only if the relation is no precondition.
-    The safe choice keeps it, so the rules carry to problems with more objects."""
+    problem offers that the static constraints kept admit (`typed`): the data cannot say it is
+    irrelevant, and where there is only one satellite, an instrument on board it is a coincidence of
+    this problem only if the relation is no precondition. The safe choice keeps it, so the rules carry to
+    problems with more objects. Where the only pairs without a road are a city and itself, a searched
+    `C = C2` and the road explain the same failures; the road is kept beside it."""
     if not _is_static(unit) or not unit.literals[0].negated or _is_type(unit):
         return False
     k, m, fixed, positions = count
-    return m == k and not (blocks & _testing(kinds, fixed, positions)).any()
+    return m == k and not (blocks & _testing(kinds, fixed, positions) & typed).any()
 
 
 def _plain(effect: EffectCandidate) -> bool:
@@ -522,7 +570,7 @@ def _add(
         for u in sampled
     }
     odds = {u: math.log(p / (1 - p)) for u, p in priors.items()}
-    for unit in sorted(u for u in sampled if _uncontrasted(u, sampled[u], counts[u], kinds)):
+    for unit in sorted(u for u in sampled if _uncontrasted(u, sampled[u], counts[u], kinds, by_statics)):
         chosen.append(Candidate(state.units[unit].body, state.units[unit].covers, evidence=True))
         blocks = sampled.pop(unit)
         admitted, by_statics = admitted & ~blocks, by_statics & ~blocks
