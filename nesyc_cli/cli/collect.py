@@ -68,7 +68,8 @@ def collect(
         min=0.0,
         max=1.0,
         help="Chance per step of an applicable action drawn at random instead of the plan's next one, "
-        "so that the plan's habits (one order of its steps) are contrasted.",
+        "so that the plan's habits (one order of its steps) are contrasted; a share of all steps, as "
+        "--fail-rate is (the two add up to at most 1). A wandering expert goes on past a dead end.",
     ),
     verbose: int = options.VERBOSE,
 ) -> None:
