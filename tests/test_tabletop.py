@@ -369,8 +369,7 @@ def test_a_high_shift_breaks_the_expert_rules_plan_and_another_grip_still_does_i
 
 
 def test_a_high_shift_also_breaks_the_plan_the_expert_rules_give_after_its_failure():
-    """CLMASP replans after a failure with the same rules; a change its new plan got past by choosing
-    another grip the rules admit (on main: power fails, balance does it) would not bite."""
+    """CLMASP replans after a failure with the same rules: a change that bites keeps its plans failing."""
     from nesyc_cli import asp
     from nesyc_cli.planning import planner
 
@@ -390,6 +389,22 @@ def test_a_high_shift_also_breaks_the_plan_the_expert_rules_give_after_its_failu
         assert not info["success"], tried
     name = str(parse_atom(tried[0]).args[0])
     assert any(env.step(f"grasp({name},{g})")[4]["success"] for g in env.catalog.grips)
+
+
+def test_a_change_the_expert_rules_replan_gets_past_does_not_bite(monkeypatch):
+    """If the plan the expert rules give after the failure chooses another grip that works, a fixed-rule
+    agent gets past the change by the planner's choice: on main that counted as a bite."""
+    env = TabletopEnv(setting="high")
+    _, info = env.reset(seed=1000)
+    shift = next(p["detail"] for p in info["perturbations"] if p["kind"] == "precondition_shift")
+    kind, target = shift["shift"], shift.get("grip", shift.get("object", ""))
+    plan = env._fixed_plan()
+    assert env._try_out(plan, kind, target) == "bites"
+    name, weakened = (str(a) for a in parse_atom(plan[0]).args)
+    strongest = max(env.catalog.grips, key=lambda g: env.catalog.grips[g].force)
+    assert kind == "weaker_grip" and weakened != strongest  # the strongest grip does it
+    monkeypatch.setattr(env, "_fixed_plan", lambda facts=None: [f"grasp({name},{strongest})", *plan[1:]])
+    assert env._try_out(plan, kind, target) == "harmless"
 
 
 def test_a_two_step_task_gets_its_change_of_dynamics_before_its_only_grasp():
