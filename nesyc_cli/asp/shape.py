@@ -3,14 +3,95 @@
 from __future__ import annotations
 
 import re
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
+from functools import lru_cache
 
 import clingo
 import clingo.ast as cast
 
 from nesyc_cli.asp.program import Rule, function_of, parse_statements, positive_atom
 from nesyc_cli.errors import RuleError
+
+# ---- the parsed statements as plain data
+# Every attribute read of a clingo AST crosses cffi; the analyses below read each node several times, so a
+# statement is read through cffi once, into _Node and _Symbol, and then walked in Python.
+
+
+class _Symbol:
+    """A clingo.Symbol's type, name, arguments and number, read once."""
+
+    __slots__ = ("type", "name", "arguments", "number", "_symbol")
+
+    def __init__(self, symbol: clingo.Symbol):
+        self.type = symbol.type
+        self._symbol = symbol
+        function = self.type == clingo.SymbolType.Function
+        self.name = symbol.name if function else ""
+        self.arguments = tuple(_Symbol(a) for a in symbol.arguments) if function else ()
+        self.number = symbol.number if self.type == clingo.SymbolType.Number else 0
+
+    def __str__(self) -> str:
+        return str(self._symbol)
+
+
+_KEYS: dict[object, list[str]] = {}
+
+
+class _Node:
+    """A clingo AST node's attributes as plain values (children as _Node, sequences as tuples); printed by
+    clingo on demand."""
+
+    __slots__ = ("ast_type", "children", "_fields", "_ast", "_text")
+
+    def __init__(self, ast: cast.AST):
+        self.ast_type = ast.ast_type
+        if self.ast_type not in _KEYS:
+            _KEYS[self.ast_type] = [k for k in ast.keys() if k != "location"]
+        self._ast = ast
+        self._text: str | None = None
+        self._fields: dict[str, object] = {}
+        self.children: list[_Node] = []  # in clingo's child order, as its Transformer visits them
+        for key in _KEYS[self.ast_type]:
+            value = getattr(ast, key)
+            if isinstance(value, cast.AST):
+                value = _Node(value)
+                self.children.append(value)
+            elif isinstance(value, cast.ASTSequence):
+                value = tuple(_Node(v) for v in value)
+                self.children.extend(value)
+            elif isinstance(value, clingo.Symbol):
+                value = _Symbol(value)
+            self._fields[key] = value
+
+    def __getattr__(self, name: str):
+        if name.startswith("_"):  # a slot not yet set (as in a copy): not a field
+            raise AttributeError(name)
+        try:
+            return self._fields[name]
+        except KeyError:
+            raise AttributeError(name) from None
+
+    def __str__(self) -> str:
+        if self._text is None:
+            self._text = str(self._ast)
+        return self._text
+
+
+@lru_cache(maxsize=8192)
+def _statements(text: str, origin: str) -> tuple[_Node, ...]:
+    """The statements of `text` as plain data, without comments and #program parts."""
+    skip = (cast.ASTType.Comment, cast.ASTType.Program)
+    return tuple(_Node(s) for s in parse_statements(text, origin) if s.ast_type not in skip)
+
+
+def _nodes(node: _Node, stop: frozenset = frozenset()) -> Iterator[_Node]:
+    """The node and its descendants, parents first; not below a node whose type is in `stop`."""
+    yield node
+    if node.ast_type not in stop:
+        for child in node.children:
+            yield from _nodes(child, stop)
+
 
 # ---- planner support
 # Small helpers for nesyc_cli.planner: rule shapes as plain data, variable substitution, grounding queries.
@@ -54,7 +135,7 @@ def _time_ref(term: cast.AST) -> tuple[str | None, int] | None:
     return None
 
 
-class _Collect(cast.Transformer):
+class _Collect:
     def __init__(self) -> None:
         self.refs: list[tuple[str | None, int]] = []
         self.actions: list[tuple[tuple[str, int] | None, tuple[str | None, int]]] = []
@@ -62,14 +143,19 @@ class _Collect(cast.Transformer):
         self.positive: set[tuple[str, int]] = set()
         self.bad: list[str] = []
 
-    def visit_SymbolicAtom(self, node: cast.AST) -> cast.AST:
+    def __call__(self, node: _Node) -> None:
+        for atom in _nodes(node, _ATOM):
+            if atom.ast_type == cast.ASTType.SymbolicAtom:
+                self.atom(atom)
+
+    def atom(self, node: _Node) -> None:
         fn, negated = function_of(node.symbol)
         if fn is None or fn.name not in ("holds", "action") or len(fn.arguments) != 2:
-            return node
+            return
         ref = _time_ref(fn.arguments[1])
         if ref is None:
             self.bad.append(str(fn.arguments[1]))
-            return node
+            return
         self.refs.append(ref)
         first = fn.arguments[0]
         signature = None
@@ -83,7 +169,9 @@ class _Collect(cast.Transformer):
                 self.positive.add(signature)
         elif fn.name == "action":
             self.actions.append((signature, ref))
-        return node
+
+
+_ATOM = frozenset({cast.ASTType.SymbolicAtom})
 
 
 def _binding_variables(node: cast.AST) -> list[str]:
@@ -124,11 +212,7 @@ def _necessary(body: Sequence[cast.AST]) -> tuple | None:
 
 def rule_shape(rule: Rule) -> RuleShape:
     """Time references, action signatures, fluent signatures and a necessary precondition of one rule."""
-    statements = [
-        s
-        for s in parse_statements(rule.text, rule.origin)
-        if s.ast_type not in (cast.ASTType.Comment, cast.ASTType.Program)
-    ]
+    statements = _statements(rule.text, rule.origin)
     if len(statements) != 1:
         raise RuleError("expected one statement", rule.origin, rule.line)
     statement = statements[0]
@@ -159,43 +243,35 @@ def rule_shape(rule: Rule) -> RuleShape:
     )
 
 
-class _Substitute(cast.Transformer):
-    def __init__(self, mapping: dict[str, cast.AST]):
-        self.mapping = mapping
-
-    def visit_Variable(self, node: cast.AST) -> cast.AST:
-        return self.mapping.get(node.name, node)
+# a string literal (kept as it is) or a variable name, in clingo's printing of a statement
+_STRING_OR_VARIABLE = re.compile(r'"(?:[^"\\]|\\.)*"|(?<![A-Za-z0-9_\'])_*[A-Z][A-Za-z0-9_\']*')
+_TERMS: dict[str, str] = {}
 
 
-_TERMS: dict[str, cast.AST] = {}
-
-
-def _term_ast(text: str) -> cast.AST:
+def _term_text(text: str) -> str:
+    """A term as clingo prints it (`t-1` as `(t-1)`), as the substituted statement would show it."""
     if text not in _TERMS:
         statements = parse_statements(f"__t({text}).", "<term>")
-        _TERMS[text] = statements[-1].head.atom.symbol.arguments[0]
+        _TERMS[text] = str(statements[-1].head.atom.symbol.arguments[0])
     return _TERMS[text]
+
+
+def _replace_variables(printed: str, mapping: dict[str, str]) -> str:
+    """Clingo's printing is compositional, so replacing the variables in the printed statement gives the
+    printing of the substituted one, without walking the AST (each step through it crosses cffi)."""
+    terms = {k: _term_text(v) for k, v in mapping.items()}
+    return _STRING_OR_VARIABLE.sub(lambda m: terms.get(m[0], m[0]), printed)
 
 
 def substitute(text: str, mapping: dict[str, str], origin: str = "<rule>") -> str:
     """Rule text with variables replaced by terms, e.g. T -> t-1 (clingo prints the result)."""
-    transformer = _Substitute({k: _term_ast(v) for k, v in mapping.items()})
-    out = []
-    for statement in parse_statements(text, origin):
-        if statement.ast_type == cast.ASTType.Rule:
-            out.append(str(transformer(statement)))
-        elif statement.ast_type != cast.ASTType.Program and statement.ast_type != cast.ASTType.Comment:
-            out.append(str(transformer(statement)))
-    return "\n".join(out)
+    return "\n".join(_replace_variables(str(statement), mapping) for statement in _statements(text, origin))
 
 
 def substitute_literal(text: str, mapping: dict[str, str]) -> str:
     """One body literal (e.g. `holds(on(X,Y),T)`) with variables replaced by terms."""
-    statement = [s for s in parse_statements(f":- {text}.", "<literal>") if s.ast_type == cast.ASTType.Rule][
-        0
-    ]
-    transformer = _Substitute({k: _term_ast(v) for k, v in mapping.items()})
-    return str(transformer(statement.body[0]))
+    statement = [s for s in _statements(f":- {text}.", "<literal>") if s.ast_type == cast.ASTType.Rule][0]
+    return _replace_variables(str(statement.body[0]), mapping)
 
 
 # ---- the delete relaxation of a rule (the planner's reachability and relevance analysis)
@@ -221,7 +297,7 @@ class Relaxed:
 
 def relax(rule: Rule, atom: str) -> Relaxed | None:
     """The relaxation of one rule, with `atom(F)` for `holds(F,_)`; None when a literal does not fit it."""
-    statements = [s for s in parse_statements(rule.text, rule.origin) if s.ast_type == cast.ASTType.Rule]
+    statements = [s for s in _statements(rule.text, rule.origin) if s.ast_type == cast.ASTType.Rule]
     if len(statements) != 1:
         return None
     statement = statements[0]
@@ -271,19 +347,8 @@ def relax(rule: Rule, atom: str) -> Relaxed | None:
 # ---- projecting an action's own variables out of an effect (the planner's step grounding)
 
 
-class _Variables(cast.Transformer):
-    def __init__(self) -> None:
-        self.names: list[str] = []
-
-    def visit_Variable(self, node: cast.AST) -> cast.AST:
-        self.names.append(node.name)
-        return node
-
-
-def _variables(node: cast.AST) -> list[str]:
-    visitor = _Variables()
-    visitor(node)
-    return visitor.names
+def _variables(node: _Node) -> list[str]:
+    return [n.name for n in _nodes(node) if n.ast_type == cast.ASTType.Variable]
 
 
 def project_action(text: str, origin: str = "<rule>") -> list[str]:
@@ -291,7 +356,7 @@ def project_action(text: str, origin: str = "<rule>") -> list[str]:
     variables the action does not (a go_to's delete of wherever the robot was), as two rules: the action
     projected onto its other arguments, and the rule over that projection; so the step grounds actions
     plus fluents, not their product. The rule's text alone when it has no such shape."""
-    statements = [s for s in parse_statements(text, origin) if s.ast_type == cast.ASTType.Rule]
+    statements = [s for s in _statements(text, origin) if s.ast_type == cast.ASTType.Rule]
     if len(statements) != 1:
         return [text]
     rule = statements[0]
@@ -337,12 +402,12 @@ class Symbols:
 _ORDERED_AGGREGATES = {cast.AggregateFunction.Min, cast.AggregateFunction.Max}
 
 
-class _Symbols(cast.Transformer):
+class _Symbols:
     def __init__(self) -> None:
         self.constants: set[str] = set()
         self.ordered = False
 
-    def _symbol(self, symbol: clingo.Symbol) -> None:
+    def _symbol(self, symbol: _Symbol) -> None:
         if symbol.type == clingo.SymbolType.Function:
             if not symbol.arguments:
                 self.constants.add(symbol.name)
@@ -351,30 +416,25 @@ class _Symbols(cast.Transformer):
         elif symbol.type == clingo.SymbolType.String:
             self.constants.add(str(symbol))
 
-    def visit_SymbolicTerm(self, node: cast.AST) -> cast.AST:
-        self._symbol(node.symbol)
-        return node
-
-    def visit_Function(self, node: cast.AST) -> cast.AST:
-        if not node.arguments:
-            self.constants.add(node.name)
-        return node.update(**self.visit_children(node))
-
-    def visit_Guard(self, node: cast.AST) -> cast.AST:
-        if node.comparison not in (cast.ComparisonOperator.Equal, cast.ComparisonOperator.NotEqual):
-            self.ordered = True
-        return node.update(**self.visit_children(node))
-
-    def _aggregate(self, node: cast.AST) -> cast.AST:
-        self.ordered |= node.function in _ORDERED_AGGREGATES
-        return node.update(**self.visit_children(node))
-
-    visit_BodyAggregate = visit_HeadAggregate = _aggregate
+    def __call__(self, statement: _Node) -> None:
+        for node in _nodes(statement):
+            kind = node.ast_type
+            if kind == cast.ASTType.SymbolicTerm:
+                self._symbol(node.symbol)
+            elif kind == cast.ASTType.Function and not node.arguments:
+                self.constants.add(node.name)
+            elif kind == cast.ASTType.Guard:
+                self.ordered |= node.comparison not in (
+                    cast.ComparisonOperator.Equal,
+                    cast.ComparisonOperator.NotEqual,
+                )
+            elif kind in (cast.ASTType.BodyAggregate, cast.ASTType.HeadAggregate):
+                self.ordered |= node.function in _ORDERED_AGGREGATES
 
 
 def rule_symbols(rule: Rule) -> Symbols:
     """The constants of a rule and whether it compares terms by order."""
     visitor = _Symbols()
-    for statement in parse_statements(rule.text, rule.origin):
+    for statement in _statements(rule.text, rule.origin):
         visitor(statement)
     return Symbols(frozenset(visitor.constants), visitor.ordered)
