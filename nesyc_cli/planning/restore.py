@@ -71,18 +71,23 @@ def restorers(task: GroundTask, max_work: float = mutex.MAX_WORK) -> Restorers |
         for f in task.adds.get(a, ()):
             adders_of[f].append(a)
     kept: dict[tuple[str, str], frozenset[str]] = {}  # (fluent, deleter) -> Q
-    persists: dict[tuple[str, str], bool] = {}  # (f, q): no action makes q false without adding f
+    restoring: dict[str, set[str] | None] = {}  # q -> what every action that may make q false adds surely
+    lefts: dict[str, set[str]] = {}  # d -> what holds after d: its sure adds and its needs it keeps
 
     def persistent(f: str, q: str) -> bool:
-        if (f, q) not in persists:
-            persists[f, q] = all(f in sure_adds[c] for c in deleters_of[q])
-        return persists[f, q]
+        """No action makes q false without adding f."""
+        if q not in restoring:
+            deleters = deleters_of[q]
+            restoring[q] = set.intersection(*(sure_adds[c] for c in deleters)) if deleters else None
+        restored = restoring[q]
+        return restored is None or f in restored
 
     def questions(f: str) -> dict[tuple[str, str], frozenset[str]]:
         out = {}
         for d in deleters_of[f]:
-            left = sure_adds[d] | (set(task.needs.get(d, ())) - set(task.deletes.get(d, ())))
-            out[f, d] = frozenset(q for q in left if persistent(f, q))
+            if d not in lefts:
+                lefts[d] = sure_adds[d] | (set(task.needs.get(d, ())) - set(task.deletes.get(d, ())))
+            out[f, d] = frozenset(q for q in lefts[d] if persistent(f, q))
         if f not in task.init:  # until it is first added, what holds at the start and persists holds
             out[f, START] = frozenset(q for q in task.init if persistent(f, q))
         return out
