@@ -180,3 +180,31 @@ def test_a_static_relation_that_a_searched_argument_relation_hides_is_kept():
     assert ":- action(move(C,C2),T), not road(C,C2)." in rules.text
     for problem in ("problem.pddl", "problem2.pddl"):
         assert precision_recall(rules, held_out(env_name("tsp", problem))) == (1.0, 1.0)
+
+
+def test_an_action_seen_only_to_fail_is_forbidden_outright():
+    """In parking's first two (wandering) episodes `move_car_to_car` never succeeds; its two failures
+    both had the source car at a curb, and the search's `holds(at_curb(C2),T)` blocked every move that
+    could run and admitted 27 that could not (precision 0.400 and 0.307). With no success nothing says
+    which groundings run: the safe hypothesis admits none."""
+    rules, _ = learn(env_name("parking"), 2, ("flip", 0.0), seed=0, wander=0.5)
+    moves = {r.text for r in rules.of_kind("precondition") if r.action == "move_car_to_car"}
+    assert moves == {":- action(move_car_to_car(C,C2,C3),T)."}
+    for problem in ("problem.pddl", "problem2.pddl"):
+        assert precision_recall(rules, held_out(env_name("parking", problem)))[0] == 1.0
+
+
+def test_failures_alone_admit_no_grounding_and_successes_of_other_actions_keep_theirs():
+    """Two failed `open(B)` whose boxes were both locked: the search alone writes `holds(locked(B),T)`,
+    which admits an open of any unlocked box though nothing ever opened. `take(B)`, seen to succeed, keeps
+    rules that admit its successes."""
+    examples = [
+        Example("0", 0, "open(b1)", ["locked(b1)", "shut(b1)", "shut(b2)"], ["box(b1)", "box(b2)"]),
+        Example("1", 0, "open(b2)", ["locked(b2)", "shut(b2)"], ["box(b1)", "box(b2)"]),
+        Example("2", 1, "take(b1)", ["shut(b2)"], ["box(b1)", "box(b2)"], ["held(b1)", "shut(b2)"]),
+        Example("3", 0, "take(b2)", ["held(b1)", "shut(b2)"], ["box(b1)", "box(b2)"]),
+    ]
+    result = induce(examples, InductionConfig())
+    opens = {r.text for r in result.rules if r.kind == "precondition" and r.record.action == "open"}
+    assert opens == {":- action(open(B),T)."}
+    assert result.summary["tpr"] == 1.0

@@ -309,6 +309,20 @@ def _varying(examples: Sequence[Example]) -> set[str]:
     return set().union(*states) - every if states else set()
 
 
+def without_success(chosen: list[Candidate], state: SchemaState, labels: np.ndarray) -> list[Candidate]:
+    """An action seen only to fail is forbidden outright. The safe hypothesis requires every literal that
+    held at every success, which of no success is every literal: no grounding is known to be admissible,
+    and each literal's Bayes factor is 1 (nothing weighs it). The search's constraints explain the
+    failures only (parking's two failed `move_car_to_car`, both with `at_curb(C2)`, blocked no move that
+    could run and admitted 27 that could not). The agent still tries the action: it knows no effect of
+    it (`Agent._experiment`); a refinement keeps the rules it had (`loop._admitting`)."""
+    members = mask(state.members, len(labels))
+    if (members & labels).any() or not members.any():
+        return chosen
+    forbid = Candidate((Unit.of(()),), members, evidence=True)
+    return [c for c in chosen if c.old] + [forbid]
+
+
 def with_evidence(
     choice: dict[Schema, list[Candidate]],
     states: dict[Schema, SchemaState],

@@ -172,6 +172,10 @@ def induce(
             }
         if config.evidence:
             best_choice = evidence.with_evidence(best_choice, states, example_set, effects, config.seed)
+            labels = np.array([bool(e.label) for e in examples])
+            best_choice = {
+                s: evidence.without_success(chosen, states[s], labels) for s, chosen in best_choice.items()
+            }
             best_choice = {
                 s: without_redundant(
                     chosen, objective, mask(states[s].members, len(examples)), states[s].simple()
