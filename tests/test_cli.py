@@ -276,7 +276,7 @@ METHODS = (
         (
             ["bench", "speed", "--only"],
             "'--only'",
-            "'scoring', 'induction', 'scale', 'envs', 'planning', 'planning-scale', 'tabletop', 'startup'",
+            "'scoring', 'induction', 'scale', 'envs', 'planning', 'planning-scale', 'planning-table', 'tabletop', 'startup'",
         ),
     ],
 )

@@ -5,6 +5,7 @@ name the caller's options."""
 from __future__ import annotations
 
 import random
+import sys
 from collections import deque
 
 import pytest
@@ -331,3 +332,63 @@ def test_clingo_options_replace_the_planners_own_of_the_same_name():
         result = planner.plan(program, state, statics, problem.goal, options=options)
         assert result.found and len(result.actions) == 11
     assert planner._solver_options(["-t", "1", "--eq=3"], ["--eq=0"]) == ["-t", "1", "--eq=0"]
+
+
+def test_the_issue_17_table_problems_are_labelled_and_sized_as_there():
+    table = {g.label: g for g in problems.table()}
+    assert list(table) == list(problems.TABLE) and [problems.table_steps(k) for k in table] == [
+        17,
+        35,
+        23,
+        12,
+        20,
+        24,
+    ]
+    gripper = table["gripper prob03, 23 steps"].problem  # the IPC shape: every ball from rooma to roomb
+    balls = sorted(o for o, t in gripper.objects.items() if t == "ball")
+    assert len(balls) == 8 and len(gripper.objects) == 12
+    assert {f"at({b},rooma)" for b in balls} <= gripper.init and gripper.goal == [
+        f"at({b},roomb)" for b in balls
+    ]
+    again = problems.table()  # drawn from their own seeds: the same problems every time
+    assert [(g.problem.init, g.problem.goal) for g in again] == [
+        (g.problem.init, g.problem.goal) for g in table.values()
+    ]
+    assert table["blocks 12 (24 steps)"].size == "blocks=12"
+
+
+@pytest.mark.parametrize("label", ["gripper prob03, 23 steps", "miconic, 17 steps"])
+def test_fast_downward_finds_the_table_length_of_the_quick_table_problems(label, tmp_path):
+    from nesyc_cli.bench.planning import _external, _fast_downward
+
+    driver = _fast_downward()
+    if driver is None:
+        pytest.skip("up-fast-downward is not installed")
+    (generated,) = [g for g in problems.table() if g.label == label]
+    domain, _, _, pddl = scale_domain(generated.domain)
+    (tmp_path / "d.pddl").write_text(pddl)
+    (tmp_path / "p.pddl").write_text(problem_to_pddl(domain, generated.problem))
+    files = [str(tmp_path / "d.pddl"), str(tmp_path / "p.pddl"), "--search", "astar(lmcut())"]
+    row = _external(
+        [sys.executable, driver, "--plan-file", str(tmp_path / "plan"), *files], 60, tmp_path / "plan"
+    )
+    assert row["status"] == "found" and row["length"] == problems.table_steps(label)
+
+
+def test_the_planning_table_entry_labels_its_rows_and_runs_only_when_named():
+    from dataclasses import replace
+
+    from nesyc_cli.bench import SPEED_ENTRIES, chosen_entries
+    from nesyc_cli.bench.planning import bench_scale
+
+    assert "planning-table" not in chosen_entries([]) and "planning-scale" in chosen_entries([])
+    assert chosen_entries(["planning-table", "scoring"]) == ["scoring", "planning-table"]
+    sibling = replace(problems.gripper(4, random.Random(0)), label="gripper prob01, 11 steps")
+    result = {"issue": 17, **bench_scale(timeout=60, planners=("nesyc",), chosen=[sibling])}
+    (row,) = result["problems"]
+    assert row["label"] == sibling.label and row["nesyc"]["length"] == problems.table_steps(sibling.label)
+    lines = SPEED_ENTRIES["planning-table"].describe(result, 0)
+    assert lines[0].startswith("issue #17's table problems (CPU seconds, limit 60 s CPU, nesyc auto):")
+    assert lines[-1].startswith(
+        "  gripper prob01, 11 steps: gripper balls=4 (8 objects): nesyc: 11 steps in "
+    )

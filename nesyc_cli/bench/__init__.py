@@ -7,7 +7,7 @@ measuring modules are imported only when an entry runs, so listing the entries i
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 # the domains of bench/problems.py's SUITE, named here so that the CLI need not import the generators
@@ -138,6 +138,16 @@ def _planning_scale(options: SpeedOptions) -> dict:
     )
 
 
+def _planning_table(options: SpeedOptions) -> dict:
+    from nesyc_cli.bench import problems
+    from nesyc_cli.bench.planning import bench_scale
+
+    result = bench_scale(
+        timeout=options.plan_timeout, mode=options.mode, baseline=options.baseline, chosen=problems.table()
+    )
+    return {"issue": 17, **result}
+
+
 def _cell(row: dict, planner: str) -> str:
     cell = row.get(planner)
     if cell is None:
@@ -151,12 +161,14 @@ def _cell(row: dict, planner: str) -> str:
 def _describe_planning_scale(r: dict, verbose: int) -> list[str]:
     from nesyc_cli.bench.planning import BASELINE, COLUMNS
 
-    lines = [f"planning at scale (CPU seconds, limit {r['timeout_s']:g} s CPU, nesyc {r['mode']}):"]
+    title = f"issue #{r['issue']}'s table problems" if "issue" in r else "planning at scale"
+    lines = [f"{title} (CPU seconds, limit {r['timeout_s']:g} s CPU, nesyc {r['mode']}):"]
     for name, s in r["summary"].items():
         lines.append(f"  {name}: solved {s['solved']}/{s['ran']}, median {s['median_cpu_s']:.3f} s")
     for row in r["problems"]:
         cells = "; ".join(_cell(row, p) for p in COLUMNS if p != BASELINE or p in row)
-        lines.append(f"  {row['domain']} {row['size']} ({row['objects']} objects): {cells}")
+        name = f"{row['label']}: " if "label" in row else ""
+        lines.append(f"  {name}{row['domain']} {row['size']} ({row['objects']} objects): {cells}")
     if verbose:  # the same table as `bench scaling`'s planning_scaling.md
         from nesyc_cli.bench.planning import curve_rows, curves_markdown
 
@@ -214,6 +226,14 @@ SPEED_ENTRIES: dict[str, SpeedEntry] = {
     "envs": SpeedEntry(_envs, _describe_envs),
     "planning": SpeedEntry(_planning, _describe_planning),
     "planning-scale": SpeedEntry(_planning_scale, _describe_planning_scale),
+    "planning-table": SpeedEntry(_planning_table, _describe_planning_scale),
     "tabletop": SpeedEntry(_tabletop, _describe_tabletop),
     "startup": SpeedEntry(_startup, _describe_startup),
 }
+# entries that run only when named with --only: they take minutes
+OPT_IN_ENTRIES = ("planning-table",)
+
+
+def chosen_entries(only: Sequence[str]) -> list[str]:
+    """The entries `bench speed --only` names, in SPEED_ENTRIES' order; without any, all but the opt-in."""
+    return [name for name in SPEED_ENTRIES if name in only or not only and name not in OPT_IN_ENTRIES]

@@ -15,7 +15,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from nesyc_cli.bench.problems import random_towers, tower_facts
+from nesyc_cli.bench.problems import Generated, random_towers, tower_facts
 
 DOMAINS = ("blocksworld", "gripper")  # PDDL files shipped in envs/planning/
 
@@ -347,10 +347,11 @@ def bench_scale(
     max_horizon: int = 60,
     sizes: dict[str, list[tuple[int, ...]]] | None = None,
     baseline: bool = False,
+    chosen: list[Generated] | None = None,
 ) -> dict:
-    """nesyc against pyperplan and Fast Downward (both A* with LM-cut) on the generated suite; with
-    `baseline`, also nesyc as it planned before the restorers' cut (plan(restore=False)), just before nesyc
-    on each problem.
+    """nesyc against pyperplan and Fast Downward (both A* with LM-cut) on the generated suite (or on the
+    `chosen` problems.Generated, e.g. problems.table()); with `baseline`, also nesyc as it planned before
+    the restorers' cut (plan(restore=False)), just before nesyc on each problem.
 
     Each planner runs in child processes under a limit of `timeout` CPU seconds. Times are their CPU
     seconds (pyperplan's and Fast Downward's include start-up and PDDL translation, nesyc's its grounding)
@@ -369,7 +370,7 @@ def bench_scale(
     rows = []
     with tempfile.TemporaryDirectory(prefix="nesyc-bench-") as tmp:
         loaded: dict[str, tuple] = {}
-        for generated in problems.suite(seed, domains or tuple(problems.SUITE), sizes):
+        for generated in chosen or problems.suite(seed, domains or tuple(problems.SUITE), sizes):
             name = generated.domain
             if name not in loaded:
                 domain, actions, types, pddl = scale_domain(name)
@@ -382,6 +383,8 @@ def bench_scale(
             domain_path, problem_path = Path(tmp, f"{name}.pddl"), Path(tmp, f"{problem.name}.pddl")
             problem_path.write_text(problem_to_pddl(domain, problem), encoding="utf-8")
             row: dict = {"domain": name, "size": generated.size, "objects": len(problem.objects)}
+            if generated.label:
+                row["label"] = generated.label
             task = (program, state, statics, problem.goal, timeout, max_horizon)
             if baseline and "nesyc" in planners:
                 row[BASELINE] = _ours(*task, mode=mode, restore=False)

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import random
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from nesyc_cli.envs.pddl_engine import Problem
 
@@ -19,6 +19,7 @@ class Generated:
     domain: str  # a domain of envs/planning/, or "household"
     size: str  # the generator's parameters, e.g. "blocks=8"
     problem: Problem
+    label: str = ""  # a problem's name where it stands for one named elsewhere (TABLE)
 
 
 def random_towers(blocks: list[str], rng: random.Random) -> list[list[str]]:
@@ -203,4 +204,32 @@ def suite(
         generate, default = SUITE[name]
         rng = random.Random(f"{seed}:{name}")
         out += [generate(*size, rng) for size in (sizes or {}).get(name, default)]
+    return out
+
+
+# The problems of issue #17's tables (label: domain, generator size, draw), at the sizes and plan lengths
+# there: gripper prob03 is the IPC shape (8 balls in rooma, all to roomb); the others are draws of our
+# generators whose shortest plans (Fast Downward, A* with LM-cut) have the table's lengths. Each has its own
+# random.Random, so they do not change with the bench's seed.
+TABLE: dict[str, tuple[str, tuple[int, ...], int]] = {
+    "miconic, 17 steps": ("miconic", (10, 5), 0),
+    "sokoban, 35 steps": ("sokoban", (8, 3, 300), 19),
+    "gripper prob03, 23 steps": ("gripper", (8,), 0),
+    "logistics p21, 12 steps": ("logistics", (6, 3), 5),
+    "blocks 10 (20 steps)": ("blocksworld", (10,), 12),
+    "blocks 12 (24 steps)": ("blocksworld", (12,), 4),
+}
+
+
+def table_steps(label: str) -> int:
+    """The shortest plan's length that a TABLE label names."""
+    return int(label.split(" steps")[0].split()[-1].lstrip("("))
+
+
+def table() -> list[Generated]:
+    """Issue #17's table problems, labelled with its names."""
+    out = []
+    for label, (name, size, draw) in TABLE.items():
+        generated = SUITE[name][0](*size, random.Random(f"table:{name}:{draw}"))
+        out.append(replace(generated, label=label))
     return out

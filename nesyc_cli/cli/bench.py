@@ -6,7 +6,15 @@ from enum import StrEnum
 
 import typer
 
-from nesyc_cli.bench import NOISES, PLANNING_DOMAINS, SPEED_ENTRIES, LearningOptions, SpeedOptions
+from nesyc_cli.bench import (
+    NOISES,
+    OPT_IN_ENTRIES,
+    PLANNING_DOMAINS,
+    SPEED_ENTRIES,
+    LearningOptions,
+    SpeedOptions,
+    chosen_entries,
+)
 from nesyc_cli.cli import BENCH_HELP, options
 from nesyc_cli.vocabulary import OFFLINE_METHODS, Method, Observability, PlanMode, Setting
 
@@ -22,7 +30,8 @@ def speed(
         [],
         "--only",
         metavar="ENTRY",
-        help=f"Run only these entries (repeatable): {', '.join(SPEED_ENTRIES)}.",
+        help=f"Run only these entries (repeatable): {', '.join(SPEED_ENTRIES)}; "
+        f"{', '.join(OPT_IN_ENTRIES)} only when named.",
     ),
     examples: int = typer.Option(
         SpeedOptions.examples, "--examples", min=1, help="Generated examples for the scoring entry."
@@ -35,7 +44,8 @@ def speed(
         "--plan-timeout",
         metavar="S",
         min=0.1,
-        help="CPU seconds per problem and planner in the planning-scale entry (a CPU limit, so the "
+        help="CPU seconds per problem and planner in the planning-scale and planning-table entries (a "
+        "CPU limit, so the "
         "machine's load does not decide what finishes).",
     ),
     mode: PlanMode = typer.Option(
@@ -65,6 +75,7 @@ def speed(
       nesyc bench speed --only scale  # induce on 5..80 collected episodes: CPU, peak MB, growth
       nesyc bench speed --only planning-scale --plan-timeout 10 -o scale.jsonl
       nesyc bench speed --only planning-scale --baseline -v  # without the restorers' cut too
+      nesyc bench speed --only planning-table -v  # issue #17's table problems, labelled
     """
     import json
 
@@ -74,9 +85,8 @@ def speed(
     check_writable(output)
     settings = SpeedOptions(examples, rules, seed, plan_timeout, mode.value, baseline)
     lines = []
-    for name, entry in SPEED_ENTRIES.items():
-        if only and name not in only:
-            continue
+    for name in chosen_entries(only):
+        entry = SPEED_ENTRIES[name]
         with status(f"bench {name}"):
             result = entry.measure(settings)
         for line in entry.describe(result, verbose):
