@@ -392,3 +392,8 @@ def test_the_planning_table_entry_labels_its_rows_and_runs_only_when_named():
     assert lines[-1].startswith(
         "  gripper prob01, 11 steps: gripper balls=4 (8 objects): nesyc: 11 steps in "
     )
+    table = SPEED_ENTRIES["planning-table"].describe(result, 1)[len(lines) :]
+    assert table[0] == "| problem | domain | size | objects | nesyc |"
+    assert (
+        table[2].startswith("| gripper prob01, 11 steps | gripper | balls=4 | 8 | ") and " (11) |" in table[2]
+    )

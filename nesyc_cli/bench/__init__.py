@@ -153,7 +153,8 @@ def _cell(row: dict, planner: str) -> str:
     if cell is None:
         return f"{planner}: -"
     if cell["status"] != "found":
-        return f"{planner}: {cell['status']} ({cell['cpu_s']:.2f} s)"
+        proved = f", none up to horizon {cell['horizon']}" if "horizon" in cell else ""
+        return f"{planner}: {cell['status']} ({cell['cpu_s']:.2f} s{proved})"
     label = "" if cell["optimal"] else ", not proved shortest"
     return f"{planner}: {cell['length']} steps{label} in {cell['cpu_s']:.2f} s"
 

@@ -333,6 +333,8 @@ def _ours(program, state, statics, goal, timeout: float, max_horizon: int, mode:
         "cpu_s": round(_child_cpu() - cpu, 3),
         "wall_s": round(time.perf_counter() - wall, 3),
     }
+    if result is not None:  # the horizon of its plan, or the last it searched (see PlanResult)
+        row["horizon"] = result.horizon
     if result is not None and result.found:
         row |= {"length": len(result.actions), "optimal": result.optimal}
     return row
@@ -447,7 +449,8 @@ def curve_rows(result: dict) -> list[dict]:
             cell = problem.get(name)
             if cell is None:
                 continue
-            row = {k: problem[k] for k in ("domain", "size", "objects")} | {"planner": name, **cell}
+            row = {k: problem[k] for k in ("label", "domain", "size", "objects") if k in problem}
+            row |= {"planner": name, **cell}
             rows.append({"length": None, "optimal": None, **row})
     return rows
 
@@ -456,11 +459,12 @@ def curves_markdown(rows: list[dict]) -> str:
     from nesyc_cli.bench.charts import markdown_table
 
     names = [p for p in COLUMNS if any(r["planner"] == p for r in rows)]
+    keys = ["label"] * any("label" in r for r in rows) + ["domain", "size", "objects"]
     cells: dict[tuple, dict[str, dict]] = {}
     for r in rows:
-        cells.setdefault((r["domain"], r["size"], r["objects"]), {})[r["planner"]] = r
+        cells.setdefault(tuple(r.get(k, "") for k in keys), {})[r["planner"]] = r
     table = [(*key, *(_md_cell(mine.get(n)) for n in names)) for key, mine in cells.items()]
-    out = markdown_table(["domain", "size", "objects", *names], table)
+    out = markdown_table(["problem" if k == "label" else k for k in keys] + names, table)
     out.append(
         "\nCPU seconds (steps) per problem and planner, each in its own process under a CPU limit; "
         "T is the limit, * a plan not proved shortest, – a planner that cannot read the domain. "
