@@ -15,7 +15,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from nesyc_cli.bench.problems import random_towers, tower_facts
+from nesyc_cli.bench.problems import Generated, random_towers, tower_facts
 
 DOMAINS = ("blocksworld", "gripper")  # PDDL files shipped in envs/planning/
 
@@ -333,6 +333,8 @@ def _ours(program, state, statics, goal, timeout: float, max_horizon: int, mode:
         "cpu_s": round(_child_cpu() - cpu, 3),
         "wall_s": round(time.perf_counter() - wall, 3),
     }
+    if result is not None:  # the horizon of its plan, or the last it searched (see PlanResult)
+        row["horizon"] = result.horizon
     if result is not None and result.found:
         row |= {"length": len(result.actions), "optimal": result.optimal}
     return row
@@ -347,10 +349,11 @@ def bench_scale(
     max_horizon: int = 60,
     sizes: dict[str, list[tuple[int, ...]]] | None = None,
     baseline: bool = False,
+    chosen: list[Generated] | None = None,
 ) -> dict:
-    """nesyc against pyperplan and Fast Downward (both A* with LM-cut) on the generated suite; with
-    `baseline`, also nesyc as it planned before the restorers' cut (plan(restore=False)), just before nesyc
-    on each problem.
+    """nesyc against pyperplan and Fast Downward (both A* with LM-cut) on the generated suite (or on the
+    `chosen` problems.Generated, e.g. problems.table()); with `baseline`, also nesyc as it planned before
+    the restorers' cut (plan(restore=False)), just before nesyc on each problem.
 
     Each planner runs in child processes under a limit of `timeout` CPU seconds. Times are their CPU
     seconds (pyperplan's and Fast Downward's include start-up and PDDL translation, nesyc's its grounding)
@@ -369,7 +372,7 @@ def bench_scale(
     rows = []
     with tempfile.TemporaryDirectory(prefix="nesyc-bench-") as tmp:
         loaded: dict[str, tuple] = {}
-        for generated in problems.suite(seed, domains or tuple(problems.SUITE), sizes):
+        for generated in chosen or problems.suite(seed, domains or tuple(problems.SUITE), sizes):
             name = generated.domain
             if name not in loaded:
                 domain, actions, types, pddl = scale_domain(name)
@@ -382,6 +385,8 @@ def bench_scale(
             domain_path, problem_path = Path(tmp, f"{name}.pddl"), Path(tmp, f"{problem.name}.pddl")
             problem_path.write_text(problem_to_pddl(domain, problem), encoding="utf-8")
             row: dict = {"domain": name, "size": generated.size, "objects": len(problem.objects)}
+            if generated.label:
+                row["label"] = generated.label
             task = (program, state, statics, problem.goal, timeout, max_horizon)
             if baseline and "nesyc" in planners:
                 row[BASELINE] = _ours(*task, mode=mode, restore=False)
@@ -444,7 +449,8 @@ def curve_rows(result: dict) -> list[dict]:
             cell = problem.get(name)
             if cell is None:
                 continue
-            row = {k: problem[k] for k in ("domain", "size", "objects")} | {"planner": name, **cell}
+            row = {k: problem[k] for k in ("label", "domain", "size", "objects") if k in problem}
+            row |= {"planner": name, **cell}
             rows.append({"length": None, "optimal": None, **row})
     return rows
 
@@ -453,11 +459,12 @@ def curves_markdown(rows: list[dict]) -> str:
     from nesyc_cli.bench.charts import markdown_table
 
     names = [p for p in COLUMNS if any(r["planner"] == p for r in rows)]
+    keys = ["label"] * any("label" in r for r in rows) + ["domain", "size", "objects"]
     cells: dict[tuple, dict[str, dict]] = {}
     for r in rows:
-        cells.setdefault((r["domain"], r["size"], r["objects"]), {})[r["planner"]] = r
+        cells.setdefault(tuple(r.get(k, "") for k in keys), {})[r["planner"]] = r
     table = [(*key, *(_md_cell(mine.get(n)) for n in names)) for key, mine in cells.items()]
-    out = markdown_table(["domain", "size", "objects", *names], table)
+    out = markdown_table(["problem" if k == "label" else k for k in keys] + names, table)
     out.append(
         "\nCPU seconds (steps) per problem and planner, each in its own process under a CPU limit; "
         "T is the limit, * a plan not proved shortest, – a planner that cannot read the domain. "
