@@ -104,6 +104,34 @@ def test_search_counts_are_those_of_the_last_solve_and_the_same_for_the_same_pro
     assert solver.search_counts()["conflicts"] == 0  # the last solve's own, not a sum
 
 
+def test_search_counts_read_the_same_numbers_as_clingos_own_statistics():
+    solver = asp.Solver(["-t", "1"])
+    solver.add("p(1..6). h(1..5). 1 { in(P,H) : h(H) } 1 :- p(P). :- in(P,H), in(Q,H), P < Q.")
+    solver.ground([("base", [])])
+    assert solver.solve().satisfiable is False
+    statistics = solver._control.statistics
+    solvers, generator = statistics["solving"]["solvers"], statistics["problem"]["generator"]
+    assert solver.search_counts() == {
+        "choices": solvers["choices"],
+        "conflicts": solvers["conflicts"],
+        "variables": generator["vars"],
+        "constraints": generator["constraints"],
+    }
+    assert solver.search_counts()["conflicts"] > 0
+
+
+def test_a_lazy_part_is_parsed_when_first_grounded_and_only_then():
+    solver = asp.Solver()
+    solver.add("p(.", "broken", lazy=True)  # never grounded: never parsed, so no error
+    solver.add("q(t) :- r(t).", "later", ["t"], lazy=True)
+    solver.add("q(t+1) :- q(t).", "later", ["t"], lazy=True)
+    solver.add("r(1).")
+    solver.ground([("base", []), ("later", [1])])
+    assert solver.solve(models=1, shown_only=False).models == [["q(1)", "q(2)", "r(1)"]]
+    with pytest.raises(RuleError, match="syntax error"):
+        solver.ground([("broken", [])])
+
+
 def test_symbol_value_is_plain_data():
     import clingo
 

@@ -135,6 +135,45 @@ def test_plan_stops_at_the_ground_limit_and_names_the_rule(tmp_path):
     )
 
 
+def test_the_ground_limit_counts_the_rules_a_clingo_observer_sees_and_stops_past_them():
+    import clingo
+    import clingo.backend
+
+    text = "p(1..300). {q(X)} :- p(X). r(X) :- q(X), not q(X+1). s :- 2 #sum { 1,X : q(X) }. :- r(4), s."
+
+    class Seen(clingo.backend.Observer):
+        rules = 0
+
+        def rule(self, choice, head, body):
+            self.rules += 1
+
+        def weight_rule(self, choice, head, lower, body):
+            self.rules += 1
+
+    control, seen = clingo.Control(["--warn=none"]), Seen()
+    control.register_observer(seen)
+    control.add("base", [], text)
+    control.ground([("base", [])])
+    solver = asp.Solver(limits=limits.Limits(ground_rules=seen.rules))
+    solver.add(text)
+    solver.ground([("base", [])])  # exactly at the limit
+    solver = asp.Solver(limits=limits.Limits(ground_rules=seen.rules - 1))
+    solver.add(text)
+    with pytest.raises(LimitError, match=f"grounding passed --ground-limit {seen.rules - 1} ground rules"):
+        solver.ground([("base", [])])
+
+
+def test_a_ctrl_c_that_surfaces_in_the_ground_counter_reaches_the_caller(monkeypatch):
+    def interrupted(self, *args):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(limits.GroundCounter, "_rule", interrupted)
+    solver = asp.Solver()
+    solver.add("p(1..10).")
+    with pytest.raises(KeyboardInterrupt):
+        solver.ground([("base", [])])
+
+
 def test_a_rule_without_example_atoms_is_grounded_once_not_once_per_example(runner, tmp_path):
     path = _lp(tmp_path, "many.lp", "p(1..100000).\n:- action(pick_up(O,L),T), not holds(at(O,L),T).\n")
     result = runner.invoke(app, ["score", path, EXAMPLES, "--ground-limit", "150000", "--json"])

@@ -83,25 +83,71 @@ class Exceeded(Exception):
         self.kind = str(kind)
 
 
-class GroundCounter(clingo.backend.Observer):
-    """A ground-program observer that stops the grounding at a rule count or a deadline."""
+_RULE = "bool(bool, clingo_atom_t const *, size_t, clingo_literal_t const *, size_t, void *)"
+_WEIGHT_RULE = "bool(bool, clingo_atom_t const *, size_t, clingo_weight_t, clingo_weighted_literal_t const *, size_t, void *)"
 
-    __slots__ = ("count", "limit", "deadline")
+
+class GroundCounter:
+    """Stops a Control's grounding at a rule count or a deadline: a ground-program observer of rules only.
+
+    It is a bare C callback, not a clingo.backend.Observer: that one copies every rule's atoms into Python
+    lists, which cost as much again as the count (planning a 3-block task took 40 % longer to ground with
+    it than without an observer, 25 % longer with this one). The exception that stops the grounding waits
+    in `error` (clingo raises a RuntimeError in its place)."""
 
     def __init__(self, limit: int | None, deadline: float | None):
         self.count = 0
         self.limit = limit if limit is not None else sys.maxsize
         self.deadline = deadline if deadline is not None else float("inf")
+        self.error: BaseException | None = None
+        ffi = _clingo_ffi()
+        self._callbacks = (
+            ffi.callback(_RULE, self._rule, onerror=self._stop),
+            ffi.callback(_WEIGHT_RULE, self._weight_rule, onerror=self._stop),
+        )
+        self._observer = ffi.new("clingo_ground_program_observer_t*")
+        self._observer.rule, self._observer.weight_rule = self._callbacks
 
-    def rule(self, choice: bool, head: Sequence[int], body: Sequence[int]) -> None:
+    def register(self, control: clingo.Control) -> None:
+        from clingo._internal import _handle_error, _lib
+
+        _handle_error(_lib.clingo_control_register_observer(control._rep, self._observer, False, _NULL))
+
+    def raise_error(self) -> None:
+        """Raise the exception that stopped the grounding, if one did."""
+        error, self.error = self.error, None
+        if error is not None:
+            raise error
+
+    def _rule(
+        self, choice: bool, head: object, head_size: int, body: object, body_size: int, data: object
+    ) -> bool:
         self.count += 1
         if self.count > self.limit:
             raise Exceeded("size")
         if not self.count & 255 and time.monotonic() > self.deadline:
             raise Exceeded("time")
+        return True
 
-    def weight_rule(self, choice: bool, head: Sequence[int], lower: int, body: Sequence) -> None:
-        self.rule(choice, head, ())
+    def _weight_rule(self, choice: bool, head: object, size: int, lower: int, *rest: object) -> bool:
+        return self._rule(choice, head, size, None, 0, None)
+
+    def _stop(self, kind: type, error: BaseException, traceback: object) -> bool:
+        """cffi's handler of an exception in the callback (a limit, or Ctrl-C surfacing there)."""
+        from clingo._internal import _lib
+
+        self.error = error
+        _lib.clingo_set_error(_lib.clingo_error_runtime, str(error).encode())
+        return False
+
+
+def _clingo_ffi():
+    from clingo._internal import _ffi
+
+    return _ffi
+
+
+_NULL = _clingo_ffi().NULL
 
 
 # ---------------------------------------------------------------- the watchdog

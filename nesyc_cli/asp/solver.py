@@ -7,6 +7,8 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 
 import clingo
+from clingo._internal import _c_call, _lib
+from clingo.statistics import StatisticsMap
 
 from nesyc_cli.asp.limits import (
     Exceeded,
@@ -60,6 +62,7 @@ class Solver:
         self._describe: list[Callable[[int], tuple[str, str]] | None] = []
         self._grounds: list[list[tuple[str, Sequence[int]]]] = []
         self._counter: GroundCounter | None = None
+        self._pending: dict[str, list[tuple]] = {}  # part -> the add() calls it waits for (lazy)
         try:
             self._control = clingo.Control(["--warn=none", *options], logger=self._log, message_limit=5)
         except RuntimeError as exc:
@@ -78,8 +81,15 @@ class Solver:
         params: Sequence[str] = (),
         origin: str = "<program>",
         describe: Callable[[int], tuple[str, str]] | None = None,
+        lazy: bool = False,
     ) -> None:
-        """Add program text; `describe(line)` gives (FILE:LINE, rule text) of the rule behind a line of it."""
+        """Add program text; `describe(line)` gives (FILE:LINE, rule text) of the rule behind a line of it.
+
+        With `lazy` the text is parsed only when its part is first grounded (parsing costs more than a
+        small grounding, so parts a solve may never need wait)."""
+        if lazy:
+            self._pending.setdefault(part, []).append((text, part, params, origin, describe))
+            return
         self._add(text, part, params, origin)
         self._parts.append((part, tuple(params), text, True))
         self._describe.append(describe or _line_describer(text, origin))
@@ -96,7 +106,7 @@ class Solver:
             with inside_clingo(self._deadline, self._stuck_message()):
                 self._control.ground([("__nesyc_facts", [])])
         except RuntimeError:
-            raise self._log.first_error(origin) or RuleError("grounding failed", origin) from None
+            raise self._failed(origin) from None
         self._grounds.append([("__nesyc_facts", [])])
 
     def _add(self, text: str, part: str, params: Sequence[str], origin: str) -> None:
@@ -109,16 +119,26 @@ class Solver:
     def ground(self, parts: Sequence[tuple[str, Sequence[int]]], origin: str = "<program>") -> None:
         if self._counter is None:
             self._counter = GroundCounter(self.limits.ground_rules, self._deadline)
-            self._control.register_observer(self._counter)
+            self._counter.register(self._control)
         call: list[tuple[str, Sequence[int]]] = [(name, list(args)) for name, args in parts]
+        for name, _ in call:
+            for pending in self._pending.pop(name, ()):
+                self.add(*pending)
         self._grounds.append(call)
         try:
             with inside_clingo(self._deadline, self._stuck_message()):
                 self._control.ground([(name, [clingo.Number(a) for a in args]) for name, args in call])
-        except Exceeded as exc:
-            raise self._limit_error(exc.kind) from None
         except RuntimeError:
-            raise self._log.first_error(origin) or RuleError("grounding failed", origin) from None
+            raise self._failed(origin) from None
+
+    def _failed(self, origin: str) -> NesycError:
+        """Why a grounding failed: a limit the counter hit (a Ctrl-C there is raised), or clingo's error."""
+        try:
+            if self._counter is not None:
+                self._counter.raise_error()
+        except Exceeded as exc:
+            return self._limit_error(exc.kind)
+        return self._log.first_error(origin) or RuleError("grounding failed", origin)
 
     def grounded_part(self, name: str) -> bool:
         """Whether a part of this name has been grounded."""
@@ -193,7 +213,7 @@ class Solver:
 
         Unlike its time, these do not depend on the machine's load: with one thread and fixed options the
         same program gives the same counts."""
-        statistics = self._control.statistics
+        statistics = _statistics(self._control)
         solvers, generator = statistics["solving"]["solvers"], statistics["problem"]["generator"]
         return {
             "choices": int(solvers["choices"]),
@@ -247,6 +267,12 @@ class Solver:
 
 
 _WAIT = 0.05
+
+
+def _statistics(control: clingo.Control) -> StatisticsMap:
+    """The statistics of the last solve, read lazily (clingo's Control.statistics copies them all)."""
+    rep = _c_call("clingo_statistics_t*", _lib.clingo_control_statistics, control._rep)
+    return StatisticsMap(rep, _c_call("uint64_t", _lib.clingo_statistics_root, rep))
 
 
 def _arguments(symbol: clingo.Symbol, name_length: int, arity: int) -> tuple[str, ...]:

@@ -998,9 +998,10 @@ class _Search:
                 ["t"],
                 origin="<planner step>",
                 describe=_describer(step, tr.sources, "<planner step>"),
+                lazy=True,
             )
-        solver.add(_MUTEX, "mutex", ["t"], origin="<planner mutexes>")
-        solver.add("\n".join(_NO_RETURN) + "\n", "no_return", ["t"], origin="<planner no return>")
+        solver.add(_MUTEX, "mutex", ["t"], origin="<planner mutexes>", lazy=True)
+        solver.add("\n".join(_NO_RETURN) + "\n", "no_return", ["t"], origin="<planner no return>", lazy=True)
         self.symmetry_part = bool(symmetric)
         if symmetric:
             solver.add(tr.first_use, "first_use", ["t"], origin="<planner symmetry>")
