@@ -5,6 +5,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import clingo
 from clingo._internal import _c_call, _lib
@@ -158,7 +159,7 @@ class Solver:
         return limit_error(self.limits, kind, "grounding", describe(line) if describe else None)
 
     def set_external(self, atom: str, value: bool | None) -> None:
-        symbol = clingo.parse_term(atom)
+        symbol = _term(atom)
         if value is None:
             self._control.release_external(symbol)
         else:
@@ -234,7 +235,7 @@ class Solver:
     def grounded_atoms(self, atoms: Iterable[str]) -> list[bool]:
         """For each ground atom text, whether the grounder produced it (it may be true in some answer)."""
         symbolic = self._control.symbolic_atoms
-        return [clingo.parse_term(a) in symbolic for a in atoms]
+        return [_term(a) in symbolic for a in atoms]
 
     def grounded_numbers(self, name: str) -> list[int]:
         """The numbers N of the ground atoms name(N) (for the planner's bounds)."""
@@ -267,6 +268,8 @@ class Solver:
 
 
 _WAIT = 0.05
+# the planner asks for the same goal atoms and externals at every step, and parsing costs more than asking
+_term = lru_cache(maxsize=1 << 14)(clingo.parse_term)
 
 
 def _statistics(control: clingo.Control) -> StatisticsMap:

@@ -540,13 +540,19 @@ def _facts(state: Iterable[str], statics: Iterable[str], goal: Iterable[str]) ->
     return "\n".join(lines) + "\n"
 
 
+@lru_cache(maxsize=8)
+def _classes(state: tuple, statics: tuple, goal: tuple, pinned: frozenset[str]) -> list[list[str]]:
+    """symmetry.classes of a task (asked twice a plan: for the first uses and for the state reduction)."""
+    return symmetry.classes((state, statics, goal), pinned)
+
+
 def _symmetry_facts(
     tr: Translation, state: Sequence[str], statics: Sequence[str], goal: Sequence[str]
 ) -> str:
     if tr.pinned is None:
         return ""
     lines = []
-    for names in symmetry.classes((state, statics, goal), tr.pinned):
+    for names in _classes(tuple(state), tuple(statics), tuple(goal), tr.pinned):
         lines += [f"__sym({n})." for n in names]
         lines += [f"__symnext({a},{b})." for a, b in zip(names, names[1:], strict=False)]
     return "\n".join(lines) + "\n" if lines else ""
@@ -1006,7 +1012,7 @@ class _Search:
         if symmetric:
             solver.add(tr.first_use, "first_use", ["t"], origin="<planner symmetry>")
             if self.alike is None:
-                classes = symmetry.classes((state, statics, goal), tr.pinned or ())
+                classes = _classes(tuple(state), tuple(statics), tuple(goal), tr.pinned or frozenset())
                 self.alike = _alike_facts(solver, classes, self.relevant)
             if self.alike:
                 solver.add(self.alike, "alike_facts", origin="<planner symmetry>")
