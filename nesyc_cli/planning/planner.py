@@ -48,7 +48,7 @@ from typing import TYPE_CHECKING
 
 from nesyc_cli.errors import InputError, LimitError, PlanningError, UsageError
 from nesyc_cli.logic.terms import Term, TermSyntaxError, constants, parse_atom
-from nesyc_cli.planning import bounds, mutex, restore, symmetry
+from nesyc_cli.planning import bounds, forward, mutex, restore, symmetry
 from nesyc_cli.vocabulary import PlanMode
 
 if TYPE_CHECKING:
@@ -849,7 +849,7 @@ class _Search:
                 )
             growth = new_growth
             if missing and t <= max_horizon:
-                self.known = t
+                self.known = max(self.known, t)
             if t > max_horizon:
                 if not missing:
                     break
@@ -917,9 +917,11 @@ class _Search:
         """Go on as the anytime search, the quick actions first: the horizon the search over all actions
         solves next (one below the quick plan, to prove it shortest), or the answer."""
         self.satisfice()
-        found = self.quick(solver, task, target)
+        if self.best is None and (first := self.forward_plan(task)) is not None:
+            self.best, task = first, (*task[:3], min(task[3], len(first.actions) - 1), task[4])
+        found = self.quick(solver, task, target) if task[3] > 0 else None
         if found is None:
-            return target
+            return target if self.best is None else len(self.best.actions) - 1
         if found.optimal or not found.found:
             return found
         self.best = found
@@ -956,6 +958,25 @@ class _Search:
             self.proved(solver, t)
             target = max(t + 1, int(t * _JUMP + 0.5))
         return None
+
+    def forward_plan(self, task: tuple) -> PlanResult | None:
+        """A first plan by greedy forward search (planning/forward.py) where the ground task is exact about
+        effects, checked against the rules by a solve with its actions fixed; None otherwise."""
+        from nesyc_cli import asp
+
+        state, statics, goal, max_horizon, options = task
+        if not self.tr.restore_part or self.main is None:
+            return None
+        ground = self.ground_task or _read_task(self.main, self.tr)
+        found = forward.plan(ground, goal) if forward.exact(ground) else None
+        if not found or len(found) > max_horizon:
+            return None
+        base = self.tr.plain_base + "".join(f"__srela({a}).\n" for a in sorted(set(found)))
+        solver = asp.Solver(_solver_options(_SOLVER_OPTIONS, options), self.limits)
+        step, check, left = self.tr.quick_step, self.tr.check, self.remaining()
+        if not forward.holds(solver, base + _facts(state, statics, goal), step, check, found, left):
+            return None
+        return PlanResult(found, len(found), time.perf_counter() - self.started, optimal=False)
 
     def quick_actions(self, full) -> list[str]:
         """The quick actions of the task of `full`, a solver of all relevant actions."""
