@@ -11,7 +11,7 @@ import pytest
 from nesyc_cli import asp
 from nesyc_cli.bench import problems
 from nesyc_cli.bench.planning import task_of
-from nesyc_cli.planning import forward, planner
+from nesyc_cli.planning import forward, planner, restore
 from tests.test_planner_scale import _setup, _simulate
 
 SMALL = [
@@ -53,14 +53,28 @@ def test_the_forward_plan_is_valid_in_the_simulator_and_the_same_each_time(name,
 def test_the_search_stops_at_its_expansion_limit():
     _, _, problem, program, state, statics = _small("blocksworld", (5,))
     task = _ground_task(program, state, statics, problem.goal)
-    found = forward.plan(task, problem.goal)
-    assert found
+    greedy = forward.plan(task, problem.goal, weights=(0,))
+    assert greedy
+
+    def within(n):
+        return forward.plan(task, problem.goal, max_expansions=n, weights=(0,))
+
     # each state on the plan's path but the last is expanded, so fewer expansions find none
-    assert forward.plan(task, problem.goal, max_expansions=len(found) - 1) is None
-    needed = next(n for n in range(len(found), 1000) if forward.plan(task, problem.goal, max_expansions=n))
-    assert forward.plan(task, problem.goal, max_expansions=needed - 1) is None
-    assert forward.plan(task, problem.goal, max_expansions=needed) == found
+    assert within(len(greedy) - 1) is None
+    needed = next(n for n in range(len(greedy), 1000) if within(n))
+    assert within(needed - 1) is None and within(needed) == greedy
     assert forward.plan(task, problem.goal, max_work=1) is None
+
+
+def test_the_weighted_searches_only_shorten_the_greedy_plan():
+    generated = next(g for g in problems.table() if g.label == "blocks 10 (20 steps)")
+    domain, actions, types, _, program = _setup("blocksworld")
+    problem = generated.problem
+    state, statics = task_of(domain, problem, types)
+    task = _ground_task(program, state, statics, problem.goal)
+    greedy, best = forward.plan(task, problem.goal, weights=(0,)), forward.plan(task, problem.goal)
+    assert greedy and best and len(best) < len(greedy)
+    _simulate(domain, actions, problem, best)
 
 
 def test_an_unreachable_goal_has_no_forward_plan():
@@ -125,14 +139,34 @@ def test_holds_checks_a_plan_against_the_rules():
 
 
 def test_auto_mode_answers_the_forward_plan_when_the_proofs_run_out():
-    # blocks 12 (24 steps) takes seconds of proofs; with 1 s the forward plan is the answer, not shortest
+    # blocks 12 (24 steps) takes seconds of proofs; with 2 s the forward plan (or a shorter one) is the answer, not shortest
     generated = next(g for g in problems.table() if g.label == "blocks 12 (24 steps)")
     domain, actions, types, _, program = _setup("blocksworld")
     state, statics = task_of(domain, generated.problem, types)
     goal = generated.problem.goal
     result = planner.plan(
-        program, state, statics, goal, max_horizon=60, timeout=1.0, mode=planner.AUTO, cpu_clock=True
+        program, state, statics, goal, max_horizon=60, timeout=2.0, mode=planner.AUTO, cpu_clock=True
     )
     assert result.found, result.reason
     assert not result.optimal and len(result.actions) >= 24
     _simulate(domain, actions, generated.problem, result.actions)
+
+
+def test_a_detour_is_dropped_from_the_plan():
+    moves = [("a", "b"), ("b", "a"), ("b", "c")]
+    names = [f"move({x},{y})" for x, y in moves]
+    task = restore.GroundTask(
+        init=frozenset({"at(a)"}),
+        actions=names,
+        needs={n: [f"at({x})"] for n, (x, _) in zip(names, moves, strict=True)},
+        adds={n: [f"at({y})"] for n, (_, y) in zip(names, moves, strict=True)},
+        sure_adds={n: [f"at({y})"] for n, (_, y) in zip(names, moves, strict=True)},
+        deletes={n: [f"at({x})"] for n, (x, _) in zip(names, moves, strict=True)},
+        sure_deletes={n: [f"at({x})"] for n, (x, _) in zip(names, moves, strict=True)},
+        needed_true=frozenset({"at(a)", "at(b)", "at(c)"}),
+        needed_false=frozenset(),
+    )
+    t = forward._Task(task, ["at(c)"])
+    assert t.shorten([0, 1, 0, 2]) == [0, 2]  # a b a b c: the return to a and back goes
+    assert t.shorten([0, 1]) == [0, 1]  # no plan: nothing to drop that keeps it one
+    assert forward.plan(task, ["at(c)"]) == ["move(a,b)", "move(b,c)"]

@@ -6,7 +6,9 @@ tasks where it is exact about effects (`exact`), and the planner checks every pl
 rules before it uses it. The search is lazy (a state inherits its parent's estimate until expanded) and
 tries the helpful actions of the parent's relaxed plan first; ties break by insertion order, and it stops
 after a number of expansions and of steps of work, never after a time, so the same task gives the same
-plan.
+plan. Each plan found is shortened by dropping steps it does without (as envs/reference_planner.py), and
+weighted A* searches then look for shorter ones while the work limit lasts (the first plan of a greedy
+search takes detours; the anytime search is left less to shorten).
 """
 
 from __future__ import annotations
@@ -17,8 +19,11 @@ from collections.abc import Iterable, Sequence
 
 from nesyc_cli.planning.restore import GroundTask
 
-MAX_EXPANSIONS = 20_000
-MAX_WORK = 2e7  # actions and fluents visited by the heuristic and the successors (seconds of Python)
+MAX_EXPANSIONS = 20_000  # of each search
+MAX_WORK = 2.5e6  # actions and fluents visited by the heuristic and the successors, in all (about 1 s here)
+# greedy first, then weighted A* for shorter plans: on issue #17's table (plan lengths) sokoban 51 -> 43,
+# blocks 10 26 -> 20, blocks 12 32 -> 28, gripper prob03 29 -> 23, miconic 20 -> 17, within 0.6-1.1 CPU s
+WEIGHTS = (0, 3, 2, 1)
 _UNREACHABLE = -1
 
 
@@ -113,35 +118,73 @@ class _Task:
     def apply(self, i: int, state: frozenset[int]) -> frozenset[int]:
         return (state - self.delete[i]) | self.add[i]
 
+    def reaches(self, steps: Sequence[int]) -> bool:
+        """Whether `steps` apply one after another from the init and end in a goal state."""
+        state = self.init
+        for i in steps:
+            if not self.pre[i] <= state:
+                return False
+            state = self.apply(i, state)
+        return self.goal <= state
+
+    def shorten(self, steps: list[int]) -> list[int]:
+        """Drop single steps, then pairs of neighbours, whose removal keeps the plan a plan (greedy plans
+        take detours)."""
+        for width in (1, 2):
+            i = 0
+            while i + width <= len(steps):
+                candidate = steps[:i] + steps[i + width :]
+                if self.reaches(candidate):
+                    steps = candidate
+                else:
+                    i += 1
+        return steps
+
 
 def plan(
     task: GroundTask,
     goal: Sequence[str],
     max_expansions: int = MAX_EXPANSIONS,
     max_work: float = MAX_WORK,
+    weights: Sequence[int] = WEIGHTS,
 ) -> list[str] | None:
-    """A plan (action atoms) from the task's init to a state with every `goal` fluent, by greedy best-first
-    search with FF; None when the search finds none within the limits (or the goal is unreachable).
-    Only the actions' needs count as preconditions, so the caller checks the plan against the rules."""
+    """A plan (action atoms) from the task's init to a state with every `goal` fluent: greedy best-first
+    search with FF (weight 0), then weighted A* searches (f = g + weight * h) for shorter ones while the
+    work lasts; None when none is found within the limits (or the goal is unreachable). Only the actions'
+    needs count as preconditions, so the caller checks the plan against the rules."""
     t = _Task(task, goal)
+    best: list[int] | None = None
+    for weight in weights:
+        if t.work >= max_work:
+            break
+        found = _search(t, weight, max_expansions, max_work, len(best) if best is not None else None)
+        best = best if found is None else t.shorten(found)
+    return None if best is None else [t.names[i] for i in best]
+
+
+def _search(
+    t: _Task, weight: int, max_expansions: int, max_work: float, bound: int | None
+) -> list[int] | None:
+    """One best-first search (greedy with weight 0) for a plan shorter than `bound`."""
     tie = itertools.count()
     parents: dict[frozenset[int], tuple[frozenset[int] | None, int]] = {t.init: (None, -1)}
-    queue: list[tuple[int, int, int, frozenset[int]]] = [(0, 0, next(tie), t.init)]
+    queue: list[tuple[int, int, int, int, frozenset[int]]] = [(0, 0, next(tie), 0, t.init)]
     expansions = 0
     while queue and expansions < max_expansions and t.work < max_work:
-        _, _, _, state = heapq.heappop(queue)
+        _, _, _, g, state = heapq.heappop(queue)
         if t.goal <= state:
-            return [t.names[i] for i in _trace(parents, state)]
+            return _trace(parents, state)
         h, helpful = t.relaxed_plan(state)
         expansions += 1
-        if h == _UNREACHABLE:
+        if h == _UNREACHABLE or (bound is not None and g + 1 >= bound):  # FF may overestimate
             continue
         preferred = set(helpful)
         for i in t.applicable(state):
             child = t.apply(i, state)
             if child not in parents:
                 parents[child] = (state, i)
-                heapq.heappush(queue, (h, 0 if i in preferred else 1, next(tie), child))
+                f = g + 1 + weight * h if weight else h
+                heapq.heappush(queue, (f, 0 if i in preferred else 1, next(tie), g + 1, child))
     return None
 
 
