@@ -108,6 +108,20 @@ def test_a_conditional_effect_makes_the_task_inexact_and_the_planner_declines(mo
     assert result.found and result.actions == ["switch", "press(a)"]
 
 
+@pytest.mark.parametrize(
+    "rules, needed_false",
+    [
+        (":- action(a,T), holds(q,T).", "q"),  # a negative precondition
+        ("-holds(q,T+1) :- action(a,T), holds(r,T).", "r"),  # a delete on a condition
+    ],
+)
+def test_a_fluent_needed_false_makes_the_task_inexact(rules, needed_false):
+    program = asp.load_rules("holds(p,T+1) :- action(a,T).\n" + rules)
+    task = _ground_task(program, ["q", "r"], [], ["p"])
+    assert task.needed_false == {needed_false} and not forward.exact(task)
+    assert forward.exact(_ground_task(asp.load_rules("holds(p,T+1) :- action(a,T)."), ["q"], [], ["p"]))
+
+
 def test_a_plan_the_rules_reject_is_dropped(monkeypatch):
     domain, actions, problem, program, state, statics = _small("blocksworld", (5,))
     real, wrong = forward.plan, []

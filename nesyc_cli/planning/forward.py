@@ -28,8 +28,13 @@ _UNREACHABLE = -1
 
 
 def exact(task: GroundTask) -> bool:
-    """Whether every add and delete of every action is sure (no conditional effect): a delete that the
-    action also surely adds is no delete (the add wins, as in PDDL)."""
+    """Whether the task's needs are all the preconditions and its sure effects all the effects: no fluent
+    is needed false (a negative precondition, which the task does not give per action, or a condition of
+    an effect), and every add and delete of every action is sure (a delete that the action also surely
+    adds is no delete: the add wins, as in PDDL). Measured: household's negative preconditions made the
+    search's plans fail the rules (8 steps where the shortest has 11)."""
+    if task.needed_false:
+        return False
     for a in task.actions:
         adds = set(task.adds.get(a, ()))
         if adds != set(task.sure_adds.get(a, ())):
