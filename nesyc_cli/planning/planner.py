@@ -579,9 +579,10 @@ def plan(
 
     `timeout_option` is the caller's name for `timeout`, for the hints in messages. `mode` "anytime" trades
     the proof of optimality for speed: it tries horizons that grow by half each time (a plan may end early,
-    with idle steps), then shortens the first plan found by optimization until the time limit; with
-    `quick` it searches the quick actions first (_QUICK_RELEVANCE), then proves or shortens their plan
-    over every relevant action. "auto"
+    with idle steps), then shortens the first plan found by optimization until the time limit; it
+    starts from the forward search's plan (planning/forward.py) where that applies and the rules accept
+    it, and with `quick` it searches the quick actions first (_QUICK_RELEVANCE), then proves or shortens
+    their plan over every relevant action. "auto"
     proves horizons one at a time as "optimal" does for half the time limit, then goes on as "anytime"
     from the last horizon proved. The result says `optimal` when the optimization finished, or when the
     plan is one step longer than a horizon proved to have none.
