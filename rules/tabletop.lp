@@ -36,6 +36,8 @@ holds(clear(S),T+1) :- action(grasp(O,G),T), holds(on(O,S),T), holds(clear(O),T)
 
 % ---- place(O,X): set the held object down on the table, a receptacle, an object or a peg.
 :- action(place(O,X),T), not holds(holding(O),T).
+% Nothing goes onto itself: the env answers "Nothing happens.".
+:- action(place(O,O),T).
 :- action(place(O,X),T), not receptacle(X), X != table, not holds(clear(X),T).
 % The rules of the Tower of Hanoi (stated in its instruction): a piece goes onto a peg or a larger piece.
 :- action(place(O,X),T), smaller(X,O).

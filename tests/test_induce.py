@@ -323,3 +323,26 @@ def test_an_action_without_arguments_learns_a_condition_on_what_is_held():
     result = induce(examples, InductionConfig())
     texts = {r.text for r in result.rules if r.kind == "precondition"}
     assert texts == {":- action(drop,T), holds(holding(Y1),T), glass(Y1)."}
+
+
+def test_a_failure_beside_a_success_with_another_grip_gives_the_grip_rule_not_a_ban():
+    """In M a grasp of a new kind of object failed with a firm grip and succeeded with a light one (the
+    agent varied the grip): too little support for the search, and the object's own types would ban
+    every grip. The contrast names the failing grip's class, joined with the object's type."""
+    grips = {"focus": [], "standard": ["firm_grip(standard)"], "power": ["firm_grip(power)"]}
+    statics = [f"grip({g})" for g in grips] + [s for extra in grips.values() for s in extra]
+
+    def grasp(i, label, obj, kind, grip, source="T"):
+        state = ["gripper_open", f"clear({obj})"]
+        after = [f"holding({obj})", f"clear({obj})"] if label else state
+        things = [f"{kind}({obj})", f"object({obj})"]
+        return Example(f"{source}{i}", label, f"grasp({obj},{grip})", state, statics + things, after, source)
+
+    seed = [grasp(i, 1, f"c{i % 4}", "cube", g) for i, g in enumerate(list(grips) * 4)]
+    seed += [grasp(20 + i, 0, f"b{i}", "box", g) for i, g in enumerate(grips)]
+    seed += [grasp(30, 1, "c0", "cube", "focus", "T"), grasp(31, 0, "b0", "box", "standard", "T")]
+    old = asp.load_rules(render(induce(seed, InductionConfig())), "<old>")
+    memory = [grasp(0, 0, "d1", "disc", "standard", "M"), grasp(1, 1, "d1", "disc", "focus", "M")]
+    texts = {r.text for r in asp.load_rules(render(induce(seed + memory, InductionConfig(), old=old))).rules}
+    assert ":- action(grasp(O,G),T), disc(O), firm_grip(G)." in texts
+    assert ":- action(grasp(O,G),T), disc(O)." not in texts

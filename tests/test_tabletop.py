@@ -368,6 +368,45 @@ def test_a_high_shift_breaks_the_expert_rules_plan_and_another_grip_still_does_i
     assert any(env.step(f"grasp({name},{g})")[4]["success"] for g in others)
 
 
+def test_a_high_shift_also_breaks_the_plan_the_expert_rules_give_after_its_failure():
+    """CLMASP replans after a failure with the same rules: a change that bites keeps its plans failing."""
+    from nesyc_cli import asp
+    from nesyc_cli.planning import planner
+
+    rules = asp.load_rules(data_path("rules", "tabletop.lp").read_text(), "rules/tabletop.lp")
+    env = TabletopEnv(setting="high")
+    _, info = env.reset(seed=1000)  # a pick-and-place with a shift at the start
+    assert info["bitten"]
+    tried = []
+    for _ in range(2):
+        state = (info["facts"], info["statics"], info["goal"])
+        fixed = planner.plan(rules, *state, 25, mutexes=False).actions
+        for command in fixed:
+            tried.append(command)
+            _, _, _, _, info = env.step(command)
+            if not info["success"]:
+                break
+        assert not info["success"], tried
+    name = str(parse_atom(tried[0]).args[0])
+    assert any(env.step(f"grasp({name},{g})")[4]["success"] for g in env.catalog.grips)
+
+
+def test_a_change_the_expert_rules_replan_gets_past_does_not_bite(monkeypatch):
+    """If the plan the expert rules give after the failure chooses another grip that works, a fixed-rule
+    agent gets past the change by the planner's choice: on main that counted as a bite."""
+    env = TabletopEnv(setting="high")
+    _, info = env.reset(seed=1000)
+    shift = next(p["detail"] for p in info["perturbations"] if p["kind"] == "precondition_shift")
+    kind, target = shift["shift"], shift.get("grip", shift.get("object", ""))
+    plan = env._fixed_plan()
+    assert env._try_out(plan, kind, target) == "bites"
+    name, weakened = (str(a) for a in parse_atom(plan[0]).args)
+    strongest = max(env.catalog.grips, key=lambda g: env.catalog.grips[g].force)
+    assert kind == "weaker_grip" and weakened != strongest  # the strongest grip does it
+    monkeypatch.setattr(env, "_fixed_plan", lambda facts=None: [f"grasp({name},{strongest})", *plan[1:]])
+    assert env._try_out(plan, kind, target) == "harmless"
+
+
 def test_a_two_step_task_gets_its_change_of_dynamics_before_its_only_grasp():
     """A pick-and-place grasps at its first step and is done at its second: a change drawn for a later
     step could break nothing, so it comes at reset (both seeds drew step 1 or 2)."""
@@ -560,6 +599,9 @@ def test_expert_rules_need_clear_objects_and_keep_the_game_rule():
             "action_atom": f"place(tile_2,{target})",
         }
         assert admitted(rules, place) == ok, target
+    # a held piece may be seen clear, and yet nothing goes onto itself
+    onto_itself = {"state": [*state, "clear(tile_2)"], "statics": info["statics"]}
+    assert not admitted(rules, {**onto_itself, "action_atom": "place(tile_2,tile_2)"})
 
 
 # ---------------------------------------------------------------- events

@@ -29,6 +29,7 @@ from nesyc_cli.formats.records import Example
 from nesyc_cli.induction import continual, evidence, possibility, priors
 from nesyc_cli.induction import effects as effect_learning
 from nesyc_cli.induction.config import InductionConfig
+from nesyc_cli.induction.contrast import with_contrasts
 from nesyc_cli.induction.labels import contradicted
 from nesyc_cli.induction.lifting import Schema, group_by_schema, variable_names
 from nesyc_cli.induction.pool import (
@@ -187,6 +188,7 @@ def induce(
                 for s, chosen in best_choice.items()
             }
     if best_choice and old is not None:
+        best_choice = {s: with_contrasts(chosen, states[s], example_set) for s, chosen in best_choice.items()}
         best_choice = {
             s: _admitting(chosen, states[s], len(examples), tables.get(s))
             for s, chosen in best_choice.items()

@@ -48,8 +48,9 @@ class TabletopEnv(gym.Env):
     Options for reset: {"task": one of pick_place, clean_up, stack, hanoi}. Without it the task is drawn
     from the seed. Settings: static; low (objects are nudged or moved by someone during the episode);
     high (new kinds of object, a very heavy block, perturbations, a goal change mid-episode, and one
-    unannounced change of dynamics that breaks the expert's plan: a weaker gripper, a heavier or a
-    slippery object; `info["bitten"]` says whether one was applied).
+    unannounced change of dynamics that breaks the expert's plan, and its plan again after that
+    failure: a weaker gripper, a heavier or a slippery object; `info["bitten"]` says whether one was
+    applied).
 
     ## Action Space
     `Text(200)`: a command equal to its atom, e.g. "grasp(red_cube_1,focus)" (the grip is one of
@@ -347,8 +348,9 @@ class TabletopEnv(gym.Env):
     def _maybe_shift(self) -> dict | None:
         """From `shift_step` on, the high setting changes the world's dynamics once, as the paper's
         RLBench variant does: a weaker gripper or grip, a heavier or a slippery object. A change is kept
-        only if it breaks the plan the static expert rules give from here (it bites) while some other
-        grip still does the task; each kind grows in steps, mildest first. One that bites nothing waits."""
+        only if it breaks the plan the static expert rules give from here and the plan they give after
+        that failure too (it bites: a fixed-rule agent that replans keeps failing), while some grip still
+        does the task; each kind grows in steps, mildest first. One that bites nothing waits."""
         if self.shift_step is None or self.steps < self.shift_step or self.live_sim.holding():
             return None
         plan = self._fixed_plan()
@@ -411,14 +413,15 @@ class TabletopEnv(gym.Env):
             sim.set_dynamics(target, friction=friction * factor)
         return lambda: sim.set_dynamics(target, mass=mass, friction=friction)
 
-    def _fixed_plan(self) -> list[str]:
-        """The plan the static expert rules (CLMASP's rules/tabletop.lp) give from here; the reference
-        plan when they find none."""
+    def _fixed_plan(self, facts: set[str] | None = None) -> list[str]:
+        """The plan the static expert rules (CLMASP's rules/tabletop.lp) give from here (or from
+        `facts`); the reference plan when they find none."""
         from nesyc_cli.planning import planner
 
+        facts = self.facts if facts is None else facts
         found = planner.plan(
             _expert_program(),
-            sorted(self.facts),
+            sorted(facts),
             sorted(self.statics),
             self.goal,
             FIXED_HORIZON,
@@ -430,31 +433,35 @@ class TabletopEnv(gym.Env):
         )
         if found.found and found.actions:
             return list(found.actions)
-        return reference_plan(self.catalog, self.facts, self.goal, self.pegs)
+        return reference_plan(self.catalog, facts, self.goal, self.pegs)
 
     def _try_out(self, plan: list[str], kind: str, target: str) -> str:
-        """Run `plan` in the simulation under a change, then put everything back: "bites" when a grasp
-        the change touches fails (or what follows it) and the task is still done with other grips for
-        the grasps that fail; "unreachable" when no grip does; "harmless" when the first grasp the change
-        touches works (the rest is not tried)."""
+        """Run `plan` in the simulation under a change, then put everything back. "bites" when a grasp
+        the change touches is locked: it fails, and the plan the expert rules give from the state its
+        failure leaves fails there again (its grasp of that object, with whatever grip they now choose:
+        the same one, retried, or another), so a fixed-rule agent keeps failing there; and the task is
+        still done with some grip. "unreachable" when no grip gets past a failing grasp; "harmless" when
+        none is locked or the first grasp the change touches works (the rest is not tried). A failing
+        grasp goes on with the first grip that works, weakest first."""
         sim, watcher = self.live_sim, self.live_sim.watcher
         saved, sim.watcher = sim.save(), None
         try:
-            bitten, i = False, 0
+            bitten, passed, i = False, False, 0  # passed: a grasp the change touches failed, not locked
             while i < len(plan):
                 unit = plan[i : i + 2] if plan[i].startswith("grasp(") else plan[i : i + 1]
                 touched = _touches(unit[0], kind, target)
-                before = sim.save()
                 works = all(self._act(command)[2] for command in unit)
                 if not works and unit[0].startswith("grasp("):
-                    bitten = bitten or touched
-                    works = self._another_grip(unit, before)
-                else:
-                    sim.client.removeState(before[0])
+                    after = sim.save()
+                    locked, after = self._fails_again(unit, after) if touched else (False, after)
+                    bitten, passed = bitten or locked, passed or (touched and not locked)
+                    grip, after = self._first_grip(unit, after, set(self.catalog.grips))
+                    sim.client.removeState(after[0])
+                    works = grip is not None
+                elif touched and works and not (bitten or passed):
+                    return "harmless"
                 if not works:
                     return "unreachable" if bitten else "harmless"
-                if touched and not bitten:
-                    return "harmless"
                 i += len(unit)
             facts = sim.facts()
             return "bites" if bitten and all(g in facts for g in self.goal) else "harmless"
@@ -462,22 +469,28 @@ class TabletopEnv(gym.Env):
             sim.restore(saved)
             sim.watcher = watcher
 
-    def _another_grip(self, unit: list[str], before: tuple) -> bool:
-        """Whether a grasp and what follows it work with some other grip, tried from `before` (kept
-        in the state of the first that works)."""
-        atom = parse_atom(unit[0])
-        obj, failed = str(atom.args[0]), str(atom.args[1])
+    def _fails_again(self, unit: list[str], state: tuple) -> tuple[bool, tuple]:
+        """Whether the expert rules' plan from the saved `state` (a grasp of `unit`'s object just
+        failed) grasps that object again, first, and fails; and `state` saved again."""
+        obj = str(parse_atom(unit[0]).args[0])
+        replan = self._fixed_plan(self.live_sim.facts())
+        again = next((parse_atom(c) for c in replan if c.startswith("grasp(")), None)
+        if again is None or str(again.args[0]) != obj:
+            return False, state
+        grip, state = self._first_grip(unit, state, {str(again.args[1])})
+        return grip is None, state
+
+    def _first_grip(self, unit: list[str], state: tuple, grips: set[str]) -> tuple[str | None, tuple]:
+        """The first of `grips` (weakest first) with which the grasp and what follows it work from the
+        saved `state`, the simulation left where it left it; and `state` saved again (a restore spends it)."""
+        obj = str(parse_atom(unit[0]).args[0])
         sim = self.live_sim
-        for grip in sorted(self.catalog.grips, key=lambda g: self.catalog.grips[g].force):
-            if grip == failed:
-                continue
-            sim.restore(before)
-            before = sim.save()
-            if all(self._act(c)[2] for c in [f"grasp({obj},{grip})", *unit[1:]]):
-                sim.client.removeState(before[0])
-                return True
-        sim.client.removeState(before[0])
-        return False
+        for grip in sorted(grips, key=lambda g: self.catalog.grips[g].force):
+            sim.restore(state)
+            state = sim.save()
+            if all(self._act(command)[2] for command in [f"grasp({obj},{grip})", *unit[1:]]):
+                return grip, state
+        return None, state
 
     def _maybe_change_goal(self) -> list[str]:
         if self.goal_change_step != self.steps:
