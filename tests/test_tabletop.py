@@ -332,90 +332,141 @@ def test_high_setting_brings_new_kinds_and_heavier_objects():
     assert "very_heavy(iron_block_1)" in info["statics"]
 
 
-def test_the_plan_a_shift_is_chosen_from_does_not_depend_on_how_long_the_planner_took(monkeypatch):
-    """The planner turns its redundant constraints on after an amount of search (it was a spell of CPU
-    time), and they change which shortest plan it finds; the env's shift, chosen from that plan, would
-    then depend on that switch (on main, 17 of 18 high episodes' plans differed)."""
-    from nesyc_cli.planning import planner
+def clmasp_episode(seed: int, setting: str = "high", steps: int = 6):
+    """CLMASP's episode from `seed` (the agent itself, as the runner builds it, cut at `steps`), with
+    each plan it made beside the one the env reads off its expert rules from the same state."""
+    from nesyc_cli.agent.agent import Agent, AgentConfig
+    from nesyc_cli.envs import make_env
+    from nesyc_cli.envs.ground_truth import expert_rules
 
+    env = make_env("tabletop", setting)
+    agent = Agent("tabletop", expert_rules("tabletop"), [], AgentConfig(method="clmasp", max_steps=steps))
     plans = []
-    for effort in (0, 10**9):
-        monkeypatch.setattr(planner, "_REDUNDANT_FROM", effort)
-        env = TabletopEnv(setting="high")
-        env.reset(seed=0)
-        plans.append(env._fixed_plan())
+    made = agent._plan
+
+    def plan(program, state, statics, goal):
+        result = made(program, state, statics, goal)
+        inner = env.unwrapped
+        assert (set(state), set(statics), list(goal)) == (inner.facts, inner.statics, inner.goal)
+        plans.append((list(result.actions), inner._fixed_plan()))
+        return result
+
+    agent._plan = plan
+    try:
+        return agent.run_episode(env, seed, f"tabletop/{setting}/clmasp/{seed}"), plans
+    finally:
         env.close()
-    assert plans[0] == plans[1]
-    assert any(a.startswith("grasp(") for a in plans[0])
+
+
+def test_the_plan_a_change_is_tried_on_is_the_one_clmasp_makes():
+    """The env asks whether a change bites CLMASP: it must try it on CLMASP's own plans, from the state
+    it plans in. With the planner's redundant constraints off (as before), seed 1000's grasp grip
+    differed from CLMASP's."""
+    result, plans = clmasp_episode(1000)
+    assert result.bitten and result.failed_actions >= 2 and len(plans) >= 3
+    assert all(mine == env_plan for mine, env_plan in plans), plans
+
+
+def run_until_failure(env, plan: list[str]) -> list[str]:
+    """Step `plan` until a command fails: the commands run, the failed one last (asserted)."""
+    done = []
+    for command in plan:
+        done.append(command)
+        if not env.step(command)[4]["success"]:
+            return done
+    raise AssertionError(f"{plan} did not fail")
+
+
+def grips_that_do_it(env, name: str, rest: list[str]) -> list[str]:
+    """The grips with which grasping `name` and then `rest` meet the goal from here (each tried from
+    here, the simulation left as it was)."""
+    sim, found = env.live_sim, []
+    saved = sim.save()
+    for grip in env.catalog.grips:
+        sim.restore(saved)
+        saved = sim.save()
+        ok = all(env._act(c)[2] for c in [f"grasp({name},{grip})", *rest])
+        found += [grip] * (ok and all(g in sim.facts() for g in env.goal))
+    sim.restore(saved)
+    return found
 
 
 def test_a_high_shift_breaks_the_expert_rules_plan_and_another_grip_still_does_it():
-    from nesyc_cli import asp
-    from nesyc_cli.planning import planner
-
-    rules = asp.load_rules(data_path("rules", "tabletop.lp").read_text(), "rules/tabletop.lp")
     env = TabletopEnv(setting="high")
     _, info = env.reset(seed=1000)  # a pick-and-place with a shift at the start
     assert info["task"] == "pick_place"
     shift = next(p["detail"] for p in info["perturbations"] if p["kind"] == "precondition_shift")
     assert info["bitten"] and shift["shift"] in SHIFTS and shift["factor"] in SHIFTS[shift["shift"]]
-    fixed = planner.plan(rules, info["facts"], info["statics"], info["goal"], 25).actions
-    grasp = fixed[0]
-    obs, _, _, _, info = env.step(grasp)  # CLMASP's first step fails under the change
-    assert not info["success"], obs
-    name, failed = (str(a) for a in parse_atom(grasp).args)
-    others = [g for g in env.catalog.grips if g != failed]
-    assert any(env.step(f"grasp({name},{g})")[4]["success"] for g in others)
+    plan = env._fixed_plan()  # CLMASP's (test_the_plan_a_change_is_tried_on_is_the_one_clmasp_makes)
+    assert plan[0].startswith("grasp(") and len(plan) == 2, plan
+    run_until_failure(env, plan)  # its grasp, or the place that follows it, fails under the change
+    assert grips_that_do_it(env, str(parse_atom(plan[0]).args[0]), plan[1:])
+    env.close()
 
 
 def test_a_high_shift_also_breaks_the_plan_the_expert_rules_give_after_its_failure():
     """CLMASP replans after a failure with the same rules: a change that bites keeps its plans failing."""
-    from nesyc_cli import asp
-    from nesyc_cli.planning import planner
-
-    rules = asp.load_rules(data_path("rules", "tabletop.lp").read_text(), "rules/tabletop.lp")
     env = TabletopEnv(setting="high")
     _, info = env.reset(seed=1000)  # a pick-and-place with a shift at the start
     assert info["bitten"]
-    tried = []
-    for _ in range(2):
-        state = (info["facts"], info["statics"], info["goal"])
-        fixed = planner.plan(rules, *state, 25, mutexes=False).actions
-        for command in fixed:
-            tried.append(command)
-            _, _, _, _, info = env.step(command)
-            if not info["success"]:
-                break
-        assert not info["success"], tried
-    name = str(parse_atom(tried[0]).args[0])
-    assert any(env.step(f"grasp({name},{g})")[4]["success"] for g in env.catalog.grips)
+    first = run_until_failure(env, env._fixed_plan())
+    again = run_until_failure(env, env._fixed_plan())
+    grasped = {str(parse_atom(c).args[0]) for c in first + again if c.startswith("grasp(")}
+    assert len(grasped) == 1 and not all(g in env.facts for g in env.goal), (first, again)
+    env.close()
 
 
 def test_a_change_the_expert_rules_replan_gets_past_does_not_bite(monkeypatch):
-    """If the plan the expert rules give after the failure chooses another grip that works, a fixed-rule
-    agent gets past the change by the planner's choice: on main that counted as a bite."""
+    """If the plan the expert rules give after the failure grasps with a grip that works from there, a
+    fixed-rule agent gets past the change by the planner's choice: that is no bite (it counted as one
+    when the env only asked whether some other grip worked). Each grip is put in the replan in turn."""
     env = TabletopEnv(setting="high")
     _, info = env.reset(seed=1000)
     shift = next(p["detail"] for p in info["perturbations"] if p["kind"] == "precondition_shift")
     kind, target = shift["shift"], shift.get("grip", shift.get("object", ""))
     plan = env._fixed_plan()
     assert env._try_out(plan, kind, target) == "bites"
-    name, weakened = (str(a) for a in parse_atom(plan[0]).args)
-    strongest = max(env.catalog.grips, key=lambda g: env.catalog.grips[g].force)
-    assert kind == "weaker_grip" and weakened != strongest  # the strongest grip does it
-    monkeypatch.setattr(env, "_fixed_plan", lambda facts=None: [f"grasp({name},{strongest})", *plan[1:]])
-    assert env._try_out(plan, kind, target) == "harmless"
+    name = str(parse_atom(plan[0]).args[0])
+    verdicts = {}
+    for grip in env.catalog.grips:
+        replan = [f"grasp({name},{grip})", *plan[1:]]
+        monkeypatch.setattr(env, "_fixed_plan", lambda facts=None, replan=replan: replan)
+        verdicts[grip] = env._try_out(plan, kind, target)
+    assert set(verdicts.values()) == {"bites", "harmless"}, verdicts
+    monkeypatch.undo()
+    # the grips whose replan does not bite are those that do the task from where the failure left it
+    for command in plan:
+        if not env._act(command)[2]:
+            break
+    works = set(grips_that_do_it(env, name, plan[1:]))
+    assert {g for g, verdict in verdicts.items() if verdict == "harmless"} == works, verdicts
+    env.close()
 
 
-def test_a_two_step_task_gets_its_change_of_dynamics_before_its_only_grasp():
+def test_a_two_step_task_gets_its_change_of_dynamics_before_its_only_grasp(monkeypatch):
     """A pick-and-place grasps at its first step and is done at its second: a change drawn for a later
-    step could break nothing, so it comes at reset (both seeds drew step 1 or 2)."""
+    step could break nothing, so it is tried at reset (both seeds drew step 1 or 2), and kept there
+    when it bites."""
+    from nesyc_cli.envs.tabletop import env as env_module
+
+    drawn = []
+    monkeypatch.setattr(env_module, "reference_plan", lambda *a, **k: drawn.append(1) or ["x", "y", "z"])
     env = TabletopEnv(setting="high")
+    unclamped = []
+    for seed in (2000, 2001):  # with a three-step plan whose last step is no grasp: no clamp
+        env.reset(seed=seed)
+        unclamped.append(env.shift_step)
+    monkeypatch.undo()
+    assert drawn and all(step in (1, 2) for step in unclamped), unclamped
+    tried = []
+    try_out = env._try_out
+    monkeypatch.setattr(env, "_try_out", lambda *a: tried.append(env.steps) or try_out(*a))
     for seed in (2000, 2001):
+        tried.clear()
         _, info = env.reset(seed=seed)
         assert info["task"] == "pick_place"
-        shifts = [p for p in info["perturbations"] if p["kind"] == "precondition_shift"]
-        assert info["bitten"] and [p["step"] for p in shifts] == [0], seed
+        shifts = [p["step"] for p in info["perturbations"] if p["kind"] == "precondition_shift"]
+        assert tried and set(tried) == {0} and shifts == [0] * info["bitten"], (seed, tried, shifts)
     env.close()
 
 

@@ -37,7 +37,6 @@ SHIFT_WORDS = {
     "heavier": "an object grows heavier",
     "slippery": "an object grows slippery",
 }
-FIXED_HORIZON, FIXED_PLAN_CPU_S = 25, 30.0  # the expert rules' plan: as CLMASP's, in CPU seconds
 DIRECTIONS = {"left": 1, "counterclockwise": 1, "anticlockwise": 1, "right": -1, "clockwise": -1}
 
 
@@ -48,9 +47,10 @@ class TabletopEnv(gym.Env):
     Options for reset: {"task": one of pick_place, clean_up, stack, hanoi}. Without it the task is drawn
     from the seed. Settings: static; low (objects are nudged or moved by someone during the episode);
     high (new kinds of object, a very heavy block, perturbations, a goal change mid-episode, and one
-    unannounced change of dynamics that breaks the expert's plan, and its plan again after that
-    failure: a weaker gripper, a heavier or a slippery object; `info["bitten"]` says whether one was
-    applied).
+    unannounced change of dynamics that breaks CLMASP's plan, and its plan again after that failure:
+    a weaker gripper, a heavier or a slippery object; `info["bitten"]` says whether one was applied).
+    The plans a change is tried on are CLMASP's own (`_fixed_plan`: its rules and its planner call),
+    so the verdict is about the shortest plan CLMASP follows, whichever the planner's tie-break picks.
 
     ## Action Space
     `Text(200)`: a command equal to its atom, e.g. "grasp(red_cube_1,focus)" (the grip is one of
@@ -414,22 +414,24 @@ class TabletopEnv(gym.Env):
         return lambda: sim.set_dynamics(target, mass=mass, friction=friction)
 
     def _fixed_plan(self, facts: set[str] | None = None) -> list[str]:
-        """The plan the static expert rules (CLMASP's rules/tabletop.lp) give from here (or from
-        `facts`); the reference plan when they find none."""
+        """The plan CLMASP gets from here (or from `facts`): its rules (the static expert rules,
+        rules/tabletop.lp) and its planner call (agent.Agent._plan under AgentConfig's defaults), so
+        that a change the env keeps breaks the plan CLMASP follows, whichever shortest plan that is;
+        the reference plan when they find none."""
+        from nesyc_cli.agent.agent import AgentConfig
         from nesyc_cli.planning import planner
 
-        facts = self.facts if facts is None else facts
+        config, facts = AgentConfig(), self.facts if facts is None else facts
         found = planner.plan(
             _expert_program(),
             sorted(facts),
             sorted(self.statics),
             self.goal,
-            FIXED_HORIZON,
-            FIXED_PLAN_CPU_S,
+            config.max_horizon,
+            config.plan_timeout,
+            mode=config.plan_mode,
+            isolate=True,
             cpu_clock=True,
-            # the redundant constraints come on after a spell of CPU time and change which shortest
-            # plan is found: the shift the env picks from it must depend on the seed alone
-            mutexes=False,
         )
         if found.found and found.actions:
             return list(found.actions)
