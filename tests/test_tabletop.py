@@ -360,8 +360,8 @@ def clmasp_episode(seed: int, setting: str = "high", steps: int = 6):
 
 def test_the_plan_a_change_is_tried_on_is_the_one_clmasp_makes():
     """The env asks whether a change bites CLMASP: it must try it on CLMASP's own plans, from the state
-    it plans in. With the planner's redundant constraints off (as before), seed 1000's grasp grip
-    differed from CLMASP's."""
+    it plans in (the planner's tie-break among shortest plans decides the grip, and a change of the
+    planner changed it: balance before the state reduction of symmetry, power since)."""
     result, plans = clmasp_episode(1000)
     assert result.bitten and result.failed_actions >= 2 and len(plans) >= 3
     assert all(mine == env_plan for mine, env_plan in plans), plans
