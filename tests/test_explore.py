@@ -108,3 +108,70 @@ def test_an_unknown_action_without_arguments_is_a_trial_though_it_names_no_focus
     makes, rest = experiment.trials(signatures, {"stand_up", "close"}, {}, described, ["bed_1"], [])
     assert makes == []
     assert rest == ["stand_up", "close(bed_1)"]
+
+
+PLACING = """% rejects=0
+:- action(grasp(O,G),T), not grip(G).
+% rejects=1
+:- action(grasp(O,G),T), box(O).
+% rejects=2
+:- action(grasp(O,G),T), not holds(gripper_open,T).
+% rejects=3
+:- action(place(O,B),T), piece(O), not holds(clear(B),T).
+% rejects=4
+:- action(place(O,B),T), not holds(holding(O),T).
+% rejects=5
+:- action(grasp(O,G),T), large(O).
+% rejects=5
+:- action(grasp(O,G),T), thin(O).
+% rejects=6
+:- action(grasp(O,G),T), cup(O).
+% rejects=15
+:- action(place(O,B),T), medium(O).
+holds(in(O,B),T+1) :- action(place(O,B),T), receptacle(B).
+holds(gripper_open,T+1) :- action(place(O,B),T).
+-holds(holding(O),T+1) :- action(place(O,B),T).
+-holds(clear(B),T+1) :- action(place(O,B),T), piece(B).
+holds(holding(O),T+1) :- action(grasp(O,G),T).
+-holds(gripper_open,T+1) :- action(grasp(O,G),T).
+holds(gripper_open,T+1) :- action(open_gripper,T).
+"""
+
+
+def _placing_episode(agent_, memory):
+    from nesyc_cli.agent.agent import EpisodeState
+
+    state = {"tilted(block_1)"}
+    statics = {"medium(block_1)", "object(block_1)", "receptacle(tray_1)", "grip(power)", "cube(cube_1)"}
+    start = frozenset(r.text for r in agent_.rules.rules if "medium" not in r.text)
+    return EpisodeState(
+        "e", 0, "", "", state, statics, ["in(block_1,tray_1)"], [], {}, 0.0, 0, start, memory=memory
+    )
+
+
+def test_a_constraint_one_failure_of_this_episode_made_is_explored_before_better_supported_ones():
+    """A placement of a block failed (the world changed) and the refinement blamed every medium object:
+    the rule also rejects 15 old failures, so it is no weak rule, and it explains this episode's failure,
+    so it is no stale one either. Made of one failure in this episode, it is tried without first."""
+    from nesyc_cli.agent.agent import Agent
+
+    agent_ = Agent("tabletop", PLACING, [], AgentConfig())
+    failed = Example("e#1", 0, "place(block_1,tray_1)", ["holding(block_1)"], ["medium(block_1)"], [], "M")
+    result = agent_._explore(_placing_episode(agent_, [failed]), set())
+    assert result is not None
+    assert result.actions[-1] == "place(block_1,tray_1)"
+    assert "grasp(block_1,power)" in result.actions
+
+
+def test_a_precondition_the_action_itself_uses_up_is_no_exploration():
+    """Placing ends holding what is placed, grasping ends the open gripper: a plan without either
+    precondition places what the hand does not hold, or grasps with a closed hand, a try whose failure
+    the rules already predict. Placing may end clear(B) too, but only where B is a piece."""
+    from nesyc_cli import asp
+
+    rules = asp.load_rules(PLACING, "<placing>")
+    consumed = {r.text for r in rules.of_kind(asp.PRECONDITION) if vary.consumed(r, rules)}
+    assert consumed == {
+        ":- action(place(O,B),T), not holds(holding(O),T).",
+        ":- action(grasp(O,G),T), not holds(gripper_open,T).",
+    }

@@ -251,6 +251,18 @@ def _successes(rule: asp.Rule) -> int:
         return 1_000_000
 
 
+def _hasty(rules: Sequence[asp.Rule], episode: EpisodeState) -> list[asp.Rule]:
+    """The constraints learned in this episode that reject just one of its failures: one failure is the
+    least evidence a rule can have, and the likeliest to be generalised too far (what else it rejects,
+    in T, may be the old world's failures), so they are tried without first."""
+    failures = [m for m in episode.memory if not m.label]
+    return [
+        r
+        for r in rules
+        if r.text not in episode.rules_at_start and sum(_explains(r, [f]) for f in failures) == 1
+    ]
+
+
 def _uncontrasted(rule: asp.Rule) -> bool:
     """A constraint the learner kept on its literal's Bayes factor, though no failure contrasted it."""
     return "evidence" in comment_fields(rule.comment or "")
@@ -289,6 +301,7 @@ class EpisodeState:
     info: dict
     started: float
     rules_before: int
+    rules_at_start: frozenset[str] = frozenset()  # the rules' texts when the episode began
     memory: list[Example] = field(default_factory=list)  # working memory M
     settled: int = 0  # with clear_memory: memory[:settled] has joined T at a refinement
     steps: list[Step] = field(default_factory=list)
@@ -431,6 +444,7 @@ class Agent:
             info=info,
             started=started,
             rules_before=rule_count(self.rules),
+            rules_at_start=frozenset(r.text for r in self.rules.rules),
             visited={frozenset(state)},
             search=search,
         )
@@ -841,17 +855,24 @@ class Agent:
         failures = [m for m in episode.memory if not m.label]
         # a constraint that rejected nothing (a type, say) is no obstacle worth a try, unless the learner
         # added it for want of a contrast (`evidence`): then trying the action is the experiment it lacks
+        # one the action's own effects imply (it ends what it needs) is decided already: no try tests it
         ranked = sorted(
-            (r for r in self.rules.of_kind(asp.PRECONDITION) if _support(r) > 0 or _uncontrasted(r)),
+            (
+                r
+                for r in self.rules.of_kind(asp.PRECONDITION)
+                if (_support(r) > 0 or _uncontrasted(r)) and not vary.consumed(r, self.rules)
+            ),
             key=lambda r: (_support(r), r.sort_key),
         )
         doubts = {
             r.text: d for r in ranked if r.text not in episode.revisited and (d := self._doubts(r, episode))
         }
         revisit = [r for r in ranked if r.text in doubts]
+        hasty = _hasty(ranked, episode)
         weak = ranked[: self.config.explore_tries]
         stale = [r for r in ranked if r not in weak and not _explains(r, failures)]
-        for rule in dict.fromkeys(revisit + weak + stale[: STALE_TRIES_PER_TRY * self.config.explore_tries]):
+        tries = revisit + hasty + weak + stale[: STALE_TRIES_PER_TRY * self.config.explore_tries]
+        for rule in dict.fromkeys(tries):
             since = episode.explored.get(rule.text)
             if since is not None and rule not in revisit and _explains(rule, _failed_since(episode, since)):
                 continue

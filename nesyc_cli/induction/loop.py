@@ -165,6 +165,7 @@ def induce(
             break
     effect_rules, effects = _learn_effects(states, examples, example_set, config, old)
     effect_rules += _model_effects(states, examples, example_set, config, effects)
+    effect_rules += _old_effects_still_shown(states, examples, example_set, config, effects, old)
     if config.bias == "general" and best_choice:
         if config.deleted:
             best_choice = {
@@ -222,7 +223,7 @@ def _select(
     pools = [state.candidates(generator)]
     if generator == "hybrid":
         pools += [state.candidates("symbolic"), state.candidates("llm")]
-    settings = replace(settings, objects=state.schema.arity > 0)
+    settings = replace(settings, objects=state.schema.arity > 0, arguments=tuple(state.variables))
     options = [
         select(pool, objective, members, settings, start=old_rules.get(state.schema), possible=table)
         for pool in pools
@@ -360,15 +361,51 @@ def _model_effects(
 ) -> list[LearnedRule]:
     """The model's add and delete rules that predict right changes the learned effects miss, each with
     the precision learned effects need."""
+    proposed = {s: list(st.proposed_effects.values()) for s, st in states.items()}
+    return _missed_effects(proposed, states, examples, example_set, config, learned, " model")
+
+
+def _old_effects_still_shown(
+    states: dict[Schema, SchemaState],
+    examples: Sequence[Example],
+    example_set: scoring.ExampleSet,
+    config: InductionConfig,
+    learned: dict,
+    old: asp.Program | None,
+) -> list[LearnedRule]:
+    """A refinement keeps an old add or delete rule of an observed action that predicts right changes the
+    learned effects miss, as precisely as they must: new transitions bring new imprecise candidates, and
+    the few that get a condition (`effects.MAX_WEAK`) may then leave out an effect the evidence still
+    shows (`in(O,B)` where `B` is a receptacle)."""
+    if old is None:
+        return []
+    effects = old.of_kind(asp.ADD, asp.DELETE)
+    carried = {s: [r for r in effects if r.action == s.name] for s in states if s in learned}
+    return _missed_effects(carried, states, examples, example_set, config, learned, " kept")
+
+
+def _missed_effects(
+    records: dict[Schema, list[asp.Rule]],
+    states: dict[Schema, SchemaState],
+    examples: Sequence[Example],
+    example_set: scoring.ExampleSet,
+    config: InductionConfig,
+    learned: dict,
+    note: str,
+) -> list[LearnedRule]:
+    """Of each schema's `records`, those that predict right changes the learned effects miss, each with
+    the precision learned effects need."""
     out = []
     for schema, state in states.items():
-        records = list(state.proposed_effects.values())
+        given = records.get(schema, [])
+        if not given:
+            continue
         positives = [(i, examples[i]) for i in state.members if examples[i].label and examples[i].next_state]
         explained = {hit for _, stat in learned.get(schema, []) for hit in stat.hits}
         for record, stat in zip(
-            records, effect_learning.evaluate_rules(records, example_set.facts, positives), strict=True
+            given, effect_learning.evaluate_rules(given, example_set.facts, positives), strict=True
         ):
             if stat.precision >= config.effect_precision and stat.hits - explained:
                 explained |= stat.hits
-                out.append(LearnedRule(record, str(schema), effect_comment(stat) + " model"))
+                out.append(LearnedRule(record, str(schema), effect_comment(stat) + note))
     return out
