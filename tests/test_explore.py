@@ -161,17 +161,3 @@ def test_a_constraint_one_failure_of_this_episode_made_is_explored_before_better
     assert result is not None
     assert result.actions[-1] == "place(block_1,tray_1)"
     assert "grasp(block_1,power)" in result.actions
-
-
-def test_a_precondition_the_action_itself_uses_up_is_no_exploration():
-    """Placing ends holding what is placed, grasping ends the open gripper: a plan without either
-    precondition places what the hand does not hold, or grasps with a closed hand, a try whose failure
-    the rules already predict. Placing may end clear(B) too, but only where B is a piece."""
-    from nesyc_cli import asp
-
-    rules = asp.load_rules(PLACING, "<placing>")
-    consumed = {r.text for r in rules.of_kind(asp.PRECONDITION) if vary.consumed(r, rules)}
-    assert consumed == {
-        ":- action(place(O,B),T), not holds(holding(O),T).",
-        ":- action(grasp(O,G),T), not holds(gripper_open,T).",
-    }

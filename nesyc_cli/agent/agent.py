@@ -259,8 +259,21 @@ def _hasty(rules: Sequence[asp.Rule], episode: EpisodeState) -> list[asp.Rule]:
     return [
         r
         for r in rules
-        if r.text not in episode.rules_at_start and sum(_explains(r, [f]) for f in failures) == 1
+        if r.text not in episode.rules_at_start
+        and not _about_arguments(r)
+        and sum(_explains(r, [f]) for f in failures) == 1
     ]
+
+
+def _about_arguments(rule: asp.Rule) -> bool:
+    """Whether a constraint tests a fluent of the action's own objects (`holds(islog(M),T)`)."""
+    try:
+        parsed = parse_rule(rule.text)
+    except RuleSyntaxError:
+        return True
+    action = parsed.action
+    names = {str(a) for a in action.args} if action is not None else set()
+    return any(c.fluent is not None and c.variables & names for c in parsed.conditions)
 
 
 def _uncontrasted(rule: asp.Rule) -> bool:
@@ -855,13 +868,8 @@ class Agent:
         failures = [m for m in episode.memory if not m.label]
         # a constraint that rejected nothing (a type, say) is no obstacle worth a try, unless the learner
         # added it for want of a contrast (`evidence`): then trying the action is the experiment it lacks
-        # one the action's own effects imply (it ends what it needs) is decided already: no try tests it
         ranked = sorted(
-            (
-                r
-                for r in self.rules.of_kind(asp.PRECONDITION)
-                if (_support(r) > 0 or _uncontrasted(r)) and not vary.consumed(r, self.rules)
-            ),
+            (r for r in self.rules.of_kind(asp.PRECONDITION) if _support(r) > 0 or _uncontrasted(r)),
             key=lambda r: (_support(r), r.sort_key),
         )
         doubts = {

@@ -18,8 +18,7 @@ from collections.abc import Callable, Iterable, Sequence
 
 from nesyc_cli import asp
 from nesyc_cli.formats.records import Example
-from nesyc_cli.logic.rules import RuleSyntaxError, parse_rule
-from nesyc_cli.logic.terms import Term, named_constants, parse_atom, substitute, unify, variables
+from nesyc_cli.logic.terms import named_constants, parse_atom, substitute, unify, variables
 
 FAILURES_BEFORE_VARYING = 2  # failures of one ground action in an episode before its suspects are tried
 ENDERS_PER_SUSPECT = 12  # ground actions considered that may end one suspect fluent
@@ -127,40 +126,3 @@ def other_causes(failure: Example, successes: Sequence[Example], tested: Iterabl
         for f in failure.state
         if parse_atom(f).name not in tested and (lifted := _lifted(f, arguments)) and lifted not in seen
     }
-
-
-def _positions(action: Term, fluent: Term) -> tuple | None:
-    """The fluent with each argument as its position among the action's; None if it names others."""
-    names = [str(a) for a in action.args]
-    args = [str(a) for a in fluent.args]
-    if not set(args) <= set(names):
-        return None
-    return fluent.name, tuple(names.index(a) for a in args)
-
-
-def consumed(rule: asp.Rule, rules: asp.Program) -> bool:
-    """Whether the constraint requires one fluent of the action's objects that the action itself ends,
-    whatever else holds (`place(O,B)` needs `holding(O)`, which placing deletes): what an action uses up
-    it needs, so planning without the constraint tests nothing the rules do not already decide."""
-    try:
-        parsed = parse_rule(rule.text)
-    except RuleSyntaxError:
-        return False
-    conditions = parsed.conditions
-    if parsed.action is None or len(conditions) != 1 or not conditions[0].negated:
-        return False
-    fluent = conditions[0].fluent
-    wanted = None if fluent is None else _positions(parsed.action, fluent)
-    for delete in rules.of_kind(asp.DELETE):
-        if wanted is None or delete.action != rule.action or delete.fluent is None:
-            continue
-        try:
-            ends = parse_rule(delete.text)
-        except RuleSyntaxError:
-            continue
-        ended = parse_atom(delete.fluent)
-        # unconditional, or conditioned only on the fluent holding
-        if ends.action is not None and all(c.fluent == ended and not c.negated for c in ends.conditions):
-            if _positions(ends.action, ended) == wanted:
-                return True
-    return False
