@@ -348,41 +348,6 @@ def test_a_failure_beside_a_success_with_another_grip_gives_the_grip_rule_not_a_
     assert ":- action(grasp(O,G),T), disc(O)." not in texts
 
 
-def _grasps():
-    grips = {"focus": [], "standard": ["firm_grip(standard)"], "power": ["firm_grip(power)"]}
-    statics = [f"grip({g})" for g in grips] + [s for extra in grips.values() for s in extra]
-
-    def grasp(i, label, obj, kind, grip, source="T"):
-        state = ["gripper_open", f"clear({obj})"]
-        after = [f"holding({obj})", f"clear({obj})"] if label else state
-        things = [f"{kind}({obj})", f"object({obj})"]
-        return Example(f"{source}{i}", label, f"grasp({obj},{grip})", state, statics + things, after, source)
-
-    seed = [grasp(i, 1, f"c{i % 4}", "cube", g) for i, g in enumerate(list(grips) * 4)]
-    seed += [grasp(40 + i, 1, f"r{i % 4}", "rod", g) for i, g in enumerate(list(grips) * 4)]
-    seed += [grasp(20 + i, 0, f"b{i}", "box", g) for i, g in enumerate(grips)]
-    return grasp, seed
-
-
-def test_one_failure_alone_does_not_ban_the_objects_kind_with_every_grip():
-    """In M one grasp of a new kind of object failed, with one grip, and nothing else was tried: the
-    failure shows that this combination fails, not that a disc cannot be grasped at all. With an old
-    failure nothing explains (a cube with the power grip), `not rod(O)` would explain both, banning
-    discs and cubes with every grip; the learner adds no constraint on the object alone."""
-    grasp, seed = _grasps()
-    old = asp.load_rules(render(induce(seed, InductionConfig())), "<old>")
-    memory = [grasp(0, 0, "d1", "disc", "standard", "M")]
-    unexplained = [grasp(2, 0, "c1", "cube", "power")]
-    rules = asp.load_rules(render(induce(seed + unexplained + memory, InductionConfig(), old=old)))
-    new = {r.text for r in rules.of_kind(asp.PRECONDITION)} - {r.text for r in old.rules}
-    assert not {t for t in new if "G" not in t.split("T),", 1)[1]}, new
-    tries = [
-        Example("disc", 1, "grasp(d1,focus)", memory[0].state, memory[0].statics),
-        Example("cube", 1, "grasp(c0,focus)", seed[0].state, seed[0].statics),
-    ]
-    assert all(r.admitted for r in scoring.evaluate(rules, scoring.ExampleSet(tries)))
-
-
 def test_a_refinement_keeps_an_old_effect_the_transitions_still_show(monkeypatch):
     """Placing adds `in(O,B)` only into a receptacle. A refinement learns effects anew, and only a few
     imprecise candidates get a condition (`effects.MAX_WEAK`): with new transitions other candidates can

@@ -223,7 +223,7 @@ def _select(
     pools = [state.candidates(generator)]
     if generator == "hybrid":
         pools += [state.candidates("symbolic"), state.candidates("llm")]
-    settings = replace(settings, objects=state.schema.arity > 0, arguments=tuple(state.variables))
+    settings = replace(settings, objects=state.schema.arity > 0)
     options = [
         select(pool, objective, members, settings, start=old_rules.get(state.schema), possible=table)
         for pool in pools

@@ -86,7 +86,6 @@ class SearchSettings:
     max_units: int = 3
     max_pair_pool: int = 400
     objects: bool = True  # whether the action names objects: without, every fluent is over its arguments
-    arguments: tuple[str, ...] = ()  # the action's argument variables
 
 
 def select(
@@ -391,8 +390,6 @@ def _best(
         if gain <= EPSILON or not _significant(matrix.kinds[index], new, matrix, failures, total, settings):
             continue
         candidate = matrix.pool[index]
-        if _bans_on_one_failure(candidate, new, matrix, settings):
-            continue
         if candidate.parts and not _needs_both(candidate, matrix, unexplained, settings):
             continue
         if not matrix.admits(index, chosen, new):
@@ -401,25 +398,6 @@ def _best(
         if best_key is None or key > best_key:
             best, best_key = index, key
     return best
-
-
-def _bans_on_one_failure(
-    candidate: Candidate, new: np.ndarray, matrix: _Matrix, settings: SearchSettings
-) -> bool:
-    """Whether a constraint of statics alone, that one failure in working memory supports, leaves out an
-    argument: it would forbid the failed action's objects with every value of that argument (a thin disc
-    with every grip, a block onto every place), where the failure shows only that one combination
-    fails; a fluent of other things (`tilted(Y1)`) bans every grounding while it holds. A fluent of the
-    action's objects is not so bound: the agent can end it and try again."""
-    arguments = set(settings.arguments)
-    if len(arguments) < 2 or int((new & matrix.memory_failures).sum()) != 1:
-        return False
-    literals = [literal for unit in candidate.body for literal in unit.literals]
-    if not literals or any(
-        literal.fluent is not None and literal.variables & arguments for literal in literals
-    ):
-        return False
-    return not arguments <= set().union(*(literal.variables for literal in literals))
 
 
 def _sort_text(candidate: Candidate) -> tuple:
