@@ -346,3 +346,25 @@ def test_a_failure_beside_a_success_with_another_grip_gives_the_grip_rule_not_a_
     texts = {r.text for r in asp.load_rules(render(induce(seed + memory, InductionConfig(), old=old))).rules}
     assert ":- action(grasp(O,G),T), disc(O), firm_grip(G)." in texts
     assert ":- action(grasp(O,G),T), disc(O)." not in texts
+
+
+def test_a_refinement_keeps_an_old_effect_the_transitions_still_show(monkeypatch):
+    """Placing adds `in(O,B)` only into a receptacle. A refinement learns effects anew, and only a few
+    imprecise candidates get a condition (`effects.MAX_WEAK`): with new transitions other candidates can
+    take those places. The old conditional effect, still right on every placement, stays."""
+    from nesyc_cli.induction import effects
+
+    def place(i, obj, where, receptacle, source="T"):
+        state = [f"holding({obj})"]
+        after = [f"in({obj},{where})"] if receptacle else [f"on({obj},{where})"]
+        statics = [f"object({obj})", *([f"receptacle({where})"] if receptacle else [])]
+        return Example(f"{source}{i}", 1, f"place({obj},{where})", state, statics, after, source)
+
+    seed = [place(i, f"o{i}", "bin" if i % 2 else f"t{i}", bool(i % 2)) for i in range(8)]
+    old = asp.load_rules(render(induce(seed, InductionConfig())), "<old>")
+    kept = "holds(in(O,B),T+1) :- action(place(O,B),T), receptacle(B)."
+    assert kept in {r.text for r in old.rules}
+    monkeypatch.setattr(effects, "MAX_WEAK", 0)
+    memory = [place(0, "o9", "bin", True, "M")]
+    refined = asp.load_rules(render(induce(seed + memory, InductionConfig(), old=old)))
+    assert kept in {r.text for r in refined.rules}
