@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import json
 
 import numpy as np
@@ -332,6 +333,23 @@ def test_high_setting_brings_new_kinds_and_heavier_objects():
     assert "very_heavy(iron_block_1)" in info["statics"]
 
 
+@functools.lru_cache(maxsize=1)
+def bitten_at_reset() -> int:
+    """The first seed from 1000 whose high pick-and-place is bitten at reset. Which one it is follows from
+    the planner's tie-break among CLMASP's shortest plans (a change of the planner moved it), so the tests
+    below find it rather than name it."""
+    env = TabletopEnv(setting="high")
+    try:
+        for seed in range(1000, 1040):
+            _, info = env.reset(seed=seed)
+            shifts = [p["step"] for p in info["perturbations"] if p["kind"] == "precondition_shift"]
+            if info["task"] == "pick_place" and info["bitten"] and shifts == [0]:
+                return seed
+    finally:
+        env.close()
+    raise AssertionError("no high pick-and-place from seed 1000 to 1039 is bitten at reset")
+
+
 def clmasp_episode(seed: int, setting: str = "high", steps: int = 6):
     """CLMASP's episode from `seed` (the agent itself, as the runner builds it, cut at `steps`), with
     each plan it made beside the one the env reads off its expert rules from the same state."""
@@ -362,7 +380,7 @@ def test_the_plan_a_change_is_tried_on_is_the_one_clmasp_makes():
     """The env asks whether a change bites CLMASP: it must try it on CLMASP's own plans, from the state
     it plans in (the planner's tie-break among shortest plans decides the grip, and a change of the
     planner changed it: balance before the state reduction of symmetry, power since)."""
-    result, plans = clmasp_episode(1000)
+    result, plans = clmasp_episode(bitten_at_reset())
     assert result.bitten and result.failed_actions >= 2 and len(plans) >= 3
     assert all(mine == env_plan for mine, env_plan in plans), plans
 
@@ -393,7 +411,7 @@ def grips_that_do_it(env, name: str, rest: list[str]) -> list[str]:
 
 def test_a_high_shift_breaks_the_expert_rules_plan_and_another_grip_still_does_it():
     env = TabletopEnv(setting="high")
-    _, info = env.reset(seed=1000)  # a pick-and-place with a shift at the start
+    _, info = env.reset(seed=bitten_at_reset())  # a pick-and-place with a shift at the start
     assert info["task"] == "pick_place"
     shift = next(p["detail"] for p in info["perturbations"] if p["kind"] == "precondition_shift")
     assert info["bitten"] and shift["shift"] in SHIFTS and shift["factor"] in SHIFTS[shift["shift"]]
@@ -407,7 +425,7 @@ def test_a_high_shift_breaks_the_expert_rules_plan_and_another_grip_still_does_i
 def test_a_high_shift_also_breaks_the_plan_the_expert_rules_give_after_its_failure():
     """CLMASP replans after a failure with the same rules: a change that bites keeps its plans failing."""
     env = TabletopEnv(setting="high")
-    _, info = env.reset(seed=1000)  # a pick-and-place with a shift at the start
+    _, info = env.reset(seed=bitten_at_reset())  # a pick-and-place with a shift at the start
     assert info["bitten"]
     first = run_until_failure(env, env._fixed_plan())
     again = run_until_failure(env, env._fixed_plan())
@@ -421,7 +439,7 @@ def test_a_change_the_expert_rules_replan_gets_past_does_not_bite(monkeypatch):
     fixed-rule agent gets past the change by the planner's choice: that is no bite (it counted as one
     when the env only asked whether some other grip worked). Each grip is put in the replan in turn."""
     env = TabletopEnv(setting="high")
-    _, info = env.reset(seed=1000)
+    _, info = env.reset(seed=bitten_at_reset())
     shift = next(p["detail"] for p in info["perturbations"] if p["kind"] == "precondition_shift")
     kind, target = shift["shift"], shift.get("grip", shift.get("object", ""))
     plan = env._fixed_plan()
