@@ -25,6 +25,7 @@ from typing import TypeVar
 import clingo
 import clingo.ast as cast
 import clingo.backend
+from clingo._internal import _ffi, _handle_error, _lib
 
 from nesyc_cli.errors import LimitError
 
@@ -100,18 +101,15 @@ class GroundCounter:
         self.limit = limit if limit is not None else sys.maxsize
         self.deadline = deadline if deadline is not None else float("inf")
         self.error: BaseException | None = None
-        ffi = _clingo_ffi()
         self._callbacks = (
-            ffi.callback(_RULE, self._rule, onerror=self._stop),
-            ffi.callback(_WEIGHT_RULE, self._weight_rule, onerror=self._stop),
+            _ffi.callback(_RULE, self._rule, onerror=self._stop),
+            _ffi.callback(_WEIGHT_RULE, self._weight_rule, onerror=self._stop),
         )
-        self._observer = ffi.new("clingo_ground_program_observer_t*")
+        self._observer = _ffi.new("clingo_ground_program_observer_t*")
         self._observer.rule, self._observer.weight_rule = self._callbacks
 
     def register(self, control: clingo.Control) -> None:
-        from clingo._internal import _handle_error, _lib
-
-        _handle_error(_lib.clingo_control_register_observer(control._rep, self._observer, False, _NULL))
+        _handle_error(_lib.clingo_control_register_observer(control._rep, self._observer, False, _ffi.NULL))
 
     def raise_error(self) -> None:
         """Raise the exception that stopped the grounding, if one did."""
@@ -134,20 +132,9 @@ class GroundCounter:
 
     def _stop(self, kind: type, error: BaseException, traceback: object) -> bool:
         """cffi's handler of an exception in the callback (a limit, or Ctrl-C surfacing there)."""
-        from clingo._internal import _lib
-
         self.error = error
         _lib.clingo_set_error(_lib.clingo_error_runtime, str(error).encode())
         return False
-
-
-def _clingo_ffi():
-    from clingo._internal import _ffi
-
-    return _ffi
-
-
-_NULL = _clingo_ffi().NULL
 
 
 # ---------------------------------------------------------------- the watchdog
